@@ -1,0 +1,21 @@
+# Google Benchmark programs: bench/*_bench.cpp -> bench_<name>. `make bench` runs them all.
+find_package(benchmark REQUIRED)
+file(GLOB ORTHOSET_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+set(ORTHOSET_BENCH_TARGETS "")
+foreach(src ${ORTHOSET_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  string(REGEX REPLACE "_bench$" "" name ${name})
+  add_executable(bench_${name} ${src})
+  target_link_libraries(bench_${name} PRIVATE orthoset_core benchmark::benchmark)
+  target_compile_definitions(bench_${name} PRIVATE ORTHOSET_SHARED_DIR="${ORTHOSET_SHARED_DIR}")
+  orthoset_warnings(bench_${name})
+  list(APPEND ORTHOSET_BENCH_TARGETS bench_${name})
+endforeach()
+# Peer libraries per benchmark: each bench/peers/*.cmake links its own (only with ORTHOSET_BENCH_PEERS).
+if(ORTHOSET_BENCH_PEERS)
+  file(GLOB ORTHOSET_PEER_FILES ${CMAKE_CURRENT_SOURCE_DIR}/peers/*.cmake)
+  foreach(peer ${ORTHOSET_PEER_FILES})
+    include(${peer})
+  endforeach()
+
+endif()

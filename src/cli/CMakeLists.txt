@@ -1,0 +1,8 @@
+file(GLOB ORTHOSET_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(orthoset ${ORTHOSET_CLI_SOURCES})
+target_link_libraries(orthoset PRIVATE orthoset_core CLI11::CLI11 fmt::fmt TBB::tbb)
+if(TARGET orthoset_render)
+  target_link_libraries(orthoset PRIVATE orthoset_render)
+  target_compile_definitions(orthoset PRIVATE ORTHOSET_HAVE_RENDER=1)
+endif()
+orthoset_warnings(orthoset)
