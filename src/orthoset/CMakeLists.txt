@@ -6,3 +6,8 @@ target_link_libraries(orthoset_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann
                       PRIVATE CGAL::CGAL TBB::tbb Threads::Threads)
 target_compile_definitions(orthoset_core PUBLIC ORTHOSET_VERSION="${PROJECT_VERSION}")
 orthoset_warnings(orthoset_core)
+# OpenVDB (level-set meshing in synth/): Debian ships its FindOpenVDB.cmake under lib/<arch>/cmake/OpenVDB.
+file(GLOB ORTHOSET_OPENVDB_MODULE_DIRS /usr/lib/*/cmake/OpenVDB /usr/local/lib/cmake/OpenVDB)
+list(APPEND CMAKE_MODULE_PATH ${ORTHOSET_OPENVDB_MODULE_DIRS})
+find_package(OpenVDB REQUIRED)
+target_link_libraries(orthoset_core PRIVATE OpenVDB::openvdb)
