@@ -1,7 +1,7 @@
 // Per-vertex tooth labels in the Teeth3DS JSON form:
 //   {"id_patient": "...", "jaw": "upper"|"lower", "labels": [FDI per vertex, 0 = gingiva],
 //    "instances": [tooth instance per vertex, 0 = gingiva, teeth 1..n]}
-// Extra keys (e.g. "source") are kept on read and ignored.
+// Extra keys (e.g. "source") are accepted on read and ignored; write_labels writes the four keys above.
 #pragma once
 
 #include <filesystem>
