@@ -6,8 +6,10 @@ target_link_libraries(orthoset_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann
                       PRIVATE CGAL::CGAL TBB::tbb Threads::Threads)
 target_compile_definitions(orthoset_core PUBLIC ORTHOSET_VERSION="${PROJECT_VERSION}")
 orthoset_warnings(orthoset_core)
-# OpenVDB (level-set meshing in synth/): Debian ships its FindOpenVDB.cmake under lib/<arch>/cmake/OpenVDB.
-file(GLOB ORTHOSET_OPENVDB_MODULE_DIRS /usr/lib/*/cmake/OpenVDB /usr/local/lib/cmake/OpenVDB)
-list(APPEND CMAKE_MODULE_PATH ${ORTHOSET_OPENVDB_MODULE_DIRS})
-find_package(OpenVDB REQUIRED)
-target_link_libraries(orthoset_core PRIVATE OpenVDB::openvdb)
+# OpenVDB (level-set meshing in synth/). Debian's FindOpenVDB.cmake also demands boost_iostreams's CMake
+# package, which libopenvdb-dev does not pull in; the library and headers are all we need.
+find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h REQUIRED)
+find_library(OPENVDB_LIBRARY openvdb REQUIRED)
+target_include_directories(orthoset_core SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
+find_library(OPENVDB_IMATH_LIBRARY NAMES Imath Imath-3_1 Half REQUIRED)  # OpenVDB's half-float type
+target_link_libraries(orthoset_core PRIVATE ${OPENVDB_LIBRARY} ${OPENVDB_IMATH_LIBRARY})

@@ -70,7 +70,9 @@ double ArchField::band(const Vec3& p) const {
   const double t = f - static_cast<double>(i);
   auto lerp = [&](const std::vector<double>& v) { return v[i] * (1 - t) + v[i + 1] * t; };
   const double top = lerp(layout_.band_top), wb = lerp(layout_.band_buccal), wl = lerp(layout_.band_lingual);
-  const double h = top - p.z();
+  // The alveolar ridge widens over its first few millimetres, then the walls drop straight to the base.
+  constexpr double kSlopeDepth = 5.0;
+  const double h = kSlopeDepth * std::tanh((top - p.z()) / kSlopeDepth);
   const double buc = (ac.d - wb - h * kBandSlope) * kBandSlopeCos;
   const double lin = (-ac.d - wl - h * kBandSlope) * kBandSlopeCos;
   double g = smooth_max(std::max(buc, lin), p.z() - top, kCrestRounding);
@@ -130,7 +132,7 @@ BoundingBox ArchField::bounds() const {
     b.extend(sphere_centre_[i] + Vec3::Constant(sphere_radius_[i]));
   }
   const double reach = layout_.last_distal + kRetromolar + 3.0;
-  const double wide = 8.0 + kBandSlope * (palate_top_ - base_z_ + 4.0);
+  const double wide = 8.0 + kBandSlope * 6.0;
   for (double s = -reach; s <= reach; s += 1.0) {
     const Vec2 c = layout_.curve.point(s);
     b.extend(Vec3(c.x() - wide, c.y() - wide, base_z_ - 1.0));

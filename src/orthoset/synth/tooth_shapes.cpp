@@ -84,8 +84,8 @@ Height occlusal_height(const CrownShape& s, double x, double y) {
   if (s.fossa > 0) {  // marginal ridges along the mesial and distal rims of the occlusal table
     const double u = x / s.a_top;
     const double u4 = std::min(1.0, u * u * u * u);
-    h.t += 0.55 * s.fossa * u4;
-    if (u * u * u * u < 1) h.tx += 0.55 * s.fossa * 4 * u * u * u / s.a_top;
+    h.t += 0.35 * s.fossa * u4;
+    if (u * u * u * u < 1) h.tx += 0.35 * s.fossa * 4 * u * u * u / s.a_top;
   }
   if (s.tip_slope > 0) {  // canine: two cusp ridges falling from the tip, and the labial/lingual fall-off
     constexpr double kEps = 0.6;
@@ -183,21 +183,21 @@ CrownShape make_crown_shape(Jaw jaw, int position, double scale) {
       cusp(0.05 * a, 0.45 * b, 0.0, 1.5);
       cusp(0.0, -0.45 * l, ling, 1.4);
     } else if (upper) {
-      cusp(0.45 * a, 0.5 * b, 0.0, 1.5);                              // mesio-buccal
-      cusp(-0.45 * a, 0.5 * b, -0.2, 1.4);                            // disto-buccal
-      cusp(0.35 * a, -0.45 * l, 0.2, 1.8);                            // mesio-palatal (largest)
-      cusp(-0.55 * a, -0.5 * l, position == 6 ? -0.6 : -1.2, 1.2);  // disto-palatal
+      cusp(0.5 * a, 0.55 * b, 0.0, 1.9);                              // mesio-buccal
+      cusp(-0.5 * a, 0.55 * b, -0.2, 1.8);                            // disto-buccal
+      cusp(0.4 * a, -0.5 * l, 0.2, 2.2);                              // mesio-palatal (largest)
+      cusp(-0.55 * a, -0.55 * l, position == 6 ? -0.6 : -1.2, 1.6);  // disto-palatal
     } else if (position == 6) {
-      cusp(0.55 * a, 0.5 * b, 0.0, 1.4);    // mesio-buccal
-      cusp(-0.05 * a, 0.55 * b, -0.1, 1.4); // disto-buccal
-      cusp(-0.7 * a, 0.3 * b, -0.5, 1.1);   // distal
-      cusp(0.45 * a, -0.5 * l, 0.2, 1.5);   // mesio-lingual
-      cusp(-0.35 * a, -0.5 * l, 0.1, 1.5);  // disto-lingual
+      cusp(0.58 * a, 0.55 * b, 0.0, 1.7);    // mesio-buccal
+      cusp(-0.05 * a, 0.6 * b, -0.1, 1.7);   // disto-buccal
+      cusp(-0.72 * a, 0.3 * b, -0.5, 1.4);   // distal
+      cusp(0.5 * a, -0.55 * l, 0.2, 1.9);    // mesio-lingual
+      cusp(-0.4 * a, -0.55 * l, 0.1, 1.9);   // disto-lingual
     } else {
-      cusp(0.45 * a, 0.5 * b, 0.0, 1.5);
-      cusp(-0.45 * a, 0.5 * b, -0.2, 1.5);
-      cusp(0.45 * a, -0.5 * l, 0.2, 1.5);
-      cusp(-0.45 * a, -0.5 * l, 0.0, 1.5);
+      cusp(0.5 * a, 0.55 * b, 0.0, 1.9);
+      cusp(-0.5 * a, 0.55 * b, -0.2, 1.9);
+      cusp(0.5 * a, -0.55 * l, 0.2, 1.9);
+      cusp(-0.5 * a, -0.55 * l, 0.0, 1.9);
     }
   }
   return s;

@@ -1,0 +1,374 @@
+#include "orthoset/synth/arch_synth.hpp"
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "orthoset/mesh/error.hpp"
+#include "orthoset/mesh/topology.hpp"
+#include "orthoset/synth/arch_field.hpp"
+#include "orthoset/synth/implicit_mesher.hpp"
+
+namespace orthoset {
+namespace {
+
+bool in_jaw(Jaw jaw, int fdi) {
+  const int q = fdi / 10;
+  return jaw == Jaw::kUpper ? (q == 1 || q == 2) : (q == 3 || q == 4);
+}
+
+ArchLayoutOptions layout_options(Jaw jaw, const SynthOptions& o) {
+  ArchLayoutOptions lo;
+  lo.jaw = jaw;
+  lo.form = o.form;
+  lo.intermolar_width = o.intermolar_width;
+  lo.tooth_scale = o.tooth_scale;
+  lo.teeth_per_quadrant = o.teeth_per_quadrant;
+  lo.curve_of_spee = o.curve_of_spee;
+  lo.seed = o.seed;
+  lo.malocclusion = o.malocclusion;
+  auto keep = [&](std::vector<int>& v) { std::erase_if(v, [&](int f) { return !in_jaw(jaw, f); }); };
+  keep(lo.malocclusion.missing);
+  keep(lo.malocclusion.ectopic);
+  std::erase_if(lo.malocclusion.adjust, [&](const auto& kv) { return !in_jaw(jaw, kv.first); });
+  return lo;
+}
+
+ArchFieldOptions field_options(const SynthOptions& o) {
+  ArchFieldOptions fo;
+  fo.base_depth = o.base_depth > 0 ? o.base_depth : (o.closed ? 10.0 : 7.0);
+  fo.noise = o.noise;
+  fo.seed = o.seed;
+  return fo;
+}
+
+// Removes the faces of the flat base (open option) and the vertices no face uses, keeping the order.
+void remove_base(Mesh& mesh, double base_z, double voxel) {
+  std::erase_if(mesh.faces, [&](const Face& f) {
+    const Vec3& a = mesh.positions[static_cast<size_t>(f[0])];
+    const Vec3& b = mesh.positions[static_cast<size_t>(f[1])];
+    const Vec3& c = mesh.positions[static_cast<size_t>(f[2])];
+    const double limit = base_z + 0.5 * voxel;
+    if (a.z() > limit || b.z() > limit || c.z() > limit) return false;
+    const Vec3 n = (b - a).cross(c - a);
+    return n.z() < -0.9 * n.norm();
+  });
+  std::vector<int> remap(mesh.positions.size(), -1);
+  for (const Face& f : mesh.faces) {
+    for (int v : f) remap[static_cast<size_t>(v)] = 0;
+  }
+  std::vector<Vec3> kept;
+  for (size_t v = 0; v < remap.size(); ++v) {
+    if (remap[v] == 0) {
+      remap[v] = static_cast<int>(kept.size());
+      kept.push_back(mesh.positions[v]);
+    }
+  }
+  for (Face& f : mesh.faces) {
+    for (int& v : f) v = remap[static_cast<size_t>(v)];
+  }
+  mesh.positions = std::move(kept);
+}
+
+// Makes every label one connected region: all but the largest component of each label are cleared and
+// refilled from their labelled neighbours (majority, smallest label on a tie), breadth first.
+void make_labels_connected(const Mesh& mesh, std::vector<int>& labels) {
+  const MeshTopology topo(mesh);
+  const int n = mesh.num_vertices();
+  for (int pass = 0; pass < 4; ++pass) {
+    std::vector<int> comp(static_cast<size_t>(n), -1);
+    std::vector<int> comp_label, comp_size;
+    std::vector<int> stack;
+    for (int v = 0; v < n; ++v) {
+      if (comp[static_cast<size_t>(v)] >= 0) continue;
+      const int id = static_cast<int>(comp_size.size());
+      const int lab = labels[static_cast<size_t>(v)];
+      comp_label.push_back(lab);
+      comp_size.push_back(0);
+      stack.assign(1, v);
+      comp[static_cast<size_t>(v)] = id;
+      while (!stack.empty()) {
+        const int u = stack.back();
+        stack.pop_back();
+        ++comp_size[static_cast<size_t>(id)];
+        for (int w : topo.vertex_neighbors(u)) {
+          if (comp[static_cast<size_t>(w)] < 0 && labels[static_cast<size_t>(w)] == lab) {
+            comp[static_cast<size_t>(w)] = id;
+            stack.push_back(w);
+          }
+        }
+      }
+    }
+    // Largest component per label.
+    std::map<int, int> best;
+    for (size_t c = 0; c < comp_size.size(); ++c) {
+      auto it = best.find(comp_label[c]);
+      if (it == best.end() || comp_size[c] > comp_size[static_cast<size_t>(it->second)]) {
+        best[comp_label[c]] = static_cast<int>(c);
+      }
+    }
+    std::vector<int> frontier;
+    bool changed = false;
+    for (int v = 0; v < n; ++v) {
+      const int c = comp[static_cast<size_t>(v)];
+      if (best[comp_label[static_cast<size_t>(c)]] != c) {
+        labels[static_cast<size_t>(v)] = -1;
+        changed = true;
+      }
+    }
+    if (!changed) return;
+    // Refill cleared vertices from labelled neighbours, in rounds, deterministic.
+    for (bool progress = true; progress;) {
+      progress = false;
+      std::vector<std::pair<int, int>> updates;
+      for (int v = 0; v < n; ++v) {
+        if (labels[static_cast<size_t>(v)] >= 0) continue;
+        std::map<int, int> votes;
+        for (int w : topo.vertex_neighbors(v)) {
+          if (labels[static_cast<size_t>(w)] >= 0) ++votes[labels[static_cast<size_t>(w)]];
+        }
+        if (votes.empty()) continue;
+        int lab = votes.begin()->first, cnt = votes.begin()->second;
+        for (const auto& [l, c] : votes) {
+          if (c > cnt) lab = l, cnt = c;
+        }
+        updates.emplace_back(v, lab);
+      }
+      for (const auto& [v, l] : updates) labels[static_cast<size_t>(v)] = l;
+      progress = !updates.empty();
+    }
+    for (int& l : labels) {
+      if (l < 0) l = 0;  // isolated vertices (none in a valid mesh)
+    }
+  }
+}
+
+struct Meshed {
+  Mesh mesh;
+  double voxel;
+};
+
+Meshed mesh_arch(const ArchField& field, const SynthOptions& o, double progress_lo, double progress_hi) {
+  auto sub = [&](double a, double b) -> ProgressCallback {
+    if (!o.progress) return {};
+    return [&o, a, b](double f, std::string_view stage) { o.progress(a + (b - a) * f, stage); };
+  };
+  ImplicitMeshOptions mo;
+  mo.bounds = field.bounds();
+  auto fn = [&field](const Vec3& p) { return field(p); };
+  // Coarse pass to measure how the vertex count scales, then the pass at the target resolution
+  // (a level-set mesh has about area / voxel^2 vertices).
+  const double guess = std::sqrt(6000.0 / o.target_vertices);
+  mo.voxel_size = std::clamp(2.5 * guess, 0.35, 1.2);
+  mo.progress = sub(progress_lo, progress_lo + 0.15 * (progress_hi - progress_lo));
+  const Mesh coarse = mesh_implicit(fn, mo);
+  const double voxel = mo.voxel_size * std::sqrt(static_cast<double>(coarse.num_vertices()) / o.target_vertices);
+  mo.voxel_size = voxel;
+  mo.progress = sub(progress_lo + 0.15 * (progress_hi - progress_lo), progress_hi);
+  Meshed m{mesh_implicit(fn, mo), voxel};
+  if (!o.closed) remove_base(m.mesh, field.base_z(), voxel);
+  return m;
+}
+
+std::vector<int> label_vertices(const Mesh& mesh, const ArchField& field) {
+  std::vector<int> labels(mesh.positions.size(), 0);
+  tbb::parallel_for(size_t{0}, mesh.positions.size(), [&](size_t v) {
+    const ArchField::Parts p = field.parts(mesh.positions[v]);
+    if (p.tooth >= 0 && p.tooth_distance < p.gum_distance) {
+      labels[v] = field.layout().teeth[static_cast<size_t>(p.tooth)].fdi;
+    }
+  });
+  make_labels_connected(mesh, labels);
+  return labels;
+}
+
+SynthArch finish(Jaw jaw, const SynthOptions& o, ArchLayout layout, const ArchField& field, Meshed meshed) {
+  SynthArch a;
+  a.labels.id_patient = fmt::format("synth-{}", o.seed);
+  a.labels.jaw = jaw;
+  a.labels.labels = label_vertices(meshed.mesh, field);
+  for (const ToothPlacement& t : layout.teeth) {
+    if (std::find(a.labels.labels.begin(), a.labels.labels.end(), t.fdi) == a.labels.labels.end()) {
+      throw InvalidInput(fmt::format("synth: tooth {} is buried in the gum and has no surface at a voxel size "
+                                     "of {:.2f} mm; ask for more vertices or a smaller displacement",
+                                     t.fdi, meshed.voxel));
+    }
+  }
+  a.mesh = std::move(meshed.mesh);
+  a.voxel_size = meshed.voxel;
+  a.layout = std::move(layout);
+  return a;
+}
+
+void check_options(const SynthOptions& o) {
+  if (o.target_vertices < 1000 || o.target_vertices > 1000000) {
+    throw InvalidInput(fmt::format("synth: {} target vertices; use 1000 .. 1000000 (10k .. 300k is typical)",
+                                   o.target_vertices));
+  }
+  if (o.noise < 0 || o.noise > 0.5) throw InvalidInput("synth: noise must be within 0 .. 0.5 mm");
+  if (o.base_depth < 0 || o.base_depth > 40) throw InvalidInput("synth: base depth must be within 0 .. 40 mm");
+}
+
+Vec3 incisal_edge(const ToothPlacement& t) { return t.origin + t.axes.col(2) * t.shape.height; }
+
+}  // namespace
+
+SynthArch synthesize_arch(Jaw jaw, const SynthOptions& o) {
+  check_options(o);
+  report(o.progress, 0.0, "layout");
+  ArchLayout layout = make_arch_layout(layout_options(jaw, o));
+  const ArchField field(layout, field_options(o));
+  Meshed meshed = mesh_arch(field, o, 0.0, 0.9);
+  report(o.progress, 0.9, "labels");
+  SynthArch a = finish(jaw, o, layout, field, std::move(meshed));
+  report(o.progress, 1.0, "done");
+  return a;
+}
+
+SynthOcclusion synthesize_occlusion(const SynthOptions& o) {
+  check_options(o);
+  report(o.progress, 0.0, "layout");
+  ArchLayout lower_layout = make_arch_layout(layout_options(Jaw::kLower, o));
+  ArchLayout upper_layout = make_arch_layout(layout_options(Jaw::kUpper, o));
+  const ArchFieldOptions fo = field_options(o);
+  const ArchField lower_field(lower_layout, fo);
+  ArchFieldOptions fo_upper = fo;
+  fo_upper.seed = o.seed + 1000003;
+  const ArchField upper_field(upper_layout, fo_upper);
+
+  Meshed lower = mesh_arch(lower_field, o, 0.0, 0.4);
+  // Upper frame -> common frame: p = R q + t, R = 180 degrees about y. Class I: the upper first molar
+  // sits a quarter of its width distal to the lower one.
+  const Eigen::Matrix3d rot = Eigen::Vector3d(-1, 1, -1).asDiagonal();
+  auto molar = [](const ArchLayout& l) {
+    double s = 0, w = 0;
+    for (const auto& t : l.teeth) {
+      if (t.position == 6) s = std::abs(t.s), w = t.width;
+    }
+    return std::pair{l.curve.point(s).y(), w};
+  };
+  const auto [ly, lw] = molar(lower_layout);
+  const auto [uy, uw] = molar(upper_layout);
+  (void)lw;
+  Vec3 trans(0, ly - uy - 0.25 * uw, 0);
+  // Lower crown vertices near the occlusal plane are the probes of the gap between the arches.
+  std::vector<Vec3> probes;
+  for (const Vec3& p : lower.mesh.positions) {
+    if (p.z() > -4.0) probes.push_back(p);
+  }
+  auto gap = [&](double tz) {
+    const Vec3 t(trans.x(), trans.y(), tz);
+    double g = 1e9;
+    for (const Vec3& p : probes) g = std::min(g, upper_field(rot.transpose() * (p - t)));
+    return g;
+  };
+  // Lower the upper arch until the closest crown-to-crown gap is 0.05 mm (gap grows with tz).
+  double lo = -6.0, hi = 8.0;
+  for (int it = 0; it < 30; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (gap(mid) > 0.05 ? hi : lo) = mid;
+  }
+  trans.z() = hi;
+  report(o.progress, 0.45, "meshing");
+  Meshed upper = mesh_arch(upper_field, o, 0.45, 0.9);
+  for (Vec3& p : upper.mesh.positions) p = rot * p + trans;
+  // The rotation has det +1, so orientation is kept.
+  report(o.progress, 0.9, "labels");
+  // Labels come from the upper field in its own frame.
+  SynthOcclusion r;
+  {
+    Mesh local = upper.mesh;
+    for (Vec3& p : local.positions) p = rot.transpose() * (p - trans);
+    Meshed tmp{std::move(local), upper.voxel};
+    r.upper = finish(Jaw::kUpper, o, upper_layout, upper_field, std::move(tmp));
+    r.upper.mesh = std::move(upper.mesh);
+  }
+  r.upper.rotation = rot;
+  r.upper.translation = trans;
+  r.lower = finish(Jaw::kLower, o, lower_layout, lower_field, std::move(lower));
+  r.molar_gap = gap(trans.z());
+  // Incisor relation from the central incisors' edges.
+  Vec3 ue = Vec3::Zero(), le = Vec3::Zero();
+  int nu = 0, nl = 0;
+  for (const auto& t : r.upper.layout.teeth) {
+    if (t.position == 1) ue += rot * incisal_edge(t) + trans, ++nu;
+  }
+  for (const auto& t : r.lower.layout.teeth) {
+    if (t.position == 1) le += incisal_edge(t), ++nl;
+  }
+  if (nu && nl) {
+    ue /= nu;
+    le /= nl;
+    r.overjet = ue.y() - le.y();
+    r.overbite = le.z() - ue.z();
+  }
+  report(o.progress, 1.0, "done");
+  return r;
+}
+
+std::string tooth_poses_json(const std::vector<const SynthArch*>& arches, const SynthOptions& o,
+                             const SynthOcclusion* occlusion) {
+  using nlohmann::ordered_json;
+  auto vec = [](const Vec3& v) {
+    return ordered_json::array({std::round(v.x() * 1e4) / 1e4, std::round(v.y() * 1e4) / 1e4,
+                                std::round(v.z() * 1e4) / 1e4});
+  };
+  ordered_json j;
+  j["generator"] = "orthoset synth";
+  j["seed"] = o.seed;
+  j["units"] = "mm, degrees";
+  j["conventions"] = {
+      {"centre", "crown centre: on the long axis, half the crown height above the cervical line"},
+      {"cervical", "centre of the cervical line (cemento-enamel junction) on the long axis"},
+      {"occlusal_axis", "unit vector root -> crown along the long axis"},
+      {"mesial_axis", "unit vector distal -> mesial, along the arch towards the midline"},
+      {"buccal_axis", "unit vector lingual -> buccal (labial)"},
+      {"handedness", "left and right teeth are mirror images: their (mesial, buccal, occlusal) frames have "
+                     "opposite handedness"},
+      {"deviation", "malocclusion applied relative to the ideal pose: rotation about the long axis (+ mesial "
+                    "surface buccally), tip (+ crown mesially), torque (+ crown buccally), shift (mesial, "
+                    "buccal, occlusal) mm"}};
+  ordered_json jaws = ordered_json::object();
+  for (const SynthArch* a : arches) {
+    ordered_json teeth = ordered_json::object();
+    for (const ToothPlacement& t : a->layout.teeth) {
+      ordered_json tj;
+      tj["type"] = std::string(tooth_type_name(t.position));
+      tj["centre"] = vec(a->rotation * t.centre() + a->translation);
+      tj["cervical"] = vec(a->rotation * t.origin + a->translation);
+      tj["occlusal_axis"] = vec(a->rotation * t.axes.col(2));
+      tj["mesial_axis"] = vec(a->rotation * t.axes.col(0));
+      tj["buccal_axis"] = vec(a->rotation * t.axes.col(1));
+      tj["mesiodistal_width"] = std::round(t.width * 1e4) / 1e4;
+      tj["crown_height"] = std::round(t.shape.height * 1e4) / 1e4;
+      tj["deviation"] = {{"rotation", std::round(t.applied.rotation * 1e3) / 1e3},
+                         {"tip", std::round(t.applied.tip * 1e3) / 1e3},
+                         {"torque", std::round(t.applied.torque * 1e3) / 1e3},
+                         {"shift", vec(t.applied.shift)}};
+      teeth[std::to_string(t.fdi)] = tj;
+    }
+    ordered_json aj;
+    aj["arch_form"] = std::string(arch_form_name(o.form));
+    aj["vertices"] = a->mesh.num_vertices();
+    aj["voxel_size"] = std::round(a->voxel_size * 1e5) / 1e5;
+    aj["teeth"] = teeth;
+    aj["missing"] = a->layout.missing;
+    jaws[a->labels.jaw == Jaw::kUpper ? "upper" : "lower"] = aj;
+  }
+  j["frame"] = occlusion ? "common occlusion frame: +z superior, +y anterior, +x patient's right; origin on the "
+                           "lower arch's midline at its occlusal plane"
+                         : "arch frame: +z occlusal (crowns up), +y anterior, origin on the midline at the "
+                           "occlusal plane; upper arch: +x patient's left; lower arch: +x patient's right";
+  j["jaws"] = jaws;
+  if (occlusion) {
+    j["occlusion"] = {{"overjet", std::round(occlusion->overjet * 1e3) / 1e3},
+                      {"overbite", std::round(occlusion->overbite * 1e3) / 1e3},
+                      {"closest_gap", std::round(occlusion->molar_gap * 1e3) / 1e3}};
+  }
+  return j.dump(2) + "\n";
+}
+
+}  // namespace orthoset
