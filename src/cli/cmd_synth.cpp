@@ -50,7 +50,8 @@ void parse_adjustments(const std::vector<std::string>& items, const char* flag,
   }
 }
 
-std::filesystem::path with_suffix(const std::filesystem::path& mesh, const std::string& jaw, const std::string& ext) {
+std::filesystem::path with_suffix(const std::filesystem::path& mesh, const std::string& jaw,
+                                  const std::string& ext) {
   std::filesystem::path p = mesh;
   const std::string stem = p.stem().string();
   p.replace_filename(stem + (jaw.empty() ? "" : "-" + jaw) + ext);
@@ -74,7 +75,8 @@ void run(SynthArgs& a) {
   if (tty) {
     o.progress = [](double f, std::string_view stage) {
       const int w = 30, n = static_cast<int>(f * w + 0.5);
-      fmt::print(stderr, "\r[{:<{}}] {:3.0f}% {:<10}", std::string(static_cast<size_t>(n), '#'), w, 100 * f, stage);
+      fmt::print(stderr, "\r[{:<{}}] {:3.0f}% {:<10}", std::string(static_cast<size_t>(n), '#'), w, 100 * f,
+                 stage);
       if (f >= 1.0) fmt::print(stderr, "\n");
     };
   }
@@ -96,11 +98,14 @@ void run(SynthArgs& a) {
                                  {"teeth", teeth},
                                  {"missing", arch.layout.missing}});
   };
-  std::filesystem::path poses_path = a.poses.empty() ? with_suffix(out, "", ".poses.json") : std::filesystem::path(a.poses);
+  std::filesystem::path poses_path =
+      a.poses.empty() ? with_suffix(out, "", ".poses.json") : std::filesystem::path(a.poses);
   if (a.jaw == "both") {
     const SynthOcclusion occ = synthesize_occlusion(o);
-    write_arch(occ.upper, with_suffix(out, "upper", out.extension().string()), with_suffix(out, "upper", ".json"));
-    write_arch(occ.lower, with_suffix(out, "lower", out.extension().string()), with_suffix(out, "lower", ".json"));
+    write_arch(occ.upper, with_suffix(out, "upper", out.extension().string()),
+               with_suffix(out, "upper", ".json"));
+    write_arch(occ.lower, with_suffix(out, "lower", out.extension().string()),
+               with_suffix(out, "lower", ".json"));
     write_file_atomically(poses_path, tooth_poses_json({&occ.upper, &occ.lower}, o, &occ));
     summary["overjet_mm"] = occ.overjet;
     summary["overbite_mm"] = occ.overbite;
@@ -129,15 +134,21 @@ void run(SynthArgs& a) {
 
 void add_synth_command(CLI::App& app) {
   auto args = std::make_shared<SynthArgs>();
-  auto* cmd = app.add_subcommand("synth", "Generate a synthetic dental arch with ground-truth labels and tooth poses");
-  cmd->add_option("-o,--output", args->output, "Mesh file to write (.ply, .stl, .obj); labels go beside it as .json")
+  auto* cmd = app.add_subcommand("synth",
+                                 "Generate a synthetic dental arch with ground-truth labels and tooth poses");
+  cmd->add_option("-o,--output", args->output,
+                  "Mesh file to write (.ply, .stl, .obj); labels go beside it as .json")
       ->required();
-  cmd->add_option("--jaw", args->jaw, "upper, lower, or both (two files, in occlusion)")->capture_default_str();
-  cmd->add_option("--seed", args->options.seed, "Random seed; the same seed gives the same bytes")->capture_default_str();
-  cmd->add_option("--arch-form", args->form, "bonwill-hawley, parabola, ellipse, beta, catenary")->capture_default_str();
+  cmd->add_option("--jaw", args->jaw, "upper, lower, or both (two files, in occlusion)")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->options.seed, "Random seed; the same seed gives the same bytes")
+      ->capture_default_str();
+  cmd->add_option("--arch-form", args->form, "bonwill-hawley, parabola, ellipse, beta, catenary")
+      ->capture_default_str();
   cmd->add_option("--intermolar-width", args->options.intermolar_width,
                   "Distance between the first molars' centres (mm); 0 = 47 upper, 42 lower");
-  cmd->add_option("--tooth-scale", args->options.tooth_scale, "Scale of every tooth dimension")->capture_default_str();
+  cmd->add_option("--tooth-scale", args->options.tooth_scale, "Scale of every tooth dimension")
+      ->capture_default_str();
   cmd->add_option("--teeth", args->teeth, "Teeth per arch: 12, 14 or 16")->capture_default_str();
   cmd->add_option("--crowding", args->options.malocclusion.crowding, "Anterior crowding (mm of arch length)");
   cmd->add_option("--spacing", args->options.malocclusion.spacing, "Anterior spacing (mm, midline included)");
@@ -145,16 +156,20 @@ void add_synth_command(CLI::App& app) {
                   "0..1: seeded random rotations, tips and displacements")
       ->capture_default_str();
   cmd->add_option("--missing", args->missing, "FDI numbers of missing teeth")->delimiter(',');
-  cmd->add_option("--ectopic", args->ectopic, "FDI numbers of buccally erupted, high canines")->delimiter(',');
-  cmd->add_option("--rotate", args->rotate, "FDI:DEG rotations about the long axis (+ mesial surface buccally)")
+  cmd->add_option("--ectopic", args->ectopic, "FDI numbers of buccally erupted, high canines")
+      ->delimiter(',');
+  cmd->add_option("--rotate", args->rotate,
+                  "FDI:DEG rotations about the long axis (+ mesial surface buccally)")
       ->delimiter(',');
   cmd->add_option("--tip", args->tip, "FDI:DEG angulations (+ crown mesially)")->delimiter(',');
   cmd->add_option("--torque", args->torque, "FDI:DEG inclinations (+ crown buccally)")->delimiter(',');
   cmd->add_option("--noise", args->options.noise, "Surface noise amplitude (mm)")->capture_default_str();
   cmd->add_option("--vertices", args->options.target_vertices, "Target vertex count per arch (10k..300k)")
       ->capture_default_str();
-  cmd->add_flag("--open", args->open, "Open at the base like an intra-oral scan (default: closed plaster model)");
-  cmd->add_option("--base-depth", args->options.base_depth, "Base below the gum band (mm); 0 = 10 closed, 7 open");
+  cmd->add_flag("--open", args->open,
+                "Open at the base like an intra-oral scan (default: closed plaster model)");
+  cmd->add_option("--base-depth", args->options.base_depth,
+                  "Base below the gum band (mm); 0 = 10 closed, 7 open");
   cmd->add_option("--labels", args->labels, "Labels file (default: the mesh path with .json)");
   cmd->add_option("--poses", args->poses, "Tooth poses file (default: the mesh path with .poses.json)");
   cmd->add_flag("--json", args->json, "Print a JSON summary");

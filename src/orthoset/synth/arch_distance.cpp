@@ -53,7 +53,8 @@ ArchDistanceGrid::ArchDistanceGrid(const ArchCurve& curve, double radius, double
           const size_t idx = static_cast<size_t>(j) * static_cast<size_t>(nx_) + static_cast<size_t>(i);
           const double cross = ab.x() * (q.y() - a.y()) - ab.y() * (q.x() - a.x());
           d_[idx] = static_cast<float>(cross >= 0 ? std::sqrt(dist2) : -std::sqrt(dist2));
-          s_[idx] = static_cast<float>(s[static_cast<size_t>(k)] + t * (s[static_cast<size_t>(k) + 1] - s[static_cast<size_t>(k)]));
+          s_[idx] = static_cast<float>(s[static_cast<size_t>(k)] +
+                                       t * (s[static_cast<size_t>(k) + 1] - s[static_cast<size_t>(k)]));
         }
       }
     }

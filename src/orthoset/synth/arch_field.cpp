@@ -8,13 +8,13 @@
 namespace orthoset {
 namespace {
 
-constexpr double kBandStep = 0.25;        // mm, spacing of the layout's band tables
-constexpr double kBandSlope = 0.325;      // tan(18 deg): the alveolar ridge widens apically
+constexpr double kBandStep = 0.25;    // mm, spacing of the layout's band tables
+constexpr double kBandSlope = 0.325;  // tan(18 deg): the alveolar ridge widens apically
 constexpr double kBandSlopeCos = 0.951;
-constexpr double kCrestRounding = 2.5;    // mm
-constexpr double kRetromolar = 3.0;       // gum band continues this far past the last tooth (mm)
-constexpr double kCollarBlend = 1.0;      // mm
-constexpr double kGridRadius = 30.0;      // mm around the arch curve
+constexpr double kCrestRounding = 2.5;  // mm
+constexpr double kRetromolar = 3.0;     // gum band continues this far past the last tooth (mm)
+constexpr double kCollarBlend = 1.0;    // mm
+constexpr double kGridRadius = 30.0;    // mm around the arch curve
 
 double lattice(std::uint64_t seed, std::int64_t i, std::int64_t j, std::int64_t k) {
   std::uint64_t z = seed ^ (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull) ^
@@ -29,7 +29,8 @@ double lattice(std::uint64_t seed, std::int64_t i, std::int64_t j, std::int64_t 
 // Trilinear value noise in [-1, 1] with smoothstep fades, feature size 1 (scale the point).
 double value_noise(std::uint64_t seed, const Vec3& p) {
   const double fx = std::floor(p.x()), fy = std::floor(p.y()), fz = std::floor(p.z());
-  const auto i = static_cast<std::int64_t>(fx), j = static_cast<std::int64_t>(fy), k = static_cast<std::int64_t>(fz);
+  const auto i = static_cast<std::int64_t>(fx), j = static_cast<std::int64_t>(fy),
+             k = static_cast<std::int64_t>(fz);
   auto fade = [](double t) { return t * t * (3 - 2 * t); };
   const double u = fade(p.x() - fx), v = fade(p.y() - fy), w = fade(p.z() - fz);
   double acc = 0;
@@ -58,7 +59,7 @@ ArchField::ArchField(const ArchLayout& layout, const ArchFieldOptions& options)
   mean_top /= static_cast<double>(layout.band_top.size());
   palate_top_ = mean_top - 0.5;
   palate_depth_ = std::max(0.0, std::min(options.palate_depth, palate_top_ - base_z_ - 2.0));
-  palate_back_y_ = layout.curve.point(layout.last_distal).y() + 1.0;
+  palate_back_y_ = layout.curve.point(layout.last_distal + kRetromolar).y();
   noise_seed_ = options.seed * 0x9E3779B97F4A7C15ull + 7;
 }
 
@@ -93,7 +94,8 @@ double ArchField::band(const Vec3& p) const {
 
 double ArchField::noise(const Vec3& p) const {
   if (options_.noise <= 0) return 0;
-  return options_.noise * (0.65 * value_noise(noise_seed_, p / 1.5) + 0.35 * value_noise(noise_seed_ + 1, p / 0.5));
+  return options_.noise *
+         (0.65 * value_noise(noise_seed_, p / 1.5) + 0.35 * value_noise(noise_seed_ + 1, p / 0.5));
 }
 
 ArchField::Eval ArchField::evaluate(const Vec3& p) const {

@@ -49,7 +49,7 @@ std::vector<Vec2> form_polyline(const ArchCurveOptions& o, double q) {
         // Denser near the end, where the curve turns vertical: x = (w/2) sin(t).
         const double x = 0.5 * w * std::sin(0.5 * M_PI * i / kSamples);
         const double u = std::max(0.0, (0.5 + x / w) * (0.5 - x / w));
-        pts.emplace_back(x, q * (3.0314 * std::pow(u, 0.8) - 1));
+        pts.emplace_back(x, q * (std::pow(u / 0.25, 0.8) - 1));  // = 3.0314 u^0.8 - 1, exactly 0 at x = 0
       }
       break;
     }
@@ -62,7 +62,8 @@ std::vector<Vec2> form_polyline(const ArchCurveOptions& o, double q) {
       }
       const Vec2 c = pts.back();
       const Vec2 m(half_w, q);
-      for (int i = 1; i <= kSamples / 2; ++i) pts.push_back(c + (m - c) * (static_cast<double>(i) / (kSamples / 2)));
+      for (int i = 1; i <= kSamples / 2; ++i)
+        pts.push_back(c + (m - c) * (static_cast<double>(i) / (kSamples / 2)));
       break;
     }
   }
@@ -88,8 +89,8 @@ ArchForm parse_arch_form(std::string_view name) {
   for (const auto& [form, n] : kNames) {
     if (n == name) return form;
   }
-  throw InvalidInput(fmt::format(
-      "unknown arch form '{}': use bonwill-hawley, parabola, ellipse, beta or catenary", name));
+  throw InvalidInput(
+      fmt::format("unknown arch form '{}': use bonwill-hawley, parabola, ellipse, beta or catenary", name));
 }
 
 std::string_view arch_form_name(ArchForm form) {
@@ -111,35 +112,44 @@ ArchCurve::ArchCurve(const ArchCurveOptions& o) {
   auto molar_x = [&](double q) { return at_arc_length(form_polyline(o, q), o.molar_arc_length).x(); };
   double lo, hi;
   switch (o.form) {
-    case ArchForm::kParabola: lo = 1e-4, hi = 1.0; break;
-    case ArchForm::kCatenary: lo = 1e-4, hi = 1.0; break;
+    case ArchForm::kParabola:
+      lo = 1e-4, hi = 1.0;
+      break;
+    case ArchForm::kCatenary:
+      lo = 1e-4, hi = 1.0;
+      break;
     case ArchForm::kBonwillHawley: {
       if (o.canine_arc_length >= o.molar_arc_length || o.anterior_radius <= 1) {
-        throw InvalidInput("arch curve: Bonwill-Hawley needs the canine before the molar and a radius > 1 mm");
+        throw InvalidInput(
+            "arch curve: Bonwill-Hawley needs the canine before the molar and a radius > 1 mm");
       }
       const double theta_c = o.canine_arc_length / o.anterior_radius;
       const Vec2 c(o.anterior_radius * std::sin(theta_c), -o.anterior_radius * (1 - std::cos(theta_c)));
       const double rest = o.molar_arc_length - o.canine_arc_length;
       const double dx = half_w - c.x();
       if (dx < 0 || rest < dx) {
-        throw InvalidInput(fmt::format(
-            "arch curve: Bonwill-Hawley cannot reach an intermolar width of {:.1f} mm from a canine at x = {:.1f} mm",
-            o.intermolar_width, c.x()));
+        throw InvalidInput(
+            fmt::format("arch curve: Bonwill-Hawley cannot reach an intermolar width of {:.1f} mm from a "
+                        "canine at x = {:.1f} mm",
+                        o.intermolar_width, c.x()));
       }
       lo = hi = c.y() - std::sqrt(rest * rest - dx * dx);
       break;
     }
-    default: lo = 1.0, hi = 200.0; break;
+    default:
+      lo = 1.0, hi = 200.0;
+      break;
   }
   if (o.form != ArchForm::kBonwillHawley) {
     if (molar_x(lo) < half_w || molar_x(hi) > half_w) {
-      throw InvalidInput(fmt::format("arch curve: no {} arch has an intermolar width of {:.1f} mm at {:.1f} mm "
-                                     "of arch length",
-                                     arch_form_name(o.form), o.intermolar_width, o.molar_arc_length));
+      throw InvalidInput(
+          fmt::format("arch curve: no {} arch has an intermolar width of {:.1f} mm at {:.1f} mm "
+                      "of arch length",
+                      arch_form_name(o.form), o.intermolar_width, o.molar_arc_length));
     }
     for (int it = 0; it < 60; ++it) {
       const double mid = o.form == ArchForm::kParabola || o.form == ArchForm::kCatenary ? std::sqrt(lo * hi)
-                                                                                         : 0.5 * (lo + hi);
+                                                                                        : 0.5 * (lo + hi);
       (molar_x(mid) > half_w ? lo : hi) = mid;
     }
   }

@@ -31,11 +31,11 @@ std::string_view arch_form_name(ArchForm form);
 
 struct ArchCurveOptions {
   ArchForm form = ArchForm::kBeta;
-  double intermolar_width = 46;  ///< distance between the first molars' centres (mm)
-  double molar_arc_length = 40;  ///< arc length from the midline to a first molar's centre (mm)
-  double canine_arc_length = 17; ///< Bonwill-Hawley: arc length to the canine's centre (mm)
-  double anterior_radius = 22;   ///< Bonwill-Hawley: radius of the anterior circle (mm)
-  double half_length = 70;       ///< the curve is built for |s| <= half_length (mm)
+  double intermolar_width = 46;   ///< distance between the first molars' centres (mm)
+  double molar_arc_length = 40;   ///< arc length from the midline to a first molar's centre (mm)
+  double canine_arc_length = 17;  ///< Bonwill-Hawley: arc length to the canine's centre (mm)
+  double anterior_radius = 22;    ///< Bonwill-Hawley: radius of the anterior circle (mm)
+  double half_length = 70;        ///< the curve is built for |s| <= half_length (mm)
 };
 
 class ArchCurve {

@@ -22,13 +22,23 @@ constexpr double kLowerPapilla[8] = {3.0, 3.0, 3.1, 2.6, 2.4, 2.0, 1.8, 1.5};
 
 constexpr double kDeg = M_PI / 180.0;
 
-Eigen::Matrix3d rot_x(double a) { return Eigen::AngleAxisd(a, Vec3::UnitX()).toRotationMatrix(); }
-Eigen::Matrix3d rot_y(double a) { return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix(); }
-Eigen::Matrix3d rot_z(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
+Eigen::Matrix3d rot_x(double a) {
+  return Eigen::AngleAxisd(a, Vec3::UnitX()).toRotationMatrix();
+}
+Eigen::Matrix3d rot_y(double a) {
+  return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix();
+}
+Eigen::Matrix3d rot_z(double a) {
+  return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix();
+}
 
-bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+bool contains(const std::vector<int>& v, int x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
 
-double sign_of(SeededRandom& rng, double p_positive) { return rng.uniform() < p_positive ? 1.0 : -1.0; }
+double sign_of(SeededRandom& rng, double p_positive) {
+  return rng.uniform() < p_positive ? 1.0 : -1.0;
+}
 
 }  // namespace
 
@@ -38,7 +48,8 @@ int quadrant_of_side(Jaw jaw, bool positive_x) {
 }
 
 ArchLayout make_arch_layout(const ArchLayoutOptions& o) {
-  if (o.jaw != Jaw::kUpper && o.jaw != Jaw::kLower) throw InvalidInput("synth: the jaw must be upper or lower");
+  if (o.jaw != Jaw::kUpper && o.jaw != Jaw::kLower)
+    throw InvalidInput("synth: the jaw must be upper or lower");
   if (o.teeth_per_quadrant < 6 || o.teeth_per_quadrant > 8) {
     throw InvalidInput(fmt::format("synth: {} teeth per quadrant; use 6, 7 or 8 (12, 14 or 16 teeth)",
                                    o.teeth_per_quadrant));
@@ -46,20 +57,23 @@ ArchLayout make_arch_layout(const ArchLayoutOptions& o) {
   const MalocclusionOptions& mo = o.malocclusion;
   if (mo.crowding < 0 || mo.crowding > 12) throw InvalidInput("synth: crowding must be within 0..12 mm");
   if (mo.spacing < 0 || mo.spacing > 12) throw InvalidInput("synth: spacing must be within 0..12 mm");
-  if (mo.irregularity < 0 || mo.irregularity > 1) throw InvalidInput("synth: irregularity must be within 0..1");
+  if (mo.irregularity < 0 || mo.irregularity > 1)
+    throw InvalidInput("synth: irregularity must be within 0..1");
   const bool upper = o.jaw == Jaw::kUpper;
   const int qpos = quadrant_of_side(o.jaw, true), qneg = quadrant_of_side(o.jaw, false);
   auto check_fdi = [&](int fdi, const char* what) {
     const int q = fdi / 10, p = fdi % 10;
     if ((q != qpos && q != qneg) || p < 1 || p > o.teeth_per_quadrant) {
-      throw InvalidInput(fmt::format("synth: {} names tooth {}, which is not one of the {} {} teeth generated",
-                                     what, fdi, 2 * o.teeth_per_quadrant, upper ? "upper" : "lower"));
+      throw InvalidInput(
+          fmt::format("synth: {} names tooth {}, which is not one of the {} {} teeth generated", what, fdi,
+                      2 * o.teeth_per_quadrant, upper ? "upper" : "lower"));
     }
   };
   for (int f : mo.missing) check_fdi(f, "--missing");
   for (int f : mo.ectopic) {
     check_fdi(f, "--ectopic");
-    if (f % 10 != 3) throw InvalidInput(fmt::format("synth: --ectopic names tooth {}, which is not a canine", f));
+    if (f % 10 != 3)
+      throw InvalidInput(fmt::format("synth: --ectopic names tooth {}, which is not a canine", f));
   }
   for (const auto& [f, adj] : mo.adjust) check_fdi(f, "a per-tooth adjustment");
 
@@ -67,12 +81,14 @@ ArchLayout make_arch_layout(const ArchLayoutOptions& o) {
   const int n = o.teeth_per_quadrant;
   // Tooth widths: table x scale x a per-position variation shared by both sides.
   std::vector<double> size_factor(9, 1.0);
-  for (int p = 1; p <= 8; ++p) size_factor[static_cast<size_t>(p)] = 1.0 + std::clamp(0.025 * rng.normal(), -0.06, 0.06);
+  for (int p = 1; p <= 8; ++p)
+    size_factor[static_cast<size_t>(p)] = 1.0 + std::clamp(0.025 * rng.normal(), -0.06, 0.06);
 
   struct Side {
     int quadrant;
     double sign;  // +1: x > 0
-    std::vector<double> width, gap, s;  // index by position 1..n (gap[p] = gap distal of p; gap[0] = half midline)
+    std::vector<double> width, gap,
+        s;  // index by position 1..n (gap[p] = gap distal of p; gap[0] = half midline)
   };
   std::array<Side, 2> sides{Side{qpos, 1.0, {}, {}, {}}, Side{qneg, -1.0, {}, {}, {}}};
   constexpr double kContactGap = 0.05;  // mm: neighbours touch
@@ -81,8 +97,8 @@ ArchLayout make_arch_layout(const ArchLayoutOptions& o) {
     side.gap.assign(static_cast<size_t>(n) + 1, kContactGap);
     side.s.assign(static_cast<size_t>(n) + 1, 0);
     for (int p = 1; p <= n; ++p) {
-      side.width[static_cast<size_t>(p)] =
-          standard_tooth_dimensions(o.jaw, p).mesiodistal * o.tooth_scale * size_factor[static_cast<size_t>(p)];
+      side.width[static_cast<size_t>(p)] = standard_tooth_dimensions(o.jaw, p).mesiodistal * o.tooth_scale *
+                                           size_factor[static_cast<size_t>(p)];
     }
     side.gap[0] = 0.5 * kContactGap;
     // Anterior contacts: half midline + 1-2, 2-3, 3-4 on each side: 3.5 contacts per side.
@@ -111,8 +127,9 @@ ArchLayout make_arch_layout(const ArchLayoutOptions& o) {
   co.molar_arc_length = 0.5 * (sides[0].s[6] + sides[1].s[6]);
   co.canine_arc_length = 0.5 * (sides[0].s[3] + sides[1].s[3]);
   co.anterior_radius = 0.5 * (sides[0].s[3] + sides[1].s[3]) + 0.25 * (sides[0].width[3] + sides[1].width[3]);
-  layout.last_distal = std::max(sides[0].s[static_cast<size_t>(n)] + 0.5 * sides[0].width[static_cast<size_t>(n)],
-                                sides[1].s[static_cast<size_t>(n)] + 0.5 * sides[1].width[static_cast<size_t>(n)]);
+  layout.last_distal =
+      std::max(sides[0].s[static_cast<size_t>(n)] + 0.5 * sides[0].width[static_cast<size_t>(n)],
+               sides[1].s[static_cast<size_t>(n)] + 0.5 * sides[1].width[static_cast<size_t>(n)]);
   co.half_length = layout.last_distal + 20;
   layout.curve = ArchCurve(co);
   const ArchCurve& curve = layout.curve;
@@ -216,7 +233,8 @@ ArchLayout make_arch_layout(const ArchLayoutOptions& o) {
       const BandKnot& a = knots[k - 1];
       const BandKnot& b = knots[k];
       const double t = (s - a.s) / (b.s - a.s);
-      v = {s, a.top + t * (b.top - a.top), a.buccal + t * (b.buccal - a.buccal), a.lingual + t * (b.lingual - a.lingual)};
+      v = {s, a.top + t * (b.top - a.top), a.buccal + t * (b.buccal - a.buccal),
+           a.lingual + t * (b.lingual - a.lingual)};
     }
     layout.band_s.push_back(s);
     layout.band_top.push_back(v.top);

@@ -26,15 +26,15 @@ namespace orthoset {
 
 /// A deviation of one tooth from its ideal pose.
 struct ToothAdjustment {
-  double rotation = 0;  ///< about the long axis (degrees), + mesial surface buccally
-  double tip = 0;       ///< mesio-distal angulation (degrees), + crown mesially
-  double torque = 0;    ///< bucco-lingual inclination (degrees), + crown buccally
+  double rotation = 0;        ///< about the long axis (degrees), + mesial surface buccally
+  double tip = 0;             ///< mesio-distal angulation (degrees), + crown mesially
+  double torque = 0;          ///< bucco-lingual inclination (degrees), + crown buccally
   Vec3 shift = Vec3::Zero();  ///< (mesial, buccal, occlusal) translation (mm)
 };
 
 struct MalocclusionOptions {
-  double crowding = 0;      ///< arch-length deficiency in the anterior segment, canine to canine (mm)
-  double spacing = 0;       ///< extra space spread over the anterior contacts, midline included (mm)
+  double crowding = 0;        ///< arch-length deficiency in the anterior segment, canine to canine (mm)
+  double spacing = 0;         ///< extra space spread over the anterior contacts, midline included (mm)
   double irregularity = 0.3;  ///< 0..1: scale of seeded random deviations of every tooth
   std::vector<int> missing;   ///< FDI numbers of absent teeth (the space stays open)
   std::vector<int> ectopic;   ///< FDI numbers of canines erupted buccally and high
@@ -59,9 +59,9 @@ struct ToothPlacement {
   double width = 0;  ///< mesio-distal width (mm)
   CrownShape shape;
   GumCollar collar;
-  Vec3 origin = Vec3::Zero();  ///< centre of the cervical line (mm), arch frame
+  Vec3 origin = Vec3::Zero();                          ///< centre of the cervical line (mm), arch frame
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  ///< columns mesial, buccal, occlusal
-  ToothAdjustment applied;     ///< deviation from the ideal pose built into this layout
+  ToothAdjustment applied;  ///< deviation from the ideal pose built into this layout
   /// Crown centre: on the long axis, half the crown height above the cervical line (mm).
   Vec3 centre() const { return origin + axes.col(2) * (0.5 * shape.height); }
 };

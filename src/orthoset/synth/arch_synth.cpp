@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/mesh/topology.hpp"
@@ -45,17 +47,8 @@ ArchFieldOptions field_options(const SynthOptions& o) {
   return fo;
 }
 
-// Removes the faces of the flat base (open option) and the vertices no face uses, keeping the order.
-void remove_base(Mesh& mesh, double base_z, double voxel) {
-  std::erase_if(mesh.faces, [&](const Face& f) {
-    const Vec3& a = mesh.positions[static_cast<size_t>(f[0])];
-    const Vec3& b = mesh.positions[static_cast<size_t>(f[1])];
-    const Vec3& c = mesh.positions[static_cast<size_t>(f[2])];
-    const double limit = base_z + 0.5 * voxel;
-    if (a.z() > limit || b.z() > limit || c.z() > limit) return false;
-    const Vec3 n = (b - a).cross(c - a);
-    return n.z() < -0.9 * n.norm();
-  });
+// Drops the vertices no face uses, keeping the order of the others.
+void drop_unused_vertices(Mesh& mesh) {
   std::vector<int> remap(mesh.positions.size(), -1);
   for (const Face& f : mesh.faces) {
     for (int v : f) remap[static_cast<size_t>(v)] = 0;
@@ -73,15 +66,45 @@ void remove_base(Mesh& mesh, double base_z, double voxel) {
   mesh.positions = std::move(kept);
 }
 
-// Makes every label one connected region: all but the largest component of each label are cleared and
-// refilled from their labelled neighbours (majority, smallest label on a tie), breadth first.
+// Keeps the largest connected piece: the level set can also hold tiny closed bubbles (voids inside the
+// solid where the blended fields leave a pocket), which no scan has.
+void keep_largest_component(Mesh& mesh) {
+  const Components c = connected_components(MeshTopology(mesh));
+  if (c.count <= 1) return;
+  std::vector<Face> kept;
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    if (c.face_component[f] == 0) kept.push_back(mesh.faces[f]);
+  }
+  mesh.faces = std::move(kept);
+  drop_unused_vertices(mesh);
+}
+
+// Removes the faces of the flat base (open option) and the vertices no face uses, keeping the order.
+void remove_base(Mesh& mesh, double base_z, double voxel) {
+  std::erase_if(mesh.faces, [&](const Face& f) {
+    const Vec3& a = mesh.positions[static_cast<size_t>(f[0])];
+    const Vec3& b = mesh.positions[static_cast<size_t>(f[1])];
+    const Vec3& c = mesh.positions[static_cast<size_t>(f[2])];
+    const double limit = base_z + 0.5 * voxel;
+    if (a.z() > limit || b.z() > limit || c.z() > limit) return false;
+    const Vec3 n = (b - a).cross(c - a);
+    return n.z() < -0.9 * n.norm();
+  });
+  drop_unused_vertices(mesh);
+}
+
+// Makes every label one connected region: each component that is not the largest of its label is merged
+// whole into the neighbouring component it shares most edges with (preferring components that are the
+// largest of their label, then larger ones), until every label has one component. Each round merges
+// every stray component into a larger or final one, so the count of components falls and the loop ends.
 void make_labels_connected(const Mesh& mesh, std::vector<int>& labels) {
   const MeshTopology topo(mesh);
   const int n = mesh.num_vertices();
-  for (int pass = 0; pass < 4; ++pass) {
-    std::vector<int> comp(static_cast<size_t>(n), -1);
+  std::vector<int> comp(static_cast<size_t>(n));
+  std::vector<int> stack;
+  for (int round = 0; round < 100; ++round) {
+    std::fill(comp.begin(), comp.end(), -1);
     std::vector<int> comp_label, comp_size;
-    std::vector<int> stack;
     for (int v = 0; v < n; ++v) {
       if (comp[static_cast<size_t>(v)] >= 0) continue;
       const int id = static_cast<int>(comp_size.size());
@@ -102,46 +125,41 @@ void make_labels_connected(const Mesh& mesh, std::vector<int>& labels) {
         }
       }
     }
-    // Largest component per label.
-    std::map<int, int> best;
+    std::map<int, int> largest;  // label -> its largest component
     for (size_t c = 0; c < comp_size.size(); ++c) {
-      auto it = best.find(comp_label[c]);
-      if (it == best.end() || comp_size[c] > comp_size[static_cast<size_t>(it->second)]) {
-        best[comp_label[c]] = static_cast<int>(c);
+      auto it = largest.find(comp_label[c]);
+      if (it == largest.end() || comp_size[c] > comp_size[static_cast<size_t>(it->second)]) {
+        largest[comp_label[c]] = static_cast<int>(c);
       }
     }
-    std::vector<int> frontier;
-    bool changed = false;
+    auto is_final = [&](int c) { return largest[comp_label[static_cast<size_t>(c)]] == c; };
+    // Contacts of each stray component with its neighbouring components.
+    std::map<int, std::map<int, int>> contacts;
     for (int v = 0; v < n; ++v) {
       const int c = comp[static_cast<size_t>(v)];
-      if (best[comp_label[static_cast<size_t>(c)]] != c) {
-        labels[static_cast<size_t>(v)] = -1;
-        changed = true;
+      if (is_final(c)) continue;
+      for (int w : topo.vertex_neighbors(v)) {
+        const int d = comp[static_cast<size_t>(w)];
+        if (d != c) ++contacts[c][d];
       }
     }
-    if (!changed) return;
-    // Refill cleared vertices from labelled neighbours, in rounds, deterministic.
-    for (bool progress = true; progress;) {
-      progress = false;
-      std::vector<std::pair<int, int>> updates;
-      for (int v = 0; v < n; ++v) {
-        if (labels[static_cast<size_t>(v)] >= 0) continue;
-        std::map<int, int> votes;
-        for (int w : topo.vertex_neighbors(v)) {
-          if (labels[static_cast<size_t>(w)] >= 0) ++votes[labels[static_cast<size_t>(w)]];
+    if (contacts.empty()) return;
+    auto rank = [&](int c) { return std::tuple(is_final(c) ? 1 : 0, comp_size[static_cast<size_t>(c)], -c); };
+    std::map<int, int> new_label;
+    for (const auto& [c, neighbours] : contacts) {
+      int best = -1;
+      for (const auto& [d, count] : neighbours) {
+        if (rank(d) <= rank(c)) continue;  // merge only into a final or a larger component
+        if (best < 0 || std::tuple(is_final(d) ? 1 : 0, count, rank(d)) >
+                            std::tuple(is_final(best) ? 1 : 0, neighbours.at(best), rank(best))) {
+          best = d;
         }
-        if (votes.empty()) continue;
-        int lab = votes.begin()->first, cnt = votes.begin()->second;
-        for (const auto& [l, c] : votes) {
-          if (c > cnt) lab = l, cnt = c;
-        }
-        updates.emplace_back(v, lab);
       }
-      for (const auto& [v, l] : updates) labels[static_cast<size_t>(v)] = l;
-      progress = !updates.empty();
+      if (best >= 0) new_label[c] = comp_label[static_cast<size_t>(best)];
     }
-    for (int& l : labels) {
-      if (l < 0) l = 0;  // isolated vertices (none in a valid mesh)
+    for (int v = 0; v < n; ++v) {
+      auto it = new_label.find(comp[static_cast<size_t>(v)]);
+      if (it != new_label.end()) labels[static_cast<size_t>(v)] = it->second;
     }
   }
 }
@@ -165,10 +183,12 @@ Meshed mesh_arch(const ArchField& field, const SynthOptions& o, double progress_
   mo.voxel_size = std::clamp(2.5 * guess, 0.35, 1.2);
   mo.progress = sub(progress_lo, progress_lo + 0.15 * (progress_hi - progress_lo));
   const Mesh coarse = mesh_implicit(fn, mo);
-  const double voxel = mo.voxel_size * std::sqrt(static_cast<double>(coarse.num_vertices()) / o.target_vertices);
+  const double voxel =
+      mo.voxel_size * std::sqrt(static_cast<double>(coarse.num_vertices()) / o.target_vertices);
   mo.voxel_size = voxel;
   mo.progress = sub(progress_lo + 0.15 * (progress_hi - progress_lo), progress_hi);
   Meshed m{mesh_implicit(fn, mo), voxel};
+  keep_largest_component(m.mesh);
   if (!o.closed) remove_base(m.mesh, field.base_z(), voxel);
   return m;
 }
@@ -192,9 +212,10 @@ SynthArch finish(Jaw jaw, const SynthOptions& o, ArchLayout layout, const ArchFi
   a.labels.labels = label_vertices(meshed.mesh, field);
   for (const ToothPlacement& t : layout.teeth) {
     if (std::find(a.labels.labels.begin(), a.labels.labels.end(), t.fdi) == a.labels.labels.end()) {
-      throw InvalidInput(fmt::format("synth: tooth {} is buried in the gum and has no surface at a voxel size "
-                                     "of {:.2f} mm; ask for more vertices or a smaller displacement",
-                                     t.fdi, meshed.voxel));
+      throw InvalidInput(
+          fmt::format("synth: tooth {} is buried in the gum and has no surface at a voxel size "
+                      "of {:.2f} mm; ask for more vertices or a smaller displacement",
+                      t.fdi, meshed.voxel));
     }
   }
   a.mesh = std::move(meshed.mesh);
@@ -209,10 +230,13 @@ void check_options(const SynthOptions& o) {
                                    o.target_vertices));
   }
   if (o.noise < 0 || o.noise > 0.5) throw InvalidInput("synth: noise must be within 0 .. 0.5 mm");
-  if (o.base_depth < 0 || o.base_depth > 40) throw InvalidInput("synth: base depth must be within 0 .. 40 mm");
+  if (o.base_depth < 0 || o.base_depth > 40)
+    throw InvalidInput("synth: base depth must be within 0 .. 40 mm");
 }
 
-Vec3 incisal_edge(const ToothPlacement& t) { return t.origin + t.axes.col(2) * t.shape.height; }
+Vec3 incisal_edge(const ToothPlacement& t) {
+  return t.origin + t.axes.col(2) * t.shape.height;
+}
 
 }  // namespace
 
@@ -313,8 +337,8 @@ std::string tooth_poses_json(const std::vector<const SynthArch*>& arches, const 
                              const SynthOcclusion* occlusion) {
   using nlohmann::ordered_json;
   auto vec = [](const Vec3& v) {
-    return ordered_json::array({std::round(v.x() * 1e4) / 1e4, std::round(v.y() * 1e4) / 1e4,
-                                std::round(v.z() * 1e4) / 1e4});
+    return ordered_json::array(
+        {std::round(v.x() * 1e4) / 1e4, std::round(v.y() * 1e4) / 1e4, std::round(v.z() * 1e4) / 1e4});
   };
   ordered_json j;
   j["generator"] = "orthoset synth";
@@ -326,11 +350,13 @@ std::string tooth_poses_json(const std::vector<const SynthArch*>& arches, const 
       {"occlusal_axis", "unit vector root -> crown along the long axis"},
       {"mesial_axis", "unit vector distal -> mesial, along the arch towards the midline"},
       {"buccal_axis", "unit vector lingual -> buccal (labial)"},
-      {"handedness", "left and right teeth are mirror images: their (mesial, buccal, occlusal) frames have "
-                     "opposite handedness"},
-      {"deviation", "malocclusion applied relative to the ideal pose: rotation about the long axis (+ mesial "
-                    "surface buccally), tip (+ crown mesially), torque (+ crown buccally), shift (mesial, "
-                    "buccal, occlusal) mm"}};
+      {"handedness",
+       "left and right teeth are mirror images: their (mesial, buccal, occlusal) frames have "
+       "opposite handedness"},
+      {"deviation",
+       "malocclusion applied relative to the ideal pose: rotation about the long axis (+ mesial "
+       "surface buccally), tip (+ crown mesially), torque (+ crown buccally), shift (mesial, "
+       "buccal, occlusal) mm"}};
   ordered_json jaws = ordered_json::object();
   for (const SynthArch* a : arches) {
     ordered_json teeth = ordered_json::object();
@@ -358,10 +384,11 @@ std::string tooth_poses_json(const std::vector<const SynthArch*>& arches, const 
     aj["missing"] = a->layout.missing;
     jaws[a->labels.jaw == Jaw::kUpper ? "upper" : "lower"] = aj;
   }
-  j["frame"] = occlusion ? "common occlusion frame: +z superior, +y anterior, +x patient's right; origin on the "
-                           "lower arch's midline at its occlusal plane"
-                         : "arch frame: +z occlusal (crowns up), +y anterior, origin on the midline at the "
-                           "occlusal plane; upper arch: +x patient's left; lower arch: +x patient's right";
+  j["frame"] = occlusion
+                   ? "common occlusion frame: +z superior, +y anterior, +x patient's right; origin on the "
+                     "lower arch's midline at its occlusal plane"
+                   : "arch frame: +z occlusal (crowns up), +y anterior, origin on the midline at the "
+                     "occlusal plane; upper arch: +x patient's left; lower arch: +x patient's right";
   j["jaws"] = jaws;
   if (occlusion) {
     j["occlusion"] = {{"overjet", std::round(occlusion->overjet * 1e3) / 1e3},

@@ -32,17 +32,17 @@ struct SynthOptions {
   int teeth_per_quadrant = 7;   ///< 6, 7 or 8: 12, 14 or 16 teeth per arch
   double curve_of_spee = 1.5;   ///< mm
   MalocclusionOptions malocclusion;  ///< FDI lists may name teeth of both jaws; each arch takes its own
-  bool closed = true;           ///< closed flat base (plaster model) or open at the base (intra-oral scan)
-  double base_depth = 0;        ///< base below the gum band (mm); 0 = 10 closed, 7 open
-  double noise = 0.02;          ///< surface noise amplitude (mm)
-  int target_vertices = 100000; ///< about this many vertices (10k .. 300k)
+  bool closed = true;            ///< closed flat base (plaster model) or open at the base (intra-oral scan)
+  double base_depth = 0;         ///< base below the gum band (mm); 0 = 10 closed, 7 open
+  double noise = 0.02;           ///< surface noise amplitude (mm)
+  int target_vertices = 100000;  ///< about this many vertices (10k .. 300k)
   ProgressCallback progress = {};
 };
 
 struct SynthArch {
   Mesh mesh;
-  ToothLabels labels;   ///< one FDI label per vertex, gingiva 0
-  ArchLayout layout;    ///< the true tooth poses, in the arch frame
+  ToothLabels labels;  ///< one FDI label per vertex, gingiva 0
+  ArchLayout layout;   ///< the true tooth poses, in the arch frame
   /// Arch frame -> output frame (identity for a single arch; the occlusion placement for an upper arch
   /// in synthesize_occlusion). Mesh and labels are already in the output frame.
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
@@ -55,9 +55,9 @@ SynthArch synthesize_arch(Jaw jaw, const SynthOptions& options);
 
 struct SynthOcclusion {
   SynthArch upper, lower;
-  double overjet = 0;   ///< horizontal overlap of the central incisors' edges (mm), + upper ahead
-  double overbite = 0;  ///< vertical overlap of the central incisors' edges (mm), + upper below lower edge
-  double molar_gap = 0; ///< smallest crown-to-crown gap found between the arches (mm)
+  double overjet = 0;    ///< horizontal overlap of the central incisors' edges (mm), + upper ahead
+  double overbite = 0;   ///< vertical overlap of the central incisors' edges (mm), + upper below lower edge
+  double molar_gap = 0;  ///< smallest crown-to-crown gap found between the arches (mm)
 };
 
 SynthOcclusion synthesize_occlusion(const SynthOptions& options);

@@ -26,7 +26,8 @@ Mesh mesh_implicit(const ScalarField& field, const ImplicitMeshOptions& o) {
   auto hi = [&](double x) { return static_cast<int>(std::ceil(x / v / kLeaf)) * kLeaf; };
   const openvdb::Coord cmin(lo(o.bounds.min.x()), lo(o.bounds.min.y()), lo(o.bounds.min.z()));
   const openvdb::Coord cmax(hi(o.bounds.max.x()), hi(o.bounds.max.y()), hi(o.bounds.max.z()));
-  const int nx = (cmax.x() - cmin.x()) / kLeaf, ny = (cmax.y() - cmin.y()) / kLeaf, nz = (cmax.z() - cmin.z()) / kLeaf;
+  const int nx = (cmax.x() - cmin.x()) / kLeaf, ny = (cmax.y() - cmin.y()) / kLeaf,
+            nz = (cmax.z() - cmin.z()) / kLeaf;
   const size_t nblocks = static_cast<size_t>(nx) * static_cast<size_t>(ny) * static_cast<size_t>(nz);
   auto block_origin = [&](size_t b) {
     const int i = static_cast<int>(b % static_cast<size_t>(nx));
@@ -41,7 +42,8 @@ Mesh mesh_implicit(const ScalarField& field, const ImplicitMeshOptions& o) {
   std::vector<unsigned char> near(nblocks, 0);
   tbb::parallel_for(size_t{0}, nblocks, [&](size_t b) {
     const openvdb::Coord c = block_origin(b);
-    const Vec3 centre((c.x() + 0.5 * (kLeaf - 1)) * v, (c.y() + 0.5 * (kLeaf - 1)) * v, (c.z() + 0.5 * (kLeaf - 1)) * v);
+    const Vec3 centre((c.x() + 0.5 * (kLeaf - 1)) * v, (c.y() + 0.5 * (kLeaf - 1)) * v,
+                      (c.z() + 0.5 * (kLeaf - 1)) * v);
     near[b] = std::abs(field(centre)) <= reach ? 1 : 0;
   });
   std::vector<size_t> blocks;

@@ -18,6 +18,8 @@ inline double smooth_min(double a, double b, double k) {
 }
 
 /// Smooth intersection: -smooth_min(-a, -b, k).
-inline double smooth_max(double a, double b, double k) { return -smooth_min(-a, -b, k); }
+inline double smooth_max(double a, double b, double k) {
+  return -smooth_min(-a, -b, k);
+}
 
 }  // namespace orthoset

@@ -13,14 +13,14 @@ namespace {
 
 // Wheeler's Dental Anatomy, mean crown measurements (mm): MD, MD cervical, BL, BL cervical, height.
 constexpr std::array<ToothDimensions, 8> kUpper = {{
-    {8.5, 7.0, 7.0, 6.0, 10.5},   // central incisor
-    {6.5, 5.0, 6.0, 5.0, 9.0},    // lateral incisor
-    {7.5, 5.5, 8.0, 7.0, 10.0},   // canine
-    {7.0, 5.0, 9.0, 8.0, 8.5},    // first premolar
-    {6.5, 5.0, 9.0, 8.0, 8.5},    // second premolar
-    {10.0, 8.0, 11.0, 10.0, 7.5}, // first molar
-    {9.0, 7.0, 11.0, 10.0, 7.0},  // second molar
-    {8.5, 6.5, 10.0, 9.5, 6.5},   // third molar
+    {8.5, 7.0, 7.0, 6.0, 10.5},    // central incisor
+    {6.5, 5.0, 6.0, 5.0, 9.0},     // lateral incisor
+    {7.5, 5.5, 8.0, 7.0, 10.0},    // canine
+    {7.0, 5.0, 9.0, 8.0, 8.5},     // first premolar
+    {6.5, 5.0, 9.0, 8.0, 8.5},     // second premolar
+    {10.0, 8.0, 11.0, 10.0, 7.5},  // first molar
+    {9.0, 7.0, 11.0, 10.0, 7.0},   // second molar
+    {8.5, 6.5, 10.0, 9.5, 6.5},    // third molar
 }};
 constexpr std::array<ToothDimensions, 8> kLower = {{
     {5.0, 3.5, 6.0, 5.3, 9.0},
@@ -60,7 +60,8 @@ ValueSlope eval_profile(const Profile& p, double z) {
   if (z < p.height) {
     const double span = p.height - zm;
     const double t = (z - zm) / span;
-    if (p.concave_top) return {p.cm + (p.ct - p.cm) * (1 - (1 - t) * (1 - t)), (p.ct - p.cm) * 2 * (1 - t) / span};
+    if (p.concave_top)
+      return {p.cm + (p.ct - p.cm) * (1 - (1 - t) * (1 - t)), (p.ct - p.cm) * 2 * (1 - t) / span};
     return {p.cm + (p.ct - p.cm) * t * t, (p.ct - p.cm) * 2 * t / span};
   }
   return {p.ct, 0};
@@ -71,7 +72,7 @@ struct Height {
 };
 
 Height occlusal_height(const CrownShape& s, double x, double y) {
-  Height h{s.height - s.fossa, 0, 0};
+  Height h{s.height - s.fossa - s.table_offset, 0, 0};
   for (int i = 0; i < s.num_cusps; ++i) {
     const Cusp& c = s.cusps[static_cast<size_t>(i)];
     const double dx = x - c.x, dy = y - c.y;
@@ -126,7 +127,8 @@ std::string_view tooth_type_name(int position) {
 }
 
 CrownShape make_crown_shape(Jaw jaw, int position, double scale) {
-  if (!(scale > 0.3 && scale < 3)) throw InvalidInput(fmt::format("tooth scale {} is outside (0.3, 3)", scale));
+  if (!(scale > 0.3 && scale < 3))
+    throw InvalidInput(fmt::format("tooth scale {} is outside (0.3, 3)", scale));
   const ToothDimensions d = standard_tooth_dimensions(jaw, position);
   CrownShape s;
   s.position = position;
@@ -183,22 +185,29 @@ CrownShape make_crown_shape(Jaw jaw, int position, double scale) {
       cusp(0.05 * a, 0.45 * b, 0.0, 1.5);
       cusp(0.0, -0.45 * l, ling, 1.4);
     } else if (upper) {
-      cusp(0.5 * a, 0.55 * b, 0.0, 1.9);                              // mesio-buccal
-      cusp(-0.5 * a, 0.55 * b, -0.2, 1.8);                            // disto-buccal
-      cusp(0.4 * a, -0.5 * l, 0.2, 2.2);                              // mesio-palatal (largest)
-      cusp(-0.55 * a, -0.55 * l, position == 6 ? -0.6 : -1.2, 1.6);  // disto-palatal
+      cusp(0.55 * a, 0.6 * b, 0.0, 1.6);                           // mesio-buccal
+      cusp(-0.55 * a, 0.6 * b, -0.2, 1.5);                         // disto-buccal
+      cusp(0.45 * a, -0.55 * l, 0.2, 1.8);                         // mesio-palatal (largest)
+      cusp(-0.6 * a, -0.6 * l, position == 6 ? -0.5 : -1.0, 1.4);  // disto-palatal
     } else if (position == 6) {
-      cusp(0.58 * a, 0.55 * b, 0.0, 1.7);    // mesio-buccal
-      cusp(-0.05 * a, 0.6 * b, -0.1, 1.7);   // disto-buccal
-      cusp(-0.72 * a, 0.3 * b, -0.5, 1.4);   // distal
-      cusp(0.5 * a, -0.55 * l, 0.2, 1.9);    // mesio-lingual
-      cusp(-0.4 * a, -0.55 * l, 0.1, 1.9);   // disto-lingual
+      cusp(0.6 * a, 0.6 * b, 0.0, 1.45);      // mesio-buccal
+      cusp(-0.05 * a, 0.65 * b, -0.1, 1.45);  // disto-buccal
+      cusp(-0.72 * a, 0.35 * b, -0.5, 1.2);   // distal
+      cusp(0.55 * a, -0.6 * l, 0.2, 1.6);     // mesio-lingual
+      cusp(-0.45 * a, -0.6 * l, 0.1, 1.6);    // disto-lingual
     } else {
-      cusp(0.5 * a, 0.55 * b, 0.0, 1.9);
-      cusp(-0.5 * a, 0.55 * b, -0.2, 1.9);
-      cusp(0.5 * a, -0.55 * l, 0.2, 1.9);
-      cusp(-0.5 * a, -0.55 * l, 0.0, 1.9);
+      cusp(0.55 * a, 0.6 * b, 0.0, 1.6);
+      cusp(-0.55 * a, 0.6 * b, -0.2, 1.6);
+      cusp(0.55 * a, -0.6 * l, 0.2, 1.6);
+      cusp(-0.55 * a, -0.6 * l, 0.0, 1.6);
     }
+    // Overlapping cusps add up: lower the table so that the highest cusp tip is at the crown height.
+    double highest = -1e9;
+    for (int i = 0; i < s.num_cusps; ++i) {
+      const Cusp& c = s.cusps[static_cast<size_t>(i)];
+      highest = std::max(highest, occlusal_height(s, c.x, c.y).t);
+    }
+    s.table_offset = highest - s.height;
   }
   return s;
 }
@@ -237,7 +246,9 @@ double crown_from_side(const CrownShape& s, const Vec3& p, double side) {
 
 }  // namespace
 
-double crown_distance(const CrownShape& s, const Vec3& p) { return crown_from_side(s, p, side_distance(s, p)); }
+double crown_distance(const CrownShape& s, const Vec3& p) {
+  return crown_from_side(s, p, side_distance(s, p));
+}
 
 CrownFields crown_fields(const CrownShape& s, const Vec3& p, const GumCollar& c) {
   const double side = side_distance(s, p);

@@ -25,11 +25,11 @@ namespace orthoset {
 
 /// Crown sizes (mm) from standard tables (Wheeler's dental anatomy, mean permanent dentition).
 struct ToothDimensions {
-  double mesiodistal = 0;           ///< crown width at the contacts (mm)
-  double mesiodistal_cervical = 0;  ///< width at the cervical line (mm)
-  double buccolingual = 0;          ///< crown depth at the height of contour (mm)
-  double buccolingual_cervical = 0; ///< depth at the cervical line (mm)
-  double crown_height = 0;          ///< cervical line to cusp tip or incisal edge (mm)
+  double mesiodistal = 0;            ///< crown width at the contacts (mm)
+  double mesiodistal_cervical = 0;   ///< width at the cervical line (mm)
+  double buccolingual = 0;           ///< crown depth at the height of contour (mm)
+  double buccolingual_cervical = 0;  ///< depth at the cervical line (mm)
+  double crown_height = 0;           ///< cervical line to cusp tip or incisal edge (mm)
 };
 
 /// FDI position 1 (central incisor) .. 8 (third molar) of the upper or lower jaw. Throws InvalidInput for
@@ -41,29 +41,30 @@ std::string_view tooth_type_name(int position);
 
 /// A Gaussian bump of the occlusal height field (mm, in the local frame).
 struct Cusp {
-  double x = 0, y = 0;   ///< centre (mm)
-  double height = 0;     ///< above the fossa floor (mm)
-  double radius = 1;     ///< Gaussian sigma (mm)
+  double x = 0, y = 0;  ///< centre (mm)
+  double height = 0;    ///< above the fossa floor (mm)
+  double radius = 1;    ///< Gaussian sigma (mm)
 };
 
 /// Everything the crown field needs; build with make_crown_shape().
 struct CrownShape {
-  int position = 1;   ///< FDI position 1..8
+  int position = 1;  ///< FDI position 1..8
   Jaw jaw = Jaw::kUpper;
-  double height = 0;  ///< crown height (mm)
+  double height = 0;       ///< crown height (mm)
   double root_length = 4;  ///< root continued below z = 0 (mm)
   double exponent = 2.2;   ///< superellipse exponent of the cross-section
   // Half-widths (mm) at the control heights z = 0, z_mid, height (fractions of height below).
   double a_cervical = 0, a_max = 0, a_top = 0, a_max_at = 0.6;  ///< mesio-distal half-width
   double b_cervical = 0, b_max = 0, b_top = 0, b_max_at = 0.3;  ///< buccal half-depth
   double l_cervical = 0, l_max = 0, l_top = 0, l_max_at = 0.3;  ///< lingual half-depth
-  double fossa = 0;          ///< occlusal table floor below the crown height (mm)
+  double fossa = 0;            ///< occlusal table floor below the crown height (mm)
+  double table_offset = 0;     ///< lowers the table so that the highest cusp tip is at `height` (mm)
   double edge_rounding = 0.8;  ///< smooth-max radius between the sides and the occlusal table (mm)
   // Occlusal height field T(x, y) = height - fossa + sum of cusps - corner drop - tip slopes.
   std::array<Cusp, 5> cusps{};
   int num_cusps = 0;
-  double tip_x = 0;           ///< canine: mesio-distal position of the cusp tip (mm)
-  double tip_slope = 0;       ///< canine: slope of the cusp ridges (mm per mm)
+  double tip_x = 0;      ///< canine: mesio-distal position of the cusp tip (mm)
+  double tip_slope = 0;  ///< canine: slope of the cusp ridges (mm per mm)
   double corner_drop_mesial = 0, corner_drop_distal = 0;  ///< incisors: rounding of the incisal corners (mm)
 };
 

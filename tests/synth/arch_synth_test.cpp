@@ -1,0 +1,234 @@
+#include "orthoset/synth/arch_synth.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "orthoset/io/labels.hpp"
+#include "orthoset/io/mesh_io.hpp"
+#include "orthoset/mesh/error.hpp"
+#include "orthoset/mesh/topology.hpp"
+#include "test_support.hpp"
+
+namespace orthoset {
+namespace {
+
+SynthOptions small(std::uint64_t seed = 3) {
+  SynthOptions o;
+  o.seed = seed;
+  o.target_vertices = 12000;
+  return o;
+}
+
+// Number of connected vertex regions per label (over mesh edges).
+std::map<int, int> regions_per_label(const Mesh& mesh, const std::vector<int>& labels) {
+  const MeshTopology topo(mesh);
+  std::vector<int> seen(labels.size(), 0);
+  std::map<int, int> regions;
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    if (seen[static_cast<size_t>(v)]) continue;
+    const int lab = labels[static_cast<size_t>(v)];
+    ++regions[lab];
+    std::vector<int> stack{v};
+    seen[static_cast<size_t>(v)] = 1;
+    while (!stack.empty()) {
+      const int u = stack.back();
+      stack.pop_back();
+      for (int w : topo.vertex_neighbors(u)) {
+        if (!seen[static_cast<size_t>(w)] && labels[static_cast<size_t>(w)] == lab) {
+          seen[static_cast<size_t>(w)] = 1;
+          stack.push_back(w);
+        }
+      }
+    }
+  }
+  return regions;
+}
+
+std::set<int> label_set(const std::vector<int>& labels) {
+  return {labels.begin(), labels.end()};
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void expect_labels_sound(const SynthArch& a) {
+  ASSERT_EQ(a.labels.labels.size(), a.mesh.positions.size()) << "one label per vertex";
+  for (int l : a.labels.labels) ASSERT_TRUE(is_valid_fdi(l)) << l;
+  const auto regions = regions_per_label(a.mesh, a.labels.labels);
+  for (const auto& [label, count] : regions) EXPECT_EQ(count, 1) << "label " << label << " is split";
+  // Every placed tooth is present, and only those (plus gingiva).
+  std::set<int> expected{0};
+  for (const auto& t : a.layout.teeth) expected.insert(t.fdi);
+  EXPECT_EQ(label_set(a.labels.labels), expected);
+}
+
+TEST(ArchSynth, ClosedUpperIsWatertightWithOneConnectedRegionPerTooth) {
+  const SynthArch a = synthesize_arch(Jaw::kUpper, small());
+  const ManifoldReport r = manifold_report(a.mesh);
+  EXPECT_TRUE(r.is_watertight()) << r.boundary_edges << " boundary, " << r.non_manifold_edges << " nm edges, "
+                                 << r.non_manifold_vertices << " nm vertices";
+  EXPECT_EQ(r.components, 1);
+  EXPECT_EQ(r.degenerate_faces, 0);
+  EXPECT_EQ(a.layout.teeth.size(), 14u);
+  expect_labels_sound(a);
+  for (const auto& t : a.layout.teeth) EXPECT_TRUE(t.fdi / 10 == 1 || t.fdi / 10 == 2) << t.fdi;
+  // The resolution control lands near its target.
+  EXPECT_NEAR(a.mesh.num_vertices(), 12000, 0.2 * 12000);
+}
+
+TEST(ArchSynth, OpenLowerIsManifoldWithABoundaryAtTheBase) {
+  SynthOptions o = small(5);
+  o.closed = false;
+  const SynthArch a = synthesize_arch(Jaw::kLower, o);
+  const MeshTopology topo(a.mesh);
+  const ManifoldReport r = manifold_report(a.mesh, topo);
+  EXPECT_TRUE(r.is_manifold()) << r.non_manifold_edges << " nm edges, " << r.non_manifold_vertices
+                               << " nm vertices";
+  EXPECT_TRUE(r.is_oriented());
+  EXPECT_FALSE(r.is_closed());
+  EXPECT_GE(r.boundary_loops, 1);
+  EXPECT_EQ(r.components, 1);
+  // The open boundary lies at the base, below every crown.
+  double lowest_tooth = 1e9;
+  for (size_t v = 0; v < a.mesh.positions.size(); ++v) {
+    if (a.labels.labels[v] != 0) lowest_tooth = std::min(lowest_tooth, a.mesh.positions[v].z());
+  }
+  for (const auto& loop : boundary_loops(a.mesh, topo)) {
+    for (int v : loop) EXPECT_LT(a.mesh.positions[static_cast<size_t>(v)].z(), lowest_tooth - 3.0);
+  }
+  expect_labels_sound(a);
+  for (const auto& t : a.layout.teeth) EXPECT_TRUE(t.fdi / 10 == 3 || t.fdi / 10 == 4) << t.fdi;
+}
+
+TEST(ArchSynth, SameSeedGivesByteIdenticalFilesAndAnotherSeedDoesNot) {
+  const auto dir = test::temp_dir("synth_determinism");
+  auto write = [&](std::uint64_t seed, const std::string& name) {
+    const SynthArch a = synthesize_arch(Jaw::kUpper, small(seed));
+    write_mesh(a.mesh, dir / (name + ".ply"));
+    write_labels(a.labels, dir / (name + ".json"));
+    return std::pair{slurp(dir / (name + ".ply")),
+                     slurp(dir / (name + ".json")) + tooth_poses_json({&a}, small(seed))};
+  };
+  const auto a = write(7, "a"), b = write(7, "b"), c = write(8, "c");
+  EXPECT_EQ(a.first, b.first);
+  EXPECT_EQ(a.second, b.second);
+  EXPECT_NE(a.first, c.first);
+}
+
+TEST(ArchSynth, MissingTeethAreAbsentAndEctopicCanineStaysLabelled) {
+  SynthOptions o = small(11);
+  o.teeth_per_quadrant = 8;
+  o.malocclusion.missing = {15, 24, 36};  // 36 is a lower tooth: ignored for the upper arch
+  o.malocclusion.ectopic = {13};
+  o.malocclusion.crowding = 4;
+  const SynthArch a = synthesize_arch(Jaw::kUpper, o);
+  const std::set<int> labels = label_set(a.labels.labels);
+  EXPECT_FALSE(labels.count(15));
+  EXPECT_FALSE(labels.count(24));
+  EXPECT_TRUE(labels.count(13));
+  EXPECT_TRUE(labels.count(18));
+  EXPECT_EQ(labels.size(), 1u + 14u);  // 16 - 2 missing, plus gingiva
+  EXPECT_EQ(a.layout.missing, (std::vector<int>{15, 24}));
+  expect_labels_sound(a);
+  // The ectopic canine stands buccal to its neighbours' line.
+  const ToothPlacement* canine = nullptr;
+  for (const auto& t : a.layout.teeth) {
+    if (t.fdi == 13) canine = &t;
+  }
+  ASSERT_NE(canine, nullptr);
+  EXPECT_GT(canine->applied.shift.y(), 3.0);
+}
+
+TEST(ArchSynth, FewerTeethAndRotationsAreHonoured) {
+  SynthOptions o = small(2);
+  o.teeth_per_quadrant = 6;
+  o.malocclusion.adjust[21].rotation = 25;
+  o.malocclusion.irregularity = 0;
+  const SynthArch a = synthesize_arch(Jaw::kUpper, o);
+  EXPECT_EQ(a.layout.teeth.size(), 12u);
+  for (const auto& t : a.layout.teeth) {
+    if (t.fdi == 21) {
+      EXPECT_NEAR(t.applied.rotation, 25, 1e-9);
+    }
+    if (t.fdi == 11) {
+      EXPECT_NEAR(t.applied.rotation, 0, 1e-9);
+    }
+    // Frames are orthonormal, occlusal axis roughly +z (crowns up in the arch frame).
+    EXPECT_NEAR((t.axes.transpose() * t.axes - Eigen::Matrix3d::Identity()).norm(), 0, 1e-9);
+    EXPECT_GT(t.axes(2, 2), 0.9);
+  }
+  expect_labels_sound(a);
+}
+
+TEST(ArchSynth, TeethLieOnTheirOwnSideWithFdiQuadrants) {
+  const SynthArch up = synthesize_arch(Jaw::kUpper, small());
+  for (const auto& t : up.layout.teeth) {
+    // Upper arch frame: patient's left (quadrant 2) is +x.
+    EXPECT_EQ(t.centre().x() > 0, t.fdi / 10 == 2) << t.fdi;
+    // Labelled vertices of a tooth lie around its true centre.
+  }
+  std::map<int, Vec3> sum;
+  std::map<int, int> count;
+  for (size_t v = 0; v < up.mesh.positions.size(); ++v) {
+    sum.try_emplace(up.labels.labels[v], Vec3::Zero()).first->second += up.mesh.positions[v];
+    ++count[up.labels.labels[v]];
+  }
+  for (const auto& t : up.layout.teeth) {
+    const Vec3 c = sum[t.fdi] / count[t.fdi];
+    EXPECT_LT((c - t.centre()).head<2>().norm(), 2.5) << t.fdi;
+  }
+}
+
+TEST(ArchSynth, PairIsInOcclusionWithoutInterpenetration) {
+  SynthOptions o = small(4);
+  const SynthOcclusion occ = synthesize_occlusion(o);
+  EXPECT_NEAR(occ.molar_gap, 0.05, 0.05);
+  EXPECT_GT(occ.overjet, 0.0);
+  EXPECT_LT(occ.overjet, 8.0);
+  for (const auto& t : occ.upper.layout.teeth) EXPECT_TRUE(t.fdi / 10 == 1 || t.fdi / 10 == 2);
+  for (const auto& t : occ.lower.layout.teeth) EXPECT_TRUE(t.fdi / 10 == 3 || t.fdi / 10 == 4);
+  expect_labels_sound(occ.upper);
+  expect_labels_sound(occ.lower);
+  for (const SynthArch* a : {&occ.upper, &occ.lower}) {
+    const ManifoldReport r = manifold_report(a->mesh);
+    EXPECT_TRUE(r.is_watertight());
+    EXPECT_EQ(r.components, 1);
+  }
+  // Upper crowns sit above the lower ones (common frame, +z superior), and each arch keeps its side.
+  double upper_teeth_z = 0, lower_teeth_z = 0;
+  int nu = 0, nl = 0;
+  for (size_t v = 0; v < occ.upper.mesh.positions.size(); ++v) {
+    if (occ.upper.labels.labels[v]) upper_teeth_z += occ.upper.mesh.positions[v].z(), ++nu;
+  }
+  for (size_t v = 0; v < occ.lower.mesh.positions.size(); ++v) {
+    if (occ.lower.labels.labels[v]) lower_teeth_z += occ.lower.mesh.positions[v].z(), ++nl;
+  }
+  EXPECT_GT(upper_teeth_z / nu, lower_teeth_z / nl + 4.0);
+}
+
+TEST(ArchSynth, RejectsBadOptionsWithAMessage) {
+  SynthOptions o = small();
+  o.malocclusion.missing = {19};
+  EXPECT_THROW(synthesize_arch(Jaw::kUpper, o), InvalidInput);
+  o = small();
+  o.malocclusion.ectopic = {14};
+  try {
+    synthesize_arch(Jaw::kUpper, o);
+    FAIL() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("not a canine"), std::string::npos) << e.what();
+  }
+  o = small();
+  o.target_vertices = 10;
+  EXPECT_THROW(synthesize_arch(Jaw::kUpper, o), InvalidInput);
+}
+
+}  // namespace
+}  // namespace orthoset
