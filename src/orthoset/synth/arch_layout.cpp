@@ -136,9 +136,15 @@ ArchLayout make_arch_layout(const ArchLayoutOptions& o) {
 
   const double spee_start = 0.5 * (sides[0].s[3] + sides[1].s[3]);
   const double spee_end = 0.5 * (sides[0].s[static_cast<size_t>(n)] + sides[1].s[static_cast<size_t>(n)]);
+  // Curve of Spee (lower: premolars below the line from incisors to molars; upper: the compensating
+  // curve), and incisal edges standing proud of the posterior occlusal plane (for the overbite).
+  const double anterior_rise = (upper ? 1.3 : 0.9) * o.tooth_scale;
+  const double rise_end = 0.5 * (sides[0].s[4] + sides[1].s[4]);
   auto spee = [&](double s) {
     const double t = std::clamp((std::abs(s) - spee_start) / (spee_end - spee_start), 0.0, 1.0);
-    return (upper ? 1.0 : -1.0) * o.curve_of_spee * std::sin(M_PI * t);
+    const double r = std::clamp(std::abs(s) / rise_end, 0.0, 1.0);
+    return (upper ? 1.0 : -1.0) * o.curve_of_spee * std::sin(M_PI * t) +
+           anterior_rise * (1 - r * r * (3 - 2 * r));
   };
 
   struct BandKnot {
