@@ -1,0 +1,384 @@
+#include "render/renderer.hpp"
+
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "orthoset/mesh/error.hpp"
+#include "orthoset/mesh/measures.hpp"
+#include "render/overlay.hpp"
+
+namespace orthoset {
+namespace {
+
+constexpr const char* kVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec4 a_color;
+uniform mat4 u_mvp;
+uniform mat3 u_view;
+out vec3 v_normal;
+out vec3 v_color;
+void main() {
+  gl_Position = u_mvp * vec4(a_position, 1.0);
+  v_normal = u_view * a_normal;
+  v_color = a_color.rgb;
+}
+)";
+
+constexpr const char* kFragmentShader = R"(#version 330 core
+in vec3 v_normal;
+in vec3 v_color;
+uniform int u_lit;
+out vec4 frag_color;
+void main() {
+  if (u_lit == 0) { frag_color = vec4(v_color, 1.0); return; }
+  vec3 n = normalize(v_normal);
+  vec3 base = v_color;
+  if (!gl_FrontFacing) { n = -n; base = mix(base, vec3(0.55), 0.6) * 0.7; }
+  // View space: the camera looks down -z, so +z points at the viewer.
+  vec3 key = normalize(vec3(-0.45, 0.55, 0.70));
+  vec3 view = vec3(0.0, 0.0, 1.0);
+  float diffuse = max(dot(n, key), 0.0);
+  float fill = max(n.z, 0.0);
+  float spec = pow(max(dot(n, normalize(key + view)), 0.0), 48.0);
+  vec3 c = base * (0.22 + 0.55 * diffuse + 0.33 * fill) + vec3(0.16 * spec);
+  frag_color = vec4(min(c, vec3(1.0)), 1.0);
+}
+)";
+
+struct Vertex {
+  float position[3];
+  float normal[3];
+  std::uint8_t color[4];
+};
+
+std::string egl_error_text(EGLint code) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "0x%04X", static_cast<unsigned>(code));
+  return buf;
+}
+
+GLuint compile(GLenum type, const char* source) {
+  const GLuint s = glCreateShader(type);
+  glShaderSource(s, 1, &source, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    std::array<char, 2048> log{};
+    glGetShaderInfoLog(s, static_cast<GLsizei>(log.size()), nullptr, log.data());
+    glDeleteShader(s);
+    throw Error(std::string("The renderer's shader does not compile: ") + log.data());
+  }
+  return s;
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  EGLDisplay display = EGL_NO_DISPLAY;
+  EGLContext context = EGL_NO_CONTEXT;
+  GLuint program = 0;
+  GLint u_mvp = -1, u_view = -1, u_lit = -1;
+  // Framebuffers, remade when size or sample count change.
+  int fb_width = 0, fb_height = 0, fb_samples = 0;
+  GLuint ms_fbo = 0, ms_color = 0, ms_depth = 0;
+  GLuint fbo = 0, color = 0, depth = 0;
+  std::vector<Vertex> vertices;  // scratch, reused between calls
+  std::vector<std::uint8_t> pixels;
+  std::vector<float> depths;
+
+  void make_current() const {
+    if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
+      throw Error("Cannot make the renderer's OpenGL context current (EGL error " +
+                  egl_error_text(eglGetError()) + ").");
+    }
+  }
+
+  void release_framebuffers() {
+    const GLuint fbos[] = {ms_fbo, fbo};
+    const GLuint rbs[] = {ms_color, ms_depth, color, depth};
+    glDeleteFramebuffers(2, fbos);
+    glDeleteRenderbuffers(4, rbs);
+    ms_fbo = ms_color = ms_depth = fbo = color = depth = 0;
+  }
+
+  void ensure_framebuffers(int w, int h, int samples) {
+    if (w == fb_width && h == fb_height && samples == fb_samples && fbo != 0) return;
+    release_framebuffers();
+    const auto make = [](GLuint* fb, GLuint* c, GLuint* d, int width, int height, int s) {
+      glGenFramebuffers(1, fb);
+      glBindFramebuffer(GL_FRAMEBUFFER, *fb);
+      glGenRenderbuffers(1, c);
+      glBindRenderbuffer(GL_RENDERBUFFER, *c);
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_RGBA8, width, height);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, *c);
+      glGenRenderbuffers(1, d);
+      glBindRenderbuffer(GL_RENDERBUFFER, *d);
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_DEPTH_COMPONENT24, width, height);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, *d);
+      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        throw Error("The renderer cannot make a " + std::to_string(width) + "x" + std::to_string(height) +
+                    " offscreen framebuffer.");
+      }
+    };
+    if (samples > 1) make(&ms_fbo, &ms_color, &ms_depth, w, h, samples);
+    make(&fbo, &color, &depth, w, h, 0);
+    fb_width = w;
+    fb_height = h;
+    fb_samples = samples;
+  }
+};
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
+  auto get_platform_display =
+      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  if (!get_platform_display) throw Error("EGL lacks eglGetPlatformDisplayEXT: install Mesa's libegl1-mesa.");
+  impl_->display = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+  EGLint major = 0, minor = 0;
+  if (impl_->display == EGL_NO_DISPLAY || !eglInitialize(impl_->display, &major, &minor)) {
+    throw Error("Cannot open Mesa's surfaceless EGL display (EGL error " + egl_error_text(eglGetError()) +
+                "): install libegl-mesa0 and libgl1-mesa-dri.");
+  }
+  if (!eglBindAPI(EGL_OPENGL_API)) throw Error("EGL cannot bind the desktop OpenGL API.");
+  const EGLint config_attribs[] = {EGL_SURFACE_TYPE, 0, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+  EGLConfig config = nullptr;
+  EGLint count = 0;
+  eglChooseConfig(impl_->display, config_attribs, &config, 1, &count);
+  const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                    3,
+                                    EGL_CONTEXT_MINOR_VERSION,
+                                    3,
+                                    EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                    EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                    EGL_NONE};
+  impl_->context = eglCreateContext(impl_->display, count > 0 ? config : EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT,
+                                    context_attribs);
+  if (impl_->context == EGL_NO_CONTEXT) {
+    const EGLint err = eglGetError();
+    eglTerminate(impl_->display);
+    throw Error("Cannot create an OpenGL 3.3 core context (EGL error " + egl_error_text(err) + ").");
+  }
+  impl_->make_current();
+  const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader);
+  const GLuint fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
+  impl_->program = glCreateProgram();
+  glAttachShader(impl_->program, vs);
+  glAttachShader(impl_->program, fs);
+  glLinkProgram(impl_->program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(impl_->program, GL_LINK_STATUS, &ok);
+  if (!ok) throw Error("The renderer's shader program does not link.");
+  impl_->u_mvp = glGetUniformLocation(impl_->program, "u_mvp");
+  impl_->u_view = glGetUniformLocation(impl_->program, "u_view");
+  impl_->u_lit = glGetUniformLocation(impl_->program, "u_lit");
+}
+
+Renderer::~Renderer() {
+  if (!impl_ || impl_->display == EGL_NO_DISPLAY) return;
+  if (impl_->context != EGL_NO_CONTEXT &&
+      eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, impl_->context)) {
+    impl_->release_framebuffers();
+    if (impl_->program) glDeleteProgram(impl_->program);
+    eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  }
+  if (impl_->context != EGL_NO_CONTEXT) eglDestroyContext(impl_->display, impl_->context);
+  eglTerminate(impl_->display);
+}
+
+std::string Renderer::gl_renderer() const {
+  impl_->make_current();
+  const auto* s = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  return s ? s : "";
+}
+
+Image Renderer::render(const Scene& scene, const Camera& camera, const RenderOptions& options) {
+  if (options.width < 1 || options.height < 1 || options.width > 16384 || options.height > 16384) {
+    throw InvalidInput("Picture size " + std::to_string(options.width) + "x" +
+                       std::to_string(options.height) + " is out of range (1..16384 px).");
+  }
+  for (const SceneMesh& item : scene.meshes) {
+    if (!item.mesh) throw InvalidInput("A scene mesh has no mesh.");
+    if (!item.colors.empty() && item.colors.size() != item.mesh->positions.size()) {
+      throw InvalidInput("A scene mesh has " + std::to_string(item.colors.size()) + " colours for " +
+                         std::to_string(item.mesh->positions.size()) + " vertices.");
+    }
+  }
+  Impl& g = *impl_;
+  g.make_current();
+  GLint max_samples = 1;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  const int samples = std::clamp(options.samples, 1, std::max(max_samples, 1));
+  const int w = options.width, h = options.height;
+  g.ensure_framebuffers(w, h, samples > 1 ? samples : 0);
+  const GLuint draw_fbo = samples > 1 ? g.ms_fbo : g.fbo;
+  glBindFramebuffer(GL_FRAMEBUFFER, draw_fbo);
+  glViewport(0, 0, w, h);
+  glClearColor(options.background.r / 255.0f, options.background.g / 255.0f, options.background.b / 255.0f,
+               1.0f);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+  const Viewport vp = scene_viewport(scene, w, h);
+  glViewport(vp.x, h - vp.y - vp.height, vp.width, vp.height);  // GL's origin is bottom-left
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  if (samples > 1) glEnable(GL_MULTISAMPLE);
+
+  // View matrix rows: right, up, -forward (camera looks down -z); positions are sent relative to the
+  // target so that float keeps micrometre precision far from the origin.
+  const Vec3 r = camera.right(), u = camera.up, f = camera.forward;
+  const double aspect = static_cast<double>(vp.width) / vp.height;
+  const double sx = 1.0 / (camera.half_height * aspect), sy = 1.0 / camera.half_height;
+  const double n = camera.near_distance, fa = camera.far_distance;
+  // Ortho depth: z_eye = -(eye_distance + d.f) ; ndc = (-2 z_eye - (fa + n)) / (fa - n).
+  const double dz = 2.0 / (fa - n);
+  const double dz0 = (2.0 * camera.eye_distance - (fa + n)) / (fa - n);
+  // Column-major MVP.
+  std::array<float, 16> mvp{};
+  for (int k = 0; k < 3; ++k) {
+    mvp[static_cast<size_t>(k * 4 + 0)] = static_cast<float>(sx * r[k]);
+    mvp[static_cast<size_t>(k * 4 + 1)] = static_cast<float>(sy * u[k]);
+    mvp[static_cast<size_t>(k * 4 + 2)] = static_cast<float>(dz * f[k]);
+  }
+  mvp[12] = 0.0f;
+  mvp[13] = 0.0f;
+  mvp[14] = static_cast<float>(dz0);
+  mvp[15] = 1.0f;
+  std::array<float, 9> view{};  // rows right, up, -forward -> column-major
+  for (int k = 0; k < 3; ++k) {
+    view[static_cast<size_t>(k * 3 + 0)] = static_cast<float>(r[k]);
+    view[static_cast<size_t>(k * 3 + 1)] = static_cast<float>(u[k]);
+    view[static_cast<size_t>(k * 3 + 2)] = static_cast<float>(-f[k]);
+  }
+  glUseProgram(g.program);
+  glUniformMatrix4fv(g.u_mvp, 1, GL_FALSE, mvp.data());
+  glUniformMatrix3fv(g.u_view, 1, GL_FALSE, view.data());
+  glUniform1i(g.u_lit, options.shading == Shading::kLit ? 1 : 0);
+
+  GLuint vao = 0;
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  for (const SceneMesh& item : scene.meshes) {
+    const Mesh& mesh = *item.mesh;
+    if (mesh.faces.empty()) continue;
+    const std::vector<Vec3> normals = mesh.has_normals() ? mesh.normals : vertex_normals(mesh);
+    const std::vector<Color>& colors = !item.colors.empty() ? item.colors : mesh.colors;
+    g.vertices.resize(mesh.positions.size());
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+      Vertex& v = g.vertices[i];
+      const Vec3 p = mesh.positions[i] - camera.target;
+      for (int k = 0; k < 3; ++k) {
+        v.position[k] = static_cast<float>(p[k]);
+        v.normal[k] = static_cast<float>(normals[i][k]);
+      }
+      const Color c = colors.empty() ? item.uniform : colors[i];
+      v.color[0] = c.r;
+      v.color[1] = c.g;
+      v.color[2] = c.b;
+      v.color[3] = 255;
+    }
+    GLuint buffers[2] = {0, 0};
+    glGenBuffers(2, buffers);
+    glBindBuffer(GL_ARRAY_BUFFER, buffers[0]);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.vertices.size() * sizeof(Vertex)),
+                 g.vertices.data(), GL_STREAM_DRAW);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers[1]);
+    static_assert(sizeof(Face) == 3 * sizeof(int));
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.faces.size() * sizeof(Face)),
+                 mesh.faces.data(), GL_STREAM_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                          reinterpret_cast<void*>(offsetof(Vertex, position)));
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                          reinterpret_cast<void*>(offsetof(Vertex, normal)));
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Vertex),
+                          reinterpret_cast<void*>(offsetof(Vertex, color)));
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.faces.size() * 3), GL_UNSIGNED_INT, nullptr);
+    glDeleteBuffers(2, buffers);
+  }
+  glBindVertexArray(0);
+  glDeleteVertexArrays(1, &vao);
+
+  if (samples > 1) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, g.ms_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.fbo);
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    if (options.outline) glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, g.fbo);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  g.pixels.resize(static_cast<size_t>(w) * static_cast<size_t>(h) * 3);
+  glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, g.pixels.data());
+  if (options.outline) {
+    g.depths.resize(static_cast<size_t>(w) * static_cast<size_t>(h));
+    glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, g.depths.data());
+  }
+  if (const GLenum err = glGetError(); err != GL_NO_ERROR) {
+    throw Error("OpenGL reported error " + std::to_string(err) + " while rendering.");
+  }
+
+  Image image(w, h, options.background);
+  const size_t stride = static_cast<size_t>(w) * 3;
+  for (int y = 0; y < h; ++y) {  // GL rows run bottom-up
+    std::memcpy(image.rgb.data() + static_cast<size_t>(y) * stride,
+                g.pixels.data() + static_cast<size_t>(h - 1 - y) * stride, stride);
+  }
+
+  if (options.outline) {
+    const int radius = options.outline_width > 0 ? options.outline_width : std::max(1, w / 800);
+    const double depth_range = fa - n;
+    const auto depth_mm = [&](int x, int y) {  // image coordinates; +inf for background
+      const float d =
+          g.depths[static_cast<size_t>(h - 1 - y) * static_cast<size_t>(w) + static_cast<size_t>(x)];
+      return d >= 1.0f ? std::numeric_limits<double>::infinity() : d * depth_range;
+    };
+    for (int y = vp.y; y < vp.y + vp.height; ++y) {
+      for (int x = vp.x; x < vp.x + vp.width; ++x) {
+        const double z = depth_mm(x, y);
+        if (!std::isfinite(z)) continue;
+        double strongest = 0.0;
+        for (int dy = -radius; dy <= radius; ++dy) {
+          for (int dx = -radius; dx <= radius; ++dx) {
+            const int qx = x + dx, qy = y + dy;
+            if ((dx == 0 && dy == 0) || qx < vp.x || qy < vp.y || qx >= vp.x + vp.width ||
+                qy >= vp.y + vp.height) {
+              continue;
+            }
+            const double jump = depth_mm(qx, qy) - z;  // a farther neighbour makes this pixel an edge
+            strongest = std::max(strongest, jump);
+          }
+        }
+        if (strongest > options.outline_depth_jump) {
+          const double a =
+              std::isinf(strongest) ? 0.9 : std::min(0.9, 0.45 * strongest / options.outline_depth_jump);
+          image.blend(x, y, options.outline_color, a);
+        }
+      }
+    }
+  }
+  draw_overlays(image, scene);
+  return image;
+}
+
+void render_to_png(const Scene& scene, const Camera& camera, const std::filesystem::path& path,
+                   const RenderOptions& options) {
+  write_png(Renderer().render(scene, camera, options), path);
+}
+
+}  // namespace orthoset

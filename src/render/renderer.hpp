@@ -1,0 +1,62 @@
+// Headless OpenGL rendering of a Scene into an Image, with no display and no GPU needed.
+//
+// The Renderer owns an OpenGL 3.3 core context on Mesa's EGL "surfaceless" platform (software
+// rasterisation by llvmpipe when there is no GPU; a GPU driver when there is one) and an offscreen
+// multisampled framebuffer; it keeps both between calls, so rendering many pictures pays the context
+// set-up (~tens of ms) once. It is not thread-safe: use one Renderer per thread.
+//
+// Shading: per-vertex colours, smooth vertex normals, a key light from the upper left and a fill light
+// from the camera, a weak specular highlight; back faces (the inside of an open scan) are drawn darker
+// and greyed. `Shading::kFlatColor` draws exact vertex colours without lighting (for pixel tests and
+// label maps). The outline darkens pixels where the depth jumps (silhouettes, interdental gaps) and
+// where the object meets the background.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+
+#include "render/camera.hpp"
+#include "render/image.hpp"
+#include "render/scene.hpp"
+
+namespace orthoset {
+
+enum class Shading { kLit, kFlatColor };
+
+struct RenderOptions {
+  int width = 1600;   ///< px
+  int height = 1200;  ///< px
+  int samples = 4;    ///< multisample anti-aliasing (1 = off; capped by the driver)
+  Color background = {255, 255, 255, 255};
+  Shading shading = Shading::kLit;
+  bool outline = false;
+  Color outline_color = {35, 35, 35, 255};
+  double outline_depth_jump = 1.5;  ///< mm: a depth step larger than this between neighbours is an edge
+  int outline_width = 0;            ///< px; 0 = one pixel per 800 px of picture width (at least 1)
+};
+
+class Renderer {
+ public:
+  /// Creates the context. Throws Error when no EGL/OpenGL 3.3 context can be made (message says why).
+  Renderer();
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Draws the meshes of `scene` seen by `camera` into scene_viewport(scene, width, height), then the
+  /// overlays. Throws InvalidInput for a bad size (1..16384 px) or colour arrays of the wrong length.
+  Image render(const Scene& scene, const Camera& camera, const RenderOptions& options = {});
+
+  /// "llvmpipe (LLVM 15.0.6, 256 bits)" or the GPU's name.
+  std::string gl_renderer() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// One picture in one line: a Renderer made for the call, its render(), write_png().
+void render_to_png(const Scene& scene, const Camera& camera, const std::filesystem::path& path,
+                   const RenderOptions& options = {});
+
+}  // namespace orthoset
