@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -96,7 +97,7 @@ struct Renderer::Impl {
   GLuint fbo = 0, color = 0, depth = 0;
   std::vector<Vertex> vertices;  // scratch, reused between calls
   std::vector<std::uint8_t> pixels;
-  std::vector<float> depths;
+  std::vector<float> depths, row_max, far_max;
 
   void make_current() const {
     if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
@@ -341,34 +342,43 @@ Image Renderer::render(const Scene& scene, const Camera& camera, const RenderOpt
   }
 
   if (options.outline) {
+    // A pixel is on an edge when the farthest depth within `radius` px lies more than the threshold
+    // behind it (or is background). The neighbourhood maximum is a separable max filter.
     const int radius = options.outline_width > 0 ? options.outline_width : std::max(1, w / 800);
-    const double depth_range = fa - n;
-    const auto depth_mm = [&](int x, int y) {  // image coordinates; +inf for background
-      const float d =
-          g.depths[static_cast<size_t>(h - 1 - y) * static_cast<size_t>(w) + static_cast<size_t>(x)];
-      return d >= 1.0f ? std::numeric_limits<double>::infinity() : d * depth_range;
-    };
-    for (int y = vp.y; y < vp.y + vp.height; ++y) {
+    const float depth_range = static_cast<float>(fa - n);
+    const size_t W = static_cast<size_t>(w);
+    g.far_max.resize(g.depths.size());
+    g.row_max.resize(g.depths.size());
+    const float inf = std::numeric_limits<float>::infinity();
+    for (auto& d : g.depths) d = d >= 1.0f ? inf : d * depth_range;  // mm from the near plane
+    for (int y = 0; y < h; ++y) {
+      const float* row = g.depths.data() + static_cast<size_t>(y) * W;
+      float* out = g.row_max.data() + static_cast<size_t>(y) * W;
+      for (int x = 0; x < w; ++x) {
+        float m = row[x];
+        for (int k = std::max(x - radius, 0); k <= std::min(x + radius, w - 1); ++k) m = std::max(m, row[k]);
+        out[x] = m;
+      }
+    }
+    for (int y = 0; y < h; ++y) {
+      float* out = g.far_max.data() + static_cast<size_t>(y) * W;
+      for (int x = 0; x < w; ++x) out[x] = g.row_max[static_cast<size_t>(y) * W + static_cast<size_t>(x)];
+      for (int k = std::max(y - radius, 0); k <= std::min(y + radius, h - 1); ++k) {
+        const float* in = g.row_max.data() + static_cast<size_t>(k) * W;
+        for (int x = 0; x < w; ++x) out[x] = std::max(out[x], in[x]);
+      }
+    }
+    const double jump_mm = options.outline_depth_jump;
+    for (int gy = 0; gy < h; ++gy) {  // GL rows run bottom-up
+      const int y = h - 1 - gy;
       for (int x = vp.x; x < vp.x + vp.width; ++x) {
-        const double z = depth_mm(x, y);
-        if (!std::isfinite(z)) continue;
-        double strongest = 0.0;
-        for (int dy = -radius; dy <= radius; ++dy) {
-          for (int dx = -radius; dx <= radius; ++dx) {
-            const int qx = x + dx, qy = y + dy;
-            if ((dx == 0 && dy == 0) || qx < vp.x || qy < vp.y || qx >= vp.x + vp.width ||
-                qy >= vp.y + vp.height) {
-              continue;
-            }
-            const double jump = depth_mm(qx, qy) - z;  // a farther neighbour makes this pixel an edge
-            strongest = std::max(strongest, jump);
-          }
-        }
-        if (strongest > options.outline_depth_jump) {
-          const double a =
-              std::isinf(strongest) ? 0.9 : std::min(0.9, 0.45 * strongest / options.outline_depth_jump);
-          image.blend(x, y, options.outline_color, a);
-        }
+        const size_t i = static_cast<size_t>(gy) * W + static_cast<size_t>(x);
+        const float z = g.depths[i];
+        if (z == inf) continue;
+        const double jump = static_cast<double>(g.far_max[i]) - z;
+        if (jump > jump_mm)
+          image.blend(x, y, options.outline_color,
+                      std::isinf(jump) ? 0.9 : std::min(0.9, 0.45 * jump / jump_mm));
       }
     }
   }

@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "orthoset/mesh/mesh.hpp"
@@ -14,6 +15,9 @@
 namespace orthoset {
 
 struct SceneMesh {
+  SceneMesh() = default;
+  explicit(false) SceneMesh(const Mesh* m, std::vector<Color> c = {}, Color u = kPlasterColor)
+      : mesh(m), colors(std::move(c)), uniform(u) {}
   const Mesh* mesh = nullptr;
   std::vector<Color> colors;      ///< empty or one per vertex
   Color uniform = kPlasterColor;  ///< used when neither `colors` nor mesh->colors is set
