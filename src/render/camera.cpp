@@ -69,6 +69,57 @@ double occlusal_sign_from_surface(const Mesh& mesh, const Vec3& axis) {
   return flat_minus >= flat_plus ? 1.0 : -1.0;
 }
 
+// The dental arch seen along the occlusal axis is a U: the crown tips (the top band of the surface
+// along `occlusal`) follow a parabola y = a x^2 + b x + c whose axis is antero-posterior and whose
+// vertex is at the incisors. We fit it for axis directions every 2 degrees and keep the best fit; the
+// sign of a says which end is the front. Any other direction fits badly (the U is not a function of
+// its lateral coordinate there).
+Vec3 anterior_from_crowns(const Mesh& mesh, const Vec3& occlusal, const Pca& pca) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Vec3& p : mesh.positions) {
+    const double h = (p - pca.mean).dot(occlusal);
+    lo = std::min(lo, h);
+    hi = std::max(hi, h);
+  }
+  const Vec3 e1 = project_out(pca.axes.col(2), occlusal).normalized();
+  const Vec3 e2 = occlusal.cross(e1).normalized();
+  const double cut = hi - 0.35 * (hi - lo);
+  const size_t stride = std::max<size_t>(1, mesh.positions.size() / 20000);
+  std::vector<Eigen::Vector2d> pts;
+  for (size_t i = 0; i < mesh.positions.size(); i += stride) {
+    const Vec3 d = mesh.positions[i] - pca.mean;
+    if (d.dot(occlusal) >= cut) pts.emplace_back(d.dot(e1), d.dot(e2));
+  }
+  if (pts.size() < 10) return e2;
+  double best_rms = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d best_dir(0, 1);
+  double best_a = -1.0;
+  for (int deg = 0; deg < 180; deg += 2) {
+    const double t = deg * 3.14159265358979323846 / 180.0;
+    const Eigen::Vector2d dir(std::cos(t), std::sin(t)), lat(-std::sin(t), std::cos(t));
+    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d aty = Eigen::Vector3d::Zero();
+    double yy = 0.0;
+    for (const auto& q : pts) {
+      const double x = q.dot(lat), y = q.dot(dir);
+      const Eigen::Vector3d row(x * x, x, 1.0);
+      ata += row * row.transpose();
+      aty += row * y;
+      yy += y * y;
+    }
+    const Eigen::Vector3d c = ata.ldlt().solve(aty);
+    const double sse = std::max(yy - 2.0 * c.dot(aty) + c.dot(ata * c), 0.0);
+    const double rms = std::sqrt(sse / static_cast<double>(pts.size()));
+    if (rms < best_rms) {
+      best_rms = rms;
+      best_dir = dir;
+      best_a = c[0];
+    }
+  }
+  const Vec3 axis = best_dir.x() * e1 + best_dir.y() * e2;
+  return best_a < 0.0 ? axis : Vec3(-axis);
+}
+
 }  // namespace
 
 ArchFrame estimate_arch_frame(const Mesh& mesh, const ArchFrameOptions& options) {
@@ -162,26 +213,7 @@ ArchFrame estimate_arch_frame(const Mesh& mesh, const ArchFrameOptions& options)
     if (nl > 0 && nr > 0) left = project_out(lsum / nl - rsum / nr, occlusal);
   }
   const bool anterior_known = anterior.norm() > 1e-6;
-  if (!anterior_known) {
-    // The in-plane axis with the larger skew is antero-posterior; the legs of the U point back.
-    double best_skew = 0.0;
-    Vec3 best_axis = pca.axes.col(2);
-    for (int k = 1; k < 3; ++k) {
-      const Vec3 axis = project_out(pca.axes.col(k), occlusal).normalized();
-      double m3 = 0.0, total = 0.0;
-      for (size_t f = 0; f < centroids.size(); ++f) {
-        const double d = (centroids[f] - pca.mean).dot(axis);
-        m3 += areas[f] * d * d * d;
-        total += areas[f];
-      }
-      m3 /= std::max(total, std::numeric_limits<double>::min());
-      if (std::abs(m3) > std::abs(best_skew)) {
-        best_skew = m3;
-        best_axis = axis;
-      }
-    }
-    anterior = best_skew > 0.0 ? Vec3(-best_axis) : best_axis;
-  }
+  if (!anterior_known) anterior = anterior_from_crowns(mesh, occlusal, pca);
   anterior = project_out(anterior, occlusal).normalized();
   const Vec3 rule_left = jaw == Jaw::kUpper ? anterior.cross(occlusal) : occlusal.cross(anterior);
   if (left.norm() > 1e-6) {
