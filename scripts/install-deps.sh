@@ -12,6 +12,7 @@ core=(
   libopenvdb-dev libfcl-dev libsuitesparse-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev libpng-dev   # headless rendering
+  libegl-mesa0 libgl1-mesa-dri                                      # EGL surfaceless + llvmpipe (not pulled with --no-install-recommends)
   clang-14 libclang-rt-14-dev clang-format                          # fuzzers and format check
   xvfb xauth imagemagick
 )
