@@ -6,3 +6,15 @@ out=$2
 mkdir -p "$out"
 "$bin" --version
 echo "demo: outputs in $out"
+
+# Pictures (orthoset render, docs/rendering.md): every mesh of the demo outputs, with its Teeth3DS label
+# file when one lies beside it (NAME.ply + NAME.json). Keep this step after the steps that write meshes.
+for mesh in "$out"/*.ply; do
+  [ -e "$mesh" ] || continue
+  base=${mesh%.ply}
+  labels=()
+  if [ -f "$base.json" ]; then labels=(--labels "$base.json"); fi
+  "$bin" render "$mesh" "${labels[@]}" --outline --view occlusal -o "$base-occlusal.png"
+  "$bin" render "$mesh" "${labels[@]}" --outline --view frontal -o "$base-frontal.png"
+  "$bin" render "$mesh" --scalar curvature --view occlusal -o "$base-curvature.png"
+done
