@@ -20,7 +20,7 @@ namespace {
 
 struct SynthArgs {
   std::string jaw = "upper";
-  std::string form = "beta";
+  std::string form = "polynomial";
   std::string output;
   std::string labels, poses;
   std::vector<int> missing, ectopic;
@@ -143,7 +143,8 @@ void add_synth_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--seed", args->options.seed, "Random seed; the same seed gives the same bytes")
       ->capture_default_str();
-  cmd->add_option("--arch-form", args->form, "bonwill-hawley, parabola, ellipse, beta, catenary")
+  cmd->add_option("--arch-form", args->form,
+                  "polynomial (ovoid), bonwill-hawley, parabola, ellipse, beta, catenary")
       ->capture_default_str();
   cmd->add_option("--intermolar-width", args->options.intermolar_width,
                   "Distance between the first molars' centres (mm); 0 = 47 upper, 42 lower");

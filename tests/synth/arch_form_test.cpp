@@ -35,8 +35,23 @@ TEST_P(EveryForm, MeetsTheIntermolarWidthAndIsArcLengthParametrised) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Forms, EveryForm,
-                         ::testing::Values(ArchForm::kBonwillHawley, ArchForm::kParabola, ArchForm::kEllipse,
-                                           ArchForm::kBeta, ArchForm::kCatenary));
+                         ::testing::Values(ArchForm::kPolynomial, ArchForm::kBonwillHawley,
+                                           ArchForm::kParabola, ArchForm::kEllipse, ArchForm::kBeta,
+                                           ArchForm::kCatenary));
+
+TEST(ArchForm, PolynomialKeepsTheIncisorCurvatureAndFallsBackToAParabola) {
+  ArchCurveOptions o;
+  o.form = ArchForm::kPolynomial;
+  o.intermolar_width = 46;
+  o.molar_arc_length = 41;
+  o.anterior_radius = 22;
+  const ArchCurve c(o);
+  // y = -(A x^6 + B x^2) near the midline: y(2) = -B * 4 with B = 1 / 44.
+  EXPECT_NEAR(c.point(2.0).y(), -4.0 / 44.0, 0.01);
+  o.anterior_radius = 5;  // far too tight for this width: the parabola through the molars
+  const ArchCurve p(o);
+  EXPECT_NEAR(p.point(41).x(), 23, 0.05);
+}
 
 TEST(ArchForm, RejectsUnreachableWidthsAndUnknownNames) {
   ArchCurveOptions o;

@@ -83,10 +83,13 @@ TEST(ArchSynth, ClosedUpperIsWatertightWithOneConnectedRegionPerTooth) {
   EXPECT_NEAR(a.mesh.num_vertices(), 12000, 0.2 * 12000);
 }
 
-TEST(ArchSynth, OpenLowerIsManifoldWithABoundaryAtTheBase) {
-  SynthOptions o = small(5);
+class OpenArch : public ::testing::TestWithParam<std::tuple<Jaw, int>> {};
+
+TEST_P(OpenArch, IsManifoldWithABoundaryAtTheBase) {
+  const auto [jaw, seed] = GetParam();
+  SynthOptions o = small(static_cast<std::uint64_t>(seed));
   o.closed = false;
-  const SynthArch a = synthesize_arch(Jaw::kLower, o);
+  const SynthArch a = synthesize_arch(jaw, o);
   const MeshTopology topo(a.mesh);
   const ManifoldReport r = manifold_report(a.mesh, topo);
   EXPECT_TRUE(r.is_manifold()) << r.non_manifold_edges << " nm edges, " << r.non_manifold_vertices
@@ -104,8 +107,12 @@ TEST(ArchSynth, OpenLowerIsManifoldWithABoundaryAtTheBase) {
     for (int v : loop) EXPECT_LT(a.mesh.positions[static_cast<size_t>(v)].z(), lowest_tooth - 3.0);
   }
   expect_labels_sound(a);
-  for (const auto& t : a.layout.teeth) EXPECT_TRUE(t.fdi / 10 == 3 || t.fdi / 10 == 4) << t.fdi;
+  for (const auto& t : a.layout.teeth) EXPECT_EQ(t.fdi / 10 <= 2, jaw == Jaw::kUpper) << t.fdi;
 }
+
+INSTANTIATE_TEST_SUITE_P(JawsAndSeeds, OpenArch,
+                         ::testing::Values(std::tuple(Jaw::kLower, 5), std::tuple(Jaw::kUpper, 6),
+                                           std::tuple(Jaw::kLower, 4)));
 
 TEST(ArchSynth, SameSeedGivesByteIdenticalFilesAndAnotherSeedDoesNot) {
   const auto dir = test::temp_dir("synth_determinism");

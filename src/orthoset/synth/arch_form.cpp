@@ -10,7 +10,8 @@
 namespace orthoset {
 namespace {
 
-constexpr std::array<std::pair<ArchForm, std::string_view>, 5> kNames = {{
+constexpr std::array<std::pair<ArchForm, std::string_view>, 6> kNames = {{
+    {ArchForm::kPolynomial, "polynomial"},
     {ArchForm::kBonwillHawley, "bonwill-hawley"},
     {ArchForm::kParabola, "parabola"},
     {ArchForm::kEllipse, "ellipse"},
@@ -32,6 +33,16 @@ std::vector<Vec2> form_polyline(const ArchCurveOptions& o, double q) {
         const double x = x_end * i / kSamples;
         const double y = o.form == ArchForm::kParabola ? -q * x * x : -(std::cosh(q * x) - 1) / q;
         pts.emplace_back(x, y);
+      }
+      break;
+    }
+    case ArchForm::kPolynomial: {
+      // q < 0 marks the parabola fallback: y = -|q| x^2.
+      const double b = q < 0 ? -q : 0.5 / o.anterior_radius, a = q < 0 ? 0.0 : q;
+      const double x_end = 2.0 * half_w;
+      for (int i = 0; i <= kSamples; ++i) {
+        const double x = x_end * i / kSamples;
+        pts.emplace_back(x, -(a * std::pow(x, 6) + b * x * x));
       }
       break;
     }
@@ -136,21 +147,29 @@ ArchCurve::ArchCurve(const ArchCurveOptions& o) {
       lo = hi = c.y() - std::sqrt(rest * rest - dx * dx);
       break;
     }
+    case ArchForm::kPolynomial: {
+      lo = 0.0, hi = 1e-4;
+      if (molar_x(0.0) < half_w) lo = -1.0, hi = -1e-4;  // too deep already: a parabola, q = -B
+      break;
+    }
     default:
       lo = 1.0, hi = 200.0;
       break;
   }
   if (o.form != ArchForm::kBonwillHawley) {
-    if (molar_x(lo) < half_w || molar_x(hi) > half_w) {
+    const bool fallback = o.form == ArchForm::kPolynomial && hi < 0;
+    const double shallow = fallback ? hi : lo, deep = fallback ? lo : hi;
+    if (molar_x(shallow) < half_w || molar_x(deep) > half_w) {
       throw InvalidInput(
           fmt::format("arch curve: no {} arch has an intermolar width of {:.1f} mm at {:.1f} mm "
                       "of arch length",
                       arch_form_name(o.form), o.intermolar_width, o.molar_arc_length));
     }
     for (int it = 0; it < 60; ++it) {
-      const double mid = o.form == ArchForm::kParabola || o.form == ArchForm::kCatenary ? std::sqrt(lo * hi)
-                                                                                        : 0.5 * (lo + hi);
-      (molar_x(mid) > half_w ? lo : hi) = mid;
+      const bool geometric = o.form == ArchForm::kParabola || o.form == ArchForm::kCatenary;
+      const double mid = geometric ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
+      // Deeper arches reach less far out; in the parabola fallback (q = -B < 0) deeper is more negative.
+      ((molar_x(mid) > half_w) != fallback ? lo : hi) = mid;
     }
   }
   parameter_ = 0.5 * (lo + hi);

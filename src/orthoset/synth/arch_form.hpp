@@ -5,6 +5,8 @@
 // both sides. It is parametrised by signed arc length s from the midline: s > 0 on the +x side.
 // Forms (clinical-conventions.md), each a one-parameter family solved so that the first molars' centres,
 // at arc length `molar_arc_length`, lie `intermolar_width` apart:
+//   polynomial      y = -(A x^6 + B x^2), B = 1 / (2 anterior_radius) (the incisors' curvature), A
+//                   solved (ovoid; falls back to a parabola when even A = 0 is too deep)
 //   parabola        y = -q x^2
 //   ellipse         a quarter ellipse whose widest point lies 8 % beyond the first molars
 //   beta            Braun's beta function y = D (3.0314 ((1/2 + x/W)(1/2 - x/W))^0.8 - 1), W = 1.15 x width
@@ -23,14 +25,15 @@ namespace orthoset {
 
 using Vec2 = Eigen::Vector2d;
 
-enum class ArchForm { kBonwillHawley, kParabola, kEllipse, kBeta, kCatenary };
+enum class ArchForm { kPolynomial, kBonwillHawley, kParabola, kEllipse, kBeta, kCatenary };
 
-/// "bonwill-hawley", "parabola", "ellipse", "beta", "catenary"; throws InvalidInput for another name.
+/// "polynomial", "bonwill-hawley", "parabola", "ellipse", "beta", "catenary"; throws InvalidInput for another
+/// name.
 ArchForm parse_arch_form(std::string_view name);
 std::string_view arch_form_name(ArchForm form);
 
 struct ArchCurveOptions {
-  ArchForm form = ArchForm::kBeta;
+  ArchForm form = ArchForm::kPolynomial;
   double intermolar_width = 46;   ///< distance between the first molars' centres (mm)
   double molar_arc_length = 40;   ///< arc length from the midline to a first molar's centre (mm)
   double canine_arc_length = 17;  ///< Bonwill-Hawley: arc length to the canine's centre (mm)

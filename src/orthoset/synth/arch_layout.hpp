@@ -43,7 +43,7 @@ struct MalocclusionOptions {
 
 struct ArchLayoutOptions {
   Jaw jaw = Jaw::kUpper;
-  ArchForm form = ArchForm::kBeta;
+  ArchForm form = ArchForm::kPolynomial;
   double intermolar_width = 0;  ///< between the first molars' centres (mm); 0 = 47 upper, 42 lower, x scale
   double tooth_scale = 1.0;     ///< multiplies every tooth dimension
   int teeth_per_quadrant = 7;   ///< 6 (to the first molars) .. 8 (with third molars)

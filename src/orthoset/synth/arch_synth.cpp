@@ -90,7 +90,24 @@ void remove_base(Mesh& mesh, double base_z, double voxel) {
     const Vec3 n = (b - a).cross(c - a);
     return n.z() < -0.9 * n.norm();
   });
+  // Where the rim of the removed base touches itself, a vertex joins two boundary fans (a pinch):
+  // remove the faces around such vertices until every boundary vertex has exactly two boundary edges.
+  for (int round = 0; round < 20; ++round) {
+    const MeshTopology topo(mesh);
+    std::vector<int> boundary_edges(mesh.positions.size(), 0);
+    for (int e = 0; e < topo.num_edges(); ++e) {
+      if (topo.edge_faces(e).size() != 1) continue;
+      for (int v : topo.edge_vertices(e)) ++boundary_edges[static_cast<size_t>(v)];
+    }
+    const size_t before = mesh.faces.size();
+    std::erase_if(mesh.faces, [&](const Face& f) {
+      return boundary_edges[static_cast<size_t>(f[0])] > 2 || boundary_edges[static_cast<size_t>(f[1])] > 2 ||
+             boundary_edges[static_cast<size_t>(f[2])] > 2;
+    });
+    if (mesh.faces.size() == before) break;
+  }
   drop_unused_vertices(mesh);
+  keep_largest_component(mesh);
 }
 
 // Makes every label one connected region: each component that is not the largest of its label is merged

@@ -26,7 +26,7 @@ namespace orthoset {
 
 struct SynthOptions {
   std::uint64_t seed = 1;
-  ArchForm form = ArchForm::kBeta;
+  ArchForm form = ArchForm::kPolynomial;
   double intermolar_width = 0;  ///< mm between first-molar centres; 0 = 47 upper / 42 lower (x tooth_scale)
   double tooth_scale = 1.0;     ///< multiplies every tooth dimension
   int teeth_per_quadrant = 7;   ///< 6, 7 or 8: 12, 14 or 16 teeth per arch
