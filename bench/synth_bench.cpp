@@ -40,3 +40,4 @@ void BM_SynthPairInOcclusion(benchmark::State& state) {
 BENCHMARK(BM_SynthPairInOcclusion)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
+BENCHMARK_MAIN();
