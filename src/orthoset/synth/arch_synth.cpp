@@ -281,8 +281,7 @@ SynthOcclusion synthesize_occlusion(const SynthOptions& o) {
   const ArchField upper_field(upper_layout, fo_upper);
 
   Meshed lower = mesh_arch(lower_field, o, 0.0, 0.4);
-  // Upper frame -> common frame: p = R q + t, R = 180 degrees about y. Class I: the upper first molar
-  // sits a quarter of its width distal to the lower one.
+  // Upper frame -> common frame: p = R q + t, R = 180 degrees about y.
   const Eigen::Matrix3d rot = Eigen::Vector3d(-1, 1, -1).asDiagonal();
   auto molar = [](const ArchLayout& l) {
     double s = 0, w = 0;
@@ -293,8 +292,10 @@ SynthOcclusion synthesize_occlusion(const SynthOptions& o) {
   };
   const auto [ly, lw] = molar(lower_layout);
   const auto [uy, uw] = molar(upper_layout);
-  (void)lw;
-  Vec3 trans(0, ly - uy - 0.25 * uw, 0);
+  // Class I: the upper first molar's mesio-buccal cusp (about 0.47 of its half-width mesial of its centre)
+  // over the lower first molar's buccal groove (about 0.26 of the lower half-width mesial): the upper
+  // molar's centre about 0.1 of its width distal to the lower one's.
+  Vec3 trans(0, ly - uy - (0.235 * uw - 0.13 * lw), 0);
   // Lower crown vertices near the occlusal plane are the probes of the gap between the arches.
   std::vector<Vec3> probes;
   for (const Vec3& p : lower.mesh.positions) {
