@@ -132,7 +132,7 @@ TEST(ArchSynth, SameSeedGivesByteIdenticalFilesAndAnotherSeedDoesNot) {
 TEST(ArchSynth, MissingTeethAreAbsentAndEctopicCanineStaysLabelled) {
   SynthOptions o = small(11);
   o.teeth_per_quadrant = 8;
-  o.malocclusion.missing = {15, 24, 36};  // 36 is a lower tooth: ignored for the upper arch
+  o.malocclusion.missing = {15, 24};
   o.malocclusion.ectopic = {13};
   o.malocclusion.crowding = 4;
   const SynthArch a = synthesize_arch(Jaw::kUpper, o);
@@ -232,6 +232,9 @@ TEST(ArchSynth, RejectsBadOptionsWithAMessage) {
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("not a canine"), std::string::npos) << e.what();
   }
+  o = small();
+  o.malocclusion.missing = {36};  // a lower tooth for an upper arch
+  EXPECT_THROW(synthesize_arch(Jaw::kUpper, o), InvalidInput);
   o = small();
   o.target_vertices = 10;
   EXPECT_THROW(synthesize_arch(Jaw::kUpper, o), InvalidInput);

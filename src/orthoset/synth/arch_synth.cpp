@@ -259,6 +259,17 @@ Vec3 incisal_edge(const ToothPlacement& t) {
 
 SynthArch synthesize_arch(Jaw jaw, const SynthOptions& o) {
   check_options(o);
+  // A single arch: a tooth of the other jaw in a list is a mistake, not something to skip.
+  auto check_jaw = [&](int fdi, const char* what) {
+    if (!in_jaw(jaw, fdi) && fdi / 10 >= 1 && fdi / 10 <= 4) {
+      throw InvalidInput(fmt::format("synth: {} names tooth {}, a {} tooth, for an {} arch", what, fdi,
+                                     jaw == Jaw::kUpper ? "lower" : "upper",
+                                     jaw == Jaw::kUpper ? "upper" : "lower"));
+    }
+  };
+  for (int f : o.malocclusion.missing) check_jaw(f, "--missing");
+  for (int f : o.malocclusion.ectopic) check_jaw(f, "--ectopic");
+  for (const auto& [f, adj] : o.malocclusion.adjust) check_jaw(f, "a per-tooth adjustment");
   report(o.progress, 0.0, "layout");
   ArchLayout layout = make_arch_layout(layout_options(jaw, o));
   const ArchField field(layout, field_options(o));
