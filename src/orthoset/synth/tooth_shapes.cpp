@@ -82,6 +82,30 @@ Height occlusal_height(const CrownShape& s, double x, double y) {
     h.tx -= 2 * dx * inv * e;
     h.ty -= 2 * dy * inv * e;
   }
+  if (s.fossa > 0) {                 // the central (mesio-distal) groove between the buccal and lingual cusps
+    constexpr double kSigma = 0.45;  // mm
+    const double gy = y - s.groove_y;
+    const double ey = std::exp(-gy * gy / (2 * kSigma * kSigma));
+    const double u = x / (0.8 * s.a_top);
+    const double ex = std::exp(-u * u * u * u);
+    const double g = s.groove_depth * ey * ex;
+    h.t -= g;
+    h.ty += g * gy / (kSigma * kSigma);
+    h.tx += g * 4 * u * u * u / (0.8 * s.a_top);
+  }
+  for (int i = 0; i < s.num_side_grooves; ++i) {  // molars: buccal and lingual grooves between cusps
+    constexpr double kSigma = 0.4;
+    const SideGroove& sg = s.side_grooves[static_cast<size_t>(i)];
+    const double gx = x - sg.x;
+    const double side = sg.buccal ? y : -y;
+    if (side <= 0) continue;
+    const double ex = std::exp(-gx * gx / (2 * kSigma * kSigma));
+    const double w = 1 - std::exp(-side * side / 2.0);  // fades out towards the central groove
+    const double g = sg.depth * ex * w;
+    h.t -= g;
+    h.tx += g * gx / (kSigma * kSigma);
+    h.ty -= sg.depth * ex * (side * std::exp(-side * side / 2.0)) * (sg.buccal ? 1.0 : -1.0);
+  }
   if (s.fossa > 0) {  // marginal ridges along the mesial and distal rims of the occlusal table
     const double u = x / s.a_top;
     const double u4 = std::min(1.0, u * u * u * u);
@@ -180,6 +204,16 @@ CrownShape make_crown_shape(Jaw jaw, int position, double scale) {
     auto cusp = [&](double x, double y, double dh, double r) {
       s.cusps[static_cast<size_t>(s.num_cusps++)] = Cusp{x, y, f + dh * scale, r * scale};
     };
+    s.groove_depth = (molar ? 0.7 : 0.6) * scale;
+    s.groove_y = molar ? 0.0 : 0.05 * b;
+    if (molar) {
+      auto side_groove = [&](double x, bool buccal) {
+        s.side_grooves[static_cast<size_t>(s.num_side_grooves++)] = SideGroove{x, buccal, 0.6 * scale};
+      };
+      side_groove(upper || position != 6 ? 0.0 : 0.27 * a, true);
+      if (!upper && position == 6) side_groove(-0.4 * a, true);
+      side_groove(upper ? -0.1 * a : 0.05 * a, false);
+    }
     if (!molar) {
       const double ling = upper ? (position == 4 ? -0.5 : -0.2) : (position == 4 ? -1.8 : -0.7);
       cusp(0.05 * a, 0.45 * b, 0.0, 1.5);

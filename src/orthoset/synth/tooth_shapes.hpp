@@ -46,6 +46,13 @@ struct Cusp {
   double radius = 1;    ///< Gaussian sigma (mm)
 };
 
+/// A groove across the buccal or lingual half of a molar's occlusal table, between two cusps.
+struct SideGroove {
+  double x = 0;        ///< mesio-distal position (mm)
+  bool buccal = true;  ///< buccal (y > 0) or lingual half
+  double depth = 0;    ///< mm
+};
+
 /// Everything the crown field needs; build with make_crown_shape().
 struct CrownShape {
   int position = 1;  ///< FDI position 1..8
@@ -63,6 +70,10 @@ struct CrownShape {
   // Occlusal height field T(x, y) = height - fossa + sum of cusps - corner drop - tip slopes.
   std::array<Cusp, 5> cusps{};
   int num_cusps = 0;
+  double groove_depth = 0;  ///< central mesio-distal groove between buccal and lingual cusps (mm)
+  double groove_y = 0;      ///< its bucco-lingual position (mm)
+  std::array<SideGroove, 3> side_grooves{};
+  int num_side_grooves = 0;
   double tip_x = 0;      ///< canine: mesio-distal position of the cusp tip (mm)
   double tip_slope = 0;  ///< canine: slope of the cusp ridges (mm per mm)
   double corner_drop_mesial = 0, corner_drop_distal = 0;  ///< incisors: rounding of the incisal corners (mm)
