@@ -80,7 +80,7 @@ TEST(ArchSynth, ClosedUpperIsWatertightWithOneConnectedRegionPerTooth) {
   expect_labels_sound(a);
   for (const auto& t : a.layout.teeth) EXPECT_TRUE(t.fdi / 10 == 1 || t.fdi / 10 == 2) << t.fdi;
   // The resolution control lands near its target.
-  EXPECT_NEAR(a.mesh.num_vertices(), 12000, 0.2 * 12000);
+  EXPECT_NEAR(a.mesh.num_vertices(), 12000, 0.1 * 12000);
 }
 
 class OpenArch : public ::testing::TestWithParam<std::tuple<Jaw, int>> {};
@@ -98,6 +98,7 @@ TEST_P(OpenArch, IsManifoldWithABoundaryAtTheBase) {
   EXPECT_FALSE(r.is_closed());
   EXPECT_GE(r.boundary_loops, 1);
   EXPECT_EQ(r.components, 1);
+  EXPECT_NEAR(a.mesh.num_vertices(), 12000, 0.1 * 12000);  // the removed base is not counted
   // The open boundary lies at the base, below every crown.
   double lowest_tooth = 1e9;
   for (size_t v = 0; v < a.mesh.positions.size(); ++v) {

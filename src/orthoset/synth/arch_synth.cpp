@@ -197,9 +197,10 @@ Meshed mesh_arch(const ArchField& field, const SynthOptions& o, double progress_
   // Coarse pass to measure how the vertex count scales, then the pass at the target resolution
   // (a level-set mesh has about area / voxel^2 vertices).
   const double guess = std::sqrt(6000.0 / o.target_vertices);
-  mo.voxel_size = std::clamp(2.5 * guess, 0.35, 1.2);
+  mo.voxel_size = std::clamp(4.0 * guess, 0.5, 1.5);
   mo.progress = sub(progress_lo, progress_lo + 0.15 * (progress_hi - progress_lo));
-  const Mesh coarse = mesh_implicit(fn, mo);
+  Mesh coarse = mesh_implicit(fn, mo);
+  if (!o.closed) remove_base(coarse, field.base_z(), mo.voxel_size);  // count only what is kept
   const double voxel =
       mo.voxel_size * std::sqrt(static_cast<double>(coarse.num_vertices()) / o.target_vertices);
   mo.voxel_size = voxel;
