@@ -8,10 +8,11 @@
 
 namespace orthoset {
 
-/// Merges vertices closer than `tolerance` (mm; 0 merges only exactly equal positions) into the one with
-/// the smallest index, rewrites the faces and drops the merged vertices. Clusters are built
-/// transitively (a chain of close vertices becomes one). Returns how many vertices were removed.
-/// O(V log V). Throws InvalidInput for a negative or non-finite tolerance.
+/// Merges vertices closer than `tolerance` (mm; 0 merges only exactly equal positions) with
+/// io/weld.hpp's weld_vertices (greedy in index order: each vertex joins the first kept one within
+/// tolerance), rewrites the faces and drops the merged vertices. Faces that collapse stay (see
+/// faces.hpp). Returns how many vertices were removed. Expected O(V). Throws InvalidInput for a negative
+/// or non-finite tolerance.
 int merge_duplicate_vertices(Mesh& mesh, double tolerance = 0.0);
 
 /// Removes vertices referenced by no face; returns how many. O(V + F).
