@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <stdexcept>
 
 namespace orthoset::cli {
 
@@ -16,7 +17,17 @@ enum ExitCode : int {
   kExitQualityFail = 5,  ///< the command ran but its check failed (e.g. a label file of another mesh)
 };
 
+/// Thrown by a subcommand that ran but whose check failed; main() prints it and exits kExitQualityFail.
+class CheckFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // Registration functions: add one line here and one in main.cpp per new subcommand.
 void add_version_command(CLI::App& app);
+void add_info_command(CLI::App& app);
+void add_convert_command(CLI::App& app);
+void add_repair_command(CLI::App& app);
+void add_curvature_command(CLI::App& app);
 
 }  // namespace orthoset::cli

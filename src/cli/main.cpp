@@ -13,6 +13,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough(false);
   cli::add_version_command(app);
+  cli::add_info_command(app);
+  cli::add_convert_command(app);
+  cli::add_repair_command(app);
+  cli::add_curvature_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -26,6 +30,9 @@ int main(int argc, char** argv) {
   } catch (const InvalidInput& e) {
     fmt::print(stderr, "orthoset: error: {}\n", e.what());
     return cli::kExitBadInput;
+  } catch (const cli::CheckFailed& e) {
+    fmt::print(stderr, "orthoset: check failed: {}\n", e.what());
+    return cli::kExitQualityFail;
   } catch (const std::exception& e) {
     fmt::print(stderr, "orthoset: error: {}\n", e.what());
     return cli::kExitError;
