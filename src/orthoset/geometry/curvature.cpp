@@ -4,10 +4,11 @@
 // `radius` (Euclidean) of v (the one-ring always, the two-ring too when the ring is too small to fit),
 // express them in a frame (u, w, n) with n the area-weighted vertex normal, fit
 //   z = a x² + b xy + c y² + d x + e y + f
-// with Gaussian weights, and read the principal curvatures off the fitted graph's first and second
-// fundamental forms at the origin. The linear terms absorb an imprecise vertex normal and the constant
-// absorbs noise on v itself, so one noisy vertex does not spike its own curvature.
-// Gathering along edges (not a k-d tree ball) keeps the two sides of a thin wall or a narrow gap apart.
+// with weights falling smoothly from 1 at v to 1/4 at the farthest neighbour, and read the principal
+// curvatures off the fitted graph's first and second fundamental forms at the origin. The linear terms absorb
+// an imprecise vertex normal and the constant absorbs noise on v itself, so one noisy vertex does not spike
+// its own curvature. Gathering along edges (not a k-d tree ball) keeps the two sides of a thin wall or a
+// narrow gap apart.
 #include "orthoset/geometry/curvature.hpp"
 
 #include <tbb/blocked_range.h>
@@ -18,16 +19,63 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "orthoset/mesh/measures.hpp"
-#include "orthoset/mesh/topology.hpp"
 
 namespace orthoset {
 namespace {
 
+// Vertex one-rings in CSR form, built in O(F) plus a small sort per vertex (in parallel): cheaper than
+// a full MeshTopology, of which curvature needs only the neighbours.
+struct Adjacency {
+  std::vector<int> offsets, list;
+  std::span<const int> operator()(int v) const {
+    const auto b = static_cast<size_t>(offsets[static_cast<size_t>(v)]);
+    return {list.data() + b, static_cast<size_t>(offsets[static_cast<size_t>(v) + 1]) - b};
+  }
+};
+
+Adjacency vertex_adjacency(const Mesh& mesh) {
+  const auto nv = static_cast<size_t>(mesh.num_vertices());
+  std::vector<int> start(nv + 1, 0);
+  for (const Face& f : mesh.faces) {
+    for (int v : f) start[static_cast<size_t>(v) + 1] += 2;
+  }
+  for (size_t i = 0; i < nv; ++i) start[i + 1] += start[i];
+  std::vector<int> raw(static_cast<size_t>(start[nv]));
+  std::vector<int> cursor(start.begin(), start.end() - 1);
+  for (const Face& f : mesh.faces) {
+    for (size_t k = 0; k < 3; ++k) {
+      const auto v = static_cast<size_t>(f[k]);
+      raw[static_cast<size_t>(cursor[v]++)] = f[(k + 1) % 3];
+      raw[static_cast<size_t>(cursor[v]++)] = f[(k + 2) % 3];
+    }
+  }
+  // Sort and deduplicate each ring in place; count what is left.
+  std::vector<int> kept(nv, 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, nv, 4096), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t v = r.begin(); v < r.end(); ++v) {
+      const auto b = raw.begin() + start[v], e = raw.begin() + start[v + 1];
+      std::sort(b, e);
+      kept[v] = static_cast<int>(std::unique(b, e) - b);
+    }
+  });
+  Adjacency a;
+  a.offsets.assign(nv + 1, 0);
+  for (size_t v = 0; v < nv; ++v) a.offsets[v + 1] = a.offsets[v] + kept[v];
+  a.list.resize(static_cast<size_t>(a.offsets[nv]));
+  for (size_t v = 0; v < nv; ++v) {
+    std::copy_n(raw.begin() + start[v], kept[v], a.list.begin() + a.offsets[v]);
+  }
+  return a;
+}
+
 struct Scratch {
   std::vector<int> stamp;  // per vertex: id of the last query that visited it
   std::vector<int> queue;  // BFS queue, also the gathered neighbourhood
+  std::vector<Vec3> rel;   // positions of the neighbourhood relative to v (rel[0] = 0)
+  double max_d2 = 0.0;     // largest squared distance in rel
   int query = 0;
 };
 
@@ -43,21 +91,26 @@ Vec3 perpendicular(const Vec3& n) {
 }
 
 // Gathers the neighbourhood of v into s.queue (v first). Never allocates once the scratch is sized.
-void gather(const Mesh& mesh, const MeshTopology& topo, int v, double radius, Scratch& s) {
+void gather(const Mesh& mesh, const Adjacency& adj, int v, double radius, Scratch& s) {
   if (++s.query == 0) {  // wrapped: reset stamps
     std::fill(s.stamp.begin(), s.stamp.end(), 0);
     s.query = 1;
   }
   const int q = s.query;
   s.queue.clear();
+  s.rel.clear();
   s.queue.push_back(v);
+  s.rel.push_back(Vec3::Zero());
+  s.max_d2 = 0.0;
   s.stamp[static_cast<size_t>(v)] = q;
   const Vec3& p = mesh.positions[static_cast<size_t>(v)];
   const double r2 = radius * radius;
   // Ring 1 always; beyond it only vertices within radius. Widen to ring 2 when ring 1 is tiny.
-  for (int u : topo.vertex_neighbors(v)) {
+  for (int u : adj(v)) {
     s.stamp[static_cast<size_t>(u)] = q;
     s.queue.push_back(u);
+    s.rel.push_back(mesh.positions[static_cast<size_t>(u)] - p);
+    s.max_d2 = std::max(s.max_d2, s.rel.back().squaredNorm());
   }
   size_t head = 1;
   const size_t ring1_end = s.queue.size();
@@ -66,49 +119,60 @@ void gather(const Mesh& mesh, const MeshTopology& topo, int v, double radius, Sc
     const int x = s.queue[head];
     const bool in_ring1 = head < ring1_end;
     ++head;
-    for (int u : topo.vertex_neighbors(x)) {
+    for (int u : adj(x)) {
       if (s.stamp[static_cast<size_t>(u)] == q) continue;
-      const double d2 = (mesh.positions[static_cast<size_t>(u)] - p).squaredNorm();
+      const Vec3 d = mesh.positions[static_cast<size_t>(u)] - p;
+      const double d2 = d.squaredNorm();
       if (d2 <= r2 || (need_ring2 && in_ring1)) {
         s.stamp[static_cast<size_t>(u)] = q;
         s.queue.push_back(u);
+        s.rel.push_back(d);
+        s.max_d2 = std::max(s.max_d2, d2);
       }
     }
   }
 }
 
-VertexCurvature fit(const Mesh& mesh, const std::vector<int>& nbhd, const Vec3& normal) {
+VertexCurvature fit(const Scratch& s, const Vec3& normal) {
   VertexCurvature out;
-  const Vec3& p = mesh.positions[static_cast<size_t>(nbhd[0])];
-  if (normal.squaredNorm() < 0.5 || nbhd.size() < 4) return out;
+  const size_t count = s.rel.size();
+  if (normal.squaredNorm() < 0.5 || count < 4 || s.max_d2 <= 0.0) return out;
   const Vec3 n = normal;
   const Vec3 tu = perpendicular(n);
   const Vec3 tw = n.cross(tu);
+  const double inv_scale = 1.0 / std::sqrt(s.max_d2);
 
-  double scale = 0.0;
-  for (int u : nbhd) scale = std::max(scale, (mesh.positions[static_cast<size_t>(u)] - p).squaredNorm());
-  scale = std::sqrt(scale);
-  if (scale <= 0.0) return out;
-  const double inv_scale = 1.0 / scale;
-
-  // Normal equations of the weighted fit in coordinates scaled to the neighbourhood size.
+  // Normal equations of the weighted fit in coordinates scaled to the neighbourhood size, accumulated
+  // by hand (the 21 distinct entries of the symmetric 6x6 matrix): this loop is the hot spot.
   using Mat6 = Eigen::Matrix<double, 6, 6>;
   using Vec6 = Eigen::Matrix<double, 6, 1>;
-  Mat6 ata = Mat6::Zero();
-  Vec6 atb = Vec6::Zero();
-  for (int u : nbhd) {
-    const Vec3 d = (mesh.positions[static_cast<size_t>(u)] - p) * inv_scale;
+  double m[21] = {};
+  double rhs[6] = {};
+  for (size_t i = 0; i < count; ++i) {
+    const Vec3 d = s.rel[i] * inv_scale;
     const double x = d.dot(tu), y = d.dot(tw), z = d.dot(n);
-    const double w = std::exp(-2.0 * (x * x + y * y));
-    Vec6 row;
-    row << x * x, x * y, y * y, x, y, 1.0;
-    ata.selfadjointView<Eigen::Lower>().rankUpdate(row, w);
-    atb += w * z * row;
+    const double rho2 = x * x + y * y;
+    const double fall = 1.0 - 0.5 * rho2;  // smooth falloff, 1 at v, 1/4 at the farthest point
+    const double w = fall * fall;
+    const double row[6] = {x * x, x * y, y * y, x, y, 1.0};
+    int k = 0;
+    for (int r = 0; r < 6; ++r) {
+      const double wr = w * row[r];
+      rhs[r] += wr * z;
+      for (int c2 = r; c2 < 6; ++c2) m[k++] += wr * row[c2];
+    }
   }
-  ata = ata.selfadjointView<Eigen::Lower>();
+  Mat6 ata;
+  {
+    int k = 0;
+    for (int r = 0; r < 6; ++r) {
+      for (int c2 = r; c2 < 6; ++c2) ata(r, c2) = ata(c2, r) = m[k++];
+    }
+  }
+  const Vec6 atb = Eigen::Map<const Vec6>(rhs);
   double a = 0, b = 0, c = 0, dx = 0, dy = 0;
   bool ok = false;
-  if (nbhd.size() >= 7) {
+  if (count >= 7) {
     Eigen::LDLT<Mat6> ldlt(ata);
     if (ldlt.info() == Eigen::Success && ldlt.isPositive() && ldlt.rcond() > 1e-10) {
       const Vec6 sol = ldlt.solve(atb);
@@ -179,7 +243,7 @@ Curvature principal_curvature(const Mesh& mesh, const CurvatureOptions& options)
   result.dir_min.assign(static_cast<size_t>(nv), Vec3::Zero());
   if (nv == 0) return result;
   report(options.progress, 0.0, "curvature: connectivity");
-  const MeshTopology topo(mesh);
+  const Adjacency adj = vertex_adjacency(mesh);
   const std::vector<Vec3> normals = vertex_normals(mesh);
   const double radius = std::max(0.0, options.radius);
 
@@ -187,6 +251,7 @@ Curvature principal_curvature(const Mesh& mesh, const CurvatureOptions& options)
     Scratch s;
     s.stamp.assign(static_cast<size_t>(nv), 0);
     s.queue.reserve(256);
+    s.rel.reserve(256);
     return s;
   });
   // Chunks so that progress is reported from the calling thread between parallel sweeps.
@@ -197,8 +262,8 @@ Curvature principal_curvature(const Mesh& mesh, const CurvatureOptions& options)
     tbb::parallel_for(tbb::blocked_range<int>(begin, end, 512), [&](const tbb::blocked_range<int>& range) {
       Scratch& s = scratch.local();
       for (int v = range.begin(); v < range.end(); ++v) {
-        gather(mesh, topo, v, radius, s);
-        const VertexCurvature k = fit(mesh, s.queue, normals[static_cast<size_t>(v)]);
+        gather(mesh, adj, v, radius, s);
+        const VertexCurvature k = fit(s, normals[static_cast<size_t>(v)]);
         const auto i = static_cast<size_t>(v);
         result.k_max[i] = k.k_max;
         result.k_min[i] = k.k_min;
