@@ -19,8 +19,8 @@ MeshFormat detect(std::string_view data) {
   const MeshFormat stl = detect_stl(data);
   if (stl != MeshFormat::kUnknown) return stl;
   if (looks_like_obj(data)) return MeshFormat::kObj;
-  // Neither text format: a binary STL whose count may be wrong (the reader says what is wrong).
-  if (data.size() >= 84) return MeshFormat::kStlBinary;
+  // Not text: a binary STL whose size check failed (its reader says what is wrong).
+  if (looks_binary(data)) return MeshFormat::kStlBinary;
   return MeshFormat::kUnknown;
 }
 

@@ -349,8 +349,8 @@ class PlyReader {
       if (e.name == "face" && !face) face = &e;
     }
     if (!vertex) throw FormatError(name_, "the header declares no 'vertex' element");
-    if (!face) throw FormatError(name_, "the mesh is empty (the header declares no 'face' element)");
     check_vertex_element(*vertex);
+    if (!face) throw FormatError(name_, "the mesh is empty (the header declares no 'face' element)");
     face_list_ = face_list_property(*face);
     if (h.format == PlyFormat::kAscii) {
       AsciiSource src(data_, h.data_offset);

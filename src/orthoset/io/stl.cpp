@@ -31,15 +31,6 @@ bool starts_with_solid(std::string_view d) {
   return true;
 }
 
-bool has_binary_bytes(std::string_view d) {
-  const size_t n = std::min<size_t>(d.size(), 1024);
-  for (size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<unsigned char>(d[i]);
-    if (c == 0 || (c < 32 && !io_detail::is_blank(d[i])) || c > 126) return true;
-  }
-  return false;
-}
-
 Mesh finish(std::vector<Vec3>& corners, const std::string& name, const ReadOptions& options) {
   if (corners.empty()) throw FormatError(name, "the mesh is empty (no triangles)");
   for (size_t i = 0; i < corners.size(); ++i) {
@@ -154,17 +145,28 @@ Mesh read_ascii(std::string_view d, const std::string& name, const ReadOptions& 
 
 }  // namespace
 
+bool looks_binary(std::string_view d) {
+  // Binary data (floats, counts) holds control bytes within its first kilobyte; text (UTF-8 too) does not.
+  const size_t n = std::min<size_t>(d.size(), 1024);
+  for (size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(d[i]);
+    if (c < 32 && !io_detail::is_blank(d[i])) return true;
+  }
+  return false;
+}
+
 MeshFormat detect_stl(std::string_view d) {
   if (d.size() >= kHeader) {
     const std::uint32_t n = load<std::uint32_t>(d.data() + 80, false);
     if (kHeader + std::uint64_t{kTriangle} * n == d.size()) return MeshFormat::kStlBinary;
   }
-  if (starts_with_solid(d)) return has_binary_bytes(d) ? MeshFormat::kStlBinary : MeshFormat::kStlAscii;
+  if (starts_with_solid(d)) return looks_binary(d) ? MeshFormat::kStlBinary : MeshFormat::kStlAscii;
   return MeshFormat::kUnknown;
 }
 
 Mesh read_stl(std::string_view data, const std::string& name, const ReadOptions& options) {
   const MeshFormat f = detect_stl(data);
+  // kUnknown: read as binary, whose checks say what is wrong.
   if (f == MeshFormat::kStlAscii) return read_ascii(data, name, options);
   return read_binary(data, name, options);
 }

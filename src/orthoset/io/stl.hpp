@@ -17,6 +17,9 @@ namespace orthoset {
 /// kStlBinary or kStlAscii for a buffer that is an STL by the rules above; kUnknown otherwise.
 MeshFormat detect_stl(std::string_view data);
 
+/// True when the first kilobyte holds control bytes (other than whitespace): not a text format.
+bool looks_binary(std::string_view data);
+
 Mesh read_stl(std::string_view data, const std::string& name, const ReadOptions& options = {});
 
 /// Binary STL with facet normals computed from the corners (zero for degenerate faces).
