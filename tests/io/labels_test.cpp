@@ -68,6 +68,8 @@ TEST(Labels, BadFilesGiveFormatErrorsNamingTheFileAndTheProblem) {
   expect_format_error(rd("{\"labels\": [0, 31], \"jaw\": \"upper\"}"), {"bad.json", "other jaw", "31"});
   expect_format_error(rd("{\"labels\": [0], \"jaw\": \"middle\"}"), {"bad.json", "\"jaw\""});
   expect_format_error(rd("{\"labels\": \"11\"}"), {"bad.json", "not an array"});
+  // Found by the labels fuzzer: a number overflowing a double threw nlohmann's out_of_range.
+  expect_format_error(rd("{\"labels\": [555555e555555555552777777777777]}"), {"bad.json", "malformed JSON"});
 }
 
 TEST(Labels, MissingFileIsAnIoError) {

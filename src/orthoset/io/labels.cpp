@@ -60,6 +60,8 @@ ToothLabels read_labels_from_memory(const std::string& data, const std::string& 
     doc = json::parse(data);
   } catch (const json::parse_error& e) {
     throw FormatError(name, fmt::format("malformed JSON (byte {}): {}", e.byte, e.what()));
+  } catch (const json::exception& e) {  // e.g. a number too large for a double
+    throw FormatError(name, fmt::format("malformed JSON: {}", e.what()));
   }
   if (!doc.is_object()) throw FormatError(name, "expected a JSON object with \"labels\"");
   if (!doc.contains("labels")) throw FormatError(name, "no \"labels\" array");

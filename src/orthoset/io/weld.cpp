@@ -105,16 +105,23 @@ WeldResult weld_tolerant(const std::vector<Vec3>& points, double tolerance) {
   std::vector<int> next;  // per kept vertex: next kept vertex in the same cell
   next.reserve(points.size() / 4 + 16);
   CellTable table(points.size());
-  const double inv = 1.0 / tolerance;
+  // Cells of 8 tolerances: a point's tolerance box [p - tol, p + tol] crosses a cell border on an axis
+  // with probability 1/4, so about 2 cells are probed per point instead of 27.
+  const double size = 8.0 * tolerance;
+  const double inv = 1.0 / size;
   const double tol2 = tolerance * tolerance;
   for (size_t i = 0; i < points.size(); ++i) {
     const Vec3& p = points[i];
-    const std::int64_t cx = cell(p.x(), inv), cy = cell(p.y(), inv), cz = cell(p.z(), inv);
+    std::int64_t lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = cell(p[k] - tolerance, inv);
+      hi[k] = cell(p[k] + tolerance, inv);
+    }
     int found = -1;
-    for (std::int64_t dx = -1; dx <= 1 && found < 0; ++dx) {
-      for (std::int64_t dy = -1; dy <= 1 && found < 0; ++dy) {
-        for (std::int64_t dz = -1; dz <= 1 && found < 0; ++dz) {
-          const int* head = table.find(CellTable::key(cx + dx, cy + dy, cz + dz), false);
+    for (std::int64_t x = lo[0]; x <= hi[0] && found < 0; ++x) {
+      for (std::int64_t y = lo[1]; y <= hi[1] && found < 0; ++y) {
+        for (std::int64_t z = lo[2]; z <= hi[2] && found < 0; ++z) {
+          const int* head = table.find(CellTable::key(x, y, z), false);
           for (int v = head ? *head : -1; v >= 0; v = next[static_cast<size_t>(v)]) {
             if ((out.positions[static_cast<size_t>(v)] - p).squaredNorm() <= tol2) {
               found = v;
@@ -127,7 +134,7 @@ WeldResult weld_tolerant(const std::vector<Vec3>& points, double tolerance) {
     if (found < 0) {
       found = static_cast<int>(out.positions.size());
       out.positions.push_back(p);
-      int* head = table.find(CellTable::key(cx, cy, cz), true);
+      int* head = table.find(CellTable::key(cell(p.x(), inv), cell(p.y(), inv), cell(p.z(), inv)), true);
       next.push_back(*head);
       *head = found;
     }

@@ -15,7 +15,7 @@ struct WeldResult {
 
 /// Merges points closer than `tolerance` (mm). tolerance == 0 merges exactly equal positions only
 /// (+0 and -0 are equal); tolerance > 0 merges greedily in input order: each point joins the first
-/// kept vertex within `tolerance` (Euclidean), found through a hash grid of cell size `tolerance`, or
+/// kept vertex within `tolerance` (Euclidean), found through a hash grid of cell size 8 * `tolerance`, or
 /// becomes a new vertex. Expected O(n) time and memory. Precondition: finite coordinates, tolerance >= 0.
 WeldResult weld_points(const std::vector<Vec3>& points, double tolerance);
 

@@ -1,0 +1,18 @@
+# Peer libraries for bench_io (included only with ORTHOSET_BENCH_PEERS, i.e. the `bench` preset):
+# Assimp and Open3D read the same files as Orthoset in the same run. bench_io builds without them.
+if(TARGET bench_io)
+  find_package(assimp QUIET)
+  if(assimp_FOUND)
+    target_link_libraries(bench_io PRIVATE assimp::assimp)
+    target_compile_definitions(bench_io PRIVATE ORTHOSET_BENCH_ASSIMP)
+  else()
+    message(WARNING "bench_io: Assimp not found (apt-get install libassimp-dev); its peer runs are left out")
+  endif()
+  find_package(Open3D QUIET)
+  if(Open3D_FOUND)
+    target_link_libraries(bench_io PRIVATE Open3D::Open3D)
+    target_compile_definitions(bench_io PRIVATE ORTHOSET_BENCH_OPEN3D)
+  else()
+    message(WARNING "bench_io: Open3D not found (apt-get install libopen3d-dev); its peer runs are left out")
+  endif()
+endif()
