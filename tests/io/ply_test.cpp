@@ -139,7 +139,7 @@ TEST(Ply, FloatColoursAreScaledFrom01) {
   EXPECT_EQ(m.colors[2], (Color{255, 0, 0, 255}));  // clamped
 }
 
-TEST(Ply, ReadsEverySharedScan) {
+TEST(Ply, ReadsASharedScanAndRoundTripsIt) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   const auto scans = test::scans_dir();
   const Mesh m = read_mesh(scans / "t3ds-00OMSZGW-lower.ply");
