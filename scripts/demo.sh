@@ -5,4 +5,59 @@ bin=$1
 out=$2
 mkdir -p "$out"
 "$bin" --version
+
+# --- Foundation: inspect, clean up and measure a scan (info, convert, repair, curvature) ---
+# Until the synthetic demo case lands, a generated arch-like surface stands in for a scan: half a tube
+# bent into a horseshoe (the gum) with 14 bumps along its crest (the crowns), open at the bottom like an
+# intra-oral scan. Like a real scan it comes with a small hole and a crumb of debris for repair.
+arch="$out/demo-arch.obj"
+awk 'BEGIN {
+  pi = 3.141592653589793; np = 420; nt = 48; R = 25; r = 6;
+  for (i = 0; i <= np; i++) {
+    phi = pi * i / np;                       # horseshoe: half a ring
+    for (j = 0; j <= nt; j++) {
+      th = pi * j / nt;                      # upper half of the tube
+      tooth = 0.5 + 0.5 * cos(28 * phi);     # 14 crowns along the arch
+      bump = 3.0 * tooth ^ 4 * sin(th) ^ 6;  # crowns rise from the crest, grooves between them
+      rr = r + bump;
+      x = (R + rr * cos(th)) * cos(phi); y = (R + rr * cos(th)) * sin(phi); z = rr * sin(th);
+      printf "v %.5f %.5f %.5f\n", x, y, z;
+    }
+  }
+  for (i = 0; i < np; i++) for (j = 0; j < nt; j++) {
+    if (i == 200 && j == 20) continue;       # a small hole
+    a = i * (nt + 1) + j + 1; b = a + nt + 1;
+    printf "f %d %d %d\nf %d %d %d\n", a, b, b + 1, a, b + 1, a + 1;
+  }
+  n = (np + 1) * (nt + 1);                   # debris: a 0.5 mm tetrahedron floating beside the arch
+  printf "v 0 -10 0\nv 0.5 -10 0\nv 0 -9.5 0\nv 0 -10 0.5\n";
+  printf "f %d %d %d\nf %d %d %d\nf %d %d %d\nf %d %d %d\n", n+1, n+3, n+2, n+1, n+2, n+4, n+1, n+4, n+3, n+2, n+3, n+4;
+}' > "$arch"
+echo "== orthoset info (generated arch)"
+"$bin" info "$arch"
+echo "== orthoset convert to STL (corners unshared) and repair (weld, debris, holes)"
+"$bin" convert "$arch" "$out/demo-arch.stl"
+"$bin" repair "$out/demo-arch.stl" "$out/demo-arch-repaired.ply" --min-faces 50 --fill-holes 5
+echo "== orthoset curvature (k_min: grooves blue, crowns red)"
+"$bin" curvature "$out/demo-arch-repaired.ply" "$out/demo-arch-curvature.ply" --radius 1.0
+outputs=("$out/demo-arch.obj" "$out/demo-arch-repaired.ply" "$out/demo-arch-curvature.ply")
+
+# A real labelled scan when the developers' shared data is next to the repository.
+here=$(cd "$(dirname "$0")/.." && pwd)
+scan="$here/../shared/data/scans/t3ds-013H18FF-upper"
+if [[ -f "$scan.ply" && -f "$scan.json" ]]; then
+  echo "== orthoset info + curvature on a real scan (shared data)"
+  "$bin" info "$scan.ply" --labels "$scan.json"
+  "$bin" curvature "$scan.ply" "$out/scan-curvature.ply" --radius 1.0
+  outputs+=("$out/scan-curvature.ply")
+fi
+# Pictures of the curvature maps once the renderer is there.
+if "$bin" render --help > /dev/null 2>&1; then
+  for f in "$out/demo-arch-curvature.ply" "${outputs[@]: -1}"; do
+    "$bin" render "$f" "${f%.ply}.png" > /dev/null 2>&1 && outputs+=("${f%.ply}.png") || true
+  done
+fi
+echo "demo: curvature and repair outputs:"
+printf '  %s\n' "${outputs[@]}"
+
 echo "demo: outputs in $out"
