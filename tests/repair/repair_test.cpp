@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <random>
 
+#include "orthoset/io/mesh_io.hpp"
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/mesh/measures.hpp"
 #include "orthoset/repair/faces.hpp"
@@ -278,6 +279,32 @@ TEST(Repair, RejectsBadOptionsAndInput) {
   EXPECT_THROW(repair_mesh(m, {.max_hole_perimeter = -1.0}), InvalidInput);
   m.faces[0][0] = 1000;
   EXPECT_THROW(repair_mesh(m), InvalidInput);
+}
+
+}  // namespace
+}  // namespace orthoset
+
+namespace orthoset {
+namespace {
+
+// Real scans: duplicate seam vertices (alsh-004C), non-manifold edges and a hole whose only
+// triangulation would reuse an existing edge (osstem full-resolution scan).
+TEST(RepairScan, RealScansComeOutManifoldAndOriented) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  const auto unlabeled = test::shared_dir() / "data" / "unlabeled" / "osstem-temp-unknown.ply";
+  const auto seams = test::scans_dir() / "alsh-004C-upper.ply";
+  for (const auto& path : {seams, unlabeled}) {
+    if (!std::filesystem::exists(path)) continue;
+    Mesh m = read_mesh(path);
+    const RepairReport r = repair_mesh(m, {.min_component_faces = 100, .max_hole_perimeter = 10.0});
+    EXPECT_TRUE(r.after.is_manifold()) << path << ": " << r.after.non_manifold_edges << " non-manifold edges";
+    EXPECT_TRUE(r.after.is_oriented()) << path;
+    EXPECT_EQ(r.after.degenerate_faces, 0) << path;
+    EXPECT_EQ(r.after.isolated_vertices, 0) << path;
+    EXPECT_TRUE(r.units.is_millimetres()) << path;
+    if (path == seams) EXPECT_GT(r.vertices_merged, 0);
+    if (path == unlabeled) EXPECT_GT(r.before.non_manifold_edges, 0);
+  }
 }
 
 }  // namespace

@@ -6,7 +6,9 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 
+#include <algorithm>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "orthoset/mesh/topology.hpp"
 
@@ -38,6 +40,15 @@ HoleFilling fill_small_holes(Mesh& mesh, double max_perimeter) {
       third[key] = t[static_cast<size_t>((k + 2) % 3)];
     }
   }
+  // Undirected edges present so far: a patch that would reuse one (a chord across the hole that
+  // already exists elsewhere) would make it non-manifold and is rejected.
+  auto edge_key = [&](int a, int b) {
+    return static_cast<long long>(std::min(a, b)) * mesh.num_vertices() + std::max(a, b);
+  };
+  std::unordered_set<long long> edges;
+  edges.reserve(static_cast<size_t>(topo.num_edges()) * 2);
+  for (int e = 0; e < topo.num_edges(); ++e)
+    edges.insert(edge_key(topo.edge_vertices(e)[0], topo.edge_vertices(e)[1]));
   std::vector<Face> added;
   for (const auto& loop : loops) {
     if (loop.size() < 3) continue;
@@ -69,6 +80,20 @@ HoleFilling fill_small_holes(Mesh& mesh, double max_perimeter) {
     }
     // The loop runs like its faces (a->b); the patch must traverse each loop edge b->a.
     const int m = static_cast<int>(loop.size());
+    std::vector<long long> chords;
+    for (const PatchTriangle& t : patch) {
+      const int c[3] = {t.a, t.b, t.c};
+      for (int k = 0; k < 3; ++k) {
+        const int i = c[k], j = c[(k + 1) % 3];
+        if ((i + 1) % m == j || (j + 1) % m == i) continue;  // an edge of the loop itself
+        chords.push_back(edge_key(loop[static_cast<size_t>(i)], loop[static_cast<size_t>(j)]));
+      }
+    }
+    if (std::any_of(chords.begin(), chords.end(), [&](long long k) { return edges.count(k) > 0; })) {
+      ++out.failed;
+      continue;
+    }
+    edges.insert(chords.begin(), chords.end());
     bool same_direction = false;
     for (const PatchTriangle& t : patch) {
       const int c[3] = {t.a, t.b, t.c};

@@ -15,7 +15,8 @@ struct HoleFilling {
 
 /// Fills every boundary loop whose length (perimeter, mm) is at most `max_perimeter`, with triangles
 /// oriented like the surrounding faces. Expects a consistently oriented manifold (run
-/// orient_and_cut_non_manifold first). Adds no vertices. 0 fills nothing.
+/// orient_and_cut_non_manifold first). Adds no vertices and never creates a non-manifold edge (a
+/// patch whose inner edge already exists elsewhere is rejected). 0 fills nothing.
 HoleFilling fill_small_holes(Mesh& mesh, double max_perimeter);
 
 }  // namespace orthoset
