@@ -302,8 +302,12 @@ TEST(RepairScan, RealScansComeOutManifoldAndOriented) {
     EXPECT_EQ(r.after.degenerate_faces, 0) << path;
     EXPECT_EQ(r.after.isolated_vertices, 0) << path;
     EXPECT_TRUE(r.units.is_millimetres()) << path;
-    if (path == seams) EXPECT_GT(r.vertices_merged, 0);
-    if (path == unlabeled) EXPECT_GT(r.before.non_manifold_edges, 0);
+    if (path == seams) {
+      EXPECT_GT(r.vertices_merged, 0);
+    }
+    if (path == unlabeled) {
+      EXPECT_GT(r.before.non_manifold_edges, 0);
+    }
   }
 }
 
