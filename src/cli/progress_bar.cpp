@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 
 namespace orthoset::cli {
 
@@ -12,8 +13,24 @@ bool ProgressBar::stderr_is_terminal() {
   return ::isatty(STDERR_FILENO) == 1;
 }
 
+namespace {
+
+// Seconds of work before a bar appears: 1, or ORTHOSET_PROGRESS_DELAY_S (tests set 0).
+std::chrono::steady_clock::duration draw_delay() {
+  double seconds = 1.0;
+  if (const char* env = std::getenv("ORTHOSET_PROGRESS_DELAY_S")) {
+    char* end = nullptr;
+    const double v = std::strtod(env, &end);
+    if (end != env && v >= 0.0 && v < 3600.0) seconds = v;
+  }
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(seconds));
+}
+
+}  // namespace
+
 ProgressBar::ProgressBar(bool enabled)
-    : enabled_(enabled), start_(std::chrono::steady_clock::now()), last_draw_(start_) {}
+    : enabled_(enabled), start_(std::chrono::steady_clock::now()), last_draw_(start_), delay_(draw_delay()) {}
 
 ProgressBar::~ProgressBar() {
   finish();
@@ -27,7 +44,7 @@ ProgressCallback ProgressBar::callback() {
 void ProgressBar::update(double fraction, std::string_view stage) {
   using namespace std::chrono_literals;
   const auto now = std::chrono::steady_clock::now();
-  if (now - start_ < 1s) return;                                     // quick jobs stay silent
+  if (now - start_ < delay_) return;                                 // quick jobs stay silent
   if (drawn_ && now - last_draw_ < 100ms && fraction < 1.0) return;  // ~10 redraws a second
   last_draw_ = now;
   drawn_ = true;

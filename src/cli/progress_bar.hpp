@@ -1,5 +1,6 @@
 // A progress bar on stderr for orthoset::ProgressCallback, drawn only when stderr is a terminal and
-// the work has run for more than about a second; silent otherwise (pipes, files, CI logs).
+// the work has run for more than about a second (ORTHOSET_PROGRESS_DELAY_S overrides the delay);
+// silent otherwise (pipes, files, CI logs).
 #pragma once
 
 #include <chrono>
@@ -30,6 +31,7 @@ class ProgressBar {
   bool enabled_;
   bool drawn_ = false;
   std::chrono::steady_clock::time_point start_, last_draw_;
+  std::chrono::steady_clock::duration delay_;
 };
 
 }  // namespace orthoset::cli

@@ -250,5 +250,20 @@ TEST(Cli, CurvatureWritesAColourMappedPly) {
   EXPECT_EQ(out.find('\r'), std::string::npos);
 }
 
+TEST(Cli, ProgressBarOnATerminalOnly) {
+  if (test::run_command("command -v script >/dev/null") != 0) GTEST_SKIP() << "script(1) absent";
+  const auto dir = test::temp_dir("cli_progress");
+  write_mesh(test::icosphere(6, 10.0), dir / "big.ply");  // 40962 vertices: progress in 20 chunks
+  const std::string cmd = cli() + " curvature " + q(dir / "big.ply") + " " + q(dir / "k.ply");
+  std::string piped, tty;
+  ASSERT_EQ(test::run_command("ORTHOSET_PROGRESS_DELAY_S=0 " + cmd, &piped), kOk);
+  EXPECT_EQ(piped.find("] 100%"), std::string::npos) << piped;  // not a terminal: no bar
+  // script(1) gives the command a pseudo-terminal.
+  ASSERT_EQ(test::run_command("ORTHOSET_PROGRESS_DELAY_S=0 script -qec \"" + cmd + "\" /dev/null", &tty),
+            kOk);
+  EXPECT_NE(tty.find("100% curvature"), std::string::npos) << tty;
+  EXPECT_NE(tty.find('\r'), std::string::npos);
+}
+
 }  // namespace
 }  // namespace orthoset
