@@ -66,7 +66,7 @@ void run_curvature(benchmark::State& state, const Mesh& m) {
 void BM_Curvature_Generated200k(benchmark::State& state) {
   run_curvature(state, surface_200k());
 }
-BENCHMARK(BM_Curvature_Generated200k)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Curvature_Generated200k)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 void BM_Curvature_OsstemScan(benchmark::State& state) {
   const Mesh* m = osstem_scan();
@@ -76,7 +76,7 @@ void BM_Curvature_OsstemScan(benchmark::State& state) {
   }
   run_curvature(state, *m);
 }
-BENCHMARK(BM_Curvature_OsstemScan)->Arg(10)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Curvature_OsstemScan)->Arg(10)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 void BM_Repair_OsstemScan(benchmark::State& state) {
   const Mesh* m = osstem_scan();
@@ -91,7 +91,7 @@ void BM_Repair_OsstemScan(benchmark::State& state) {
   }
   state.counters["faces"] = m->num_faces();
 }
-BENCHMARK(BM_Repair_OsstemScan)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Repair_OsstemScan)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 }  // namespace
 
