@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
+#include <fstream>
 
 #include "orthoset/io/file_bytes.hpp"
 #include "orthoset/io/obj.hpp"
@@ -14,9 +16,10 @@
 namespace orthoset {
 namespace {
 
-MeshFormat detect(std::string_view data) {
+// `data` is the file or at least its first 4 KB; `size` the file's size.
+MeshFormat detect(std::string_view data, std::uint64_t size) {
   if (looks_like_ply(data)) return MeshFormat::kPly;
-  const MeshFormat stl = detect_stl(data);
+  const MeshFormat stl = detect_stl(data, size);
   if (stl != MeshFormat::kUnknown) return stl;
   if (looks_like_obj(data)) return MeshFormat::kObj;
   // Not text: a binary STL whose size check failed (its reader says what is wrong).
@@ -40,7 +43,7 @@ MeshFormat detect_format(const std::filesystem::path& path) {
 }
 
 Mesh read_mesh_from_memory(const std::string& data, const std::string& name, const ReadOptions& options) {
-  switch (detect(data)) {
+  switch (detect(data, data.size())) {
     case MeshFormat::kPly:
       return read_ply(data, name);
     case MeshFormat::kStlBinary:

@@ -156,9 +156,13 @@ bool looks_binary(std::string_view d) {
 }
 
 MeshFormat detect_stl(std::string_view d) {
+  return detect_stl(d, d.size());
+}
+
+MeshFormat detect_stl(std::string_view d, std::uint64_t file_size) {
   if (d.size() >= kHeader) {
     const std::uint32_t n = load<std::uint32_t>(d.data() + 80, false);
-    if (kHeader + std::uint64_t{kTriangle} * n == d.size()) return MeshFormat::kStlBinary;
+    if (kHeader + std::uint64_t{kTriangle} * n == file_size) return MeshFormat::kStlBinary;
   }
   if (starts_with_solid(d)) return looks_binary(d) ? MeshFormat::kStlBinary : MeshFormat::kStlAscii;
   return MeshFormat::kUnknown;

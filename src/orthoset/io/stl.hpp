@@ -7,6 +7,7 @@
 // facets without 3 vertices, no triangles).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -16,6 +17,8 @@ namespace orthoset {
 
 /// kStlBinary or kStlAscii for a buffer that is an STL by the rules above; kUnknown otherwise.
 MeshFormat detect_stl(std::string_view data);
+/// The same from the first bytes of a file (at least 1 KB when the file has them) and its size.
+MeshFormat detect_stl(std::string_view head, std::uint64_t file_size);
 
 /// True when the first kilobyte holds control bytes (other than whitespace): not a text format.
 bool looks_binary(std::string_view data);
