@@ -39,7 +39,16 @@ MeshFormat from_extension(const std::filesystem::path& path) {
 }  // namespace
 
 MeshFormat detect_format(const std::filesystem::path& path) {
-  return detect(read_file_bytes(path));
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw IoError(path, "is a folder, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, "cannot open for reading");
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw IoError(path, "cannot determine the file size");
+  return detect(head, size);
 }
 
 Mesh read_mesh_from_memory(const std::string& data, const std::string& name, const ReadOptions& options) {
