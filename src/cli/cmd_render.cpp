@@ -119,6 +119,7 @@ void run_render(const RenderArgs& a) {
       ScalarFieldOptions so;
       so.curvature_radius = a.curvature_radius;
       so.height_axis = frame.occlusal;
+      so.mesh_path = a.meshes[i];
       const ScalarField field = load_scalar_field(spec, meshes[i], so);
       ScalarRange range = auto_range(field.values);
       if (range_override) {
@@ -191,8 +192,9 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--labels", args->labels, "Teeth3DS label JSON per mesh, in mesh order (FDI palette)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--scalar", args->scalars,
-                  "Per-vertex field per mesh: curvature|mean-curvature|k-max|k-min|gaussian|height or a "
-                  ".json/.txt file of one value per vertex (a built-in given once applies to every mesh)");
+                  "Per-vertex field per mesh: curvature|mean-curvature|k-max|k-min|gaussian|height, ply:NAME "
+                  "(a vertex property of the PLY) or a .json/.txt file of one value per vertex (a built-in "
+                  "given once applies to every mesh)");
   cmd->add_option("--view", args->view, "occlusal | frontal | left | right")
       ->check(CLI::IsMember({"occlusal", "frontal", "left", "right"}))
       ->capture_default_str();

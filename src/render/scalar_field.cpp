@@ -4,6 +4,8 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -97,7 +99,132 @@ std::vector<double> from_text(const std::filesystem::path& path, const std::stri
   return out;
 }
 
+struct PlyProperty {
+  std::string name, type, list_count_type;  // list_count_type empty for scalars
+};
+struct PlyElement {
+  std::string name;
+  size_t count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+size_t ply_type_size(const std::string& t) {
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+  if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+
+template <typename T>
+T load(const char* p, bool swap) {
+  char b[sizeof(T)];
+  std::memcpy(b, p, sizeof(T));
+  if (swap) std::reverse(b, b + sizeof(T));
+  T v;
+  std::memcpy(&v, b, sizeof(T));
+  return v;
+}
+
+double ply_value(const char* p, const std::string& t, bool swap) {
+  if (t == "char" || t == "int8") return load<std::int8_t>(p, swap);
+  if (t == "uchar" || t == "uint8") return load<std::uint8_t>(p, swap);
+  if (t == "short" || t == "int16") return load<std::int16_t>(p, swap);
+  if (t == "ushort" || t == "uint16") return load<std::uint16_t>(p, swap);
+  if (t == "int" || t == "int32") return load<std::int32_t>(p, swap);
+  if (t == "uint" || t == "uint32") return load<std::uint32_t>(p, swap);
+  if (t == "float" || t == "float32") return load<float>(p, swap);
+  return load<double>(p, swap);
+}
+
 }  // namespace
+
+std::vector<double> read_ply_vertex_property(const std::filesystem::path& path, const std::string& property) {
+  const std::string data = read_text(path);
+  if (data.compare(0, 3, "ply") != 0) throw FormatError(path, "not a PLY file");
+  const size_t end = data.find("end_header");
+  if (end == std::string::npos) throw FormatError(path, "PLY header without end_header");
+  size_t body = data.find('\n', end);
+  if (body == std::string::npos) throw FormatError(path, "PLY header without end of line");
+  ++body;
+  std::istringstream header(data.substr(0, end));
+  std::string line, format;
+  std::vector<PlyElement> elements;
+  while (std::getline(header, line)) {
+    std::istringstream ls(line);
+    std::string word;
+    ls >> word;
+    if (word == "format") {
+      ls >> format;
+    } else if (word == "element") {
+      PlyElement e;
+      ls >> e.name >> e.count;
+      elements.push_back(e);
+    } else if (word == "property" && !elements.empty()) {
+      PlyProperty p;
+      ls >> p.type;
+      if (p.type == "list") ls >> p.list_count_type >> p.type;
+      ls >> p.name;
+      elements.back().properties.push_back(p);
+    }
+  }
+  const bool ascii = format == "ascii";
+  const bool swap = format == "binary_big_endian";
+  if (!ascii && format != "binary_little_endian" && !swap)
+    throw FormatError(path, "unknown PLY format '" + format + "'");
+  // Elements before "vertex" are skipped; with lists among them a binary file cannot be skipped cheaply.
+  size_t offset = body;
+  std::istringstream ascii_body(ascii ? data.substr(body) : std::string());
+  for (const PlyElement& e : elements) {
+    const bool is_vertex = e.name == "vertex";
+    int column = -1;
+    size_t record = 0, byte = 0;
+    for (size_t k = 0; k < e.properties.size(); ++k) {
+      const PlyProperty& p = e.properties[k];
+      if (ply_type_size(p.type) == 0) throw FormatError(path, "unknown PLY type '" + p.type + "'");
+      if (p.name == property && p.list_count_type.empty()) {
+        column = static_cast<int>(k);
+        byte = record;
+      }
+      if (!p.list_count_type.empty() && !ascii) {
+        if (is_vertex) throw FormatError(path, "vertex lists are not supported");
+        throw FormatError(path, "cannot skip element '" + e.name + "' (lists) before the vertices");
+      }
+      record += ply_type_size(p.type);
+    }
+    if (!is_vertex) {
+      if (ascii) {
+        for (size_t i = 0; i < e.count; ++i) std::getline(ascii_body, line);
+      } else {
+        offset += record * e.count;
+      }
+      continue;
+    }
+    if (column < 0) throw FormatError(path, "the vertices have no scalar property '" + property + "'");
+    std::vector<double> out;
+    if (e.count > data.size()) throw FormatError(path, "vertex count exceeds the file size");
+    out.reserve(e.count);
+    if (ascii) {
+      for (size_t i = 0; i < e.count; ++i) {
+        if (!std::getline(ascii_body, line))
+          throw FormatError(path, "truncated: vertex " + std::to_string(i) + " missing");
+        std::istringstream ls(line);
+        double v = 0.0;
+        for (int k = 0; k <= column; ++k) {
+          if (!(ls >> v)) throw FormatError(path, "vertex " + std::to_string(i) + " has too few values");
+        }
+        out.push_back(v);
+      }
+    } else {
+      if (offset + record * e.count > data.size()) throw FormatError(path, "truncated vertex data");
+      const std::string& type = e.properties[static_cast<size_t>(column)].type;
+      for (size_t i = 0; i < e.count; ++i)
+        out.push_back(ply_value(data.data() + offset + i * record + byte, type, swap));
+    }
+    return out;
+  }
+  throw FormatError(path, "no vertex element");
+}
 
 bool is_builtin_scalar_field(const std::string& spec) {
   return std::find(kBuiltins.begin(), kBuiltins.end(), spec) != kBuiltins.end();
@@ -131,9 +258,21 @@ ScalarField load_scalar_field(const std::string& spec, const Mesh& mesh, const S
     }
     return field;
   }
+  if (spec.rfind("ply:", 0) == 0) {
+    if (options.mesh_path.empty())
+      throw InvalidInput("Scalar field '" + spec + "' needs the mesh's PLY file.");
+    field.values = read_ply_vertex_property(options.mesh_path, spec.substr(4));
+    if (field.values.size() != mesh.positions.size()) {
+      throw InvalidInput(options.mesh_path.string() + ": property '" + spec.substr(4) + "' has " +
+                         std::to_string(field.values.size()) + " values for " +
+                         std::to_string(mesh.positions.size()) + " vertices.");
+    }
+    field.title = spec.substr(4);
+    return field;
+  }
   const std::filesystem::path path(spec);
   if (!std::filesystem::exists(path)) {
-    throw InvalidInput("Scalar field '" + spec + "' is neither a file nor a built-in field (" +
+    throw InvalidInput("Scalar field '" + spec + "' is neither a file, ply:NAME nor a built-in field (" +
                        "curvature, mean-curvature, k-max, k-min, gaussian, height).");
   }
   const std::string text = read_text(path);

@@ -5,6 +5,8 @@
 //   mean-curvature | curvature   mean curvature (1/mm), geometry/curvature.hpp, fitted over `radius`
 //   k-max | k-min | gaussian     principal curvatures (1/mm) and their product (1/mm^2)
 //   height                        distance along a given axis from the lowest vertex (mm)
+//   ply:NAME                      the vertex property NAME of the mesh's own PLY file (ScalarFieldOptions::
+//                                 mesh_path), e.g. ply:quality; any PLY scalar type, ASCII or binary
 //   PATH.json                     a JSON array of numbers, or an object whose "values" (or only
 //                                 array-valued member) is one; null entries are missing values (NaN)
 //   PATH (any other extension)    numbers separated by whitespace, commas or semicolons; '#' comments
@@ -27,7 +29,12 @@ struct ScalarField {
 struct ScalarFieldOptions {
   double curvature_radius = 1.0;     ///< mm, neighbourhood of the curvature fit
   Vec3 height_axis = Vec3::UnitZ();  ///< unit axis of the built-in "height"
+  std::filesystem::path mesh_path;   ///< the PLY that "ply:NAME" reads
 };
+
+/// The vertex property `property` of a PLY file, one value per vertex. Throws IoError when the file
+/// cannot be read, FormatError (naming the file) when it is no PLY, lacks the property or is truncated.
+std::vector<double> read_ply_vertex_property(const std::filesystem::path& path, const std::string& property);
 
 /// True for the names of built-in fields.
 bool is_builtin_scalar_field(const std::string& spec);
