@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   cli::add_convert_command(app);
   cli::add_repair_command(app);
   cli::add_curvature_command(app);
+  cli::add_render_command(app);
+  cli::add_synth_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
