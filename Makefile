@@ -42,7 +42,7 @@ bench: bench-deps
 
 fuzz: deps
 	cmake --preset fuzz
-	cmake --build --preset fuzz -j $(JOBS)
+	cmake --build --preset fuzz -j $(JOBS) --target fuzzers
 	@bash scripts/run-fuzzers.sh build/fuzz/fuzz $(FUZZ_SECONDS)
 
 format: build/release/build.ninja

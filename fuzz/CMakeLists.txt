@@ -21,3 +21,10 @@ foreach(src ${ORTHOSET_FUZZ_SOURCES})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer ${ORTHOSET_FUZZ_SANITIZERS})
   orthoset_warnings(${name})
 endforeach()
+
+# `make fuzz` builds only these (not the rest of the project under clang).
+add_custom_target(fuzzers)
+foreach(src ${ORTHOSET_FUZZ_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_dependencies(fuzzers ${name})
+endforeach()
