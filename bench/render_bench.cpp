@@ -53,10 +53,11 @@ Camera camera_for(const Mesh& m, const RenderOptions& o) {
   return dental_camera(ArchFrame{}, DentalView::kOcclusal, {&m}, static_cast<double>(o.width) / o.height);
 }
 
-RenderOptions options(int samples, bool outline) {
+RenderOptions options(int samples, bool outline, bool smooth = true) {
   RenderOptions o;
   o.samples = samples;
   o.outline = outline;
+  o.smooth_edges = smooth;
   return o;
 }
 
@@ -66,7 +67,7 @@ void BM_Render1600x1200_300k(benchmark::State& state) {
   Renderer renderer;
   Scene scene;
   scene.meshes.push_back({&m});
-  const RenderOptions o = options(static_cast<int>(state.range(0)), state.range(1) != 0);
+  const RenderOptions o = options(static_cast<int>(state.range(0)), state.range(1) != 0, state.range(2) != 0);
   const Camera cam = camera_for(m, o);
   benchmark::DoNotOptimize(renderer.render(scene, cam, o).rgb.data());  // shader variants compiled
   const double cpu0 = process_cpu_s();
@@ -76,19 +77,22 @@ void BM_Render1600x1200_300k(benchmark::State& state) {
   state.SetLabel(renderer.gl_renderer());
 }
 BENCHMARK(BM_Render1600x1200_300k)
-    ->ArgNames({"samples", "outline"})
-    ->Args({1, 0})
-    ->Args({4, 0})
-    ->Args({4, 1})
+    ->ArgNames({"samples", "outline", "smooth"})
+    ->Args({1, 0, 0})
+    ->Args({1, 0, 1})
+    ->Args({1, 1, 1})
+    ->Args({4, 0, 0})
+    ->Args({4, 1, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// What `orthoset render` pays besides reading the mesh: context creation, render, PNG file.
+// What `orthoset render` pays besides reading the mesh: context creation, first render (shader
+// compilation, framebuffer allocation), PNG file. Arg: samples (1 = edge smoothing, the default).
 void BM_RenderToPng1600x1200_300k(benchmark::State& state) {
   const Mesh& m = mesh300k();
   Scene scene;
   scene.meshes.push_back({&m});
-  const RenderOptions o = options(4, true);
+  const RenderOptions o = options(static_cast<int>(state.range(0)), true);
   const Camera cam = camera_for(m, o);
   const auto path = std::filesystem::temp_directory_path() / "orthoset_render_bench.png";
   const double cpu0 = process_cpu_s();
@@ -96,7 +100,12 @@ void BM_RenderToPng1600x1200_300k(benchmark::State& state) {
   state.counters["process_cpu_ms"] = 1e3 * (process_cpu_s() - cpu0) / static_cast<double>(state.iterations());
   std::filesystem::remove(path);
 }
-BENCHMARK(BM_RenderToPng1600x1200_300k)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderToPng1600x1200_300k)
+    ->ArgName("samples")
+    ->Arg(1)
+    ->Arg(4)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_ContextCreation(benchmark::State& state) {
   const double cpu0 = process_cpu_s();

@@ -16,6 +16,7 @@
 
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/mesh/measures.hpp"
+#include "render/edge_smoothing.hpp"
 #include "render/overlay.hpp"
 
 namespace orthoset {
@@ -382,6 +383,7 @@ Image Renderer::render(const Scene& scene, const Camera& camera, const RenderOpt
       }
     }
   }
+  if (samples == 1 && options.smooth_edges && options.shading == Shading::kLit) smooth_edges(image, vp);
   draw_overlays(image, scene);
   return image;
 }

@@ -26,7 +26,9 @@ enum class Shading { kLit, kFlatColor };
 struct RenderOptions {
   int width = 1600;   ///< px
   int height = 1200;  ///< px
-  int samples = 4;    ///< multisample anti-aliasing (1 = off; capped by the driver)
+  int samples = 1;    ///< multisample anti-aliasing: 4 looks best, costs ~0.3-0.4 s more CPU in llvmpipe
+  /// With samples == 1: soften the stair steps afterwards instead (render/edge_smoothing.hpp).
+  bool smooth_edges = true;
   Color background = {255, 255, 255, 255};
   Shading shading = Shading::kLit;
   bool outline = false;
