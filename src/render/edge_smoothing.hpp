@@ -2,7 +2,7 @@
 //
 // For each pixel whose luma differs from its 4 neighbours by more than `threshold`, it is mixed with
 // the two neighbours across the edge (above/below for a mostly horizontal edge, left/right for a
-// vertical one): p' = (1 - w) p + w/2 (a + b). A simplified FXAA without the edge search: ~15 ms at
+// vertical one): p' = (1 - w) p + w/2 (a + b). A simplified FXAA without the edge search: ~20-60 ms at
 // 1600x1200 on one core, against ~0.4 s of extra CPU for 4x multisampling in llvmpipe
 // (bench/render_bench.cpp). Multisampling remains the better-looking choice when time allows.
 #pragma once
