@@ -29,5 +29,7 @@ void add_info_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_repair_command(CLI::App& app);
 void add_curvature_command(CLI::App& app);
+void add_render_command(CLI::App& app);
+void add_synth_command(CLI::App& app);
 
 }  // namespace orthoset::cli
