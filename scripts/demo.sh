@@ -51,12 +51,6 @@ if [[ -f "$scan.ply" && -f "$scan.json" ]]; then
   "$bin" curvature "$scan.ply" "$out/scan-curvature.ply" --radius 1.0
   outputs+=("$out/scan-curvature.ply")
 fi
-# Pictures of the curvature maps once the renderer is there.
-if "$bin" render --help > /dev/null 2>&1; then
-  for f in "$out/demo-arch-curvature.ply" "${outputs[@]: -1}"; do
-    "$bin" render "$f" "${f%.ply}.png" > /dev/null 2>&1 && outputs+=("${f%.ply}.png") || true
-  done
-fi
 echo "demo: curvature and repair outputs:"
 printf '  %s\n' "${outputs[@]}"
 

@@ -20,10 +20,10 @@ struct CurvatureOptions {
 };
 
 struct Curvature {
-  std::vector<double> k_max;  ///< larger principal curvature per vertex (1/mm)
-  std::vector<double> k_min;  ///< smaller principal curvature per vertex (1/mm)
-  std::vector<Vec3> dir_max;  ///< unit principal direction of k_max, tangent to the surface
-  std::vector<Vec3> dir_min;  ///< unit principal direction of k_min
+  std::vector<double> k_max;             ///< larger principal curvature per vertex (1/mm)
+  std::vector<double> k_min;             ///< smaller principal curvature per vertex (1/mm)
+  std::vector<Vec3> dir_max;             ///< unit principal direction of k_max, tangent to the surface
+  std::vector<Vec3> dir_min;             ///< unit principal direction of k_min
   std::vector<double> mean() const;      ///< (k_max + k_min) / 2
   std::vector<double> gaussian() const;  ///< k_max · k_min
 };
