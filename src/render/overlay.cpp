@@ -21,7 +21,7 @@ std::vector<LegendEntry> label_legend(const std::vector<int>& labels) {
 }
 
 int overlay_text_scale(int image_height) {
-  return image_height <= 700 ? 1 : 1 + (image_height - 200) / 500;
+  return std::max(1, (image_height + 200) / 400);
 }
 
 namespace {

@@ -8,7 +8,7 @@
 
 namespace orthoset {
 
-/// Font scale for a picture of this size: 1 up to 700 px high, then one more per 500 px.
+/// Font scale for a picture of this height: round(height / 400), at least 1 (600 px: 2, 1200 px: 3).
 int overlay_text_scale(int image_height);
 
 /// The part of a width x height picture the meshes are drawn into: all of it, less a panel at the right

@@ -2,8 +2,9 @@
 //
 // The Renderer owns an OpenGL 3.3 core context on Mesa's EGL "surfaceless" platform (software
 // rasterisation by llvmpipe when there is no GPU; a GPU driver when there is one) and an offscreen
-// multisampled framebuffer; it keeps both between calls, so rendering many pictures pays the context
-// set-up (~tens of ms) once. It is not thread-safe: use one Renderer per thread.
+// framebuffer (multisampled when RenderOptions::samples > 1); it keeps both between calls, so
+// rendering many pictures pays the context set-up (~tens of ms) and the first frame's shader
+// compilation once. It is not thread-safe: use one Renderer per thread.
 //
 // Shading: per-vertex colours, smooth vertex normals, a key light from the upper left and a fill light
 // from the camera, a weak specular highlight; back faces (the inside of an open scan) are drawn darker
