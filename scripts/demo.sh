@@ -16,5 +16,5 @@ for mesh in "$out"/*.ply; do
   if [ -f "$base.json" ]; then labels=(--labels "$base.json"); fi
   "$bin" render "$mesh" "${labels[@]}" --outline --view occlusal -o "$base-occlusal.png"
   "$bin" render "$mesh" "${labels[@]}" --outline --view frontal -o "$base-frontal.png"
-  "$bin" render "$mesh" --scalar curvature --view occlusal -o "$base-curvature.png"
+  "$bin" render "$mesh" "${labels[@]}" --scalar curvature --view occlusal -o "$base-curvature.png"
 done
