@@ -18,51 +18,10 @@
 #include "orthoset/mesh/measures.hpp"
 #include "render/edge_smoothing.hpp"
 #include "render/overlay.hpp"
+#include "render/scene_drawer.hpp"
 
 namespace orthoset {
 namespace {
-
-constexpr const char* kVertexShader = R"(#version 330 core
-layout(location = 0) in vec3 a_position;
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec4 a_color;
-uniform mat4 u_mvp;
-uniform mat3 u_view;
-out vec3 v_normal;
-out vec3 v_color;
-void main() {
-  gl_Position = u_mvp * vec4(a_position, 1.0);
-  v_normal = u_view * a_normal;
-  v_color = a_color.rgb;
-}
-)";
-
-constexpr const char* kFragmentShader = R"(#version 330 core
-in vec3 v_normal;
-in vec3 v_color;
-uniform int u_lit;
-out vec4 frag_color;
-void main() {
-  if (u_lit == 0) { frag_color = vec4(v_color, 1.0); return; }
-  vec3 n = normalize(v_normal);
-  vec3 base = v_color;
-  if (!gl_FrontFacing) { n = -n; base = mix(base, vec3(0.55), 0.6) * 0.7; }
-  // View space: the camera looks down -z, so +z points at the viewer.
-  vec3 key = normalize(vec3(-0.45, 0.55, 0.70));
-  vec3 view = vec3(0.0, 0.0, 1.0);
-  float diffuse = max(dot(n, key), 0.0);
-  float fill = max(n.z, 0.0);
-  float spec = pow(max(dot(n, normalize(key + view)), 0.0), 48.0);
-  vec3 c = base * (0.22 + 0.55 * diffuse + 0.33 * fill) + vec3(0.16 * spec);
-  frag_color = vec4(min(c, vec3(1.0)), 1.0);
-}
-)";
-
-struct Vertex {
-  float position[3];
-  float normal[3];
-  std::uint8_t color[4];
-};
 
 std::string egl_error_text(EGLint code) {
   char buf[32];
@@ -70,33 +29,16 @@ std::string egl_error_text(EGLint code) {
   return buf;
 }
 
-GLuint compile(GLenum type, const char* source) {
-  const GLuint s = glCreateShader(type);
-  glShaderSource(s, 1, &source, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    std::array<char, 2048> log{};
-    glGetShaderInfoLog(s, static_cast<GLsizei>(log.size()), nullptr, log.data());
-    glDeleteShader(s);
-    throw Error(std::string("The renderer's shader does not compile: ") + log.data());
-  }
-  return s;
-}
-
 }  // namespace
 
 struct Renderer::Impl {
   EGLDisplay display = EGL_NO_DISPLAY;
   EGLContext context = EGL_NO_CONTEXT;
-  GLuint program = 0;
-  GLint u_mvp = -1, u_view = -1, u_lit = -1;
+  std::unique_ptr<SceneDrawer> drawer;
   // Framebuffers, remade when size or sample count change.
   int fb_width = 0, fb_height = 0, fb_samples = 0;
   GLuint ms_fbo = 0, ms_color = 0, ms_depth = 0;
   GLuint fbo = 0, color = 0, depth = 0;
-  std::vector<Vertex> vertices;  // scratch, reused between calls
   std::vector<std::uint8_t> pixels;
   std::vector<float> depths, row_max, far_max;
 
@@ -172,20 +114,7 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
     throw Error("Cannot create an OpenGL 3.3 core context (EGL error " + egl_error_text(err) + ").");
   }
   impl_->make_current();
-  const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader);
-  const GLuint fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
-  impl_->program = glCreateProgram();
-  glAttachShader(impl_->program, vs);
-  glAttachShader(impl_->program, fs);
-  glLinkProgram(impl_->program);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint ok = 0;
-  glGetProgramiv(impl_->program, GL_LINK_STATUS, &ok);
-  if (!ok) throw Error("The renderer's shader program does not link.");
-  impl_->u_mvp = glGetUniformLocation(impl_->program, "u_mvp");
-  impl_->u_view = glGetUniformLocation(impl_->program, "u_view");
-  impl_->u_lit = glGetUniformLocation(impl_->program, "u_lit");
+  impl_->drawer = std::make_unique<SceneDrawer>();
 }
 
 Renderer::~Renderer() {
@@ -193,7 +122,7 @@ Renderer::~Renderer() {
   if (impl_->context != EGL_NO_CONTEXT &&
       eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, impl_->context)) {
     impl_->release_framebuffers();
-    if (impl_->program) glDeleteProgram(impl_->program);
+    impl_->drawer.reset();
     eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   }
   if (impl_->context != EGL_NO_CONTEXT) eglDestroyContext(impl_->display, impl_->context);
@@ -234,88 +163,9 @@ Image Renderer::render(const Scene& scene, const Camera& camera, const RenderOpt
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
   const Viewport vp = scene_viewport(scene, w, h);
-  glViewport(vp.x, h - vp.y - vp.height, vp.width, vp.height);  // GL's origin is bottom-left
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDisable(GL_CULL_FACE);
   if (samples > 1) glEnable(GL_MULTISAMPLE);
-
-  // View matrix rows: right, up, -forward (camera looks down -z); positions are sent relative to the
-  // target so that float keeps micrometre precision far from the origin.
-  const Vec3 r = camera.right(), u = camera.up, f = camera.forward;
-  const double aspect = static_cast<double>(vp.width) / vp.height;
-  const double sx = 1.0 / (camera.half_height * aspect), sy = 1.0 / camera.half_height;
+  g.drawer->draw(scene, camera, vp, h, options.shading);
   const double n = camera.near_distance, fa = camera.far_distance;
-  // Ortho depth: z_eye = -(eye_distance + d.f) ; ndc = (-2 z_eye - (fa + n)) / (fa - n).
-  const double dz = 2.0 / (fa - n);
-  const double dz0 = (2.0 * camera.eye_distance - (fa + n)) / (fa - n);
-  // Column-major MVP.
-  std::array<float, 16> mvp{};
-  for (int k = 0; k < 3; ++k) {
-    mvp[static_cast<size_t>(k * 4 + 0)] = static_cast<float>(sx * r[k]);
-    mvp[static_cast<size_t>(k * 4 + 1)] = static_cast<float>(sy * u[k]);
-    mvp[static_cast<size_t>(k * 4 + 2)] = static_cast<float>(dz * f[k]);
-  }
-  mvp[12] = 0.0f;
-  mvp[13] = 0.0f;
-  mvp[14] = static_cast<float>(dz0);
-  mvp[15] = 1.0f;
-  std::array<float, 9> view{};  // rows right, up, -forward -> column-major
-  for (int k = 0; k < 3; ++k) {
-    view[static_cast<size_t>(k * 3 + 0)] = static_cast<float>(r[k]);
-    view[static_cast<size_t>(k * 3 + 1)] = static_cast<float>(u[k]);
-    view[static_cast<size_t>(k * 3 + 2)] = static_cast<float>(-f[k]);
-  }
-  glUseProgram(g.program);
-  glUniformMatrix4fv(g.u_mvp, 1, GL_FALSE, mvp.data());
-  glUniformMatrix3fv(g.u_view, 1, GL_FALSE, view.data());
-  glUniform1i(g.u_lit, options.shading == Shading::kLit ? 1 : 0);
-
-  GLuint vao = 0;
-  glGenVertexArrays(1, &vao);
-  glBindVertexArray(vao);
-  for (const SceneMesh& item : scene.meshes) {
-    const Mesh& mesh = *item.mesh;
-    if (mesh.faces.empty()) continue;
-    const std::vector<Vec3> normals = mesh.has_normals() ? mesh.normals : vertex_normals(mesh);
-    const std::vector<Color>& colors = !item.colors.empty() ? item.colors : mesh.colors;
-    g.vertices.resize(mesh.positions.size());
-    for (size_t i = 0; i < mesh.positions.size(); ++i) {
-      Vertex& v = g.vertices[i];
-      const Vec3 p = mesh.positions[i] - camera.target;
-      for (int k = 0; k < 3; ++k) {
-        v.position[k] = static_cast<float>(p[k]);
-        v.normal[k] = static_cast<float>(normals[i][k]);
-      }
-      const Color c = colors.empty() ? item.uniform : colors[i];
-      v.color[0] = c.r;
-      v.color[1] = c.g;
-      v.color[2] = c.b;
-      v.color[3] = 255;
-    }
-    GLuint buffers[2] = {0, 0};
-    glGenBuffers(2, buffers);
-    glBindBuffer(GL_ARRAY_BUFFER, buffers[0]);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.vertices.size() * sizeof(Vertex)),
-                 g.vertices.data(), GL_STREAM_DRAW);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers[1]);
-    static_assert(sizeof(Face) == 3 * sizeof(int));
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.faces.size() * sizeof(Face)),
-                 mesh.faces.data(), GL_STREAM_DRAW);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
-                          reinterpret_cast<void*>(offsetof(Vertex, position)));
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
-                          reinterpret_cast<void*>(offsetof(Vertex, normal)));
-    glEnableVertexAttribArray(2);
-    glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Vertex),
-                          reinterpret_cast<void*>(offsetof(Vertex, color)));
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.faces.size() * 3), GL_UNSIGNED_INT, nullptr);
-    glDeleteBuffers(2, buffers);
-  }
-  glBindVertexArray(0);
-  glDeleteVertexArrays(1, &vao);
 
   if (samples > 1) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, g.ms_fbo);

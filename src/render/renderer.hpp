@@ -5,12 +5,10 @@
 // framebuffer (multisampled when RenderOptions::samples > 1); it keeps both between calls, so
 // rendering many pictures pays the context set-up (~tens of ms) and the first frame's shader
 // compilation once. It is not thread-safe: use one Renderer per thread.
-//
-// Shading: per-vertex colours, smooth vertex normals, a key light from the upper left and a fill light
-// from the camera, a weak specular highlight; back faces (the inside of an open scan) are drawn darker
-// and greyed. `Shading::kFlatColor` draws exact vertex colours without lighting (for pixel tests and
-// label maps). The outline darkens pixels where the depth jumps (silhouettes, interdental gaps) and
-// where the object meets the background.
+// The meshes are drawn by SceneDrawer (scene_drawer.hpp: shading, and the code the GUI reuses in its
+// own context); `Shading::kFlatColor` draws exact vertex colours (pixel tests, label maps). The outline
+// darkens pixels where the depth jumps (silhouettes, interdental gaps) and where the object meets the
+// background.
 #pragma once
 
 #include <filesystem>
@@ -19,10 +17,9 @@
 #include "render/camera.hpp"
 #include "render/image.hpp"
 #include "render/scene.hpp"
+#include "render/scene_drawer.hpp"
 
 namespace orthoset {
-
-enum class Shading { kLit, kFlatColor };
 
 struct RenderOptions {
   int width = 1600;   ///< px
