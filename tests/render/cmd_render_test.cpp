@@ -126,6 +126,10 @@ TEST(CmdRender, ScalarFieldFromAFileAndBadInputs) {
   EXPECT_NE(out.find("wrong.json"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(c.dir / "w.png"));
   EXPECT_EQ(run(c.mesh.string() + " --view top -o " + (c.dir / "v.png").string(), &out), 2);
+  // An unwritable output: exit 3 naming it. A bad --range: exit 3.
+  EXPECT_EQ(run(c.mesh.string() + " -o " + (c.dir / "no_dir" / "x.png").string(), &out), 3);
+  EXPECT_NE(out.find("no_dir"), std::string::npos) << out;
+  EXPECT_EQ(run(c.mesh.string() + " --scalar height --range 5,1 -o " + (c.dir / "r.png").string(), &out), 3);
   EXPECT_EQ(run((c.dir / "missing.ply").string() + " -o " + (c.dir / "m.png").string(), &out), 2);
   EXPECT_EQ(run(c.mesh.string() + " --size 12 -o " + (c.dir / "s.png").string(), &out), 3);
 }
