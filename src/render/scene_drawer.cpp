@@ -36,7 +36,7 @@ uniform int u_lit;
 out vec4 frag_color;
 void main() {
   if (u_lit == 0) { frag_color = vec4(v_color, 1.0); return; }
-  vec3 n = normalize(v_normal);
+  vec3 n = length(v_normal) > 1e-8 ? normalize(v_normal) : vec3(0.0, 0.0, 1.0);  // isolated vertices
   vec3 base = v_color;
   if (!gl_FrontFacing) { n = -n; base = mix(base, vec3(0.55), 0.6) * 0.7; }
   // View space: the camera looks down -z, so +z points at the viewer.
