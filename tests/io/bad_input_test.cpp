@@ -20,21 +20,56 @@ std::atomic<bool> g_track{false};
 std::atomic<size_t> g_largest{0};
 }  // namespace
 
-void* operator new(size_t n) {
+// Every non-aligned form of new and delete is replaced (malloc/free), so that no pair mixes this
+// allocator with another (ASan's, say). GCC flags malloc/free inside a replaced operator new/delete as
+// mismatched when it inlines them: they are a matched pair here.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+void* tracked_malloc(size_t n) noexcept {
   if (g_track.load(std::memory_order_relaxed)) {
     size_t prev = g_largest.load();
     while (n > prev && !g_largest.compare_exchange_weak(prev, n)) {
     }
   }
-  if (void* p = std::malloc(n ? n : 1)) return p;
+  return std::malloc(n ? n : 1);
+}
+void* tracked_new(size_t n) {
+  if (void* p = tracked_malloc(n)) return p;
   throw std::bad_alloc();
 }
+}  // namespace
+void* operator new(size_t n) {
+  return tracked_new(n);
+}
+void* operator new[](size_t n) {
+  return tracked_new(n);
+}
+void* operator new(size_t n, const std::nothrow_t&) noexcept {
+  return tracked_malloc(n);
+}
+void* operator new[](size_t n, const std::nothrow_t&) noexcept {
+  return tracked_malloc(n);
+}
 void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
   std::free(p);
 }
 void operator delete(void* p, size_t) noexcept {
   std::free(p);
 }
+void operator delete[](void* p, size_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+#pragma GCC diagnostic pop
 
 namespace orthoset {
 namespace {
