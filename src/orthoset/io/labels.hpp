@@ -25,13 +25,16 @@ struct ToothLabels {
 /// True for 0 (gingiva) and for permanent (11-18, 21-28, 31-38, 41-48) and primary (51-55 .. 81-85) FDI.
 bool is_valid_fdi(int label);
 
-/// Throws FormatError (naming the file) on malformed JSON, missing "labels", non-integer or invalid
-/// FDI values, or instances of another length than labels.
+/// Throws FormatError (naming the file) on malformed JSON, missing or empty "labels", non-integer or
+/// invalid FDI values, a tooth of the other jaw than "jaw" says, instances of another length than
+/// labels or non-zero where the label is 0 (and the reverse); IoError when the file cannot be read.
 ToothLabels read_labels(const std::filesystem::path& path);
 ToothLabels read_labels_from_memory(const std::string& data, const std::string& name);
 /// Atomic write. Fills "instances" from labels (ascending FDI order) when `labels.instances` is empty.
+/// Throws InvalidInput for a label that is not an FDI number or instances of the wrong length, IoError.
 void write_labels(const ToothLabels& labels, const std::filesystem::path& path);
-/// Throws InvalidInput naming both files when the label count differs from the mesh's vertex count.
+/// Throws InvalidInput naming both files when the label count differs from the mesh's vertex count
+/// (the labels belong to another mesh), or naming the labels when one is not an FDI number.
 void check_labels_match(const ToothLabels& labels, const Mesh& mesh, const std::string& labels_name,
                         const std::string& mesh_name);
 

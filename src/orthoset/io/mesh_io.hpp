@@ -5,7 +5,9 @@
 // infinite coordinates, out-of-range indices, empty mesh), or IoError when the file cannot be opened.
 // No reader allocates more than the file's size justifies (a header claiming 2e9 faces in 1 KB fails
 // before allocating). The format is detected from content, not from the extension.
-// Writers write atomically (temporary file in the same folder, then rename) and throw IoError.
+// Writers validate the mesh (InvalidInput), write atomically (temporary file in the same folder, then
+// rename) and throw IoError. Readers keep degenerate faces (repair drops them). What each format
+// accepts in detail: stl.hpp, ply.hpp, obj.hpp and docs/formats.md.
 #pragma once
 
 #include <filesystem>
