@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -17,6 +18,9 @@ namespace {
 
 using io_detail::excerpt;
 using io_detail::load;
+
+static_assert(std::endian::native == std::endian::little,
+              "the binary STL reader copies little-endian floats");
 
 constexpr size_t kHeader = 84;
 constexpr size_t kTriangle = 50;
