@@ -139,6 +139,17 @@ TEST(Ply, FloatColoursAreScaledFrom01) {
   EXPECT_EQ(m.colors[2], (Color{255, 0, 0, 255}));  // clamped
 }
 
+TEST(Ply, FacesBeforeVerticesAndCrlfLineEnds) {
+  const std::string text =
+      "ply\r\nformat ascii 1.0\r\nelement face 1\r\nproperty list uchar int vertex_indices\r\n"
+      "element vertex 3\r\nproperty float x\r\nproperty float y\r\nproperty float z\r\nend_header\r\n"
+      "3 2 1 0\r\n0 0 0\r\n1 0 0\r\n0 1 0\r\n";
+  const Mesh m = read_ply(text, "crlf.ply");
+  ASSERT_EQ(m.num_faces(), 1);
+  EXPECT_EQ(m.faces[0], (Face{2, 1, 0}));
+  EXPECT_EQ(m.positions[1], Vec3(1, 0, 0));
+}
+
 TEST(Ply, ReadsASharedScanAndRoundTripsIt) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   const auto scans = test::scans_dir();
