@@ -23,3 +23,9 @@ foreach(dir ${ORTHOSET_TEST_DIRS})
     endif()
   endif()
 endforeach()
+
+# The collision tests compare with FCL (the reference implementation) directly.
+if(TARGET test_collision)
+  find_package(fcl REQUIRED)
+  target_link_libraries(test_collision PRIVATE fcl)
+endif()

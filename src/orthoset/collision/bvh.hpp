@@ -1,0 +1,83 @@
+// Bounding-volume hierarchy of one rigid solid (a tooth), built once and reused under any pose.
+//
+// Each node holds an oriented box (OBB) in the body frame and the bounding sphere around the box
+// centre. The box orientation is a build choice (BoundingVolume): kObb fits it to the principal axes
+// of the node's triangles, kAabb keeps the body axes (an AABB tree in the body frame). Both are tested
+// as oriented boxes against the other body, so no refit is needed under rigid motion. Measured in
+// bench/collision_bench.cpp (docs/collision.md); kObb is the default.
+//
+// Triangles are copied in node order (leaf triangles contiguous) with their mesh face index. When
+// the mesh is closed and manifold (every edge shared by exactly two faces, consistently oriented),
+// angle-weighted pseudo-normals are stored too: they give the sign of the distance to the surface
+// (inside/outside) for penetration depth.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "orthoset/collision/triangle_pair.hpp"
+#include "orthoset/mesh/mesh.hpp"
+
+namespace orthoset {
+
+enum class BoundingVolume { kObb, kAabb };
+
+struct BvhOptions {
+  BoundingVolume volume = BoundingVolume::kObb;
+  int leaf_size = 2;  ///< triangles per leaf (at most)
+};
+
+struct BvhNode {
+  Eigen::Matrix3d axes;  ///< box axes (columns, unit, right-handed) in the body frame
+  Vec3 center;           ///< box centre (mm, body frame)
+  Vec3 half;             ///< box half extents along the axes (mm)
+  double radius = 0.0;   ///< radius of the bounding sphere about `center` (mm)
+  int first = 0;  ///< internal node: index of the first child (the second is first + 1); leaf: first triangle
+  int count = 0;  ///< leaf: number of triangles (> 0); internal node: 0
+  bool leaf() const noexcept { return count > 0; }
+};
+
+/// Pseudo-normals of one triangle (unit, outward): the face, its edges k (vertex k -> k+1) and vertices.
+struct TriangleNormals {
+  Vec3 face;
+  std::array<Vec3, 3> edge;
+  std::array<Vec3, 3> vertex;
+};
+
+class Bvh {
+ public:
+  /// Builds the hierarchy of `mesh` (validate()d; throws InvalidInput when it is invalid or has no
+  /// face). O(n log n).
+  explicit Bvh(const Mesh& mesh, const BvhOptions& options = {});
+
+  std::span<const BvhNode> nodes() const noexcept { return nodes_; }
+  const BvhNode& root() const noexcept { return nodes_[0]; }
+  /// Triangles in node order (body frame, mm).
+  std::span<const Triangle> triangles() const noexcept { return triangles_; }
+  /// Mesh face index of triangles()[i].
+  int face_id(int i) const noexcept { return face_ids_[static_cast<size_t>(i)]; }
+  /// The mesh's vertices (body frame, mm).
+  std::span<const Vec3> vertices() const noexcept { return vertices_; }
+  /// True when the mesh is closed, manifold and consistently oriented: inside/outside is defined.
+  bool closed() const noexcept { return !normals_.empty(); }
+  /// Pseudo-normals of triangles()[i]; only when closed().
+  const TriangleNormals& normals(int i) const noexcept { return normals_[static_cast<size_t>(i)]; }
+  /// Largest depth of a leaf (root = 0): bounds the traversal stacks.
+  int depth() const noexcept { return depth_; }
+  BoundingVolume volume() const noexcept { return volume_; }
+
+ private:
+  std::vector<BvhNode> nodes_;
+  std::vector<Triangle> triangles_;
+  std::vector<int> face_ids_;
+  std::vector<Vec3> vertices_;
+  std::vector<TriangleNormals> normals_;
+  int depth_ = 0;
+  BoundingVolume volume_ = BoundingVolume::kObb;
+};
+
+/// Signed distance (mm) from body-frame point p to the surface of a closed() hierarchy: negative
+/// inside. *closest receives the closest surface point (body frame). Not closed(): unsigned distance.
+double signed_distance(const Bvh& bvh, const Vec3& p, Vec3* closest = nullptr);
+
+}  // namespace orthoset

@@ -1,0 +1,31 @@
+// Exact closest points and intersection tests between triangles, segments and points (double).
+// The building blocks of every collision query; no allocation, no exceptions.
+#pragma once
+
+#include <array>
+
+#include "orthoset/mesh/mesh.hpp"
+
+namespace orthoset {
+
+using Triangle = std::array<Vec3, 3>;
+
+/// Which feature of a triangle a closest point lies on: vertex k, edge k (from vertex k to k+1 mod 3),
+/// or the interior of the face.
+enum class TriangleFeature : unsigned char { kVertex0, kVertex1, kVertex2, kEdge0, kEdge1, kEdge2, kFace };
+
+/// Closest point of triangle t to p, and the feature it lies on.
+Vec3 closest_point_on_triangle(const Vec3& p, const Triangle& t, TriangleFeature* feature = nullptr);
+
+/// Squared distance between segments [p1, q1] and [p2, q2]; *c1, *c2 the closest points.
+double segment_segment_sq(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2, Vec3* c1, Vec3* c2);
+
+/// True when the closed triangles share a point (crossing or coplanar overlap). Touching within
+/// floating-point rounding may go either way. *point receives a common point when it returns true.
+bool triangles_intersect(const Triangle& a, const Triangle& b, Vec3* point = nullptr);
+
+/// Euclidean distance (mm) between two closed triangles, 0 when they intersect; *pa, *pb the closest
+/// points (equal when they intersect).
+double triangle_distance(const Triangle& a, const Triangle& b, Vec3* pa, Vec3* pb);
+
+}  // namespace orthoset
