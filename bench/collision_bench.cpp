@@ -1,0 +1,514 @@
+// Collision benchmarks against FCL 0.7 on real tooth pairs cut out of the shared scans by their
+// labels: neighbouring molars (16-17), central incisors (11-21) and an upper/lower molar pair (16 over
+// 46, turned to face each other 0.3 mm apart), at scan resolution and upsampled to 20k and 80k
+// triangles per tooth. Queries: overlap, distance, time of first contact (ours; a conservative-
+// advancement loop on FCL's distance; FCL's naive scheme: discrete collide() at enough sample times),
+// and a whole-arch step transition. Ends with the markdown table of medians of docs/collision.md.
+//
+//   cmake --preset bench && cmake --build --preset bench --target bench_collision &&
+//   build/bench/bench/bench_collision
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "orthoset/collision/broad_phase.hpp"
+#include "orthoset/collision/distance.hpp"
+#include "orthoset/collision/overlap.hpp"
+#include "orthoset/collision/time_of_contact.hpp"
+#include "orthoset/io/labels.hpp"
+#include "orthoset/io/mesh_io.hpp"
+
+#ifdef ORTHOSET_HAVE_FCL
+#include <fcl/fcl.h>
+#endif
+
+namespace {
+
+using namespace orthoset;
+
+constexpr const char* kUpperScan = "iosseg-007-upper";
+constexpr const char* kLowerScan = "iosseg-007-lower";
+constexpr double kTolerance = 1e-3;  // mm, for every time-of-contact method
+
+std::filesystem::path scans_dir() {
+  return std::filesystem::path(ORTHOSET_SHARED_DIR) / "data" / "scans";
+}
+
+std::map<int, Mesh> cut_teeth(const std::string& id) {
+  const Mesh scan = read_mesh(scans_dir() / (id + ".ply"));
+  const ToothLabels labels = read_labels(scans_dir() / (id + ".json"));
+  std::map<int, Mesh> teeth;
+  std::map<int, std::vector<int>> remap;
+  for (const Face& f : scan.faces) {
+    const int l = labels.labels[static_cast<size_t>(f[0])];
+    if (l == 0 || labels.labels[static_cast<size_t>(f[1])] != l ||
+        labels.labels[static_cast<size_t>(f[2])] != l)
+      continue;
+    Mesh& t = teeth[l];
+    auto& r = remap[l];
+    if (r.empty()) r.assign(scan.positions.size(), -1);
+    Face g;
+    for (size_t k = 0; k < 3; ++k) {
+      int& idx = r[static_cast<size_t>(f[k])];
+      if (idx < 0) {
+        idx = t.num_vertices();
+        t.positions.push_back(scan.positions[static_cast<size_t>(f[k])]);
+      }
+      g[k] = idx;
+    }
+    t.faces.push_back(g);
+  }
+  return teeth;
+}
+
+// Upsampling without changing the surface: 1:4 midpoint splits of the whole mesh while they stay
+// within `target`, then 1:4 splits of the largest remaining triangles (T-junctions are harmless here).
+Mesh upsample(Mesh m, int target) {
+  auto split = [&m](size_t f) {
+    const Face face = m.faces[f];
+    int mid[3];
+    for (int k = 0; k < 3; ++k) {
+      m.positions.push_back(0.5 * (m.positions[static_cast<size_t>(face[static_cast<size_t>(k)])] +
+                                   m.positions[static_cast<size_t>(face[static_cast<size_t>((k + 1) % 3)])]));
+      mid[k] = m.num_vertices() - 1;
+    }
+    m.faces[f] = {mid[0], mid[1], mid[2]};
+    m.faces.push_back({face[0], mid[0], mid[2]});
+    m.faces.push_back({face[1], mid[1], mid[0]});
+    m.faces.push_back({face[2], mid[2], mid[1]});
+  };
+  while (m.num_faces() * 4 <= target) {
+    const size_t n = m.faces.size();
+    for (size_t f = 0; f < n; ++f) split(f);
+  }
+  std::vector<std::pair<double, size_t>> area;
+  for (size_t f = 0; f < m.faces.size(); ++f) {
+    const Face& x = m.faces[f];
+    area.emplace_back(
+        -(m.positions[static_cast<size_t>(x[1])] - m.positions[static_cast<size_t>(x[0])])
+             .cross(m.positions[static_cast<size_t>(x[2])] - m.positions[static_cast<size_t>(x[0])])
+             .norm(),
+        f);
+  }
+  std::sort(area.begin(), area.end());
+  const size_t extra = static_cast<size_t>(std::max(0, (target - m.num_faces()) / 3));
+  for (size_t k = 0; k < extra && k < area.size(); ++k) split(area[k].second);
+  return m;
+}
+
+Vec3 center_of(const Mesh& m) {
+  BoundingBox b;
+  for (const Vec3& p : m.positions) b.extend(p);
+  return b.center();
+}
+
+#ifdef ORTHOSET_HAVE_FCL
+using FclModel = fcl::BVHModel<fcl::OBBRSSd>;
+std::shared_ptr<FclModel> fcl_model(const Mesh& m) {
+  auto model = std::make_shared<FclModel>();
+  std::vector<fcl::Vector3d> v(m.positions.begin(), m.positions.end());
+  std::vector<fcl::Triangle> t;
+  for (const Face& f : m.faces) t.emplace_back(f[0], f[1], f[2]);
+  model->beginModel();
+  model->addSubModel(v, t);
+  model->endModel();
+  return model;
+}
+fcl::Transform3d fcl_pose(const Pose& p) {
+  fcl::Transform3d tf = fcl::Transform3d::Identity();
+  tf.linear() = p.rotation;
+  tf.translation() = p.translation;
+  return tf;
+}
+double fcl_distance(const FclModel& a, const Pose& pa, const FclModel& b, const Pose& pb) {
+  fcl::DistanceRequestd req;
+  req.enable_nearest_points = true;
+  fcl::DistanceResultd res;
+  return fcl::distance(&a, fcl_pose(pa), &b, fcl_pose(pb), req, res);
+}
+bool fcl_collide(const FclModel& a, const Pose& pa, const FclModel& b, const Pose& pb) {
+  fcl::CollisionRequestd req;
+  fcl::CollisionResultd res;
+  fcl::collide(&a, fcl_pose(pa), &b, fcl_pose(pb), req, res);
+  return res.isCollision();
+}
+#endif
+
+// One benchmark case: two meshes (A still at the identity), poses of B for the discrete queries and
+// motions for the continuous ones.
+struct Case {
+  std::string name;  // "molars-full"
+  Mesh a, b;
+  std::unique_ptr<Bvh> bvh_a, bvh_b;
+  std::unique_ptr<Bvh> aabb_a, aabb_b;  // the other bounding volume, for the choice of volume
+  std::vector<Pose> separated;          // distance queries (B 0.05-1 mm away)
+  std::vector<Pose> overlapping;        // overlap queries (B pushed 0.2 mm into A)
+  std::vector<std::pair<MovingBody, MovingBody>> motions;  // contact somewhere in (0, 1)
+  double motion_speed = 0.0;  // largest point speed of the motions (mm per unit t), for CA and naive
+#ifdef ORTHOSET_HAVE_FCL
+  std::shared_ptr<FclModel> fcl_a, fcl_b;
+#endif
+};
+
+std::vector<std::unique_ptr<Case>> g_cases;
+
+void make_poses(Case& c, const Pose& base) {
+  const Vec3 ca = center_of(c.a), cb = base.apply(center_of(c.b));
+  const Vec3 dir = (cb - ca).normalized();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto place = [&](double target) {  // B rotated a little, then moved along dir to distance `target`
+    Pose p = base;
+    const Eigen::Matrix3d r = rotation_about(Vec3(u(rng), u(rng), u(rng)), u(rng) * 4.0 * M_PI / 180.0);
+    p.rotation = r * base.rotation;
+    p.translation = cb + r * (base.translation - cb);
+    double lo = -8.0, hi = 8.0;
+    for (int k = 0; k < 50; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      Pose q = p;
+      q.translation += mid * dir;
+      (distance(*c.bvh_a, Pose{}, *c.bvh_b, q).distance > std::max(target, 0.0) ? hi : lo) = mid;
+    }
+    p.translation += (target >= 0.0 ? hi : hi + target) * dir;
+    return p;
+  };
+  for (int k = 0; k < 16; ++k) c.separated.push_back(place(0.05 + 0.06 * k));
+  for (int k = 0; k < 16; ++k) c.overlapping.push_back(place(-0.2));
+  // Motions: B starts 0.5-1.5 mm away and comes in by 2 mm with a 3° rotation about a pivot 10 mm
+  // off its centre; A also moves a little.
+  const Bvh& a = *c.bvh_a;
+  const Bvh& b = *c.bvh_b;
+  for (int k = 0; k < 8; ++k) {
+    const Pose start = place(0.5 + 0.15 * k);
+    MovingBody ma{&a, {}, {}}, mb{&b, start, {}};
+    mb.motion.translation = -2.0 * dir + 0.3 * Vec3(u(rng), u(rng), u(rng));
+    mb.motion.axis = Vec3(u(rng), u(rng), u(rng)).normalized();
+    mb.motion.angle_deg = 3.0;
+    mb.motion.pivot = start.apply(center_of(c.b)) + 10.0 * mb.motion.axis.unitOrthogonal();
+    ma.motion.translation = 0.2 * Vec3(u(rng), u(rng), u(rng));
+    ma.motion.axis = Vec3::UnitZ();
+    ma.motion.angle_deg = 1.0;
+    ma.motion.pivot = ca;
+    c.motions.emplace_back(ma, mb);
+    // Global speed bound for CA / naive: |T| + ω·max distance of the body's vertices from its axis.
+    double speed = 0.0;
+    for (const MovingBody* body : {&ma, &mb}) {
+      const MotionBound m = motion_bound(body->motion, body->start);
+      double rho = 0.0;
+      for (const Vec3& v : body->bvh->vertices()) rho = std::max(rho, m.rho(v));
+      speed += m.translation_norm + m.omega * rho;
+    }
+    c.motion_speed = std::max(c.motion_speed, speed);
+  }
+}
+
+void add_case(const std::string& name, const Mesh& a, const Mesh& b, const Pose& base) {
+  auto c = std::make_unique<Case>();
+  c->name = name;
+  c->a = a;
+  c->b = b;
+  c->bvh_a = std::make_unique<Bvh>(c->a);
+  c->bvh_b = std::make_unique<Bvh>(c->b);
+  c->aabb_a = std::make_unique<Bvh>(c->a, BvhOptions{BoundingVolume::kAabb, 2});
+  c->aabb_b = std::make_unique<Bvh>(c->b, BvhOptions{BoundingVolume::kAabb, 2});
+  make_poses(*c, base);
+#ifdef ORTHOSET_HAVE_FCL
+  c->fcl_a = fcl_model(c->a);
+  c->fcl_b = fcl_model(c->b);
+#endif
+  g_cases.push_back(std::move(c));
+}
+
+// Upper molar 16 and lower molar 46 facing each other along the upper's occlusal axis (from gum to
+// crown, estimated as the crown-minus-arch centre direction is not needed: the scans' occlusal axis
+// is +y for this source), the lower turned by 180° and placed 0.3 mm away.
+Pose antagonist_pose(const Mesh& upper, const Mesh& lower) {
+  const Vec3 occlusal = Vec3::UnitY();
+  Pose p;
+  p.rotation = rotation_about(Vec3::UnitX(), M_PI);
+  const Bvh bu(upper), bl(lower);
+  const Vec3 cu = center_of(upper), cl = center_of(lower);
+  double lo = 0.0, hi = 30.0;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    Pose q = p;
+    q.translation = cu - p.rotation * cl + mid * occlusal;
+    (distance(bu, Pose{}, bl, q).distance > 0.3 ? hi : lo) = mid;
+  }
+  p.translation = cu - p.rotation * cl + hi * occlusal;
+  return p;
+}
+
+void setup_cases() {
+  auto upper = cut_teeth(kUpperScan);
+  auto lower = cut_teeth(kLowerScan);
+  const Pose molar_antagonist = antagonist_pose(upper.at(16), lower.at(46));
+  for (const auto& [label, target] :
+       std::vector<std::pair<std::string, int>>{{"full", 0}, {"20k", 20000}, {"80k", 80000}}) {
+    auto res = [&](const Mesh& m) { return target > 0 ? upsample(m, target) : m; };
+    add_case("molars-" + label, res(upper.at(16)), res(upper.at(17)), Pose{});
+    add_case("incisors-" + label, res(upper.at(11)), res(upper.at(21)), Pose{});
+    add_case("antagonists-" + label, res(upper.at(16)), res(lower.at(46)), molar_antagonist);
+  }
+}
+
+// ---- the measured queries ----------------------------------------------------------------------
+
+void BM_Distance(benchmark::State& state, const Case* c) {
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        distance(*c->bvh_a, Pose{}, *c->bvh_b, c->separated[k++ % c->separated.size()]).distance);
+  }
+}
+
+void BM_Overlap(benchmark::State& state, const Case* c) {
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        overlap(*c->bvh_a, Pose{}, *c->bvh_b, c->overlapping[k++ % c->overlapping.size()]).overlapping);
+  }
+}
+
+void BM_TimeOfContact(benchmark::State& state, const Case* c) {
+  size_t k = 0;
+  for (auto _ : state) {
+    const auto& [a, b] = c->motions[k++ % c->motions.size()];
+    benchmark::DoNotOptimize(time_of_contact(a, b, {.tolerance = kTolerance}).toi);
+  }
+}
+
+void BM_DistanceAabb(benchmark::State& state, const Case* c) {
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        distance(*c->aabb_a, Pose{}, *c->aabb_b, c->separated[k++ % c->separated.size()]).distance);
+  }
+}
+
+void BM_TimeOfContactAabb(benchmark::State& state, const Case* c) {
+  size_t k = 0;
+  for (auto _ : state) {
+    auto [a, b] = c->motions[k++ % c->motions.size()];
+    a.bvh = c->aabb_a.get();
+    b.bvh = c->aabb_b.get();
+    benchmark::DoNotOptimize(time_of_contact(a, b, {.tolerance = kTolerance}).toi);
+  }
+}
+
+#ifdef ORTHOSET_HAVE_FCL
+void BM_FclDistance(benchmark::State& state, const Case* c) {
+  size_t k = 0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        fcl_distance(*c->fcl_a, Pose{}, *c->fcl_b, c->separated[k++ % c->separated.size()]));
+}
+
+void BM_FclOverlap(benchmark::State& state, const Case* c) {
+  size_t k = 0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        fcl_collide(*c->fcl_a, Pose{}, *c->fcl_b, c->overlapping[k++ % c->overlapping.size()]));
+}
+
+// Conservative advancement on FCL's distance with the sound global bound: Δt = (d − gap) / speed.
+void BM_FclConservativeAdvancement(benchmark::State& state, const Case* c) {
+  size_t k = 0;
+  for (auto _ : state) {
+    const auto& [a, b] = c->motions[k++ % c->motions.size()];
+    double t = 0.0;
+    while (t < 1.0) {
+      const double d =
+          fcl_distance(*c->fcl_a, pose_at(a.motion, a.start, t), *c->fcl_b, pose_at(b.motion, b.start, t));
+      if (d <= kTolerance) break;
+      t += d / c->motion_speed;
+    }
+    benchmark::DoNotOptimize(t);
+  }
+}
+
+// FCL's naive scheme: discrete collide() at n equally spaced times, n such that no point moves more
+// than the tolerance between two samples (so a contact deeper than the tolerance is not stepped over).
+void BM_FclNaive(benchmark::State& state, const Case* c) {
+  const int n = static_cast<int>(std::ceil(c->motion_speed / kTolerance));
+  state.counters["samples"] = n;
+  size_t k = 0;
+  for (auto _ : state) {
+    const auto& [a, b] = c->motions[k++ % c->motions.size()];
+    double hit = 1.0;
+    for (int i = 0; i <= n; ++i) {
+      const double t = static_cast<double>(i) / n;
+      if (fcl_collide(*c->fcl_a, pose_at(a.motion, a.start, t), *c->fcl_b, pose_at(b.motion, b.start, t))) {
+        hit = t;
+        break;
+      }
+    }
+    benchmark::DoNotOptimize(hit);
+  }
+}
+#endif
+
+// ---- whole arch ---------------------------------------------------------------------------------
+
+struct Arch {
+  std::vector<Mesh> meshes;
+  std::vector<std::unique_ptr<Bvh>> bvhs;
+  std::vector<std::vector<MovingBody>> steps;  // one step transition per entry
+};
+std::map<std::string, std::unique_ptr<Arch>> g_arches;
+
+// All teeth of the upper scan, each shrunk by 3% about its centre to leave room between neighbours
+// (the scans have them touching), with random step motions of up to 0.25 mm and 2° (clinical limits
+// per aligner step) about the tooth centre.
+void setup_arch(const std::string& label, int target) {
+  auto arch = std::make_unique<Arch>();
+  for (auto& [fdi, m] : cut_teeth(kUpperScan)) {
+    Mesh t = target > 0 ? upsample(m, target) : m;
+    const Vec3 c = center_of(t);
+    for (Vec3& p : t.positions) p = c + 0.97 * (p - c);
+    arch->meshes.push_back(std::move(t));
+  }
+  for (const Mesh& m : arch->meshes) arch->bvhs.push_back(std::make_unique<Bvh>(m));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int s = 0; s < 8; ++s) {
+    std::vector<MovingBody> step;
+    for (size_t i = 0; i < arch->meshes.size(); ++i) {
+      MovingBody b{arch->bvhs[i].get(), {}, {}};
+      b.motion.translation = 0.25 * Vec3(u(rng), u(rng), u(rng)).normalized();
+      b.motion.axis = Vec3(u(rng), u(rng), u(rng)).normalized();
+      b.motion.angle_deg = 2.0 * u(rng);
+      b.motion.pivot = center_of(arch->meshes[i]);
+      step.push_back(b);
+    }
+    arch->steps.push_back(std::move(step));
+  }
+  g_arches[label] = std::move(arch);
+}
+
+void BM_ArchStep(benchmark::State& state, const Arch* arch) {
+  ArchContacts out;
+  size_t k = 0;
+  for (auto _ : state) {
+    arch_contacts(arch->steps[k++ % arch->steps.size()], {.tolerance = kTolerance}, out);
+    benchmark::DoNotOptimize(out.first);
+  }
+  state.counters["pairs"] = static_cast<double>(out.pairs.size());
+}
+
+// Collects medians for the table at the end.
+class TableReporter : public benchmark::ConsoleReporter {
+ public:
+  std::map<std::string, double> median_us;
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") {
+        // CPU time of the measuring thread for single-threaded queries (robust against other jobs on
+        // a shared machine); wall time for the parallel arch step (UseRealTime).
+        double t = r.run_name.function_name.rfind("arch-step", 0) == 0 ? r.GetAdjustedRealTime()
+                                                                       : r.GetAdjustedCPUTime();
+        switch (r.time_unit) {
+          case benchmark::kNanosecond:
+            t *= 1e-3;
+            break;
+          case benchmark::kMillisecond:
+            t *= 1e3;
+            break;
+          case benchmark::kSecond:
+            t *= 1e6;
+            break;
+          default:
+            break;
+        }
+        median_us[r.run_name.function_name] = t;
+      }
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<char*> args(argv, argv + argc);
+  std::string reps = "--benchmark_repetitions=5", agg = "--benchmark_report_aggregates_only=true",
+              min_time = "--benchmark_min_time=0.05";
+  bool has_reps = false;
+  for (int i = 1; i < argc; ++i) has_reps |= std::string(argv[i]).rfind("--benchmark_repetitions", 0) == 0;
+  if (!has_reps) {
+    args.push_back(reps.data());
+    args.push_back(agg.data());
+    args.push_back(min_time.data());
+  }
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (!std::filesystem::is_directory(scans_dir())) {
+    std::fprintf(stderr, "bench_collision: %s is absent; nothing to measure.\n", scans_dir().c_str());
+    return 0;
+  }
+  setup_cases();
+  setup_arch("full", 0);
+  setup_arch("20k", 20000);
+  for (const auto& c : g_cases) {
+    const Case* p = c.get();
+    benchmark::RegisterBenchmark(("overlap/ours/" + c->name).c_str(), BM_Overlap, p)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("distance/ours/" + c->name).c_str(), BM_Distance, p)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("toi/ours/" + c->name).c_str(), BM_TimeOfContact, p)
+        ->Unit(benchmark::kMicrosecond);
+#ifdef ORTHOSET_HAVE_FCL
+    benchmark::RegisterBenchmark(("overlap/fcl/" + c->name).c_str(), BM_FclOverlap, p)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("distance/fcl/" + c->name).c_str(), BM_FclDistance, p)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("toi/fcl-ca/" + c->name).c_str(), BM_FclConservativeAdvancement, p)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("toi/fcl-naive/" + c->name).c_str(), BM_FclNaive, p)
+        ->Unit(benchmark::kMicrosecond);
+#endif
+  }
+  for (const auto& [label, arch] : g_arches)
+    benchmark::RegisterBenchmark(("arch-step/ours/" + label).c_str(), BM_ArchStep, arch.get())
+        ->Unit(benchmark::kMicrosecond)
+        ->UseRealTime();
+  TableReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+
+  auto get = [&](const std::string& k) {
+    const auto it = reporter.median_us.find(k);
+    return it == reporter.median_us.end() ? -1.0 : it->second;
+  };
+  std::printf(
+      "\n| case | tris A/B | overlap ours | overlap FCL | ratio | distance ours | distance FCL | ratio | TOI "
+      "ours | TOI CA on FCL | ratio | TOI FCL naive | ratio |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& c : g_cases) {
+    const double ov = get("overlap/ours/" + c->name), ovf = get("overlap/fcl/" + c->name);
+    const double d = get("distance/ours/" + c->name), df = get("distance/fcl/" + c->name);
+    const double t = get("toi/ours/" + c->name), tca = get("toi/fcl-ca/" + c->name),
+                 tn = get("toi/fcl-naive/" + c->name);
+    auto ratio = [](double ref, double ours) { return ref > 0 && ours > 0 ? ref / ours : -1.0; };
+    std::printf(
+        "| %s | %d/%d | %.1f µs | %.1f µs | %.1fx | %.1f µs | %.1f µs | %.1fx | %.1f µs | %.1f µs | %.1fx | "
+        "%.0f µs | %.0fx |\n",
+        c->name.c_str(), c->a.num_faces(), c->b.num_faces(), ov, ovf, ratio(ovf, ov), d, df, ratio(df, d), t,
+        tca, ratio(tca, t), tn, ratio(tn, t));
+  }
+  std::printf("\n| case | distance OBB | distance AABB | TOI OBB | TOI AABB |\n|---|---|---|---|---|\n");
+  for (const auto& c : g_cases)
+    std::printf("| %s | %.1f µs | %.1f µs | %.1f µs | %.1f µs |\n", c->name.c_str(),
+                get("distance/ours/" + c->name), get("distance/ours-aabb/" + c->name),
+                get("toi/ours/" + c->name), get("toi/ours-aabb/" + c->name));
+  for (const auto& [label, arch] : g_arches)
+    std::printf("\narch step (%zu teeth, %s): %.1f µs median\n", arch->meshes.size(), label.c_str(),
+                get("arch-step/ours/" + label));
+  return 0;
+}
