@@ -464,6 +464,10 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("toi/ours/" + c->name).c_str(), BM_TimeOfContact, p)
         ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("distance/ours-aabb/" + c->name).c_str(), BM_DistanceAabb, p)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("toi/ours-aabb/" + c->name).c_str(), BM_TimeOfContactAabb, p)
+        ->Unit(benchmark::kMicrosecond);
 #ifdef ORTHOSET_HAVE_FCL
     benchmark::RegisterBenchmark(("overlap/fcl/" + c->name).c_str(), BM_FclOverlap, p)
         ->Unit(benchmark::kMicrosecond);

@@ -54,9 +54,84 @@ inline double box_separation(const BvhNode& a, const BvhNode& b, const Pose& rel
   return best;
 }
 
-/// Lower bound (mm, ≥ 0 when separated) combining both; stops early once it reaches `enough`.
+/// As box_separation, without early exit, also giving the separating axis of the largest separation:
+/// a unit vector in body A's frame pointing from A's box towards B's box.
+inline double box_separation_axis(const BvhNode& a, const BvhNode& b, const Pose& rel, Vec3* axis) {
+  constexpr double kEps = 1e-9;
+  const Eigen::Matrix3d r = a.axes.transpose() * (rel.rotation * b.axes);
+  const Vec3 t = a.axes.transpose() * (rel.apply(b.center) - a.center);
+  Eigen::Matrix3d ar = r.cwiseAbs();
+  ar.array() += kEps;
+  const Vec3& ha = a.half;
+  const Vec3& hb = b.half;
+  double best = -std::numeric_limits<double>::infinity();
+  Vec3 best_axis = Vec3::UnitX();  // in A's node frame
+  for (int i = 0; i < 3; ++i) {
+    const double s = std::abs(t[i]) - ha[i] - hb.dot(ar.row(i));
+    if (s > best) {
+      best = s;
+      best_axis = Vec3::Unit(i) * (t[i] >= 0.0 ? 1.0 : -1.0);
+    }
+  }
+  for (int j = 0; j < 3; ++j) {
+    const double p = t.dot(r.col(j));
+    const double s = std::abs(p) - ha.dot(ar.col(j)) - hb[j];
+    if (s > best) {
+      best = s;
+      best_axis = r.col(j) * (p >= 0.0 ? 1.0 : -1.0);
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double len2 = r(i1, j) * r(i1, j) + r(i2, j) * r(i2, j);
+      if (len2 < 1e-12) continue;
+      const double p = t[i2] * r(i1, j) - t[i1] * r(i2, j);
+      const double ra = ha[i1] * ar(i2, j) + ha[i2] * ar(i1, j);
+      const double rb = hb[j1] * ar(i, j2) + hb[j2] * ar(i, j1);
+      const double len = std::sqrt(len2);
+      const double s = (std::abs(p) - ra - rb) / len;
+      if (s > best) {
+        best = s;
+        // L = e_i x r.col(j): components i1 = -r(i2, j), i2 = r(i1, j).
+        Vec3 l = Vec3::Zero();
+        l[i1] = -r(i2, j);
+        l[i2] = r(i1, j);
+        best_axis = l * ((p >= 0.0 ? 1.0 : -1.0) / len);
+      }
+    }
+  }
+  *axis = a.axes * best_axis;
+  return best;
+}
+
+/// Separation of the two boxes along their centre line L (unit, body A's frame, from A to B), the
+/// candidate axis the 15 of box_separation miss when the boxes lie diagonally from each other (it
+/// halves the node pairs a distance query visits on tooth pairs). Also gives the sphere separation
+/// along the same line. Returns -inf for coincident centres.
+inline double centre_line_separation(const BvhNode& a, const BvhNode& b, const Pose& rel, Vec3* line,
+                                     double* sphere) {
+  const Vec3 dc = rel.apply(b.center) - a.center;
+  const double dn = dc.norm();
+  *sphere = dn - a.radius - b.radius;
+  if (!(dn > 0.0)) {
+    *line = Vec3::UnitX();
+    return -std::numeric_limits<double>::infinity();
+  }
+  *line = dc / dn;
+  const Vec3 la = a.axes.transpose() * *line;
+  const Vec3 lb = b.axes.transpose() * (rel.rotation.transpose() * *line);
+  return dn - a.half.dot(la.cwiseAbs()) - b.half.dot(lb.cwiseAbs());
+}
+
+/// Lower bound (mm, ≥ 0 when separated): the sphere bound, the centre-line axis and the 15 axes of
+/// box_separation; stops early once it reaches `enough`.
 inline double node_lower_bound(const BvhNode& a, const BvhNode& b, const Pose& rel, double enough) {
-  const double s = sphere_separation(a, b, rel);
+  Vec3 line;
+  double sphere;
+  const double c = centre_line_separation(a, b, rel, &line, &sphere);
+  const double s = std::max(sphere, c);
   if (s >= enough) return s;
   return std::max(s, box_separation(a, b, rel, enough));
 }

@@ -52,7 +52,8 @@ DistanceResult distance(const Bvh& a, const Pose& pose_a, const Bvh& b, const Po
       for (int j = y.first; j < y.first + y.count; ++j) {
         const Triangle tj = detail::map_triangle(rel, tb[static_cast<size_t>(j)]);
         for (int i = x.first; i < x.first + x.count; ++i) {
-          Vec3 p, q;
+          Vec3 p, q, n;
+          if (triangle_plane_bound(ta[static_cast<size_t>(i)], tj, &n) >= best - tol) continue;
           const double d = triangle_distance(ta[static_cast<size_t>(i)], tj, &p, &q);
           if (d < best) {
             best = d;

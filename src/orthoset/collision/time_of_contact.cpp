@@ -11,10 +11,14 @@ namespace orthoset {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// A node pair farther apart than this many times the sum of its radii is not descended: its own
+// bound becomes its advance (measured on tooth pairs: 1 is ~2x faster than always descending).
+constexpr double kFrontierRatio = 1.0;
 
 struct Entry {
   int a, b;
   double key;  // lower bound on the time (from now) any triangle pair inside can reach the gap
+  double lb;   // lower bound on the distance (mm)
 };
 
 struct Step {
@@ -48,9 +52,23 @@ Step advance(const Context& c, const Pose& pose_a, const Pose& pose_b, double ho
   s.dt = horizon;
   const Vec3 dtrans = c.ma.translation - c.mb.translation;
 
+  auto directional_mu = [&](const Vec3& n, double rho_a, double rho_b) {  // n: world, A -> B
+    return dtrans.dot(n) + c.ma.omega * rho_a * c.ma.axis_world.cross(n).norm() +
+           c.mb.omega * rho_b * c.mb.axis_world.cross(n).norm();
+  };
   auto leaf_pair = [&](int i, int j, const Triangle& tj) {
+    const Triangle& ti = ta[static_cast<size_t>(i)];
+    const double rho_a = triangle_rho(c.ma, ti), rho_b = triangle_rho(c.mb, tb[static_cast<size_t>(j)]);
+    {  // cheap skip: the separation along one triangle's plane normal bounds the time as well
+      Vec3 n;
+      const double lb = triangle_plane_bound(ti, tj, &n);
+      if (lb - c.gap > c.tol) {
+        const double mu = directional_mu(pose_a.rotation * n, rho_a, rho_b);
+        if (!(mu > 0.0) || (lb - c.gap) / mu >= s.dt) return;
+      }
+    }
     Vec3 p, q;
-    const double d = triangle_distance(ta[static_cast<size_t>(i)], tj, &p, &q);
+    const double d = triangle_distance(ti, tj, &p, &q);
     if (d - c.gap <= c.tol) {
       s.contact = true;
       s.d = d;
@@ -61,10 +79,7 @@ Step advance(const Context& c, const Pose& pose_a, const Pose& pose_b, double ho
       return;
     }
     const Vec3 n = pose_a.rotation * ((q - p) / d);  // world, A -> B
-    const double mu =
-        dtrans.dot(n) +
-        c.ma.omega * triangle_rho(c.ma, ta[static_cast<size_t>(i)]) * c.ma.axis_world.cross(n).norm() +
-        c.mb.omega * triangle_rho(c.mb, tb[static_cast<size_t>(j)]) * c.mb.axis_world.cross(n).norm();
+    const double mu = directional_mu(n, rho_a, rho_b);
     if (!(mu > 0.0)) return;  // this pair cannot close along n
     const double dt = (d - c.gap) / mu;
     if (dt < s.dt) {
@@ -80,27 +95,54 @@ Step advance(const Context& c, const Pose& pose_a, const Pose& pose_b, double ho
     if (s.contact) return s;
   }
 
-  auto speed = [&](int ia, int ib) {
+  // Lower bound on the time any triangle pair of nodes (ia, ib) needs to reach the gap: the largest of
+  // the isotropic bound and the directional bounds along the best separating axis and the centre line
+  // (each valid: the separation along a fixed direction L shrinks at most at rate
+  // (T_A − T_B)·L + ω_A·ρ_A·|u_A × L| + ω_B·ρ_B·|u_B × L|, ρ over the node's sphere).
+  auto key_of = [&](int ia, int ib, double* lb_out) {
     const BvhNode& x = na[static_cast<size_t>(ia)];
     const BvhNode& y = nb[static_cast<size_t>(ib)];
-    return c.ma.speed(x.center, x.radius) + c.mb.speed(y.center, y.radius);
-  };
-  auto key_of = [&](int ia, int ib) {
-    const double mu = speed(ia, ib);
-    const double enough = c.gap + s.dt * mu;  // beyond this distance the pair cannot beat s.dt
-    const double lb =
-        detail::node_lower_bound(na[static_cast<size_t>(ia)], nb[static_cast<size_t>(ib)], rel, enough);
+    const double rho_a = c.ma.rho(x.center) + x.radius;
+    const double rho_b = c.mb.rho(y.center) + y.radius;
+    Vec3 line;
+    double sep_sphere;
+    const double sep_line = std::max(detail::centre_line_separation(x, y, rel, &line, &sep_sphere), 0.0);
+    sep_sphere = std::max(sep_sphere, sep_line);  // both separations along the centre line
+    Vec3 axis;
+    const double sep_box = detail::box_separation_axis(x, y, rel, &axis);
+    const double lb = std::max(sep_sphere, sep_box);
+    *lb_out = lb;
     if (lb - c.gap <= 0.0) return 0.0;
-    return mu > 0.0 ? (lb - c.gap) / mu : kInf;
+    auto directional = [&](const Vec3& l_body, double sep) {
+      const Vec3 l = pose_a.rotation * l_body;
+      const double mu = dtrans.dot(l) + c.ma.omega * rho_a * c.ma.axis_world.cross(l).norm() +
+                        c.mb.omega * rho_b * c.mb.axis_world.cross(l).norm();
+      return mu > 0.0 ? (sep - c.gap) / mu : kInf;
+    };
+    const double mu_iso =
+        c.ma.translation_norm + c.ma.omega * rho_a + c.mb.translation_norm + c.mb.omega * rho_b;
+    double key = mu_iso > 0.0 ? (lb - c.gap) / mu_iso : kInf;
+    if (sep_box - c.gap > 0.0) key = std::max(key, directional(axis, sep_box));
+    if (sep_sphere - c.gap > 0.0) key = std::max(key, directional(line, sep_sphere));
+    return key;
   };
 
   TraversalStack<Entry> stack;
-  stack.push({0, 0, key_of(0, 0)});
+  Entry root{0, 0, 0.0, 0.0};
+  root.key = key_of(0, 0, &root.lb);
+  stack.push(root);
   while (!stack.empty()) {
     const Entry e = stack.pop();
     if (e.key >= s.dt) continue;
     const BvhNode& x = na[static_cast<size_t>(e.a)];
     const BvhNode& y = nb[static_cast<size_t>(e.b)];
+    // Far from each other compared with their size, the nodes' own bound is close to what their
+    // triangles would give: take it as this pair's advance instead of descending (sound: the key
+    // never exceeds the time any pair inside needs).
+    if (e.lb - c.gap > kFrontierRatio * (x.radius + y.radius)) {
+      s.dt = std::min(s.dt, e.key);
+      continue;
+    }
     if (x.leaf() && y.leaf()) {
       for (int j = y.first; j < y.first + y.count; ++j) {
         const Triangle tj = detail::map_triangle(rel, tb[static_cast<size_t>(j)]);
@@ -113,14 +155,14 @@ Step advance(const Context& c, const Pose& pose_a, const Pose& pose_b, double ho
     }
     Entry c0, c1;
     if (!x.leaf() && (y.leaf() || x.radius >= y.radius)) {
-      c0 = {x.first, e.b, 0.0};
-      c1 = {x.first + 1, e.b, 0.0};
+      c0 = {x.first, e.b, 0.0, 0.0};
+      c1 = {x.first + 1, e.b, 0.0, 0.0};
     } else {
-      c0 = {e.a, y.first, 0.0};
-      c1 = {e.a, y.first + 1, 0.0};
+      c0 = {e.a, y.first, 0.0, 0.0};
+      c1 = {e.a, y.first + 1, 0.0, 0.0};
     }
-    c0.key = key_of(c0.a, c0.b);
-    c1.key = key_of(c1.a, c1.b);
+    c0.key = key_of(c0.a, c0.b, &c0.lb);
+    c1.key = key_of(c1.a, c1.b, &c1.lb);
     if (c0.key > c1.key) std::swap(c0, c1);
     if (c1.key < s.dt) stack.push(c1);
     if (c0.key < s.dt) stack.push(c0);

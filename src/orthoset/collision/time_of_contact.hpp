@@ -10,8 +10,10 @@
 // (T the translations, ω the angles in radians, u the axes, ρ the largest distance of the triangle's
 // vertices from the body's rotation axis: rotation keeps it, so this holds at every time). Node pairs
 // are pruned with the isotropic bound (lb − gap) / (|T_A| + ω_A·ρ_A(node) + |T_B| + ω_B·ρ_B(node)),
-// which never exceeds the Δt of a triangle pair inside. Time advances by the smallest Δt, so the
-// distance never drops below the gap; it stops when a triangle pair is within gap + tolerance.
+// and with the same directional bound along their best separating axis and their centre line; each
+// never exceeds the Δt of a triangle pair inside. A node pair farther apart than its size is not
+// descended (its bound is its advance). Time advances by the smallest bound, so the distance never
+// drops below the gap; it stops when a triangle pair is within gap + tolerance.
 //
 // Guarantee (the tolerance is in distance): when hit, the returned toi is never later than the first
 // time the true distance reaches the gap, and the distance at toi lies in [gap, gap + tolerance]

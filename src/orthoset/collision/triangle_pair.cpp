@@ -171,6 +171,33 @@ bool triangles_intersect(const Triangle& a, const Triangle& b, Vec3* point) {
   return false;
 }
 
+double triangle_plane_bound(const Triangle& a, const Triangle& b, Vec3* normal) {
+  double best = 0.0;
+  auto side = [&](const Triangle& x, const Triangle& y, double sign) {
+    const Vec3 n = (x[1] - x[0]).cross(x[2] - x[0]);
+    const double len = n.norm();
+    if (!(len > 0.0)) return;
+    const double d0 = n.dot(y[0] - x[0]), d1 = n.dot(y[1] - x[0]), d2 = n.dot(y[2] - x[0]);
+    double m;
+    if (d0 > 0.0 && d1 > 0.0 && d2 > 0.0) {
+      m = std::min({d0, d1, d2}) / len;
+      if (m > best) {
+        best = m;
+        *normal = sign * n / len;
+      }
+    } else if (d0 < 0.0 && d1 < 0.0 && d2 < 0.0) {
+      m = -std::max({d0, d1, d2}) / len;
+      if (m > best) {
+        best = m;
+        *normal = -sign * n / len;
+      }
+    }
+  };
+  side(a, b, 1.0);
+  side(b, a, -1.0);
+  return best;
+}
+
 double triangle_distance(const Triangle& a, const Triangle& b, Vec3* pa, Vec3* pb) {
   Vec3 x;
   if (triangles_intersect(a, b, &x)) {

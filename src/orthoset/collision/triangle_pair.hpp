@@ -24,6 +24,12 @@ double segment_segment_sq(const Vec3& p1, const Vec3& q1, const Vec3& p2, const 
 /// floating-point rounding may go either way. *point receives a common point when it returns true.
 bool triangles_intersect(const Triangle& a, const Triangle& b, Vec3* point = nullptr);
 
+/// Cheap lower bound on the distance between two triangles: when b lies strictly on one side of a's
+/// plane, every point of b is at least the smallest distance of its vertices from that plane away from
+/// a (and symmetrically); the larger of the two, 0 when neither applies. *normal receives the unit
+/// plane normal that gave it, oriented from a towards b (untouched when the bound is 0).
+double triangle_plane_bound(const Triangle& a, const Triangle& b, Vec3* normal);
+
 /// Euclidean distance (mm) between two closed triangles, 0 when they intersect; *pa, *pb the closest
 /// points (equal when they intersect).
 double triangle_distance(const Triangle& a, const Triangle& b, Vec3* pa, Vec3* pb);
