@@ -1,13 +1,24 @@
-// orthoset collide: time of first contact between two meshes, B moving by a rigid motion.
+// orthoset collide: time of first contact between two meshes, B moving by a rigid motion, or between
+// every pair of teeth of a case moving from one set of tooth poses to another.
 //   orthoset collide A.stl B.stl --motion M.json [--gap MM] [--tolerance MM] [--json]
+//   orthoset collide CASE --poses A --to B [--gap MM] [--tolerance MM] [--json]
+// A and B: a tooth-poses JSON file ({"teeth": {"11": {"translation", "axis", "angle_deg", "pivot"}}}),
+// the name of a document of the case holding one (e.g. tooth_poses), or `scan` (teeth as scanned).
 #include <fmt/core.h>
 
+#include <filesystem>
 #include <fstream>
+#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
+#include <vector>
 
 #include "commands.hpp"
+#include "orthoset/collision/broad_phase.hpp"
 #include "orthoset/collision/distance.hpp"
 #include "orthoset/collision/time_of_contact.hpp"
+#include "orthoset/io/labels.hpp"
 #include "orthoset/io/mesh_io.hpp"
 #include "orthoset/mesh/error.hpp"
 
@@ -25,16 +36,18 @@ Vec3 read_vec3(const nlohmann::json& j, const char* key, const Vec3& fallback, c
   return out;
 }
 
-RigidMotion read_motion(const std::string& path) {
+nlohmann::json read_json(const std::filesystem::path& path, const char* what) {
   std::ifstream in(path);
-  if (!in) throw IoError(path, "cannot open the motion file.");
-  nlohmann::json j;
+  if (!in) throw IoError(path, std::string("cannot open the ") + what + ".");
   try {
-    j = nlohmann::json::parse(in);
+    return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {
-    throw FormatError(path, std::string("the motion file is not valid JSON: ") + e.what());
+    throw FormatError(path, std::string("the ") + what + " is not valid JSON: " + e.what());
   }
-  if (!j.is_object()) throw FormatError(path, "the motion file must hold a JSON object.");
+}
+
+RigidMotion motion_from_json(const nlohmann::json& j, const std::string& path) {
+  if (!j.is_object()) throw FormatError(path, "a motion must be a JSON object.");
   RigidMotion m;
   m.translation = read_vec3(j, "translation", m.translation, path);
   m.axis = read_vec3(j, "axis", m.axis, path);
@@ -49,8 +62,182 @@ RigidMotion read_motion(const std::string& path) {
   return m;
 }
 
+RigidMotion read_motion(const std::string& path) {
+  return motion_from_json(read_json(path, "motion file"), path);
+}
+
+// ---- case form --------------------------------------------------------------------------------------
+// The case folder is read through its manifest (case.json, see caseio/case.hpp of the foundation
+// branch): arches.<jaw>.scan / .labels and documents.<name>, each {"path": FILE, ...}.
+
+struct CaseTooth {
+  int fdi = 0;
+  Mesh crown;
+  Vec3 centre = Vec3::Zero();
+};
+
+std::filesystem::path manifest_file(const std::filesystem::path& folder, const nlohmann::json& entry,
+                                    const std::string& what) {
+  if (!entry.is_object() || !entry.contains("path") || !entry.at("path").is_string())
+    throw CaseError(folder / "case.json", what + " has no \"path\".");
+  const std::filesystem::path name = entry.at("path").get<std::string>();
+  if (name.has_parent_path() || name.is_absolute())
+    throw CaseError(folder / "case.json", what + " is not a plain file name.");
+  return folder / name;
+}
+
+std::vector<CaseTooth> case_teeth(const std::filesystem::path& folder, const nlohmann::json& manifest) {
+  std::vector<CaseTooth> teeth;
+  if (!manifest.contains("arches") || !manifest.at("arches").is_object())
+    throw CaseError(folder / "case.json", "the manifest has no \"arches\".");
+  for (const char* jaw : {"upper", "lower"}) {
+    if (!manifest.at("arches").contains(jaw)) continue;
+    const auto& arch = manifest.at("arches").at(jaw);
+    if (!arch.contains("labels")) continue;  // not segmented: no teeth
+    const Mesh scan = read_mesh(manifest_file(folder, arch.at("scan"), std::string(jaw) + " scan"));
+    const auto labels_path = manifest_file(folder, arch.at("labels"), std::string(jaw) + " labels");
+    const ToothLabels labels = read_labels(labels_path);
+    check_labels_match(labels, scan, labels_path.string(), jaw);
+    std::map<int, CaseTooth> by_fdi;
+    std::map<int, std::vector<int>> remap;
+    for (const Face& f : scan.faces) {
+      const int l = labels.labels[static_cast<size_t>(f[0])];
+      if (l == 0 || labels.labels[static_cast<size_t>(f[1])] != l ||
+          labels.labels[static_cast<size_t>(f[2])] != l)
+        continue;
+      CaseTooth& t = by_fdi[l];
+      t.fdi = l;
+      auto& r = remap[l];
+      if (r.empty()) r.assign(scan.positions.size(), -1);
+      Face g;
+      for (size_t k = 0; k < 3; ++k) {
+        int& idx = r[static_cast<size_t>(f[k])];
+        if (idx < 0) {
+          idx = t.crown.num_vertices();
+          t.crown.positions.push_back(scan.positions[static_cast<size_t>(f[k])]);
+        }
+        g[k] = idx;
+      }
+      t.crown.faces.push_back(g);
+    }
+    for (auto& [fdi, t] : by_fdi) {
+      BoundingBox box;
+      for (const Vec3& p : t.crown.positions) box.extend(p);
+      t.centre = box.center();
+      teeth.push_back(std::move(t));
+    }
+  }
+  if (teeth.empty()) throw CaseError(folder / "case.json", "the case has no labelled teeth to check.");
+  return teeth;
+}
+
+// Tooth poses by FDI: a point x of the tooth goes to pivot + R(angle)(x − pivot) + translation; the
+// pivot defaults to the tooth's centre.
+std::map<int, Pose> read_case_poses(const std::filesystem::path& folder, const nlohmann::json& manifest,
+                                    const std::string& which, const std::vector<CaseTooth>& teeth) {
+  std::map<int, Pose> poses;
+  if (which == "scan") return poses;
+  std::filesystem::path path = which;
+  if (!std::filesystem::is_regular_file(path)) {
+    if (!manifest.contains("documents") || !manifest.at("documents").contains(which))
+      throw InvalidInput("Tooth poses '" + which + "' are neither a file nor a document of the case " +
+                         folder.string() + " (nor 'scan').");
+    path = manifest_file(folder, manifest.at("documents").at(which), "document " + which);
+  }
+  const nlohmann::json j = read_json(path, "tooth poses file");
+  if (!j.is_object() || !j.contains("teeth") || !j.at("teeth").is_object())
+    throw FormatError(path, "tooth poses need a \"teeth\" object keyed by FDI number.");
+  std::map<int, Vec3> centre;
+  for (const CaseTooth& t : teeth) centre[t.fdi] = t.centre;
+  for (const auto& [key, value] : j.at("teeth").items()) {
+    int fdi = 0;
+    try {
+      fdi = std::stoi(key);
+    } catch (const std::exception&) {
+      throw FormatError(path, "tooth key '" + key + "' is not an FDI number.");
+    }
+    if (!is_valid_fdi(fdi) || fdi == 0)
+      throw FormatError(path, "tooth key '" + key + "' is not a valid FDI number.");
+    const auto it = centre.find(fdi);
+    const Vec3 c = it == centre.end() ? Vec3::Zero() : it->second;
+    RigidMotion m = motion_from_json(value, path.string());
+    if (!value.contains("pivot")) m.pivot = c;
+    poses[fdi] = pose_at(m, Pose{}, 1.0);
+  }
+  return poses;
+}
+
+// The motion taking a body from pose `from` to pose `to` (both body -> world), rotating about `pivot`
+// (world, at pose `from`).
+RigidMotion motion_between(const Pose& from, const Pose& to, const Vec3& pivot) {
+  const Pose delta = to * from.inverse();
+  const Eigen::AngleAxisd aa(delta.rotation);
+  RigidMotion m;
+  m.axis = aa.axis();
+  m.angle_deg = aa.angle() * 180.0 / std::numbers::pi;
+  m.pivot = pivot;
+  m.translation = delta.rotation * pivot + delta.translation - pivot;
+  return m;
+}
+
 nlohmann::json to_json(const Vec3& v) {
   return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
+
+nlohmann::json contact_json(const ContactResult& r) {
+  return {{"point_a", to_json(r.point_a)},
+          {"point_b", to_json(r.point_b)},
+          {"normal", to_json(r.normal)},
+          {"face_a", r.face_a},
+          {"face_b", r.face_b}};
+}
+
+void run_case(const std::filesystem::path& folder, const std::string& from, const std::string& to, double gap,
+              double tolerance, bool json) {
+  const nlohmann::json manifest = read_json(folder / "case.json", "case manifest");
+  const std::vector<CaseTooth> teeth = case_teeth(folder, manifest);
+  const std::map<int, Pose> pa = read_case_poses(folder, manifest, from, teeth);
+  const std::map<int, Pose> pb = read_case_poses(folder, manifest, to, teeth);
+  std::vector<std::unique_ptr<Bvh>> bvhs;
+  std::vector<MovingBody> bodies;
+  for (const CaseTooth& t : teeth) {
+    bvhs.push_back(std::make_unique<Bvh>(t.crown));
+    const auto ia = pa.find(t.fdi), ib = pb.find(t.fdi);
+    const Pose start = ia == pa.end() ? Pose{} : ia->second;
+    const Pose end = ib == pb.end() ? Pose{} : ib->second;
+    bodies.push_back({bvhs.back().get(), start, motion_between(start, end, start.apply(t.centre))});
+  }
+  ArchContacts out;
+  arch_contacts(bodies, {.gap = gap, .tolerance = tolerance}, out);
+  nlohmann::json pairs = nlohmann::json::array();
+  for (size_t k = 0; k < out.pairs.size(); ++k) {
+    const ContactResult& r = out.results[k];
+    const int fa = teeth[static_cast<size_t>(out.pairs[k].a)].fdi,
+              fb = teeth[static_cast<size_t>(out.pairs[k].b)].fdi;
+    nlohmann::json p = {{"a", fa}, {"b", fb}, {"hit", r.hit}, {"toi", r.hit ? r.toi : 1.0}};
+    if (r.hit) {
+      p["distance"] = r.distance;
+      p["at_start"] = r.at_start;
+      p["contact"] = contact_json(r);
+    }
+    pairs.push_back(p);
+    if (!json && r.hit)
+      fmt::print("{}-{}: first contact at t = {:.6f}{}, distance {:.4f} mm, at ({:.3f}, {:.3f}, {:.3f})\n",
+                 fa, fb, r.toi, r.at_start ? " (at the start)" : "", r.distance, r.point_a.x(), r.point_a.y(),
+                 r.point_a.z());
+  }
+  if (json) {
+    fmt::print("{}\n", nlohmann::json{{"teeth", teeth.size()},
+                                      {"pairs_checked", out.pairs.size()},
+                                      {"hits", out.num_hits},
+                                      {"pairs", pairs},
+                                      {"gap", gap},
+                                      {"tolerance", tolerance}}
+                           .dump(2));
+  } else {
+    fmt::print("{} teeth, {} pairs checked, {} in contact over the step\n", teeth.size(), out.pairs.size(),
+               out.num_hits);
+  }
 }
 
 }  // namespace
@@ -61,26 +248,39 @@ void add_collide_command(CLI::App& app) {
       "Time of first contact between two meshes: A stands still, B moves by a rigid motion "
       "over t in [0, 1]");
   struct Args {
-    std::string a, b, motion;
+    std::vector<std::string> inputs;
+    std::string motion, poses, to;
     double gap = 0.0, tolerance = 1e-3;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("A", args->a, "Still mesh (STL, PLY or OBJ; open or closed)")->required();
-  cmd->add_option("B", args->b, "Moving mesh (STL, PLY or OBJ; open or closed)")->required();
+  cmd->add_option("inputs", args->inputs,
+                  "A B: still and moving mesh (STL, PLY or OBJ; open or closed), or CASE: a case folder")
+      ->required()
+      ->expected(1, 2);
+  cmd->add_option("--poses", args->poses,
+                  "Case form: tooth poses at t = 0 (file, case document name, or 'scan')");
+  cmd->add_option("--to", args->to, "Case form: tooth poses at t = 1 (file, case document name, or 'scan')");
   cmd->add_option(
-         "--motion", args->motion,
-         "JSON {\"translation\": [x,y,z], \"axis\": [ux,uy,uz], \"angle_deg\": a, \"pivot\": [px,py,pz]}: "
-         "a point p of B is at pivot + R(t*a)(p - pivot) + t*translation")
-      ->required();
+      "--motion", args->motion,
+      "JSON {\"translation\": [x,y,z], \"axis\": [ux,uy,uz], \"angle_deg\": a, \"pivot\": [px,py,pz]}: "
+      "a point p of B is at pivot + R(t*a)(p - pivot) + t*translation");
   cmd->add_option("--gap", args->gap, "Safety gap (mm): contact is the distance reaching it")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--tolerance", args->tolerance, "Distance tolerance (mm) of the reported contact")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", args->json, "Print the result as JSON");
   cmd->callback([args] {
+    if (args->inputs.size() == 1) {
+      if (args->poses.empty() || args->to.empty())
+        throw CLI::ValidationError("collide CASE", "the case form needs --poses A and --to B");
+      run_case(args->inputs[0], args->poses, args->to, args->gap, args->tolerance, args->json);
+      return;
+    }
+    if (args->motion.empty())
+      throw CLI::ValidationError("collide A B", "the two-mesh form needs --motion M.json");
     const RigidMotion motion = read_motion(args->motion);
-    const Mesh ma = read_mesh(args->a), mb = read_mesh(args->b);
+    const Mesh ma = read_mesh(args->inputs[0]), mb = read_mesh(args->inputs[1]);
     const Bvh a(ma), b(mb);
     const MovingBody body_a{&a, {}, {}};
     const MovingBody body_b{&b, {}, motion};

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "orthoset/io/labels.hpp"
 #include "orthoset/io/mesh_io.hpp"
 #include "test_support.hpp"
 
@@ -51,6 +52,52 @@ TEST(CollideCli, NoContactAndBadMotionFile) {
   EXPECT_EQ(test::run_command(base + " --motion " + (dir / "bad.json").string(), &out), 3);
   EXPECT_NE(out.find("bad.json"), std::string::npos) << out;
   EXPECT_NE(out.find("translation"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace orthoset
+
+namespace orthoset {
+namespace {
+
+// The case form on a two-tooth arch: tooth 21 (a cube 2 mm from tooth 11) moves 4 mm towards it.
+TEST(CollideCli, CaseFormReportsTheFirstContactPerToothPair) {
+  const auto dir = test::temp_dir("collide_cli_case");
+  Mesh arch = test::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const Mesh second = test::box(Vec3(3, 0.2, 0.1), Vec3(4, 1.2, 1.1));
+  for (const Face& f : second.faces) arch.faces.push_back({f[0] + 8, f[1] + 8, f[2] + 8});
+  arch.positions.insert(arch.positions.end(), second.positions.begin(), second.positions.end());
+  write_mesh(arch, dir / "upper.ply");
+  ToothLabels labels;
+  labels.jaw = Jaw::kUpper;
+  labels.labels.assign(8, 11);
+  labels.labels.resize(16, 21);
+  write_labels(labels, dir / "upper.json");
+  std::ofstream(dir / "poses.json") << R"({"teeth": {"21": {"translation": [-4, 0, 0]}}})";
+  std::ofstream(dir / "case.json")
+      << R"({"format": "orthoset-case", "schema_version": 1, "name": "t", "arches": {"upper": {"scan": {"path": "upper.ply"},
+            "labels": {"path": "upper.json"}}}, "documents": {"tooth_poses": {"path": "poses.json"}}})";
+  for (const std::string& to : {(dir / "poses.json").string(), std::string("tooth_poses")}) {
+    std::string out;
+    const std::string cmd =
+        test::cli_path().string() + " collide " + dir.string() + " --poses scan --to " + to + " --json";
+    ASSERT_EQ(test::run_command(cmd + " 2>/dev/null", &out), 0) << out;
+    const auto j = nlohmann::json::parse(out);
+    EXPECT_EQ(j.at("teeth").get<int>(), 2);
+    ASSERT_EQ(j.at("pairs").size(), 1u);
+    const auto& p = j.at("pairs")[0];
+    EXPECT_EQ(p.at("a").get<int>(), 11);
+    EXPECT_EQ(p.at("b").get<int>(), 21);
+    EXPECT_TRUE(p.at("hit").get<bool>());
+    EXPECT_LE(p.at("toi").get<double>(), 0.5);
+    EXPECT_GE(p.at("toi").get<double>(), 0.5 - 1e-3 / 4.0);
+  }
+  std::string out;
+  EXPECT_EQ(test::run_command(
+                test::cli_path().string() + " collide " + dir.string() + " --poses scan --to nothing", &out),
+            3);
+  EXPECT_NE(out.find("nothing"), std::string::npos) << out;
+  EXPECT_EQ(test::run_command(test::cli_path().string() + " collide " + dir.string(), &out), 2) << out;
 }
 
 }  // namespace
