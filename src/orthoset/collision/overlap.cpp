@@ -19,7 +19,7 @@ OverlapResult overlap(const Bvh& a, const Pose& pose_a, const Bvh& b, const Pose
     const auto [ia, ib] = stack.pop();
     const BvhNode& x = na[static_cast<size_t>(ia)];
     const BvhNode& y = nb[static_cast<size_t>(ib)];
-    if (detail::node_lower_bound(x, y, rel, 0.0) > 0.0) continue;
+    if (detail::box_separation(x, y, rel, 0.0) > 0.0) continue;
     if (x.leaf() && y.leaf()) {
       for (int j = y.first; j < y.first + y.count; ++j) {
         const Triangle tj = detail::map_triangle(rel, tb[static_cast<size_t>(j)]);
