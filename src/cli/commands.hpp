@@ -31,5 +31,6 @@ void add_repair_command(CLI::App& app);
 void add_curvature_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
+void add_collide_command(CLI::App& app);
 
 }  // namespace orthoset::cli
