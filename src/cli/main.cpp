@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   cli::add_curvature_command(app);
   cli::add_render_command(app);
   cli::add_synth_command(app);
+  cli::add_collide_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
