@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
+#include <fstream>
 
 #include "orthoset/io/file_bytes.hpp"
 #include "orthoset/io/obj.hpp"
@@ -14,13 +16,14 @@
 namespace orthoset {
 namespace {
 
-MeshFormat detect(std::string_view data) {
+// `data` is the file or at least its first 4 KB; `size` the file's size.
+MeshFormat detect(std::string_view data, std::uint64_t size) {
   if (looks_like_ply(data)) return MeshFormat::kPly;
-  const MeshFormat stl = detect_stl(data);
+  const MeshFormat stl = detect_stl(data, size);
   if (stl != MeshFormat::kUnknown) return stl;
   if (looks_like_obj(data)) return MeshFormat::kObj;
-  // Neither text format: a binary STL whose count may be wrong (the reader says what is wrong).
-  if (data.size() >= 84) return MeshFormat::kStlBinary;
+  // Not text: a binary STL whose size check failed (its reader says what is wrong).
+  if (looks_binary(data)) return MeshFormat::kStlBinary;
   return MeshFormat::kUnknown;
 }
 
@@ -36,11 +39,20 @@ MeshFormat from_extension(const std::filesystem::path& path) {
 }  // namespace
 
 MeshFormat detect_format(const std::filesystem::path& path) {
-  return detect(read_file_bytes(path));
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw IoError(path, "is a folder, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, "cannot open for reading");
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw IoError(path, "cannot determine the file size");
+  return detect(head, size);
 }
 
 Mesh read_mesh_from_memory(const std::string& data, const std::string& name, const ReadOptions& options) {
-  switch (detect(data)) {
+  switch (detect(data, data.size())) {
     case MeshFormat::kPly:
       return read_ply(data, name);
     case MeshFormat::kStlBinary:
