@@ -1,0 +1,120 @@
+// orthoset segment: crown segmentation of a scanned arch (automatic, or from seeds and paint strokes).
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "commands.hpp"
+#include "orthoset/io/labels.hpp"
+#include "orthoset/io/mesh_io.hpp"
+#include "orthoset/mesh/error.hpp"
+#include "orthoset/segmentation/automatic_segmentation.hpp"
+#include "orthoset/segmentation/segmentation_io.hpp"
+
+namespace orthoset::cli {
+namespace fs = std::filesystem;
+namespace {
+
+struct SegmentArgs {
+  std::string scan, out, seeds, paint, labels, jaw = "auto";
+  bool json = false;
+};
+
+Jaw parse_jaw(const std::string& s) {
+  if (s == "upper") return Jaw::kUpper;
+  if (s == "lower") return Jaw::kLower;
+  if (s == "auto") return Jaw::kUnknown;
+  throw InvalidInput("--jaw must be upper, lower or auto, not \"" + s + "\"");
+}
+
+const char* jaw_name(Jaw j) {
+  return j == Jaw::kUpper ? "upper" : (j == Jaw::kLower ? "lower" : "unknown");
+}
+
+void run_segment(const SegmentArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Mesh mesh = read_mesh(a.scan);
+  const Jaw jaw_flag = parse_jaw(a.jaw);
+  SegmentationOptions options;
+  const bool tty = isatty(fileno(stderr)) && !a.json;
+  if (tty)
+    options.progress = [](double f, std::string_view stage) {
+      fmt::print(stderr, "\r[{:<30}] {:3.0f}% {:<16}", std::string(static_cast<size_t>(f * 30), '#'), f * 100,
+                 stage);
+    };
+  std::vector<ToothSeed> seeds;
+  if (!a.seeds.empty()) seeds = read_seeds(a.seeds, mesh);
+  std::vector<PaintStroke> strokes;
+  if (!a.paint.empty()) strokes = read_strokes(a.paint);
+  ToothSegmenter seg(std::move(mesh), options);
+  for (const auto& s : strokes) seg.paint(s);
+  SegmentationRecord rec;
+  Jaw jaw = jaw_flag;
+  if (seeds.empty()) {
+    AutomaticOptions ao;
+    ao.jaw = jaw_flag;
+    jaw = segment_automatically(seg, ao).jaw;
+    rec.mode = "automatic";
+  } else {
+    seg.set_seeds(seeds);
+    rec.mode = "seeded";
+    bool all_numbered = true;
+    for (const auto& s : seeds) all_numbered = all_numbered && s.fdi > 0;
+    if (!all_numbered) {
+      const ArchFrame frame = find_arch_frame(seg.mesh(), seg.topology(), seg.curvature());
+      jaw = renumber_teeth(seg, frame, jaw_flag);
+    }
+  }
+  if (tty) fmt::print(stderr, "\n");
+  ToothLabels labels = seg.tooth_labels(jaw);
+  labels.id_patient = fs::path(a.scan).stem().string();
+  rec.jaw = jaw;
+  rec.seeds = seg.seeds();
+  rec.strokes = seg.strokes();
+  std::set<int> teeth;
+  for (int l : labels.labels)
+    if (l > 0) teeth.insert(l);
+  rec.teeth.assign(teeth.begin(), teeth.end());
+  if (!a.out.empty()) {
+    fs::create_directories(a.out);
+    write_segmentation_record(rec, seg.mesh(), fs::path(a.out) / "segmentation.json");
+    write_labels(labels, fs::path(a.out) / "labels.json");
+  }
+  if (!a.labels.empty()) write_labels(labels, a.labels);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (a.json) {
+    nlohmann::json j = {{"scan", a.scan},     {"mode", rec.mode},          {"jaw", jaw_name(jaw)},
+                        {"teeth", rec.teeth}, {"seeds", rec.seeds.size()}, {"strokes", rec.strokes.size()},
+                        {"seconds", secs}};
+    fmt::print("{}\n", j.dump());
+  } else {
+    std::string list;
+    for (int t : rec.teeth) list += fmt::format("{} ", t);
+    fmt::print("{}: {} mode, {} jaw, {} teeth: {}({:.2f} s)\n", a.scan, rec.mode, jaw_name(jaw),
+               rec.teeth.size(), list, secs);
+  }
+}
+
+}  // namespace
+
+void add_segment_command(CLI::App& app) {
+  auto a = std::make_shared<SegmentArgs>();
+  auto* cmd = app.add_subcommand("segment", "Segment the crowns of a scanned arch and number them (FDI)");
+  cmd->add_option("scan", a->scan, "scan mesh (STL, PLY, OBJ)")->required();
+  cmd->add_option("-o,--output", a->out,
+                  "case folder: writes segmentation.json (seeds, strokes) and labels.json");
+  cmd->add_option("--seeds", a->seeds,
+                  "seeds JSON {\"seeds\": [{\"vertex\"|\"point\", \"fdi\"}]} (seeded mode)");
+  cmd->add_option("--paint", a->paint,
+                  "paint strokes JSON {\"strokes\": [{\"center\", \"radius\", \"mode\"}]}");
+  cmd->add_option("--labels", a->labels, "also write per-vertex Teeth3DS label JSON (input vertex order)");
+  cmd->add_option("--jaw", a->jaw, "upper, lower or auto (detected from the scan)")->capture_default_str();
+  cmd->add_flag("--json", a->json, "print a JSON summary");
+  cmd->callback([a] { run_segment(*a); });
+}
+
+}  // namespace orthoset::cli

@@ -1,0 +1,27 @@
+// Clean-up of a grown labelling so that each tooth outline is one clean closed loop.
+//
+// 1. Islands: every connected piece of a label that holds none of that label's seeds is handed to the
+//    label that surrounds it most (repeated until stable), so each tooth is one connected patch and the
+//    gingiva has no specks inside a crown.
+// 2. Smoothing: a vertex whose neighbours are in strict majority of another label takes that label
+//    (`iterations` sweeps; seeds never change). This straightens the one-vertex zigzags the watershed
+//    leaves along a groove without moving the outline off the groove.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "orthoset/mesh/topology.hpp"
+#include "orthoset/segmentation/region_growing.hpp"
+
+namespace orthoset {
+
+struct SmoothingOptions {
+  int iterations = 2;  ///< majority sweeps
+};
+
+/// Cleans `labels` in place (one label per vertex, -1 = unreached, which is treated as gingiva 0).
+void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::vector<int>& labels,
+                  const SmoothingOptions& options = {});
+
+}  // namespace orthoset

@@ -1,0 +1,42 @@
+// FDI numbers for the teeth found along an arch, from their place in the arch and their size.
+//
+// Each side of the midline (the arch apex) is numbered on its own: the teeth, ordered by distance from the
+// midline, get strictly increasing positions 1..8 minimising
+//   sum |d_i - k c_p| + width_weight * |w_i - k W_p|
+// where d_i is the tooth's centre (arch length from the midline, mm), w_i its width along the arch, c_p and
+// W_p the typical centre and width of position p (mean mesio-distal crown widths of the jaw), and k a
+// per-side scale in [0.85, 1.15] (arch size varies between patients). A missing tooth therefore leaves its
+// number free instead of shifting its neighbours. The side that is the patient's right follows from the
+// jaw: patient right = anterior x superior, superior = -occlusal for the upper jaw, +occlusal for the lower.
+// Jaw kUnknown is decided from the two teeth next to the midline: central incisors are 7.1-10.7 mm apart
+// (centre to centre) in upper jaws and 4.3-6.6 mm in lower jaws (shared/data/README.md), split at 6.9 mm.
+#pragma once
+
+#include <vector>
+
+#include "orthoset/io/labels.hpp"
+
+namespace orthoset {
+
+struct ToothPlace {
+  double arch_position = 0;      ///< mm, signed arc length of the centre from the midline (+ = +lateral side)
+  double width = 0;              ///< mm, extent along the arch
+  Vec3 centroid = Vec3::Zero();  ///< mm
+};
+
+struct NumberingOptions {
+  double width_weight = 0.5;
+};
+
+struct Numbering {
+  std::vector<int> fdi;     ///< one per input tooth
+  Jaw jaw = Jaw::kUnknown;  ///< the jaw used (given or detected)
+};
+
+/// `teeth` in any order. Throws nothing; an empty input gives an empty result.
+Numbering number_teeth(const std::vector<ToothPlace>& teeth, Jaw jaw, const NumberingOptions& options = {});
+
+/// Detects the jaw from the spacing of the two teeth nearest the midline (kUnknown with < 2 teeth).
+Jaw detect_jaw(const std::vector<ToothPlace>& teeth);
+
+}  // namespace orthoset

@@ -1,0 +1,95 @@
+#include "orthoset/segmentation/region_growing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "orthoset/mesh/error.hpp"
+
+namespace orthoset {
+namespace {
+
+struct Item {
+  double level, dist;
+  int vertex, label, origin;
+  bool operator>(const Item& o) const { return level != o.level ? level > o.level : dist > o.dist; }
+};
+
+void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+           std::span<const Seed> seeds, const std::vector<char>& is_free, GrowthState& st,
+           const GrowingOptions& options) {
+  const int n = topo.num_vertices();
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  std::vector<char> done(static_cast<size_t>(n), 0);
+  auto level_of = [&](int v) { return std::floor(barrier[static_cast<size_t>(v)] / options.level_step); };
+  for (const Seed& s : seeds) {
+    if (s.vertex < 0 || s.vertex >= n) throw InvalidInput("region growing: a seed vertex is out of range");
+    if (!is_free[static_cast<size_t>(s.vertex)]) continue;
+    heap.push({0.0, 0.0, s.vertex, s.label, s.vertex});
+  }
+  // Unchanged vertices next to the free area re-emit their front.
+  for (int v = 0; v < n; ++v) {
+    const auto vi = static_cast<size_t>(v);
+    if (is_free[vi] || st.labels[vi] < 0) continue;
+    for (int w : topo.vertex_neighbors(v))
+      if (is_free[static_cast<size_t>(w)]) {
+        done[vi] = 1;
+        heap.push({st.level[vi], st.dist[vi], v, st.labels[vi], st.origin[vi]});
+        break;
+      }
+  }
+  while (!heap.empty()) {
+    const Item it = heap.top();
+    heap.pop();
+    const auto v = static_cast<size_t>(it.vertex);
+    if (is_free[v]) {
+      if (done[v]) continue;
+      done[v] = 1;
+      st.labels[v] = it.label;
+      st.level[v] = it.level;
+      st.dist[v] = it.dist;
+      st.origin[v] = it.origin;
+    }
+    for (int w : topo.vertex_neighbors(it.vertex)) {
+      const auto wi = static_cast<size_t>(w);
+      if (done[wi] || !is_free[wi]) continue;
+      const double d = it.dist + (mesh.positions[wi] - mesh.positions[v]).norm() *
+                                     (1.0 + options.concavity_weight * 0.5 * (barrier[v] + barrier[wi]));
+      double lvl = it.level;
+      if (it.label == 0 || d > options.tooth_free_radius) lvl = std::max(lvl, level_of(w));
+      if (it.label != 0) {
+        const double reach =
+            options.euclidean_size
+                ? (mesh.positions[wi] - mesh.positions[static_cast<size_t>(it.origin)]).norm()
+                : d;
+        if (reach > options.tooth_radius)
+          lvl = std::max(
+              lvl, std::floor((reach - options.tooth_radius) * options.size_slope / options.level_step));
+      }
+      heap.push({lvl, d, w, it.label, it.origin});
+    }
+  }
+}
+
+}  // namespace
+
+GrowthState grow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                         std::span<const Seed> seeds, const GrowingOptions& options) {
+  const auto n = static_cast<size_t>(topo.num_vertices());
+  GrowthState st{std::vector<int>(n, -1), std::vector<double>(n, 0.0), std::vector<double>(n, 0.0),
+                 std::vector<int>(n, -1)};
+  const std::vector<char> is_free(n, 1);
+  flood(mesh, topo, barrier, seeds, is_free, st, options);
+  return st;
+}
+
+void regrow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                    std::span<const Seed> seeds, const std::vector<char>& free_mask, GrowthState& state,
+                    const GrowingOptions& options) {
+  for (size_t v = 0; v < free_mask.size(); ++v)
+    if (free_mask[v]) state.labels[v] = -1;
+  flood(mesh, topo, barrier, seeds, free_mask, state, options);
+}
+
+}  // namespace orthoset

@@ -1,0 +1,61 @@
+// Region growing from seeds: every tooth grows from its seed vertex, the gingiva from its own seeds (the
+// scan's open border), and they meet on the thinned boundary and the grooves.
+//
+// Marker-controlled watershed on the vertex graph: each vertex takes the label of the seed that reaches it
+// along the path whose highest "barrier" value is lowest (barrier = concavity, 1/mm, quantised to
+// `level_step`; thinned-boundary vertices carry `wall`), ties broken by the shorter path (mm). So a tooth
+// floods its crown, stops at its groove, and only where the groove is broken do the fronts meet halfway.
+// Boundary vertices of the thinned feature get the label of whichever region claims them first.
+// Cost O(V log V).
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "orthoset/mesh/mesh.hpp"
+#include "orthoset/mesh/topology.hpp"
+
+namespace orthoset {
+
+struct Seed {
+  int vertex = -1;  ///< seed vertex
+  int label = 0;    ///< region id: 0 = gingiva, teeth > 0
+};
+
+struct GrowingOptions {
+  double level_step = 0.08;  ///< 1/mm: barrier values within one step count as equal (then distance decides)
+  double wall = 1e3;         ///< barrier value of thinned-boundary vertices
+  double concavity_weight = 0.0;  ///< path length counts (1 + w * barrier) per mm (w in mm)
+  /// Teeth only (label > 0): barriers closer than this to the seed along the path are ignored (mm), so a
+  /// seed in a fissure pit still floods its own crown.
+  double tooth_free_radius = 2.5;
+  /// Teeth only: beyond this path length (mm) the level rises by `size_slope` (1/mm per mm), so a tooth
+  /// that leaks through a weak groove cannot flood the palate.
+  double tooth_radius = 8.0;
+  double size_slope = 0.1;
+  bool euclidean_size = true;  ///< measure the tooth_radius straight from the seed (else along the path)
+};
+
+/// The flood's result per vertex: label (-1 = unreached), and the key it was reached with, so that a
+/// later local change can restart the flood from the unchanged surroundings.
+struct GrowthState {
+  std::vector<int> labels;
+  std::vector<double> level;  ///< flood level (units of level_step)
+  std::vector<double> dist;   ///< path length from the seed (mm, concavity-weighted)
+  std::vector<int> origin;    ///< seed vertex each vertex was reached from
+};
+
+/// Labels every vertex reachable from a seed (others get -1). `barrier`: one value >= 0 per vertex.
+/// Throws InvalidInput on a seed vertex out of range.
+GrowthState grow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                         std::span<const Seed> seeds, const GrowingOptions& options = {});
+
+/// Incremental form: the vertices flagged in `free_mask` are cleared and flooded again, from the seeds
+/// inside the mask and from every unchanged vertex next to it (with the key it was reached with); the
+/// rest keeps its state. Equals a full run when nothing outside the mask would change. Cost proportional
+/// to the masked area (plus O(V) for clearing).
+void regrow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                    std::span<const Seed> seeds, const std::vector<char>& free_mask, GrowthState& state,
+                    const GrowingOptions& options = {});
+
+}  // namespace orthoset

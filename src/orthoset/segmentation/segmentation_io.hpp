@@ -1,0 +1,40 @@
+// The interactive inputs of a segmentation as files, and its record in a case.
+//
+// Seeds file:  {"seeds": [{"vertex": 123, "fdi": 11}, {"point": [x, y, z], "fdi": 0}, ...]}
+//              ("point" in mm snaps to the nearest vertex; fdi 0 = number automatically).
+// Paint file:  {"strokes": [{"center": [x, y, z], "radius": 1.5, "mode": "add" | "erase"}, ...]}
+// Record:      {"format": "orthoset-segmentation", "version": 1, "jaw": "upper"|"lower"|"unknown",
+//               "mode": "automatic"|"seeded", "seeds": [...], "strokes": [...], "teeth": [FDI, ...]}
+// Readers throw FormatError naming the file; writers are atomic and throw IoError.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "orthoset/io/labels.hpp"
+#include "orthoset/mesh/mesh.hpp"
+#include "orthoset/segmentation/paint.hpp"
+#include "orthoset/segmentation/tooth_segmenter.hpp"
+
+namespace orthoset {
+
+std::vector<ToothSeed> read_seeds(const std::filesystem::path& path, const Mesh& mesh);
+std::vector<PaintStroke> read_strokes(const std::filesystem::path& path);
+
+struct SegmentationRecord {
+  Jaw jaw = Jaw::kUnknown;
+  std::string mode = "automatic";
+  std::vector<ToothSeed> seeds;
+  std::vector<PaintStroke> strokes;
+  std::vector<int> teeth;  ///< FDI numbers present
+};
+
+void write_segmentation_record(const SegmentationRecord& record, const Mesh& mesh,
+                               const std::filesystem::path& path);
+SegmentationRecord read_segmentation_record(const std::filesystem::path& path);
+
+/// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
+void write_text_atomically(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace orthoset

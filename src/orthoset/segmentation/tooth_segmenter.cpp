@@ -1,0 +1,279 @@
+#include "orthoset/segmentation/tooth_segmenter.hpp"
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "orthoset/mesh/error.hpp"
+#include "orthoset/segmentation/thinning.hpp"
+
+namespace orthoset {
+namespace {
+
+constexpr int kProvisionalBase = 900;
+
+Curvature compute_curvature(const Mesh& mesh, const SegmentationOptions& o) {
+  if (mesh.faces.empty()) throw InvalidInput("segmentation: the mesh has no faces");
+  CurvatureOptions co;
+  co.radius = o.feature.curvature_radius;
+  co.progress = o.progress;
+  return principal_curvature(mesh, co);
+}
+
+}  // namespace
+
+ToothSegmenter::ToothSegmenter(Mesh mesh, SegmentationOptions options)
+    : mesh_(std::move(mesh)),
+      options_(std::move(options)),
+      topo_(mesh_),
+      curvature_(compute_curvature(mesh_, options_)),
+      detected_(concave_feature_region(mesh_, topo_, curvature_, options_.feature)),
+      painter_(mesh_, topo_, detected_) {
+  report(options_.progress, 0.6, "thinning");
+  rethin_and_barrier(nullptr);
+  growth_ = GrowthState{
+      std::vector<int>(mesh_.positions.size(), 0), std::vector<double>(mesh_.positions.size(), 0),
+      std::vector<double>(mesh_.positions.size(), 0), std::vector<int>(mesh_.positions.size(), -1)};
+  labels_.assign(mesh_.positions.size(), 0);
+}
+
+void ToothSegmenter::rethin_and_barrier(const std::vector<int>* changed) {
+  const auto n = mesh_.positions.size();
+  const std::vector<char>& region = painter_.region();
+  if (!changed) {
+    boundary_ = region;
+    thin_region(topo_, curvature_.k_min, boundary_);
+  } else {
+    // Re-thin only the feature components that the change touches.
+    std::vector<char> comp(n, 0);
+    std::vector<int> stack;
+    for (int v : *changed) {
+      boundary_[static_cast<size_t>(v)] = 0;
+      if (region[static_cast<size_t>(v)] && !comp[static_cast<size_t>(v)]) {
+        comp[static_cast<size_t>(v)] = 1;
+        stack.push_back(v);
+      }
+      for (int w : topo_.vertex_neighbors(v))
+        if (region[static_cast<size_t>(w)] && !comp[static_cast<size_t>(w)]) {
+          comp[static_cast<size_t>(w)] = 1;
+          stack.push_back(w);
+        }
+    }
+    std::vector<int> members;
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      members.push_back(v);
+      for (int w : topo_.vertex_neighbors(v))
+        if (region[static_cast<size_t>(w)] && !comp[static_cast<size_t>(w)]) {
+          comp[static_cast<size_t>(w)] = 1;
+          stack.push_back(w);
+        }
+    }
+    thin_region(topo_, curvature_.k_min, comp);
+    for (int v : members) boundary_[static_cast<size_t>(v)] = comp[static_cast<size_t>(v)];
+  }
+  barrier_.resize(n);
+  for (size_t v = 0; v < n; ++v)
+    barrier_[v] = std::max(0.0, -curvature_.k_min[v]) +
+                  (options_.boundary_walls && boundary_[v] ? options_.growing.wall : 0.0);
+}
+
+int ToothSegmenter::region_id(int seed_index) const {
+  const int fdi = seeds_[static_cast<size_t>(seed_index)].fdi;
+  return fdi > 0 ? fdi : kProvisionalBase + seed_index;
+}
+
+std::vector<Seed> ToothSegmenter::growth_seeds() const {
+  std::vector<Seed> out;
+  for (size_t i = 0; i < seeds_.size(); ++i)
+    out.push_back({seeds_[i].vertex, region_id(static_cast<int>(i))});
+  const double c2 = options_.gum_seed_clearance * options_.gum_seed_clearance;
+  auto far_from_teeth = [&](int v, double limit2) {
+    for (const ToothSeed& s : seeds_)
+      if ((mesh_.positions[static_cast<size_t>(v)] - mesh_.positions[static_cast<size_t>(s.vertex)])
+              .squaredNorm() < limit2)
+        return false;
+    return true;
+  };
+  const size_t before = out.size();
+  for (int v = 0; v < mesh_.num_vertices(); ++v)
+    if (topo_.is_boundary_vertex(v) && far_from_teeth(v, c2)) out.push_back({v, 0});
+  if (out.size() == before) {
+    // A closed scan: the gingiva is seeded where it is farthest from every tooth seed.
+    std::vector<std::pair<double, int>> d;
+    for (int v = 0; v < mesh_.num_vertices(); ++v) {
+      double m = std::numeric_limits<double>::infinity();
+      for (const ToothSeed& s : seeds_)
+        m = std::min(
+            m, (mesh_.positions[static_cast<size_t>(v)] - mesh_.positions[static_cast<size_t>(s.vertex)])
+                   .norm());
+      d.emplace_back(m, v);
+    }
+    std::sort(d.rbegin(), d.rend());
+    for (size_t i = 0; i < std::max<size_t>(1, d.size() / 20); ++i) out.push_back({d[i].second, 0});
+  }
+  return out;
+}
+
+void ToothSegmenter::full_segment() {
+  report(options_.progress, 0.8, "region growing");
+  growth_ = grow_regions(mesh_, topo_, barrier_, growth_seeds(), options_.growing);
+  finish();
+}
+
+void ToothSegmenter::local_segment(const std::vector<int>& ids, const std::vector<Vec3>& centres) {
+  const auto n = mesh_.positions.size();
+  std::vector<char> mask(n, 0);
+  const double r2 = options_.local_gum_radius * options_.local_gum_radius;
+  for (size_t v = 0; v < n; ++v) {
+    const int l = growth_.labels[v];
+    if (l < 0 || std::find(ids.begin(), ids.end(), l) != ids.end()) {
+      mask[v] = 1;
+      continue;
+    }
+    if (l == 0)
+      for (const Vec3& c : centres)
+        if ((mesh_.positions[v] - c).squaredNorm() < r2) {
+          mask[v] = 1;
+          break;
+        }
+  }
+  regrow_regions(mesh_, topo_, barrier_, growth_seeds(), mask, growth_, options_.growing);
+  finish();
+}
+
+void ToothSegmenter::finish() {
+  labels_ = growth_.labels;
+  clean_labels(topo_, growth_seeds(), labels_, options_.smoothing);
+  report(options_.progress, 1.0, "done");
+}
+
+void ToothSegmenter::set_seeds(std::vector<ToothSeed> seeds) {
+  for (const auto& s : seeds)
+    if (s.vertex < 0 || s.vertex >= mesh_.num_vertices())
+      throw InvalidInput("segmentation: a seed vertex is out of range");
+  seeds_ = std::move(seeds);
+  full_segment();
+}
+
+void ToothSegmenter::move_seed(int seed_index, int vertex) {
+  if (seed_index < 0 || seed_index >= static_cast<int>(seeds_.size()) || vertex < 0 ||
+      vertex >= mesh_.num_vertices())
+    throw InvalidInput("segmentation: move_seed out of range");
+  const Vec3 old = mesh_.positions[static_cast<size_t>(seeds_[static_cast<size_t>(seed_index)].vertex)];
+  const int id = region_id(seed_index);
+  std::vector<int> ids{id};
+  const int there = growth_.labels[static_cast<size_t>(vertex)];
+  if (there > 0) ids.push_back(there);
+  seeds_[static_cast<size_t>(seed_index)].vertex = vertex;
+  local_segment(ids, {old, mesh_.positions[static_cast<size_t>(vertex)]});
+}
+
+int ToothSegmenter::add_seed(int vertex, int fdi) {
+  if (vertex < 0 || vertex >= mesh_.num_vertices()) throw InvalidInput("segmentation: add_seed out of range");
+  seeds_.push_back({vertex, fdi});
+  std::vector<int> ids{region_id(static_cast<int>(seeds_.size()) - 1)};
+  const int there = growth_.labels[static_cast<size_t>(vertex)];
+  if (there > 0) ids.push_back(there);
+  local_segment(ids, {mesh_.positions[static_cast<size_t>(vertex)]});
+  return static_cast<int>(seeds_.size()) - 1;
+}
+
+void ToothSegmenter::delete_seed(int seed_index) {
+  if (seed_index < 0 || seed_index >= static_cast<int>(seeds_.size()))
+    throw InvalidInput("segmentation: delete_seed out of range");
+  seeds_.erase(seeds_.begin() + seed_index);
+  full_segment();  // provisional ids of later seeds shift
+}
+
+void ToothSegmenter::delete_tooth(int fdi) {
+  std::erase_if(seeds_, [&](const ToothSeed& s) { return s.fdi == fdi; });
+  full_segment();
+}
+
+void ToothSegmenter::merge_teeth(int kept, int absorbed) {
+  std::vector<Vec3> centres;
+  for (auto& s : seeds_)
+    if (s.fdi == absorbed) {
+      s.fdi = kept;
+      centres.push_back(mesh_.positions[static_cast<size_t>(s.vertex)]);
+    }
+  local_segment({kept, absorbed}, centres);
+}
+
+void ToothSegmenter::split_tooth(int fdi, int vertex_a, int vertex_b, int new_fdi) {
+  if (vertex_a < 0 || vertex_b < 0 || vertex_a >= mesh_.num_vertices() || vertex_b >= mesh_.num_vertices())
+    throw InvalidInput("segmentation: split_tooth vertex out of range");
+  std::erase_if(seeds_, [&](const ToothSeed& s) { return s.fdi == fdi; });
+  seeds_.push_back({vertex_a, fdi});
+  seeds_.push_back({vertex_b, new_fdi});
+  full_segment();
+}
+
+void ToothSegmenter::renumber(int old_fdi, int new_fdi) {
+  for (auto& s : seeds_)
+    if (s.fdi == old_fdi) s.fdi = new_fdi;
+  for (int& l : growth_.labels)
+    if (l == old_fdi) l = new_fdi;
+  for (int& l : labels_)
+    if (l == old_fdi) l = new_fdi;
+}
+
+void ToothSegmenter::paint(const PaintStroke& stroke) {
+  const std::vector<int> changed = painter_.paint(stroke);
+  rethin_and_barrier(&changed);
+  std::set<int> ids;
+  const double r2 = (stroke.radius + 3.0) * (stroke.radius + 3.0);
+  for (size_t v = 0; v < mesh_.positions.size(); ++v)
+    if (growth_.labels[v] > 0 && (mesh_.positions[v] - stroke.center).squaredNorm() < r2)
+      ids.insert(growth_.labels[v]);
+  if (!seeds_.empty()) local_segment(std::vector<int>(ids.begin(), ids.end()), {stroke.center});
+}
+
+bool ToothSegmenter::undo_paint() {
+  if (!painter_.can_undo()) return false;
+  const PaintStroke s = painter_.strokes().back();
+  std::vector<int> changed;
+  painter_.undo(&changed);
+  rethin_and_barrier(&changed);
+  std::set<int> ids;
+  const double r2 = (s.radius + 3.0) * (s.radius + 3.0);
+  for (size_t v = 0; v < mesh_.positions.size(); ++v)
+    if (growth_.labels[v] > 0 && (mesh_.positions[v] - s.center).squaredNorm() < r2)
+      ids.insert(growth_.labels[v]);
+  if (!seeds_.empty()) local_segment(std::vector<int>(ids.begin(), ids.end()), {s.center});
+  return true;
+}
+
+bool ToothSegmenter::redo_paint() {
+  if (!painter_.can_redo()) return false;
+  std::vector<int> changed;
+  painter_.redo(&changed);
+  rethin_and_barrier(&changed);
+  const PaintStroke s = painter_.strokes().back();
+  std::set<int> ids;
+  const double r2 = (s.radius + 3.0) * (s.radius + 3.0);
+  for (size_t v = 0; v < mesh_.positions.size(); ++v)
+    if (growth_.labels[v] > 0 && (mesh_.positions[v] - s.center).squaredNorm() < r2)
+      ids.insert(growth_.labels[v]);
+  if (!seeds_.empty()) local_segment(std::vector<int>(ids.begin(), ids.end()), {s.center});
+  return true;
+}
+
+ToothLabels ToothSegmenter::tooth_labels(Jaw jaw) const {
+  ToothLabels out;
+  out.jaw = jaw;
+  out.labels = labels_;
+  std::set<int> teeth;
+  for (int l : labels_)
+    if (l > 0) teeth.insert(l);
+  std::map<int, int> inst;
+  int k = 0;
+  for (int t : teeth) inst[t] = ++k;
+  out.instances.resize(labels_.size());
+  for (size_t v = 0; v < labels_.size(); ++v) out.instances[v] = labels_[v] > 0 ? inst[labels_[v]] : 0;
+  return out;
+}
+
+}  // namespace orthoset

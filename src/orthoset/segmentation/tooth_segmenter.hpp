@@ -1,0 +1,113 @@
+// The crown segmentation of one scanned arch, with every step correctable (the paper's §4.1 pipeline):
+//
+//   curvature (k_min) -> concave feature region -> + paint strokes -> thinning to a one-ring boundary
+//   -> region growing from one seed per tooth (+ gingiva seeds on the scan's border) -> clean-up.
+//
+// A ToothSegmenter holds that state for one mesh. Seeds come from the user (seeded mode) or from
+// auto_seed() (automatic mode, see auto_seeding.hpp). Every correction (paint stroke, undo/redo, seed
+// moved/added/deleted, teeth merged/split/renumbered) re-segments incrementally: only the teeth it touches
+// and the gingiva near them are flooded again.
+//
+// Region ids: a tooth is identified by its FDI number (seeds with the same number form one tooth, which is
+// how a merge works); a seed with fdi 0 (not numbered yet) gets a provisional id 900 + its index.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "orthoset/geometry/curvature.hpp"
+#include "orthoset/io/labels.hpp"
+#include "orthoset/mesh/mesh.hpp"
+#include "orthoset/mesh/progress.hpp"
+#include "orthoset/mesh/topology.hpp"
+#include "orthoset/segmentation/boundary_smoothing.hpp"
+#include "orthoset/segmentation/feature_region.hpp"
+#include "orthoset/segmentation/paint.hpp"
+#include "orthoset/segmentation/region_growing.hpp"
+
+namespace orthoset {
+
+struct SegmentationOptions {
+  FeatureOptions feature = {0.5, 0.5, 1.5};  ///< threshold 1/mm, curvature radius mm, speck area mm²
+  GrowingOptions growing = {0.08, 1e3, 0.0, 2.5, 6.0, 0.1, true};
+  SmoothingOptions smoothing = {};
+  bool boundary_walls = true;       ///< thinned feature boundary blocks the flood (else only concavity does)
+  double gum_seed_clearance = 5.0;  ///< mm: border vertices nearer than this to a tooth seed seed no gingiva
+  double local_gum_radius = 12.0;   ///< mm: incremental updates re-flood the gingiva within this of a change
+  ProgressCallback progress = {};
+};
+
+struct ToothSeed {
+  int vertex = -1;  ///< seed vertex
+  int fdi = 0;      ///< FDI number, 0 = not numbered yet
+  friend bool operator==(const ToothSeed&, const ToothSeed&) = default;
+};
+
+class ToothSegmenter {
+ public:
+  /// Computes topology, curvature, the feature region and its thinning. Throws InvalidInput for an empty
+  /// mesh. Keeps a copy of the mesh.
+  explicit ToothSegmenter(Mesh mesh, SegmentationOptions options = {});
+  ToothSegmenter(const ToothSegmenter&) = delete;
+  ToothSegmenter& operator=(const ToothSegmenter&) = delete;
+
+  // --- seeds (each call re-segments) -----------------------------------------------------------------
+  /// Replaces all seeds and segments from scratch. Throws InvalidInput on a vertex out of range.
+  void set_seeds(std::vector<ToothSeed> seeds);
+  const std::vector<ToothSeed>& seeds() const noexcept { return seeds_; }
+
+  // --- corrections (incremental) ----------------------------------------------------------------------
+  void move_seed(int seed_index, int vertex);
+  /// Adds a seed (a new tooth unless `fdi` is already used, then it joins that tooth). Returns its index.
+  int add_seed(int vertex, int fdi = 0);
+  void delete_seed(int seed_index);
+  /// Deletes every seed of tooth `fdi` (the tooth becomes gingiva or goes to its neighbours).
+  void delete_tooth(int fdi);
+  /// Tooth `absorbed` becomes part of tooth `kept`.
+  void merge_teeth(int kept, int absorbed);
+  /// Splits tooth `fdi` into two grown from vertex_a (keeps `fdi`) and vertex_b (gets `new_fdi`).
+  void split_tooth(int fdi, int vertex_a, int vertex_b, int new_fdi = 0);
+  /// Gives every seed numbered `old_fdi` the number `new_fdi` (labels only: no re-growing).
+  void renumber(int old_fdi, int new_fdi);
+
+  // --- paint (incremental) ----------------------------------------------------------------------------
+  void paint(const PaintStroke& stroke);
+  bool undo_paint();
+  bool redo_paint();
+  const std::vector<PaintStroke>& strokes() const noexcept { return painter_.strokes(); }
+
+  // --- results ----------------------------------------------------------------------------------------
+  /// FDI per vertex (0 = gingiva; a tooth not numbered yet carries its provisional id 900 + seed index).
+  const std::vector<int>& labels() const noexcept { return labels_; }
+  /// Teeth3DS labels: FDI and instances 1..n in ascending FDI order.
+  ToothLabels tooth_labels(Jaw jaw = Jaw::kUnknown) const;
+  const std::vector<char>& feature_region() const noexcept { return painter_.region(); }
+  const std::vector<char>& boundary() const noexcept { return boundary_; }
+  const Mesh& mesh() const noexcept { return mesh_; }
+  const MeshTopology& topology() const noexcept { return topo_; }
+  const Curvature& curvature() const noexcept { return curvature_; }
+  const SegmentationOptions& options() const noexcept { return options_; }
+
+ private:
+  int region_id(int seed_index) const;
+  std::vector<Seed> growth_seeds() const;
+  void rethin_and_barrier(const std::vector<int>* changed);
+  void full_segment();
+  /// Re-floods teeth `ids` and the gingiva within local_gum_radius of `centres`.
+  void local_segment(const std::vector<int>& ids, const std::vector<Vec3>& centres);
+  void finish();
+
+  Mesh mesh_;
+  SegmentationOptions options_;
+  MeshTopology topo_;
+  Curvature curvature_;
+  std::vector<char> detected_;
+  FeaturePainter painter_;
+  std::vector<char> boundary_;
+  std::vector<double> barrier_;
+  std::vector<ToothSeed> seeds_;
+  GrowthState growth_;
+  std::vector<int> labels_;
+};
+
+}  // namespace orthoset
