@@ -13,14 +13,16 @@
 #include "orthoset/io/mesh_io.hpp"
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/segmentation/automatic_segmentation.hpp"
+#include "orthoset/segmentation/seeds_from_labels.hpp"
 #include "orthoset/segmentation/segmentation_io.hpp"
+#include "orthoset/segmentation/welding.hpp"
 
 namespace orthoset::cli {
 namespace fs = std::filesystem;
 namespace {
 
 struct SegmentArgs {
-  std::string scan, out, seeds, paint, labels, jaw = "auto";
+  std::string scan, out, seeds, seed_labels, paint, labels, jaw = "auto";
   bool json = false;
 };
 
@@ -48,9 +50,19 @@ void run_segment(const SegmentArgs& a) {
     };
   std::vector<ToothSeed> seeds;
   if (!a.seeds.empty()) seeds = read_seeds(a.seeds, mesh);
+  if (!a.seed_labels.empty()) {
+    // Evaluation: one seed per labelled tooth at its crown's most central vertex, numbered as labelled.
+    const ToothLabels gt = read_labels(a.seed_labels);
+    check_labels_match(gt, mesh, a.seed_labels, a.scan);
+    for (const auto& s : central_vertices(mesh, MeshTopology(mesh), gt.labels))
+      seeds.push_back({s.vertex, s.label});
+  }
   std::vector<PaintStroke> strokes;
   if (!a.paint.empty()) strokes = read_strokes(a.paint);
-  ToothSegmenter seg(std::move(mesh), options);
+  // Seams (vertices at identical positions) would cut the surface: segment the welded mesh.
+  const WeldedMesh welded = weld_duplicate_vertices(mesh);
+  for (auto& s : seeds) s.vertex = welded.to_welded[static_cast<size_t>(s.vertex)];
+  ToothSegmenter seg(welded.mesh, options);
   for (const auto& s : strokes) seg.paint(s);
   SegmentationRecord rec;
   Jaw jaw = jaw_flag;
@@ -71,6 +83,8 @@ void run_segment(const SegmentArgs& a) {
   }
   if (tty) fmt::print(stderr, "\n");
   ToothLabels labels = seg.tooth_labels(jaw);
+  labels.labels = unweld(labels.labels, welded.to_welded);
+  labels.instances = unweld(labels.instances, welded.to_welded);
   labels.id_patient = fs::path(a.scan).stem().string();
   rec.jaw = jaw;
   rec.seeds = seg.seeds();
@@ -109,6 +123,10 @@ void add_segment_command(CLI::App& app) {
                   "case folder: writes segmentation.json (seeds, strokes) and labels.json");
   cmd->add_option("--seeds", a->seeds,
                   "seeds JSON {\"seeds\": [{\"vertex\"|\"point\", \"fdi\"}]} (seeded mode)");
+  cmd->add_option(
+      "--seeds-from-labels", a->seed_labels,
+      "seeded mode with one seed per tooth of this label JSON, at the crown's most central vertex "
+      "(evaluation: what a user would click)");
   cmd->add_option("--paint", a->paint,
                   "paint strokes JSON {\"strokes\": [{\"center\", \"radius\", \"mode\"}]}");
   cmd->add_option("--labels", a->labels, "also write per-vertex Teeth3DS label JSON (input vertex order)");

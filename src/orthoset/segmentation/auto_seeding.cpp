@@ -49,9 +49,33 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
   std::vector<double> h(static_cast<size_t>(n));
   for (int v = 0; v < n; ++v)
     h[static_cast<size_t>(v)] = fr.local(mesh.positions[static_cast<size_t>(v)]).z();
-  std::vector<double> hs = h;
-  std::nth_element(hs.begin(), hs.begin() + n * 99 / 100, hs.end());
-  const double top_level = hs[static_cast<size_t>(n * 99 / 100)];
+  // Crown level along the arch: the highest surface in each 3 mm of arch length (the occlusal plane of a
+  // tilted scan or a curve of Spee is not flat, so one global level would lose the lower teeth).
+  std::vector<double> arch_s(static_cast<size_t>(n));
+  double smin = std::numeric_limits<double>::infinity(), smax = -smin;
+  for (int v = 0; v < n; ++v) {
+    arch_s[static_cast<size_t>(v)] = fr.arch_position(mesh.positions[static_cast<size_t>(v)]);
+    smin = std::min(smin, arch_s[static_cast<size_t>(v)]);
+    smax = std::max(smax, arch_s[static_cast<size_t>(v)]);
+  }
+  const double bin = 3.0;
+  const int nbins = std::max(1, static_cast<int>((smax - smin) / bin) + 1);
+  std::vector<double> bin_top(static_cast<size_t>(nbins), -std::numeric_limits<double>::infinity());
+  auto bin_of = [&](int v) {
+    return std::clamp(static_cast<int>((arch_s[static_cast<size_t>(v)] - smin) / bin), 0, nbins - 1);
+  };
+  for (int v = 0; v < n; ++v) {
+    auto& t = bin_top[static_cast<size_t>(bin_of(v))];
+    t = std::max(t, h[static_cast<size_t>(v)]);
+  }
+  std::vector<double> level(static_cast<size_t>(nbins));
+  for (int b = 0; b < nbins; ++b) {
+    double m = bin_top[static_cast<size_t>(b)];
+    for (int d = -1; d <= 1; ++d)
+      if (b + d >= 0 && b + d < nbins) m = std::max(m, bin_top[static_cast<size_t>(b + d)]);
+    level[static_cast<size_t>(b)] = m;
+  }
+  auto crown_level = [&](int v) { return level[static_cast<size_t>(bin_of(v))]; };
   // Pieces of the non-feature surface.
   std::vector<int> comp(static_cast<size_t>(n), -1);
   std::vector<ToothCandidate> pieces;
@@ -62,7 +86,7 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
     if (feature[static_cast<size_t>(s)] || comp[static_cast<size_t>(s)] >= 0) continue;
     ToothCandidate t;
     int nb = 0;
-    double hmax = -std::numeric_limits<double>::infinity();
+    double hmax = -std::numeric_limits<double>::infinity();  // height above the local crown level
     const int id = static_cast<int>(pieces.size());
     stack.assign(1, s);
     comp[static_cast<size_t>(s)] = id;
@@ -71,7 +95,7 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
       stack.pop_back();
       t.vertices.push_back(v);
       nb += topo.is_boundary_vertex(v);
-      hmax = std::max(hmax, h[static_cast<size_t>(v)]);
+      hmax = std::max(hmax, h[static_cast<size_t>(v)] - crown_level(v));
       for (int w : topo.vertex_neighbors(v))
         if (!feature[static_cast<size_t>(w)] && comp[static_cast<size_t>(w)] < 0) {
           comp[static_cast<size_t>(w)] = id;
@@ -89,7 +113,7 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
   {
     std::vector<char> high(static_cast<size_t>(n), 0);
     for (int v : pieces[gum].vertices)
-      high[static_cast<size_t>(v)] = h[static_cast<size_t>(v)] > top_level - options.gum_cut_depth;
+      high[static_cast<size_t>(v)] = h[static_cast<size_t>(v)] > crown_level(v) - options.gum_cut_depth;
     std::vector<char> seen(static_cast<size_t>(n), 0);
     std::vector<ToothCandidate> extra;
     for (int s0 : pieces[gum].vertices) {
@@ -112,12 +136,12 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
     for (auto& t : extra) {
       pieces.push_back(std::move(t));
       border_count.push_back(0);
-      top.push_back(top_level);
+      top.push_back(0.0);
     }
   }
   std::vector<ToothCandidate> teeth;
   for (size_t i = 0; i < pieces.size(); ++i) {
-    if (i == gum || border_count[i] > 10 || top[i] < top_level - options.max_depth) continue;
+    if (i == gum || border_count[i] > 10 || top[i] < -options.max_depth) continue;
     describe(mesh, area, fr, pieces[i]);
     if (pieces[i].area < options.min_tooth_area) continue;
     teeth.push_back(std::move(pieces[i]));
