@@ -20,7 +20,17 @@ double arc_length(double c, double x) {  // of y = -c x² from 0 to x
 }  // namespace
 
 double ArchFrame::arch_position(const Vec3& p) const {
-  return arc_length(curvature, local(p).x());
+  // Foot of the perpendicular from (px, py) onto y = -c x²: minimise (x - px)² + (c x² + py)² by Newton.
+  const Vec3 q = local(p);
+  const double c = curvature, px = q.x(), py = q.y();
+  double x = px;
+  for (int it = 0; it < 8; ++it) {
+    const double g = (x - px) + 2 * c * x * (c * x * x + py);
+    const double hss = 1 + 2 * c * (3 * c * x * x + py);
+    if (hss <= 1e-9) break;
+    x -= g / hss;
+  }
+  return arc_length(curvature, x);
 }
 
 ArchFrame find_arch_frame(const Mesh& mesh, const MeshTopology& topo, const Curvature& curvature) {

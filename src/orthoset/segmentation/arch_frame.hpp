@@ -29,7 +29,8 @@ struct ArchFrame {
   Vec3 local(const Vec3& p) const {
     return {(p - origin).dot(lateral), (p - origin).dot(anterior), (p - origin).dot(occlusal)};
   }
-  /// Signed arc length (mm) along the parabola of the point's projection, negative on the -lateral side.
+  /// Signed arc length (mm) along the parabola to the foot of the perpendicular from the point's projection
+  /// onto the occlusal plane; negative on the -lateral side.
   double arch_position(const Vec3& p) const;
 };
 

@@ -206,6 +206,16 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
     for (int v : split[i].vertices) lab[static_cast<size_t>(v)] = static_cast<int>(i) + 1;
   for (const auto& s : central_vertices(mesh, topo, lab))
     split[static_cast<size_t>(s.label - 1)].seed = s.vertex;
+  // Gingiva pieces (palate, vestibule) lie off the arch and are flatter than crowns.
+  std::erase_if(split, [&](const ToothCandidate& t) {
+    if (t.area < options.min_tooth_area) return true;
+    double kmax = 0;
+    for (int v : t.vertices) kmax += curvature.k_max[static_cast<size_t>(v)];
+    kmax /= static_cast<double>(t.vertices.size());
+    const Vec3 l = fr.local(t.centroid);
+    const double off = std::abs(l.y() + fr.curvature * l.x() * l.x());
+    return off > options.max_arch_offset || (off > options.flat_arch_offset && kmax < options.min_crown_kmax);
+  });
   out.teeth = std::move(split);
   return out;
 }

@@ -26,6 +26,9 @@ struct AutoSeedOptions {
   double max_tooth_width = 12.5;     ///< mm arch length: wider pieces are split; molar merge cap
   double premolar_max_width = 8.5;   ///< mm: merge cap 20-34 mm from the midline
   double anterior_max_width = 9.0;   ///< mm: merge cap within 20 mm of the midline
+  double max_arch_offset = 25.0;     ///< mm: pieces farther from the arch curve are gingiva
+  double flat_arch_offset = 14.0;    ///< mm: pieces farther than this need crown-like convexity...
+  double min_crown_kmax = 0.33;      ///< 1/mm: ...a mean k_max of at least this
   double gum_cut_depth = 4.0;  ///< mm: parts of the gingiva piece this close to the crown level are crowns
 };
 
