@@ -153,7 +153,9 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
   std::vector<ToothCandidate> split;
   for (auto& t : teeth) {
     const double width = t.arch_max - t.arch_min;
-    const int k = width > options.max_tooth_width ? static_cast<int>(std::round(width / 9.0)) : 1;
+    const bool front = std::abs(t.arch_position) < options.anterior_extent;
+    const double limit = front ? options.anterior_split_width : options.max_tooth_width;
+    const int k = width > limit ? std::max(2, static_cast<int>(std::round(width / (front ? 7.0 : 9.0)))) : 1;
     if (k <= 1) {
       split.push_back(std::move(t));
       continue;

@@ -20,15 +20,17 @@
 namespace orthoset {
 
 struct AutoSeedOptions {
-  double candidate_threshold = 0.3;  ///< 1/mm: feature cut for crown candidates
-  double min_tooth_area = 8.0;       ///< mm²: smaller pieces are cusps or specks
-  double max_depth = 10.0;           ///< mm: a crown's top lies at most this far below the highest crowns
-  double max_tooth_width = 12.5;     ///< mm arch length: wider pieces are split; molar merge cap
-  double premolar_max_width = 8.5;   ///< mm: merge cap 20-34 mm from the midline
-  double anterior_max_width = 9.0;   ///< mm: merge cap within 20 mm of the midline
-  double max_arch_offset = 25.0;     ///< mm: pieces farther from the arch curve are gingiva
-  double flat_arch_offset = 14.0;    ///< mm: pieces farther than this need crown-like convexity...
-  double min_crown_kmax = 0.33;      ///< 1/mm: ...a mean k_max of at least this
+  double candidate_threshold = 0.3;    ///< 1/mm: feature cut for crown candidates
+  double min_tooth_area = 8.0;         ///< mm²: smaller pieces are cusps or specks
+  double max_depth = 10.0;             ///< mm: a crown's top lies at most this far below the highest crowns
+  double max_tooth_width = 12.5;       ///< mm arch length: wider pieces are split; molar merge cap
+  double premolar_max_width = 8.5;     ///< mm: merge cap 20-34 mm from the midline
+  double anterior_max_width = 7;       ///< mm: merge cap within 20 mm of the midline
+  double max_arch_offset = 25.0;       ///< mm: pieces farther from the arch curve are gingiva
+  double flat_arch_offset = 14.0;      ///< mm: pieces farther than this need crown-like convexity...
+  double min_crown_kmax = 0.33;        ///< 1/mm: ...a mean k_max of at least this
+  double anterior_extent = 20.0;       ///< mm from the midline: the incisors and canines
+  double anterior_split_width = 10.0;  ///< mm: wider anterior pieces hold two teeth or more
   double gum_cut_depth = 4.0;  ///< mm: parts of the gingiva piece this close to the crown level are crowns
 };
 
