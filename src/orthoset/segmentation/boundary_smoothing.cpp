@@ -80,8 +80,12 @@ void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::ve
   for (int it = 0; it < options.iterations; ++it) {
     bool changed = false;
     for (int v = 0; v < n; ++v) {
+      next[static_cast<size_t>(v)] = labels[static_cast<size_t>(v)];
       if (is_seed[static_cast<size_t>(v)]) continue;
       const auto nb = topo.vertex_neighbors(v);
+      bool mixed = false;
+      for (int w : nb) mixed = mixed || labels[static_cast<size_t>(w)] != labels[static_cast<size_t>(v)];
+      if (!mixed) continue;
       int best = labels[static_cast<size_t>(v)], top = 0;
       for (int w : nb) {
         const int l = labels[static_cast<size_t>(w)];

@@ -51,7 +51,8 @@ bool is_simple_vertex(const MeshTopology& topo, const std::vector<char>& region,
   return in_runs == 1 && out_runs == 1;
 }
 
-int thin_region(const MeshTopology& topo, std::span<const double> priority, std::vector<char>& region) {
+int thin_region(const MeshTopology& topo, std::span<const double> priority, std::vector<char>& region,
+                const std::vector<char>* movable) {
   using Item = std::pair<double, int>;  // max-heap on priority: least concave first
   std::priority_queue<Item> heap;
   const int n = topo.num_vertices();
@@ -60,8 +61,10 @@ int thin_region(const MeshTopology& topo, std::span<const double> priority, std:
       if (!region[static_cast<size_t>(w)]) return true;
     return false;
   };
+  auto can_move = [&](int v) { return !movable || (*movable)[static_cast<size_t>(v)]; };
   for (int v = 0; v < n; ++v)
-    if (region[static_cast<size_t>(v)] && is_border(v)) heap.emplace(priority[static_cast<size_t>(v)], v);
+    if (region[static_cast<size_t>(v)] && can_move(v) && is_border(v))
+      heap.emplace(priority[static_cast<size_t>(v)], v);
   int removed = 0;
   while (!heap.empty()) {
     const int v = heap.top().second;
@@ -70,7 +73,7 @@ int thin_region(const MeshTopology& topo, std::span<const double> priority, std:
     region[static_cast<size_t>(v)] = 0;
     ++removed;
     for (int w : topo.vertex_neighbors(v))
-      if (region[static_cast<size_t>(w)]) heap.emplace(priority[static_cast<size_t>(w)], w);
+      if (region[static_cast<size_t>(w)] && can_move(w)) heap.emplace(priority[static_cast<size_t>(w)], w);
   }
   return removed;
 }

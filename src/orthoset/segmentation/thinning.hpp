@@ -18,8 +18,10 @@
 namespace orthoset {
 
 /// Thins `region` (one flag per vertex) in place. `priority` (one value per vertex, e.g. k_min): vertices
-/// with a higher value are removed first. Returns the number of vertices removed.
-int thin_region(const MeshTopology& topo, std::span<const double> priority, std::vector<char>& region);
+/// with a higher value are removed first. With `movable`, only vertices flagged there may be removed (local
+/// re-thinning after a paint stroke). Returns the number of vertices removed.
+int thin_region(const MeshTopology& topo, std::span<const double> priority, std::vector<char>& region,
+                const std::vector<char>* movable = nullptr);
 
 /// True when removing v from region keeps the topology of region and complement (see above).
 bool is_simple_vertex(const MeshTopology& topo, const std::vector<char>& region, int v);

@@ -31,52 +31,42 @@ ToothSegmenter::ToothSegmenter(Mesh mesh, SegmentationOptions options)
       painter_(mesh_, topo_, detected_) {
   report(options_.progress, 0.6, "thinning");
   rethin_and_barrier(nullptr);
+  for (int v = 0; v < mesh_.num_vertices(); ++v)
+    if (topo_.is_boundary_vertex(v)) border_.push_back(v);
   growth_ = GrowthState{
       std::vector<int>(mesh_.positions.size(), 0), std::vector<double>(mesh_.positions.size(), 0),
       std::vector<double>(mesh_.positions.size(), 0), std::vector<int>(mesh_.positions.size(), -1)};
   labels_.assign(mesh_.positions.size(), 0);
 }
 
-void ToothSegmenter::rethin_and_barrier(const std::vector<int>* changed) {
+void ToothSegmenter::rethin_and_barrier(const PaintStroke* stroke) {
   const auto n = mesh_.positions.size();
   const std::vector<char>& region = painter_.region();
-  if (!changed) {
+  if (!stroke) {
     boundary_ = region;
     thin_region(topo_, curvature_.k_min, boundary_);
-  } else {
-    // Re-thin only the feature components that the change touches.
-    std::vector<char> comp(n, 0);
-    std::vector<int> stack;
-    for (int v : *changed) {
-      boundary_[static_cast<size_t>(v)] = 0;
-      if (region[static_cast<size_t>(v)] && !comp[static_cast<size_t>(v)]) {
-        comp[static_cast<size_t>(v)] = 1;
-        stack.push_back(v);
-      }
-      for (int w : topo_.vertex_neighbors(v))
-        if (region[static_cast<size_t>(w)] && !comp[static_cast<size_t>(w)]) {
-          comp[static_cast<size_t>(w)] = 1;
-          stack.push_back(w);
-        }
-    }
-    std::vector<int> members;
-    while (!stack.empty()) {
-      const int v = stack.back();
-      stack.pop_back();
-      members.push_back(v);
-      for (int w : topo_.vertex_neighbors(v))
-        if (region[static_cast<size_t>(w)] && !comp[static_cast<size_t>(w)]) {
-          comp[static_cast<size_t>(w)] = 1;
-          stack.push_back(w);
-        }
-    }
-    thin_region(topo_, curvature_.k_min, comp);
-    for (int v : members) boundary_[static_cast<size_t>(v)] = comp[static_cast<size_t>(v)];
+    barrier_.resize(n);
+    for (size_t v = 0; v < n; ++v)
+      barrier_[v] = std::max(0.0, -curvature_.k_min[v]) +
+                    (options_.boundary_walls && boundary_[v] ? options_.growing.wall : 0.0);
+    return;
   }
-  barrier_.resize(n);
+  // Re-thin only around the stroke: there the painted feature comes back in full and is thinned again,
+  // with the skeleton outside held fixed (so it reconnects to it).
+  const double r = stroke->radius + options_.rethin_margin;
+  std::vector<char> movable(n, 0);
+  std::vector<int> ball;
   for (size_t v = 0; v < n; ++v)
-    barrier_[v] = std::max(0.0, -curvature_.k_min[v]) +
-                  (options_.boundary_walls && boundary_[v] ? options_.growing.wall : 0.0);
+    if ((mesh_.positions[v] - stroke->center).squaredNorm() <= r * r) {
+      movable[v] = 1;
+      ball.push_back(static_cast<int>(v));
+      boundary_[v] = region[v];
+    }
+  thin_region(topo_, curvature_.k_min, boundary_, &movable);
+  for (int v : ball)
+    barrier_[static_cast<size_t>(v)] =
+        std::max(0.0, -curvature_.k_min[static_cast<size_t>(v)]) +
+        (options_.boundary_walls && boundary_[static_cast<size_t>(v)] ? options_.growing.wall : 0.0);
 }
 
 int ToothSegmenter::region_id(int seed_index) const {
@@ -97,8 +87,8 @@ std::vector<Seed> ToothSegmenter::growth_seeds() const {
     return true;
   };
   const size_t before = out.size();
-  for (int v = 0; v < mesh_.num_vertices(); ++v)
-    if (topo_.is_boundary_vertex(v) && far_from_teeth(v, c2)) out.push_back({v, 0});
+  for (int v : border_)
+    if (far_from_teeth(v, c2)) out.push_back({v, 0});
   if (out.size() == before) {
     // A closed scan: the gingiva is seeded where it is farthest from every tooth seed.
     std::vector<std::pair<double, int>> d;
@@ -118,8 +108,9 @@ std::vector<Seed> ToothSegmenter::growth_seeds() const {
 
 void ToothSegmenter::full_segment() {
   report(options_.progress, 0.8, "region growing");
-  growth_ = grow_regions(mesh_, topo_, barrier_, growth_seeds(), options_.growing);
-  finish();
+  const std::vector<Seed> seeds = growth_seeds();
+  growth_ = grow_regions(mesh_, topo_, barrier_, seeds, options_.growing);
+  finish(seeds);
 }
 
 void ToothSegmenter::local_segment(const std::vector<int>& ids, const std::vector<Vec3>& centres) {
@@ -139,13 +130,14 @@ void ToothSegmenter::local_segment(const std::vector<int>& ids, const std::vecto
           break;
         }
   }
-  regrow_regions(mesh_, topo_, barrier_, growth_seeds(), mask, growth_, options_.growing);
-  finish();
+  const std::vector<Seed> seeds = growth_seeds();
+  regrow_regions(mesh_, topo_, barrier_, seeds, mask, growth_, options_.growing);
+  finish(seeds);
 }
 
-void ToothSegmenter::finish() {
+void ToothSegmenter::finish(const std::vector<Seed>& seeds) {
   labels_ = growth_.labels;
-  clean_labels(topo_, growth_seeds(), labels_, options_.smoothing);
+  clean_labels(topo_, seeds, labels_, options_.smoothing);
   report(options_.progress, 1.0, "done");
 }
 
@@ -221,8 +213,8 @@ void ToothSegmenter::renumber(int old_fdi, int new_fdi) {
 }
 
 void ToothSegmenter::paint(const PaintStroke& stroke) {
-  const std::vector<int> changed = painter_.paint(stroke);
-  rethin_and_barrier(&changed);
+  painter_.paint(stroke);
+  rethin_and_barrier(&stroke);
   std::set<int> ids;
   const double r2 = (stroke.radius + 3.0) * (stroke.radius + 3.0);
   for (size_t v = 0; v < mesh_.positions.size(); ++v)
@@ -236,7 +228,7 @@ bool ToothSegmenter::undo_paint() {
   const PaintStroke s = painter_.strokes().back();
   std::vector<int> changed;
   painter_.undo(&changed);
-  rethin_and_barrier(&changed);
+  rethin_and_barrier(&s);
   std::set<int> ids;
   const double r2 = (s.radius + 3.0) * (s.radius + 3.0);
   for (size_t v = 0; v < mesh_.positions.size(); ++v)
@@ -250,8 +242,8 @@ bool ToothSegmenter::redo_paint() {
   if (!painter_.can_redo()) return false;
   std::vector<int> changed;
   painter_.redo(&changed);
-  rethin_and_barrier(&changed);
   const PaintStroke s = painter_.strokes().back();
+  rethin_and_barrier(&s);
   std::set<int> ids;
   const double r2 = (s.radius + 3.0) * (s.radius + 3.0);
   for (size_t v = 0; v < mesh_.positions.size(); ++v)

@@ -33,7 +33,8 @@ struct SegmentationOptions {
   SmoothingOptions smoothing = {};
   bool boundary_walls = true;       ///< thinned feature boundary blocks the flood (else only concavity does)
   double gum_seed_clearance = 5.0;  ///< mm: border vertices nearer than this to a tooth seed seed no gingiva
-  double local_gum_radius = 12.0;   ///< mm: incremental updates re-flood the gingiva within this of a change
+  double local_gum_radius = 8.0;    ///< mm: incremental updates re-flood the gingiva within this of a change
+  double rethin_margin = 4.0;       ///< mm: a paint stroke re-thins the feature within its radius + this
   ProgressCallback progress = {};
 };
 
@@ -91,11 +92,11 @@ class ToothSegmenter {
  private:
   int region_id(int seed_index) const;
   std::vector<Seed> growth_seeds() const;
-  void rethin_and_barrier(const std::vector<int>* changed);
+  void rethin_and_barrier(const PaintStroke* stroke);
   void full_segment();
   /// Re-floods teeth `ids` and the gingiva within local_gum_radius of `centres`.
   void local_segment(const std::vector<int>& ids, const std::vector<Vec3>& centres);
-  void finish();
+  void finish(const std::vector<Seed>& seeds);
 
   Mesh mesh_;
   SegmentationOptions options_;
@@ -105,6 +106,7 @@ class ToothSegmenter {
   FeaturePainter painter_;
   std::vector<char> boundary_;
   std::vector<double> barrier_;
+  std::vector<int> border_;  ///< vertices on the scan's open border
   std::vector<ToothSeed> seeds_;
   GrowthState growth_;
   std::vector<int> labels_;
