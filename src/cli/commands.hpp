@@ -20,5 +20,7 @@ enum ExitCode : int {
 void add_version_command(CLI::App& app);
 void add_segment_command(CLI::App& app);
 void add_eval_seg_command(CLI::App& app);
+void add_render_command(CLI::App& app);
+void add_synth_command(CLI::App& app);
 
 }  // namespace orthoset::cli

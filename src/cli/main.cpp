@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   cli::add_version_command(app);
   cli::add_segment_command(app);
   cli::add_eval_seg_command(app);
+  cli::add_render_command(app);
+  cli::add_synth_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
