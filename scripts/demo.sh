@@ -67,6 +67,18 @@ echo "demo: outputs in $out"
 "$bin" synth --jaw both --seed 1 --crowding 2 --vertices 100000 -o "$out/demo.ply"
 echo "demo: synthetic arches $out/demo-upper.ply, $out/demo-lower.ply (labels .json, poses demo.poses.json)"
 
+# Crown segmentation (docs/segmentation.md): both demo arches segmented automatically, scored against the
+# synthetic ground truth, and pictured with their computed labels.
+for jaw in upper lower; do
+  "$bin" segment "$out/demo-$jaw.ply" -o "$out/demo-$jaw-segmentation" --labels "$out/demo-$jaw-segmented.json"
+  "$bin" eval-seg "$out/demo-$jaw-segmented.json" "$out/demo-$jaw.json" --no-mesh | tail -1
+  if "$bin" render --help >/dev/null 2>&1; then
+    "$bin" render "$out/demo-$jaw.ply" --labels "$out/demo-$jaw-segmented.json" --outline --view occlusal \
+      -o "$out/demo-$jaw-segmented-occlusal.png"
+  fi
+done
+echo "demo: segmentation in $out/demo-{upper,lower}-segmentation, pictures demo-*-segmented-occlusal.png"
+
 # Pictures (orthoset render, docs/rendering.md): every mesh of the demo outputs, with its Teeth3DS label
 # file when one lies beside it (NAME.ply + NAME.json). Keep this step after the steps that write meshes.
 for mesh in "$out"/*.ply; do

@@ -41,4 +41,15 @@ done
 grep -v '^n_scans' "$out/automatic.txt" | grep -v '^no prediction' |
   sed -E 's/^([^ ]+) .*tooth_iou_all=([0-9.]+).*$/\2 \1/' | sort -n | head -10 > "$out/worst-automatic.txt"
 echo "worst ten (automatic, tooth_iou_all): $(tr '\n' ' ' < "$out/worst-automatic.txt")"
+# Pictures of the worst ten (automatic labels beside the ground truth), when the renderer is built.
+if "$bin" render --help > /dev/null 2>&1; then
+  mkdir -p "$out/worst"
+  while read -r _ id; do
+    "$bin" render "$scans/$id.ply" --labels "$out/automatic/$id.json" --outline --view occlusal \
+      -o "$out/worst/$id-automatic.png" > /dev/null 2>&1 || true
+    "$bin" render "$scans/$id.ply" --labels "$scans/$id.json" --outline --view occlusal \
+      -o "$out/worst/$id-truth.png" > /dev/null 2>&1 || true
+  done < "$out/worst-automatic.txt"
+  echo "pictures of the worst ten: $out/worst/"
+fi
 exit $status

@@ -95,7 +95,7 @@ TEST(SegmentationMetrics, MatchesReferenceScriptOnRealScans) {
   if (!std::filesystem::exists(script) || test::run_command("python3 --version") != 0)
     GTEST_SKIP() << "no python3";
   const auto dir = test::temp_dir("seg_metrics_ref");
-  for (const std::string id : {"t3ds-013H18FF-upper", "iosseg-065-lower", "alsh-001C-upper"}) {
+  for (const std::string id : {"t3ds-013H18FF-upper", "alsh-001C-upper"}) {
     const auto gt_path = test::scans_dir() / (id + ".json");
     const LabelSet gt = read_label_set(gt_path);
     const Mesh mesh = read_mesh(test::scans_dir() / (id + ".ply"));

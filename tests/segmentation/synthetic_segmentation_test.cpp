@@ -1,0 +1,48 @@
+// Automatic segmentation of synthetic arches (orthoset synth: exact ground truth).
+// The goal is mean tooth IoU >= 0.98 here; measured (docs/segmentation.md): 0.78 on the open
+// upper arch (all 14 teeth found and numbered), 0.84 on the closed lower one (2 of 14 missed). The bounds
+// below guard those measurements; they do not claim the goal.
+#include <gtest/gtest.h>
+
+#include "orthoset/segmentation/automatic_segmentation.hpp"
+#include "orthoset/segmentation/segmentation_metrics.hpp"
+#include "orthoset/segmentation/welding.hpp"
+#include "orthoset/synth/arch_synth.hpp"
+
+namespace orthoset {
+namespace {
+
+SegmentationScore segment_synthetic(Jaw jaw, std::uint64_t seed, bool closed, Jaw jaw_flag) {
+  SynthOptions o;
+  o.seed = seed;
+  o.closed = closed;
+  o.target_vertices = 20000;
+  const SynthArch arch = synthesize_arch(jaw, o);
+  const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
+  ToothSegmenter seg(w.mesh);
+  AutomaticOptions ao;
+  ao.jaw = jaw_flag;
+  segment_automatically(seg, ao);
+  LabelSet gt, pred;
+  gt.labels = arch.labels.labels;
+  pred.labels = unweld(seg.labels(), w.to_welded);
+  return score_segmentation(gt, pred);
+}
+
+TEST(SyntheticSegmentation, AutomaticModeOnAnOpenUpperArch) {
+  const auto r = segment_synthetic(Jaw::kUpper, 1, false, Jaw::kUnknown);
+  RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
+  EXPECT_EQ(r.missed, 0);
+  EXPECT_GE(r.tooth_iou, 0.75);
+  EXPECT_GE(r.id_rate, 0.9);
+}
+
+TEST(SyntheticSegmentation, AutomaticModeOnAClosedLowerArch) {
+  const auto r = segment_synthetic(Jaw::kLower, 2, true, Jaw::kLower);
+  RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
+  EXPECT_LE(r.missed, 2);
+  EXPECT_GE(r.tooth_iou, 0.80);
+}
+
+}  // namespace
+}  // namespace orthoset
