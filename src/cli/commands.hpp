@@ -25,6 +25,8 @@ class CheckFailed : public std::runtime_error {
 
 // Registration functions: add one line here and one in main.cpp per new subcommand.
 void add_version_command(CLI::App& app);
+void add_segment_command(CLI::App& app);
+void add_eval_seg_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_repair_command(CLI::App& app);
