@@ -152,6 +152,7 @@ struct Case {
   std::vector<Pose> overlapping;        // overlap queries (B pushed 0.2 mm into A)
   std::vector<std::pair<MovingBody, MovingBody>> motions;  // contact somewhere in (0, 1)
   double motion_speed = 0.0;  // largest point speed of the motions (mm per unit t), for CA and naive
+  std::vector<Pose> servo;    // B's poses (A fixed) along the motions before contact, in small steps
 #ifdef ORTHOSET_HAVE_FCL
   std::shared_ptr<FclModel> fcl_a, fcl_b;
 #endif
@@ -197,6 +198,11 @@ void make_poses(Case& c, const Pose& base) {
     ma.motion.angle_deg = 1.0;
     ma.motion.pivot = ca;
     c.motions.emplace_back(ma, mb);
+    // Servo trajectory: A at rest, B along its motion up to 90% of its time of contact, 100 steps.
+    const MovingBody still{&a, {}, {}};
+    const ContactResult hit = time_of_contact(still, mb, {.tolerance = kTolerance});
+    const double end = 0.9 * (hit.hit ? hit.toi : 1.0);
+    for (int s = 0; s < 100; ++s) c.servo.push_back(pose_at(mb.motion, mb.start, end * s / 99.0));
     // Global speed bound for CA / naive: |T| + ω·max distance of the body's vertices from its axis.
     double speed = 0.0;
     for (const MovingBody* body : {&ma, &mb}) {
@@ -269,6 +275,19 @@ void BM_Distance(benchmark::State& state, const Case* c) {
   }
 }
 
+// The servo loop's queries: consecutive poses along an approach, cold (no cache) and warm (the
+// coherence cache carried from the previous query, reset when the trajectory starts over).
+void BM_DistanceServo(benchmark::State& state, const Case* c, bool warm) {
+  size_t k = 0;
+  DistanceCache cache;
+  for (auto _ : state) {
+    if (k % c->servo.size() == 0) cache = {};
+    benchmark::DoNotOptimize(distance(*c->bvh_a, Pose{}, *c->bvh_b, c->servo[k++ % c->servo.size()],
+                                      {.cache = warm ? &cache : nullptr})
+                                 .distance);
+  }
+}
+
 void BM_Overlap(benchmark::State& state, const Case* c) {
   size_t k = 0;
   for (auto _ : state) {
@@ -309,6 +328,12 @@ void BM_FclDistance(benchmark::State& state, const Case* c) {
   for (auto _ : state)
     benchmark::DoNotOptimize(
         fcl_distance(*c->fcl_a, Pose{}, *c->fcl_b, c->separated[k++ % c->separated.size()]));
+}
+
+void BM_FclDistanceServo(benchmark::State& state, const Case* c) {
+  size_t k = 0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(fcl_distance(*c->fcl_a, Pose{}, *c->fcl_b, c->servo[k++ % c->servo.size()]));
 }
 
 void BM_FclOverlap(benchmark::State& state, const Case* c) {
@@ -462,6 +487,10 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("distance/ours/" + c->name).c_str(), BM_Distance, p)
         ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("servo-cold/ours/" + c->name).c_str(), BM_DistanceServo, p, false)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("servo-warm/ours/" + c->name).c_str(), BM_DistanceServo, p, true)
+        ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("toi/ours/" + c->name).c_str(), BM_TimeOfContact, p)
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("distance/ours-aabb/" + c->name).c_str(), BM_DistanceAabb, p)
@@ -472,6 +501,8 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("overlap/fcl/" + c->name).c_str(), BM_FclOverlap, p)
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("distance/fcl/" + c->name).c_str(), BM_FclDistance, p)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("servo/fcl/" + c->name).c_str(), BM_FclDistanceServo, p)
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("toi/fcl-ca/" + c->name).c_str(), BM_FclConservativeAdvancement, p)
         ->Unit(benchmark::kMicrosecond);
@@ -505,6 +536,15 @@ int main(int argc, char** argv) {
         "%.0f µs | %.0fx |\n",
         c->name.c_str(), c->a.num_faces(), c->b.num_faces(), ov, ovf, ratio(ovf, ov), d, df, ratio(df, d), t,
         tca, ratio(tca, t), tn, ratio(tn, t));
+  }
+  std::printf(
+      "\n| case | servo distance FCL | ours cold | ratio | ours warm (cache) | ratio "
+      "|\n|---|---|---|---|---|---|\n");
+  for (const auto& c : g_cases) {
+    const double f = get("servo/fcl/" + c->name), cold = get("servo-cold/ours/" + c->name),
+                 warm = get("servo-warm/ours/" + c->name);
+    std::printf("| %s | %.1f µs | %.1f µs | %.1fx | %.1f µs | %.1fx |\n", c->name.c_str(), f, cold,
+                f > 0 && cold > 0 ? f / cold : -1.0, warm, f > 0 && warm > 0 ? f / warm : -1.0);
   }
   std::printf("\n| case | distance OBB | distance AABB | TOI OBB | TOI AABB |\n|---|---|---|---|---|\n");
   for (const auto& c : g_cases)
