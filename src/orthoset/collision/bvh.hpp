@@ -24,7 +24,7 @@ enum class BoundingVolume { kObb, kAabb };
 
 struct BvhOptions {
   BoundingVolume volume = BoundingVolume::kObb;
-  int leaf_size = 2;  ///< triangles per leaf (at most)
+  int leaf_size = 1;  ///< triangles per leaf (at most)
 };
 
 struct BvhNode {
