@@ -1,0 +1,55 @@
+// A uniform hash grid over points for fixed-radius neighbour queries (the gum morphs' support radius).
+// Internal to the gum module; cell size = query radius, so a query visits 27 cells.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "orthoset/mesh/mesh.hpp"
+
+namespace orthoset::detail {
+
+class PointGrid {
+ public:
+  PointGrid(std::vector<Vec3> points, double radius) : points_(std::move(points)), cell_(radius) {
+    for (size_t i = 0; i < points_.size(); ++i)
+      cells_[key(cell_of(points_[i]))].push_back(static_cast<int>(i));
+  }
+  const std::vector<Vec3>& points() const noexcept { return points_; }
+  /// Calls f(index, distance) for every point within `radius` (the construction radius) of p.
+  template <class F>
+  void for_each_within(const Vec3& p, F&& f) const {
+    const Eigen::Vector3i c = cell_of(p);
+    const double r2 = cell_ * cell_;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == cells_.end()) continue;
+          for (int i : it->second) {
+            const double d2 = (points_[static_cast<size_t>(i)] - p).squaredNorm();
+            if (d2 < r2) f(i, std::sqrt(d2));
+          }
+        }
+      }
+    }
+  }
+
+ private:
+  Eigen::Vector3i cell_of(const Vec3& p) const {
+    return {static_cast<int>(std::floor(p.x() / cell_)), static_cast<int>(std::floor(p.y() / cell_)),
+            static_cast<int>(std::floor(p.z() / cell_))};
+  }
+  static std::uint64_t key(const Eigen::Vector3i& c) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.x()) & 0x1FFFFF) << 42) |
+           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.y()) & 0x1FFFFF) << 21) |
+           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.z()) & 0x1FFFFF));
+  }
+  std::vector<Vec3> points_;
+  double cell_;
+  std::unordered_map<std::uint64_t, std::vector<int>> cells_;
+};
+
+}  // namespace orthoset::detail

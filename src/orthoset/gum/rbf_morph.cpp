@@ -1,0 +1,167 @@
+#include "orthoset/gum/rbf_morph.hpp"
+
+#include <fmt/core.h>
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <cmath>
+
+#include "orthoset/gum/point_grid.hpp"
+#include "orthoset/mesh/error.hpp"
+#include "orthoset/mesh/measures.hpp"
+#include "orthoset/mesh/topology.hpp"
+
+namespace orthoset {
+namespace {
+
+// Keeps loop vertices at least `spacing` apart along the loop (the first is always kept).
+void thin_loop(const Mesh& arch, const std::vector<int>& loop, double spacing, std::vector<int>& out) {
+  if (loop.empty()) return;
+  Vec3 last = arch.positions[static_cast<size_t>(loop[0])];
+  out.push_back(loop[0]);
+  for (size_t k = 1; k < loop.size(); ++k) {
+    const Vec3& p = arch.positions[static_cast<size_t>(loop[k])];
+    if ((p - last).norm() >= spacing) {
+      out.push_back(loop[k]);
+      last = p;
+    }
+  }
+}
+
+}  // namespace
+
+double rbf_kernel(RbfKernel kernel, double r, double h) noexcept {
+  const double s = r / h;
+  if (s >= 1.0) return 0.0;
+  const double a = 1.0 - s;
+  switch (kernel) {
+    case RbfKernel::kWendlandC2: {
+      const double a2 = a * a;
+      return a2 * a2 * (4.0 * s + 1.0);
+    }
+    case RbfKernel::kWendlandC4: {
+      const double a3 = a * a * a;
+      return a3 * a3 * (35.0 * s * s + 18.0 * s + 3.0) / 3.0;
+    }
+  }
+  return 0.0;
+}
+
+GumWeights rbf_gum_weights(const Mesh& arch, const ArchParts& parts, const RbfMorphOptions& options) {
+  if (parts.vertex_tooth.size() != arch.positions.size()) {
+    throw InvalidInput("RBF gum morph: the segmentation does not belong to this arch (vertex counts differ)");
+  }
+  if (!(options.support_radius > 0.0) || !(options.anchor_spacing >= 0.0)) {
+    throw InvalidInput("RBF gum morph: support_radius must be > 0 mm and anchor_spacing >= 0 mm");
+  }
+  const double h = options.support_radius;
+  const Vec3 origin = bounding_box(arch).center();
+  const int nt = static_cast<int>(parts.teeth.size());
+  report(options.progress, 0.0, "RBF anchors");
+
+  // Anchors: thinned margins (moving with their tooth) and thinned scan border near them (fixed).
+  std::vector<int> anchor_vertex, anchor_tooth;
+  for (int t = 0; t < nt; ++t) {
+    std::vector<int> thin;
+    thin_loop(arch, parts.teeth[static_cast<size_t>(t)].margin, options.anchor_spacing, thin);
+    for (int v : thin) {
+      anchor_vertex.push_back(v);
+      anchor_tooth.push_back(t);
+    }
+  }
+  const size_t num_tooth_anchors = anchor_vertex.size();
+  std::vector<Vec3> tooth_anchor_pos;
+  for (int v : anchor_vertex) tooth_anchor_pos.push_back(arch.positions[static_cast<size_t>(v)] - origin);
+  const detail::PointGrid tooth_grid(tooth_anchor_pos, h);
+  const MeshTopology topo(arch);
+  for (const auto& loop : boundary_loops(arch, topo)) {
+    std::vector<int> thin;
+    thin_loop(arch, loop, options.anchor_spacing, thin);
+    for (int v : thin) {
+      bool near = false;
+      tooth_grid.for_each_within(arch.positions[static_cast<size_t>(v)] - origin,
+                                 [&](int, double) { near = true; });
+      if (near && parts.vertex_tooth[static_cast<size_t>(v)] < 0) {
+        anchor_vertex.push_back(v);
+        anchor_tooth.push_back(-1);
+      }
+    }
+  }
+  const auto na = static_cast<int>(anchor_vertex.size());
+  std::vector<Vec3> anchor_pos;
+  for (int v : anchor_vertex) anchor_pos.push_back(arch.positions[static_cast<size_t>(v)] - origin);
+  const detail::PointGrid grid(anchor_pos, h);
+
+  // Interpolation matrix (sparse: compact support) and its factorisation.
+  report(options.progress, 0.1, "RBF factorisation");
+  std::vector<Eigen::Triplet<double>> trip;
+  for (int i = 0; i < na; ++i) {
+    grid.for_each_within(anchor_pos[static_cast<size_t>(i)], [&](int j, double r) {
+      double a = rbf_kernel(options.kernel, r, h);
+      if (i == j) a += options.regularization;
+      trip.emplace_back(i, j, a);
+    });
+  }
+  Eigen::SparseMatrix<double> a(na, na);
+  a.setFromTriplets(trip.begin(), trip.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(a);
+  if (solver.info() != Eigen::Success) {
+    throw Error(
+        "RBF gum morph: the anchor interpolation matrix could not be factorised (anchors too close?)");
+  }
+  // Right-hand sides: anchors of tooth T carry [q; 1] in columns 4T..4T+3; fixed anchors carry 0.
+  Eigen::MatrixXd q = Eigen::MatrixXd::Zero(na, 4 * nt);
+  for (size_t i = 0; i < num_tooth_anchors; ++i) {
+    const int t = anchor_tooth[i];
+    q.block<1, 3>(static_cast<Eigen::Index>(i), 4 * t) = anchor_pos[i].transpose();
+    q(static_cast<Eigen::Index>(i), 4 * t + 3) = 1.0;
+  }
+  const Eigen::MatrixXd w = solver.solve(q);
+  if (solver.info() != Eigen::Success || !w.allFinite()) {
+    throw Error("RBF gum morph: solving for the anchor coefficients failed");
+  }
+  // Sparse rows of the coefficients: per anchor only the teeth it carries noticeably.
+  report(options.progress, 0.4, "RBF weights");
+  std::vector<int> row_offsets(static_cast<size_t>(na) + 1, 0), row_tooth;
+  std::vector<Eigen::Vector4d> row_w;
+  const double keep = options.weight_tolerance * 1e-3;
+  for (int i = 0; i < na; ++i) {
+    for (int t = 0; t < nt; ++t) {
+      const Eigen::Vector4d c = w.block<1, 4>(i, 4 * t).transpose();
+      if (0.35 * c.head<3>().norm() + 3.0 * std::abs(c[3]) >= keep) {
+        row_tooth.push_back(t);
+        row_w.push_back(c);
+      }
+    }
+    row_offsets[static_cast<size_t>(i) + 1] = static_cast<int>(row_tooth.size());
+  }
+
+  // Free gum vertices: not on a tooth, not on the scan border, within the support of a tooth anchor.
+  std::vector<int> free_vertices;
+  for (int v = 0; v < arch.num_vertices(); ++v) {
+    if (parts.vertex_tooth[static_cast<size_t>(v)] >= 0 || topo.is_boundary_vertex(v)) continue;
+    if (topo.vertex_faces(v).empty()) continue;
+    bool near = false;
+    tooth_grid.for_each_within(arch.positions[static_cast<size_t>(v)] - origin,
+                               [&](int, double) { near = true; });
+    if (near) free_vertices.push_back(v);
+  }
+  const std::vector<int> fv = free_vertices;
+  GumWeights out = gather_weights(
+      origin, std::move(free_vertices), nt, options.weight_tolerance, [&](size_t i, double* g) {
+        const Vec3 p = arch.positions[static_cast<size_t>(fv[i])] - origin;
+        grid.for_each_within(p, [&](int j, double r) {
+          const double phi = rbf_kernel(options.kernel, r, h);
+          const auto b = static_cast<size_t>(row_offsets[static_cast<size_t>(j)]);
+          const auto e = static_cast<size_t>(row_offsets[static_cast<size_t>(j) + 1]);
+          for (size_t k = b; k < e; ++k) {
+            double* gt = g + 4 * row_tooth[k];
+            for (int c = 0; c < 4; ++c) gt[c] += phi * row_w[k][c];
+          }
+        });
+      });
+  report(options.progress, 1.0, "RBF weights");
+  return out;
+}
+
+}  // namespace orthoset

@@ -1,0 +1,46 @@
+// The seed paper's gum morph (Yau et al. 2010, §4.2): radial-basis-function interpolation of the
+// anchor displacements.
+//
+// Every margin vertex q_i of tooth S is an anchor that moves with its tooth, q'_i = M_S q_i; the gum
+// follows the RBF warp E(x) = x + sum_i w_i phi(|x - q_i|) that interpolates these displacements. The
+// paper's W = ((1-t)I + tE)(R x + tT) blends the rigid motion with E along a parameter t; here the gum
+// takes the full warp (t = 1: the anchors land on the moved tooth), and in-between stages are other
+// poses. The border of an open scan carries fixed anchors (zero displacement) where it lies within the
+// kernel's support of a tooth, so the cut edge stays put; gum beyond the support of every anchor is
+// fixed by construction.
+//
+// Kernel: compactly supported Wendland functions (positive definite in R^3, so no polynomial part;
+// the interpolation matrix is sparse and the effect of a tooth ends at `support_radius`). C2 is the
+// default; docs/gum.md compares it with C4 and with other radii on flips and dihedral change.
+//
+// Cost: precompute O(A log A) for the sparse factorisation of the anchor matrix (A anchors) plus
+// O(V k) for the weights (k anchors within the support of a vertex); see gum_morph.hpp for updates.
+#pragma once
+
+#include "orthoset/gum/gum_morph.hpp"
+#include "orthoset/mesh/progress.hpp"
+
+namespace orthoset {
+
+enum class RbfKernel {
+  kWendlandC2,  ///< phi(r) = (1 - r/h)^4 (4 r/h + 1)
+  kWendlandC4,  ///< phi(r) = (1 - r/h)^6 (35 (r/h)^2 + 18 r/h + 3) / 3
+};
+
+struct RbfMorphOptions {
+  RbfKernel kernel = RbfKernel::kWendlandC2;
+  double support_radius = 8.0;     ///< mm; gum farther than this from every tooth margin does not move
+  double anchor_spacing = 0.4;     ///< mm; margin and border anchors are thinned to at least this spacing
+  double regularization = 1e-9;    ///< added to the anchor matrix diagonal (relative to phi(0) = 1)
+  double weight_tolerance = 1e-5;  ///< mm; see sparsify_weights
+  ProgressCallback progress = {};
+};
+
+/// Blend weights of the RBF morph. Throws InvalidInput when `parts` do not belong to `arch` or the
+/// options are out of range, Error when the anchor matrix cannot be factorised.
+GumWeights rbf_gum_weights(const Mesh& arch, const ArchParts& parts, const RbfMorphOptions& options = {});
+
+/// Value of the kernel at distance r (mm) for support h (mm); 0 for r >= h.
+double rbf_kernel(RbfKernel kernel, double r, double h) noexcept;
+
+}  // namespace orthoset
