@@ -18,5 +18,6 @@ enum ExitCode : int {
 
 // Registration functions: add one line here and one in main.cpp per new subcommand.
 void add_version_command(CLI::App& app);
+void add_deform_command(CLI::App& app);
 
 }  // namespace orthoset::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough(false);
   cli::add_version_command(app);
+  cli::add_deform_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,3 +6,12 @@ target_link_libraries(orthoset_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann
                       PRIVATE CGAL::CGAL TBB::tbb Threads::Threads)
 target_compile_definitions(orthoset_core PUBLIC ORTHOSET_VERSION="${PROJECT_VERSION}")
 orthoset_warnings(orthoset_core)
+# SuiteSparse CHOLMOD (Debian libsuitesparse-dev, no CMake config in 5.x): supernodal Cholesky for the
+# gum module's (bi)harmonic morph; Eigen's SimplicialLLT is the fallback when it is absent.
+find_library(ORTHOSET_CHOLMOD_LIB cholmod)
+find_path(ORTHOSET_CHOLMOD_INCLUDE cholmod.h PATH_SUFFIXES suitesparse)
+if(ORTHOSET_CHOLMOD_LIB AND ORTHOSET_CHOLMOD_INCLUDE)
+  target_include_directories(orthoset_core PRIVATE ${ORTHOSET_CHOLMOD_INCLUDE})
+  target_link_libraries(orthoset_core PRIVATE ${ORTHOSET_CHOLMOD_LIB})
+  target_compile_definitions(orthoset_core PRIVATE ORTHOSET_HAVE_CHOLMOD=1)
+endif()

@@ -71,7 +71,7 @@ GumMorph::GumMorph(const Mesh& arch, const ArchParts& parts, GumWeights weights)
     throw InvalidInput("gum morph: blend weights are inconsistent (offsets do not match vertices)");
   }
   rest_.resize(arch.positions.size());
-  for (size_t v = 0; v < rest_.size(); ++v) rest_[v] = arch.positions[v] - origin_;
+  for (size_t v = 0; v < rest_.size(); ++v) rest_[v] = arch.positions[v];
   vertex_tooth_ = parts.vertex_tooth;
   free_row_.assign(rest_.size(), -1);
   for (size_t i = 0; i < weights_.vertex.size(); ++i) {
@@ -90,41 +90,40 @@ GumMorph::GumMorph(const Mesh& arch, const ArchParts& parts, GumWeights weights)
 
 bool GumMorph::apply(std::span<const Eigen::Isometry3d> motions, std::span<Vec3> positions) const noexcept {
   if (motions.size() != static_cast<size_t>(num_teeth_) || positions.size() != rest_.size()) return false;
-  // Motions relative to origin_: x_c -> R x_c + (R o + t - o); D = M - [I|0].
+  // Tooth vertices: the motion itself (so a margin lands exactly where its crown's motion puts it).
+  // Gum displacements: D = M' - [I|0] with M' the motion relative to origin_ (the frame of the g).
   std::array<Eigen::Matrix<double, 3, 4>, kMaxTeeth> d;
   std::array<Eigen::Matrix<double, 3, 4>, kMaxTeeth> m;
   for (int t = 0; t < num_teeth_; ++t) {
     const auto& mt = motions[static_cast<size_t>(t)];
-    const Eigen::Matrix3d r = mt.linear();
-    m[static_cast<size_t>(t)].leftCols<3>() = r;
-    m[static_cast<size_t>(t)].col(3) = r * origin_ + mt.translation() - origin_;
-    d[static_cast<size_t>(t)] = m[static_cast<size_t>(t)];
-    d[static_cast<size_t>(t)].leftCols<3>() -= Eigen::Matrix3d::Identity();
+    const auto ti = static_cast<size_t>(t);
+    m[ti] = mt.matrix().topRows<3>();
+    d[ti].leftCols<3>() = mt.linear() - Eigen::Matrix3d::Identity();
+    d[ti].col(3) = mt.linear() * origin_ + mt.translation() - origin_;
   }
   const int n = static_cast<int>(rest_.size());
   tbb::parallel_for(tbb::blocked_range<int>(0, n, 8192), [&](const tbb::blocked_range<int>& range) {
     for (int v = range.begin(); v != range.end(); ++v) {
       const auto vi = static_cast<size_t>(v);
-      const Vec3& x = rest_[vi];
+      const Vec3& p = rest_[vi];
       const int t = vertex_tooth_[vi];
-      Vec3 y;
       if (t >= 0) {
         const auto& mt = m[static_cast<size_t>(t)];
-        y = mt.leftCols<3>() * x + mt.col(3);
+        positions[vi] = mt.leftCols<3>() * p + mt.col(3);
       } else if (const int row = free_row_[vi]; row >= 0) {
-        y = x;
+        Vec3 u = Vec3::Zero();
         const auto b = static_cast<size_t>(weights_.offsets[static_cast<size_t>(row)]);
         const auto e = static_cast<size_t>(weights_.offsets[static_cast<size_t>(row) + 1]);
         for (size_t k = b; k < e; ++k) {
           const auto& g = weights_.g[k];
           const auto& dt = d[static_cast<size_t>(weights_.tooth[k])];
-          y += dt.col(0) * double{g[0]} + dt.col(1) * double{g[1]} + dt.col(2) * double{g[2]} +
+          u += dt.col(0) * double{g[0]} + dt.col(1) * double{g[1]} + dt.col(2) * double{g[2]} +
                dt.col(3) * double{g[3]};
         }
+        positions[vi] = p + u;
       } else {
-        y = x;
+        positions[vi] = p;
       }
-      positions[vi] = y + origin_;
     }
   });
   return true;

@@ -63,7 +63,7 @@ class GumMorph {
  private:
   int num_teeth_ = 0;
   Vec3 origin_ = Vec3::Zero();
-  std::vector<Vec3> rest_;         ///< arch positions relative to origin_
+  std::vector<Vec3> rest_;         ///< arch positions (mm)
   std::vector<int> vertex_tooth_;  ///< tooth index or -1
   std::vector<int> free_row_;      ///< per vertex: row in weights_ or -1
   GumWeights weights_;

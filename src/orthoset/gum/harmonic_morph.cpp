@@ -1,9 +1,18 @@
 #include "orthoset/gum/harmonic_morph.hpp"
 
+// Eigen's CHOLMOD wrapper trips GCC's -Wnull-dereference inside Eigen's own sparse headers (a false
+// positive of the optimiser's path analysis), so that warning is off for this file only.
+#if ORTHOSET_HAVE_CHOLMOD && defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#endif
+
 #include <fmt/core.h>
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
+#if ORTHOSET_HAVE_CHOLMOD
+#include <Eigen/CholmodSupport>
+#endif
 #include <algorithm>
 #include <cmath>
 
@@ -129,7 +138,11 @@ GumWeights harmonic_gum_weights(const Mesh& arch, const ArchParts& parts,
   const Eigen::MatrixXd rhs = -Eigen::MatrixXd(kuk * bk);
 
   report(options.progress, 0.3, "Cholesky factorisation");
+#if ORTHOSET_HAVE_CHOLMOD
+  Eigen::CholmodSupernodalLLT<SpMat> solver(kuu);
+#else
   Eigen::SimplicialLLT<SpMat> solver(kuu);
+#endif
   if (solver.info() != Eigen::Success) {
     throw Error(
         fmt::format("harmonic gum morph: the order-{} system of {} free gum vertices could not be "

@@ -9,7 +9,8 @@
 // from every margin stay put. The operator is geodesic: it follows the surface, unlike the Euclidean
 // RBF, so gum on the far side of a thin ridge does not follow a tooth it is merely close to in space.
 //
-// Cost: one sparse Cholesky factorisation (Eigen SimplicialLLT, AMD ordering) of the free-vertex block
+// Cost: one sparse Cholesky factorisation (SuiteSparse CHOLMOD supernodal when built with it, else Eigen
+// SimplicialLLT) of the free-vertex block
 // and 4 solves per tooth at precompute; updates as in gum_morph.hpp.
 #pragma once
 

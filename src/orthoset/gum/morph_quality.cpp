@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "orthoset/gum/point_grid.hpp"
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/mesh/topology.hpp"
 
@@ -23,13 +24,38 @@ double dihedral(std::span<const Vec3> p, const Face& f, const Face& g, int a, in
 
 }  // namespace
 
-MorphQuality morph_quality(const Mesh& arch, const ArchParts& parts, std::span<const Vec3> moved) {
+MorphQuality morph_quality(const Mesh& arch, const ArchParts& parts, std::span<const Vec3> moved,
+                           double interdental_distance) {
   if (moved.size() != arch.positions.size() || parts.face_label.size() != arch.faces.size()) {
     throw InvalidInput("morph quality: the moved positions or the segmentation do not match the arch");
   }
   const std::span<const Vec3> rest(arch.positions);
   const MeshTopology topo(arch);
   MorphQuality q;
+  std::vector<Vec3> margin_pos;
+  std::vector<int> margin_tooth;
+  for (size_t t = 0; t < parts.teeth.size(); ++t) {
+    for (int v : parts.teeth[t].margin) {
+      margin_pos.push_back(arch.positions[static_cast<size_t>(v)]);
+      margin_tooth.push_back(static_cast<int>(t));
+    }
+  }
+  const detail::PointGrid margins(margin_pos, interdental_distance);
+  auto interdental = [&](const Face& f) {
+    const Vec3 c = (rest[static_cast<size_t>(f[0])] + rest[static_cast<size_t>(f[1])] +
+                    rest[static_cast<size_t>(f[2])]) /
+                   3.0;
+    int first = -1;
+    bool two = false;
+    margins.for_each_within(c, [&](int i, double) {
+      const int t = margin_tooth[static_cast<size_t>(i)];
+      if (first < 0)
+        first = t;
+      else if (t != first)
+        two = true;
+    });
+    return two;
+  };
   for (size_t f = 0; f < arch.faces.size(); ++f) {
     if (parts.face_label[f] != 0) continue;
     ++q.gum_faces;
@@ -40,6 +66,7 @@ MorphQuality morph_quality(const Mesh& arch, const ArchParts& parts, std::span<c
       bool bridge = true;
       for (int v : fv) bridge = bridge && parts.vertex_tooth[static_cast<size_t>(v)] >= 0;
       q.flipped_bridge_faces += bridge;
+      q.flipped_interdental_faces += interdental(fv);
     }
     if (n1.norm() < 0.01 * n0.norm()) ++q.collapsed_faces;
   }

@@ -1,0 +1,175 @@
+// Gum morph speed (issue 6): precompute and per-update time of each method on a ~150k-vertex gum.
+//
+// The labelled real scans are decimated to ~8k vertices and the full-resolution scan has no labels, so
+// the benchmark case is a labelled real scan (t3ds-013H18FF-upper from ../shared/data/scans) split
+// 1-to-n² (every triangle into n² with its label, positions on the original flat triangles): n = 7 gives
+// ~390k vertices of which ~187k are free gum vertices (the count is printed as a counter).
+// Update = every tooth moved (1 mm and 5° each), all arch vertices written (teeth rigid, gum blended).
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "orthoset/gum/harmonic_morph.hpp"
+#include "orthoset/gum/rbf_morph.hpp"
+#include "orthoset/io/labels.hpp"
+#include "orthoset/io/mesh_io.hpp"
+#include "orthoset/teeth/poses.hpp"
+#include "orthoset/teeth/tooth_frame.hpp"
+
+namespace {
+
+using namespace orthoset;
+
+// Splits every face into n² faces (shared edge points, so the result stays manifold); labels follow.
+void subdivide(const Mesh& in, const std::vector<int>& labels_in, int n, Mesh& out,
+               std::vector<int>& labels) {
+  out = Mesh{};
+  labels.clear();
+  out.positions = in.positions;
+  std::map<std::tuple<int, int, int>, int> edge_points;  // (lo, hi, steps from lo) -> vertex
+  auto point = [&](int a, int b, int i) -> int {         // i steps from a toward b, 0 < i < n
+    const bool swap = a > b;
+    const int lo = swap ? b : a, hi = swap ? a : b, s = swap ? n - i : i;
+    auto [it, inserted] = edge_points.try_emplace({lo, hi, s}, out.num_vertices());
+    if (inserted) {
+      const double t = static_cast<double>(s) / n;
+      out.positions.push_back((1 - t) * in.positions[static_cast<size_t>(lo)] +
+                              t * in.positions[static_cast<size_t>(hi)]);
+    }
+    return it->second;
+  };
+  for (size_t f = 0; f < in.faces.size(); ++f) {
+    const auto [a, b, c] = in.faces[f];
+    // grid[i][j]: point i*(B-A)/n + j*(C-A)/n + A, i + j <= n.
+    std::vector<std::vector<int>> grid(static_cast<size_t>(n) + 1);
+    for (int i = 0; i <= n; ++i) {
+      for (int j = 0; i + j <= n; ++j) {
+        int v;
+        if (i == 0 && j == 0)
+          v = a;
+        else if (i == n)
+          v = b;
+        else if (j == n)
+          v = c;
+        else if (j == 0)
+          v = point(a, b, i);
+        else if (i == 0)
+          v = point(a, c, j);
+        else if (i + j == n)
+          v = point(b, c, j);
+        else {
+          v = out.num_vertices();
+          const Vec3& pa = in.positions[static_cast<size_t>(a)];
+          out.positions.push_back(pa +
+                                  (in.positions[static_cast<size_t>(b)] - pa) * (static_cast<double>(i) / n) +
+                                  (in.positions[static_cast<size_t>(c)] - pa) * (static_cast<double>(j) / n));
+        }
+        grid[static_cast<size_t>(i)].push_back(v);
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; i + j < n; ++j) {
+        const auto g = [&](int x, int y) { return grid[static_cast<size_t>(x)][static_cast<size_t>(y)]; };
+        out.faces.push_back({g(i, j), g(i + 1, j), g(i, j + 1)});
+        labels.push_back(labels_in[f]);
+        if (i + j + 1 < n) {
+          out.faces.push_back({g(i + 1, j), g(i + 1, j + 1), g(i, j + 1)});
+          labels.push_back(labels_in[f]);
+        }
+      }
+    }
+  }
+}
+
+struct Case {
+  Mesh arch;
+  ArchParts parts;
+  ArchFrames frames;
+  std::vector<Eigen::Isometry3d> motions;
+};
+
+const Case* bench_case() {
+  static std::unique_ptr<Case> c = [] {
+    const std::filesystem::path dir = std::filesystem::path(ORTHOSET_SHARED_DIR) / "data" / "scans";
+    if (!std::filesystem::exists(dir / "t3ds-013H18FF-upper.ply")) return std::unique_ptr<Case>();
+    const Mesh coarse = read_mesh(dir / "t3ds-013H18FF-upper.ply");
+    const ToothLabels labels = read_labels(dir / "t3ds-013H18FF-upper.json");
+    const ArchParts coarse_parts = extract_parts(coarse, labels.labels);
+    auto out = std::make_unique<Case>();
+    std::vector<int> fine_labels;
+    subdivide(coarse, coarse_parts.face_label, 7, out->arch, fine_labels);
+    out->parts = extract_parts_from_face_labels(out->arch, fine_labels);
+    out->frames = tooth_frames(out->arch, out->parts);
+    for (const auto& fr : out->frames.teeth) {
+      ToothMotion m;
+      m.translation = 1.0 * fr.buccal;
+      m.axis = fr.mesial;
+      m.angle_deg = 5.0;
+      out->motions.push_back(m.to_isometry(fr.origin));
+    }
+    return out;
+  }();
+  return c.get();
+}
+
+GumWeights weights(const Case& c, int method) {
+  if (method == 0) return rbf_gum_weights(c.arch, c.parts);
+  HarmonicMorphOptions o;
+  o.order = method;  // 1 harmonic, 2 biharmonic
+  return harmonic_gum_weights(c.arch, c.parts, o);
+}
+const char* kNames[] = {"rbf_wendland_c2", "harmonic", "biharmonic"};
+
+void BM_Precompute(benchmark::State& state) {
+  const Case* c = bench_case();
+  if (!c) return state.SkipWithError("../shared/data absent");
+  const int method = static_cast<int>(state.range(0));
+  state.SetLabel(kNames[method]);
+  size_t entries = 0;
+  for (auto _ : state) {
+    const GumWeights w = weights(*c, method);
+    entries = w.num_entries();
+    benchmark::DoNotOptimize(entries);
+  }
+  state.counters["arch_vertices"] = static_cast<double>(c->arch.num_vertices());
+  state.counters["weight_entries"] = static_cast<double>(entries);
+}
+BENCHMARK(BM_Precompute)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+
+void BM_Update(benchmark::State& state) {
+  const Case* c = bench_case();
+  if (!c) return state.SkipWithError("../shared/data absent");
+  const int method = static_cast<int>(state.range(0));
+  state.SetLabel(kNames[method]);
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                                    static_cast<size_t>(state.range(1)));
+  static std::map<int, std::unique_ptr<GumMorph>> morphs;
+  auto& morph = morphs[method];
+  if (!morph) morph = std::make_unique<GumMorph>(c->arch, c->parts, weights(*c, method));
+  std::vector<Vec3> out(c->arch.positions.size());
+  for (auto _ : state) {
+    morph->apply(c->motions, out);
+    benchmark::ClobberMemory();
+  }
+  state.counters["free_gum_vertices"] = static_cast<double>(morph->num_free_gum_vertices());
+  state.counters["arch_vertices"] = static_cast<double>(c->arch.num_vertices());
+  state.counters["threads"] = static_cast<double>(state.range(1));
+}
+BENCHMARK(BM_Update)->ArgsProduct({{0, 1, 2}, {1, 2}})->Unit(benchmark::kMillisecond);
+
+void BM_Extraction(benchmark::State& state) {
+  const Case* c = bench_case();
+  if (!c) return state.SkipWithError("../shared/data absent");
+  for (auto _ : state) {
+    const ArchParts p = extract_parts_from_face_labels(c->arch, c->parts.face_label);
+    benchmark::DoNotOptimize(p.teeth.size());
+  }
+}
+BENCHMARK(BM_Extraction)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,157 @@
+// orthoset deform: apply tooth poses to a segmented arch, deform the gum, write the stage model.
+//
+//   orthoset deform SCAN.ply --labels LABELS.json --poses POSES.json -o OUT.stl
+//            [--method biharmonic|harmonic|rbf] [--base MM] [--json]
+#include <fmt/core.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "commands.hpp"
+#include "orthoset/gum/harmonic_morph.hpp"
+#include "orthoset/gum/morph_quality.hpp"
+#include "orthoset/gum/rbf_morph.hpp"
+#include "orthoset/gum/stage_model.hpp"
+#include "orthoset/io/labels.hpp"
+#include "orthoset/io/mesh_io.hpp"
+#include "orthoset/mesh/error.hpp"
+#include "orthoset/teeth/poses.hpp"
+#include "orthoset/teeth/solid_check.hpp"
+#include "orthoset/teeth/tooth_frame.hpp"
+
+namespace orthoset::cli {
+namespace {
+
+struct DeformArgs {
+  std::string input, labels, poses, output, method = "biharmonic";
+  std::optional<double> base_height;
+  bool json = false;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+void run_deform(const DeformArgs& args) {
+  namespace fs = std::filesystem;
+  if (fs::is_directory(args.input)) {
+    throw InvalidInput(fmt::format(
+        "{}: reading a case folder is not available yet; pass the scan with --labels", args.input));
+  }
+  if (args.labels.empty())
+    throw InvalidInput(fmt::format("{}: --labels is required with a scan file", args.input));
+  const Mesh arch = read_mesh(args.input);
+  const ToothLabels labels = read_labels(args.labels);
+  check_labels_match(labels, arch, args.labels, args.input);
+  const ToothPoses poses = read_poses(args.poses);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const ArchParts parts = extract_parts(arch, labels.labels);
+  const ArchFrames frames = tooth_frames(arch, parts);
+  std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());
+  for (const auto& [fdi, motion] : poses) {
+    size_t t = 0;
+    while (t < parts.teeth.size() && parts.teeth[t].fdi != fdi) ++t;
+    if (t == parts.teeth.size()) {
+      throw InvalidInput(
+          fmt::format("{}: tooth {} is not in the segmentation of {}", args.poses, fdi, args.input));
+    }
+    motions[t] = motion.to_isometry(frames.teeth[t].origin);
+  }
+  GumWeights weights;
+  if (args.method == "rbf") {
+    weights = rbf_gum_weights(arch, parts);
+  } else {
+    HarmonicMorphOptions o;
+    o.order = args.method == "harmonic" ? 1 : 2;
+    weights = harmonic_gum_weights(arch, parts, o);
+  }
+  const GumMorph morph(arch, parts, std::move(weights));
+  const double precompute_s = seconds_since(t0);
+  std::vector<Vec3> moved(arch.positions.size());
+  const auto t1 = std::chrono::steady_clock::now();
+  morph.apply(motions, moved);
+  const double update_s = seconds_since(t1);
+
+  std::optional<BasePlane> plane;
+  if (args.base_height) {
+    BaseOptions bo;
+    bo.height = *args.base_height;
+    plane = base_plane(arch, parts, frames.occlusal, bo);
+  }
+  const Mesh stage = assemble_stage_model(arch, moved, plane);
+  const SolidCheck check = check_solid(stage);
+  const MorphQuality quality = morph_quality(arch, parts, moved);
+  write_mesh(stage, args.output);
+
+  if (args.json) {
+    nlohmann::json j = {{"output", args.output},
+                        {"method", args.method},
+                        {"teeth", parts.teeth.size()},
+                        {"teeth_moved", poses.size()},
+                        {"dropped_labels", parts.dropped},
+                        {"free_gum_vertices", morph.num_free_gum_vertices()},
+                        {"precompute_s", precompute_s},
+                        {"update_s", update_s},
+                        {"base_height_mm", plane ? nlohmann::json(plane->height) : nlohmann::json(nullptr)},
+                        {"quality",
+                         {{"flipped_faces", quality.flipped_faces},
+                          {"flipped_bridge_faces", quality.flipped_bridge_faces},
+                          {"max_dihedral_change_deg", quality.max_dihedral_change_deg},
+                          {"p99_dihedral_change_deg", quality.p99_dihedral_change_deg},
+                          {"max_stretch", quality.max_stretch},
+                          {"max_gum_displacement_mm", quality.max_gum_displacement}}},
+                        {"solid",
+                         {{"manifold", check.manifold},
+                          {"closed", check.closed},
+                          {"outward", check.outward},
+                          {"self_intersections", check.self_intersections},
+                          {"volume_mm3", check.volume},
+                          {"watertight", check.watertight()}}}};
+    fmt::print("{}\n", j.dump(2));
+  } else {
+    fmt::print(
+        "{}: {} teeth ({} moved), gum morph {} ({} free gum vertices, precompute {:.3f} s, update {:.2f} "
+        "ms)\n",
+        args.output, parts.teeth.size(), poses.size(), args.method, morph.num_free_gum_vertices(),
+        precompute_s, update_s * 1e3);
+    fmt::print("gum: {} flipped faces, worst dihedral change {:.1f} deg, max stretch {:.2f}\n",
+               quality.flipped_faces, quality.max_dihedral_change_deg, quality.max_stretch);
+    fmt::print("stage model: {}{}\n", check.watertight() ? "watertight" : "NOT watertight",
+               check.watertight() ? ""
+                                  : fmt::format(" (manifold {}, closed {}, {} self-intersections)",
+                                                check.manifold, check.closed, check.self_intersections));
+  }
+  if (plane && !check.watertight()) {
+    // The model is written (for inspection) but is not printable: exit code 5 (kExitQualityFail).
+    fmt::print(stderr, "orthoset: check failed: {}: the stage model with base is not a watertight solid\n",
+               args.output);
+    std::fflush(stdout);
+    std::exit(kExitQualityFail);
+  }
+}
+
+}  // namespace
+
+void add_deform_command(CLI::App& app) {
+  auto args = std::make_shared<DeformArgs>();
+  auto* cmd =
+      app.add_subcommand("deform", "Move teeth by their poses, deform the gum and write the stage model");
+  cmd->add_option("input", args->input, "Scan (PLY/STL/OBJ) with --labels")->required();
+  cmd->add_option("--labels", args->labels, "Per-vertex FDI labels (Teeth3DS JSON) of the scan");
+  cmd->add_option("--poses", args->poses, "Tooth poses JSON: {\"teeth\": {\"11\": {\"translation\": ...}}}")
+      ->required();
+  cmd->add_option("-o,--output", args->output, "Stage model to write (.stl, .ply, .obj)")->required();
+  cmd->add_option("--method", args->method, "Gum morph: biharmonic (default), harmonic or rbf")
+      ->check(CLI::IsMember({"biharmonic", "harmonic", "rbf"}));
+  cmd->add_option("--base", args->base_height, "Add a flat base this high below the margins (mm, 13-19)")
+      ->check(CLI::Range(1.0, 100.0));
+  cmd->add_flag("--json", args->json, "Print the result as JSON");
+  cmd->callback([args] { run_deform(*args); });
+}
+
+}  // namespace orthoset::cli

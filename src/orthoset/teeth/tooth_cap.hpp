@@ -1,0 +1,41 @@
+// Teeth as solids: each crown closed by a smooth cap across its gingival opening (the hidden part).
+//
+// The cap is CGAL's triangulate_refine_and_fair_hole over the margin loop: a minimal triangulation of
+// the opening, refined to the density of the crown, then faired (the cap minimises the discrete
+// Laplacian energy of order `fairing_continuity`, so with 1 it leaves the crown tangentially and closes
+// like a short root stub rather than a flat lid). The crown vertices keep their indices: vertex i < the
+// crown's vertex count of the solid is crown vertex i (and `ToothPart::vertex_map` maps it into the
+// arch); cap vertices follow. When the faired cap would cut through the crown (a strongly saddle-shaped
+// margin), the next smoother-to-plainer cap is tried: C0 fairing, refinement only, plain triangulation.
+#pragma once
+
+#include <vector>
+
+#include "orthoset/teeth/tooth_extraction.hpp"
+
+namespace orthoset {
+
+struct CapOptions {
+  int fairing_continuity = 1;  ///< 0 = C0 (membrane), 1 = C1 (tangent to the crown), 2 = C2
+};
+
+struct ToothSolid {
+  int fdi = 0;
+  Mesh mesh;               ///< closed, outward: crown vertices first, then cap vertices
+  int crown_vertices = 0;  ///< the first crown_vertices vertices are the crown's, in crown order
+  int crown_faces = 0;     ///< the first crown_faces faces are the crown's
+  bool faired = false;     ///< the cap is the faired one of `fairing_continuity`
+  /// Which cap closed the crown: 0 faired (C1 by default), 1 faired C0 (membrane), 2 refined but not
+  /// faired, 3 plain minimal triangulation. The smoothest cap that does not intersect the crown is kept
+  /// (a faired cap can bulge through a crown whose opening is strongly saddle-shaped).
+  int cap = 0;
+};
+
+/// Closes one crown. Throws TopologyError when the crown does not have exactly one boundary loop or
+/// CGAL cannot fill it.
+ToothSolid close_tooth(const ToothPart& tooth, const CapOptions& options = {});
+
+/// Every tooth of the arch, in ArchParts order.
+std::vector<ToothSolid> tooth_solids(const ArchParts& parts, const CapOptions& options = {});
+
+}  // namespace orthoset

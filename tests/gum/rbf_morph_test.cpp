@@ -1,0 +1,84 @@
+// GCC's -Wnull-dereference fires inside Eigen's inlined assignment code here (a false positive).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#endif
+#include "orthoset/gum/rbf_morph.hpp"
+
+#include "gum/morph_properties.hpp"
+#include "orthoset/mesh/error.hpp"
+#include "teeth/arch_fixture.hpp"
+
+namespace orthoset {
+namespace {
+
+TEST(RbfMorph, WendlandKernelsArePositiveDecreasingAndCompact) {
+  for (RbfKernel k : {RbfKernel::kWendlandC2, RbfKernel::kWendlandC4}) {
+    EXPECT_DOUBLE_EQ(rbf_kernel(k, 0.0, 5.0), 1.0);
+    EXPECT_EQ(rbf_kernel(k, 5.0, 5.0), 0.0);
+    EXPECT_EQ(rbf_kernel(k, 7.0, 5.0), 0.0);
+    double last = 1.0;
+    for (double r = 0.1; r < 5.0; r += 0.1) {
+      const double v = rbf_kernel(k, r, 5.0);
+      EXPECT_GT(v, 0.0);
+      EXPECT_LT(v, last);
+      last = v;
+    }
+  }
+}
+
+TEST(RbfMorph, GumBeyondTheSupportDoesNotMove) {
+  const test::SyntheticArch a = test::synthetic_arch();
+  const ArchParts parts = extract_parts(a.mesh, a.labels);
+  RbfMorphOptions o;
+  o.support_radius = 5.0;
+  const GumMorph morph(a.mesh, parts, rbf_gum_weights(a.mesh, parts, o));
+  std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());
+  motions[0].translation() = Vec3(0, 2, 0);  // tooth 11
+  std::vector<Vec3> out(a.mesh.positions.size());
+  ASSERT_TRUE(morph.apply(motions, out));
+  for (size_t v = 0; v < out.size(); ++v) {
+    double nearest = 1e9;
+    for (int m : parts.teeth[0].margin)
+      nearest = std::min(nearest, (a.mesh.positions[v] - a.mesh.positions[static_cast<size_t>(m)]).norm());
+    if (nearest > 5.0 + 1e-9 && parts.vertex_tooth[v] != 0) {
+      EXPECT_LT((out[v] - a.mesh.positions[v]).norm(), 1e-4);
+    }
+  }
+}
+
+TEST(RbfMorph, InterpolatesTheAnchorsNextToTheMargin) {
+  // Gum one grid step from a translated tooth's margin moves almost with it (anchors 0.4 mm apart).
+  const test::SyntheticArch a = test::synthetic_arch();
+  const ArchParts parts = extract_parts(a.mesh, a.labels);
+  const GumMorph morph(a.mesh, parts, rbf_gum_weights(a.mesh, parts));
+  std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());
+  motions[0].translation() = Vec3(0, 0, 1);
+  std::vector<Vec3> out(a.mesh.positions.size());
+  ASSERT_TRUE(morph.apply(motions, out));
+  int checked = 0;
+  for (size_t v = 0; v < out.size(); ++v) {
+    if (parts.vertex_tooth[v] >= 0) continue;
+    double nearest = 1e9;
+    for (int m : parts.teeth[0].margin)
+      nearest = std::min(nearest, (a.mesh.positions[v] - a.mesh.positions[static_cast<size_t>(m)]).norm());
+    if (nearest < 0.3) {
+      EXPECT_GT(out[v].z() - a.mesh.positions[v].z(), 0.7);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 10);
+}
+
+TEST(RbfMorph, BadOptionsAreRejected) {
+  const test::SyntheticArch a = test::synthetic_arch();
+  const ArchParts parts = extract_parts(a.mesh, a.labels);
+  RbfMorphOptions o;
+  o.support_radius = 0;
+  EXPECT_THROW(rbf_gum_weights(a.mesh, parts, o), InvalidInput);
+  Mesh other = a.mesh;
+  other.positions.pop_back();
+  EXPECT_THROW(rbf_gum_weights(other, parts), InvalidInput);
+}
+
+}  // namespace
+}  // namespace orthoset

@@ -1,0 +1,92 @@
+#include "orthoset/teeth/tooth_cap.hpp"
+
+#include "orthoset/mesh/measures.hpp"
+#include "orthoset/teeth/solid_check.hpp"
+#include "orthoset/teeth/tooth_frame.hpp"
+#include "teeth/arch_fixture.hpp"
+
+namespace orthoset {
+namespace {
+
+void expect_solid_keeps_crown(const ToothPart& tooth, const ToothSolid& solid) {
+  ASSERT_GE(solid.mesh.num_vertices(), tooth.crown.num_vertices());
+  for (int v = 0; v < tooth.crown.num_vertices(); ++v) {
+    EXPECT_EQ(solid.mesh.positions[static_cast<size_t>(v)], tooth.crown.positions[static_cast<size_t>(v)]);
+  }
+  for (int f = 0; f < tooth.crown.num_faces(); ++f) {
+    EXPECT_EQ(solid.mesh.faces[static_cast<size_t>(f)], tooth.crown.faces[static_cast<size_t>(f)]);
+  }
+  EXPECT_GT(solid.mesh.num_faces(), tooth.crown.num_faces());
+}
+
+TEST(ToothCap, SyntheticCrownsBecomeWatertightSolids) {
+  const test::SyntheticArch a = test::synthetic_arch();
+  const ArchParts parts = extract_parts(a.mesh, a.labels);
+  const auto solids = tooth_solids(parts);
+  ASSERT_EQ(solids.size(), parts.teeth.size());
+  const ArchFrames frames = tooth_frames(a.mesh, parts);
+  for (size_t t = 0; t < solids.size(); ++t) {
+    SCOPED_TRACE(solids[t].fdi);
+    expect_solid_keeps_crown(parts.teeth[t], solids[t]);
+    const SolidCheck c = check_solid(solids[t].mesh);
+    EXPECT_TRUE(c.watertight()) << "manifold " << c.manifold << " closed " << c.closed << " outward "
+                                << c.outward << " self-intersections " << c.self_intersections;
+    // A dome of radius 3.8 mm and 5.5 mm height holds at least the half-ellipsoid's volume above the margin.
+    EXPECT_GT(c.volume, 0.5 * (4.0 / 3.0) * M_PI * 3.6 * 3.6 * 5.0 * 0.9);
+    // The cap closes toward the root: its new vertices lie apical of the margin plane (or on it).
+    double lowest_margin = 1e9;
+    for (int v : parts.teeth[t].margin)
+      lowest_margin = std::min(lowest_margin, a.mesh.positions[static_cast<size_t>(v)].dot(frames.occlusal));
+    for (int v = solids[t].crown_vertices; v < solids[t].mesh.num_vertices(); ++v) {
+      EXPECT_LT(solids[t].mesh.positions[static_cast<size_t>(v)].dot(frames.occlusal), lowest_margin + 2.0);
+    }
+  }
+}
+
+// Real crowns: every solid is closed, manifold and outward, and the cap never cuts the crown; the only
+// self-intersections left are those already inside the scanned crown surface (scan defects).
+TEST(ToothCap, RealCrownsBecomeWatertightSolids) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const std::string& id : test::clean_scan_ids()) {
+    SCOPED_TRACE(id);
+    const test::Scan s = test::load_scan(id);
+    const ArchParts parts = extract_parts(s.mesh, s.labels);
+    int watertight = 0, scan_defects = 0;
+    for (const ToothPart& tooth : parts.teeth) {
+      SCOPED_TRACE(tooth.fdi);
+      const ToothSolid solid = close_tooth(tooth);
+      expect_solid_keeps_crown(tooth, solid);
+      const SolidCheck c = check_solid(solid.mesh);
+      // The cap adds no intersection: any left are the scan's own, inside the crown surface.
+      const size_t in_crown = self_intersecting_faces(tooth.crown).size();
+      EXPECT_TRUE(c.manifold && c.closed && c.outward);
+      EXPECT_EQ(static_cast<size_t>(c.self_intersections), in_crown);
+      watertight += c.watertight();
+      scan_defects += in_crown > 0;
+      EXPECT_GT(c.volume, 10.0);  // mm³: every crown, even a lower incisor, holds more
+    }
+    EXPECT_EQ(watertight + scan_defects, static_cast<int>(parts.teeth.size()));
+  }
+}
+
+TEST(SolidCheck, DetectsOpenAndSelfIntersectingMeshes) {
+  const Mesh sphere = test::icosphere(2);
+  EXPECT_TRUE(check_solid(sphere).watertight());
+  EXPECT_NEAR(check_solid(sphere).volume, enclosed_volume(sphere), 1e-9);
+  Mesh open = sphere;
+  open.faces.pop_back();
+  EXPECT_FALSE(check_solid(open).closed);
+  Mesh two = sphere;
+  const Mesh other = test::icosphere(2, 1.0, Vec3(0.5, 0, 0));
+  for (const Face& f : other.faces)
+    two.faces.push_back(
+        {f[0] + sphere.num_vertices(), f[1] + sphere.num_vertices(), f[2] + sphere.num_vertices()});
+  two.positions.insert(two.positions.end(), other.positions.begin(), other.positions.end());
+  const SolidCheck c = check_solid(two);
+  EXPECT_TRUE(c.closed);
+  EXPECT_GT(c.self_intersections, 0);
+  EXPECT_FALSE(c.watertight());
+}
+
+}  // namespace
+}  // namespace orthoset
