@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
   cli::add_version_command(app);
   cli::add_deform_command(app);
+  cli::add_render_command(app);
+  cli::add_synth_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -15,3 +15,10 @@ if(ORTHOSET_CHOLMOD_LIB AND ORTHOSET_CHOLMOD_INCLUDE)
   target_link_libraries(orthoset_core PRIVATE ${ORTHOSET_CHOLMOD_LIB})
   target_compile_definitions(orthoset_core PRIVATE ORTHOSET_HAVE_CHOLMOD=1)
 endif()
+# OpenVDB (level-set meshing in synth/). Debian's FindOpenVDB.cmake also demands boost_iostreams's CMake
+# package, which libopenvdb-dev does not pull in; the library and headers are all we need.
+find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h REQUIRED)
+find_library(OPENVDB_LIBRARY openvdb REQUIRED)
+target_include_directories(orthoset_core SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
+find_library(OPENVDB_IMATH_LIBRARY NAMES Imath Imath-3_1 Half REQUIRED)  # OpenVDB's half-float type
+target_link_libraries(orthoset_core PRIVATE ${OPENVDB_LIBRARY} ${OPENVDB_IMATH_LIBRARY})
