@@ -14,6 +14,10 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
   cli::add_version_command(app);
   cli::add_deform_command(app);
+  cli::add_info_command(app);
+  cli::add_convert_command(app);
+  cli::add_repair_command(app);
+  cli::add_curvature_command(app);
   cli::add_render_command(app);
   cli::add_synth_command(app);
   try {
@@ -29,6 +33,9 @@ int main(int argc, char** argv) {
   } catch (const InvalidInput& e) {
     fmt::print(stderr, "orthoset: error: {}\n", e.what());
     return cli::kExitBadInput;
+  } catch (const cli::CheckFailed& e) {
+    fmt::print(stderr, "orthoset: check failed: {}\n", e.what());
+    return cli::kExitQualityFail;
   } catch (const std::exception& e) {
     fmt::print(stderr, "orthoset: error: {}\n", e.what());
     return cli::kExitError;
