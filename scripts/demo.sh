@@ -56,6 +56,17 @@ printf '  %s\n' "${outputs[@]}"
 
 echo "demo: outputs in $out"
 
+# --- Gum deformation and the stage model (docs/gum.md) ---
+# A synthetic open upper arch with ground-truth labels; the central incisor 11 moved 1 mm labially
+# (+y, the arch frame's anterior) and tipped 5 degrees; the gum follows and the result gets a 16 mm base.
+echo "== orthoset deform (synthetic arch, incisor 11 moved, gum deformed, flat base)"
+"$bin" synth --jaw upper --seed 3 --open --vertices 30000 -o "$out/deform-before.ply"
+cat > "$out/deform-poses.json" <<'POSES'
+{"teeth": {"11": {"translation": [0, 1.0, 0], "axis": [1, 0, 0], "angle_deg": 5}}}
+POSES
+"$bin" deform "$out/deform-before.ply" --labels "$out/deform-before.json" --poses "$out/deform-poses.json" \
+  --base 16 -o "$out/deform-after.ply" || echo "demo: deform reported a failed check (exit $?)"
+
 # Pictures (orthoset render, docs/rendering.md): every mesh of the demo outputs, with its Teeth3DS label
 # file when one lies beside it (NAME.ply + NAME.json). Keep this step after the steps that write meshes.
 for mesh in "$out"/*.ply; do

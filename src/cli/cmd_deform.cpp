@@ -1,17 +1,17 @@
 // orthoset deform: apply tooth poses to a segmented arch, deform the gum, write the stage model.
 //
+//   orthoset deform CASE [--arch upper|lower] [--poses POSES.json] -o OUT.stl
 //   orthoset deform SCAN.ply --labels LABELS.json --poses POSES.json -o OUT.stl
 //            [--method biharmonic|harmonic|rbf] [--base MM] [--json]
 #include <fmt/core.h>
 
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 
 #include "commands.hpp"
+#include "orthoset/caseio/case.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
 #include "orthoset/gum/morph_quality.hpp"
 #include "orthoset/gum/rbf_morph.hpp"
@@ -27,7 +27,7 @@ namespace orthoset::cli {
 namespace {
 
 struct DeformArgs {
-  std::string input, labels, poses, output, method = "biharmonic";
+  std::string input, labels, poses, output, arch, method = "biharmonic";
   std::optional<double> base_height;
   bool json = false;
 };
@@ -127,11 +127,7 @@ void run_deform(const DeformArgs& args) {
                                                 check.manifold, check.closed, check.self_intersections));
   }
   if (plane && !check.watertight()) {
-    // The model is written (for inspection) but is not printable: exit code 5 (kExitQualityFail).
-    fmt::print(stderr, "orthoset: check failed: {}: the stage model with base is not a watertight solid\n",
-               args.output);
-    std::fflush(stdout);
-    std::exit(kExitQualityFail);
+    throw CheckFailed(fmt::format("{}: the stage model with base is not a watertight solid", args.output));
   }
 }
 
@@ -141,10 +137,11 @@ void add_deform_command(CLI::App& app) {
   auto args = std::make_shared<DeformArgs>();
   auto* cmd =
       app.add_subcommand("deform", "Move teeth by their poses, deform the gum and write the stage model");
-  cmd->add_option("input", args->input, "Scan (PLY/STL/OBJ) with --labels")->required();
+  cmd->add_option("input", args->input, "Case folder, or a scan (PLY/STL/OBJ) with --labels")->required();
+  cmd->add_option("--arch", args->arch, "upper or lower: the arch of a case that has both")
+      ->check(CLI::IsMember({"upper", "lower"}));
   cmd->add_option("--labels", args->labels, "Per-vertex FDI labels (Teeth3DS JSON) of the scan");
-  cmd->add_option("--poses", args->poses, "Tooth poses JSON: {\"teeth\": {\"11\": {\"translation\": ...}}}")
-      ->required();
+  cmd->add_option("--poses", args->poses, "Tooth poses JSON (default: the case's tooth_poses document)");
   cmd->add_option("-o,--output", args->output, "Stage model to write (.stl, .ply, .obj)")->required();
   cmd->add_option("--method", args->method, "Gum morph: biharmonic (default), harmonic or rbf")
       ->check(CLI::IsMember({"biharmonic", "harmonic", "rbf"}));
