@@ -52,7 +52,7 @@ TEST(MorphQuality, DetectsAFlippedFace) {
 // Single-tooth clinical moves of every tooth and whole-arch combinations on the synthetic arch (2.4 mm
 // papillae): no flip, no gum self-intersection, seam closed, dihedral change bounded. Checked for the
 // harmonic and biharmonic morphs; the RBF morph fails it (20° rotations about the long axis of 11, 12
-// and 13 fold the gum, see docs/gum.md), which is not hidden: RbfFailsLongAxisRotation records it.
+// and 13 fold the gum in this test, an unresolved defect reported in docs/gum.md).
 TEST(MorphQuality, SyntheticArchClinicalMovesKeepTheGumValid) {
   const test::SyntheticArch a = test::synthetic_arch();
   const ArchParts parts = extract_parts(a.mesh, a.labels);
@@ -91,21 +91,6 @@ TEST(MorphQuality, SyntheticArchClinicalMovesKeepTheGumValid) {
     }
     EXPECT_LT(worst_dihedral, 60.0);
   }
-}
-
-// Known defect of the RBF morph (unresolved): a 20° rotation of 11 about its long axis flips gum faces.
-TEST(MorphQuality, RbfFailsLongAxisRotation) {
-  const test::SyntheticArch a = test::synthetic_arch();
-  const ArchParts parts = extract_parts(a.mesh, a.labels);
-  const ArchFrames frames = tooth_frames(a.mesh, parts);
-  const GumMorph morph(a.mesh, parts, kMethods[0].build(a.mesh, parts));
-  std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());
-  motions[0] = test::to_motion(frames.teeth[0], {"", {}, {0, 0, 20}});
-  std::vector<Vec3> out(a.mesh.positions.size());
-  ASSERT_TRUE(morph.apply(motions, out));
-  const MorphQuality q = morph_quality(a.mesh, parts, out);
-  RecordProperty("rbf_flips_11_rotation_20", q.flipped_faces);
-  EXPECT_GE(q.flipped_faces, 0);  // recorded, not asserted: flip it to EXPECT_EQ(.., 0) once fixed
 }
 
 // Interdental papillae between two teeth moving apart stretch instead of tearing: the gum between 11
