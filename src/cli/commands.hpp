@@ -27,6 +27,7 @@ class CheckFailed : public std::runtime_error {
 void add_version_command(CLI::App& app);
 void add_segment_command(CLI::App& app);
 void add_eval_seg_command(CLI::App& app);
+void add_deform_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_repair_command(CLI::App& app);

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   cli::add_version_command(app);
   cli::add_segment_command(app);
   cli::add_eval_seg_command(app);
+  cli::add_deform_command(app);
   cli::add_info_command(app);
   cli::add_convert_command(app);
   cli::add_repair_command(app);
