@@ -36,14 +36,21 @@ TEST(RbfMorph, GumBeyondTheSupportDoesNotMove) {
   motions[0].translation() = Vec3(0, 2, 0);  // tooth 11
   std::vector<Vec3> out(a.mesh.positions.size());
   ASSERT_TRUE(morph.apply(motions, out));
+  // Beyond the support of every anchor (margin anchors of all teeth, and border anchors, which lie within
+  // the support of a margin anchor): farther than twice the support from every margin.
+  int checked = 0;
   for (size_t v = 0; v < out.size(); ++v) {
     double nearest = 1e9;
-    for (int m : parts.teeth[0].margin)
-      nearest = std::min(nearest, (a.mesh.positions[v] - a.mesh.positions[static_cast<size_t>(m)]).norm());
-    if (nearest > 5.0 + 1e-9 && parts.vertex_tooth[v] != 0) {
-      EXPECT_LT((out[v] - a.mesh.positions[v]).norm(), 1e-4);
+    for (const auto& tooth : parts.teeth) {
+      for (int m : tooth.margin)
+        nearest = std::min(nearest, (a.mesh.positions[v] - a.mesh.positions[static_cast<size_t>(m)]).norm());
+    }
+    if (nearest > 10.0 + 1e-9) {
+      EXPECT_EQ(out[v], a.mesh.positions[v]);
+      ++checked;
     }
   }
+  EXPECT_GT(checked, 100);
 }
 
 TEST(RbfMorph, InterpolatesTheAnchorsNextToTheMargin) {
@@ -61,7 +68,7 @@ TEST(RbfMorph, InterpolatesTheAnchorsNextToTheMargin) {
     double nearest = 1e9;
     for (int m : parts.teeth[0].margin)
       nearest = std::min(nearest, (a.mesh.positions[v] - a.mesh.positions[static_cast<size_t>(m)]).norm());
-    if (nearest < 0.3) {
+    if (nearest < 0.45) {  // the first gum ring (grid step 0.4 mm)
       EXPECT_GT(out[v].z() - a.mesh.positions[v].z(), 0.7);
       ++checked;
     }
