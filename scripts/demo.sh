@@ -54,7 +54,6 @@ fi
 echo "demo: curvature and repair outputs:"
 printf '  %s\n' "${outputs[@]}"
 
-echo "demo: outputs in $out"
 
 # Demo case (orthoset synth, docs/synth.md): a synthetic upper and lower arch in occlusion with exact
 # ground truth (Teeth3DS labels beside each mesh, tooth poses in demo.poses.json); mild crowding.
@@ -101,3 +100,5 @@ if "$bin" render --help >/dev/null 2>&1; then
   "$bin" render "$out/demo-upper.ply" "$out/demo-lower.ply" --view right -o "$out/demo-bite-right.png"
   echo "demo: pictures in $out/*.png"
 fi
+
+echo "demo: done; every output (meshes, labels, segmentations, pictures) is in $out"
