@@ -66,7 +66,13 @@ void run_curvature(benchmark::State& state, const Mesh& m) {
 void BM_Curvature_Generated200k(benchmark::State& state) {
   run_curvature(state, surface_200k());
 }
-BENCHMARK(BM_Curvature_Generated200k)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_Curvature_Generated200k)
+    ->Arg(5)
+    ->Arg(10)
+    ->Arg(20)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_Curvature_OsstemScan(benchmark::State& state) {
   const Mesh* m = osstem_scan();
@@ -76,7 +82,11 @@ void BM_Curvature_OsstemScan(benchmark::State& state) {
   }
   run_curvature(state, *m);
 }
-BENCHMARK(BM_Curvature_OsstemScan)->Arg(10)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_Curvature_OsstemScan)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_Repair_OsstemScan(benchmark::State& state) {
   const Mesh* m = osstem_scan();

@@ -26,7 +26,9 @@ std::filesystem::path temp_dir(const std::string& name) {
   return p;
 }
 
-std::filesystem::path cli_path() { return ORTHOSET_CLI_PATH; }
+std::filesystem::path cli_path() {
+  return ORTHOSET_CLI_PATH;
+}
 
 int run_command(const std::string& command, std::string* output) {
   const std::string full = command + " 2>&1";
@@ -44,11 +46,11 @@ int run_command(const std::string& command, std::string* output) {
 Mesh icosphere(int subdivisions, double radius, const Vec3& center) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   Mesh m;
-  m.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  m.faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+  m.positions = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  m.faces = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
              {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-             {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+             {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (auto& p : m.positions) p.normalize();
   for (int s = 0; s < subdivisions; ++s) {
     std::map<std::pair<int, int>, int> mid;
@@ -56,7 +58,8 @@ Mesh icosphere(int subdivisions, double radius, const Vec3& center) {
       const auto key = std::minmax(a, b);
       const auto it = mid.find(key);
       if (it != mid.end()) return it->second;
-      m.positions.push_back((m.positions[static_cast<size_t>(a)] + m.positions[static_cast<size_t>(b)]).normalized());
+      m.positions.push_back(
+          (m.positions[static_cast<size_t>(a)] + m.positions[static_cast<size_t>(b)]).normalized());
       return mid[key] = m.num_vertices() - 1;
     };
     std::vector<Face> next;

@@ -29,7 +29,7 @@ Mesh box(const Vec3& lo, const Vec3& hi);
 }  // namespace orthoset::test
 
 /// Skips the current test when ../shared/data is not there.
-#define ORTHOSET_REQUIRE_SHARED_DATA()                                           \
-  do {                                                                           \
+#define ORTHOSET_REQUIRE_SHARED_DATA()                                                  \
+  do {                                                                                  \
     if (::orthoset::test::scans_dir().empty()) GTEST_SKIP() << "../shared/data absent"; \
   } while (0)

@@ -53,7 +53,8 @@ TEST(MorphQuality, DetectsAFlippedFace) {
 // papillae): no flip, no gum self-intersection, seam closed, dihedral change bounded. Checked for the
 // harmonic and biharmonic morphs; the RBF morph fails it (20° rotations about the long axis of 11, 12
 // and 13 fold the gum in this test, an unresolved defect reported in docs/gum.md).
-// KNOWN FAILURE, disabled until fixed (issue 6 open: 20 degree long-axis rotations fold the gum (RBF and harmonic)); run with --gtest_also_run_disabled_tests.
+// KNOWN FAILURE, disabled until fixed (issue 6 open: 20 degree long-axis rotations fold the gum (RBF and
+// harmonic)); run with --gtest_also_run_disabled_tests.
 TEST(MorphQuality, DISABLED_SyntheticArchClinicalMovesKeepTheGumValid) {
   const test::SyntheticArch a = test::synthetic_arch();
   const ArchParts parts = extract_parts(a.mesh, a.labels);
@@ -96,7 +97,8 @@ TEST(MorphQuality, DISABLED_SyntheticArchClinicalMovesKeepTheGumValid) {
 
 // Interdental papillae between two teeth moving apart stretch instead of tearing: the gum between 11
 // and 21 stays valid and its edges lengthen with the gap.
-// KNOWN FAILURE, disabled until fixed (issue 6 open: 587-833 flips for every method when two neighbours move apart); run with --gtest_also_run_disabled_tests.
+// KNOWN FAILURE, disabled until fixed (issue 6 open: 587-833 flips for every method when two neighbours move
+// apart); run with --gtest_also_run_disabled_tests.
 TEST(MorphQuality, DISABLED_PapillaStretchesWhenNeighboursMoveApart) {
   const test::SyntheticArch a = test::synthetic_arch();
   const ArchParts parts = extract_parts(a.mesh, a.labels);
@@ -124,7 +126,8 @@ TEST(MorphQuality, DISABLED_PapillaStretchesWhenNeighboursMoveApart) {
 // margins) no gum face flips at 2 mm and fewer than 0.05 % of the gum faces flip at 3 mm; the interdental
 // flips are counted and reported (docs/gum.md), not asserted: no morph can move a strip of 0.3 mm
 // between a fixed and a moving crown by 3 mm without folding it.
-// KNOWN FAILURE, disabled until fixed (issue 6 open: flips at 3 mm / 20 degree moves on real scans); run with --gtest_also_run_disabled_tests.
+// KNOWN FAILURE, disabled until fixed (issue 6 open: flips at 3 mm / 20 degree moves on real scans); run with
+// --gtest_also_run_disabled_tests.
 TEST(MorphQuality, DISABLED_RealScansSingleToothMovesKeepTheGumValidOutsideTheInterdentalStrip) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   for (const std::string& id : {std::string("t3ds-013H18FF-upper"), std::string("iosseg-066-lower")}) {

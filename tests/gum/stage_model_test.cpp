@@ -39,7 +39,8 @@ TEST(StageModel, SyntheticArchWithMovedTeethIsOneWatertightSolid) {
   EXPECT_THROW(assemble_stage_model(a.mesh, std::vector<Vec3>(3), plane), InvalidInput);
 }
 
-// KNOWN FAILURE, disabled until fixed (issue 6 open: the based stage model of t3ds-013H18FF has 5 self-intersections even at rest); run with --gtest_also_run_disabled_tests.
+// KNOWN FAILURE, disabled until fixed (issue 6 open: the based stage model of t3ds-013H18FF has 5
+// self-intersections even at rest); run with --gtest_also_run_disabled_tests.
 TEST(StageModel, DISABLED_RealScansWithAMovedIncisorAreWatertightSolids) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   for (const std::string& id : test::clean_scan_ids()) {

@@ -42,7 +42,8 @@ TEST(Topology, RemovingFacesMakesOneBoundaryLoopFollowingOrientation) {
     const int a = loops[0][i], b = loops[0][(i + 1) % loops[0].size()];
     bool found = false;
     for (const Face& f : m.faces) {
-      for (int k = 0; k < 3; ++k) found |= f[static_cast<size_t>(k)] == a && f[static_cast<size_t>((k + 1) % 3)] == b;
+      for (int k = 0; k < 3; ++k)
+        found |= f[static_cast<size_t>(k)] == a && f[static_cast<size_t>((k + 1) % 3)] == b;
     }
     EXPECT_TRUE(found) << a << "->" << b;
   }
@@ -72,7 +73,8 @@ TEST(Measures, BoxAndSphereAreaVolume) {
   const Mesh s = test::icosphere(4, 2.0);
   EXPECT_NEAR(enclosed_volume(s), 4.0 / 3.0 * M_PI * 8.0, 0.02 * 33.5);
   const auto n = vertex_normals(s);
-  for (int v = 0; v < s.num_vertices(); ++v) EXPECT_GT(n[static_cast<size_t>(v)].dot(s.positions[static_cast<size_t>(v)].normalized()), 0.99);
+  for (int v = 0; v < s.num_vertices(); ++v)
+    EXPECT_GT(n[static_cast<size_t>(v)].dot(s.positions[static_cast<size_t>(v)].normalized()), 0.99);
 }
 
 TEST(Mesh, ValidateRejectsOutOfRangeAndNaN) {

@@ -37,7 +37,8 @@ TEST(SyntheticSegmentation, AutomaticModeOnAnOpenUpperArch) {
   EXPECT_GE(r.id_rate, 0.9);
 }
 
-// KNOWN FAILURE, disabled until fixed (issue 4 open: measures 0.75 tooth IoU since the synthetic generator's latest shapes (guard was 0.80, goal 0.98)); run with --gtest_also_run_disabled_tests.
+// KNOWN FAILURE, disabled until fixed (issue 4 open: measures 0.75 tooth IoU since the synthetic generator's
+// latest shapes (guard was 0.80, goal 0.98)); run with --gtest_also_run_disabled_tests.
 TEST(SyntheticSegmentation, DISABLED_AutomaticModeOnAClosedLowerArch) {
   const auto r = segment_synthetic(Jaw::kLower, 2, true, Jaw::kLower);
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));

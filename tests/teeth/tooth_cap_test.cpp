@@ -45,7 +45,8 @@ TEST(ToothCap, SyntheticCrownsBecomeWatertightSolids) {
 
 // Real crowns: every solid is closed, manifold and outward, and the cap never cuts the crown; the only
 // self-intersections left are those already inside the scanned crown surface (scan defects).
-// KNOWN FAILURE, disabled until fixed (issue 6 open: 2 of 57 real crowns get a cap that crosses the crown (3 and 15 face pairs)); run with --gtest_also_run_disabled_tests.
+// KNOWN FAILURE, disabled until fixed (issue 6 open: 2 of 57 real crowns get a cap that crosses the crown (3
+// and 15 face pairs)); run with --gtest_also_run_disabled_tests.
 TEST(ToothCap, DISABLED_RealCrownsBecomeWatertightSolids) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   for (const std::string& id : test::clean_scan_ids()) {

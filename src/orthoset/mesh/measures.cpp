@@ -2,7 +2,9 @@
 
 namespace orthoset {
 namespace {
-const Vec3& P(const Mesh& m, int v) { return m.positions[static_cast<size_t>(v)]; }
+const Vec3& P(const Mesh& m, int v) {
+  return m.positions[static_cast<size_t>(v)];
+}
 }  // namespace
 
 BoundingBox bounding_box(const Mesh& mesh) {
@@ -56,7 +58,8 @@ double mean_edge_length(const Mesh& mesh) {
   if (mesh.faces.empty()) return 0.0;
   double sum = 0.0;
   for (const Face& t : mesh.faces) {
-    for (int k = 0; k < 3; ++k) sum += (P(mesh, t[static_cast<size_t>((k + 1) % 3)]) - P(mesh, t[static_cast<size_t>(k)])).norm();
+    for (int k = 0; k < 3; ++k)
+      sum += (P(mesh, t[static_cast<size_t>((k + 1) % 3)]) - P(mesh, t[static_cast<size_t>(k)])).norm();
   }
   return sum / (3.0 * static_cast<double>(mesh.faces.size()));
 }

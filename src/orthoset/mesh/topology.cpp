@@ -109,7 +109,8 @@ bool MeshTopology::is_boundary_vertex(int v) const {
 
 std::vector<std::vector<int>> boundary_loops(const Mesh& mesh, const MeshTopology& topo) {
   // Directed boundary half-edges a->b in face orientation; follow next from b.
-  std::vector<std::vector<std::pair<int, int>>> out(static_cast<size_t>(topo.num_vertices()));  // v -> (next, edge)
+  std::vector<std::vector<std::pair<int, int>>> out(
+      static_cast<size_t>(topo.num_vertices()));  // v -> (next, edge)
   for (int e = 0; e < topo.num_edges(); ++e) {
     if (!topo.is_boundary_edge(e)) continue;
     const int f = topo.edge_faces(e)[0];
@@ -178,8 +179,9 @@ Components connected_components(const MeshTopology& topo) {
   // Renumber so that the largest component is 0.
   std::vector<int> order(static_cast<size_t>(c.count));
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return sizes[static_cast<size_t>(a)] > sizes[static_cast<size_t>(b)]; });
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return sizes[static_cast<size_t>(a)] > sizes[static_cast<size_t>(b)];
+  });
   std::vector<int> rank(static_cast<size_t>(c.count));
   for (int i = 0; i < c.count; ++i) rank[static_cast<size_t>(order[static_cast<size_t>(i)])] = i;
   for (int& id : c.face_component) id = rank[static_cast<size_t>(id)];
@@ -219,7 +221,8 @@ ManifoldReport manifold_report(const Mesh& mesh, const MeshTopology& topo) {
     std::vector<int> parent(local.size());
     std::iota(parent.begin(), parent.end(), 0);
     auto find = [&](int x) {
-      while (parent[static_cast<size_t>(x)] != x) x = parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
+      while (parent[static_cast<size_t>(x)] != x)
+        x = parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
       return x;
     };
     for (size_t i = 0; i < local.size(); ++i) {
@@ -229,7 +232,9 @@ ManifoldReport manifold_report(const Mesh& mesh, const MeshTopology& topo) {
         if (a != v && b != v) continue;
         for (int g : topo.edge_faces(e)) {
           const auto it = std::find(local.begin(), local.end(), g);
-          if (it != local.end()) parent[static_cast<size_t>(find(static_cast<int>(i)))] = find(static_cast<int>(it - local.begin()));
+          if (it != local.end())
+            parent[static_cast<size_t>(find(static_cast<int>(i)))] =
+                find(static_cast<int>(it - local.begin()));
         }
       }
     }
@@ -243,7 +248,9 @@ ManifoldReport manifold_report(const Mesh& mesh, const MeshTopology& topo) {
       continue;
     }
     const Vec3& a = mesh.positions[static_cast<size_t>(f[0])];
-    if ((mesh.positions[static_cast<size_t>(f[1])] - a).cross(mesh.positions[static_cast<size_t>(f[2])] - a).squaredNorm() == 0.0) {
+    if ((mesh.positions[static_cast<size_t>(f[1])] - a)
+            .cross(mesh.positions[static_cast<size_t>(f[2])] - a)
+            .squaredNorm() == 0.0) {
       ++r.degenerate_faces;
     }
   }

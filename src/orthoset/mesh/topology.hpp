@@ -59,14 +59,14 @@ Components connected_components(const MeshTopology& topo);
 
 /// What is wrong (or right) with a mesh's topology.
 struct ManifoldReport {
-  int boundary_edges = 0;          ///< edges with one face
-  int non_manifold_edges = 0;      ///< edges with three or more faces
-  int non_manifold_vertices = 0;   ///< vertices whose faces form more than one fan
-  int inconsistent_edges = 0;      ///< interior edges whose two faces traverse it in the same direction
+  int boundary_edges = 0;         ///< edges with one face
+  int non_manifold_edges = 0;     ///< edges with three or more faces
+  int non_manifold_vertices = 0;  ///< vertices whose faces form more than one fan
+  int inconsistent_edges = 0;     ///< interior edges whose two faces traverse it in the same direction
   int boundary_loops = 0;
   int components = 0;
-  int isolated_vertices = 0;       ///< referenced by no face
-  int degenerate_faces = 0;        ///< repeated vertex index or zero area
+  int isolated_vertices = 0;  ///< referenced by no face
+  int degenerate_faces = 0;   ///< repeated vertex index or zero area
   bool is_manifold() const noexcept { return non_manifold_edges == 0 && non_manifold_vertices == 0; }
   bool is_oriented() const noexcept { return inconsistent_edges == 0; }
   bool is_closed() const noexcept { return boundary_edges == 0; }
@@ -74,6 +74,8 @@ struct ManifoldReport {
   bool is_watertight() const noexcept { return is_manifold() && is_oriented() && is_closed(); }
 };
 ManifoldReport manifold_report(const Mesh& mesh, const MeshTopology& topo);
-inline ManifoldReport manifold_report(const Mesh& mesh) { return manifold_report(mesh, MeshTopology(mesh)); }
+inline ManifoldReport manifold_report(const Mesh& mesh) {
+  return manifold_report(mesh, MeshTopology(mesh));
+}
 
 }  // namespace orthoset
