@@ -15,12 +15,14 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "orthoset/caseio/case.hpp"
 #include "orthoset/collision/broad_phase.hpp"
 #include "orthoset/collision/distance.hpp"
 #include "orthoset/collision/time_of_contact.hpp"
 #include "orthoset/io/labels.hpp"
 #include "orthoset/io/mesh_io.hpp"
 #include "orthoset/mesh/error.hpp"
+#include "orthoset/teeth/poses.hpp"
 
 namespace orthoset::cli {
 
@@ -67,43 +69,41 @@ RigidMotion read_motion(const std::string& path) {
 }
 
 // ---- case form --------------------------------------------------------------------------------------
-// The case folder is read through its manifest (case.json, see caseio/case.hpp of the foundation
-// branch): arches.<jaw>.scan / .labels and documents.<name>, each {"path": FILE, ...}.
+// The case is loaded and validated by caseio (docs/cases.md); every labelled arch gives its teeth, cut
+// out as the faces whose three corners carry the tooth's label. Poses are the tooth-poses form of
+// teeth/poses.hpp, with the same default pivot as `orthoset deform`: the crown's area centroid (the
+// origin of its tooth frame).
 
 struct CaseTooth {
   int fdi = 0;
   Mesh crown;
-  Vec3 centre = Vec3::Zero();
+  Vec3 centre = Vec3::Zero();  ///< mm, area centroid of the crown surface
 };
 
-std::filesystem::path manifest_file(const std::filesystem::path& folder, const nlohmann::json& entry,
-                                    const std::string& what) {
-  if (!entry.is_object() || !entry.contains("path") || !entry.at("path").is_string())
-    throw CaseError(folder / "case.json", what + " has no \"path\".");
-  const std::filesystem::path name = entry.at("path").get<std::string>();
-  if (name.has_parent_path() || name.is_absolute())
-    throw CaseError(folder / "case.json", what + " is not a plain file name.");
-  return folder / name;
+Vec3 area_centroid(const Mesh& m) {
+  Vec3 sum = Vec3::Zero();
+  double area = 0.0;
+  for (const Face& f : m.faces) {
+    const Vec3 &a = m.positions[static_cast<size_t>(f[0])], &b = m.positions[static_cast<size_t>(f[1])],
+               &c = m.positions[static_cast<size_t>(f[2])];
+    const double w = 0.5 * (b - a).cross(c - a).norm();
+    sum += w * (a + b + c) / 3.0;
+    area += w;
+  }
+  return area > 0.0 ? Vec3(sum / area) : Vec3::Zero();
 }
 
-std::vector<CaseTooth> case_teeth(const std::filesystem::path& folder, const nlohmann::json& manifest) {
+std::vector<CaseTooth> case_teeth(const std::filesystem::path& folder, const Case& c) {
   std::vector<CaseTooth> teeth;
-  if (!manifest.contains("arches") || !manifest.at("arches").is_object())
-    throw CaseError(folder / "case.json", "the manifest has no \"arches\".");
-  for (const char* jaw : {"upper", "lower"}) {
-    if (!manifest.at("arches").contains(jaw)) continue;
-    const auto& arch = manifest.at("arches").at(jaw);
-    if (!arch.contains("labels")) continue;  // not segmented: no teeth
-    const Mesh scan = read_mesh(manifest_file(folder, arch.at("scan"), std::string(jaw) + " scan"));
-    const auto labels_path = manifest_file(folder, arch.at("labels"), std::string(jaw) + " labels");
-    const ToothLabels labels = read_labels(labels_path);
-    check_labels_match(labels, scan, labels_path.string(), jaw);
+  for (const std::optional<ArchData>* arch : {&c.upper, &c.lower}) {
+    if (!*arch || !(*arch)->labels) continue;  // not segmented: no teeth
+    const Mesh& scan = (*arch)->scan;
+    const std::vector<int>& labels = (*arch)->labels->labels;
     std::map<int, CaseTooth> by_fdi;
     std::map<int, std::vector<int>> remap;
     for (const Face& f : scan.faces) {
-      const int l = labels.labels[static_cast<size_t>(f[0])];
-      if (l == 0 || labels.labels[static_cast<size_t>(f[1])] != l ||
-          labels.labels[static_cast<size_t>(f[2])] != l)
+      const int l = labels[static_cast<size_t>(f[0])];
+      if (l == 0 || labels[static_cast<size_t>(f[1])] != l || labels[static_cast<size_t>(f[2])] != l)
         continue;
       CaseTooth& t = by_fdi[l];
       t.fdi = l;
@@ -121,48 +121,36 @@ std::vector<CaseTooth> case_teeth(const std::filesystem::path& folder, const nlo
       t.crown.faces.push_back(g);
     }
     for (auto& [fdi, t] : by_fdi) {
-      BoundingBox box;
-      for (const Vec3& p : t.crown.positions) box.extend(p);
-      t.centre = box.center();
+      t.centre = area_centroid(t.crown);
       teeth.push_back(std::move(t));
     }
   }
-  if (teeth.empty()) throw CaseError(folder / "case.json", "the case has no labelled teeth to check.");
+  if (teeth.empty())
+    throw InvalidInput(folder.string() + ": the case has no segmented arch (run orthoset segment SCAN -o " +
+                       folder.string() + ").");
   return teeth;
 }
 
-// Tooth poses by FDI: a point x of the tooth goes to pivot + R(angle)(x − pivot) + translation; the
-// pivot defaults to the tooth's centre.
-std::map<int, Pose> read_case_poses(const std::filesystem::path& folder, const nlohmann::json& manifest,
+// Tooth poses by FDI ("scan" = as scanned): a file, or a document of the case.
+std::map<int, Pose> read_case_poses(const std::filesystem::path& folder, const Case& c,
                                     const std::string& which, const std::vector<CaseTooth>& teeth) {
   std::map<int, Pose> poses;
   if (which == "scan") return poses;
-  std::filesystem::path path = which;
-  if (!std::filesystem::is_regular_file(path)) {
-    if (!manifest.contains("documents") || !manifest.at("documents").contains(which))
-      throw InvalidInput("Tooth poses '" + which + "' are neither a file nor a document of the case " +
-                         folder.string() + " (nor 'scan').");
-    path = manifest_file(folder, manifest.at("documents").at(which), "document " + which);
+  ToothPoses motions;
+  if (std::filesystem::is_regular_file(which)) {
+    motions = read_poses(which);
+  } else if (const auto it = c.documents.find(which); it != c.documents.end()) {
+    motions = parse_poses(it->second.dump(), (folder / ("document " + which)).string());
+  } else {
+    throw InvalidInput("Tooth poses '" + which + "' are neither a file nor a document of the case " +
+                       folder.string() + " (nor 'scan').");
   }
-  const nlohmann::json j = read_json(path, "tooth poses file");
-  if (!j.is_object() || !j.contains("teeth") || !j.at("teeth").is_object())
-    throw FormatError(path, "tooth poses need a \"teeth\" object keyed by FDI number.");
   std::map<int, Vec3> centre;
   for (const CaseTooth& t : teeth) centre[t.fdi] = t.centre;
-  for (const auto& [key, value] : j.at("teeth").items()) {
-    int fdi = 0;
-    try {
-      fdi = std::stoi(key);
-    } catch (const std::exception&) {
-      throw FormatError(path, "tooth key '" + key + "' is not an FDI number.");
-    }
-    if (!is_valid_fdi(fdi) || fdi == 0)
-      throw FormatError(path, "tooth key '" + key + "' is not a valid FDI number.");
+  for (const auto& [fdi, m] : motions) {
     const auto it = centre.find(fdi);
-    const Vec3 c = it == centre.end() ? Vec3::Zero() : it->second;
-    RigidMotion m = motion_from_json(value, path.string());
-    if (!value.contains("pivot")) m.pivot = c;
-    poses[fdi] = pose_at(m, Pose{}, 1.0);
+    const Eigen::Isometry3d iso = m.to_isometry(it == centre.end() ? Vec3::Zero() : it->second);
+    poses[fdi] = Pose{iso.linear(), iso.translation()};
   }
   return poses;
 }
@@ -194,10 +182,10 @@ nlohmann::json contact_json(const ContactResult& r) {
 
 void run_case(const std::filesystem::path& folder, const std::string& from, const std::string& to, double gap,
               double tolerance, bool json) {
-  const nlohmann::json manifest = read_json(folder / "case.json", "case manifest");
-  const std::vector<CaseTooth> teeth = case_teeth(folder, manifest);
-  const std::map<int, Pose> pa = read_case_poses(folder, manifest, from, teeth);
-  const std::map<int, Pose> pb = read_case_poses(folder, manifest, to, teeth);
+  const Case c = load_case(folder);
+  const std::vector<CaseTooth> teeth = case_teeth(folder, c);
+  const std::map<int, Pose> pa = read_case_poses(folder, c, from, teeth);
+  const std::map<int, Pose> pb = read_case_poses(folder, c, to, teeth);
   std::vector<std::unique_ptr<Bvh>> bvhs;
   std::vector<MovingBody> bodies;
   for (const CaseTooth& t : teeth) {

@@ -38,16 +38,51 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 
 void run_deform(const DeformArgs& args) {
   namespace fs = std::filesystem;
+  Mesh arch;
+  ToothLabels labels;
+  ToothPoses poses;
   if (fs::is_directory(args.input)) {
-    throw InvalidInput(fmt::format(
-        "{}: reading a case folder is not available yet; pass the scan with --labels", args.input));
+    // Case form: the arch named by --arch, or the case's only labelled one; poses from --poses (a file
+    // or a document of the case) or the case's tooth_poses document.
+    Case c = load_case(args.input);
+    std::optional<ArchData>* chosen = nullptr;
+    if (args.arch == "upper" || args.arch == "lower") {
+      chosen = args.arch == "upper" ? &c.upper : &c.lower;
+      if (!*chosen || !(*chosen)->labels)
+        throw InvalidInput(
+            fmt::format("{}: the case has no segmented {} arch (run orthoset segment SCAN -o {})", args.input,
+                        args.arch, args.input));
+    } else {
+      const bool upper = c.upper && c.upper->labels, lower = c.lower && c.lower->labels;
+      if (upper && lower)
+        throw InvalidInput(fmt::format(
+            "{}: the case has a segmented upper and lower arch; choose one with --arch", args.input));
+      if (!upper && !lower)
+        throw InvalidInput(fmt::format("{}: the case has no segmented arch (run orthoset segment SCAN -o {})",
+                                       args.input, args.input));
+      chosen = upper ? &c.upper : &c.lower;
+    }
+    arch = std::move((*chosen)->scan);
+    labels = std::move(*(*chosen)->labels);
+    const std::string document = args.poses.empty() ? std::string("tooth_poses") : args.poses;
+    if (!args.poses.empty() && fs::is_regular_file(args.poses)) {
+      poses = read_poses(args.poses);
+    } else if (const auto it = c.documents.find(document); it != c.documents.end()) {
+      poses = parse_poses(it->second.dump(), (fs::path(args.input) / ("document " + document)).string());
+    } else {
+      throw InvalidInput(fmt::format("{}: no tooth poses: '{}' is neither a file nor a document of the case",
+                                     args.input, document));
+    }
+  } else {
+    if (args.labels.empty())
+      throw InvalidInput(fmt::format("{}: --labels is required with a scan file", args.input));
+    if (args.poses.empty())
+      throw InvalidInput(fmt::format("{}: --poses is required with a scan file", args.input));
+    arch = read_mesh(args.input);
+    labels = read_labels(args.labels);
+    check_labels_match(labels, arch, args.labels, args.input);
+    poses = read_poses(args.poses);
   }
-  if (args.labels.empty())
-    throw InvalidInput(fmt::format("{}: --labels is required with a scan file", args.input));
-  const Mesh arch = read_mesh(args.input);
-  const ToothLabels labels = read_labels(args.labels);
-  check_labels_match(labels, arch, args.labels, args.input);
-  const ToothPoses poses = read_poses(args.poses);
 
   const auto t0 = std::chrono::steady_clock::now();
   const ArchParts parts = extract_parts(arch, labels.labels);
@@ -141,7 +176,9 @@ void add_deform_command(CLI::App& app) {
   cmd->add_option("--arch", args->arch, "upper or lower: the arch of a case that has both")
       ->check(CLI::IsMember({"upper", "lower"}));
   cmd->add_option("--labels", args->labels, "Per-vertex FDI labels (Teeth3DS JSON) of the scan");
-  cmd->add_option("--poses", args->poses, "Tooth poses JSON (default: the case's tooth_poses document)");
+  cmd->add_option(
+      "--poses", args->poses,
+      "Tooth poses JSON file, or the name of a case document (default: the case's tooth_poses document)");
   cmd->add_option("-o,--output", args->output, "Stage model to write (.stl, .ply, .obj)")->required();
   cmd->add_option("--method", args->method, "Gum morph: biharmonic (default), harmonic or rbf")
       ->check(CLI::IsMember({"biharmonic", "harmonic", "rbf"}));

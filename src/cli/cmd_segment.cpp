@@ -9,6 +9,7 @@
 #include <set>
 
 #include "commands.hpp"
+#include "orthoset/caseio/case.hpp"
 #include "orthoset/io/labels.hpp"
 #include "orthoset/io/mesh_io.hpp"
 #include "orthoset/mesh/error.hpp"
@@ -35,6 +36,50 @@ Jaw parse_jaw(const std::string& s) {
 
 const char* jaw_name(Jaw j) {
   return j == Jaw::kUpper ? "upper" : (j == Jaw::kLower ? "lower" : "unknown");
+}
+
+// The jaw of a seeded segmentation without --jaw: the quadrants of its numbered seeds (1, 2, 5, 6 upper).
+Jaw jaw_of_seeds(const std::vector<ToothSeed>& seeds) {
+  int upper = 0, lower = 0;
+  for (const auto& s : seeds) {
+    const int q = s.fdi / 10;
+    if (q == 1 || q == 2 || q == 5 || q == 6) ++upper;
+    if (q == 3 || q == 4 || q == 7 || q == 8) ++lower;
+  }
+  if (upper == lower) return Jaw::kUnknown;
+  return upper > lower ? Jaw::kUpper : Jaw::kLower;
+}
+
+// Stores the scan (as read), its labels and the segmentation record (seeds on the scan's own vertex
+// numbers) as the upper or lower arch of the case folder `a.out`, keeping whatever else the case holds.
+// An existing case that cannot be loaded is left untouched (CaseError from load_case/save_case).
+void save_into_case(const SegmentArgs& a, const Mesh& scan, const ToothLabels& labels, SegmentationRecord rec,
+                    const WeldedMesh& welded) {
+  if (rec.jaw == Jaw::kUnknown)
+    throw InvalidInput(
+        fmt::format("{}: cannot tell whether the scan is an upper or a lower arch; pass --jaw "
+                    "upper or --jaw lower to store it in the case {}",
+                    a.scan, a.out));
+  const fs::path folder = a.out;
+  Case c;
+  if (fs::exists(folder / kCaseManifestName)) {
+    c = load_case(folder);
+  } else {
+    c.name = fs::path(a.scan).stem().string();
+  }
+  std::vector<int> original(welded.mesh.positions.size(), -1);
+  for (size_t v = 0; v < welded.to_welded.size(); ++v) {
+    int& o = original[static_cast<size_t>(welded.to_welded[v])];
+    if (o < 0) o = static_cast<int>(v);
+  }
+  for (auto& s : rec.seeds) s.vertex = original[static_cast<size_t>(s.vertex)];
+  const std::string jaw = jaw_name(rec.jaw);
+  ArchData arch;
+  arch.scan = scan;
+  arch.labels = labels;
+  (rec.jaw == Jaw::kUpper ? c.upper : c.lower) = std::move(arch);
+  c.documents["segmentation_" + jaw] = segmentation_record_json(rec, scan);
+  save_case(c, folder);
 }
 
 void run_segment(const SegmentArgs& a) {
@@ -79,6 +124,8 @@ void run_segment(const SegmentArgs& a) {
     if (!all_numbered) {
       const ArchFrame frame = find_arch_frame(seg.mesh(), seg.topology(), seg.curvature());
       jaw = renumber_teeth(seg, frame, jaw_flag);
+    } else if (jaw == Jaw::kUnknown) {
+      jaw = jaw_of_seeds(seeds);
     }
   }
   if (tty) fmt::print(stderr, "\n");
@@ -93,11 +140,7 @@ void run_segment(const SegmentArgs& a) {
   for (int l : labels.labels)
     if (l > 0) teeth.insert(l);
   rec.teeth.assign(teeth.begin(), teeth.end());
-  if (!a.out.empty()) {
-    fs::create_directories(a.out);
-    write_segmentation_record(rec, seg.mesh(), fs::path(a.out) / "segmentation.json");
-    write_labels(labels, fs::path(a.out) / "labels.json");
-  }
+  if (!a.out.empty()) save_into_case(a, mesh, labels, rec, welded);
   if (!a.labels.empty()) write_labels(labels, a.labels);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (a.json) {
@@ -119,8 +162,10 @@ void add_segment_command(CLI::App& app) {
   auto a = std::make_shared<SegmentArgs>();
   auto* cmd = app.add_subcommand("segment", "Segment the crowns of a scanned arch and number them (FDI)");
   cmd->add_option("scan", a->scan, "scan mesh (STL, PLY, OBJ)")->required();
-  cmd->add_option("-o,--output", a->out,
-                  "case folder: writes segmentation.json (seeds, strokes) and labels.json");
+  cmd->add_option(
+      "-o,--output", a->out,
+      "case folder (docs/cases.md), created or updated: the scan and its labels become the case's "
+      "upper or lower arch, the seeds and strokes its segmentation_<jaw> document");
   cmd->add_option("--seeds", a->seeds,
                   "seeds JSON {\"seeds\": [{\"vertex\"|\"point\", \"fdi\"}]} (seeded mode)");
   cmd->add_option(

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "orthoset/caseio/case.hpp"
 #include "orthoset/io/labels.hpp"
 #include "orthoset/io/mesh_io.hpp"
 #include "test_support.hpp"
@@ -67,20 +68,20 @@ TEST(CollideCli, CaseFormReportsTheFirstContactPerToothPair) {
   const Mesh second = test::box(Vec3(3, 0.2, 0.1), Vec3(4, 1.2, 1.1));
   for (const Face& f : second.faces) arch.faces.push_back({f[0] + 8, f[1] + 8, f[2] + 8});
   arch.positions.insert(arch.positions.end(), second.positions.begin(), second.positions.end());
-  write_mesh(arch, dir / "upper.ply");
   ToothLabels labels;
   labels.jaw = Jaw::kUpper;
   labels.labels.assign(8, 11);
   labels.labels.resize(16, 21);
-  write_labels(labels, dir / "upper.json");
   std::ofstream(dir / "poses.json") << R"({"teeth": {"21": {"translation": [-4, 0, 0]}}})";
-  std::ofstream(dir / "case.json")
-      << R"({"format": "orthoset-case", "schema_version": 1, "name": "t", "arches": {"upper": {"scan": {"path": "upper.ply"},
-            "labels": {"path": "upper.json"}}}, "documents": {"tooth_poses": {"path": "poses.json"}}})";
+  Case c;
+  c.name = "t";
+  c.upper = ArchData{arch, labels};
+  c.documents["tooth_poses"] = nlohmann::json::parse(R"({"teeth": {"21": {"translation": [-4, 0, 0]}}})");
+  save_case(c, dir / "case");
   for (const std::string& to : {(dir / "poses.json").string(), std::string("tooth_poses")}) {
     std::string out;
-    const std::string cmd =
-        test::cli_path().string() + " collide " + dir.string() + " --poses scan --to " + to + " --json";
+    const std::string cmd = test::cli_path().string() + " collide " + (dir / "case").string() +
+                            " --poses scan --to " + to + " --json";
     ASSERT_EQ(test::run_command(cmd + " 2>/dev/null", &out), 0) << out;
     const auto j = nlohmann::json::parse(out);
     EXPECT_EQ(j.at("teeth").get<int>(), 2);
@@ -93,11 +94,23 @@ TEST(CollideCli, CaseFormReportsTheFirstContactPerToothPair) {
     EXPECT_GE(p.at("toi").get<double>(), 0.5 - 1e-3 / 4.0);
   }
   std::string out;
-  EXPECT_EQ(test::run_command(
-                test::cli_path().string() + " collide " + dir.string() + " --poses scan --to nothing", &out),
+  EXPECT_EQ(test::run_command(test::cli_path().string() + " collide " + (dir / "case").string() +
+                                  " --poses scan --to nothing",
+                              &out),
             3);
   EXPECT_NE(out.find("nothing"), std::string::npos) << out;
-  EXPECT_EQ(test::run_command(test::cli_path().string() + " collide " + dir.string(), &out), 2) << out;
+  EXPECT_EQ(test::run_command(test::cli_path().string() + " collide " + (dir / "case").string(), &out), 2)
+      << out;
+  // A case file changed outside Orthoset is refused by the case loader (exit 4), naming the file.
+  for (const auto& e : std::filesystem::directory_iterator(dir / "case"))
+    if (e.path().filename().string().starts_with("document-tooth_poses"))
+      std::ofstream(e.path(), std::ios::app) << " ";
+  EXPECT_EQ(test::run_command(test::cli_path().string() + " collide " + (dir / "case").string() +
+                                  " --poses scan --to tooth_poses",
+                              &out),
+            4)
+      << out;
+  EXPECT_NE(out.find("document-tooth_poses"), std::string::npos) << out;
 }
 
 }  // namespace

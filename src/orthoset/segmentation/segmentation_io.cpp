@@ -112,8 +112,7 @@ std::vector<PaintStroke> read_strokes(const std::filesystem::path& path) {
   return out;
 }
 
-void write_segmentation_record(const SegmentationRecord& r, const Mesh& mesh,
-                               const std::filesystem::path& path) {
+nlohmann::json segmentation_record_json(const SegmentationRecord& r, const Mesh& mesh) {
   nlohmann::json j;
   j["format"] = "orthoset-segmentation";
   j["version"] = 1;
@@ -130,29 +129,41 @@ void write_segmentation_record(const SegmentationRecord& r, const Mesh& mesh,
                             {"radius", s.radius},
                             {"mode", s.mode == PaintMode::kAdd ? "add" : "erase"}});
   j["teeth"] = r.teeth;
-  write_text_atomically(path, j.dump(1) + "\n");
+  return j;
 }
 
-SegmentationRecord read_segmentation_record(const std::filesystem::path& path) {
-  const auto j = parse_file(path);
+void write_segmentation_record(const SegmentationRecord& r, const Mesh& mesh,
+                               const std::filesystem::path& path) {
+  write_text_atomically(path, segmentation_record_json(r, mesh).dump(1) + "\n");
+}
+
+SegmentationRecord segmentation_record_from_json(const nlohmann::json& j, const std::filesystem::path& path) {
   if (!j.is_object() || j.value("format", std::string()) != "orthoset-segmentation")
     throw FormatError(path, "is not an Orthoset segmentation record");
   if (j.value("version", 0) > 1) throw FormatError(path, "is of a newer segmentation record version");
   SegmentationRecord r;
-  const std::string jaw = j.value("jaw", std::string("unknown"));
-  r.jaw = jaw == "upper" ? Jaw::kUpper : (jaw == "lower" ? Jaw::kLower : Jaw::kUnknown);
-  r.mode = j.value("mode", std::string("automatic"));
-  for (const auto& s : j.value("seeds", nlohmann::json::array()))
-    r.seeds.push_back({s.value("vertex", -1), s.value("fdi", 0)});
-  for (const auto& s : j.value("strokes", nlohmann::json::array())) {
-    PaintStroke p;
-    p.center = vec3(s["center"], path, "center");
-    p.radius = s.value("radius", 1.0);
-    p.mode = s.value("mode", std::string("add")) == "erase" ? PaintMode::kErase : PaintMode::kAdd;
-    r.strokes.push_back(p);
+  try {
+    const std::string jaw = j.value("jaw", std::string("unknown"));
+    r.jaw = jaw == "upper" ? Jaw::kUpper : (jaw == "lower" ? Jaw::kLower : Jaw::kUnknown);
+    r.mode = j.value("mode", std::string("automatic"));
+    for (const auto& s : j.value("seeds", nlohmann::json::array()))
+      r.seeds.push_back({s.value("vertex", -1), s.value("fdi", 0)});
+    for (const auto& s : j.value("strokes", nlohmann::json::array())) {
+      PaintStroke p;
+      p.center = vec3(s.at("center"), path, "center");
+      p.radius = s.value("radius", 1.0);
+      p.mode = s.value("mode", std::string("add")) == "erase" ? PaintMode::kErase : PaintMode::kAdd;
+      r.strokes.push_back(p);
+    }
+    r.teeth = j.value("teeth", std::vector<int>{});
+  } catch (const nlohmann::json::exception& e) {
+    throw FormatError(path, std::string("malformed segmentation record: ") + e.what());
   }
-  r.teeth = j.value("teeth", std::vector<int>{});
   return r;
+}
+
+SegmentationRecord read_segmentation_record(const std::filesystem::path& path) {
+  return segmentation_record_from_json(parse_file(path), path);
 }
 
 }  // namespace orthoset

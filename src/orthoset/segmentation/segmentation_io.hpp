@@ -9,6 +9,7 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,10 @@ struct SegmentationRecord {
   std::vector<int> teeth;  ///< FDI numbers present
 };
 
+/// The record as JSON (the form above); seed positions are taken from `mesh` (the seeds' mesh).
+nlohmann::json segmentation_record_json(const SegmentationRecord& record, const Mesh& mesh);
+/// Parses a record; `path` names its source in the FormatError thrown for a malformed one.
+SegmentationRecord segmentation_record_from_json(const nlohmann::json& j, const std::filesystem::path& path);
 void write_segmentation_record(const SegmentationRecord& record, const Mesh& mesh,
                                const std::filesystem::path& path);
 SegmentationRecord read_segmentation_record(const std::filesystem::path& path);
