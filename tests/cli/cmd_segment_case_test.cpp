@@ -23,10 +23,12 @@ int run(const std::string& args, std::string* out = nullptr) {
   return test::run_command(test::cli_path().string() + " " + args + " 2>&1", out);
 }
 
-// A synthetic closed pair of arches with exact labels, made once for the whole program.
+// A synthetic closed pair of arches with exact labels, made once per test (CTest runs the tests of this
+// program in parallel processes, so each has its own folder).
 const fs::path& synthetic_pair() {
   static const fs::path dir = [] {
-    const fs::path d = test::temp_dir("cmd_segment_case_synth");
+    const fs::path d = test::temp_dir(std::string("cmd_segment_case_synth_") +
+                                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::string out;
     EXPECT_EQ(run("synth --jaw both --seed 4 --vertices 12000 -o " + (d / "s.ply").string(), &out), kOk)
         << out;

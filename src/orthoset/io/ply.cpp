@@ -178,33 +178,13 @@ class BinarySource {
   bool read_double(PlyType t, double& out) {
     const size_t n = type_size(t);
     if (remaining() < n) return fail_end();
-    switch (t) {
-      case PlyType::kInt8:
-        out = load<std::int8_t>(p_, be_);
-        break;
-      case PlyType::kUint8:
-        out = load<std::uint8_t>(p_, be_);
-        break;
-      case PlyType::kInt16:
-        out = load<std::int16_t>(p_, be_);
-        break;
-      case PlyType::kUint16:
-        out = load<std::uint16_t>(p_, be_);
-        break;
-      case PlyType::kInt32:
-        out = load<std::int32_t>(p_, be_);
-        break;
-      case PlyType::kUint32:
-        out = load<std::uint32_t>(p_, be_);
-        break;
-      case PlyType::kFloat32:
-        out = load<float>(p_, be_);
-        break;
-      case PlyType::kFloat64:
-        out = load<double>(p_, be_);
-        break;
-      case PlyType::kNone:
-        break;
+    std::int64_t i = 0;
+    if (load_integer(t, i)) {
+      out = static_cast<double>(i);
+    } else if (t == PlyType::kFloat32) {
+      out = load<float>(p_, be_);
+    } else if (t == PlyType::kFloat64) {
+      out = load<double>(p_, be_);
     }
     p_ += n;
     return true;
@@ -213,34 +193,12 @@ class BinarySource {
   bool read_int(PlyType t, std::int64_t& out) {
     const size_t n = type_size(t);
     if (remaining() < n) return fail_end();
-    switch (t) {
-      case PlyType::kInt8:
-        out = load<std::int8_t>(p_, be_);
-        break;
-      case PlyType::kUint8:
-        out = load<std::uint8_t>(p_, be_);
-        break;
-      case PlyType::kInt16:
-        out = load<std::int16_t>(p_, be_);
-        break;
-      case PlyType::kUint16:
-        out = load<std::uint16_t>(p_, be_);
-        break;
-      case PlyType::kInt32:
-        out = load<std::int32_t>(p_, be_);
-        break;
-      case PlyType::kUint32:
-        out = load<std::uint32_t>(p_, be_);
-        break;
-      case PlyType::kFloat32:
-      case PlyType::kFloat64: {
-        double d = 0;
-        if (!read_double(t, d)) return false;
-        return to_int(d, out);
-      }
-      case PlyType::kNone:
-        break;
+    if (t == PlyType::kFloat32 || t == PlyType::kFloat64) {
+      double d = 0;
+      if (!read_double(t, d)) return false;
+      return to_int(d, out);
     }
+    load_integer(t, out);
     p_ += n;
     return true;
   }
@@ -256,6 +214,31 @@ class BinarySource {
   std::string bad_token() const { return {}; }
 
  private:
+  // The integer at p_ of an integer type (false, out untouched, for the float types and kNone).
+  bool load_integer(PlyType t, std::int64_t& out) const {
+    switch (t) {
+      case PlyType::kInt8:
+        out = load<std::int8_t>(p_, be_);
+        return true;
+      case PlyType::kUint8:
+        out = load<std::uint8_t>(p_, be_);
+        return true;
+      case PlyType::kInt16:
+        out = load<std::int16_t>(p_, be_);
+        return true;
+      case PlyType::kUint16:
+        out = load<std::uint16_t>(p_, be_);
+        return true;
+      case PlyType::kInt32:
+        out = load<std::int32_t>(p_, be_);
+        return true;
+      case PlyType::kUint32:
+        out = load<std::uint32_t>(p_, be_);
+        return true;
+      default:
+        return false;
+    }
+  }
   bool fail_end() {
     ended_ = true;
     return false;
