@@ -7,9 +7,9 @@ mkdir -p "$out"
 "$bin" --version
 
 # --- Foundation: inspect, clean up and measure a scan (info, convert, repair, curvature) ---
-# Until the synthetic demo case lands, a generated arch-like surface stands in for a scan: half a tube
-# bent into a horseshoe (the gum) with 14 bumps along its crest (the crowns), open at the bottom like an
-# intra-oral scan. Like a real scan it comes with a small hole and a crumb of debris for repair.
+# A damaged arch-like surface shows the clean-up tools: half a tube bent into a horseshoe (the gum) with
+# 14 bumps along its crest (the crowns), open at the bottom like an intra-oral scan, with a small hole
+# and a crumb of debris for repair.
 arch="$out/demo-arch.obj"
 awk 'BEGIN {
   pi = 3.141592653589793; np = 420; nt = 48; R = 25; r = 6;
@@ -60,17 +60,29 @@ printf '  %s\n' "${outputs[@]}"
 "$bin" synth --jaw both --seed 1 --crowding 2 --vertices 100000 -o "$out/demo.ply"
 echo "demo: synthetic arches $out/demo-upper.ply, $out/demo-lower.ply (labels .json, poses demo.poses.json)"
 
-# Crown segmentation (docs/segmentation.md): both demo arches segmented automatically, scored against the
-# synthetic ground truth, and pictured with their computed labels.
+# Crown segmentation (docs/segmentation.md): both demo arches segmented automatically into one case
+# folder (docs/cases.md), scored against the synthetic ground truth, and pictured with their labels.
+case="$out/demo-case"
+rm -rf "$case"
 for jaw in upper lower; do
-  "$bin" segment "$out/demo-$jaw.ply" -o "$out/demo-$jaw-segmentation" --labels "$out/demo-$jaw-segmented.json"
+  "$bin" segment "$out/demo-$jaw.ply" --jaw "$jaw" -o "$case" --labels "$out/demo-$jaw-segmented.json"
   "$bin" eval-seg "$out/demo-$jaw-segmented.json" "$out/demo-$jaw.json" --no-mesh | tail -1
   if "$bin" render --help >/dev/null 2>&1; then
     "$bin" render "$out/demo-$jaw.ply" --labels "$out/demo-$jaw-segmented.json" --outline --view occlusal \
       -o "$out/demo-$jaw-segmented-occlusal.png"
   fi
 done
-echo "demo: segmentation in $out/demo-{upper,lower}-segmentation, pictures demo-*-segmented-occlusal.png"
+echo "demo: case $case (both arches segmented), pictures demo-*-segmented-occlusal.png"
+
+# Collision detection (docs/collision.md): every tooth pair of the case, the upper central incisors
+# moved 1.5 mm towards each other (+x is the patient's right in the --jaw both frame, docs/synth.md);
+# the first contact per pair.
+cat > "$out/demo-crowding-poses.json" <<'POSES'
+{"teeth": {"11": {"translation": [-1.5, 0, 0]}, "21": {"translation": [1.5, 0, 0]}}}
+POSES
+echo "== orthoset collide (the demo case, 11 and 21 moved towards each other)"
+"$bin" collide "$case" --poses scan --to "$out/demo-crowding-poses.json" | tail -4
+
 # --- Gum deformation and the stage model (docs/gum.md) ---
 # A synthetic open upper arch with ground-truth labels; the central incisor 11 moved 1 mm labially
 # (+y, the arch frame's anterior) and tipped 5 degrees; the gum follows and the result gets a 16 mm base.
