@@ -102,7 +102,11 @@ void random_motions(const test::MeshPair& c, int n, unsigned seed, double max_sh
     MovingBody mb{&b, c.pose_b, random_motion(rng, toward, max_shift, max_deg, pivot_spread)};
     ma.motion.pivot += test::mesh_center(c.a);
     mb.motion.pivot += c.pose_b.apply(test::mesh_center(c.b));
-    check_against_oracle(*fa, ma, *fb, mb, {.gap = gap}, c.name + " motion " + std::to_string(k), stats);
+    // Both search methods, alternately, on the same kind of motions.
+    const ContactMethod method = k % 2 ? ContactMethod::kAdvancement : ContactMethod::kEventQueue;
+    check_against_oracle(*fa, ma, *fb, mb, {.gap = gap, .method = method},
+                         c.name + " motion " + std::to_string(k) + (k % 2 ? " (advancement)" : " (events)"),
+                         stats);
   }
 }
 
@@ -230,6 +234,34 @@ TEST(TimeOfContact, TranslatingCubesMatchTheExactTime) {
   }
   mb.motion.translation = Vec3(0, 4.0, 0);  // sliding away: no contact
   EXPECT_FALSE(time_of_contact(ma, mb).hit);
+}
+
+TEST(TimeOfContact, GivingUpStaysConservativeAndMethodsAgree) {
+  const Mesh ma = test::synthetic_tooth(4, Vec3(4, 5, 6)), mb = test::synthetic_tooth(4, Vec3(5, 4, 6), 0.2);
+  const Bvh a(ma), b(mb);
+  MovingBody body_a{&a, {}, {}};
+  MovingBody body_b{&b, {}, {}};
+  body_b.start.translation = Vec3(10.5, 0.3, 0.0);
+  body_b.motion.translation = Vec3(-3.0, 0.2, 0.1);
+  body_b.motion.axis = Vec3(0.2, 0.3, 1.0).normalized();
+  body_b.motion.angle_deg = 6.0;
+  body_b.motion.pivot = Vec3(10.0, 5.0, 0.0);
+  const ContactResult events = time_of_contact(body_a, body_b);
+  const ContactResult steps = time_of_contact(body_a, body_b, {.method = ContactMethod::kAdvancement});
+  ASSERT_TRUE(events.hit && steps.hit && events.converged && steps.converged);
+  // Both stop within the tolerance band before the contact: their times differ by at most the time the
+  // pair needs to close 1 µm at its approach speed (well below 1e-3 here).
+  EXPECT_NEAR(events.toi, steps.toi, 1e-3);
+  EXPECT_LE(events.distance, 1e-3 + 1e-12);
+  EXPECT_LE(steps.distance, 1e-3 + 1e-12);
+  // Out of budget: still a time before the contact, flagged as not converged.
+  for (ContactMethod m : {ContactMethod::kEventQueue, ContactMethod::kAdvancement}) {
+    const ContactResult r = time_of_contact(body_a, body_b, {.max_iterations = 1, .method = m});
+    EXPECT_TRUE(r.hit);
+    EXPECT_FALSE(r.converged);
+    EXPECT_LE(r.toi, std::min(events.toi, steps.toi) + 1e-12);
+    EXPECT_GT(r.distance, 0.0);
+  }
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 #include "orthoset/collision/time_of_contact.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <span>
 
 #include "orthoset/collision/box_pair.hpp"
 #include "orthoset/collision/traversal_stack.hpp"
@@ -40,70 +42,74 @@ double triangle_rho(const MotionBound& m, const Triangle& t) {
   return std::max({m.rho(t[0]), m.rho(t[1]), m.rho(t[2])});
 }
 
-// One advancement step at the poses pose_a, pose_b; pairs whose bound reaches `horizon` are ignored.
-Step advance(const Context& c, const Pose& pose_a, const Pose& pose_b, double horizon,
-             const DistanceCache* cache) {
-  const Pose rel = pose_a.inverse() * pose_b;
-  const auto na = c.a.nodes();
-  const auto nb = c.b.nodes();
-  const auto ta = c.a.triangles();
-  const auto tb = c.b.triangles();
-  Step s;
-  s.dt = horizon;
-  const Vec3 dtrans = c.ma.translation - c.mb.translation;
+struct LeafStep {
+  bool contact = false;                       // within gap + tolerance now
+  double dt = kInf;                           // else: safe advance (kInf: it cannot close)
+  double d = kInf;                            // distance (when computed)
+  Vec3 pa = Vec3::Zero(), pb = Vec3::Zero();  // closest points (A frame; contact only)
+};
 
-  auto directional_mu = [&](const Vec3& n, double rho_a, double rho_b) {  // n: world, A -> B
-    return dtrans.dot(n) + c.ma.omega * rho_a * c.ma.axis_world.cross(n).norm() +
-           c.mb.omega * rho_b * c.mb.axis_world.cross(n).norm();
-  };
-  auto leaf_pair = [&](int i, int j, const Triangle& tj) {
-    const Triangle& ti = ta[static_cast<size_t>(i)];
-    const double rho_a = triangle_rho(c.ma, ti), rho_b = triangle_rho(c.mb, tb[static_cast<size_t>(j)]);
+// Bounds at one time: the relative pose and the bodies' orientations at that time.
+class Evaluator {
+ public:
+  explicit Evaluator(const Context& c)
+      : c_(c), dtrans_(c.ma.translation - c.mb.translation), na_(c.a.nodes()), nb_(c.b.nodes()) {}
+
+  void at(const Pose& pose_a, const Pose& pose_b) {
+    rel = pose_a.inverse() * pose_b;
+    rot_a_ = pose_a.rotation;
+  }
+
+  Pose rel;  // B body -> A body
+
+  // Bound on how fast the separation along world unit direction n (A -> B) can shrink, for points of
+  // A and B at most rho_a, rho_b from their rotation axes.
+  double mu(const Vec3& n, double rho_a, double rho_b) const {
+    return dtrans_.dot(n) + c_.ma.omega * rho_a * c_.ma.axis_world.cross(n).norm() +
+           c_.mb.omega * rho_b * c_.mb.axis_world.cross(n).norm();
+  }
+
+  // Triangle i of A against triangle j of B (tj: mapped into A's frame). Pairs whose bound reaches
+  // `threshold` may return early with dt = threshold.
+  LeafStep leaf(int i, int j, const Triangle& tj, double threshold) const {
+    LeafStep s;
+    const Triangle& ti = c_.a.triangles()[static_cast<size_t>(i)];
+    const double rho_a = triangle_rho(c_.ma, ti);
+    const double rho_b = triangle_rho(c_.mb, c_.b.triangles()[static_cast<size_t>(j)]);
     {  // cheap skip: the separation along one triangle's plane normal bounds the time as well
       Vec3 n;
       const double lb = triangle_plane_bound(ti, tj, &n);
-      if (lb - c.gap > c.tol) {
-        const double mu = directional_mu(pose_a.rotation * n, rho_a, rho_b);
-        if (!(mu > 0.0) || (lb - c.gap) / mu >= s.dt) return;
+      if (lb - c_.gap > c_.tol) {
+        const double m = mu(rot_a_ * n, rho_a, rho_b);
+        if (!(m > 0.0)) return s;
+        const double dt = (lb - c_.gap) / m;
+        if (dt >= threshold) {
+          s.dt = dt;
+          return s;
+        }
       }
     }
-    Vec3 p, q;
-    const double d = triangle_distance(ti, tj, &p, &q);
-    if (d - c.gap <= c.tol) {
+    const double d = triangle_distance(ti, tj, &s.pa, &s.pb);
+    s.d = d;
+    if (d - c_.gap <= c_.tol) {
       s.contact = true;
-      s.d = d;
-      s.pair_a = i;
-      s.pair_b = j;
-      s.pa = p;
-      s.pb = q;
-      return;
+      return s;
     }
-    const Vec3 n = pose_a.rotation * ((q - p) / d);  // world, A -> B
-    const double mu = directional_mu(n, rho_a, rho_b);
-    if (!(mu > 0.0)) return;  // this pair cannot close along n
-    const double dt = (d - c.gap) / mu;
-    if (dt < s.dt) {
-      s.dt = dt;
-      s.pair_a = i;
-      s.pair_b = j;
-    }
-  };
-
-  if (cache && cache->tri_a >= 0 && cache->tri_b >= 0 && cache->tri_a < static_cast<int>(ta.size()) &&
-      cache->tri_b < static_cast<int>(tb.size())) {
-    leaf_pair(cache->tri_a, cache->tri_b, detail::map_triangle(rel, tb[static_cast<size_t>(cache->tri_b)]));
-    if (s.contact) return s;
+    const double m = mu(rot_a_ * ((s.pb - s.pa) / d), rho_a, rho_b);  // world, A -> B
+    if (m > 0.0) s.dt = (d - c_.gap) / m;
+    return s;
   }
 
   // Lower bound on the time any triangle pair of nodes (ia, ib) needs to reach the gap: the largest of
   // the isotropic bound and the directional bounds along the best separating axis and the centre line
   // (each valid: the separation along a fixed direction L shrinks at most at rate
-  // (T_A − T_B)·L + ω_A·ρ_A·|u_A × L| + ω_B·ρ_B·|u_B × L|, ρ over the node's sphere).
-  auto key_of = [&](int ia, int ib, double* lb_out) {
-    const BvhNode& x = na[static_cast<size_t>(ia)];
-    const BvhNode& y = nb[static_cast<size_t>(ib)];
-    const double rho_a = c.ma.rho(x.center) + x.radius;
-    const double rho_b = c.mb.rho(y.center) + y.radius;
+  // (T_A − T_B)·L + ω_A·ρ_A·|u_A × L| + ω_B·ρ_B·|u_B × L|, ρ over the node's sphere). *lb_out: the
+  // lower bound on the nodes' distance (mm).
+  double key(int ia, int ib, double* lb_out) const {
+    const BvhNode& x = na_[static_cast<size_t>(ia)];
+    const BvhNode& y = nb_[static_cast<size_t>(ib)];
+    const double rho_a = c_.ma.rho(x.center) + x.radius;
+    const double rho_b = c_.mb.rho(y.center) + y.radius;
     Vec3 line;
     double sep_sphere;
     const double sep_line = std::max(detail::centre_line_separation(x, y, rel, &line, &sep_sphere), 0.0);
@@ -112,24 +118,63 @@ Step advance(const Context& c, const Pose& pose_a, const Pose& pose_b, double ho
     const double sep_box = detail::box_separation_axis(x, y, rel, &axis);
     const double lb = std::max(sep_sphere, sep_box);
     *lb_out = lb;
-    if (lb - c.gap <= 0.0) return 0.0;
+    if (lb - c_.gap <= 0.0) return 0.0;
     auto directional = [&](const Vec3& l_body, double sep) {
-      const Vec3 l = pose_a.rotation * l_body;
-      const double mu = dtrans.dot(l) + c.ma.omega * rho_a * c.ma.axis_world.cross(l).norm() +
-                        c.mb.omega * rho_b * c.mb.axis_world.cross(l).norm();
-      return mu > 0.0 ? (sep - c.gap) / mu : kInf;
+      const double m = mu(rot_a_ * l_body, rho_a, rho_b);
+      return m > 0.0 ? (sep - c_.gap) / m : kInf;
     };
     const double mu_iso =
-        c.ma.translation_norm + c.ma.omega * rho_a + c.mb.translation_norm + c.mb.omega * rho_b;
-    double key = mu_iso > 0.0 ? (lb - c.gap) / mu_iso : kInf;
-    if (sep_box - c.gap > 0.0) key = std::max(key, directional(axis, sep_box));
-    if (sep_sphere - c.gap > 0.0) key = std::max(key, directional(line, sep_sphere));
-    return key;
+        c_.ma.translation_norm + c_.ma.omega * rho_a + c_.mb.translation_norm + c_.mb.omega * rho_b;
+    double k = mu_iso > 0.0 ? (lb - c_.gap) / mu_iso : kInf;
+    if (sep_box - c_.gap > 0.0) k = std::max(k, directional(axis, sep_box));
+    if (sep_sphere - c_.gap > 0.0) k = std::max(k, directional(line, sep_sphere));
+    return k;
+  }
+
+ private:
+  const Context& c_;
+  Vec3 dtrans_;
+  std::span<const BvhNode> na_, nb_;
+  Eigen::Matrix3d rot_a_ = Eigen::Matrix3d::Identity();
+};
+
+// One advancement step at the poses pose_a, pose_b; pairs whose bound reaches `horizon` are ignored.
+Step advance(const Context& c, const Pose& pose_a, const Pose& pose_b, double horizon,
+             const DistanceCache* cache) {
+  Evaluator ev(c);
+  ev.at(pose_a, pose_b);
+  const auto na = c.a.nodes();
+  const auto nb = c.b.nodes();
+  const auto ta = c.a.triangles();
+  const auto tb = c.b.triangles();
+  Step s;
+  s.dt = horizon;
+  auto leaf_pair = [&](int i, int j, const Triangle& tj) {
+    const LeafStep l = ev.leaf(i, j, tj, s.dt);
+    if (l.contact) {
+      s.contact = true;
+      s.d = l.d;
+      s.pair_a = i;
+      s.pair_b = j;
+      s.pa = l.pa;
+      s.pb = l.pb;
+    } else if (l.dt < s.dt) {
+      s.dt = l.dt;
+      s.pair_a = i;
+      s.pair_b = j;
+    }
   };
+
+  if (cache && cache->tri_a >= 0 && cache->tri_b >= 0 && cache->tri_a < static_cast<int>(ta.size()) &&
+      cache->tri_b < static_cast<int>(tb.size())) {
+    leaf_pair(cache->tri_a, cache->tri_b,
+              detail::map_triangle(ev.rel, tb[static_cast<size_t>(cache->tri_b)]));
+    if (s.contact) return s;
+  }
 
   TraversalStack<Entry> stack;
   Entry root{0, 0, 0.0, 0.0};
-  root.key = key_of(0, 0, &root.lb);
+  root.key = ev.key(0, 0, &root.lb);
   stack.push(root);
   while (!stack.empty()) {
     const Entry e = stack.pop();
@@ -145,7 +190,7 @@ Step advance(const Context& c, const Pose& pose_a, const Pose& pose_b, double ho
     }
     if (x.leaf() && y.leaf()) {
       for (int j = y.first; j < y.first + y.count; ++j) {
-        const Triangle tj = detail::map_triangle(rel, tb[static_cast<size_t>(j)]);
+        const Triangle tj = detail::map_triangle(ev.rel, tb[static_cast<size_t>(j)]);
         for (int i = x.first; i < x.first + x.count; ++i) {
           leaf_pair(i, j, tj);
           if (s.contact) return s;
@@ -161,13 +206,190 @@ Step advance(const Context& c, const Pose& pose_a, const Pose& pose_b, double ho
       c0 = {e.a, y.first, 0.0, 0.0};
       c1 = {e.a, y.first + 1, 0.0, 0.0};
     }
-    c0.key = key_of(c0.a, c0.b, &c0.lb);
-    c1.key = key_of(c1.a, c1.b, &c1.lb);
+    c0.key = ev.key(c0.a, c0.b, &c0.lb);
+    c1.key = ev.key(c1.a, c1.b, &c1.lb);
     if (c0.key > c1.key) std::swap(c0, c1);
     if (c1.key < s.dt) stack.push(c1);
     if (c0.key < s.dt) stack.push(c0);
   }
   return s;
+}
+
+// Fills the result for a stop at time t (poses pa, pb): a contact of triangles (ia, ib) with closest
+// points qa, qb (A frame) at distance d, or, without contact, where it gave up (still before any).
+void finish(const Context& c, const Pose& pa, const Pose& pb, double t, bool contact, double d, int ia,
+            int ib, const Vec3& qa, const Vec3& qb, ContactResult* r) {
+  r->hit = true;
+  r->toi = t;
+  r->at_start = contact && t == 0.0;
+  r->converged = contact;
+  if (contact) {
+    r->distance = d;
+    r->point_a = pa.apply(qa);
+    r->point_b = pa.apply(qb);
+    const Vec3 v = r->point_b - r->point_a;
+    if (v.norm() > 0.0) {
+      r->normal = v.normalized();
+    } else {
+      const Triangle& tri = c.a.triangles()[static_cast<size_t>(ia)];
+      r->normal = (pa.rotation * (tri[1] - tri[0]).cross(tri[2] - tri[0])).normalized();
+    }
+    r->face_a = c.a.face_id(ia);
+    r->face_b = c.b.face_id(ib);
+  } else {
+    const DistanceResult dr = distance(c.a, pa, c.b, pb);
+    r->distance = dr.distance;
+    r->point_a = dr.point_a;
+    r->point_b = dr.point_b;
+    r->normal = dr.distance > 0.0 ? Vec3((dr.point_b - dr.point_a) / dr.distance) : Vec3::Zero();
+    r->face_a = dr.face_a;
+    r->face_b = dr.face_b;
+  }
+}
+
+// Conservative advancement from time t0 (no contact before t0): one full traversal per step.
+ContactResult advancement(const Context& c, const MovingBody& a, const MovingBody& b,
+                          const ContactQuery& query, double t0, DistanceCache* cache, int iterations_before) {
+  ContactResult r;
+  double t = t0;
+  for (int it = 0;; ++it) {
+    const Pose pa = pose_at(a.motion, a.start, t);
+    const Pose pb = pose_at(b.motion, b.start, t);
+    const double horizon = 1.0 - t;
+    const Step s = advance(c, pa, pb, horizon, cache);
+    r.iterations = iterations_before + it + 1;
+    if (s.pair_a >= 0) *cache = {s.pair_a, s.pair_b};
+    if (s.contact || it + 1 >= query.max_iterations) {
+      finish(c, pa, pb, t, s.contact, s.contact ? s.d : 0.0, s.pair_a, s.pair_b, s.pa, s.pb, &r);
+      return r;
+    }
+    if (s.dt >= horizon) return r;  // no pair can reach the gap before t = 1
+    // Advance by the safe step (a hair less, against rounding in the bound).
+    t += s.dt * (1.0 - 1e-12);
+  }
+}
+
+// Event queue over node pairs in time (see time_of_contact.hpp, ContactMethod::kEventQueue). Each
+// entry holds an absolute time before which no triangle pair under it can reach the gap; the earliest
+// is taken, re-evaluated at its time, and pushed back later, split into its children, or, for a
+// triangle pair within gap + tolerance, reported as the contact: every other pair is still safe then.
+struct Event {
+  double t;  // no triangle pair under (a, b) reaches the gap before t
+  int a, b;
+  bool far;  // the node pair was farther apart than its size when pushed: re-evaluate before splitting
+};
+
+constexpr int kEventCapacity = 4096;
+
+class EventHeap {
+ public:
+  bool full() const noexcept { return size_ + 2 > kEventCapacity; }  // room for one split
+  bool empty() const noexcept { return size_ == 0; }
+  void push(const Event& e) noexcept {
+    int i = size_++;
+    while (i > 0) {
+      const int parent = (i - 1) / 2;
+      if (items_[static_cast<size_t>(parent)].t <= e.t) break;
+      items_[static_cast<size_t>(i)] = items_[static_cast<size_t>(parent)];
+      i = parent;
+    }
+    items_[static_cast<size_t>(i)] = e;
+  }
+  Event pop() noexcept {
+    const Event top = items_[0];
+    const Event last = items_[static_cast<size_t>(--size_)];
+    int i = 0;
+    for (;;) {
+      int child = 2 * i + 1;
+      if (child >= size_) break;
+      if (child + 1 < size_ &&
+          items_[static_cast<size_t>(child + 1)].t < items_[static_cast<size_t>(child)].t)
+        ++child;
+      if (last.t <= items_[static_cast<size_t>(child)].t) break;
+      items_[static_cast<size_t>(i)] = items_[static_cast<size_t>(child)];
+      i = child;
+    }
+    if (size_ > 0) items_[static_cast<size_t>(i)] = last;
+    return top;
+  }
+
+ private:
+  std::array<Event, kEventCapacity> items_;
+  int size_ = 0;
+};
+
+ContactResult event_queue(const Context& c, const MovingBody& a, const MovingBody& b,
+                          const ContactQuery& query, DistanceCache* cache) {
+  const auto na = c.a.nodes();
+  const auto nb = c.b.nodes();
+  const auto ta = c.a.triangles();
+  const auto tb = c.b.triangles();
+  const long max_events = 256L * std::max(query.max_iterations, 1);
+  ContactResult r;
+  EventHeap heap;
+  heap.push({0.0, 0, 0, false});
+  double tc = -1.0;  // time of the poses below
+  Pose pa, pb;
+  Evaluator ev(c);
+  long events = 0;
+  auto push = [&](const Event& e) {
+    if (e.t < 1.0) heap.push(e);
+  };
+  while (!heap.empty()) {
+    const Event e = heap.pop();
+    ++events;
+    if (e.t != tc) {
+      tc = e.t;
+      pa = pose_at(a.motion, a.start, tc);
+      pb = pose_at(b.motion, b.start, tc);
+      ev.at(pa, pb);
+    }
+    r.iterations = static_cast<int>(std::min<long>(events, std::numeric_limits<int>::max()));
+    if (heap.full() || events >= max_events) {
+      // Out of room (or of budget): go on by plain advancement from here (nothing touches before tc).
+      if (events >= max_events) {
+        finish(c, pa, pb, tc, false, 0.0, -1, -1, Vec3::Zero(), Vec3::Zero(), &r);
+        return r;
+      }
+      return advancement(c, a, b, query, tc, cache, r.iterations);
+    }
+    const BvhNode& x = na[static_cast<size_t>(e.a)];
+    const BvhNode& y = nb[static_cast<size_t>(e.b)];
+    if (x.leaf() && y.leaf()) {
+      const Triangle tj = detail::map_triangle(ev.rel, tb[static_cast<size_t>(y.first)]);
+      const LeafStep ls = ev.leaf(x.first, y.first, tj, kInf);
+      if (ls.contact) {
+        *cache = {x.first, y.first};
+        finish(c, pa, pb, tc, true, ls.d, x.first, y.first, ls.pa, ls.pb, &r);
+        return r;
+      }
+      if (ls.dt < kInf) push({tc + ls.dt, e.a, e.b, false});
+      continue;
+    }
+    if (e.far) {
+      double lb;
+      const double key = ev.key(e.a, e.b, &lb);
+      if (lb - c.gap > kFrontierRatio * (x.radius + y.radius)) {
+        if (key < kInf) push({tc + key, e.a, e.b, true});
+        continue;
+      }
+    }
+    int c0a, c0b, c1a, c1b;
+    if (!x.leaf() && (y.leaf() || x.radius >= y.radius)) {
+      c0a = x.first, c1a = x.first + 1, c0b = c1b = e.b;
+    } else {
+      c0a = c1a = e.a, c0b = y.first, c1b = y.first + 1;
+    }
+    for (const auto& [ia, ib] : {std::pair{c0a, c0b}, std::pair{c1a, c1b}}) {
+      double lb;
+      const double key = ev.key(ia, ib, &lb);
+      if (!(key < kInf)) continue;
+      const bool far = lb - c.gap > kFrontierRatio * (na[static_cast<size_t>(ia)].radius +
+                                                      nb[static_cast<size_t>(ib)].radius);
+      push({tc + key, ia, ib, far});
+    }
+  }
+  return r;  // no pair reaches the gap before t = 1
 }
 
 }  // namespace
@@ -181,48 +403,8 @@ ContactResult time_of_contact(const MovingBody& a, const MovingBody& b, const Co
             std::max(query.tolerance, 0.0)};
   DistanceCache local;
   DistanceCache* cache = query.cache ? query.cache : &local;
-  ContactResult r;
-  double t = 0.0;
-  for (int it = 0;; ++it) {
-    const Pose pa = pose_at(a.motion, a.start, t);
-    const Pose pb = pose_at(b.motion, b.start, t);
-    const double horizon = 1.0 - t;
-    const Step s = advance(c, pa, pb, horizon, cache);
-    r.iterations = it + 1;
-    if (s.pair_a >= 0) *cache = {s.pair_a, s.pair_b};
-    if (s.contact || it + 1 >= query.max_iterations) {
-      r.hit = true;
-      r.toi = t;
-      r.at_start = s.contact && t == 0.0;
-      r.converged = s.contact;
-      if (s.contact) {
-        r.distance = s.d;
-        r.point_a = pa.apply(s.pa);
-        r.point_b = pa.apply(s.pb);
-        const Vec3 d = r.point_b - r.point_a;
-        if (d.norm() > 0.0) {
-          r.normal = d.normalized();
-        } else {
-          const Triangle& tri = c.a.triangles()[static_cast<size_t>(s.pair_a)];
-          r.normal = (pa.rotation * (tri[1] - tri[0]).cross(tri[2] - tri[0])).normalized();
-        }
-        r.face_a = c.a.face_id(s.pair_a);
-        r.face_b = c.b.face_id(s.pair_b);
-      } else {  // gave up: report where it stopped (still before any contact)
-        const DistanceResult d = distance(c.a, pa, c.b, pb);
-        r.distance = d.distance;
-        r.point_a = d.point_a;
-        r.point_b = d.point_b;
-        r.normal = d.distance > 0.0 ? Vec3((d.point_b - d.point_a) / d.distance) : Vec3::Zero();
-        r.face_a = d.face_a;
-        r.face_b = d.face_b;
-      }
-      return r;
-    }
-    if (s.dt >= horizon) return r;  // no pair can reach the gap before t = 1
-    // Advance by the safe step (a hair less, against rounding in the bound).
-    t += s.dt * (1.0 - 1e-12);
-  }
+  if (query.method == ContactMethod::kAdvancement) return advancement(c, a, b, query, 0.0, cache, 0);
+  return event_queue(c, a, b, query, cache);
 }
 
 }  // namespace orthoset

@@ -36,11 +36,22 @@ struct MovingBody {
   RigidMotion motion;
 };
 
+/// How the time of contact is searched (both give the guarantee of the file comment).
+enum class ContactMethod {
+  /// Node pairs in a priority queue by the earliest time they could touch: each is re-evaluated only
+  /// when that time comes (a pair far from contact is evaluated once). Default: measured faster.
+  kEventQueue,
+  /// Conservative advancement: one traversal of both hierarchies per step, all pairs at one time.
+  kAdvancement,
+};
+
 struct ContactQuery {
-  double gap = 0.0;                ///< mm: safety gap; contact = distance reaching this value
-  double tolerance = 1e-3;         ///< mm: distance at the returned time is within gap + tolerance
-  int max_iterations = 2000;       ///< advancement steps before giving up (result stays conservative)
+  double gap = 0.0;           ///< mm: safety gap; contact = distance reaching this value
+  double tolerance = 1e-3;    ///< mm: distance at the returned time is within gap + tolerance
+  int max_iterations = 2000;  ///< advancement steps (kEventQueue: 256 node-pair events each) before giving up
+                              ///< (the result stays conservative)
   DistanceCache* cache = nullptr;  ///< optional coherence between successive queries on this pair
+  ContactMethod method = ContactMethod::kEventQueue;
 };
 
 struct ContactResult {
@@ -54,7 +65,7 @@ struct ContactResult {
   int face_b = -1;
   bool at_start = false;  ///< already within gap + tolerance at t = 0 (overlapping or touching)
   bool converged = true;  ///< false: stopped after max_iterations; toi is still ≤ the true contact
-  int iterations = 0;     ///< advancement steps taken
+  int iterations = 0;     ///< advancement steps (kAdvancement) or node-pair events (kEventQueue) taken
 };
 
 /// Time of first contact between A and B (see the file comment for the guarantee). No allocation,
