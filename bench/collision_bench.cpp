@@ -22,6 +22,7 @@
 #include "orthoset/collision/distance.hpp"
 #include "orthoset/collision/overlap.hpp"
 #include "orthoset/collision/time_of_contact.hpp"
+#include "orthoset/collision/tooth_solids.hpp"
 #include "orthoset/io/labels.hpp"
 #include "orthoset/io/mesh_io.hpp"
 
@@ -43,29 +44,7 @@ std::filesystem::path scans_dir() {
 
 std::map<int, Mesh> cut_teeth(const std::string& id) {
   const Mesh scan = read_mesh(scans_dir() / (id + ".ply"));
-  const ToothLabels labels = read_labels(scans_dir() / (id + ".json"));
-  std::map<int, Mesh> teeth;
-  std::map<int, std::vector<int>> remap;
-  for (const Face& f : scan.faces) {
-    const int l = labels.labels[static_cast<size_t>(f[0])];
-    if (l == 0 || labels.labels[static_cast<size_t>(f[1])] != l ||
-        labels.labels[static_cast<size_t>(f[2])] != l)
-      continue;
-    Mesh& t = teeth[l];
-    auto& r = remap[l];
-    if (r.empty()) r.assign(scan.positions.size(), -1);
-    Face g;
-    for (size_t k = 0; k < 3; ++k) {
-      int& idx = r[static_cast<size_t>(f[k])];
-      if (idx < 0) {
-        idx = t.num_vertices();
-        t.positions.push_back(scan.positions[static_cast<size_t>(f[k])]);
-      }
-      g[k] = idx;
-    }
-    t.faces.push_back(g);
-  }
-  return teeth;
+  return cut_by_labels(scan, read_labels(scans_dir() / (id + ".json")).labels);
 }
 
 // Upsampling without changing the surface: 1:4 midpoint splits of the whole mesh while they stay
@@ -304,6 +283,16 @@ void BM_TimeOfContact(benchmark::State& state, const Case* c) {
   }
 }
 
+// The previous method (one traversal per advancement step), for the comparison in the same run.
+void BM_TimeOfContactAdvancement(benchmark::State& state, const Case* c) {
+  size_t k = 0;
+  for (auto _ : state) {
+    const auto& [a, b] = c->motions[k++ % c->motions.size()];
+    benchmark::DoNotOptimize(
+        time_of_contact(a, b, {.tolerance = kTolerance, .method = ContactMethod::kAdvancement}).toi);
+  }
+}
+
 void BM_DistanceAabb(benchmark::State& state, const Case* c) {
   size_t k = 0;
   for (auto _ : state) {
@@ -493,6 +482,8 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("toi/ours/" + c->name).c_str(), BM_TimeOfContact, p)
         ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("toi/ours-advancement/" + c->name).c_str(), BM_TimeOfContactAdvancement, p)
+        ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("distance/ours-aabb/" + c->name).c_str(), BM_DistanceAabb, p)
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("toi/ours-aabb/" + c->name).c_str(), BM_TimeOfContactAabb, p)
@@ -545,6 +536,16 @@ int main(int argc, char** argv) {
                  warm = get("servo-warm/ours/" + c->name);
     std::printf("| %s | %.1f µs | %.1f µs | %.1fx | %.1f µs | %.1fx |\n", c->name.c_str(), f, cold,
                 f > 0 && cold > 0 ? f / cold : -1.0, warm, f > 0 && warm > 0 ? f / warm : -1.0);
+  }
+  std::printf(
+      "\n| case | TOI events (default) | TOI advancement (previous) | speed-up | TOI CA on FCL | ratio "
+      "events "
+      "|\n|---|---|---|---|---|---|\n");
+  for (const auto& c : g_cases) {
+    const double ev = get("toi/ours/" + c->name), adv = get("toi/ours-advancement/" + c->name),
+                 ca = get("toi/fcl-ca/" + c->name);
+    std::printf("| %s | %.1f µs | %.1f µs | %.1fx | %.1f µs | %.1fx |\n", c->name.c_str(), ev, adv,
+                ev > 0 && adv > 0 ? adv / ev : -1.0, ca, ev > 0 && ca > 0 ? ca / ev : -1.0);
   }
   std::printf("\n| case | distance OBB | distance AABB | TOI OBB | TOI AABB |\n|---|---|---|---|---|\n");
   for (const auto& c : g_cases)

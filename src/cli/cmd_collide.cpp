@@ -18,6 +18,7 @@
 #include "orthoset/collision/broad_phase.hpp"
 #include "orthoset/collision/distance.hpp"
 #include "orthoset/collision/time_of_contact.hpp"
+#include "orthoset/collision/tooth_solids.hpp"
 #include "orthoset/io/labels.hpp"
 #include "orthoset/io/mesh_io.hpp"
 #include "orthoset/mesh/error.hpp"
@@ -98,29 +99,9 @@ std::vector<CaseTooth> case_teeth(const std::filesystem::path& folder, const nlo
     const auto labels_path = manifest_file(folder, arch.at("labels"), std::string(jaw) + " labels");
     const ToothLabels labels = read_labels(labels_path);
     check_labels_match(labels, scan, labels_path.string(), jaw);
-    std::map<int, CaseTooth> by_fdi;
-    std::map<int, std::vector<int>> remap;
-    for (const Face& f : scan.faces) {
-      const int l = labels.labels[static_cast<size_t>(f[0])];
-      if (l == 0 || labels.labels[static_cast<size_t>(f[1])] != l ||
-          labels.labels[static_cast<size_t>(f[2])] != l)
-        continue;
-      CaseTooth& t = by_fdi[l];
-      t.fdi = l;
-      auto& r = remap[l];
-      if (r.empty()) r.assign(scan.positions.size(), -1);
-      Face g;
-      for (size_t k = 0; k < 3; ++k) {
-        int& idx = r[static_cast<size_t>(f[k])];
-        if (idx < 0) {
-          idx = t.crown.num_vertices();
-          t.crown.positions.push_back(scan.positions[static_cast<size_t>(f[k])]);
-        }
-        g[k] = idx;
-      }
-      t.crown.faces.push_back(g);
-    }
-    for (auto& [fdi, t] : by_fdi) {
+    std::map<int, Mesh> crowns = cut_by_labels(scan, labels.labels);
+    for (auto& [fdi, crown] : crowns) {
+      CaseTooth t{fdi, std::move(crown), Vec3::Zero()};
       BoundingBox box;
       for (const Vec3& p : t.crown.positions) box.extend(p);
       t.centre = box.center();

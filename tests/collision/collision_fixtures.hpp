@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include "orthoset/collision/bvh.hpp"
 #include "orthoset/collision/rigid_motion.hpp"
+#include "orthoset/collision/tooth_solids.hpp"
 #include "test_support.hpp"
 
 namespace orthoset::test {
@@ -68,28 +69,6 @@ inline std::vector<int> read_scan_labels(const std::filesystem::path& path) {
   return nlohmann::json::parse(in).at("labels").get<std::vector<int>>();
 }
 
-/// The faces of `scan` whose three vertices carry FDI label `fdi`, with their vertices compacted.
-inline Mesh cut_tooth(const Mesh& scan, const std::vector<int>& labels, int fdi) {
-  Mesh out;
-  std::vector<int> remap(scan.positions.size(), -1);
-  for (const Face& f : scan.faces) {
-    if (labels[static_cast<size_t>(f[0])] != fdi || labels[static_cast<size_t>(f[1])] != fdi ||
-        labels[static_cast<size_t>(f[2])] != fdi)
-      continue;
-    Face g;
-    for (size_t k = 0; k < 3; ++k) {
-      int& r = remap[static_cast<size_t>(f[k])];
-      if (r < 0) {
-        r = out.num_vertices();
-        out.positions.push_back(scan.positions[static_cast<size_t>(f[k])]);
-      }
-      g[k] = r;
-    }
-    out.faces.push_back(g);
-  }
-  return out;
-}
-
 /// Teeth of one labelled scan by FDI (empty when the shared data is absent).
 inline std::map<int, Mesh> scan_teeth(const std::string& id) {
   std::map<int, Mesh> teeth;
@@ -98,13 +77,8 @@ inline std::map<int, Mesh> scan_teeth(const std::string& id) {
   const Mesh scan = read_scan_ply(dir / (id + ".ply"));
   const std::vector<int> labels = read_scan_labels(dir / (id + ".json"));
   if (scan.empty() || labels.size() != scan.positions.size()) return teeth;
-  std::map<int, int> count;
-  for (int l : labels)
-    if (l != 0) ++count[l];
-  for (const auto& [fdi, n] : count) {
-    Mesh t = cut_tooth(scan, labels, fdi);
+  for (auto& [fdi, t] : cut_by_labels(scan, labels))
     if (t.num_faces() >= 50) teeth.emplace(fdi, std::move(t));
-  }
   return teeth;
 }
 
