@@ -19,6 +19,7 @@
 #include "orthoset/collision/broad_phase.hpp"
 #include "orthoset/collision/distance.hpp"
 #include "orthoset/collision/time_of_contact.hpp"
+#include "orthoset/collision/tooth_solids.hpp"
 #include "orthoset/io/labels.hpp"
 #include "orthoset/io/mesh_io.hpp"
 #include "orthoset/mesh/error.hpp"
@@ -97,30 +98,9 @@ std::vector<CaseTooth> case_teeth(const std::filesystem::path& folder, const Cas
   std::vector<CaseTooth> teeth;
   for (const std::optional<ArchData>* arch : {&c.upper, &c.lower}) {
     if (!*arch || !(*arch)->labels) continue;  // not segmented: no teeth
-    const Mesh& scan = (*arch)->scan;
-    const std::vector<int>& labels = (*arch)->labels->labels;
-    std::map<int, CaseTooth> by_fdi;
-    std::map<int, std::vector<int>> remap;
-    for (const Face& f : scan.faces) {
-      const int l = labels[static_cast<size_t>(f[0])];
-      if (l == 0 || labels[static_cast<size_t>(f[1])] != l || labels[static_cast<size_t>(f[2])] != l)
-        continue;
-      CaseTooth& t = by_fdi[l];
-      t.fdi = l;
-      auto& r = remap[l];
-      if (r.empty()) r.assign(scan.positions.size(), -1);
-      Face g;
-      for (size_t k = 0; k < 3; ++k) {
-        int& idx = r[static_cast<size_t>(f[k])];
-        if (idx < 0) {
-          idx = t.crown.num_vertices();
-          t.crown.positions.push_back(scan.positions[static_cast<size_t>(f[k])]);
-        }
-        g[k] = idx;
-      }
-      t.crown.faces.push_back(g);
-    }
-    for (auto& [fdi, t] : by_fdi) {
+    std::map<int, Mesh> crowns = cut_by_labels((*arch)->scan, (*arch)->labels->labels);
+    for (auto& [fdi, crown] : crowns) {
+      CaseTooth t{fdi, std::move(crown), Vec3::Zero()};
       t.centre = area_centroid(t.crown);
       teeth.push_back(std::move(t));
     }
