@@ -1,7 +1,9 @@
 // Shared property checks of the gum morphs (issue 6, "Quality, tested as properties").
 #pragma once
 
+#include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "orthoset/gum/gum_morph.hpp"
@@ -15,10 +17,14 @@ namespace orthoset::test {
 
 /// A clinical movement in the tooth's own frame: translation (mm) along (mesial, buccal, occlusal) and
 /// rotation (degrees) about (mesial = torque, buccal = tip, occlusal = rotation), about the tooth origin.
+/// Built from std::arrays so that an omitted or `{}` part is zero: a braced `{}` Eigen vector is left
+/// UNINITIALISED by Eigen (this once turned "rotation 20°" into a random motion in these tests).
 struct LocalMove {
+  LocalMove(std::string n, std::array<double, 3> s = {}, std::array<double, 3> t = {})
+      : name(std::move(n)), shift(s[0], s[1], s[2]), turn(t[0], t[1], t[2]) {}
   std::string name;
-  Vec3 shift = Vec3::Zero();
-  Vec3 turn = Vec3::Zero();
+  Vec3 shift;
+  Vec3 turn;
 };
 
 inline Eigen::Isometry3d to_motion(const ToothFrame& f, const LocalMove& m) {
