@@ -39,12 +39,24 @@ TEST(Base, ClosesAnOpenArchIntoAWatertightSolidWithAFlatBottom) {
   const Mesh solid = add_flat_base(a.mesh, p);
   const SolidCheck c = check_solid(solid);
   EXPECT_TRUE(c.watertight()) << c.manifold << c.closed << c.outward << " " << c.self_intersections;
-  // The surface is untouched; the new vertices all lie on the bottom plane.
+  // The surface is untouched; the wall adds three rings of border-loop size (0.3 mm below the border,
+  // 0.3 mm above the bottom, on the bottom); the last ring lies on the bottom plane and every face below
+  // the border faces down or sideways (a flat bottom, vertical walls: this border is a simple polygon
+  // seen from above, so no smoothing moved it).
   for (int v = 0; v < a.mesh.num_vertices(); ++v)
     EXPECT_EQ(solid.positions[static_cast<size_t>(v)], a.mesh.positions[static_cast<size_t>(v)]);
-  for (int v = a.mesh.num_vertices(); v < solid.num_vertices(); ++v) {
+  const int added = solid.num_vertices() - a.mesh.num_vertices();
+  ASSERT_EQ(added % 3, 0);
+  const int n = added / 3;
+  for (int v = a.mesh.num_vertices() + 2 * n; v < solid.num_vertices(); ++v) {
     EXPECT_NEAR(solid.positions[static_cast<size_t>(v)].z(), p.offset, 1e-9);
   }
+  for (int v = a.mesh.num_vertices() + n; v < a.mesh.num_vertices() + 2 * n; ++v) {
+    EXPECT_NEAR(solid.positions[static_cast<size_t>(v)].z(), p.offset + 0.3, 1e-9);
+    const Vec3& above = solid.positions[static_cast<size_t>(v + n)];
+    EXPECT_NEAR((solid.positions[static_cast<size_t>(v)] - above).head<2>().norm(), 0.0, 1e-9);
+  }
+  EXPECT_FALSE(solid.has_normals());
   EXPECT_NEAR(c.volume, enclosed_volume(solid), 1e-6 * c.volume);
 }
 

@@ -9,6 +9,7 @@
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <algorithm>
@@ -98,29 +99,70 @@ Mesh add_flat_base(const Mesh& surface, const BasePlane& plane) {
   const size_t n = loop.size();
   Mesh out = surface;
   const Vec3 up = plane.up.normalized();
+  const Vec3 e1 = up.unitOrthogonal(), e2 = up.cross(e1);
+  // The bottom outline: the border seen along the occlusal axis. A scan border that folds under itself
+  // (an undercut, or two border points above each other) is not a simple polygon there; it is smoothed
+  // in the plane (umbrella steps; a few suffice for local folds) until it is.
+  std::vector<K::Point_2> outline(n);
+  for (size_t k = 0; k < n; ++k) {
+    const Vec3& p = surface.positions[static_cast<size_t>(loop[k])];
+    outline[k] = K::Point_2(p.dot(e1), p.dot(e2));
+  }
+  auto simple = [&] {
+    const CGAL::Polygon_2<K> poly(outline.begin(), outline.end());
+    return poly.is_simple();
+  };
+  for (int round = 0; round < 200 && !simple(); ++round) {
+    std::vector<K::Point_2> next(n);
+    for (size_t k = 0; k < n; ++k) {
+      const K::Point_2& a = outline[(k + n - 1) % n];
+      const K::Point_2& b = outline[k];
+      const K::Point_2& c = outline[(k + 1) % n];
+      next[k] = K::Point_2(0.5 * b.x() + 0.25 * (a.x() + c.x()), 0.5 * b.y() + 0.25 * (a.y() + c.y()));
+    }
+    outline = std::move(next);
+  }
+  if (!simple()) {
+    throw TopologyError(
+        "flat base: the scan border seen along the occlusal axis crosses itself (an undercut) and "
+        "smoothing did not untangle it; it cannot be extruded down to a flat base");
+  }
+  // Walls in three bands: border -> 0.3 mm below it -> 0.3 mm above the bottom -> bottom. The middle band
+  // touches only wall faces, so its vertex normals are horizontal and the wall shades evenly (with two
+  // rings the normals averaged with the gum above and the bottom below gave stripes).
+  constexpr double kBand = 0.3;  // mm; every border point lies >= clearance (> 2 kBand) above the plane
   const int first = out.num_vertices();
-  for (int v : loop) {
-    const Vec3& p = surface.positions[static_cast<size_t>(v)];
-    out.positions.push_back(p - (up.dot(p) - plane.offset) * up);
+  for (size_t k = 0; k < n; ++k) {
+    const Vec3& p = surface.positions[static_cast<size_t>(loop[k])];
+    out.positions.push_back(p - kBand * up);
+  }
+  for (size_t k = 0; k < n; ++k) {
+    out.positions.push_back(outline[k].x() * e1 + outline[k].y() * e2 + (plane.offset + kBand) * up);
+  }
+  for (size_t k = 0; k < n; ++k) {
+    out.positions.push_back(outline[k].x() * e1 + outline[k].y() * e2 + plane.offset * up);
   }
   if (out.has_colors()) out.colors.resize(out.positions.size(), out.colors.back());
-  if (out.has_normals()) out.normals.resize(out.positions.size(), -up);
-  // Walls: the loop follows its faces' orientation (a -> b), so the wall runs b -> a.
+  out.normals.clear();  // the new vertices have none; consumers recompute them from the faces
+  // Walls: the loop follows its faces' orientation (a -> b), so each band runs b -> a.
+  auto ring = [&](int r, size_t k) { return first + r * static_cast<int>(n) + static_cast<int>(k % n); };
   for (size_t k = 0; k < n; ++k) {
     const int a = loop[k], b = loop[(k + 1) % n];
-    const int a2 = first + static_cast<int>(k), b2 = first + static_cast<int>((k + 1) % n);
-    out.faces.push_back({b, a, a2});
-    out.faces.push_back({b, a2, b2});
+    out.faces.push_back({b, a, ring(0, k)});
+    out.faces.push_back({b, ring(0, k), ring(0, k + 1)});
+    for (int r = 0; r < 2; ++r) {
+      out.faces.push_back({ring(r, k + 1), ring(r, k), ring(r + 1, k)});
+      out.faces.push_back({ring(r, k + 1), ring(r + 1, k), ring(r + 1, k + 1)});
+    }
   }
-  // Bottom: constrained Delaunay triangulation of the projected loop.
-  const Vec3 e1 = up.unitOrthogonal(), e2 = up.cross(e1);
+  const int bottom = first + 2 * static_cast<int>(n);
+  // Bottom: constrained Delaunay triangulation of the outline.
   Cdt cdt;
   std::vector<Cdt::Vertex_handle> handles(n);
   try {
     for (size_t k = 0; k < n; ++k) {
-      const Vec3& p = out.positions[static_cast<size_t>(first) + k];
-      handles[k] = cdt.insert(K::Point_2(p.dot(e1), p.dot(e2)));
-      handles[k]->info() = first + static_cast<int>(k);
+      handles[k] = cdt.insert(outline[k]);
+      handles[k]->info() = bottom + static_cast<int>(k);
     }
     for (size_t k = 0; k < n; ++k) cdt.insert_constraint(handles[k], handles[(k + 1) % n]);
   } catch (const std::exception&) {
