@@ -2,7 +2,7 @@
 //
 //   orthoset deform CASE [--arch upper|lower] [--poses POSES.json] -o OUT.stl
 //   orthoset deform SCAN.ply --labels LABELS.json --poses POSES.json -o OUT.stl
-//            [--method biharmonic|harmonic|rbf] [--base MM] [--json]
+//            [--method rbf|biharmonic|harmonic|none] [--papilla MM] [--base MM] [--json]
 #include <fmt/core.h>
 
 #include <chrono>
@@ -14,8 +14,10 @@
 #include "orthoset/caseio/case.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
 #include "orthoset/gum/morph_quality.hpp"
+#include "orthoset/gum/papilla.hpp"
 #include "orthoset/gum/rbf_morph.hpp"
 #include "orthoset/gum/stage_model.hpp"
+#include "orthoset/gum/untangle.hpp"
 #include "orthoset/io/labels.hpp"
 #include "orthoset/io/mesh_io.hpp"
 #include "orthoset/mesh/error.hpp"
@@ -27,7 +29,8 @@ namespace orthoset::cli {
 namespace {
 
 struct DeformArgs {
-  std::string input, labels, poses, output, arch, method = "biharmonic";
+  std::string input, labels, poses, output, arch, method = "rbf";
+  double papilla = 2.0;  // mm
   std::optional<double> base_height;
   bool json = false;
 };
@@ -44,13 +47,16 @@ void run_deform(const DeformArgs& args) {
   }
   if (args.labels.empty())
     throw InvalidInput(fmt::format("{}: --labels is required with a scan file", args.input));
-  const Mesh arch = read_mesh(args.input);
+  Mesh arch = read_mesh(args.input);
   const ToothLabels labels = read_labels(args.labels);
   check_labels_match(labels, arch, args.labels, args.input);
   const ToothPoses poses = read_poses(args.poses);
 
   const auto t0 = std::chrono::steady_clock::now();
-  const ArchParts parts = extract_parts(arch, labels.labels);
+  // Papillae widened (the strip between touching crowns folds otherwise), then the scan's own gum
+  // self-intersections relaxed away: both before the precompute, so every stage shares them.
+  const ArchParts parts = widen_papillae(arch, extract_parts(arch, labels.labels), args.papilla);
+  const UntangleResult untangled = untangle_gum(arch, parts);
   const ArchFrames frames = tooth_frames(arch, parts);
   std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());
   for (const auto& [fdi, motion] : poses) {
@@ -65,6 +71,10 @@ void run_deform(const DeformArgs& args) {
   GumWeights weights;
   if (args.method == "rbf") {
     weights = rbf_gum_weights(arch, parts);
+  } else if (args.method == "none") {
+    // The teeth move, the gum stays: the "without gum deformation" picture (the seam tears open).
+    weights =
+        gather_weights(Vec3::Zero(), {}, static_cast<int>(parts.teeth.size()), 1.0, [](size_t, double*) {});
   } else {
     HarmonicMorphOptions o;
     o.order = args.method == "harmonic" ? 1 : 2;
@@ -95,6 +105,12 @@ void run_deform(const DeformArgs& args) {
                         {"teeth_moved", poses.size()},
                         {"dropped_labels", parts.dropped},
                         {"free_gum_vertices", morph.num_free_gum_vertices()},
+                        {"papilla_mm", args.papilla},
+                        {"untangled",
+                         {{"intersections_before", untangled.intersections_before},
+                          {"intersections_after", untangled.intersections_after},
+                          {"moved_vertices", untangled.moved_vertices},
+                          {"max_displacement_mm", untangled.max_displacement}}},
                         {"precompute_s", precompute_s},
                         {"update_s", update_s},
                         {"base_height_mm", plane ? nlohmann::json(plane->height) : nlohmann::json(nullptr)},
@@ -119,6 +135,12 @@ void run_deform(const DeformArgs& args) {
         "ms)\n",
         args.output, parts.teeth.size(), poses.size(), args.method, morph.num_free_gum_vertices(),
         precompute_s, update_s * 1e3);
+    if (untangled.intersections_before > 0) {
+      fmt::print(
+          "scan repair: {} gum self-intersections relaxed to {} ({} vertices moved, at most {:.2f} mm)\n",
+          untangled.intersections_before, untangled.intersections_after, untangled.moved_vertices,
+          untangled.max_displacement);
+    }
     fmt::print("gum: {} flipped faces, worst dihedral change {:.1f} deg, max stretch {:.2f}\n",
                quality.flipped_faces, quality.max_dihedral_change_deg, quality.max_stretch);
     fmt::print("stage model: {}{}\n", check.watertight() ? "watertight" : "NOT watertight",
@@ -143,8 +165,13 @@ void add_deform_command(CLI::App& app) {
   cmd->add_option("--labels", args->labels, "Per-vertex FDI labels (Teeth3DS JSON) of the scan");
   cmd->add_option("--poses", args->poses, "Tooth poses JSON (default: the case's tooth_poses document)");
   cmd->add_option("-o,--output", args->output, "Stage model to write (.stl, .ply, .obj)")->required();
-  cmd->add_option("--method", args->method, "Gum morph: biharmonic (default), harmonic or rbf")
-      ->check(CLI::IsMember({"biharmonic", "harmonic", "rbf"}));
+  cmd->add_option("--method", args->method,
+                  "Gum morph: rbf (default), biharmonic, harmonic, or none (the gum stays: tears)")
+      ->check(CLI::IsMember({"biharmonic", "harmonic", "rbf", "none"}));
+  cmd->add_option("--papilla", args->papilla,
+                  "Widen the interdental papillae: crown faces this close to a neighbour's margin join the "
+                  "gum (mm, default 2; 0 keeps the cut as it is)")
+      ->check(CLI::Range(0.0, 5.0));
   cmd->add_option("--base", args->base_height, "Add a flat base this high below the margins (mm, 13-19)")
       ->check(CLI::Range(1.0, 100.0));
   cmd->add_flag("--json", args->json, "Print the result as JSON");
