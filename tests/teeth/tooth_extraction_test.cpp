@@ -1,9 +1,11 @@
 #include "orthoset/teeth/tooth_extraction.hpp"
 
+#include <filesystem>
 #include <set>
 
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/mesh/topology.hpp"
+#include "orthoset/teeth/weld_labels.hpp"
 #include "teeth/arch_fixture.hpp"
 
 namespace orthoset {
@@ -102,6 +104,45 @@ TEST(ToothExtraction, RealScansCutCleanly) {
     EXPECT_TRUE(parts.dropped.empty());
     expect_clean_cut(s.mesh, parts);
   }
+}
+
+}  // namespace
+}  // namespace orthoset
+
+namespace orthoset {
+namespace {
+
+// The `alsh` scans store their crown-gum seams as unwelded duplicate vertices (one copy labelled with
+// the tooth, one gum, and between touching crowns one copy per tooth); welded first (the tooth label wins
+// over gum, two teeth make gum), 10 of the 11 are cut cleanly (3 without welding). The one left,
+// alsh-013C-upper, has a hole in crown 11 (two loops).
+TEST(ToothExtraction, AlshScansAreAcceptedOnceWelded) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  int scans = 0, before = 0, after = 0;
+  for (const auto& e : std::filesystem::directory_iterator(test::scans_dir())) {
+    const std::string id = e.path().stem().string();
+    if (e.path().extension() != ".ply" || id.rfind("alsh", 0) != 0) continue;
+    SCOPED_TRACE(id);
+    ++scans;
+    const test::Scan s = test::load_scan(id);
+    try {
+      extract_parts(s.mesh, s.labels);
+      ++before;
+    } catch (const TopologyError&) {
+    }
+    const WeldedArch w = weld_labelled_arch(s.mesh, s.labels);
+    EXPECT_EQ(w.mesh.num_vertices() + w.merged, s.mesh.num_vertices());
+    try {
+      const ArchParts parts = extract_parts(w.mesh, w.labels);
+      EXPECT_GE(parts.teeth.size(), 10u);
+      ++after;
+    } catch (const TopologyError& ex) {
+      EXPECT_EQ(id, "alsh-013C-upper") << ex.what();
+    }
+  }
+  EXPECT_EQ(scans, 11);
+  EXPECT_EQ(before, 3);
+  EXPECT_EQ(after, 10);
 }
 
 }  // namespace
