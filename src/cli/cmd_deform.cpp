@@ -24,6 +24,7 @@
 #include "orthoset/teeth/poses.hpp"
 #include "orthoset/teeth/solid_check.hpp"
 #include "orthoset/teeth/tooth_frame.hpp"
+#include "orthoset/teeth/weld_labels.hpp"
 
 namespace orthoset::cli {
 namespace {
@@ -48,8 +49,13 @@ void run_deform(const DeformArgs& args) {
   if (args.labels.empty())
     throw InvalidInput(fmt::format("{}: --labels is required with a scan file", args.input));
   Mesh arch = read_mesh(args.input);
-  const ToothLabels labels = read_labels(args.labels);
+  ToothLabels labels = read_labels(args.labels);
   check_labels_match(labels, arch, args.labels, args.input);
+  // Scans that store seams as duplicate vertices (the `alsh` scans) are welded first, labels carried.
+  if (WeldedArch w = weld_labelled_arch(arch, labels.labels); w.merged > 0) {
+    arch = std::move(w.mesh);
+    labels.labels = std::move(w.labels);
+  }
   const ToothPoses poses = read_poses(args.poses);
 
   const auto t0 = std::chrono::steady_clock::now();
