@@ -36,6 +36,23 @@ class PointGrid {
       }
     }
   }
+  /// True when some point lies within `radius` of p (stops at the first).
+  bool any_within(const Vec3& p) const {
+    const Eigen::Vector3i c = cell_of(p);
+    const double r2 = cell_ * cell_;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == cells_.end()) continue;
+          for (int i : it->second) {
+            if ((points_[static_cast<size_t>(i)] - p).squaredNorm() < r2) return true;
+          }
+        }
+      }
+    }
+    return false;
+  }
 
  private:
   Eigen::Vector3i cell_of(const Vec3& p) const {

@@ -4,12 +4,14 @@
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
 
 #include "orthoset/gum/point_grid.hpp"
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/mesh/measures.hpp"
-#include "orthoset/mesh/topology.hpp"
 
 namespace orthoset {
 namespace {
@@ -26,6 +28,34 @@ void thin_loop(const Mesh& arch, const std::vector<int>& loop, double spacing, s
       last = p;
     }
   }
+}
+
+// Per vertex: 1 on the border of the surface (an edge with one face), 2 when no face uses it, else 0.
+// A lean replacement for MeshTopology here (which cost ~2 s of the precompute at 392k vertices): one
+// sort of the 3F undirected edges.
+std::vector<char> border_flags(const Mesh& arch) {
+  std::vector<std::uint64_t> edges;
+  edges.reserve(arch.faces.size() * 3);
+  std::vector<char> flag(arch.positions.size(), 2);
+  for (const Face& f : arch.faces) {
+    for (int k = 0; k < 3; ++k) {
+      const auto a = static_cast<std::uint32_t>(f[static_cast<size_t>(k)]);
+      const auto b = static_cast<std::uint32_t>(f[static_cast<size_t>((k + 1) % 3)]);
+      flag[a] = 0;
+      edges.push_back(a < b ? (std::uint64_t{a} << 32 | b) : (std::uint64_t{b} << 32 | a));
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i + 1;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) {
+      flag[static_cast<size_t>(edges[i] >> 32)] = 1;
+      flag[static_cast<size_t>(edges[i] & 0xFFFFFFFFu)] = 1;
+    }
+    i = j;
+  }
+  return flag;
 }
 
 }  // namespace
@@ -73,18 +103,39 @@ GumWeights rbf_gum_weights(const Mesh& arch, const ArchParts& parts, const RbfMo
   std::vector<Vec3> tooth_anchor_pos;
   for (int v : anchor_vertex) tooth_anchor_pos.push_back(arch.positions[static_cast<size_t>(v)] - origin);
   const detail::PointGrid tooth_grid(tooth_anchor_pos, h);
-  const MeshTopology topo(arch);
-  for (const auto& loop : boundary_loops(arch, topo)) {
-    std::vector<int> thin;
-    thin_loop(arch, loop, options.anchor_spacing, thin);
-    for (int v : thin) {
-      bool near = false;
-      tooth_grid.for_each_within(arch.positions[static_cast<size_t>(v)] - origin,
-                                 [&](int, double) { near = true; });
-      if (near && parts.vertex_tooth[static_cast<size_t>(v)] < 0) {
-        anchor_vertex.push_back(v);
-        anchor_tooth.push_back(-1);
+  // Fixed anchors: scan border vertices within the support of a tooth anchor, thinned in space (a
+  // border vertex is kept when no kept one lies within the spacing).
+  const std::vector<char> flags = border_flags(arch);
+  {
+    std::vector<Vec3> kept;
+    std::unordered_map<std::uint64_t, std::vector<size_t>> cells;
+    const double cell = std::max(options.anchor_spacing, 1e-3);
+    auto key = [&](const Vec3& p, int dx, int dy, int dz) {
+      const auto c = [&](double x, int d) {
+        return static_cast<std::uint64_t>(
+            static_cast<std::uint32_t>(static_cast<int>(std::floor(x / cell)) + d) & 0x1FFFFF);
+      };
+      return c(p.x(), dx) << 42 | c(p.y(), dy) << 21 | c(p.z(), dz);
+    };
+    for (int v = 0; v < arch.num_vertices(); ++v) {
+      if (flags[static_cast<size_t>(v)] != 1 || parts.vertex_tooth[static_cast<size_t>(v)] >= 0) continue;
+      const Vec3 p = arch.positions[static_cast<size_t>(v)] - origin;
+      if (!tooth_grid.any_within(p)) continue;
+      bool close = false;
+      for (int dx = -1; dx <= 1 && !close; ++dx) {
+        for (int dy = -1; dy <= 1 && !close; ++dy) {
+          for (int dz = -1; dz <= 1 && !close; ++dz) {
+            const auto it = cells.find(key(p, dx, dy, dz));
+            if (it == cells.end()) continue;
+            for (size_t i : it->second) close = close || (kept[i] - p).norm() < options.anchor_spacing;
+          }
+        }
       }
+      if (close) continue;
+      cells[key(p, 0, 0, 0)].push_back(kept.size());
+      kept.push_back(p);
+      anchor_vertex.push_back(v);
+      anchor_tooth.push_back(-1);
     }
   }
   const auto na = static_cast<int>(anchor_vertex.size());
@@ -139,12 +190,8 @@ GumWeights rbf_gum_weights(const Mesh& arch, const ArchParts& parts, const RbfMo
   // Free gum vertices: not on a tooth, not on the scan border, within the support of a tooth anchor.
   std::vector<int> free_vertices;
   for (int v = 0; v < arch.num_vertices(); ++v) {
-    if (parts.vertex_tooth[static_cast<size_t>(v)] >= 0 || topo.is_boundary_vertex(v)) continue;
-    if (topo.vertex_faces(v).empty()) continue;
-    bool near = false;
-    tooth_grid.for_each_within(arch.positions[static_cast<size_t>(v)] - origin,
-                               [&](int, double) { near = true; });
-    if (near) free_vertices.push_back(v);
+    if (parts.vertex_tooth[static_cast<size_t>(v)] >= 0 || flags[static_cast<size_t>(v)] != 0) continue;
+    if (tooth_grid.any_within(arch.positions[static_cast<size_t>(v)] - origin)) free_vertices.push_back(v);
   }
   const std::vector<int> fv = free_vertices;
   GumWeights out = gather_weights(
