@@ -16,15 +16,13 @@ inline double sphere_separation(const BvhNode& a, const BvhNode& b, const Pose& 
   return (rel.apply(b.center) - a.center).norm() - a.radius - b.radius;
 }
 
-/// Largest separation of the two oriented boxes along the 15 separating-axis candidates, each
-/// normalised: a lower bound on their Euclidean distance (mm), ≤ 0 when they overlap. Returns as soon
-/// as one axis separates them by at least `enough`. With `axis`, all candidates are examined and
-/// *axis receives the one of the largest separation: a unit vector in body A's frame pointing from
-/// A's box towards B's box. The 9 edge-edge candidates are normalised (one square root) only when
-/// they separate the boxes by more than the best so far; when the boxes overlap, the value returned
-/// is the largest over the face axes and the separating edge axes (≤ 0), used only for ordering.
-inline double box_separation(const BvhNode& a, const BvhNode& b, const Pose& rel, double enough,
-                             Vec3* axis = nullptr) {
+namespace box {
+// The 15-axis test, with (kAxis) or without the axis of the largest separation; one body so that the
+// two forms cannot drift apart, compiled separately so that the plain form keeps its early exits and
+// carries no axis bookkeeping (measured: one run-time form with the axis bookkeeping made distance 1.2-1.6x
+// slower).
+template <bool kAxis>
+inline double separation(const BvhNode& a, const BvhNode& b, const Pose& rel, double enough, Vec3* axis) {
   constexpr double kEps = 1e-9;
   const Eigen::Matrix3d r = a.axes.transpose() * (rel.rotation * b.axes);
   const Vec3 t = a.axes.transpose() * (rel.apply(b.center) - a.center);
@@ -32,55 +30,70 @@ inline double box_separation(const BvhNode& a, const BvhNode& b, const Pose& rel
   ar.array() += kEps;
   const Vec3& ha = a.half;
   const Vec3& hb = b.half;
-  if (axis) enough = std::numeric_limits<double>::infinity();
   double best = -std::numeric_limits<double>::infinity();
-  Vec3 best_axis = Vec3::UnitX();  // in A's node frame
+  [[maybe_unused]] Vec3 best_axis = Vec3::UnitX();  // in A's node frame
+  auto take = [&](double s, auto&& axis_of) {
+    if constexpr (kAxis) {
+      if (s > best) {
+        best = s;
+        best_axis = axis_of();
+      }
+      return false;
+    } else {
+      if (s >= enough) {
+        best = s;
+        return true;
+      }
+      best = std::max(best, s);
+      return false;
+    }
+  };
   for (int i = 0; i < 3; ++i) {
     const double s = std::abs(t[i]) - ha[i] - hb.dot(ar.row(i));
-    if (s > best) {
-      if (s >= enough) return s;
-      best = s;
-      best_axis = Vec3::Unit(i) * (t[i] >= 0.0 ? 1.0 : -1.0);
-    }
+    if (take(s, [&] { return Vec3(Vec3::Unit(i) * (t[i] >= 0.0 ? 1.0 : -1.0)); })) return best;
   }
   for (int j = 0; j < 3; ++j) {
     const double p = t.dot(r.col(j));
     const double s = std::abs(p) - ha.dot(ar.col(j)) - hb[j];
-    if (s > best) {
-      if (s >= enough) return s;
-      best = s;
-      best_axis = r.col(j) * (p >= 0.0 ? 1.0 : -1.0);
-    }
+    if (take(s, [&] { return Vec3(r.col(j) * (p >= 0.0 ? 1.0 : -1.0)); })) return best;
   }
   for (int i = 0; i < 3; ++i) {
     const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
     for (int j = 0; j < 3; ++j) {
       const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
-      const double p = t[i2] * r(i1, j) - t[i1] * r(i2, j);
-      const double num =
-          std::abs(p) - ha[i1] * ar(i2, j) - ha[i2] * ar(i1, j) - hb[j1] * ar(i, j2) - hb[j2] * ar(i, j1);
-      if (!(num > 0.0)) continue;  // does not separate: its normalised value is ≤ 0
       const double len2 = r(i1, j) * r(i1, j) + r(i2, j) * r(i2, j);
       if (len2 < 1e-12) continue;
-      if (best > 0.0 && num * num <= best * best * len2) continue;  // not larger than the best
+      const double p = t[i2] * r(i1, j) - t[i1] * r(i2, j);
+      const double ra = ha[i1] * ar(i2, j) + ha[i2] * ar(i1, j);
+      const double rb = hb[j1] * ar(i, j2) + hb[j2] * ar(i, j1);
       const double len = std::sqrt(len2);
-      const double s = num / len;
-      if (s >= enough) return s;
-      best = s;
+      const double s = (std::abs(p) - ra - rb) / len;
       // L = e_i x r.col(j): components i1 = -r(i2, j), i2 = r(i1, j).
-      best_axis = Vec3::Zero();
-      best_axis[i1] = -r(i2, j);
-      best_axis[i2] = r(i1, j);
-      best_axis *= (p >= 0.0 ? 1.0 : -1.0) / len;
+      if (take(s, [&] {
+            Vec3 l = Vec3::Zero();
+            l[i1] = -r(i2, j);
+            l[i2] = r(i1, j);
+            return Vec3(l * ((p >= 0.0 ? 1.0 : -1.0) / len));
+          }))
+        return best;
     }
   }
-  if (axis) *axis = a.axes * best_axis;
+  if constexpr (kAxis) *axis = a.axes * best_axis;
   return best;
 }
+}  // namespace box
 
-/// As box_separation, without early exit, also giving the separating axis of the largest separation.
+/// Largest separation of the two oriented boxes along the 15 separating-axis candidates, each
+/// normalised: a lower bound on their Euclidean distance (mm), ≤ 0 when they overlap. Returns as soon
+/// as one axis separates them by at least `enough`.
+inline double box_separation(const BvhNode& a, const BvhNode& b, const Pose& rel, double enough) {
+  return box::separation<false>(a, b, rel, enough, nullptr);
+}
+
+/// As box_separation, without early exit, also giving the separating axis of the largest separation:
+/// a unit vector in body A's frame pointing from A's box towards B's box.
 inline double box_separation_axis(const BvhNode& a, const BvhNode& b, const Pose& rel, Vec3* axis) {
-  return box_separation(a, b, rel, std::numeric_limits<double>::infinity(), axis);
+  return box::separation<true>(a, b, rel, 0.0, axis);
 }
 
 /// Separation of the two boxes along their centre line L (unit, body A's frame, from A to B), the
