@@ -60,6 +60,7 @@ TEST(NoAllocation, DistanceOverlapPenetrationAndTimeOfContact) {
     sink += overlap(a, Pose{}, b, pb, pairs).num_pairs;
     sink += penetration(a, Pose{}, b, pb).depth;
     sink += time_of_contact(ma, mb, {.gap = 0.01 * k, .cache = &cache}).toi;
+    sink += time_of_contact(ma, mb, {.gap = 0.01 * k, .method = ContactMethod::kAdvancement}).toi;
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_GT(sink, 0.0);
