@@ -1,9 +1,7 @@
 // Shared fixtures of the collision tests (header-only: only *_test.cpp files are compiled).
 // Synthetic closed tooth-like solids, teeth cut out of the shared scans by their labels, random poses
-// and the FCL reference (FCL 0.7, libfcl-dev) on the same meshes.
+// and the FCL reference (FCL 0.7, libfcl-dev; declared here, defined in fcl_reference_test.cpp).
 #pragma once
-
-#include <fcl/fcl.h>
 
 #include <cmath>
 #include <filesystem>
@@ -99,47 +97,15 @@ inline Pose random_pose_near(std::mt19937& rng, const Vec3& center_a, const Vec3
   return p;
 }
 
-/// FCL reference objects.
-using FclModel = fcl::BVHModel<fcl::OBBRSSd>;
+/// The FCL reference (FCL 0.7, BVHModel<OBBRSSd>): defined in fcl_reference_test.cpp, the only test
+/// file that includes FCL's headers (they are slow to compile).
+struct FclModel;
 
-inline std::shared_ptr<FclModel> fcl_model(const Mesh& m) {
-  auto model = std::make_shared<FclModel>();
-  std::vector<fcl::Vector3d> v(m.positions.begin(), m.positions.end());
-  std::vector<fcl::Triangle> t;
-  t.reserve(m.faces.size());
-  for (const Face& f : m.faces) t.emplace_back(f[0], f[1], f[2]);
-  model->beginModel();
-  model->addSubModel(v, t);
-  model->endModel();
-  return model;
-}
-
-inline fcl::Transform3d fcl_pose(const Pose& p) {
-  fcl::Transform3d tf = fcl::Transform3d::Identity();
-  tf.linear() = p.rotation;
-  tf.translation() = p.translation;
-  return tf;
-}
-
-inline double fcl_distance(const FclModel& a, const Pose& pa, const FclModel& b, const Pose& pb) {
-  fcl::DistanceRequestd req;
-  req.enable_nearest_points = true;
-  fcl::DistanceResultd res;
-  return fcl::distance(&a, fcl_pose(pa), &b, fcl_pose(pb), req, res);
-}
-
-inline bool fcl_collide(const FclModel& a, const Pose& pa, const FclModel& b, const Pose& pb,
-                        std::vector<std::pair<int, int>>* pairs = nullptr) {
-  fcl::CollisionRequestd req(pairs ? 1000000 : 1, pairs != nullptr);
-  fcl::CollisionResultd res;
-  fcl::collide(&a, fcl_pose(pa), &b, fcl_pose(pb), req, res);
-  if (pairs) {
-    pairs->clear();
-    for (size_t i = 0; i < res.numContacts(); ++i)
-      pairs->emplace_back(res.getContact(i).b1, res.getContact(i).b2);
-  }
-  return res.isCollision();
-}
+std::shared_ptr<FclModel> fcl_model(const Mesh& m);
+double fcl_distance(const FclModel& a, const Pose& pa, const FclModel& b, const Pose& pb);
+/// *pairs (when given) receives every intersecting face pair.
+bool fcl_collide(const FclModel& a, const Pose& pa, const FclModel& b, const Pose& pb,
+                 std::vector<std::pair<int, int>>* pairs = nullptr);
 
 }  // namespace orthoset::test
 
