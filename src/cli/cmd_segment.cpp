@@ -62,7 +62,7 @@ void run_segment(const SegmentArgs& a) {
   // Seams (vertices at identical positions) would cut the surface: segment the welded mesh.
   const WeldedMesh welded = weld_duplicate_vertices(mesh);
   for (auto& s : seeds) s.vertex = welded.to_welded[static_cast<size_t>(s.vertex)];
-  ToothSegmenter seg(welded.mesh, options);
+  ToothSegmenter seg(welded.mesh, seeds.empty() ? options : with_centred_seeds(options));
   for (const auto& s : strokes) seg.paint(s);
   SegmentationRecord rec;
   Jaw jaw = jaw_flag;

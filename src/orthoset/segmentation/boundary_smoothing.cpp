@@ -1,6 +1,7 @@
 #include "orthoset/segmentation/boundary_smoothing.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <map>
 
 namespace orthoset {
@@ -102,6 +103,59 @@ void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::ve
     if (!changed) break;
   }
   for (int round = 0; round < 2 && reassign_islands(topo, seeds, labels); ++round) {
+  }
+}
+
+void refine_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                     std::span<const Seed> seeds, std::vector<int>& labels, const GrowingOptions& growing,
+                     const SmoothingOptions& options) {
+  if (options.band_rings <= 0) return;
+  const int n = topo.num_vertices();
+  std::vector<char> band(static_cast<size_t>(n), 0);
+  std::vector<int> ring;
+  for (int v = 0; v < n; ++v)
+    for (int w : topo.vertex_neighbors(v))
+      if (labels[static_cast<size_t>(w)] != labels[static_cast<size_t>(v)]) {
+        band[static_cast<size_t>(v)] = 1;
+        ring.push_back(v);
+        break;
+      }
+  for (int r = 1; r < options.band_rings; ++r) {
+    std::vector<int> next;
+    for (int v : ring)
+      for (int w : topo.vertex_neighbors(v))
+        if (!band[static_cast<size_t>(w)]) {
+          band[static_cast<size_t>(w)] = 1;
+          next.push_back(w);
+        }
+    ring.swap(next);
+  }
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) band[static_cast<size_t>(s.vertex)] = 0;
+  GrowthState st{labels, std::vector<double>(static_cast<size_t>(n), 0.0),
+                 std::vector<double>(static_cast<size_t>(n), 0.0), std::vector<int>(static_cast<size_t>(n))};
+  for (int v = 0; v < n; ++v) st.origin[static_cast<size_t>(v)] = v;
+  GrowingOptions o = growing;
+  o.tooth_free_radius = 0;
+  o.tooth_radius = std::numeric_limits<double>::infinity();
+  regrow_regions(mesh, topo, barrier, {}, band, st, o);
+  // A thin tooth that is all band can be flooded from its edges: such a tooth (left with less than
+  // `min_kept` of its vertices) keeps its outline as it was.
+  std::map<int, std::pair<int, int>> count;  // label -> (before, after)
+  for (int v = 0; v < n; ++v) {
+    if (st.labels[static_cast<size_t>(v)] < 0)
+      st.labels[static_cast<size_t>(v)] = labels[static_cast<size_t>(v)];
+    ++count[labels[static_cast<size_t>(v)]].first;
+    ++count[st.labels[static_cast<size_t>(v)]].second;
+  }
+  for (int v = 0; v < n; ++v) {
+    const int before = labels[static_cast<size_t>(v)];
+    const auto& c = count[before];
+    if (before > 0 && c.second < options.min_kept * c.first) continue;
+    const int after = st.labels[static_cast<size_t>(v)];
+    const auto& ca = count[after];
+    if (after > 0 && ca.second < options.min_kept * ca.first) continue;
+    labels[static_cast<size_t>(v)] = after;
   }
 }
 

@@ -18,7 +18,18 @@ namespace orthoset {
 
 struct SmoothingOptions {
   int iterations = 2;  ///< majority sweeps
+  int band_rings = 2;  ///< outline refinement: vertex rings on each side of an outline re-flooded (0 = off)
+  double min_kept =
+      0.7;  ///< a tooth the refinement would shrink below this share of its vertices keeps its outline
 };
+
+/// Outline refinement: the vertices within `band_rings` rings of an outline between two labels are
+/// flooded again from the band's edges (level 0, no tooth size terms), so that where the outline settles
+/// depends on the groove under it only, not on the barriers a tooth's flood crossed on its way there.
+/// `growing` gives the level step and the ridge rule. Seeds keep their label. Cost O(band log band + V).
+void refine_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                     std::span<const Seed> seeds, std::vector<int>& labels, const GrowingOptions& growing,
+                     const SmoothingOptions& options = {});
 
 /// Cleans `labels` in place (one label per vertex, -1 = unreached, which is treated as gingiva 0).
 void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::vector<int>& labels,

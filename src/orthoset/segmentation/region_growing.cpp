@@ -11,9 +11,15 @@ namespace orthoset {
 namespace {
 
 struct Item {
-  double level, dist;
+  double level;
+  int rank;  // 0: the gingiva climbing onto a ridge vertex (wins a tie of levels), else 1
+  double dist;
   int vertex, label, origin;
-  bool operator>(const Item& o) const { return level != o.level ? level > o.level : dist > o.dist; }
+  bool operator>(const Item& o) const {
+    if (level != o.level) return level > o.level;
+    if (rank != o.rank) return rank > o.rank;
+    return dist > o.dist;
+  }
 };
 
 void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
@@ -26,7 +32,7 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
   for (const Seed& s : seeds) {
     if (s.vertex < 0 || s.vertex >= n) throw InvalidInput("region growing: a seed vertex is out of range");
     if (!is_free[static_cast<size_t>(s.vertex)]) continue;
-    heap.push({0.0, 0.0, s.vertex, s.label, s.vertex});
+    heap.push({0.0, 1, 0.0, s.vertex, s.label, s.vertex});
   }
   // Unchanged vertices next to the free area re-emit their front.
   for (int v = 0; v < n; ++v) {
@@ -35,7 +41,7 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
     for (int w : topo.vertex_neighbors(v))
       if (is_free[static_cast<size_t>(w)]) {
         done[vi] = 1;
-        heap.push({st.level[vi], st.dist[vi], v, st.labels[vi], st.origin[vi]});
+        heap.push({st.level[vi], 1, st.dist[vi], v, st.labels[vi], st.origin[vi]});
         break;
       }
   }
@@ -67,7 +73,11 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
           lvl = std::max(
               lvl, std::floor((reach - options.tooth_radius) * options.size_slope / options.level_step));
       }
-      heap.push({lvl, d, w, it.label, it.origin});
+      // A ridge vertex (its own barrier sets the level) that the gingiva reaches at the same level as a
+      // tooth goes to the gingiva: the groove's deepest line is gum in the labels (docs/segmentation.md).
+      const bool ridge = lvl > it.level && lvl == level_of(w) && barrier[v] < options.ridge_entry;
+      const int rank = options.gingiva_takes_ridges && it.label == 0 && ridge ? 0 : 1;
+      heap.push({lvl, rank, d, w, it.label, it.origin});
     }
   }
 }

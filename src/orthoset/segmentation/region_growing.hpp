@@ -34,6 +34,12 @@ struct GrowingOptions {
   double tooth_radius = 8.0;
   double size_slope = 0.1;
   bool euclidean_size = true;  ///< measure the tooth_radius straight from the seed (else along the path)
+  /// Ridge rule: a vertex that the gingiva steps onto from a flat vertex (barrier < ridge_entry, 1/mm)
+  /// and that a tooth reaches at the same level (the level of the vertex's own barrier: the groove's
+  /// deepest line) goes to the gingiva, not to the shorter path (nearly always the tooth's, whose seed is
+  /// nearer than the scan border). The corpus' labels put that line on the gum side (docs/segmentation.md).
+  bool gingiva_takes_ridges = true;
+  double ridge_entry = 0.15;
 };
 
 /// The flood's result per vertex: label (-1 = unreached), and the key it was reached with, so that a

@@ -137,6 +137,9 @@ void ToothSegmenter::local_segment(const std::vector<int>& ids, const std::vecto
 
 void ToothSegmenter::finish(const std::vector<Seed>& seeds) {
   labels_ = growth_.labels;
+  for (int& l : labels_)
+    if (l < 0) l = 0;
+  refine_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.growing, options_.smoothing);
   clean_labels(topo_, seeds, labels_, options_.smoothing);
   report(options_.progress, 1.0, "done");
 }

@@ -30,6 +30,9 @@ namespace orthoset {
 struct SegmentationOptions {
   FeatureOptions feature = {0.5, 0.5, 1.5};  ///< threshold 1/mm, curvature radius mm, speck area mm²
   GrowingOptions growing = {0.08, 1e3, 0.0, 2.5, 6.0, 0.1, true};
+  /// mm: tooth_free_radius for seeds a user placed at the crown's centre (seeded mode; see
+  /// with_centred_seeds). The automatic seeds are not always central and keep growing.tooth_free_radius.
+  double centred_seed_free_radius = 3.5;
   SmoothingOptions smoothing = {};
   bool boundary_walls = true;       ///< thinned feature boundary blocks the flood (else only concavity does)
   double gum_seed_clearance = 5.0;  ///< mm: border vertices nearer than this to a tooth seed seed no gingiva
@@ -37,6 +40,13 @@ struct SegmentationOptions {
   double rethin_margin = 4.0;       ///< mm: a paint stroke re-thins the feature within its radius + this
   ProgressCallback progress = {};
 };
+
+/// The options for seeds placed at the crowns' centres (seeded mode, `--seeds`/`--seeds-from-labels`):
+/// barriers are ignored within centred_seed_free_radius of a seed.
+inline SegmentationOptions with_centred_seeds(SegmentationOptions o) {
+  o.growing.tooth_free_radius = o.centred_seed_free_radius;
+  return o;
+}
 
 struct ToothSeed {
   int vertex = -1;  ///< seed vertex
