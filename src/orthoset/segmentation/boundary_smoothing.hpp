@@ -26,13 +26,17 @@ struct SmoothingOptions {
 /// Outline refinement: the vertices within `band_rings` rings of an outline between two labels are
 /// flooded again from the band's edges (level 0, no tooth size terms), so that where the outline settles
 /// depends on the groove under it only, not on the barriers a tooth's flood crossed on its way there.
-/// `growing` gives the level step and the ridge rule. Seeds keep their label. Cost O(band log band + V).
+/// `growing` gives the level step and the ridge rule. Seeds keep their label. With a `region`, only
+/// outlines inside it are refined. Cost O(band log band + V).
 void refine_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                      std::span<const Seed> seeds, std::vector<int>& labels, const GrowingOptions& growing,
-                     const SmoothingOptions& options = {});
+                     const SmoothingOptions& options = {}, std::span<const int> region = {});
 
 /// Cleans `labels` in place (one label per vertex, -1 = unreached, which is treated as gingiva 0).
+/// With a `region` (the vertices an incremental update changed, plus a margin), only the pieces touching
+/// it are checked for a seed and only its vertices are swept, so the cost follows the change, not the mesh
+/// (islands are found from their region vertices, so a change must lie inside the region).
 void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::vector<int>& labels,
-                  const SmoothingOptions& options = {});
+                  const SmoothingOptions& options = {}, std::span<const int> region = {});
 
 }  // namespace orthoset

@@ -22,9 +22,10 @@ struct Item {
   }
 };
 
+// `free_list`: the vertices flagged in is_free (empty: all of them, a full run).
 void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
-           std::span<const Seed> seeds, const std::vector<char>& is_free, GrowthState& st,
-           const GrowingOptions& options) {
+           std::span<const Seed> seeds, const std::vector<char>& is_free, std::span<const int> free_list,
+           GrowthState& st, const GrowingOptions& options) {
   const int n = topo.num_vertices();
   std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
   std::vector<char> done(static_cast<size_t>(n), 0);
@@ -35,16 +36,13 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
     heap.push({0.0, 1, 0.0, s.vertex, s.label, s.vertex});
   }
   // Unchanged vertices next to the free area re-emit their front.
-  for (int v = 0; v < n; ++v) {
-    const auto vi = static_cast<size_t>(v);
-    if (is_free[vi] || st.labels[vi] < 0) continue;
-    for (int w : topo.vertex_neighbors(v))
-      if (is_free[static_cast<size_t>(w)]) {
-        done[vi] = 1;
-        heap.push({st.level[vi], 1, st.dist[vi], v, st.labels[vi], st.origin[vi]});
-        break;
-      }
-  }
+  for (int f : free_list)
+    for (int v : topo.vertex_neighbors(f)) {
+      const auto vi = static_cast<size_t>(v);
+      if (is_free[vi] || st.labels[vi] < 0 || done[vi]) continue;
+      done[vi] = 1;
+      heap.push({st.level[vi], 1, st.dist[vi], v, st.labels[vi], st.origin[vi]});
+    }
   while (!heap.empty()) {
     const Item it = heap.top();
     heap.pop();
@@ -90,16 +88,20 @@ GrowthState grow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<c
   GrowthState st{std::vector<int>(n, -1), std::vector<double>(n, 0.0), std::vector<double>(n, 0.0),
                  std::vector<int>(n, -1)};
   const std::vector<char> is_free(n, 1);
-  flood(mesh, topo, barrier, seeds, is_free, st, options);
+  flood(mesh, topo, barrier, seeds, is_free, {}, st, options);
   return st;
 }
 
 void regrow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                     std::span<const Seed> seeds, const std::vector<char>& free_mask, GrowthState& state,
                     const GrowingOptions& options) {
+  std::vector<int> free_list;
   for (size_t v = 0; v < free_mask.size(); ++v)
-    if (free_mask[v]) state.labels[v] = -1;
-  flood(mesh, topo, barrier, seeds, free_mask, state, options);
+    if (free_mask[v]) {
+      state.labels[v] = -1;
+      free_list.push_back(static_cast<int>(v));
+    }
+  flood(mesh, topo, barrier, seeds, free_mask, free_list, state, options);
 }
 
 }  // namespace orthoset

@@ -132,15 +132,35 @@ void ToothSegmenter::local_segment(const std::vector<int>& ids, const std::vecto
   }
   const std::vector<Seed> seeds = growth_seeds();
   regrow_regions(mesh_, topo_, barrier_, seeds, mask, growth_, options_.growing);
-  finish(seeds);
+  // The refinement and clean-up run on the re-flooded area and a margin of rings around it only.
+  std::vector<int> region;
+  for (size_t v = 0; v < n; ++v)
+    if (mask[v]) region.push_back(static_cast<int>(v));
+  size_t from = 0;
+  for (int r = 0; r < options_.smoothing.band_rings + 2; ++r) {
+    const size_t to = region.size();
+    for (size_t i = from; i < to; ++i)
+      for (int w : topo_.vertex_neighbors(region[i]))
+        if (!mask[static_cast<size_t>(w)]) {
+          mask[static_cast<size_t>(w)] = 1;
+          region.push_back(w);
+        }
+    from = to;
+  }
+  finish(seeds, region);
 }
 
-void ToothSegmenter::finish(const std::vector<Seed>& seeds) {
-  labels_ = growth_.labels;
+void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int> region) {
+  if (region.empty() || labels_.size() != growth_.labels.size()) {
+    labels_ = growth_.labels;
+    region = {};
+  } else {
+    for (int v : region) labels_[static_cast<size_t>(v)] = growth_.labels[static_cast<size_t>(v)];
+  }
   for (int& l : labels_)
     if (l < 0) l = 0;
-  refine_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.growing, options_.smoothing);
-  clean_labels(topo_, seeds, labels_, options_.smoothing);
+  refine_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.growing, options_.smoothing, region);
+  clean_labels(topo_, seeds, labels_, options_.smoothing, region);
   report(options_.progress, 1.0, "done");
 }
 

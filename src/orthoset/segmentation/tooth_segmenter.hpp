@@ -106,7 +106,8 @@ class ToothSegmenter {
   void full_segment();
   /// Re-floods teeth `ids` and the gingiva within local_gum_radius of `centres`.
   void local_segment(const std::vector<int>& ids, const std::vector<Vec3>& centres);
-  void finish(const std::vector<Seed>& seeds);
+  /// Labels from the flood, refined and cleaned; with a `region`, only there (incremental updates).
+  void finish(const std::vector<Seed>& seeds, std::span<const int> region = {});
 
   Mesh mesh_;
   SegmentationOptions options_;
