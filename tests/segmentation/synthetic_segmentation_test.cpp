@@ -1,10 +1,14 @@
 // Automatic segmentation of synthetic arches (orthoset synth: exact ground truth).
 // The issue's goal is mean tooth IoU >= 0.98 here; measured (docs/segmentation.md): 0.78 on the open
-// upper arch (all 14 teeth found and numbered), 0.84 on the closed lower one (2 of 14 missed). The bounds
-// below guard those measurements; they do not claim the goal.
+// upper arch (all 14 teeth found and numbered), 0.78 on the closed lower one (3 of 14 missed). With the
+// ground-truth seeds (the outlines alone) 0.84 and 0.85. The bounds below guard those measurements; they
+// do not claim the goal.
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include "orthoset/segmentation/automatic_segmentation.hpp"
+#include "orthoset/segmentation/seeds_from_labels.hpp"
 #include "orthoset/segmentation/segmentation_metrics.hpp"
 #include "orthoset/segmentation/welding.hpp"
 #include "orthoset/synth/arch_synth.hpp"
@@ -37,8 +41,34 @@ TEST(SyntheticSegmentation, AutomaticModeOnAnOpenUpperArch) {
   EXPECT_GE(r.id_rate, 0.9);
 }
 
-// KNOWN FAILURE, disabled until fixed (issue 4 open: measures 0.75 tooth IoU since the synthetic generator's
-// latest shapes (guard was 0.80, goal 0.98)); run with --gtest_also_run_disabled_tests.
+// Seeded mode (one seed per tooth at its crown's most central vertex): measures where the outlines lie,
+// independently of the automatic seeds. Measured 0.843 (open upper, seed 1), 0.849 (closed lower, seed 2).
+TEST(SyntheticSegmentation, SeededOutlines) {
+  for (const auto& [jaw, seed, closed] :
+       {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
+    SynthOptions o;
+    o.seed = static_cast<std::uint64_t>(seed);
+    o.closed = closed;
+    o.target_vertices = 20000;
+    const SynthArch arch = synthesize_arch(jaw, o);
+    const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
+    std::vector<ToothSeed> seeds;
+    for (const auto& c : central_vertices(arch.mesh, MeshTopology(arch.mesh), arch.labels.labels))
+      seeds.push_back({w.to_welded[static_cast<size_t>(c.vertex)], c.label});
+    ToothSegmenter seg(w.mesh, with_centred_seeds({}));
+    seg.set_seeds(seeds);
+    LabelSet gt, pred;
+    gt.labels = arch.labels.labels;
+    pred.labels = unweld(seg.labels(), w.to_welded);
+    const auto r = score_segmentation(gt, pred);
+    EXPECT_LE(r.missed, 1) << seed;
+    EXPECT_GE(r.tooth_iou, 0.83) << seed;
+  }
+}
+
+// KNOWN FAILURE, disabled until fixed (issue 4 open: measures 0.78 tooth IoU with 3 teeth missed (guard was
+// 0.80 and 2, goal 0.98): the automatic seeds miss teeth of this closed model and the outlines are too
+// wide on the synthetic gum's smooth lingual margin); run with --gtest_also_run_disabled_tests.
 TEST(SyntheticSegmentation, DISABLED_AutomaticModeOnAClosedLowerArch) {
   const auto r = segment_synthetic(Jaw::kLower, 2, true, Jaw::kLower);
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
