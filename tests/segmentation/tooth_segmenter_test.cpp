@@ -46,12 +46,9 @@ TEST(ToothSegmenter, SeededModeOnRealScans) {
     LabelSet p;
     p.labels = seg.labels();
     const auto r = score_segmentation(s.gt, p);
-    // Measured: iosseg 0.92, every tooth; t3ds 0.86 with premolar 14 missed (IoU 0.48: the gum floods its
-    // lingual cusp across the central fissure, the seed being on the buccal cusp).
-    const int allowed_missed = id == "t3ds-013H18FF-upper" ? 1 : 0;
-    EXPECT_LE(r.missed, allowed_missed) << id;
-    EXPECT_GT(r.tooth_iou, 0.85) << id;
-    EXPECT_GE(r.id_rate, 1.0 - 0.08 * allowed_missed) << id;
+    EXPECT_EQ(r.missed, 0) << id;
+    EXPECT_GT(r.tooth_iou, 0.83) << id;  // measured 0.845 (t3ds) and 0.941 (iosseg)
+    EXPECT_EQ(r.id_rate, 1.0) << id;
   }
 }
 

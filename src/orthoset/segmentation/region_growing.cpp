@@ -12,7 +12,7 @@ namespace {
 
 struct Item {
   double level;
-  int rank;  // 0: the gingiva climbing onto a ridge vertex (wins a tie of levels), else 1
+  int rank;  // tie-break at equal levels: 0 gingiva onto a ridge, 1 tooth onto a ridge, 2 any other step
   double dist;
   int vertex, label, origin;
   bool operator>(const Item& o) const {
@@ -33,7 +33,7 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
   for (const Seed& s : seeds) {
     if (s.vertex < 0 || s.vertex >= n) throw InvalidInput("region growing: a seed vertex is out of range");
     if (!is_free[static_cast<size_t>(s.vertex)]) continue;
-    heap.push({0.0, 1, 0.0, s.vertex, s.label, s.vertex});
+    heap.push({0.0, 2, 0.0, s.vertex, s.label, s.vertex});
   }
   // Unchanged vertices next to the free area re-emit their front.
   for (int f : free_list)
@@ -41,7 +41,7 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
       const auto vi = static_cast<size_t>(v);
       if (is_free[vi] || st.labels[vi] < 0 || done[vi]) continue;
       done[vi] = 1;
-      heap.push({st.level[vi], 1, st.dist[vi], v, st.labels[vi], st.origin[vi]});
+      heap.push({st.level[vi], 2, st.dist[vi], v, st.labels[vi], st.origin[vi]});
     }
   while (!heap.empty()) {
     const Item it = heap.top();
@@ -71,10 +71,12 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
           lvl = std::max(
               lvl, std::floor((reach - options.tooth_radius) * options.size_slope / options.level_step));
       }
-      // A ridge vertex (its own barrier sets the level) that the gingiva reaches at the same level as a
-      // tooth goes to the gingiva: the groove's deepest line is gum in the labels (docs/segmentation.md).
+      // Ridge rule (see the header): a front stepping from a flat vertex onto a vertex whose own barrier
+      // sets the level wins a tie of levels there, the gingiva before a tooth.
       const bool ridge = lvl > it.level && lvl == level_of(w) && barrier[v] < options.ridge_entry;
-      const int rank = options.gingiva_takes_ridges && it.label == 0 && ridge ? 0 : 1;
+      int rank = 2;
+      if (ridge && it.label == 0 && options.gingiva_takes_ridges) rank = 0;
+      if (ridge && it.label != 0 && options.teeth_take_ridges) rank = 1;
       heap.push({lvl, rank, d, w, it.label, it.origin});
     }
   }

@@ -34,11 +34,14 @@ struct GrowingOptions {
   double tooth_radius = 8.0;
   double size_slope = 0.1;
   bool euclidean_size = true;  ///< measure the tooth_radius straight from the seed (else along the path)
-  /// Ridge rule: a vertex that the gingiva steps onto from a flat vertex (barrier < ridge_entry, 1/mm)
-  /// and that a tooth reaches at the same level (the level of the vertex's own barrier: the groove's
-  /// deepest line) goes to the gingiva, not to the shorter path (nearly always the tooth's, whose seed is
-  /// nearer than the scan border). The corpus' labels put that line on the gum side (docs/segmentation.md).
+  /// Ridge rule, for the vertices of a groove (whose own barrier sets the level they are reached at): a
+  /// front that steps onto one from a flat vertex (barrier < ridge_entry, 1/mm) wins a tie of levels there
+  /// over a front that comes along or across the groove, the gingiva before a tooth, and only then does
+  /// the shorter path decide (nearly always the tooth's, whose seed is nearer than the scan border). So a
+  /// two-ring groove splits between its rings, and a one-ring groove's deepest line goes to the gum, as in
+  /// the corpus' labels (docs/segmentation.md).
   bool gingiva_takes_ridges = true;
+  bool teeth_take_ridges = true;
   double ridge_entry = 0.15;
 };
 
