@@ -1,7 +1,7 @@
 // Automatic segmentation of synthetic arches (orthoset synth: exact ground truth).
 // The issue's goal is mean tooth IoU >= 0.98 here; measured (docs/segmentation.md): 0.78 on the open
-// upper arch (all 14 teeth found and numbered), 0.78 on the closed lower one (3 of 14 missed). With the
-// ground-truth seeds (the outlines alone) 0.84 and 0.85. The bounds below guard those measurements; they
+// upper arch (all 14 teeth found and numbered), 0.79 on the closed lower one (3 of 14 missed). With the
+// ground-truth seeds (the outlines alone) 0.845 and 0.865. The bounds below guard those measurements; they
 // do not claim the goal.
 #include <gtest/gtest.h>
 
@@ -42,7 +42,7 @@ TEST(SyntheticSegmentation, AutomaticModeOnAnOpenUpperArch) {
 }
 
 // Seeded mode (one seed per tooth at its crown's most central vertex): measures where the outlines lie,
-// independently of the automatic seeds. Measured 0.843 (open upper, seed 1), 0.849 (closed lower, seed 2).
+// independently of the automatic seeds. Measured 0.845 (open upper, seed 1), 0.865 (closed lower, seed 2).
 TEST(SyntheticSegmentation, SeededOutlines) {
   for (const auto& [jaw, seed, closed] :
        {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
@@ -66,7 +66,7 @@ TEST(SyntheticSegmentation, SeededOutlines) {
   }
 }
 
-// KNOWN FAILURE, disabled until fixed (issue 4 open: measures 0.78 tooth IoU with 3 teeth missed (guard was
+// KNOWN FAILURE, disabled until fixed (issue 4 open: measures 0.79 tooth IoU with 3 teeth missed (guard was
 // 0.80 and 2, goal 0.98): the automatic seeds miss teeth of this closed model and the outlines are too
 // wide on the synthetic gum's smooth lingual margin); run with --gtest_also_run_disabled_tests.
 TEST(SyntheticSegmentation, DISABLED_AutomaticModeOnAClosedLowerArch) {
