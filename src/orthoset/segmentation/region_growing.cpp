@@ -15,6 +15,7 @@ struct Item {
   int rank;  // tie-break at equal levels: 0 gingiva onto a ridge, 1 tooth onto a ridge, 2 any other step
   double dist;
   int vertex, label, origin;
+  double radius;  // the origin seed's tooth_radius (mm)
   bool operator>(const Item& o) const {
     if (level != o.level) return level > o.level;
     if (rank != o.rank) return rank > o.rank;
@@ -33,15 +34,21 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
   for (const Seed& s : seeds) {
     if (s.vertex < 0 || s.vertex >= n) throw InvalidInput("region growing: a seed vertex is out of range");
     if (!is_free[static_cast<size_t>(s.vertex)]) continue;
-    heap.push({0.0, 2, 0.0, s.vertex, s.label, s.vertex});
+    heap.push({0.0, 2, 0.0, s.vertex, s.label, s.vertex, s.radius > 0 ? s.radius : options.tooth_radius});
   }
+  auto radius_of = [&](int origin) {
+    for (const Seed& s : seeds)
+      if (s.vertex == origin && s.radius > 0) return s.radius;
+    return options.tooth_radius;
+  };
   // Unchanged vertices next to the free area re-emit their front.
   for (int f : free_list)
     for (int v : topo.vertex_neighbors(f)) {
       const auto vi = static_cast<size_t>(v);
       if (is_free[vi] || st.labels[vi] < 0 || done[vi]) continue;
       done[vi] = 1;
-      heap.push({st.level[vi], 2, st.dist[vi], v, st.labels[vi], st.origin[vi]});
+      heap.push({st.level[vi], 2, st.dist[vi], v, st.labels[vi], st.origin[vi],
+                 st.labels[vi] > 0 ? radius_of(st.origin[vi]) : 0.0});
     }
   while (!heap.empty()) {
     const Item it = heap.top();
@@ -67,9 +74,8 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
             options.euclidean_size
                 ? (mesh.positions[wi] - mesh.positions[static_cast<size_t>(it.origin)]).norm()
                 : d;
-        if (reach > options.tooth_radius)
-          lvl = std::max(
-              lvl, std::floor((reach - options.tooth_radius) * options.size_slope / options.level_step));
+        if (reach > it.radius)
+          lvl = std::max(lvl, std::floor((reach - it.radius) * options.size_slope / options.level_step));
       }
       // Ridge rule (see the header): a front stepping from a flat vertex onto a vertex whose own barrier
       // sets the level wins a tie of levels there, the gingiva before a tooth.
@@ -77,7 +83,7 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
       int rank = 2;
       if (ridge && it.label == 0 && options.gingiva_takes_ridges) rank = 0;
       if (ridge && it.label != 0 && options.teeth_take_ridges) rank = 1;
-      heap.push({lvl, rank, d, w, it.label, it.origin});
+      heap.push({lvl, rank, d, w, it.label, it.origin, it.radius});
     }
   }
 }

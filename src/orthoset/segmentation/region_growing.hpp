@@ -18,8 +18,9 @@
 namespace orthoset {
 
 struct Seed {
-  int vertex = -1;  ///< seed vertex
-  int label = 0;    ///< region id: 0 = gingiva, teeth > 0
+  int vertex = -1;    ///< seed vertex
+  int label = 0;      ///< region id: 0 = gingiva, teeth > 0
+  double radius = 0;  ///< mm: this tooth's GrowingOptions::tooth_radius (0 = the options' value)
 };
 
 struct GrowingOptions {

@@ -12,6 +12,17 @@ namespace {
 
 constexpr int kProvisionalBase = 900;
 
+// A numbered tooth's size limit (GrowingOptions::tooth_radius, mm): half the mean mesio-distal crown
+// width of its type (permanent teeth, positions 1..8; textbook means) plus `margin`. 0 (the options'
+// tooth_radius) for a tooth not numbered yet or a negative margin.
+double crown_radius(int fdi, double margin) {
+  static constexpr double kUpper[9] = {0, 8.5, 6.5, 7.5, 7.0, 6.5, 10.0, 9.0, 8.5};
+  static constexpr double kLower[9] = {0, 5.0, 5.5, 6.5, 7.0, 7.0, 11.0, 10.0, 10.0};
+  const int quadrant = fdi / 10, position = fdi % 10;
+  if (margin < 0 || position < 1 || position > 8 || quadrant < 1 || quadrant > 4) return 0.0;
+  return 0.5 * (quadrant <= 2 ? kUpper[position] : kLower[position]) + margin;
+}
+
 Curvature compute_curvature(const Mesh& mesh, const SegmentationOptions& o) {
   if (mesh.faces.empty()) throw InvalidInput("segmentation: the mesh has no faces");
   CurvatureOptions co;
@@ -77,7 +88,8 @@ int ToothSegmenter::region_id(int seed_index) const {
 std::vector<Seed> ToothSegmenter::growth_seeds() const {
   std::vector<Seed> out;
   for (size_t i = 0; i < seeds_.size(); ++i)
-    out.push_back({seeds_[i].vertex, region_id(static_cast<int>(i))});
+    out.push_back({seeds_[i].vertex, region_id(static_cast<int>(i)),
+                   crown_radius(seeds_[i].fdi, options_.crown_radius_margin)});
   const double c2 = options_.gum_seed_clearance * options_.gum_seed_clearance;
   auto far_from_teeth = [&](int v, double limit2) {
     for (const ToothSeed& s : seeds_)

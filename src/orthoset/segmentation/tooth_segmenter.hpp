@@ -33,6 +33,10 @@ struct SegmentationOptions {
   /// mm: tooth_free_radius for seeds a user placed at the crown's centre (seeded mode; see
   /// with_centred_seeds). The automatic seeds are not always central and keep growing.tooth_free_radius.
   double centred_seed_free_radius = 3.5;
+  /// mm: a numbered tooth (FDI known: seeded mode, or corrections after numbering) grows with
+  /// tooth_radius = half the mean mesio-distal width of its type + this; < 0: growing.tooth_radius for
+  /// every tooth. Teeth not numbered yet always use growing.tooth_radius.
+  double crown_radius_margin = 1.5;
   SmoothingOptions smoothing = {};
   bool boundary_walls = true;       ///< thinned feature boundary blocks the flood (else only concavity does)
   double gum_seed_clearance = 5.0;  ///< mm: border vertices nearer than this to a tooth seed seed no gingiva
