@@ -1,7 +1,7 @@
 // Automatic segmentation of synthetic arches (orthoset synth: exact ground truth).
 // The goal is mean tooth IoU >= 0.98 here; measured (docs/segmentation.md): 0.78 on the open
 // upper arch (all 14 teeth found and numbered), 0.79 on the closed lower one (3 of 14 missed). With the
-// ground-truth seeds (the outlines alone) 0.845 and 0.865. The bounds below guard those measurements; they
+// ground-truth seeds (the outlines alone) 0.869 and 0.883. The bounds below guard those measurements; they
 // do not claim the goal.
 #include <gtest/gtest.h>
 
@@ -42,7 +42,7 @@ TEST(SyntheticSegmentation, AutomaticModeOnAnOpenUpperArch) {
 }
 
 // Seeded mode (one seed per tooth at its crown's most central vertex): measures where the outlines lie,
-// independently of the automatic seeds. Measured 0.845 (open upper, seed 1), 0.865 (closed lower, seed 2).
+// independently of the automatic seeds. Measured 0.869 (open upper, seed 1), 0.883 (closed lower, seed 2).
 TEST(SyntheticSegmentation, SeededOutlines) {
   for (const auto& [jaw, seed, closed] :
        {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
@@ -62,7 +62,7 @@ TEST(SyntheticSegmentation, SeededOutlines) {
     pred.labels = unweld(seg.labels(), w.to_welded);
     const auto r = score_segmentation(gt, pred);
     EXPECT_LE(r.missed, 1) << seed;
-    EXPECT_GE(r.tooth_iou, 0.83) << seed;
+    EXPECT_GE(r.tooth_iou, 0.85) << seed;
   }
 }
 
