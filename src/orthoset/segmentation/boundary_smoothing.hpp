@@ -19,8 +19,8 @@ namespace orthoset {
 struct SmoothingOptions {
   int iterations = 2;  ///< majority sweeps
   int band_rings = 2;  ///< outline refinement: vertex rings on each side of an outline re-flooded (0 = off)
-  double min_kept =
-      0.7;  ///< a tooth the refinement would shrink below this share of its vertices keeps its outline
+  /// A tooth the refinement would shrink below this share of its vertices keeps its outline.
+  double min_kept = 0.7;
 };
 
 /// Outline refinement: the vertices within `band_rings` rings of an outline between two labels are
