@@ -41,13 +41,13 @@ TEST(ToothSegmenter, SeededModeOnRealScans) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   for (const std::string id : {"iosseg-065-lower", "t3ds-013H18FF-upper"}) {
     const Scan s = load(id);
-    ToothSegmenter seg(s.mesh);
+    ToothSegmenter seg(s.mesh, with_centred_seeds({}));
     seg.set_seeds(gt_seeds(s));
     LabelSet p;
     p.labels = seg.labels();
     const auto r = score_segmentation(s.gt, p);
     EXPECT_EQ(r.missed, 0) << id;
-    EXPECT_GT(r.tooth_iou, 0.78) << id;  // measured 0.79 (t3ds) and 0.85 (iosseg)
+    EXPECT_GT(r.tooth_iou, 0.83) << id;  // measured 0.845 (t3ds) and 0.941 (iosseg)
     EXPECT_EQ(r.id_rate, 1.0) << id;
   }
 }

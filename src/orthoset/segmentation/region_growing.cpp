@@ -11,14 +11,22 @@ namespace orthoset {
 namespace {
 
 struct Item {
-  double level, dist;
+  double level;
+  int rank;  // tie-break at equal levels: 0 gingiva onto a ridge, 1 tooth onto a ridge, 2 any other step
+  double dist;
   int vertex, label, origin;
-  bool operator>(const Item& o) const { return level != o.level ? level > o.level : dist > o.dist; }
+  double radius;  // the origin seed's tooth_radius (mm)
+  bool operator>(const Item& o) const {
+    if (level != o.level) return level > o.level;
+    if (rank != o.rank) return rank > o.rank;
+    return dist > o.dist;
+  }
 };
 
+// `free_list`: the vertices flagged in is_free (empty: all of them, a full run).
 void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
-           std::span<const Seed> seeds, const std::vector<char>& is_free, GrowthState& st,
-           const GrowingOptions& options) {
+           std::span<const Seed> seeds, const std::vector<char>& is_free, std::span<const int> free_list,
+           GrowthState& st, const GrowingOptions& options) {
   const int n = topo.num_vertices();
   std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
   std::vector<char> done(static_cast<size_t>(n), 0);
@@ -26,19 +34,22 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
   for (const Seed& s : seeds) {
     if (s.vertex < 0 || s.vertex >= n) throw InvalidInput("region growing: a seed vertex is out of range");
     if (!is_free[static_cast<size_t>(s.vertex)]) continue;
-    heap.push({0.0, 0.0, s.vertex, s.label, s.vertex});
+    heap.push({0.0, 2, 0.0, s.vertex, s.label, s.vertex, s.radius > 0 ? s.radius : options.tooth_radius});
   }
+  auto radius_of = [&](int origin) {
+    for (const Seed& s : seeds)
+      if (s.vertex == origin && s.radius > 0) return s.radius;
+    return options.tooth_radius;
+  };
   // Unchanged vertices next to the free area re-emit their front.
-  for (int v = 0; v < n; ++v) {
-    const auto vi = static_cast<size_t>(v);
-    if (is_free[vi] || st.labels[vi] < 0) continue;
-    for (int w : topo.vertex_neighbors(v))
-      if (is_free[static_cast<size_t>(w)]) {
-        done[vi] = 1;
-        heap.push({st.level[vi], st.dist[vi], v, st.labels[vi], st.origin[vi]});
-        break;
-      }
-  }
+  for (int f : free_list)
+    for (int v : topo.vertex_neighbors(f)) {
+      const auto vi = static_cast<size_t>(v);
+      if (is_free[vi] || st.labels[vi] < 0 || done[vi]) continue;
+      done[vi] = 1;
+      heap.push({st.level[vi], 2, st.dist[vi], v, st.labels[vi], st.origin[vi],
+                 st.labels[vi] > 0 ? radius_of(st.origin[vi]) : 0.0});
+    }
   while (!heap.empty()) {
     const Item it = heap.top();
     heap.pop();
@@ -63,11 +74,16 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
             options.euclidean_size
                 ? (mesh.positions[wi] - mesh.positions[static_cast<size_t>(it.origin)]).norm()
                 : d;
-        if (reach > options.tooth_radius)
-          lvl = std::max(
-              lvl, std::floor((reach - options.tooth_radius) * options.size_slope / options.level_step));
+        if (reach > it.radius)
+          lvl = std::max(lvl, std::floor((reach - it.radius) * options.size_slope / options.level_step));
       }
-      heap.push({lvl, d, w, it.label, it.origin});
+      // Ridge rule (see the header): a front stepping from a flat vertex onto a vertex whose own barrier
+      // sets the level wins a tie of levels there, the gingiva before a tooth.
+      const bool ridge = lvl > it.level && lvl == level_of(w) && barrier[v] < options.ridge_entry;
+      int rank = 2;
+      if (ridge && it.label == 0 && options.gingiva_takes_ridges) rank = 0;
+      if (ridge && it.label != 0 && options.teeth_take_ridges) rank = 1;
+      heap.push({lvl, rank, d, w, it.label, it.origin, it.radius});
     }
   }
 }
@@ -80,16 +96,20 @@ GrowthState grow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<c
   GrowthState st{std::vector<int>(n, -1), std::vector<double>(n, 0.0), std::vector<double>(n, 0.0),
                  std::vector<int>(n, -1)};
   const std::vector<char> is_free(n, 1);
-  flood(mesh, topo, barrier, seeds, is_free, st, options);
+  flood(mesh, topo, barrier, seeds, is_free, {}, st, options);
   return st;
 }
 
 void regrow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                     std::span<const Seed> seeds, const std::vector<char>& free_mask, GrowthState& state,
                     const GrowingOptions& options) {
+  std::vector<int> free_list;
   for (size_t v = 0; v < free_mask.size(); ++v)
-    if (free_mask[v]) state.labels[v] = -1;
-  flood(mesh, topo, barrier, seeds, free_mask, state, options);
+    if (free_mask[v]) {
+      state.labels[v] = -1;
+      free_list.push_back(static_cast<int>(v));
+    }
+  flood(mesh, topo, barrier, seeds, free_mask, free_list, state, options);
 }
 
 }  // namespace orthoset

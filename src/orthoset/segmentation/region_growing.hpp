@@ -18,8 +18,9 @@
 namespace orthoset {
 
 struct Seed {
-  int vertex = -1;  ///< seed vertex
-  int label = 0;    ///< region id: 0 = gingiva, teeth > 0
+  int vertex = -1;    ///< seed vertex
+  int label = 0;      ///< region id: 0 = gingiva, teeth > 0
+  double radius = 0;  ///< mm: this tooth's GrowingOptions::tooth_radius (0 = the options' value)
 };
 
 struct GrowingOptions {
@@ -34,6 +35,15 @@ struct GrowingOptions {
   double tooth_radius = 8.0;
   double size_slope = 0.1;
   bool euclidean_size = true;  ///< measure the tooth_radius straight from the seed (else along the path)
+  /// Ridge rule, for the vertices of a groove (whose own barrier sets the level they are reached at): a
+  /// front that steps onto one from a flat vertex (barrier < ridge_entry, 1/mm) wins a tie of levels there
+  /// over a front that comes along or across the groove, the gingiva before a tooth, and only then does
+  /// the shorter path decide (nearly always the tooth's, whose seed is nearer than the scan border). So a
+  /// two-ring groove splits between its rings, and a one-ring groove's deepest line goes to the gum, as in
+  /// the corpus' labels (docs/segmentation.md).
+  bool gingiva_takes_ridges = true;
+  bool teeth_take_ridges = true;
+  double ridge_entry = 0.15;
 };
 
 /// The flood's result per vertex: label (-1 = unreached), and the key it was reached with, so that a

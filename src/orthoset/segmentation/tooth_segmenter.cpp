@@ -12,6 +12,17 @@ namespace {
 
 constexpr int kProvisionalBase = 900;
 
+// A numbered tooth's size limit (GrowingOptions::tooth_radius, mm): half the mean mesio-distal crown
+// width of its type (permanent teeth, positions 1..8; textbook means) plus `margin`. 0 (the options'
+// tooth_radius) for a tooth not numbered yet or a negative margin.
+double crown_radius(int fdi, double margin) {
+  static constexpr double kUpper[9] = {0, 8.5, 6.5, 7.5, 7.0, 6.5, 10.0, 9.0, 8.5};
+  static constexpr double kLower[9] = {0, 5.0, 5.5, 6.5, 7.0, 7.0, 11.0, 10.0, 10.0};
+  const int quadrant = fdi / 10, position = fdi % 10;
+  if (margin < 0 || position < 1 || position > 8 || quadrant < 1 || quadrant > 4) return 0.0;
+  return 0.5 * (quadrant <= 2 ? kUpper[position] : kLower[position]) + margin;
+}
+
 Curvature compute_curvature(const Mesh& mesh, const SegmentationOptions& o) {
   if (mesh.faces.empty()) throw InvalidInput("segmentation: the mesh has no faces");
   CurvatureOptions co;
@@ -77,7 +88,8 @@ int ToothSegmenter::region_id(int seed_index) const {
 std::vector<Seed> ToothSegmenter::growth_seeds() const {
   std::vector<Seed> out;
   for (size_t i = 0; i < seeds_.size(); ++i)
-    out.push_back({seeds_[i].vertex, region_id(static_cast<int>(i))});
+    out.push_back({seeds_[i].vertex, region_id(static_cast<int>(i)),
+                   crown_radius(seeds_[i].fdi, options_.crown_radius_margin)});
   const double c2 = options_.gum_seed_clearance * options_.gum_seed_clearance;
   auto far_from_teeth = [&](int v, double limit2) {
     for (const ToothSeed& s : seeds_)
@@ -132,12 +144,35 @@ void ToothSegmenter::local_segment(const std::vector<int>& ids, const std::vecto
   }
   const std::vector<Seed> seeds = growth_seeds();
   regrow_regions(mesh_, topo_, barrier_, seeds, mask, growth_, options_.growing);
-  finish(seeds);
+  // The refinement and clean-up run on the re-flooded area and a margin of rings around it only.
+  std::vector<int> region;
+  for (size_t v = 0; v < n; ++v)
+    if (mask[v]) region.push_back(static_cast<int>(v));
+  size_t from = 0;
+  for (int r = 0; r < options_.smoothing.band_rings + 2; ++r) {
+    const size_t to = region.size();
+    for (size_t i = from; i < to; ++i)
+      for (int w : topo_.vertex_neighbors(region[i]))
+        if (!mask[static_cast<size_t>(w)]) {
+          mask[static_cast<size_t>(w)] = 1;
+          region.push_back(w);
+        }
+    from = to;
+  }
+  finish(seeds, region);
 }
 
-void ToothSegmenter::finish(const std::vector<Seed>& seeds) {
-  labels_ = growth_.labels;
-  clean_labels(topo_, seeds, labels_, options_.smoothing);
+void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int> region) {
+  if (region.empty() || labels_.size() != growth_.labels.size()) {
+    labels_ = growth_.labels;
+    region = {};
+  } else {
+    for (int v : region) labels_[static_cast<size_t>(v)] = growth_.labels[static_cast<size_t>(v)];
+  }
+  for (int& l : labels_)
+    if (l < 0) l = 0;
+  refine_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.growing, options_.smoothing, region);
+  clean_labels(topo_, seeds, labels_, options_.smoothing, region);
   report(options_.progress, 1.0, "done");
 }
 
