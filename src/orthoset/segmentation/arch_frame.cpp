@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/mesh/measures.hpp"
@@ -31,6 +32,87 @@ double ArchFrame::arch_position(const Vec3& p) const {
     x -= g / hss;
   }
   return arc_length(curvature, x);
+}
+
+double ArchCurve::y(double x) const {
+  return a[0] + x * (a[1] + x * (a[2] + x * (a[3] + x * a[4])));
+}
+
+double ArchCurve::dy(double x) const { return a[1] + x * (2 * a[2] + x * (3 * a[3] + x * 4 * a[4])); }
+
+std::pair<double, double> ArchCurve::locate(const Vec3& p) const {
+  const Vec3 q = frame.local(p);
+  const double px = q.x(), py = q.y();
+  // Foot of the perpendicular: minimise (x - px)² + (y(x) - py)² by Newton, from x = px.
+  double x = std::clamp(px, x_min, x_max);
+  for (int it = 0; it < 6; ++it) {
+    const double yx = y(x), d1 = dy(x);
+    const double d2 = 2 * a[2] + x * (6 * a[3] + x * 12 * a[4]);
+    const double g = (x - px) + (yx - py) * d1;
+    const double hs = 1 + d1 * d1 + (yx - py) * d2;
+    if (hs <= 1e-9) break;
+    x = std::clamp(x - g / hs, x_min, x_max);
+  }
+  const double t = (x - x_min) / step;
+  const size_t i = std::min(static_cast<size_t>(std::max(0.0, t)), arc.size() - 2);
+  const double f = std::clamp(t - static_cast<double>(i), 0.0, 1.0);
+  double s = arc[i] + f * (arc[i + 1] - arc[i]);
+  // Beyond the table's ends, continue along the tangent.
+  const double d1 = dy(x);
+  const double n = std::sqrt(1 + d1 * d1);
+  const double off = (py - y(x)) / n;
+  if (px > x_max || px < x_min) s += (px - x) * n;
+  return {s, off};
+}
+
+ArchCurve fit_arch_curve(const ArchFrame& frame, const std::vector<Vec3>& points,
+                         const std::vector<double>& weights, double outlier) {
+  ArchCurve c;
+  c.frame = frame;
+  c.a = {0, 0, -frame.curvature, 0, 0};
+  std::vector<double> px, py, w;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Vec3 q = frame.local(points[i]);
+    px.push_back(q.x()), py.push_back(q.y()), w.push_back(weights[i]);
+  }
+  for (int round = 0; round < 3; ++round) {
+    Eigen::Matrix<double, 5, 5> A = Eigen::Matrix<double, 5, 5>::Zero();
+    Eigen::Matrix<double, 5, 1> r = Eigen::Matrix<double, 5, 1>::Zero();
+    int used = 0;
+    for (size_t i = 0; i < px.size(); ++i) {
+      if (w[i] <= 0) continue;
+      if (round > 0 && std::abs(py[i] - c.y(px[i])) > outlier) continue;
+      Eigen::Matrix<double, 5, 1> b;
+      b << 1, px[i], px[i] * px[i], px[i] * px[i] * px[i], px[i] * px[i] * px[i] * px[i];
+      A += w[i] * b * b.transpose();
+      r += w[i] * b * py[i];
+      ++used;
+    }
+    if (used < 6) break;
+    A.diagonal() += Eigen::Matrix<double, 5, 1>(1e-9, 1e-7, 1e-5, 1e-3, 1e-1) * A(0, 0) * 1e-6;
+    const Eigen::Matrix<double, 5, 1> sol = A.ldlt().solve(r);
+    if (!sol.allFinite()) break;
+    for (int j = 0; j < 5; ++j) c.a[static_cast<size_t>(j)] = sol[j];
+  }
+  double lo = 0, hi = 0;
+  for (size_t i = 0; i < px.size(); ++i)
+    if (w[i] > 0) lo = std::min(lo, px[i]), hi = std::max(hi, px[i]);
+  c.x_min = lo - 5, c.x_max = hi + 5;
+  // Apex: the most anterior point of the curve between the extreme points.
+  double best = -std::numeric_limits<double>::infinity();
+  for (double x = 0.5 * c.x_min; x <= 0.5 * c.x_max; x += 0.1)
+    if (c.y(x) > best) best = c.y(x), c.x_apex = x;
+  const size_t m = static_cast<size_t>(std::ceil((c.x_max - c.x_min) / c.step)) + 1;
+  c.arc.assign(std::max<size_t>(m, 2), 0.0);
+  for (size_t i = 1; i < c.arc.size(); ++i) {
+    const double x = c.x_min + (static_cast<double>(i) - 0.5) * c.step;
+    c.arc[i] = c.arc[i - 1] + c.step * std::sqrt(1 + c.dy(x) * c.dy(x));
+  }
+  const double t = (c.x_apex - c.x_min) / c.step;
+  const size_t i = std::min(static_cast<size_t>(std::max(0.0, t)), c.arc.size() - 2);
+  const double zero = c.arc[i] + (t - static_cast<double>(i)) * (c.arc[i + 1] - c.arc[i]);
+  for (double& v : c.arc) v -= zero;
+  return c;
 }
 
 ArchFrame find_arch_frame(const Mesh& mesh, const MeshTopology& topo, const Curvature& curvature) {

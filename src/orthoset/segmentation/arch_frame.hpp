@@ -10,7 +10,9 @@
 //   (lateral = anterior x occlusal, so it is a fixed side of the image, not yet the patient's right).
 #pragma once
 
+#include <array>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "orthoset/geometry/curvature.hpp"
@@ -33,6 +35,29 @@ struct ArchFrame {
   /// onto the occlusal plane; negative on the -lateral side.
   double arch_position(const Vec3& p) const;
 };
+
+/// The arch as a curve through the crowns: y = sum a_j x^j (j = 0..4) in the frame's (lateral, anterior)
+/// coordinates, fitted to crown centroids; positions along it are arc lengths from the curve's apex (its
+/// most anterior point), negative on the -lateral side.
+struct ArchCurve {
+  ArchFrame frame;
+  std::array<double, 5> a{};  ///< polynomial coefficients (mm^(1-j))
+  double x_apex = 0;          ///< mm: lateral coordinate of the apex
+  double x_min = -60, x_max = 60;  ///< mm: range of the arc-length table
+  std::vector<double> arc;    ///< arc length at x_min + i * step (mm), zero at the apex
+  double step = 0.25;         ///< mm
+  double y(double x) const;
+  double dy(double x) const;
+  /// Arc length (mm) to the foot of the perpendicular from p's projection, and the signed offset (mm,
+  /// + = anterior/outside of the curve).
+  std::pair<double, double> locate(const Vec3& p) const;
+};
+
+/// Fits the arch curve to points (weights >= 0) in the frame's plane by weighted least squares, twice
+/// more without the points farther than `outlier` mm from the curve. A parabola through the frame's
+/// arch when fewer than 6 points carry weight.
+ArchCurve fit_arch_curve(const ArchFrame& frame, const std::vector<Vec3>& points,
+                         const std::vector<double>& weights, double outlier = 8.0);
 
 /// Throws InvalidInput for a mesh with fewer than 10 vertices.
 ArchFrame find_arch_frame(const Mesh& mesh, const MeshTopology& topo, const Curvature& curvature);

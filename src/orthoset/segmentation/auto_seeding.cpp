@@ -2,41 +2,39 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
 
 #include "orthoset/segmentation/feature_region.hpp"
 #include "orthoset/segmentation/seeds_from_labels.hpp"
 
 namespace orthoset {
+const std::vector<int>* g_debug_gt = nullptr;  // DEBUG
 namespace {
 
-void describe(const Mesh& mesh, const std::vector<double>& area, const ArchFrame& fr, ToothCandidate& t) {
+void describe(const Mesh& mesh, const std::vector<double>& area, const std::vector<double>& arch_s,
+              ToothCandidate& t) {
   t.centroid = Vec3::Zero();
   t.area = 0;
-  for (int v : t.vertices) {
-    t.centroid += area[static_cast<size_t>(v)] * mesh.positions[static_cast<size_t>(v)];
-    t.area += area[static_cast<size_t>(v)];
-  }
-  if (t.area > 0) t.centroid /= t.area;
-  t.arch_position = fr.arch_position(t.centroid);
+  t.arch_position = 0;
   t.arch_min = std::numeric_limits<double>::infinity();
   t.arch_max = -t.arch_min;
   for (int v : t.vertices) {
-    const double s = fr.arch_position(mesh.positions[static_cast<size_t>(v)]);
+    const double a = area[static_cast<size_t>(v)], s = arch_s[static_cast<size_t>(v)];
+    t.centroid += a * mesh.positions[static_cast<size_t>(v)];
+    t.area += a;
+    t.arch_position += a * s;
     t.arch_min = std::min(t.arch_min, s);
     t.arch_max = std::max(t.arch_max, s);
   }
-}
-
-/// The widest a single crown is expected to be (mm of arch length) at arch position s (mm from the midline).
-double expected_max_width(double s, const AutoSeedOptions& o) {
-  const double a = std::abs(s);
-  return a < 20 ? o.anterior_max_width : (a < 34 ? o.premolar_max_width : o.max_tooth_width);
+  if (t.area > 0) t.centroid /= t.area, t.arch_position /= t.area;
 }
 
 }  // namespace
 
 AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Curvature& curvature,
-                           const AutoSeedOptions& options) {
+                           const AutoSeedOptions& options, Jaw jaw) {
   AutoSeeds out;
   out.frame = find_arch_frame(mesh, topo, curvature);
   const ArchFrame& fr = out.frame;
@@ -139,85 +137,201 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
       top.push_back(0.0);
     }
   }
-  std::vector<ToothCandidate> teeth;
+  // Candidate pieces: off the gingiva, near the crown level, not along the scan's border, and on the arch
+  // (the palate and the vestibule lie off it and are flatter than crowns).
+  std::vector<ToothCandidate> cand;
   for (size_t i = 0; i < pieces.size(); ++i) {
     if (i == gum || border_count[i] > 10 || top[i] < -options.max_depth) continue;
-    describe(mesh, area, fr, pieces[i]);
-    if (pieces[i].area < options.min_tooth_area) continue;
-    teeth.push_back(std::move(pieces[i]));
-  }
-  std::sort(teeth.begin(), teeth.end(), [](const ToothCandidate& a, const ToothCandidate& b) {
-    return a.arch_position < b.arch_position;
-  });
-  // Split pieces wider than a tooth along the arch.
-  std::vector<ToothCandidate> split;
-  for (auto& t : teeth) {
-    const double width = t.arch_max - t.arch_min;
-    const bool front = std::abs(t.arch_position) < options.anterior_extent;
-    const double limit = front ? options.anterior_split_width : options.max_tooth_width;
-    const int k = width > limit ? std::max(2, static_cast<int>(std::round(width / (front ? 7.0 : 9.0)))) : 1;
-    if (k <= 1) {
-      split.push_back(std::move(t));
-      continue;
-    }
-    std::vector<ToothCandidate> parts(static_cast<size_t>(k));
-    for (int v : t.vertices) {
-      const double s = (fr.arch_position(mesh.positions[static_cast<size_t>(v)]) - t.arch_min) / width;
-      parts[static_cast<size_t>(std::clamp(static_cast<int>(s * k), 0, k - 1))].vertices.push_back(v);
-    }
-    for (auto& p : parts)
-      if (!p.vertices.empty()) {
-        describe(mesh, area, fr, p);
-        split.push_back(std::move(p));
-      }
-  }
-  // Pieces of one crown (cusps cut apart by fissures) overlap along the arch or together stay narrower
-  // than a tooth: merge the narrowest such neighbour pair first.
-  std::sort(split.begin(), split.end(), [](const ToothCandidate& a, const ToothCandidate& b) {
-    return a.arch_position < b.arch_position;
-  });
-  while (split.size() > 1) {
-    double best = std::numeric_limits<double>::infinity();
-    size_t bi = 0, bj = 0;
-    for (size_t i = 0; i < split.size(); ++i)
-      for (size_t j = i + 1; j < split.size() && j <= i + 3; ++j) {
-        const auto& a = split[i];
-        const auto& b = split[j];
-        const double lo = std::min(a.arch_min, b.arch_min), hi = std::max(a.arch_max, b.arch_max);
-        const double overlap = std::min(a.arch_max, b.arch_max) - std::max(a.arch_min, b.arch_min);
-        const double smaller = std::min(a.arch_max - a.arch_min, b.arch_max - b.arch_min);
-        const double cap = expected_max_width(0.5 * (a.arch_position + b.arch_position), options);
-        const bool same = overlap > 0.6 * smaller || hi - lo <= cap;
-        if (same && hi - lo < best && std::abs(a.arch_position - b.arch_position) < cap)
-          best = hi - lo, bi = i, bj = j;
-      }
-    if (!std::isfinite(best)) break;
-    split[bi].vertices.insert(split[bi].vertices.end(), split[bj].vertices.begin(), split[bj].vertices.end());
-    describe(mesh, area, fr, split[bi]);
-    split.erase(split.begin() + static_cast<long>(bj));
-    std::sort(split.begin(), split.end(), [](const ToothCandidate& a, const ToothCandidate& b) {
-      return a.arch_position < b.arch_position;
-    });
-  }
-  std::sort(split.begin(), split.end(), [](const ToothCandidate& a, const ToothCandidate& b) {
-    return a.arch_position < b.arch_position;
-  });
-  // Seeds: most central vertex of each candidate.
-  std::vector<int> lab(static_cast<size_t>(n), 0);
-  for (size_t i = 0; i < split.size(); ++i)
-    for (int v : split[i].vertices) lab[static_cast<size_t>(v)] = static_cast<int>(i) + 1;
-  for (const auto& s : central_vertices(mesh, topo, lab))
-    split[static_cast<size_t>(s.label - 1)].seed = s.vertex;
-  // Gingiva pieces (palate, vestibule) lie off the arch and are flatter than crowns.
-  std::erase_if(split, [&](const ToothCandidate& t) {
-    if (t.area < options.min_tooth_area) return true;
+    describe(mesh, area, arch_s, pieces[i]);
+    if (pieces[i].area < options.min_piece_area) continue;
     double kmax = 0;
-    for (int v : t.vertices) kmax += curvature.k_max[static_cast<size_t>(v)];
-    kmax /= static_cast<double>(t.vertices.size());
-    const Vec3 l = fr.local(t.centroid);
+    for (int v : pieces[i].vertices) kmax += curvature.k_max[static_cast<size_t>(v)];
+    kmax /= static_cast<double>(pieces[i].vertices.size());
+    const Vec3 l = fr.local(pieces[i].centroid);
     const double off = std::abs(l.y() + fr.curvature * l.x() * l.x());
-    return off > options.max_arch_offset || (off > options.flat_arch_offset && kmax < options.min_crown_kmax);
-  });
+    if (off > options.max_arch_offset || (off > options.flat_arch_offset && kmax < options.min_crown_kmax))
+      continue;
+    cand.push_back(std::move(pieces[i]));
+  }
+  // Pieces wider than a tooth hold several crowns joined by weak grooves: cut them again along weaker
+  // concavity, then below their tops (the embrasures between crowns dip), keeping the parts that are
+  // large enough; the partition groups parts of one crown back together.
+  {
+    std::vector<char> in(static_cast<size_t>(n), 0), seen(static_cast<size_t>(n), 0);
+    const std::vector<double> levels = options.subdivide_concavity;
+    const std::vector<double> depths = options.subdivide_depth;
+    const size_t nlev = levels.size() + depths.size();
+    auto keep = [&](int v, size_t lev) {
+      if (lev < levels.size()) return curvature.k_min[static_cast<size_t>(v)] >= -levels[lev];
+      return h[static_cast<size_t>(v)] > crown_level(v) - depths[lev - levels.size()];
+    };
+    std::vector<std::pair<ToothCandidate, size_t>> work;
+    for (auto& t : cand) work.emplace_back(std::move(t), 0);
+    cand.clear();
+    while (!work.empty()) {
+      auto [t, lev] = std::move(work.back());
+      work.pop_back();
+      if (t.arch_max - t.arch_min <= options.subdivide_width || lev >= nlev) {
+        cand.push_back(std::move(t));
+        continue;
+      }
+      for (int v : t.vertices) in[static_cast<size_t>(v)] = keep(v, lev), seen[static_cast<size_t>(v)] = 0;
+      std::vector<ToothCandidate> parts;
+      for (int s0 : t.vertices) {
+        if (!in[static_cast<size_t>(s0)] || seen[static_cast<size_t>(s0)]) continue;
+        ToothCandidate u;
+        stack.assign(1, s0);
+        seen[static_cast<size_t>(s0)] = 1;
+        while (!stack.empty()) {
+          const int v = stack.back();
+          stack.pop_back();
+          u.vertices.push_back(v);
+          for (int w : topo.vertex_neighbors(v))
+            if (in[static_cast<size_t>(w)] && !seen[static_cast<size_t>(w)]) {
+              seen[static_cast<size_t>(w)] = 1;
+              stack.push_back(w);
+            }
+        }
+        describe(mesh, area, arch_s, u);
+        if (u.area >= options.subdivide_min_area) parts.push_back(std::move(u));
+      }
+      for (int v : t.vertices) in[static_cast<size_t>(v)] = 0;
+      if (parts.size() < 2) {
+        work.emplace_back(std::move(t), lev + 1);
+        continue;
+      }
+      for (auto& u : parts) work.emplace_back(std::move(u), lev + 1);
+    }
+  }
+  // The arch curve through the crown-like pieces (their tops at the crown level), then arch positions
+  // along it; pieces low below the crowns or far off the curve (gingival folds, the palate) are left out.
+  std::vector<double> cand_top(cand.size(), -std::numeric_limits<double>::infinity());
+  {
+    std::vector<Vec3> pts;
+    std::vector<double> wts;
+    for (size_t i = 0; i < cand.size(); ++i) {
+      for (int v : cand[i].vertices)
+        cand_top[i] = std::max(cand_top[i], h[static_cast<size_t>(v)] - crown_level(v));
+      pts.push_back(cand[i].centroid);
+      wts.push_back(cand_top[i] > -options.crown_top_depth ? cand[i].area : 0.0);
+    }
+    out.curve = fit_arch_curve(fr, pts, wts);
+  }
+  const ArchCurve& curve = out.curve;
+  std::vector<double> cand_off(cand.size());
+  for (size_t i = 0; i < cand.size(); ++i) {
+    for (int v : cand[i].vertices)
+      arch_s[static_cast<size_t>(v)] = curve.locate(mesh.positions[static_cast<size_t>(v)]).first;
+    describe(mesh, area, arch_s, cand[i]);
+    cand_off[i] = curve.locate(cand[i].centroid).second;
+  }
+  {
+    std::vector<size_t> keep;
+    for (size_t i = 0; i < cand.size(); ++i)
+      if (cand_top[i] > -options.max_top_depth && std::abs(cand_off[i]) < options.max_curve_offset) keep.push_back(i);
+    std::vector<ToothCandidate> kept;
+    std::vector<double> kt, ko;
+    for (size_t i : keep) kept.push_back(std::move(cand[i])), kt.push_back(cand_top[i]), ko.push_back(cand_off[i]);
+    cand = std::move(kept), cand_top = std::move(kt), cand_off = std::move(ko);
+  }
+  {
+    std::vector<size_t> order(cand.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(),
+              [&](size_t a, size_t b) { return cand[a].arch_position < cand[b].arch_position; });
+    std::vector<ToothCandidate> sorted;
+    std::vector<double> st, so;
+    for (size_t i : order) sorted.push_back(std::move(cand[i])), st.push_back(cand_top[i]), so.push_back(cand_off[i]);
+    cand = std::move(sorted), cand_top = std::move(st), cand_off = std::move(so);
+  }
+  std::vector<ArchPiece> arch_pieces(cand.size());
+  for (size_t i = 0; i < cand.size(); ++i) {
+    ArchPiece& ap = arch_pieces[i];
+    for (int v : cand[i].vertices) {
+      ap.s.push_back(arch_s[static_cast<size_t>(v)]);
+      ap.area.push_back(area[static_cast<size_t>(v)]);
+    }
+    // Crown-likeness: full at the crown level and on the curve, none at max_top_depth / max_curve_offset.
+    const double f_top = std::clamp((cand_top[i] + options.max_top_depth) /
+                                        (options.max_top_depth - options.crown_top_depth), 0.0, 1.0);
+    const double f_off = std::clamp((options.max_curve_offset - std::abs(cand_off[i])) /
+                                        (options.max_curve_offset - options.crown_curve_offset), 0.0, 1.0);
+    ap.discard_cost = options.discard_per_area * std::min(cand[i].area, options.discard_area_cap) * f_top * f_off;
+  }
+  // Teeth and numbers together, for the jaw given or for both (the cheaper partition wins).
+  ArchPartition part;
+  if (jaw != Jaw::kUnknown) {
+    part = partition_arch(arch_pieces, jaw, options.partition);
+    out.jaw = jaw;
+  } else {
+    ArchPartition up = partition_arch(arch_pieces, Jaw::kUpper, options.partition);
+    ArchPartition lo = partition_arch(arch_pieces, Jaw::kLower, options.partition);
+    out.upper_cost = up.cost, out.lower_cost = lo.cost;
+    const bool upper = up.cost <= lo.cost;
+    out.jaw = upper ? Jaw::kUpper : Jaw::kLower;
+    part = upper ? std::move(up) : std::move(lo);
+  }
+  if (const char* dbg = std::getenv("SEGA_DEBUG")) {
+    (void)dbg;
+    std::fprintf(stderr, "midline %.1f cost %.2f (U %.2f L %.2f)\n", part.midline, part.cost, out.upper_cost, out.lower_cost);
+    for (size_t i = 0; i < cand.size(); ++i)
+    {
+      std::map<int, double> gl;
+      double topv = -1e9, kmax = 0;
+      for (int v : cand[i].vertices) {
+        if (g_debug_gt) gl[(*g_debug_gt)[static_cast<size_t>(v)]] += area[static_cast<size_t>(v)];
+        topv = std::max(topv, h[static_cast<size_t>(v)] - crown_level(v));
+        kmax += curvature.k_max[static_cast<size_t>(v)];
+      }
+      kmax /= static_cast<double>(cand[i].vertices.size());
+      int best = -1; double ba = -1;
+      for (auto& [l, a] : gl) if (a > ba) ba = a, best = l;
+      const double off = cand_off[i];
+      topv = cand_top[i];
+      std::fprintf(stderr, "piece %zu s %.1f [%.1f %.1f] area %.1f gt %d (%.0f%%) top %.1f off %.1f kmax %.2f\n", i, cand[i].arch_position, cand[i].arch_min, cand[i].arch_max, cand[i].area, best, 100 * ba / cand[i].area, topv, off, kmax);
+    }
+    for (const auto& t : part.teeth) {
+      std::fprintf(stderr, "tooth %d c %.1f w %.1f:", t.fdi, t.centre, t.width);
+      for (const auto& pp : t.parts) std::fprintf(stderr, " %d[%.1f,%.1f]", pp.piece, std::max(pp.s_lo, -999.0), std::min(pp.s_hi, 999.0));
+      std::fprintf(stderr, "\n");
+    }
+  }
+  // Each part of a piece in a tooth gets a seed at its most central vertex (several seeds with one number
+  // grow into one tooth).
+  std::vector<int> lab(static_cast<size_t>(n), 0);
+  struct PartRef {
+    size_t tooth;
+    double area;
+  };
+  std::vector<PartRef> refs;
+  std::vector<ToothCandidate> split;
+  for (size_t ti = 0; ti < part.teeth.size(); ++ti) {
+    const PartitionTooth& pt = part.teeth[ti];
+    ToothCandidate t;
+    t.fdi = pt.fdi;
+    for (const PiecePart& pp : pt.parts) {
+      const int id = static_cast<int>(refs.size()) + 1;
+      double a = 0;
+      for (int v : cand[static_cast<size_t>(pp.piece)].vertices) {
+        const double s = arch_s[static_cast<size_t>(v)];
+        if (s < pp.s_lo || s >= pp.s_hi) continue;
+        lab[static_cast<size_t>(v)] = id;
+        t.vertices.push_back(v);
+        a += area[static_cast<size_t>(v)];
+      }
+      refs.push_back({split.size(), a});
+    }
+    describe(mesh, area, arch_s, t);
+    split.push_back(std::move(t));
+  }
+  for (const auto& s : central_vertices(mesh, topo, lab)) {
+    const PartRef& r = refs[static_cast<size_t>(s.label - 1)];
+    ToothCandidate& t = split[r.tooth];
+    if (r.area < options.min_seed_area && !t.seeds.empty()) continue;
+    t.seeds.push_back(s.vertex);
+    if (t.seed < 0 || r.area > t.seed_area) t.seed = s.vertex, t.seed_area = r.area;
+  }
+  std::erase_if(split, [](const ToothCandidate& t) { return t.seeds.empty(); });
   out.teeth = std::move(split);
   return out;
 }

@@ -1,13 +1,17 @@
-// Automatic seeds: one per tooth, with no click.
+// Automatic seeds: one or more per tooth, numbered, with no click.
 //
 // 1. The arch frame (arch_frame.hpp): occlusal direction and arch parabola.
-// 2. Crown candidates: connected pieces of the surface left when the concave feature region (k_min below
-//    -candidate_threshold) is cut out; pieces with at least min_tooth_area of surface whose top lies within
-//    max_depth of the highest crown level, that are not the gingiva (the largest piece, or one touching the
-//    scan's border over more than a short stretch).
-// 3. Along the arch: a piece much wider (arch length) than a tooth is split into as many teeth as fit;
-//    pieces too small and too close to a neighbour (a cusp cut off by a fissure) join that neighbour.
-// 4. Each tooth's seed is its piece's most central vertex.
+// 2. Crown pieces: connected pieces of the surface left when the concave region (k_min below
+//    -candidate_threshold) is cut out, plus the parts of the gingiva piece near the local crown level
+//    (crowns joined to the gingiva by a weak groove); kept when they have at least min_piece_area of
+//    surface, their top lies within max_depth of the local crown level, they do not run along the scan's
+//    border, and they lie near the arch curve (or, farther out, are convex like a crown).
+// 3. The pieces are partitioned into teeth and numbered in one step (arch_partition.hpp): cusps cut apart
+//    by fissures are grouped into their molar, joined incisors are cut apart, gingival pieces left out,
+//    by the expected crown widths at each arch position; the jaw is the given one or the one whose widths
+//    fit better.
+// 4. Each piece (or part) of a tooth gets a seed at its most central vertex, numbered with the tooth's
+//    FDI number, so a tooth grows from all of its cusps.
 #pragma once
 
 #include <vector>
@@ -15,23 +19,32 @@
 #include "orthoset/geometry/curvature.hpp"
 #include "orthoset/mesh/mesh.hpp"
 #include "orthoset/mesh/topology.hpp"
+#include "orthoset/io/labels.hpp"
 #include "orthoset/segmentation/arch_frame.hpp"
+#include "orthoset/segmentation/arch_partition.hpp"
 
 namespace orthoset {
 
 struct AutoSeedOptions {
-  double candidate_threshold = 0.3;    ///< 1/mm: feature cut for crown candidates
-  double min_tooth_area = 8.0;         ///< mm²: smaller pieces are cusps or specks
-  double max_depth = 10.0;             ///< mm: a crown's top lies at most this far below the highest crowns
-  double max_tooth_width = 12.5;       ///< mm arch length: wider pieces are split; molar merge cap
-  double premolar_max_width = 8.5;     ///< mm: merge cap 20-34 mm from the midline
-  double anterior_max_width = 7;       ///< mm: merge cap within 20 mm of the midline
-  double max_arch_offset = 25.0;       ///< mm: pieces farther from the arch curve are gingiva
-  double flat_arch_offset = 14.0;      ///< mm: pieces farther than this need crown-like convexity...
-  double min_crown_kmax = 0.33;        ///< 1/mm: ...a mean k_max of at least this
-  double anterior_extent = 20.0;       ///< mm from the midline: the incisors and canines
-  double anterior_split_width = 10.0;  ///< mm: wider anterior pieces hold two teeth or more
+  double candidate_threshold = 0.3;  ///< 1/mm: feature cut for crown pieces
+  double min_piece_area = 2.0;       ///< mm²: smaller pieces are specks
+  double min_seed_area = 1.0;        ///< mm²: parts of a tooth smaller than this get no seed of their own
+  double max_depth = 10.0;           ///< mm: a crown's top lies at most this far below the local crown level
+  double max_arch_offset = 25.0;     ///< mm: pieces farther from the arch curve are gingiva
+  double flat_arch_offset = 14.0;    ///< mm: pieces farther than this need crown-like convexity...
+  double min_crown_kmax = 0.33;      ///< 1/mm: ...a mean k_max of at least this
   double gum_cut_depth = 4.0;  ///< mm: parts of the gingiva piece this close to the crown level are crowns
+  double crown_top_depth = 3.0;    ///< mm: pieces whose top is within this of the crown level are crowns
+  double max_top_depth = 5.0;      ///< mm: pieces whose top lies deeper are gingiva
+  double crown_curve_offset = 5.0;  ///< mm from the arch curve: crowns...
+  double max_curve_offset = 10.0;   ///< mm: ...and farther, gingiva
+  double discard_per_area = 0.25;  ///< cost of leaving a piece out, per mm² of it (arch_partition.hpp)...
+  double discard_area_cap = 100.0;  ///< mm²: ...counting at most this much of its area
+  double subdivide_width = 9.0;  ///< mm of arch: wider pieces are cut again (several crowns joined)...
+  std::vector<double> subdivide_concavity = {0.15, 0.08};  ///< 1/mm: ...where k_min < -this...
+  std::vector<double> subdivide_depth = {2.5, 1.5};  ///< mm: ...then below the local crown level - this
+  double subdivide_min_area = 6.0;  ///< mm²: smaller parts of a cut piece are left out
+  PartitionOptions partition = {};
 };
 
 struct ToothCandidate {
@@ -40,15 +53,21 @@ struct ToothCandidate {
   double area = 0;                    ///< mm²
   double arch_position = 0;           ///< mm, signed arc length of the centroid
   double arch_min = 0, arch_max = 0;  ///< mm, extent along the arch
-  int seed = -1;                      ///< most central vertex
+  int seed = -1;                      ///< most central vertex of its largest part
+  double seed_area = 0;               ///< mm²: area of that part
+  std::vector<int> seeds;             ///< one per part (piece) of the tooth
+  int fdi = 0;                        ///< FDI number
 };
 
 struct AutoSeeds {
   ArchFrame frame;
+  ArchCurve curve;          ///< through the crowns; arch positions are along it
+  Jaw jaw = Jaw::kUnknown;  ///< given or chosen
+  double upper_cost = 0, lower_cost = 0;  ///< partition costs of both jaws when the jaw was not given
   std::vector<ToothCandidate> teeth;  ///< ordered along the arch (ascending arch_position)
 };
 
 AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Curvature& curvature,
-                           const AutoSeedOptions& options = {});
+                           const AutoSeedOptions& options = {}, Jaw jaw = Jaw::kUnknown);
 
 }  // namespace orthoset

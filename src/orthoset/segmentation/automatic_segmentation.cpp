@@ -44,14 +44,15 @@ Jaw renumber_teeth(ToothSegmenter& seg, const ArchFrame& frame, Jaw jaw, const N
 
 AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOptions& options) {
   AutomaticResult out;
-  AutoSeeds found = find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(), options.seeding);
+  const AutoSeeds found =
+      find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(), options.seeding, options.jaw);
   out.frame = found.frame;
+  out.jaw = found.jaw;
   std::vector<ToothSeed> seeds;
   for (const auto& t : found.teeth)
-    if (t.seed >= 0) seeds.push_back({t.seed, 0});
+    for (int v : t.seeds) seeds.push_back({v, t.fdi});
   seg.set_seeds(seeds);
-  out.jaw = renumber_teeth(seg, out.frame, options.jaw, options.numbering);
-  out.teeth = static_cast<int>(seeds.size());
+  out.teeth = static_cast<int>(found.teeth.size());
   return out;
 }
 

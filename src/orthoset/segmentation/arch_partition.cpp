@@ -1,0 +1,272 @@
+#include "orthoset/segmentation/arch_partition.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "orthoset/segmentation/fdi_numbering.hpp"
+
+namespace orthoset {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// One piece or a part of one, on one side of the midline, in distance from the midline (mm).
+struct Item {
+  int piece = -1;
+  double s_lo = -1e300, s_hi = 1e300;  // the part of the piece (signed arch position)
+  double centre = 0, lo = 0, hi = 0, area = 0;
+  double discard = 0;
+  std::vector<double> d;        // distances of its vertices from the midline, ascending
+  std::vector<double> cum_a;    // prefix sums of their areas (size d + 1)
+  std::vector<double> cum_ad;   // prefix sums of area * distance
+};
+
+struct Stats {
+  double centre = 0, width = 0, gap = 0;
+};
+
+struct Step {
+  int from_i = -1, from_p = -1;
+  int kind = 0;  // 0 discard, 1 group, 2 split
+  int parts = 1;
+};
+
+struct SideResult {
+  double cost = kInf;
+  std::vector<PartitionTooth> teeth;  // centres in distance from the midline, converted by the caller
+};
+
+constexpr int kMaxSplit = 8;
+
+/// Builds an item from the vertices of piece `pc` with arch position in [s_lo, s_hi).
+Item make_item(const ArchPiece& pc, int piece, double s_lo, double s_hi, double m, double sign) {
+  Item it;
+  it.piece = piece, it.s_lo = s_lo, it.s_hi = s_hi;
+  std::vector<std::pair<double, double>> da;
+  for (size_t v = 0; v < pc.s.size(); ++v)
+    if (pc.s[v] >= s_lo && pc.s[v] < s_hi) da.emplace_back(sign * (pc.s[v] - m), pc.area[v]);
+  std::sort(da.begin(), da.end());
+  it.d.reserve(da.size());
+  it.cum_a.assign(1, 0.0);
+  it.cum_ad.assign(1, 0.0);
+  for (const auto& [d, a] : da) {
+    it.d.push_back(d);
+    it.cum_a.push_back(it.cum_a.back() + a);
+    it.cum_ad.push_back(it.cum_ad.back() + a * d);
+  }
+  it.area = it.cum_a.back();
+  it.centre = it.area > 0 ? it.cum_ad.back() / it.area : 0;
+  it.lo = da.empty() ? 0 : it.d.front();
+  it.hi = da.empty() ? 0 : it.d.back();
+  return it;
+}
+
+/// Stats of the item's vertices with distance in [d0, d1).
+Stats range_stats(const Item& it, double d0, double d1) {
+  const auto b = static_cast<size_t>(std::lower_bound(it.d.begin(), it.d.end(), d0) - it.d.begin());
+  const auto e = static_cast<size_t>(std::lower_bound(it.d.begin(), it.d.end(), d1) - it.d.begin());
+  if (e <= b) return {0.5 * (d0 + d1), d1 - d0, 0};
+  const double a = it.cum_a[e] - it.cum_a[b];
+  const double c = a > 0 ? (it.cum_ad[e] - it.cum_ad[b]) / a : 0.5 * (d0 + d1);
+  return {c, it.d[e - 1] - it.d[b], 0};
+}
+
+/// Cut distances of item `it` into t teeth at positions q..q+t-1 (0-based), in proportion to W.
+std::array<double, kMaxSplit + 1> cut_points(const Item& it, int q, int t, const std::array<double, 8>& W) {
+  std::array<double, kMaxSplit + 1> cut{};
+  double total = 0;
+  for (int u = 0; u < t; ++u) total += W[static_cast<size_t>(q + u)];
+  cut[0] = it.lo;
+  for (int u = 0; u < t; ++u)
+    cut[static_cast<size_t>(u + 1)] =
+        cut[static_cast<size_t>(u)] + (it.hi - it.lo) * W[static_cast<size_t>(q + u)] / total;
+  cut[0] = -kInf, cut[static_cast<size_t>(t)] = kInf;
+  return cut;
+}
+
+SideResult solve_side(const std::vector<Item>& items, double m, double sign, const std::array<double, 8>& W,
+                      const PartitionOptions& o) {
+  const size_t n = items.size();
+  std::array<double, 8> c{};
+  double acc = 0;
+  for (size_t p = 0; p < 8; ++p) c[p] = acc + W[p] / 2, acc += W[p];
+  const int G = std::clamp(o.max_group, 1, 16);
+  // Group statistics for items [i, j).
+  std::vector<std::vector<Stats>> gs(n);
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = i + 1; j <= std::min(n, i + static_cast<size_t>(G)); ++j) {
+      std::array<std::pair<double, double>, 16> iv{};
+      const size_t cnt = j - i;
+      double a = 0, ce = 0;
+      for (size_t t = i; t < j; ++t) {
+        iv[t - i] = {items[t].lo, items[t].hi};
+        a += items[t].area, ce += items[t].area * items[t].centre;
+      }
+      std::sort(iv.begin(), iv.begin() + static_cast<long>(cnt));
+      double run = iv[0].second, gap = 0;
+      for (size_t t = 1; t < cnt; ++t) {
+        gap += std::max(0.0, iv[t].first - run);
+        run = std::max(run, iv[t].second);
+      }
+      gs[i].push_back({a > 0 ? ce / a : items[i].centre, run - iv[0].first, gap});
+    }
+  }
+  // Split statistics: item i cut into t = 2..8 teeth at positions q.. (0-based), sub-part u.
+  auto split_index = [](size_t i, int t, int q, int u) {
+    return ((i * (kMaxSplit - 1) + static_cast<size_t>(t - 2)) * 8 + static_cast<size_t>(q)) * kMaxSplit +
+           static_cast<size_t>(u);
+  };
+  std::vector<Stats> split(n * (kMaxSplit - 1) * 8 * kMaxSplit);
+  for (size_t i = 0; i < n; ++i)
+    for (int t = 2; t <= kMaxSplit; ++t)
+      for (int q = 0; q + t <= 8; ++q) {
+        const auto cut = cut_points(items[i], q, t, W);
+        for (int u = 0; u < t; ++u)
+          split[split_index(i, t, q, u)] =
+              range_stats(items[i], cut[static_cast<size_t>(u)], cut[static_cast<size_t>(u + 1)]);
+      }
+  SideResult best;
+  std::vector<std::array<double, 9>> dp(n + 1);
+  std::vector<std::array<Step, 9>> from(n + 1);
+  std::vector<std::array<Step, 9>> best_from;
+  int best_p = 0;
+  for (double k = o.min_scale; k <= o.max_scale + 1e-9; k += o.scale_step) {
+    auto tooth = [&](const Stats& s, size_t q) {
+      return std::abs(s.centre - k * c[q]) + o.width_weight * std::abs(s.width + o.erosion - k * W[q]) +
+             o.gap_weight * s.gap;
+    };
+    for (auto& row : dp) row.fill(kInf);
+    dp[0][0] = 0;
+    for (size_t i = 0; i < n; ++i)
+      for (int p = 0; p <= 8; ++p) {
+        const double base = dp[i][static_cast<size_t>(p)];
+        if (!std::isfinite(base)) continue;
+        auto relax = [&](size_t j, int q, double cost, Step st) {
+          if (cost < dp[j][static_cast<size_t>(q)])
+            dp[j][static_cast<size_t>(q)] = cost, from[j][static_cast<size_t>(q)] = st;
+        };
+        relax(i + 1, p, base + items[i].discard, {static_cast<int>(i), p, 0, 1});
+        for (size_t g = 0; g < gs[i].size(); ++g) {
+          const Stats& s = gs[i][g];
+          if (s.width > o.max_tooth_width) break;
+          for (int q = p + 1; q <= 8; ++q)
+            relax(i + 1 + g, q, base + tooth(s, static_cast<size_t>(q - 1)) + o.skip_cost * (q - p - 1),
+                  {static_cast<int>(i), p, 1, 1});
+        }
+        for (int t = 2; t <= kMaxSplit; ++t)
+          for (int q = p + 1; q + t - 1 <= 8; ++q) {
+            double cost = base + o.split_cost * (t - 1) + o.skip_cost * (q - p - 1);
+            for (int u = 0; u < t; ++u)
+              cost += tooth(split[split_index(i, t, q - 1, u)], static_cast<size_t>(q - 1 + u));
+            relax(i + 1, q + t - 1, cost, {static_cast<int>(i), p, 2, t});
+          }
+      }
+    int bp = 0;
+    for (int p = 1; p <= 8; ++p)
+      if (dp[n][static_cast<size_t>(p)] < dp[n][static_cast<size_t>(bp)]) bp = p;
+    if (dp[n][static_cast<size_t>(bp)] < best.cost) {
+      best.cost = dp[n][static_cast<size_t>(bp)];
+      best_from = from;
+      best_p = bp;
+    }
+  }
+  if (!std::isfinite(best.cost)) return best;
+  size_t i = n;
+  int p = best_p;
+  while (i > 0) {
+    const Step st = best_from[i][static_cast<size_t>(p)];
+    const size_t i0 = static_cast<size_t>(st.from_i);
+    if (st.kind == 1) {
+      PartitionTooth t;
+      t.fdi = p;  // position for now
+      for (size_t u = i0; u < i; ++u) t.parts.push_back({items[u].piece, items[u].s_lo, items[u].s_hi});
+      const Stats& s = gs[i0][i - i0 - 1];
+      t.centre = s.centre, t.width = s.width;
+      best.teeth.push_back(std::move(t));
+    } else if (st.kind == 2) {
+      const Item& it = items[i0];
+      const int q = p - st.parts + 1;
+      const auto cut = cut_points(it, q - 1, st.parts, W);
+      for (int u = 0; u < st.parts; ++u) {
+        // Distances [cut_u, cut_u+1) back to signed arch positions, within the item's own range.
+        double a = m + sign * cut[static_cast<size_t>(u)], b = m + sign * cut[static_cast<size_t>(u + 1)];
+        if (a > b) std::swap(a, b);
+        PartitionTooth t;
+        t.fdi = q + u;
+        t.parts.push_back({it.piece, std::max(a, it.s_lo), std::min(b, it.s_hi)});
+        const Stats& s = split[split_index(i0, st.parts, q - 1, u)];
+        t.centre = s.centre, t.width = s.width;
+        best.teeth.push_back(std::move(t));
+      }
+    }
+    i = i0;
+    p = st.from_p;
+  }
+  return best;
+}
+
+}  // namespace
+
+ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw, const PartitionOptions& o) {
+  static constexpr std::array<double, 8> kUpper{8.6, 6.6, 7.6, 7.0, 6.6, 10.2, 9.2, 8.6};
+  static constexpr std::array<double, 8> kLower{5.4, 5.9, 6.9, 7.0, 7.1, 11.0, 10.5, 10.0};
+  const bool upper = jaw != Jaw::kLower;
+  const auto& W = upper ? kUpper : kLower;
+  const int quad_pos = upper ? 2 : 4, quad_neg = upper ? 1 : 3;
+  ArchPartition best;
+  best.cost = kInf;
+  if (pieces.empty()) {
+    best.cost = 0;
+    return best;
+  }
+  const int nm = static_cast<int>(std::round(o.midline_range / std::max(o.midline_step, 1e-3)));
+  for (int im = -nm; im <= nm; ++im) {
+    const double m = im * o.midline_step;
+    std::vector<Item> side[2];  // 0: s >= m, 1: s < m
+    for (size_t pi = 0; pi < pieces.size(); ++pi) {
+      const ArchPiece& pc = pieces[pi];
+      double a_pos = 0, a_neg = 0;
+      for (size_t v = 0; v < pc.s.size(); ++v) (pc.s[v] >= m ? a_pos : a_neg) += pc.area[v];
+      const double total = a_pos + a_neg;
+      if (total <= 0) continue;
+      const bool cut = std::min(a_pos, a_neg) > 0.2 * total;
+      for (int sd = 0; sd < 2; ++sd) {
+        const double share = sd == 0 ? a_pos : a_neg;
+        if (cut ? share <= 0 : share < 0.5 * total) continue;
+        const double sign = sd == 0 ? 1.0 : -1.0;
+        double lo = -1e300, hi = 1e300;
+        if (cut) (sd == 0 ? lo : hi) = m;
+        Item it = make_item(pc, static_cast<int>(pi), lo, hi, m, sign);
+        it.discard = pc.discard_cost * (cut ? share / total : 1.0);
+        side[sd].push_back(it);
+      }
+    }
+    double total = o.midline_weight * std::abs(m);
+    std::vector<PartitionTooth> teeth;
+    for (int sd = 0; sd < 2; ++sd) {
+      auto& items = side[sd];
+      std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.centre < b.centre; });
+      const double sign = sd == 0 ? 1.0 : -1.0;
+      SideResult r = solve_side(items, m, sign, W, o);
+      if (items.empty()) r.cost = 0;
+      total += r.cost;
+      for (auto& t : r.teeth) {
+        t.fdi += (sd == 0 ? quad_pos : quad_neg) * 10;
+        t.centre = m + sign * t.centre;
+        teeth.push_back(std::move(t));
+      }
+    }
+    if (total < best.cost) {
+      best.cost = total;
+      best.midline = m;
+      best.teeth = std::move(teeth);
+    }
+  }
+  std::sort(best.teeth.begin(), best.teeth.end(),
+            [](const PartitionTooth& a, const PartitionTooth& b) { return a.centre < b.centre; });
+  return best;
+}
+
+}  // namespace orthoset

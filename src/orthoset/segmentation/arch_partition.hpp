@@ -1,0 +1,69 @@
+// Teeth and their FDI numbers chosen together from the crown pieces found along an arch.
+//
+// The pieces (connected parts of the crown surface between concave grooves, see auto_seeding.hpp) do not
+// map one to one onto teeth: a molar's cusps are cut apart by its fissures, two incisors can be joined by
+// a weak interproximal groove, and folds of the gingiva look like small crowns. So the partition of the
+// pieces into teeth and the teeth's numbers are chosen by one dynamic programme per side of the midline:
+// the pieces, ordered by distance from the midline, are either left out (cost `discard_cost`, given per
+// piece: high for a large crown-like piece, low for a speck or a piece off the arch) or grouped into runs
+// of consecutive pieces that form one tooth at a position p (1..8, strictly increasing from the midline),
+// or a single piece is cut across the arch into two or three teeth at consecutive positions. A tooth at
+// position p costs
+//   |d - k c_p| + width_weight * |w + erosion - k W_p| + gap_weight * (gaps inside the group)
+// (d = the group's centre, w = its extent along the arch, mm; c_p, W_p = typical centre and mesio-distal
+// width of position p; k = per-side scale in [min_scale, max_scale]); every position left free between
+// two teeth (a missing tooth) costs `skip_cost`, so a missing tooth leaves its number free instead of
+// shifting its neighbours. The midline is searched within `midline_range` of the arch apex (pieces across
+// it are cut there), and the jaw's widths are those of the upper or the lower jaw.
+#pragma once
+
+#include <vector>
+
+#include "orthoset/io/labels.hpp"
+
+namespace orthoset {
+
+struct ArchPiece {
+  std::vector<double> s;     ///< mm: signed arch position of each vertex of the piece
+  std::vector<double> area;  ///< mm²: area of each vertex (same length as s)
+  double discard_cost = 10;  ///< cost (mm-equivalent) of leaving the piece out of every tooth
+};
+
+struct PartitionOptions {
+  double width_weight = 0.5;
+  double erosion = 1.0;       ///< mm: a crown's pieces together are narrower than the crown by this
+  double gap_weight = 2.0;    ///< per mm of arch left empty between the pieces of one tooth
+  double skip_cost = 2.0;     ///< per position left free between two teeth (or before the first)
+  double split_cost = 1.0;    ///< per extra tooth cut out of one piece
+  double min_scale = 0.85, max_scale = 1.15, scale_step = 0.01;
+  double midline_range = 3.0;  ///< mm either side of the arch apex
+  double midline_weight = 0.5;  ///< cost per mm of midline away from the apex
+  double midline_step = 0.5;   ///< mm
+  int max_group = 6;           ///< pieces in one tooth at most
+  double max_tooth_width = 14;  ///< mm: a group wider than this is not one tooth
+};
+
+/// A part of a piece: its vertices with arch position in [s_lo, s_hi).
+struct PiecePart {
+  int piece = -1;
+  double s_lo = -1e300, s_hi = 1e300;  ///< mm
+};
+
+struct PartitionTooth {
+  int fdi = 0;
+  std::vector<PiecePart> parts;
+  double centre = 0, width = 0;  ///< mm: arch position of the centre, extent along the arch
+};
+
+struct ArchPartition {
+  double cost = 0;
+  double midline = 0;  ///< mm of arch position
+  std::vector<PartitionTooth> teeth;  ///< ascending arch position
+};
+
+/// Partitions `pieces` into teeth numbered for `jaw` (kUpper or kLower; kUnknown is treated as kUpper).
+/// Positive arch positions are the patient's left in an upper jaw and the right in a lower one
+/// (fdi_numbering.hpp). Throws nothing; no pieces give no teeth.
+ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw, const PartitionOptions& options = {});
+
+}  // namespace orthoset
