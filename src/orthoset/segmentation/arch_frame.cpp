@@ -43,8 +43,13 @@ double ArchCurve::dy(double x) const { return a[1] + x * (2 * a[2] + x * (3 * a[
 std::pair<double, double> ArchCurve::locate(const Vec3& p) const {
   const Vec3 q = frame.local(p);
   const double px = q.x(), py = q.y();
-  // Foot of the perpendicular: minimise (x - px)² + (y(x) - py)² by Newton, from x = px.
-  double x = std::clamp(px, x_min, x_max);
+  // Foot of the perpendicular: minimise (x - px)² + (y(x) - py)² by Newton, from the nearest of the
+  // curve's points 2 mm apart in x (a point inside a deep arch has several local feet).
+  double x = x_min, best = std::numeric_limits<double>::infinity();
+  for (double xs = x_min; xs <= x_max; xs += 2.0) {
+    const double e = (xs - px) * (xs - px) + (y(xs) - py) * (y(xs) - py);
+    if (e < best) best = e, x = xs;
+  }
   for (int it = 0; it < 6; ++it) {
     const double yx = y(x), d1 = dy(x);
     const double d2 = 2 * a[2] + x * (6 * a[3] + x * 12 * a[4]);

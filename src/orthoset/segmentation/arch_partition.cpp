@@ -127,6 +127,11 @@ SideResult solve_side(const std::vector<Item>& items, double m, double sign, con
           split[split_index(i, t, q, u)] =
               range_stats(items[i], cut[static_cast<size_t>(u)], cut[static_cast<size_t>(u + 1)]);
       }
+  // Highest extent of the (substantial) items before i: a tooth starting at i that reaches back below it
+  // overlaps its neighbour along the arch, which crowns of two teeth rarely do.
+  std::vector<double> prev_hi(n + 1, -kInf);
+  for (size_t i = 0; i < n; ++i)
+    prev_hi[i + 1] = std::max(prev_hi[i], items[i].area >= o.overlap_min_area ? items[i].hi : -kInf);
   SideResult best;
   std::vector<std::array<double, 9>> dp(n + 1);
   std::vector<std::array<Step, 9>> from(n + 1);
@@ -148,11 +153,15 @@ SideResult solve_side(const std::vector<Item>& items, double m, double sign, con
             dp[j][static_cast<size_t>(q)] = cost, from[j][static_cast<size_t>(q)] = st;
         };
         relax(i + 1, p, base + items[i].discard, {static_cast<int>(i), p, 0, 1});
+        double group_lo = kInf;
         for (size_t g = 0; g < gs[i].size(); ++g) {
           const Stats& s = gs[i][g];
           if (s.width > o.max_tooth_width) break;
+          group_lo = std::min(group_lo, items[i + g].lo);
+          const double overlap = p > 0 ? o.overlap_weight * std::max(0.0, prev_hi[i] - group_lo) : 0.0;
           for (int q = p + 1; q <= 8; ++q)
-            relax(i + 1 + g, q, base + tooth(s, static_cast<size_t>(q - 1)) + o.skip_cost * (q - p - 1),
+            relax(i + 1 + g, q,
+                  base + tooth(s, static_cast<size_t>(q - 1)) + o.skip_cost * (q - p - 1) + overlap,
                   {static_cast<int>(i), p, 1, 1});
         }
         for (int t = 2; t <= kMaxSplit; ++t)
@@ -212,8 +221,9 @@ SideResult solve_side(const std::vector<Item>& items, double m, double sign, con
 ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw, const PartitionOptions& o) {
   static constexpr std::array<double, 8> kUpper{8.6, 6.6, 7.6, 7.0, 6.6, 10.2, 9.2, 8.6};
   static constexpr std::array<double, 8> kLower{5.4, 5.9, 6.9, 7.0, 7.1, 11.0, 10.5, 10.0};
+  static constexpr std::array<double, 8> kNeutral{7.0, 6.25, 7.25, 7.0, 6.85, 10.6, 9.85, 9.3};
   const bool upper = jaw != Jaw::kLower;
-  const auto& W = upper ? kUpper : kLower;
+  const auto& W = o.neutral_widths ? kNeutral : (upper ? kUpper : kLower);
   const int quad_pos = upper ? 2 : 4, quad_neg = upper ? 1 : 3;
   ArchPartition best;
   best.cost = kInf;
@@ -225,6 +235,7 @@ ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw, cons
   for (int im = -nm; im <= nm; ++im) {
     const double m = im * o.midline_step;
     std::vector<Item> side[2];  // 0: s >= m, 1: s < m
+    double cut_cost = 0;
     for (size_t pi = 0; pi < pieces.size(); ++pi) {
       const ArchPiece& pc = pieces[pi];
       double a_pos = 0, a_neg = 0;
@@ -240,10 +251,12 @@ ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw, cons
         if (cut) (sd == 0 ? lo : hi) = m;
         Item it = make_item(pc, static_cast<int>(pi), lo, hi, m, sign);
         it.discard = pc.discard_cost * (cut ? share / total : 1.0);
+        // Cutting a crown at the midline is paid for (by both halves), the more the more even the cut.
+        if (cut) cut_cost += 0.5 * o.midline_cut_cost * 2.0 * std::min(a_pos, a_neg) / total;
         side[sd].push_back(it);
       }
     }
-    double total = o.midline_weight * std::abs(m);
+    double total = o.midline_weight * std::abs(m) + cut_cost;
     std::vector<PartitionTooth> teeth;
     for (int sd = 0; sd < 2; ++sd) {
       auto& items = side[sd];

@@ -258,6 +258,18 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
                                         (options.max_curve_offset - options.crown_curve_offset), 0.0, 1.0);
     ap.discard_cost = options.discard_per_area * std::min(cand[i].area, options.discard_area_cap) * f_top * f_off;
   }
+  // Surface inside the arch, well lingual of the crowns: the palate of an upper jaw (a lower scan ends at
+  // the floor of the mouth, close to the teeth).
+  {
+    double lo = 0, hi = 0, inside = 0, total = 0;
+    for (const auto& t : cand) lo = std::min(lo, t.arch_min), hi = std::max(hi, t.arch_max);
+    for (int v = 0; v < n; ++v) {
+      const auto [sv, off] = curve.locate(mesh.positions[static_cast<size_t>(v)]);
+      total += area[static_cast<size_t>(v)];
+      if (off < -options.palate_offset && sv > 0.7 * lo && sv < 0.7 * hi) inside += area[static_cast<size_t>(v)];
+    }
+    out.palate_fraction = total > 0 ? inside / total : 0;
+  }
   // Teeth and numbers together, for the jaw given or for both (the cheaper partition wins).
   ArchPartition part;
   if (jaw != Jaw::kUnknown) {
@@ -267,13 +279,16 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
     ArchPartition up = partition_arch(arch_pieces, Jaw::kUpper, options.partition);
     ArchPartition lo = partition_arch(arch_pieces, Jaw::kLower, options.partition);
     out.upper_cost = up.cost, out.lower_cost = lo.cost;
-    const bool upper = up.cost <= lo.cost;
+    // The palate decides where it was scanned; else the widths (lower incisors are narrow, lower molars
+    // wide), with a margin: an upper arch whose palate was trimmed away fits the upper widths clearly.
+    const bool upper = out.palate_fraction >= options.palate_upper_fraction ||
+                       up.cost < lo.cost - options.upper_cost_margin;
     out.jaw = upper ? Jaw::kUpper : Jaw::kLower;
     part = upper ? std::move(up) : std::move(lo);
   }
   if (const char* dbg = std::getenv("SEGA_DEBUG")) {
     (void)dbg;
-    std::fprintf(stderr, "midline %.1f cost %.2f (U %.2f L %.2f)\n", part.midline, part.cost, out.upper_cost, out.lower_cost);
+    std::fprintf(stderr, "midline %.1f cost %.2f (U %.2f L %.2f) palate %.3f\n", part.midline, part.cost, out.upper_cost, out.lower_cost, out.palate_fraction);
     for (size_t i = 0; i < cand.size(); ++i)
     {
       std::map<int, double> gl;

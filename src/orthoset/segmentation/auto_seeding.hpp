@@ -27,7 +27,7 @@ namespace orthoset {
 
 struct AutoSeedOptions {
   double candidate_threshold = 0.3;  ///< 1/mm: feature cut for crown pieces
-  double min_piece_area = 2.0;       ///< mm²: smaller pieces are specks
+  double min_piece_area = 5.0;       ///< mm²: smaller pieces are specks
   double min_seed_area = 1.0;        ///< mm²: parts of a tooth smaller than this get no seed of their own
   double max_depth = 10.0;           ///< mm: a crown's top lies at most this far below the local crown level
   double max_arch_offset = 25.0;     ///< mm: pieces farther from the arch curve are gingiva
@@ -38,7 +38,10 @@ struct AutoSeedOptions {
   double max_top_depth = 5.0;      ///< mm: pieces whose top lies deeper are gingiva
   double crown_curve_offset = 5.0;  ///< mm from the arch curve: crowns...
   double max_curve_offset = 10.0;   ///< mm: ...and farther, gingiva
-  double discard_per_area = 0.25;  ///< cost of leaving a piece out, per mm² of it (arch_partition.hpp)...
+  double palate_offset = 12.0;  ///< mm lingual of the arch curve: the palate (upper jaw)
+  double palate_upper_fraction = 0.1;  ///< this share of the surface inside the arch: an upper jaw...
+  double upper_cost_margin = 6.0;  ///< ...else upper only when its partition is this much cheaper (mm)
+  double discard_per_area = 0.12;  ///< cost of leaving a piece out, per mm² of it (arch_partition.hpp)...
   double discard_area_cap = 100.0;  ///< mm²: ...counting at most this much of its area
   double subdivide_width = 9.0;  ///< mm of arch: wider pieces are cut again (several crowns joined)...
   std::vector<double> subdivide_concavity = {0.15, 0.08};  ///< 1/mm: ...where k_min < -this...
@@ -63,7 +66,8 @@ struct AutoSeeds {
   ArchFrame frame;
   ArchCurve curve;          ///< through the crowns; arch positions are along it
   Jaw jaw = Jaw::kUnknown;  ///< given or chosen
-  double upper_cost = 0, lower_cost = 0;  ///< partition costs of both jaws when the jaw was not given
+  double upper_cost = 0, lower_cost = 0;
+  double palate_fraction = 0;  ///< share of the surface area lying inside the arch, palate_offset lingual  ///< partition costs of both jaws when the jaw was not given
   std::vector<ToothCandidate> teeth;  ///< ordered along the arch (ascending arch_position)
 };
 
