@@ -139,8 +139,9 @@ SideResult solve_side(const std::vector<Item>& items, double m, double sign, con
   int best_p = 0;
   for (double k = o.min_scale; k <= o.max_scale + 1e-9; k += o.scale_step) {
     auto tooth = [&](const Stats& s, size_t q) {
-      return std::abs(s.centre - k * c[q]) + o.width_weight * std::abs(s.width + o.erosion - k * W[q]) +
-             o.gap_weight * s.gap;
+      const double dw = std::abs(s.width + o.erosion - k * W[q]);
+      return std::abs(s.centre - k * c[q]) + o.width_weight * dw +
+             o.type_weight * std::max(0.0, dw - o.type_tolerance) + o.gap_weight * s.gap;
     };
     for (auto& row : dp) row.fill(kInf);
     dp[0][0] = 0;

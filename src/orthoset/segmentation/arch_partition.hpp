@@ -31,6 +31,8 @@ struct ArchPiece {
 
 struct PartitionOptions {
   double width_weight = 0.5;
+  double type_weight = 2.0;     ///< per mm of width mismatch beyond type_tolerance (a premolar is no molar)
+  double type_tolerance = 2.0;  ///< mm
   double erosion = 1.0;       ///< mm: a crown's pieces together are narrower than the crown by this
   double gap_weight = 2.0;    ///< per mm of arch left empty between the pieces of one tooth
   double overlap_weight = 0.0;  ///< per mm a tooth's pieces reach back over the previous pieces' extent

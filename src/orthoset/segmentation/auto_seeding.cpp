@@ -261,12 +261,14 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
   // Surface inside the arch, well lingual of the crowns: the palate of an upper jaw (a lower scan ends at
   // the floor of the mouth, close to the teeth).
   {
-    double lo = 0, hi = 0, inside = 0, total = 0;
-    for (const auto& t : cand) lo = std::min(lo, t.arch_min), hi = std::max(hi, t.arch_max);
+    // Inside = between the arch's ends (in its lateral extent) and more than palate_offset behind the curve.
+    double inside = 0, total = 0;
     for (int v = 0; v < n; ++v) {
-      const auto [sv, off] = curve.locate(mesh.positions[static_cast<size_t>(v)]);
+      const Vec3 q = fr.local(mesh.positions[static_cast<size_t>(v)]);
       total += area[static_cast<size_t>(v)];
-      if (off < -options.palate_offset && sv > 0.7 * lo && sv < 0.7 * hi) inside += area[static_cast<size_t>(v)];
+      if (q.x() > 0.6 * (curve.x_min + 5) && q.x() < 0.6 * (curve.x_max - 5) &&
+          q.y() < curve.y(q.x()) - options.palate_offset)
+        inside += area[static_cast<size_t>(v)];
     }
     out.palate_fraction = total > 0 ? inside / total : 0;
   }
