@@ -34,13 +34,13 @@ double ArchFrame::arch_position(const Vec3& p) const {
   return arc_length(curvature, x);
 }
 
-double ArchCurve::y(double x) const {
+double CrownCurve::y(double x) const {
   return a[0] + x * (a[1] + x * (a[2] + x * (a[3] + x * a[4])));
 }
 
-double ArchCurve::dy(double x) const { return a[1] + x * (2 * a[2] + x * (3 * a[3] + x * 4 * a[4])); }
+double CrownCurve::dy(double x) const { return a[1] + x * (2 * a[2] + x * (3 * a[3] + x * 4 * a[4])); }
 
-std::pair<double, double> ArchCurve::locate(const Vec3& p) const {
+std::pair<double, double> CrownCurve::locate(const Vec3& p) const {
   const Vec3 q = frame.local(p);
   const double px = q.x(), py = q.y();
   // Foot of the perpendicular: minimise (x - px)² + (y(x) - py)² by Newton, from the nearest of the
@@ -70,9 +70,9 @@ std::pair<double, double> ArchCurve::locate(const Vec3& p) const {
   return {s, off};
 }
 
-ArchCurve fit_arch_curve(const ArchFrame& frame, const std::vector<Vec3>& points,
+CrownCurve fit_crown_curve(const ArchFrame& frame, const std::vector<Vec3>& points,
                          const std::vector<double>& weights, double outlier) {
-  ArchCurve c;
+  CrownCurve c;
   c.frame = frame;
   c.a = {0, 0, -frame.curvature, 0, 0};
   std::vector<double> px, py, w;

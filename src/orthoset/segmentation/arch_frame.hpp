@@ -39,7 +39,7 @@ struct ArchFrame {
 /// The arch as a curve through the crowns: y = sum a_j x^j (j = 0..4) in the frame's (lateral, anterior)
 /// coordinates, fitted to crown centroids; positions along it are arc lengths from the curve's apex (its
 /// most anterior point), negative on the -lateral side.
-struct ArchCurve {
+struct CrownCurve {
   ArchFrame frame;
   std::array<double, 5> a{};  ///< polynomial coefficients (mm^(1-j))
   double x_apex = 0;          ///< mm: lateral coordinate of the apex
@@ -56,7 +56,7 @@ struct ArchCurve {
 /// Fits the arch curve to points (weights >= 0) in the frame's plane by weighted least squares, twice
 /// more without the points farther than `outlier` mm from the curve. A parabola through the frame's
 /// arch when fewer than 6 points carry weight.
-ArchCurve fit_arch_curve(const ArchFrame& frame, const std::vector<Vec3>& points,
+CrownCurve fit_crown_curve(const ArchFrame& frame, const std::vector<Vec3>& points,
                          const std::vector<double>& weights, double outlier = 8.0);
 
 /// Throws InvalidInput for a mesh with fewer than 10 vertices.

@@ -215,9 +215,9 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
       pts.push_back(cand[i].centroid);
       wts.push_back(cand_top[i] > -options.crown_top_depth ? cand[i].area : 0.0);
     }
-    out.curve = fit_arch_curve(fr, pts, wts);
+    out.curve = fit_crown_curve(fr, pts, wts);
   }
-  const ArchCurve& curve = out.curve;
+  const CrownCurve& curve = out.curve;
   std::vector<double> cand_off(cand.size());
   for (size_t i = 0; i < cand.size(); ++i) {
     for (int v : cand[i].vertices)
@@ -318,7 +318,8 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
   std::vector<int> lab(static_cast<size_t>(n), 0);
   struct PartRef {
     size_t tooth;
-    double area;
+    double area, top;
+    int vertex = -1;
   };
   std::vector<PartRef> refs;
   std::vector<ToothCandidate> split;
@@ -328,25 +329,32 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
     t.fdi = pt.fdi;
     for (const PiecePart& pp : pt.parts) {
       const int id = static_cast<int>(refs.size()) + 1;
-      double a = 0;
+      double a = 0, tp = -std::numeric_limits<double>::infinity();
       for (int v : cand[static_cast<size_t>(pp.piece)].vertices) {
         const double s = arch_s[static_cast<size_t>(v)];
         if (s < pp.s_lo || s >= pp.s_hi) continue;
         lab[static_cast<size_t>(v)] = id;
         t.vertices.push_back(v);
         a += area[static_cast<size_t>(v)];
+        tp = std::max(tp, h[static_cast<size_t>(v)] - crown_level(v));
       }
-      refs.push_back({split.size(), a});
+      refs.push_back({split.size(), a, tp});
     }
     describe(mesh, area, arch_s, t);
     split.push_back(std::move(t));
   }
-  for (const auto& s : central_vertices(mesh, topo, lab)) {
-    const PartRef& r = refs[static_cast<size_t>(s.label - 1)];
+  for (const auto& s : central_vertices(mesh, topo, lab)) refs[static_cast<size_t>(s.label - 1)].vertex = s.vertex;
+  // A tooth's largest part always gets a seed; its other parts when they are not specks and reach up to
+  // the crowns (a low part is more likely a papilla or a gingival fold than a cusp).
+  for (const PartRef& r : refs) {
     ToothCandidate& t = split[r.tooth];
-    if (r.area < options.min_seed_area && !t.seeds.empty()) continue;
-    t.seeds.push_back(s.vertex);
-    if (t.seed < 0 || r.area > t.seed_area) t.seed = s.vertex, t.seed_area = r.area;
+    if (r.vertex >= 0 && r.area > t.seed_area) t.seed = r.vertex, t.seed_area = r.area;
+  }
+  for (const PartRef& r : refs) {
+    ToothCandidate& t = split[r.tooth];
+    if (r.vertex < 0) continue;
+    if (r.vertex == t.seed || (r.area >= options.min_seed_area && r.top > -options.seed_top_depth))
+      t.seeds.push_back(r.vertex);
   }
   std::erase_if(split, [](const ToothCandidate& t) { return t.seeds.empty(); });
   out.teeth = std::move(split);

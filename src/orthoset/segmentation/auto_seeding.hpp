@@ -28,7 +28,8 @@ namespace orthoset {
 struct AutoSeedOptions {
   double candidate_threshold = 0.3;  ///< 1/mm: feature cut for crown pieces
   double min_piece_area = 5.0;       ///< mm²: smaller pieces are specks
-  double min_seed_area = 1.0;        ///< mm²: parts of a tooth smaller than this get no seed of their own
+  double min_seed_area = 1.0;        ///< mm²: parts of a tooth smaller than this get no seed of their own...
+  double seed_top_depth = 2.0;       ///< mm: ...nor parts whose top lies deeper below the crown level
   double max_depth = 10.0;           ///< mm: a crown's top lies at most this far below the local crown level
   double max_arch_offset = 25.0;     ///< mm: pieces farther from the arch curve are gingiva
   double flat_arch_offset = 14.0;    ///< mm: pieces farther than this need crown-like convexity...
@@ -64,7 +65,7 @@ struct ToothCandidate {
 
 struct AutoSeeds {
   ArchFrame frame;
-  ArchCurve curve;          ///< through the crowns; arch positions are along it
+  CrownCurve curve;          ///< through the crowns; arch positions are along it
   Jaw jaw = Jaw::kUnknown;  ///< given or chosen
   double upper_cost = 0, lower_cost = 0;
   double palate_fraction = 0;  ///< share of the surface area lying inside the arch, palate_offset lingual  ///< partition costs of both jaws when the jaw was not given
