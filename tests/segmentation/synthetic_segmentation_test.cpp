@@ -1,7 +1,7 @@
 // Automatic segmentation of synthetic arches (orthoset synth: exact ground truth).
-// The issue's goal is mean tooth IoU >= 0.98 here; measured (docs/segmentation.md): 0.78 on the open
-// upper arch (all 14 teeth found and numbered), 0.84 on the closed lower one (2 of 14 missed). The bounds
-// below guard those measurements; they do not claim the goal.
+// The issue's goal is mean tooth IoU >= 0.98 here; measured (docs/segmentation.md): 0.79 on the open
+// upper arch and 0.83 on the closed lower one, all 14 teeth found and numbered in both (jaw detected). The
+// bounds below guard those measurements; they do not claim the goal.
 #include <gtest/gtest.h>
 
 #include "orthoset/segmentation/automatic_segmentation.hpp"
@@ -37,13 +37,12 @@ TEST(SyntheticSegmentation, AutomaticModeOnAnOpenUpperArch) {
   EXPECT_GE(r.id_rate, 0.9);
 }
 
-// KNOWN FAILURE, disabled until fixed (issue 4 open: measures 0.75 tooth IoU since the synthetic generator's
-// latest shapes (guard was 0.80, goal 0.98)); run with --gtest_also_run_disabled_tests.
-TEST(SyntheticSegmentation, DISABLED_AutomaticModeOnAClosedLowerArch) {
-  const auto r = segment_synthetic(Jaw::kLower, 2, true, Jaw::kLower);
+TEST(SyntheticSegmentation, AutomaticModeOnAClosedLowerArch) {
+  const auto r = segment_synthetic(Jaw::kLower, 2, true, Jaw::kUnknown);
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
-  EXPECT_LE(r.missed, 2);
+  EXPECT_LE(r.missed, 1);
   EXPECT_GE(r.tooth_iou, 0.80);
+  EXPECT_GE(r.id_rate, 0.9);
 }
 
 }  // namespace

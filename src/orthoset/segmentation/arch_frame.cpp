@@ -38,7 +38,9 @@ double CrownCurve::y(double x) const {
   return a[0] + x * (a[1] + x * (a[2] + x * (a[3] + x * a[4])));
 }
 
-double CrownCurve::dy(double x) const { return a[1] + x * (2 * a[2] + x * (3 * a[3] + x * 4 * a[4])); }
+double CrownCurve::dy(double x) const {
+  return a[1] + x * (2 * a[2] + x * (3 * a[3] + x * 4 * a[4]));
+}
 
 std::pair<double, double> CrownCurve::locate(const Vec3& p) const {
   const Vec3 q = frame.local(p);
@@ -71,7 +73,7 @@ std::pair<double, double> CrownCurve::locate(const Vec3& p) const {
 }
 
 CrownCurve fit_crown_curve(const ArchFrame& frame, const std::vector<Vec3>& points,
-                         const std::vector<double>& weights, double outlier) {
+                           const std::vector<double>& weights, double outlier) {
   CrownCurve c;
   c.frame = frame;
   c.a = {0, 0, -frame.curvature, 0, 0};

@@ -41,11 +41,11 @@ struct ArchFrame {
 /// most anterior point), negative on the -lateral side.
 struct CrownCurve {
   ArchFrame frame;
-  std::array<double, 5> a{};  ///< polynomial coefficients (mm^(1-j))
-  double x_apex = 0;          ///< mm: lateral coordinate of the apex
+  std::array<double, 5> a{};       ///< polynomial coefficients (mm^(1-j))
+  double x_apex = 0;               ///< mm: lateral coordinate of the apex
   double x_min = -60, x_max = 60;  ///< mm: range of the arc-length table
-  std::vector<double> arc;    ///< arc length at x_min + i * step (mm), zero at the apex
-  double step = 0.25;         ///< mm
+  std::vector<double> arc;         ///< arc length at x_min + i * step (mm), zero at the apex
+  double step = 0.25;              ///< mm
   double y(double x) const;
   double dy(double x) const;
   /// Arc length (mm) to the foot of the perpendicular from p's projection, and the signed offset (mm,
@@ -57,7 +57,7 @@ struct CrownCurve {
 /// more without the points farther than `outlier` mm from the curve. A parabola through the frame's
 /// arch when fewer than 6 points carry weight.
 CrownCurve fit_crown_curve(const ArchFrame& frame, const std::vector<Vec3>& points,
-                         const std::vector<double>& weights, double outlier = 8.0);
+                           const std::vector<double>& weights, double outlier = 8.0);
 
 /// Throws InvalidInput for a mesh with fewer than 10 vertices.
 ArchFrame find_arch_frame(const Mesh& mesh, const MeshTopology& topo, const Curvature& curvature);

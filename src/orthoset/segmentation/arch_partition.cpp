@@ -18,9 +18,9 @@ struct Item {
   double s_lo = -1e300, s_hi = 1e300;  // the part of the piece (signed arch position)
   double centre = 0, lo = 0, hi = 0, area = 0;
   double discard = 0;
-  std::vector<double> d;        // distances of its vertices from the midline, ascending
-  std::vector<double> cum_a;    // prefix sums of their areas (size d + 1)
-  std::vector<double> cum_ad;   // prefix sums of area * distance
+  std::vector<double> d;       // distances of its vertices from the midline, ascending
+  std::vector<double> cum_a;   // prefix sums of their areas (size d + 1)
+  std::vector<double> cum_ad;  // prefix sums of area * distance
 };
 
 struct Stats {

@@ -31,20 +31,20 @@ struct ArchPiece {
 
 struct PartitionOptions {
   double width_weight = 0.5;
-  double type_weight = 2.0;     ///< per mm of width mismatch beyond type_tolerance (a premolar is no molar)
-  double type_tolerance = 2.0;  ///< mm
-  double erosion = 1.0;       ///< mm: a crown's pieces together are narrower than the crown by this
-  double gap_weight = 2.0;    ///< per mm of arch left empty between the pieces of one tooth
-  double overlap_weight = 0.0;  ///< per mm a tooth's pieces reach back over the previous pieces' extent
+  double type_weight = 2.0;       ///< per mm of width mismatch beyond type_tolerance (a premolar is no molar)
+  double type_tolerance = 2.0;    ///< mm
+  double erosion = 1.0;           ///< mm: a crown's pieces together are narrower than the crown by this
+  double gap_weight = 2.0;        ///< per mm of arch left empty between the pieces of one tooth
+  double overlap_weight = 0.0;    ///< per mm a tooth's pieces reach back over the previous pieces' extent
   double overlap_min_area = 5.0;  ///< mm²: smaller pieces do not count for the overlap
-  double skip_cost = 2.0;     ///< per position left free between two teeth (or before the first)
-  double split_cost = 1.0;    ///< per extra tooth cut out of one piece
+  double skip_cost = 2.0;         ///< per position left free between two teeth (or before the first)
+  double split_cost = 1.0;        ///< per extra tooth cut out of one piece
   double min_scale = 0.85, max_scale = 1.15, scale_step = 0.01;
-  double midline_range = 3.0;   ///< mm either side of the arch apex
-  double midline_weight = 0.5;  ///< cost per mm of midline away from the apex
+  double midline_range = 3.0;     ///< mm either side of the arch apex
+  double midline_weight = 0.5;    ///< cost per mm of midline away from the apex
   double midline_cut_cost = 3.0;  ///< for a piece cut in two even halves at the midline
-  double midline_step = 0.5;   ///< mm
-  int max_group = 6;           ///< pieces in one tooth at most
+  double midline_step = 0.5;      ///< mm
+  int max_group = 6;              ///< pieces in one tooth at most
   bool neutral_widths = false;  ///< the mean of both jaws' widths (to tell the jaws apart), numbered as `jaw`
   double max_tooth_width = 14;  ///< mm: a group wider than this is not one tooth
 };
@@ -63,13 +63,14 @@ struct PartitionTooth {
 
 struct ArchPartition {
   double cost = 0;
-  double midline = 0;  ///< mm of arch position
+  double midline = 0;                 ///< mm of arch position
   std::vector<PartitionTooth> teeth;  ///< ascending arch position
 };
 
 /// Partitions `pieces` into teeth numbered for `jaw` (kUpper or kLower; kUnknown is treated as kUpper).
 /// Positive arch positions are the patient's left in an upper jaw and the right in a lower one
 /// (fdi_numbering.hpp). Throws nothing; no pieces give no teeth.
-ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw, const PartitionOptions& options = {});
+ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw,
+                             const PartitionOptions& options = {});
 
 }  // namespace orthoset

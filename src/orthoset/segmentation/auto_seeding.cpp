@@ -2,15 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <map>
 
 #include "orthoset/segmentation/feature_region.hpp"
 #include "orthoset/segmentation/seeds_from_labels.hpp"
 
 namespace orthoset {
-const std::vector<int>* g_debug_gt = nullptr;  // DEBUG
 namespace {
 
 void describe(const Mesh& mesh, const std::vector<double>& area, const std::vector<double>& arch_s,
@@ -228,10 +224,12 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
   {
     std::vector<size_t> keep;
     for (size_t i = 0; i < cand.size(); ++i)
-      if (cand_top[i] > -options.max_top_depth && std::abs(cand_off[i]) < options.max_curve_offset) keep.push_back(i);
+      if (cand_top[i] > -options.max_top_depth && std::abs(cand_off[i]) < options.max_curve_offset)
+        keep.push_back(i);
     std::vector<ToothCandidate> kept;
     std::vector<double> kt, ko;
-    for (size_t i : keep) kept.push_back(std::move(cand[i])), kt.push_back(cand_top[i]), ko.push_back(cand_off[i]);
+    for (size_t i : keep)
+      kept.push_back(std::move(cand[i])), kt.push_back(cand_top[i]), ko.push_back(cand_off[i]);
     cand = std::move(kept), cand_top = std::move(kt), cand_off = std::move(ko);
   }
   {
@@ -241,7 +239,8 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
               [&](size_t a, size_t b) { return cand[a].arch_position < cand[b].arch_position; });
     std::vector<ToothCandidate> sorted;
     std::vector<double> st, so;
-    for (size_t i : order) sorted.push_back(std::move(cand[i])), st.push_back(cand_top[i]), so.push_back(cand_off[i]);
+    for (size_t i : order)
+      sorted.push_back(std::move(cand[i])), st.push_back(cand_top[i]), so.push_back(cand_off[i]);
     cand = std::move(sorted), cand_top = std::move(st), cand_off = std::move(so);
   }
   std::vector<ArchPiece> arch_pieces(cand.size());
@@ -252,11 +251,13 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
       ap.area.push_back(area[static_cast<size_t>(v)]);
     }
     // Crown-likeness: full at the crown level and on the curve, none at max_top_depth / max_curve_offset.
-    const double f_top = std::clamp((cand_top[i] + options.max_top_depth) /
-                                        (options.max_top_depth - options.crown_top_depth), 0.0, 1.0);
+    const double f_top = std::clamp(
+        (cand_top[i] + options.max_top_depth) / (options.max_top_depth - options.crown_top_depth), 0.0, 1.0);
     const double f_off = std::clamp((options.max_curve_offset - std::abs(cand_off[i])) /
-                                        (options.max_curve_offset - options.crown_curve_offset), 0.0, 1.0);
-    ap.discard_cost = options.discard_per_area * std::min(cand[i].area, options.discard_area_cap) * f_top * f_off;
+                                        (options.max_curve_offset - options.crown_curve_offset),
+                                    0.0, 1.0);
+    ap.discard_cost =
+        options.discard_per_area * std::min(cand[i].area, options.discard_area_cap) * f_top * f_off;
   }
   // Surface inside the arch, well lingual of the crowns: the palate of an upper jaw (a lower scan ends at
   // the floor of the mouth, close to the teeth).
@@ -283,35 +284,10 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
     out.upper_cost = up.cost, out.lower_cost = lo.cost;
     // The palate decides where it was scanned; else the widths (lower incisors are narrow, lower molars
     // wide), with a margin: an upper arch whose palate was trimmed away fits the upper widths clearly.
-    const bool upper = out.palate_fraction >= options.palate_upper_fraction ||
-                       up.cost < lo.cost - options.upper_cost_margin;
+    const bool upper =
+        out.palate_fraction >= options.palate_upper_fraction || up.cost < lo.cost - options.upper_cost_margin;
     out.jaw = upper ? Jaw::kUpper : Jaw::kLower;
     part = upper ? std::move(up) : std::move(lo);
-  }
-  if (const char* dbg = std::getenv("SEGA_DEBUG")) {
-    (void)dbg;
-    std::fprintf(stderr, "midline %.1f cost %.2f (U %.2f L %.2f) palate %.3f\n", part.midline, part.cost, out.upper_cost, out.lower_cost, out.palate_fraction);
-    for (size_t i = 0; i < cand.size(); ++i)
-    {
-      std::map<int, double> gl;
-      double topv = -1e9, kmax = 0;
-      for (int v : cand[i].vertices) {
-        if (g_debug_gt) gl[(*g_debug_gt)[static_cast<size_t>(v)]] += area[static_cast<size_t>(v)];
-        topv = std::max(topv, h[static_cast<size_t>(v)] - crown_level(v));
-        kmax += curvature.k_max[static_cast<size_t>(v)];
-      }
-      kmax /= static_cast<double>(cand[i].vertices.size());
-      int best = -1; double ba = -1;
-      for (auto& [l, a] : gl) if (a > ba) ba = a, best = l;
-      const double off = cand_off[i];
-      topv = cand_top[i];
-      std::fprintf(stderr, "piece %zu s %.1f [%.1f %.1f] area %.1f gt %d (%.0f%%) top %.1f off %.1f kmax %.2f\n", i, cand[i].arch_position, cand[i].arch_min, cand[i].arch_max, cand[i].area, best, 100 * ba / cand[i].area, topv, off, kmax);
-    }
-    for (const auto& t : part.teeth) {
-      std::fprintf(stderr, "tooth %d c %.1f w %.1f:", t.fdi, t.centre, t.width);
-      for (const auto& pp : t.parts) std::fprintf(stderr, " %d[%.1f,%.1f]", pp.piece, std::max(pp.s_lo, -999.0), std::min(pp.s_hi, 999.0));
-      std::fprintf(stderr, "\n");
-    }
   }
   // Each part of a piece in a tooth gets a seed at its most central vertex (several seeds with one number
   // grow into one tooth).
@@ -343,7 +319,8 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
     describe(mesh, area, arch_s, t);
     split.push_back(std::move(t));
   }
-  for (const auto& s : central_vertices(mesh, topo, lab)) refs[static_cast<size_t>(s.label - 1)].vertex = s.vertex;
+  for (const auto& s : central_vertices(mesh, topo, lab))
+    refs[static_cast<size_t>(s.label - 1)].vertex = s.vertex;
   // A tooth's largest part always gets a seed; its other parts when they are not specks and reach up to
   // the crowns (a low part is more likely a papilla or a gingival fold than a cusp).
   for (const PartRef& r : refs) {

@@ -17,9 +17,9 @@
 #include <vector>
 
 #include "orthoset/geometry/curvature.hpp"
+#include "orthoset/io/labels.hpp"
 #include "orthoset/mesh/mesh.hpp"
 #include "orthoset/mesh/topology.hpp"
-#include "orthoset/io/labels.hpp"
 #include "orthoset/segmentation/arch_frame.hpp"
 #include "orthoset/segmentation/arch_partition.hpp"
 
@@ -34,19 +34,19 @@ struct AutoSeedOptions {
   double max_arch_offset = 25.0;     ///< mm: pieces farther from the arch curve are gingiva
   double flat_arch_offset = 14.0;    ///< mm: pieces farther than this need crown-like convexity...
   double min_crown_kmax = 0.33;      ///< 1/mm: ...a mean k_max of at least this
-  double gum_cut_depth = 4.0;  ///< mm: parts of the gingiva piece this close to the crown level are crowns
-  double crown_top_depth = 3.0;    ///< mm: pieces whose top is within this of the crown level are crowns
-  double max_top_depth = 5.0;      ///< mm: pieces whose top lies deeper are gingiva
-  double crown_curve_offset = 5.0;  ///< mm from the arch curve: crowns...
-  double max_curve_offset = 10.0;   ///< mm: ...and farther, gingiva
-  double palate_offset = 12.0;  ///< mm lingual of the arch curve: the palate (upper jaw)
-  double palate_upper_fraction = 0.17; ///< this share of the surface inside the arch: an upper jaw...
-  double upper_cost_margin = 5.0;  ///< ...else upper only when its partition is this much cheaper (mm)
-  double discard_per_area = 0.12;  ///< cost of leaving a piece out, per mm² of it (arch_partition.hpp)...
+  double gum_cut_depth = 4.0;    ///< mm: parts of the gingiva piece this close to the crown level are crowns
+  double crown_top_depth = 3.0;  ///< mm: pieces whose top is within this of the crown level are crowns
+  double max_top_depth = 5.0;    ///< mm: pieces whose top lies deeper are gingiva
+  double crown_curve_offset = 5.0;      ///< mm from the arch curve: crowns...
+  double max_curve_offset = 10.0;       ///< mm: ...and farther, gingiva
+  double palate_offset = 12.0;          ///< mm lingual of the arch curve: the palate (upper jaw)
+  double palate_upper_fraction = 0.17;  ///< this share of the surface inside the arch: an upper jaw...
+  double upper_cost_margin = 5.0;       ///< ...else upper only when its partition is this much cheaper (mm)
+  double discard_per_area = 0.12;   ///< cost of leaving a piece out, per mm² of it (arch_partition.hpp)...
   double discard_area_cap = 100.0;  ///< mm²: ...counting at most this much of its area
-  double subdivide_width = 9.0;  ///< mm of arch: wider pieces are cut again (several crowns joined)...
+  double subdivide_width = 9.0;     ///< mm of arch: wider pieces are cut again (several crowns joined)...
   std::vector<double> subdivide_concavity = {0.15, 0.08};  ///< 1/mm: ...where k_min < -this...
-  std::vector<double> subdivide_depth = {2.5, 1.5};  ///< mm: ...then below the local crown level - this
+  std::vector<double> subdivide_depth = {2.5, 1.5};        ///< mm: ...then below the local crown level - this
   double subdivide_min_area = 6.0;  ///< mm²: smaller parts of a cut piece are left out
   PartitionOptions partition = {};
 };
@@ -65,10 +65,11 @@ struct ToothCandidate {
 
 struct AutoSeeds {
   ArchFrame frame;
-  CrownCurve curve;          ///< through the crowns; arch positions are along it
+  CrownCurve curve;         ///< through the crowns; arch positions are along it
   Jaw jaw = Jaw::kUnknown;  ///< given or chosen
   double upper_cost = 0, lower_cost = 0;
-  double palate_fraction = 0;  ///< share of the surface area lying inside the arch, palate_offset lingual  ///< partition costs of both jaws when the jaw was not given
+  double palate_fraction = 0;  ///< share of the surface area lying inside the arch, palate_offset lingual
+                               ///< ///< partition costs of both jaws when the jaw was not given
   std::vector<ToothCandidate> teeth;  ///< ordered along the arch (ascending arch_position)
 };
 
