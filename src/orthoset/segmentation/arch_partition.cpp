@@ -86,8 +86,10 @@ std::array<double, kMaxSplit + 1> cut_points(const Item& it, int q, int t, const
   return cut;
 }
 
+/// The side's best partition over scales k = k0, k0 + step, .. <= k1; `per_k` (when given) receives the
+/// best cost at each scale.
 SideResult solve_side(const std::vector<Item>& items, double m, double sign, const std::array<double, 8>& W,
-                      const PartitionOptions& o) {
+                      const PartitionOptions& o, double k0, double k1, std::vector<double>* per_k) {
   const size_t n = items.size();
   std::array<double, 8> c{};
   double acc = 0;
@@ -137,7 +139,8 @@ SideResult solve_side(const std::vector<Item>& items, double m, double sign, con
   std::vector<std::array<Step, 9>> from(n + 1);
   std::vector<std::array<Step, 9>> best_from;
   int best_p = 0;
-  for (double k = o.min_scale; k <= o.max_scale + 1e-9; k += o.scale_step) {
+  if (per_k) per_k->clear();
+  for (double k = k0; k <= k1 + 1e-9; k += o.scale_step) {
     auto tooth = [&](const Stats& s, size_t q) {
       const double dw = std::abs(s.width + o.erosion - k * W[q]);
       return std::abs(s.centre - k * c[q]) + o.width_weight * dw +
@@ -176,13 +179,14 @@ SideResult solve_side(const std::vector<Item>& items, double m, double sign, con
     int bp = 0;
     for (int p = 1; p <= 8; ++p)
       if (dp[n][static_cast<size_t>(p)] < dp[n][static_cast<size_t>(bp)]) bp = p;
+    if (per_k) per_k->push_back(dp[n][static_cast<size_t>(bp)]);
     if (dp[n][static_cast<size_t>(bp)] < best.cost) {
       best.cost = dp[n][static_cast<size_t>(bp)];
       best_from = from;
       best_p = bp;
     }
   }
-  if (!std::isfinite(best.cost)) return best;
+  if (!std::isfinite(best.cost) || per_k) return best;
   size_t i = n;
   int p = best_p;
   while (i > 0) {
@@ -258,14 +262,32 @@ ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw, cons
       }
     }
     double total = o.midline_weight * std::abs(m) + cut_cost;
+    // Both sides' costs per scale; the two sides of one mouth have teeth of nearly one size, so the scales
+    // are chosen together with a cost on their difference.
+    std::vector<double> per_k[2];
+    for (int sd = 0; sd < 2; ++sd) {
+      std::sort(side[sd].begin(), side[sd].end(),
+                [](const Item& a, const Item& b) { return a.centre < b.centre; });
+      solve_side(side[sd], m, sd == 0 ? 1.0 : -1.0, W, o, o.min_scale, o.max_scale, &per_k[sd]);
+      if (side[sd].empty()) std::fill(per_k[sd].begin(), per_k[sd].end(), 0.0);
+    }
+    size_t ka = 0, kb = 0;
+    double pair = kInf;
+    for (size_t a = 0; a < per_k[0].size(); ++a)
+      for (size_t b = 0; b < per_k[1].size(); ++b) {
+        const double cst = per_k[0][a] + per_k[1][b] +
+                           o.scale_symmetry_weight * o.scale_step *
+                               std::abs(static_cast<double>(a) - static_cast<double>(b));
+        if (cst < pair) pair = cst, ka = a, kb = b;
+      }
+    if (!std::isfinite(pair)) continue;
+    total += pair;
     std::vector<PartitionTooth> teeth;
     for (int sd = 0; sd < 2; ++sd) {
       auto& items = side[sd];
-      std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.centre < b.centre; });
       const double sign = sd == 0 ? 1.0 : -1.0;
-      SideResult r = solve_side(items, m, sign, W, o);
-      if (items.empty()) r.cost = 0;
-      total += r.cost;
+      const double k = o.min_scale + o.scale_step * static_cast<double>(sd == 0 ? ka : kb);
+      SideResult r = solve_side(items, m, sign, W, o, k, k, nullptr);
       for (auto& t : r.teeth) {
         t.fdi += (sd == 0 ? quad_pos : quad_neg) * 10;
         t.centre = m + sign * t.centre;

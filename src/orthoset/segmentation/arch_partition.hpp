@@ -40,11 +40,12 @@ struct PartitionOptions {
   double skip_cost = 2.0;         ///< per position left free between two teeth (or before the first)
   double split_cost = 1.0;        ///< per extra tooth cut out of one piece
   double min_scale = 0.85, max_scale = 1.15, scale_step = 0.01;
-  double midline_range = 3.0;     ///< mm either side of the arch apex
-  double midline_weight = 0.5;    ///< cost per mm of midline away from the apex
-  double midline_cut_cost = 3.0;  ///< for a piece cut in two even halves at the midline
-  double midline_step = 0.5;      ///< mm
-  int max_group = 6;              ///< pieces in one tooth at most
+  double scale_symmetry_weight = 100;  ///< cost per unit of scale difference between the two sides
+  double midline_range = 3.0;          ///< mm either side of the arch apex
+  double midline_weight = 0.5;         ///< cost per mm of midline away from the apex
+  double midline_cut_cost = 3.0;       ///< for a piece cut in two even halves at the midline
+  double midline_step = 0.5;           ///< mm
+  int max_group = 6;                   ///< pieces in one tooth at most
   bool neutral_widths = false;  ///< the mean of both jaws' widths (to tell the jaws apart), numbered as `jaw`
   double max_tooth_width = 14;  ///< mm: a group wider than this is not one tooth
 };
