@@ -1,4 +1,5 @@
-// Automatic mode: seeds, segmentation and FDI numbers with no click (auto_seeding.hpp, fdi_numbering.hpp).
+// Automatic mode: seeds, segmentation and FDI numbers with no click (auto_seeding.hpp, arch_partition.hpp;
+// fdi_numbering.hpp renumbers teeth after corrections).
 #pragma once
 
 #include "orthoset/io/labels.hpp"
@@ -11,7 +12,7 @@ namespace orthoset {
 struct AutomaticOptions {
   AutoSeedOptions seeding = {};
   NumberingOptions numbering = {};
-  Jaw jaw = Jaw::kUnknown;  ///< kUnknown: detected from the scan (fdi_numbering.hpp)
+  Jaw jaw = Jaw::kUnknown;  ///< kUnknown: detected from the scan (auto_seeding.hpp)
 };
 
 struct AutomaticResult {
