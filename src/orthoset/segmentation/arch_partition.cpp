@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 
-#include "orthoset/segmentation/fdi_numbering.hpp"
 
 namespace orthoset {
 namespace {
