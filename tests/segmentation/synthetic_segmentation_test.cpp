@@ -1,8 +1,8 @@
 // Automatic segmentation of synthetic arches (orthoset synth: exact ground truth).
-// The issue's goal is mean tooth IoU >= 0.98 here; measured (docs/segmentation.md): 0.78 on the open
-// upper arch (all 14 teeth found and numbered), 0.79 on the closed lower one (3 of 14 missed). With the
-// ground-truth seeds (the outlines alone) 0.869 and 0.883. The bounds below guard those measurements; they
-// do not claim the goal.
+// The issue's goal is mean tooth IoU >= 0.98 here; measured (docs/segmentation.md) before the two
+// segmentation branches met: 0.79 on the open upper arch and 0.83 on the closed lower one, all 14 teeth
+// found and numbered (jaw detected); with the ground-truth seeds (the outlines alone) 0.869 and 0.883.
+// The bounds below guard those measurements; they do not claim the goal.
 #include <gtest/gtest.h>
 
 #include <tuple>
@@ -66,14 +66,12 @@ TEST(SyntheticSegmentation, SeededOutlines) {
   }
 }
 
-// KNOWN FAILURE, disabled until fixed (issue 4 open: measures 0.79 tooth IoU with 3 teeth missed (guard was
-// 0.80 and 2, goal 0.98): the automatic seeds miss teeth of this closed model and the outlines are too
-// wide on the synthetic gum's smooth lingual margin); run with --gtest_also_run_disabled_tests.
-TEST(SyntheticSegmentation, DISABLED_AutomaticModeOnAClosedLowerArch) {
-  const auto r = segment_synthetic(Jaw::kLower, 2, true, Jaw::kLower);
+TEST(SyntheticSegmentation, AutomaticModeOnAClosedLowerArch) {
+  const auto r = segment_synthetic(Jaw::kLower, 2, true, Jaw::kUnknown);
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
-  EXPECT_LE(r.missed, 2);
+  EXPECT_LE(r.missed, 1);
   EXPECT_GE(r.tooth_iou, 0.80);
+  EXPECT_GE(r.id_rate, 0.9);
 }
 
 }  // namespace
