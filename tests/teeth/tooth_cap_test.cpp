@@ -45,8 +45,9 @@ TEST(ToothCap, SyntheticCrownsBecomeWatertightSolids) {
 
 // Real crowns: every solid is closed, manifold and outward, and the cap never cuts the crown; the only
 // self-intersections left are those already inside the scanned crown surface (scan defects).
-// KNOWN FAILURE, disabled until fixed (issue 6 open: 2 of 57 real crowns get a cap that crosses the crown (3
-// and 15 face pairs)); run with --gtest_also_run_disabled_tests.
+// KNOWN FAILURE, disabled until fixed (issue 6 open: 1 of 57 real crowns, tooth 25 of t3ds-3SVY023X-upper,
+// gets a cap that crosses the crown: 15 face pairs with the faired cap, 53-58 with the root stub; tooth 17
+// of t3ds-013H18FF-upper is closed by the root stub now); run with --gtest_also_run_disabled_tests.
 TEST(ToothCap, DISABLED_RealCrownsBecomeWatertightSolids) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   for (const std::string& id : test::clean_scan_ids()) {

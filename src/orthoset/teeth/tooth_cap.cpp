@@ -15,12 +15,85 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/teeth/cgal_surface.hpp"
+#include "orthoset/teeth/solid_check.hpp"
 
 namespace orthoset {
 
 namespace PMP = CGAL::Polygon_mesh_processing;
+
+namespace {
+
+// The root-stub cap: rings of the margin loop shrunk toward the tooth's long axis and lowered along it,
+// closed by one apex on the axis. Long axis: normal of the least-squares plane of the margin, pointing
+// away from the crown. Built for margins so saddle-shaped that every hole filler cuts the crown: the
+// stub leaves the margin downward, away from the crown, instead of spanning the opening.
+ToothSolid stub_cap(const ToothPart& tooth, double depth) {
+  const Mesh& crown = tooth.crown;
+  std::vector<int> local(
+      tooth.vertex_map.empty()
+          ? 0
+          : static_cast<size_t>(*std::max_element(tooth.vertex_map.begin(), tooth.vertex_map.end())) + 1,
+      -1);
+  for (size_t v = 0; v < tooth.vertex_map.size(); ++v)
+    local[static_cast<size_t>(tooth.vertex_map[v])] = static_cast<int>(v);
+  std::vector<int> loop;
+  for (int v : tooth.margin) loop.push_back(local[static_cast<size_t>(v)]);
+  Vec3 c = Vec3::Zero();
+  for (int v : loop) c += crown.positions[static_cast<size_t>(v)];
+  c /= static_cast<double>(loop.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int v : loop) {
+    const Vec3 d = crown.positions[static_cast<size_t>(v)] - c;
+    cov += d * d.transpose();
+  }
+  Vec3 axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
+  Vec3 crown_centre = Vec3::Zero();
+  for (const Vec3& p : crown.positions) crown_centre += p;
+  crown_centre /= static_cast<double>(crown.positions.size());
+  if (axis.dot(crown_centre - c) > 0) axis = -axis;  // away from the crown: apical
+  ToothSolid solid;
+  solid.fdi = tooth.fdi;
+  solid.crown_vertices = crown.num_vertices();
+  solid.crown_faces = crown.num_faces();
+  solid.mesh = crown;
+  solid.mesh.colors.clear();
+  solid.mesh.normals.clear();
+  solid.cap = 4;
+  constexpr int kRings = 4;
+  std::vector<int> prev = loop;
+  for (int r = 1; r <= kRings; ++r) {
+    const double t = static_cast<double>(r) / (kRings + 1);
+    std::vector<int> ring;
+    for (int v : loop) {
+      const Vec3& p = crown.positions[static_cast<size_t>(v)];
+      const Vec3 radial = (p - c) - (p - c).dot(axis) * axis;
+      const double shrink = std::sqrt(1.0 - t * t);  // a rounded stub: quarter ellipse in profile
+      ring.push_back(solid.mesh.num_vertices());
+      solid.mesh.positions.push_back(c + (p - c).dot(axis) * axis * (1 - t) + shrink * radial +
+                                     t * depth * axis);
+    }
+    const size_t n = loop.size();
+    for (size_t k = 0; k < n; ++k) {
+      const int a = prev[k], b = prev[(k + 1) % n], a2 = ring[k], b2 = ring[(k + 1) % n];
+      solid.mesh.faces.push_back({b, a, a2});
+      solid.mesh.faces.push_back({b, a2, b2});
+    }
+    prev = std::move(ring);
+  }
+  const int apex = solid.mesh.num_vertices();
+  solid.mesh.positions.push_back(c + depth * axis);
+  for (size_t k = 0; k < prev.size(); ++k)
+    solid.mesh.faces.push_back({prev[(k + 1) % prev.size()], prev[k], apex});
+  return solid;
+}
+
+}  // namespace
 
 ToothSolid close_tooth(const ToothPart& tooth, const CapOptions& options) {
   // Strategies, smoothest first; the first cap that does not cut through the crown wins.
@@ -65,6 +138,11 @@ ToothSolid close_tooth(const ToothPart& tooth, const CapOptions& options) {
       continue;
     }
     return solid;
+  }
+  // Every hole filler crosses the crown: the root stub, deeper until it does not (or the smoothest).
+  for (const double depth : {3.0, 5.0, 8.0}) {
+    ToothSolid stub = stub_cap(tooth, depth);
+    if (self_intersecting_faces(stub.mesh).empty()) return stub;
   }
   if (best.mesh.empty()) {
     throw TopologyError(fmt::format("tooth {}: CGAL could not triangulate the gingival opening", tooth.fdi));

@@ -6,7 +6,9 @@
 // like a short root stub rather than a flat lid). The crown vertices keep their indices: vertex i < the
 // crown's vertex count of the solid is crown vertex i (and `ToothPart::vertex_map` maps it into the
 // arch); cap vertices follow. When the faired cap would cut through the crown (a strongly saddle-shaped
-// margin), the next smoother-to-plainer cap is tried: C0 fairing, refinement only, plain triangulation.
+// margin), the next smoother-to-plainer cap is tried: C0 fairing, refinement only, plain triangulation,
+// and last a root stub (rings of the margin shrunk toward and lowered along the margin plane's normal,
+// closed by an apex 3, 5 or 8 mm apical of the margin).
 #pragma once
 
 #include <vector>
@@ -26,8 +28,8 @@ struct ToothSolid {
   int crown_faces = 0;     ///< the first crown_faces faces are the crown's
   bool faired = false;     ///< the cap is the faired one of `fairing_continuity`
   /// Which cap closed the crown: 0 faired (C1 by default), 1 faired C0 (membrane), 2 refined but not
-  /// faired, 3 plain minimal triangulation. The smoothest cap that does not intersect the crown is kept
-  /// (a faired cap can bulge through a crown whose opening is strongly saddle-shaped).
+  /// faired, 3 plain minimal triangulation, 4 root stub. The smoothest cap that does not intersect the crown
+  /// is kept (a faired cap can bulge through a crown whose opening is strongly saddle-shaped).
   int cap = 0;
 };
 
