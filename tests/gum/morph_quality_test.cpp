@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include "gum/morph_properties.hpp"
+#include "orthoset/collision/overlap.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
 #include "orthoset/gum/papilla.hpp"
 #include "orthoset/gum/rbf_morph.hpp"
@@ -135,24 +136,40 @@ TEST(MorphQuality, PapillaStretchesWhenNeighboursMoveApart) {
 // (the interdental col) that folds under any morph (~300 flips at 1 mm). With the papillae widened to
 // 2 mm (papilla.hpp) and the scan's own gum self-intersections relaxed (untangle.hpp), every tooth singly,
 // every clinical move at 1/3, 2/3 and full size (1, 2, 3 mm and 6.7°, 13°, 20°): the seam stays closed
-// exactly; up to 2 mm / 13° the RBF morph (the default) flips no gum face and the gum does not self-intersect
-// (the biharmonic morph flips no face up to 1 mm / 6.7°); at 3 mm / 20° fewer than 0.05 % of the gum faces
-// flip per move. Prints one row per (scan, method, size) for docs/gum.md.
+// exactly; up to 2 mm / 13° the RBF morph (the default) flips no gum face and the morph adds gum
+// self-intersections in at most 3 moves (t3ds, 9 pairs; an open defect); the biharmonic morph flips no face
+// up to 1 mm / 6.7°; at 3 mm / 20° fewer than 0.05 % of the gum faces flip per move. Prints one row per
+// (scan, method, size) for docs/gum.md, with the flips of the collision-free moves (the moved crown does not
+// cross a still one) apart.
 TEST(MorphQuality, RealScansSingleToothMovesKeepTheGumValidWithWidenedPapillae) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   for (const std::string& id : {std::string("t3ds-013H18FF-upper"), std::string("iosseg-066-lower")}) {
     SCOPED_TRACE(id);
     test::Scan s = test::load_scan(id);
-    const ArchParts parts = widen_papillae(s.mesh, extract_parts(s.mesh, s.labels), 2.0);
+    const ArchParts cut = extract_parts(s.mesh, s.labels);
+    const ArchParts parts = widen_papillae(s.mesh, cut, 2.0);
+    ASSERT_EQ(cut.teeth.size(), parts.teeth.size());
     ASSERT_EQ(untangle_gum(s.mesh, parts).intersections_after, 0);  // the scan's own (t3ds: 5 pairs)
     const ArchFrames frames = tooth_frames(s.mesh, parts);
+    std::vector<Bvh> crowns;
+    for (const ToothPart& tooth : cut.teeth) crowns.emplace_back(tooth.crown);
+    // A move is a collision when the moved crown's surface crosses another (still) crown's: the whole
+    // crowns of the cut as is (touching at their contacts), not the widened ones, and the contact the
+    // scan itself shows is not counted (the crowns' surfaces are disjoint at rest: one gum ring apart).
+    auto collides = [&](size_t t, const Eigen::Isometry3d& m) {
+      const Pose moved{m.linear(), m.translation()};
+      for (size_t u = 0; u < crowns.size(); ++u) {
+        if (u != t && overlap(crowns[t], moved, crowns[u], Pose{}).overlapping) return true;
+      }
+      return false;
+    };
     for (const Method& method : {kMethods[0], kMethods[2]}) {
       SCOPED_TRACE(method.name);
       const bool rbf = method.name == std::string("rbf");
       const GumMorph morph(s.mesh, parts, method.build(s.mesh, parts));
       std::vector<Vec3> out(s.mesh.positions.size());
       for (const int size : {1, 2, 3}) {
-        int flips = 0, intersections = 0, gum_faces = 0;
+        int flips = 0, intersections = 0, gum_faces = 0, free_moves = 0, free_flips = 0;
         double p99 = 0;
         for (size_t t = 0; t < parts.teeth.size(); ++t) {
           for (test::LocalMove m : test::clinical_moves()) {
@@ -164,6 +181,10 @@ TEST(MorphQuality, RealScansSingleToothMovesKeepTheGumValidWithWidenedPapillae) 
             EXPECT_LT(test::seam_error(s.mesh, parts, motions, out), 1e-9);
             const MorphQuality q = morph_quality(s.mesh, parts, out);
             flips += q.flipped_faces;
+            if (!collides(t, motions[t])) {
+              ++free_moves;
+              free_flips += q.flipped_faces;
+            }
             gum_faces = q.gum_faces;
             p99 = std::max(p99, q.p99_dihedral_change_deg);
             if (rbf && size == 2) intersections += test::gum_self_intersections(s.mesh, parts, out);
@@ -171,8 +192,9 @@ TEST(MorphQuality, RealScansSingleToothMovesKeepTheGumValidWithWidenedPapillae) 
         }
         const double scenarios = static_cast<double>(parts.teeth.size() * test::clinical_moves().size());
         std::printf(
-            "%s %s %d mm: flips %d over %.0f moves (%d gum faces), p99 dihedral change %.1f°%s\n", id.c_str(),
-            method.name, size, flips, scenarios, gum_faces, p99,
+            "%s %s %d mm: flips %d over %.0f moves (%d gum faces); %d in the %d collision-free moves; p99 "
+            "dihedral change %.1f°%s\n",
+            id.c_str(), method.name, size, flips, scenarios, gum_faces, free_flips, free_moves, p99,
             rbf && size == 2 ? fmt::format(", gum self-intersections {}", intersections).c_str() : "");
         if (size == 1 || (rbf && size == 2)) {
           EXPECT_EQ(flips, 0) << size << " mm";
