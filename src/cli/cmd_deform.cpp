@@ -74,6 +74,15 @@ void run_deform(const DeformArgs& args) {
     }
     motions[t] = motion.to_isometry(frames.teeth[t].origin);
   }
+  // A base needs the border region to be a graph over the base plane: done on the rest arch, before the
+  // precompute, so every stage shares it.
+  std::optional<BasePlane> plane;
+  if (args.base_height) {
+    prepare_border_for_base(arch, parts, frames.occlusal);
+    BaseOptions bo;
+    bo.height = *args.base_height;
+    plane = base_plane(arch, parts, frames.occlusal, bo);
+  }
   GumWeights weights;
   if (args.method == "rbf") {
     weights = rbf_gum_weights(arch, parts);
@@ -93,12 +102,6 @@ void run_deform(const DeformArgs& args) {
   morph.apply(motions, moved);
   const double update_s = seconds_since(t1);
 
-  std::optional<BasePlane> plane;
-  if (args.base_height) {
-    BaseOptions bo;
-    bo.height = *args.base_height;
-    plane = base_plane(arch, parts, frames.occlusal, bo);
-  }
   const Mesh stage = assemble_stage_model(arch, moved, plane);
   const SolidCheck check = check_solid(stage);
   const MorphQuality quality = morph_quality(arch, parts, moved);

@@ -45,9 +45,10 @@ TEST(StageModel, SyntheticArchWithMovedTeethIsOneWatertightSolid) {
 // (untangle.hpp), papillae widened to 2 mm, RBF morph, flat base. t3ds-013H18FF-upper (5 gum-gum
 // intersections in the scan, border simple seen from above): the stage model is a watertight solid at
 // rest and with a central incisor moved 1 mm labially and tipped 5°. The other clean scans have borders
-// that fold under themselves seen along the occlusal axis (undercuts at the cut edge): the base is still
-// closed and manifold, but its walls cross each other and the scan there (51-211 face pairs, at rest
-// already; docs/gum.md), so for them only closed + manifold and "the moved incisor adds no
+// that fold under themselves seen along the occlusal axis (undercuts at the cut edge): the border region
+// is first moved sideways onto a simple outline (prepare_border_for_base), which takes their based models
+// from 91, 211, 51 intersecting pairs to 7, 12, 24 (base walls against gum that overhangs further in;
+// docs/gum.md), so for them closed + manifold, at most 24 pairs and "the moved incisor adds no
 // intersection" are asserted.
 TEST(StageModel, RealScansWithAMovedIncisorAreWatertightSolids) {
   ORTHOSET_REQUIRE_SHARED_DATA();
@@ -59,6 +60,8 @@ TEST(StageModel, RealScansWithAMovedIncisorAreWatertightSolids) {
     EXPECT_EQ(untangled.intersections_after, 0);
     EXPECT_LT(untangled.max_displacement, 1.0);
     const ArchFrames frames = tooth_frames(s.mesh, parts);
+    const BorderPreparation border = prepare_border_for_base(s.mesh, parts, frames.occlusal);
+    EXPECT_LT(border.max_displacement, 2.0);
     const BasePlane plane = base_plane(s.mesh, parts, frames.occlusal);
     const SolidCheck rest = check_solid(assemble_stage_model(s.mesh, s.mesh.positions, plane));
     const bool strict = id == "t3ds-013H18FF-upper";
@@ -67,6 +70,7 @@ TEST(StageModel, RealScansWithAMovedIncisorAreWatertightSolids) {
       ASSERT_TRUE(rest.watertight()) << "rest arch with base: " << describe(rest);
     }
     EXPECT_TRUE(rest.manifold && rest.closed && rest.outward) << describe(rest);
+    EXPECT_LE(rest.self_intersections, 24) << describe(rest);  // measured 7, 12, 24 (91, 211, 51 before)
     const GumMorph morph(s.mesh, parts, rbf_gum_weights(s.mesh, parts));
     // A central incisor moved 1 mm labially and tipped 5°: a realistic part of a set-up.
     std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());

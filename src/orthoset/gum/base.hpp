@@ -29,6 +29,20 @@ struct BasePlane {
 BasePlane base_plane(const Mesh& arch, const ArchParts& parts, const Vec3& occlusal,
                      const BaseOptions& options = {});
 
+struct BorderPreparation {
+  int smoothing_rounds = 0;     ///< outline smoothing steps needed (0 = the border was already simple)
+  int moved_vertices = 0;       ///< gum vertices moved (border + `rings` rings)
+  double max_displacement = 0;  ///< mm
+};
+
+/// Makes the region of an open scan's border a graph over the base plane before a base is added: where
+/// the border seen along `up` folds under itself (an undercut at the cut edge), the border vertices are
+/// moved sideways (perpendicular to `up`, heights kept) onto the smoothed, simple outline, and the gum
+/// vertices up to `rings` rings inward are relaxed sideways after them (Jacobi umbrella steps of their
+/// sideways components). Crowns are not touched; connectivity unchanged. Throws TopologyError as
+/// add_flat_base. Run on the rest arch, before the morph's precompute.
+BorderPreparation prepare_border_for_base(Mesh& arch, const ArchParts& parts, const Vec3& up, int rings = 6);
+
 /// The surface with its single border loop extruded to the plane and the bottom closed by a constrained
 /// Delaunay triangulation (CGAL). Throws TopologyError when the surface does not have exactly one border
 /// loop, or when the border seen along the occlusal axis crosses itself (an undercut border cannot be
