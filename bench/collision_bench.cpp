@@ -3,7 +3,9 @@
 // 46, turned to face each other 0.3 mm apart), at scan resolution and upsampled to 20k and 80k
 // triangles per tooth. Queries: overlap, distance, time of first contact (ours; a conservative-
 // advancement loop on FCL's distance; FCL's naive scheme: discrete collide() at enough sample times),
-// and a whole-arch step transition. Ends with the markdown table of medians of docs/collision.md.
+// a whole-arch step transition of the upper arch, and one of both arches of a synthetic patient in
+// occlusion (neighbours and antagonists, clinical per-step motions). Ends with the markdown tables of
+// medians of docs/collision.md.
 //
 //   cmake --preset bench && cmake --build --preset bench --target bench_collision &&
 //   build/bench/bench/bench_collision
@@ -25,6 +27,7 @@
 #include "orthoset/collision/tooth_solids.hpp"
 #include "orthoset/io/labels.hpp"
 #include "orthoset/io/mesh_io.hpp"
+#include "orthoset/synth/arch_synth.hpp"
 
 #ifdef ORTHOSET_HAVE_FCL
 #include <fcl/fcl.h>
@@ -407,6 +410,50 @@ void setup_arch(const std::string& label, int target) {
   g_arches[label] = std::move(arch);
 }
 
+// Both arches of one synthetic patient in occlusion (`orthoset synth --jaw both`, default options:
+// 14 teeth per arch, ~100k vertices per arch; upper and lower crowns touch by construction), every
+// tooth shrunk by 3% about its centre like the upper arch above (the synthetic contacts are tight),
+// and every tooth moved by a full per-step clinical motion: 0.25 mm in a random direction and 2°
+// about a random axis through its centre (older default staging limits,
+// ../shared/reference/clinical-conventions.md). All 28 teeth in one arch_contacts call: neighbours
+// and antagonists (and any other pair) come from the broad phase.
+int g_occlusion_upper = 0;  // the first g_occlusion_upper bodies are the upper teeth
+void setup_occlusion() {
+  const SynthOcclusion occ = synthesize_occlusion(SynthOptions{});
+  auto arch = std::make_unique<Arch>();
+  for (const SynthArch* s : {&occ.upper, &occ.lower}) {
+    for (auto& [fdi, m] : cut_by_labels(s->mesh, s->labels.labels)) {
+      Mesh t = m;
+      const Vec3 c = center_of(t);
+      for (Vec3& p : t.positions) p = c + 0.97 * (p - c);
+      arch->meshes.push_back(std::move(t));
+    }
+    if (s == &occ.upper) g_occlusion_upper = static_cast<int>(arch->meshes.size());
+  }
+  for (const Mesh& m : arch->meshes) arch->bvhs.push_back(std::make_unique<Bvh>(m));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto direction = [&] {
+    Vec3 v;
+    do v = Vec3(u(rng), u(rng), u(rng));
+    while (v.squaredNorm() > 1.0 || v.squaredNorm() < 1e-4);
+    return Vec3(v.normalized());
+  };
+  for (int s = 0; s < 8; ++s) {
+    std::vector<MovingBody> step;
+    for (size_t i = 0; i < arch->meshes.size(); ++i) {
+      MovingBody b{arch->bvhs[i].get(), {}, {}};
+      b.motion.translation = 0.25 * direction();
+      b.motion.axis = direction();
+      b.motion.angle_deg = 2.0;
+      b.motion.pivot = center_of(arch->meshes[i]);
+      step.push_back(b);
+    }
+    arch->steps.push_back(std::move(step));
+  }
+  g_arches["both-arches"] = std::move(arch);
+}
+
 void BM_ArchStep(benchmark::State& state, const Arch* arch) {
   ArchContacts out;
   size_t k = 0;
@@ -415,6 +462,7 @@ void BM_ArchStep(benchmark::State& state, const Arch* arch) {
     benchmark::DoNotOptimize(out.first);
   }
   state.counters["pairs"] = static_cast<double>(out.pairs.size());
+  state.counters["hits"] = static_cast<double>(out.num_hits);
 }
 
 // Collects medians for the table at the end.
@@ -442,6 +490,8 @@ class TableReporter : public benchmark::ConsoleReporter {
             break;
         }
         median_us[r.run_name.function_name] = t;
+        if (r.run_name.function_name.rfind("arch-step", 0) == 0)
+          median_us[r.run_name.function_name + "/cpu"] = t / r.GetAdjustedRealTime() * r.GetAdjustedCPUTime();
       }
     }
     ConsoleReporter::ReportRuns(runs);
@@ -470,6 +520,7 @@ int main(int argc, char** argv) {
   setup_cases();
   setup_arch("full", 0);
   setup_arch("20k", 20000);
+  setup_occlusion();
   for (const auto& c : g_cases) {
     const Case* p = c.get();
     benchmark::RegisterBenchmark(("overlap/ours/" + c->name).c_str(), BM_Overlap, p)
@@ -504,6 +555,7 @@ int main(int argc, char** argv) {
   for (const auto& [label, arch] : g_arches)
     benchmark::RegisterBenchmark(("arch-step/ours/" + label).c_str(), BM_ArchStep, arch.get())
         ->Unit(benchmark::kMicrosecond)
+        ->MeasureProcessCPUTime()
         ->UseRealTime();
   TableReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
@@ -552,8 +604,26 @@ int main(int argc, char** argv) {
     std::printf("| %s | %.1f µs | %.1f µs | %.1f µs | %.1f µs |\n", c->name.c_str(),
                 get("distance/ours/" + c->name), get("distance/ours-aabb/" + c->name),
                 get("toi/ours/" + c->name), get("toi/ours-aabb/" + c->name));
-  for (const auto& [label, arch] : g_arches)
-    std::printf("\narch step (%zu teeth, %s): %.1f µs median\n", arch->meshes.size(), label.c_str(),
-                get("arch-step/ours/" + label));
+  std::printf(
+      "\n| arch step | teeth | triangles per tooth (mean) | pairs (within arch / upper x lower) | hits | "
+      "wall | CPU (all threads) |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (const auto& [label, arch] : g_arches) {
+    size_t tris = 0;
+    for (const Mesh& m : arch->meshes) tris += static_cast<size_t>(m.num_faces());
+    // pair counts and hits of the first step (the broad phase's pairs vary a little between steps)
+    ArchContacts out;
+    arch_contacts(arch->steps[0], {.tolerance = kTolerance}, out);
+    const int split = label == "both-arches" ? g_occlusion_upper : static_cast<int>(arch->meshes.size());
+    int across = 0, at_start = 0;
+    for (size_t k = 0; k < out.pairs.size(); ++k) {
+      across += out.pairs[k].a < split && out.pairs[k].b >= split;
+      at_start += out.results[k].at_start;
+    }
+    std::printf("| %s | %zu | %zu | %zu (%zu / %d) | %d (%d at t = 0) | %.2f ms | %.2f ms |\n", label.c_str(),
+                arch->meshes.size(), tris / arch->meshes.size(), out.pairs.size(),
+                out.pairs.size() - static_cast<size_t>(across), across, out.num_hits, at_start,
+                1e-3 * get("arch-step/ours/" + label), 1e-3 * get("arch-step/ours/" + label + "/cpu"));
+  }
   return 0;
 }
