@@ -520,7 +520,13 @@ int main(int argc, char** argv) {
   setup_cases();
   setup_arch("full", 0);
   setup_arch("20k", 20000);
-  setup_occlusion();
+  // the synthetic occlusion takes ~15 s to build: only when its benchmark may run
+  bool arch_filtered_out = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--benchmark_filter=", 0) == 0) arch_filtered_out = arg.find("arch") == std::string::npos;
+  }
+  if (!arch_filtered_out) setup_occlusion();
   for (const auto& c : g_cases) {
     const Case* p = c.get();
     benchmark::RegisterBenchmark(("overlap/ours/" + c->name).c_str(), BM_Overlap, p)
