@@ -21,16 +21,15 @@ namespace box {
 // two forms cannot drift apart, compiled separately so that the plain form keeps its early exits and
 // carries no axis bookkeeping (measured: one run-time form with the axis bookkeeping made distance 1.2-1.6x
 // slower).
+// r: B's box axes in A's box frame (A^T R B), t: B's box centre in A's box frame; `best` starts at
+// `floor` (a bound already known, e.g. the sphere's).
 template <bool kAxis>
-inline double separation(const BvhNode& a, const BvhNode& b, const Pose& rel, double enough, Vec3* axis) {
+inline double separation_in_frame(const Eigen::Matrix3d& r, const Vec3& t, const Vec3& ha, const Vec3& hb,
+                                  const Eigen::Matrix3d& a_axes, double enough, double floor, Vec3* axis) {
   constexpr double kEps = 1e-9;
-  const Eigen::Matrix3d r = a.axes.transpose() * (rel.rotation * b.axes);
-  const Vec3 t = a.axes.transpose() * (rel.apply(b.center) - a.center);
   Eigen::Matrix3d ar = r.cwiseAbs();
   ar.array() += kEps;
-  const Vec3& ha = a.half;
-  const Vec3& hb = b.half;
-  double best = -std::numeric_limits<double>::infinity();
+  double best = floor;
   [[maybe_unused]] Vec3 best_axis = Vec3::UnitX();  // in A's node frame
   auto take = [&](double s, auto&& axis_of) {
     if constexpr (kAxis) {
@@ -78,8 +77,16 @@ inline double separation(const BvhNode& a, const BvhNode& b, const Pose& rel, do
         return best;
     }
   }
-  if constexpr (kAxis) *axis = a.axes * best_axis;
+  if constexpr (kAxis) *axis = a_axes * best_axis;
   return best;
+}
+
+template <bool kAxis>
+inline double separation(const BvhNode& a, const BvhNode& b, const Pose& rel, double enough, Vec3* axis) {
+  const Eigen::Matrix3d r = a.axes.transpose() * (rel.rotation * b.axes);
+  const Vec3 t = a.axes.transpose() * (rel.apply(b.center) - a.center);
+  return separation_in_frame<kAxis>(r, t, a.half, b.half, a.axes, enough,
+                                    -std::numeric_limits<double>::infinity(), axis);
 }
 }  // namespace box
 
@@ -117,13 +124,24 @@ inline double centre_line_separation(const BvhNode& a, const BvhNode& b, const P
 
 /// Lower bound (mm, ≥ 0 when separated): the sphere bound, the centre-line axis and the 15 axes of
 /// box_separation; stops early once it reaches `enough`.
+/// One pass: the sphere bound first (one mapped centre), then B's box in A's box frame (A^T R B and
+/// the centre, computed once), from which the centre-line axis costs one more 3x3 product (its
+/// directions in both box frames are t / |t| and r^T t / |t|), then the 15 axes.
 inline double node_lower_bound(const BvhNode& a, const BvhNode& b, const Pose& rel, double enough) {
-  Vec3 line;
-  double sphere;
-  const double c = centre_line_separation(a, b, rel, &line, &sphere);
-  const double s = std::max(sphere, c);
-  if (s >= enough) return s;
-  return std::max(s, box_separation(a, b, rel, enough));
+  const Vec3 dc = rel.apply(b.center) - a.center;
+  const double dn = dc.norm();
+  const double sphere = dn - a.radius - b.radius;
+  if (sphere >= enough) return sphere;
+  const Eigen::Matrix3d r = a.axes.transpose() * (rel.rotation * b.axes);
+  const Vec3 t = a.axes.transpose() * dc;
+  double s = sphere;
+  if (dn > 0.0) {
+    const Vec3 la = t / dn;
+    const Vec3 lb = r.transpose() * la;
+    s = std::max(s, dn - a.half.dot(la.cwiseAbs()) - b.half.dot(lb.cwiseAbs()));
+    if (s >= enough) return s;
+  }
+  return box::separation_in_frame<false>(r, t, a.half, b.half, a.axes, enough, s, nullptr);
 }
 
 /// Triangle `t` of body B mapped into body A's frame.
