@@ -204,6 +204,11 @@ TEST(MorphQuality, RealScansSingleToothMovesKeepTheGumValidWithWidenedPapillae) 
           // 14 and 15, 2 mm extrusion / intrusion / combination): an open defect (docs/gum.md).
           EXPECT_LE(intersections, 9);
         }
+        if (rbf && size == 3) {
+          // Measured 21 (t3ds, 8 moves) / 33 (iosseg, 12 moves): papilla faces 1-2.5 mm from both margins
+          // and, for 37 intruded on iosseg, gum 2 mm from the fixed scan border (docs/gum.md).
+          EXPECT_LE(free_flips, id == "t3ds-013H18FF-upper" ? 21 : 33);
+        }
         EXPECT_LT(flips / scenarios, 0.0005 * gum_faces) << size << " mm";
         EXPECT_LT(p99, 25.0) << size << " mm";
       }
