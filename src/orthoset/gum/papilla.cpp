@@ -1,5 +1,7 @@
 #include "orthoset/gum/papilla.hpp"
 
+#include <algorithm>
+
 #include "orthoset/gum/point_grid.hpp"
 #include "orthoset/mesh/error.hpp"
 
@@ -35,7 +37,23 @@ ArchParts widen_papillae(const Mesh& arch, const ArchParts& parts, double width)
       if (near[static_cast<size_t>(v)]) labels[f] = 0;
     }
   }
-  return extract_parts_from_face_labels(arch, std::move(labels));
+  // A crown narrower than twice the width (a small incisor between two neighbours) would be handed to the
+  // gum whole and dropped by the re-cut: such teeth keep their faces as cut (not widened). Each pass
+  // restores at least one tooth, so this ends.
+  for (;;) {
+    ArchParts out = extract_parts_from_face_labels(arch, labels);
+    std::vector<int> lost;
+    for (const ToothPart& tooth : parts.teeth) {
+      bool kept = false;
+      for (const ToothPart& t : out.teeth) kept = kept || t.fdi == tooth.fdi;
+      if (!kept) lost.push_back(tooth.fdi);
+    }
+    if (lost.empty()) return out;
+    for (size_t f = 0; f < labels.size(); ++f) {
+      const int l = parts.face_label[f];
+      if (l != 0 && std::find(lost.begin(), lost.end(), l) != lost.end()) labels[f] = l;
+    }
+  }
 }
 
 }  // namespace orthoset

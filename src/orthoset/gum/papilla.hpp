@@ -16,8 +16,9 @@ namespace orthoset {
 
 /// Moves every crown face with a corner closer than `width` (mm, straight line) to the margin of another
 /// tooth into the gum, then re-cuts the arch (extract_parts_from_face_labels: each crown stays one disk
-/// with one margin loop). width <= 0 returns `parts` unchanged. Throws InvalidInput when `parts` do not
-/// belong to `arch`. O(F).
+/// with one margin loop). A tooth the re-cut would drop (a crown narrower than about twice `width`) keeps
+/// its faces as cut, so every tooth of `parts` is kept. width <= 0 returns `parts` unchanged. Throws
+/// InvalidInput when `parts` do not belong to `arch`. O(F).
 ArchParts widen_papillae(const Mesh& arch, const ArchParts& parts, double width);
 
 }  // namespace orthoset
