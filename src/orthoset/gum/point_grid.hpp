@@ -21,6 +21,21 @@ class PointGrid {
   /// Calls f(index, distance) for every point within `radius` (the construction radius) of p.
   template <class F>
   void for_each_within(const Vec3& p, F&& f) const {
+    visit_within(p, [&](int i, double d2) {
+      f(i, std::sqrt(d2));
+      return false;
+    });
+  }
+  /// True when some point lies within `radius` of p (stops at the first).
+  bool any_within(const Vec3& p) const {
+    return visit_within(p, [](int, double) { return true; });
+  }
+
+ private:
+  // Calls stop(index, squared distance) for the points within the radius of p until it returns true;
+  // returns whether it did.
+  template <class Stop>
+  bool visit_within(const Vec3& p, Stop&& stop) const {
     const Eigen::Vector3i c = cell_of(p);
     const double r2 = cell_ * cell_;
     for (int dx = -1; dx <= 1; ++dx) {
@@ -30,23 +45,7 @@ class PointGrid {
           if (it == cells_.end()) continue;
           for (int i : it->second) {
             const double d2 = (points_[static_cast<size_t>(i)] - p).squaredNorm();
-            if (d2 < r2) f(i, std::sqrt(d2));
-          }
-        }
-      }
-    }
-  }
-  /// True when some point lies within `radius` of p (stops at the first).
-  bool any_within(const Vec3& p) const {
-    const Eigen::Vector3i c = cell_of(p);
-    const double r2 = cell_ * cell_;
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
-          if (it == cells_.end()) continue;
-          for (int i : it->second) {
-            if ((points_[static_cast<size_t>(i)] - p).squaredNorm() < r2) return true;
+            if (d2 < r2 && stop(i, d2)) return true;
           }
         }
       }
@@ -54,7 +53,6 @@ class PointGrid {
     return false;
   }
 
- private:
   Eigen::Vector3i cell_of(const Vec3& p) const {
     return {static_cast<int>(std::floor(p.x() / cell_)), static_cast<int>(std::floor(p.y() / cell_)),
             static_cast<int>(std::floor(p.z() / cell_))};
