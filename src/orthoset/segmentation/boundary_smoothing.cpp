@@ -7,6 +7,18 @@
 namespace orthoset {
 namespace {
 
+// Relabels the piece `comp` (label `lab`) with the label most of its surroundings carry (`around`:
+// label -> count; the first of equal counts wins). Returns true if it changed.
+bool give_to_majority(const std::vector<int>& comp, const std::map<int, int>& around, int lab,
+                      std::vector<int>& labels) {
+  int best = lab, top = 0;
+  for (const auto& [l, c] : around)
+    if (c > top) top = c, best = l;
+  if (best == lab) return false;
+  for (int v : comp) labels[static_cast<size_t>(v)] = best;
+  return true;
+}
+
 // Reassigns connected pieces of each label that contain no seed of that label. Returns true if changed.
 bool reassign_islands(const MeshTopology& topo, std::span<const Seed> seeds, std::vector<int>& labels) {
   const int n = topo.num_vertices();
@@ -54,13 +66,7 @@ bool reassign_islands(const MeshTopology& topo, std::span<const Seed> seeds, std
         }
       }
     }
-    int best = lab, top = 0;
-    for (const auto& [l, c] : around)
-      if (c > top) top = c, best = l;
-    if (best != lab) {
-      for (int v : comp) labels[static_cast<size_t>(v)] = best;
-      changed = true;
-    }
+    changed = give_to_majority(comp, around, lab, labels) || changed;
   }
   return changed;
 }
@@ -107,13 +113,7 @@ bool reassign_islands_near(const MeshTopology& topo, const std::vector<int>& see
     for (int v : comp) state[static_cast<size_t>(v)] = mark;
     for (int v : stack) state[static_cast<size_t>(v)] = mark;
     if (seeded) continue;
-    int best = lab, top = 0;
-    for (const auto& [l, c] : around)
-      if (c > top) top = c, best = l;
-    if (best != lab) {
-      for (int v : comp) labels[static_cast<size_t>(v)] = best;
-      changed = true;
-    }
+    changed = give_to_majority(comp, around, lab, labels) || changed;
   }
   return changed;
 }
