@@ -32,15 +32,9 @@ MorphQuality morph_quality(const Mesh& arch, const ArchParts& parts, std::span<c
   const std::span<const Vec3> rest(arch.positions);
   const MeshTopology topo(arch);
   MorphQuality q;
-  std::vector<Vec3> margin_pos;
-  std::vector<int> margin_tooth;
-  for (size_t t = 0; t < parts.teeth.size(); ++t) {
-    for (int v : parts.teeth[t].margin) {
-      margin_pos.push_back(arch.positions[static_cast<size_t>(v)]);
-      margin_tooth.push_back(static_cast<int>(t));
-    }
-  }
-  const detail::PointGrid margins(margin_pos, interdental_distance);
+  detail::MarginPoints margin = detail::margin_points(arch, parts);
+  const std::vector<int> margin_tooth = std::move(margin.tooth);
+  const detail::PointGrid margins(std::move(margin.position), interdental_distance);
   auto interdental = [&](const Face& f) {
     const Vec3 c = (rest[static_cast<size_t>(f[0])] + rest[static_cast<size_t>(f[1])] +
                     rest[static_cast<size_t>(f[2])]) /

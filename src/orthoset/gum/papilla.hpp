@@ -16,9 +16,11 @@ namespace orthoset {
 
 /// Moves every crown face with a corner closer than `width` (mm, straight line) to the margin of another
 /// tooth into the gum, then re-cuts the arch (extract_parts_from_face_labels: each crown stays one disk
-/// with one margin loop). A tooth the re-cut would drop (a crown narrower than about twice `width`) keeps
-/// its faces as cut, so every tooth of `parts` is kept. width <= 0 returns `parts` unchanged. Throws
-/// InvalidInput when `parts` do not belong to `arch`. O(F).
+/// with one margin loop). A tooth the re-cut would drop (a crown narrower than about twice `width`, e.g. a
+/// lower incisor at 3 mm) is cut back by a narrower width instead, 0.25 mm less per re-cut until it is kept
+/// (below 0.5 mm it keeps its faces as cut), so every tooth of `parts` is kept and widened as far as it
+/// allows. width <= 0 returns `parts` unchanged. Throws InvalidInput when `parts` do not belong to `arch`.
+/// O(F) per re-cut (one re-cut unless a tooth is narrowed).
 ArchParts widen_papillae(const Mesh& arch, const ArchParts& parts, double width);
 
 }  // namespace orthoset

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "orthoset/mesh/mesh.hpp"
+#include "orthoset/teeth/tooth_extraction.hpp"
 
 namespace orthoset::detail {
 
@@ -66,5 +67,22 @@ class PointGrid {
   double cell_;
   std::unordered_map<std::uint64_t, std::vector<int>> cells_;
 };
+
+/// The margin vertices of every tooth: rest positions (mm) and the index of their tooth in
+/// ArchParts::teeth, in the same order (the points of a PointGrid over the margins).
+struct MarginPoints {
+  std::vector<Vec3> position;
+  std::vector<int> tooth;
+};
+inline MarginPoints margin_points(const Mesh& arch, const ArchParts& parts) {
+  MarginPoints m;
+  for (size_t t = 0; t < parts.teeth.size(); ++t) {
+    for (int v : parts.teeth[t].margin) {
+      m.position.push_back(arch.positions[static_cast<size_t>(v)]);
+      m.tooth.push_back(static_cast<int>(t));
+    }
+  }
+  return m;
+}
 
 }  // namespace orthoset::detail
