@@ -6,6 +6,7 @@
 
 #include "gum/morph_properties.hpp"
 #include "orthoset/mesh/error.hpp"
+#include "orthoset/mesh/topology.hpp"
 #include "teeth/arch_fixture.hpp"
 
 namespace orthoset {
@@ -76,11 +77,64 @@ TEST(RbfMorph, InterpolatesTheAnchorsNextToTheMargin) {
   EXPECT_GT(checked, 10);
 }
 
+// The scan border stays fixed by default (issue 6); with border_follow_distance D the border within D of a
+// moved tooth's margin follows it in part (at most as far as the tooth moves), the border farther than D from
+// every margin stays bit-exactly in place, and the gum does not fold.
+TEST(RbfMorph, BorderIsFixedOrFollowsANearbyToothWhenAsked) {
+  const test::SyntheticArch a = test::synthetic_arch();
+  const ArchParts parts = extract_parts(a.mesh, a.labels);
+  const MeshTopology topo(a.mesh);
+  auto margin_distance = [&](size_t v, const ToothPart& tooth) {
+    double d = 1e9;
+    for (int m : tooth.margin)
+      d = std::min(d, (a.mesh.positions[v] - a.mesh.positions[static_cast<size_t>(m)]).norm());
+    return d;
+  };
+  std::vector<size_t> border;
+  double nearest = 1e9;  // border to the margin of tooth 11 (index 0)
+  for (size_t v = 0; v < a.mesh.positions.size(); ++v) {
+    if (!topo.is_boundary_vertex(static_cast<int>(v))) continue;
+    border.push_back(v);
+    nearest = std::min(nearest, margin_distance(v, parts.teeth[0]));
+  }
+  ASSERT_FALSE(border.empty());
+  std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());
+  motions[0].translation() = Vec3(0, 2, 0);
+  std::vector<Vec3> out(a.mesh.positions.size());
+  for (const double follow : {0.0, nearest + 3.0}) {
+    SCOPED_TRACE(follow);
+    RbfMorphOptions o;
+    o.border_follow_distance = follow;
+    const GumMorph morph(a.mesh, parts, rbf_gum_weights(a.mesh, parts, o));
+    ASSERT_TRUE(morph.apply(motions, out));
+    int fixed = 0, followed = 0;
+    for (size_t v : border) {
+      double d = 1e9;
+      for (const ToothPart& tooth : parts.teeth) d = std::min(d, margin_distance(v, tooth));
+      const double moved = (out[v] - a.mesh.positions[v]).norm();
+      EXPECT_LE(moved, 2.0 + 1e-6);
+      if (d >= follow) {
+        EXPECT_EQ(out[v], a.mesh.positions[v]);
+        ++fixed;
+      } else if (margin_distance(v, parts.teeth[0]) < nearest + 1.0) {
+        EXPECT_GT(moved, 0.1);
+        ++followed;
+      }
+    }
+    EXPECT_GT(fixed, 0);
+    EXPECT_EQ(followed > 0, follow > 0);
+    EXPECT_EQ(morph_quality(a.mesh, parts, out).flipped_faces, 0);
+  }
+}
+
 TEST(RbfMorph, BadOptionsAreRejected) {
   const test::SyntheticArch a = test::synthetic_arch();
   const ArchParts parts = extract_parts(a.mesh, a.labels);
   RbfMorphOptions o;
   o.support_radius = 0;
+  EXPECT_THROW(rbf_gum_weights(a.mesh, parts, o), InvalidInput);
+  o = {};
+  o.border_follow_distance = -1;
   EXPECT_THROW(rbf_gum_weights(a.mesh, parts, o), InvalidInput);
   Mesh other = a.mesh;
   other.positions.pop_back();

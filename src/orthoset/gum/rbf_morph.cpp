@@ -81,8 +81,10 @@ GumWeights rbf_gum_weights(const Mesh& arch, const ArchParts& parts, const RbfMo
   if (parts.vertex_tooth.size() != arch.positions.size()) {
     throw InvalidInput("RBF gum morph: the segmentation does not belong to this arch (vertex counts differ)");
   }
-  if (!(options.support_radius > 0.0) || !(options.anchor_spacing >= 0.0)) {
-    throw InvalidInput("RBF gum morph: support_radius must be > 0 mm and anchor_spacing >= 0 mm");
+  if (!(options.support_radius > 0.0) || !(options.anchor_spacing >= 0.0) ||
+      !(options.border_follow_distance >= 0.0)) {
+    throw InvalidInput(
+        "RBF gum morph: support_radius must be > 0 mm, anchor_spacing and border_follow_distance >= 0 mm");
   }
   const double h = options.support_radius;
   const Vec3 origin = bounding_box(arch).center();
@@ -138,6 +140,27 @@ GumWeights rbf_gum_weights(const Mesh& arch, const ArchParts& parts, const RbfMo
       anchor_tooth.push_back(-1);
     }
   }
+  // Border anchors closer than border_follow_distance to a tooth margin follow that tooth in part
+  // (weight 1 - smoothstep(d / D) per tooth, normalised when they sum above 1); the rest stay fixed.
+  const double follow = options.border_follow_distance;
+  auto follow_weights = [&](const Vec3& p, std::vector<double>& b) {
+    std::fill(b.begin(), b.end(), 0.0);
+    if (!(follow > 0.0)) return false;
+    std::vector<double> d(b.size(), follow);
+    tooth_grid.for_each_within(p, [&](int i, double r) {
+      const auto t = static_cast<size_t>(anchor_tooth[static_cast<size_t>(i)]);
+      d[t] = std::min(d[t], r);
+    });
+    double sum = 0;
+    for (size_t t = 0; t < b.size(); ++t) {
+      const double x = std::min(d[t] / follow, 1.0);
+      b[t] = 1.0 - x * x * (3.0 - 2.0 * x);
+      sum += b[t];
+    }
+    if (sum > 1.0)
+      for (double& x : b) x /= sum;
+    return sum > 0.0;
+  };
   const auto na = static_cast<int>(anchor_vertex.size());
   std::vector<Vec3> anchor_pos;
   for (int v : anchor_vertex) anchor_pos.push_back(arch.positions[static_cast<size_t>(v)] - origin);
@@ -167,6 +190,17 @@ GumWeights rbf_gum_weights(const Mesh& arch, const ArchParts& parts, const RbfMo
     q.block<1, 3>(static_cast<Eigen::Index>(i), 4 * t) = anchor_pos[i].transpose();
     q(static_cast<Eigen::Index>(i), 4 * t + 3) = 1.0;
   }
+  {
+    std::vector<double> b(static_cast<size_t>(nt));
+    for (size_t i = num_tooth_anchors; i < static_cast<size_t>(na); ++i) {
+      if (!follow_weights(anchor_pos[i], b)) continue;
+      for (int t = 0; t < nt; ++t) {
+        const double x = b[static_cast<size_t>(t)];
+        q.block<1, 3>(static_cast<Eigen::Index>(i), 4 * t) = x * anchor_pos[i].transpose();
+        q(static_cast<Eigen::Index>(i), 4 * t + 3) = x;
+      }
+    }
+  }
   const Eigen::MatrixXd w = solver.solve(q);
   if (solver.info() != Eigen::Success || !w.allFinite()) {
     throw Error("RBF gum morph: solving for the anchor coefficients failed");
@@ -190,8 +224,16 @@ GumWeights rbf_gum_weights(const Mesh& arch, const ArchParts& parts, const RbfMo
   // Free gum vertices: not on a tooth, not on the scan border, within the support of a tooth anchor.
   std::vector<int> free_vertices;
   for (int v = 0; v < arch.num_vertices(); ++v) {
-    if (parts.vertex_tooth[static_cast<size_t>(v)] >= 0 || flags[static_cast<size_t>(v)] != 0) continue;
-    if (tooth_grid.any_within(arch.positions[static_cast<size_t>(v)] - origin)) free_vertices.push_back(v);
+    if (parts.vertex_tooth[static_cast<size_t>(v)] >= 0 || flags[static_cast<size_t>(v)] == 2) continue;
+    const Vec3 p = arch.positions[static_cast<size_t>(v)] - origin;
+    if (flags[static_cast<size_t>(v)] == 1) {
+      // A border vertex moves only where it follows a tooth (within border_follow_distance of a margin).
+      if (!(follow > 0.0)) continue;
+      bool near = false;
+      tooth_grid.for_each_within(p, [&](int, double r) { near = near || r < follow; });
+      if (!near) continue;
+    }
+    if (tooth_grid.any_within(p)) free_vertices.push_back(v);
   }
   const std::vector<int> fv = free_vertices;
   GumWeights out = gather_weights(

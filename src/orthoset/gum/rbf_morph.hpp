@@ -7,7 +7,10 @@
 // takes the full warp (t = 1: the anchors land on the moved tooth), and in-between stages are other
 // poses. The border of an open scan carries fixed anchors (zero displacement) where it lies within the
 // kernel's support of a tooth, so the cut edge stays put; gum beyond the support of every anchor is
-// fixed by construction.
+// fixed by construction. Where an intra-oral scan is cut close to a margin (1-4 mm), a fixed border
+// leaves too little gum to take a 3 mm move and it folds (docs/gum.md): with `border_follow_distance`
+// the border anchors within that distance of a margin follow the tooth in part instead (1 at the margin,
+// smoothstep to 0 at the distance), and those border vertices move; the rest of the border stays fixed.
 //
 // Kernel: compactly supported Wendland functions (positive definite in R^3, so no polynomial part;
 // the interpolation matrix is sparse and the effect of a tooth ends at `support_radius`). C2 is the
@@ -33,6 +36,9 @@ struct RbfMorphOptions {
   double anchor_spacing = 0.4;     ///< mm; margin and border anchors are thinned to at least this spacing
   double regularization = 1e-9;    ///< added to the anchor matrix diagonal (relative to phi(0) = 1)
   double weight_tolerance = 1e-5;  ///< mm; see sparsify_weights
+  /// mm; scan border closer than this to a tooth margin follows that tooth in part (1 at the margin, a
+  /// smoothstep down to 0 at this distance) instead of staying fixed; 0 = the whole border is fixed
+  double border_follow_distance = 0.0;
   ProgressCallback progress = {};
 };
 
