@@ -133,29 +133,37 @@ TEST(MorphQuality, PapillaStretchesWhenNeighboursMoveApart) {
 }
 
 // Real scans: crowns touch their neighbours, so the gum between two crowns is a strip narrower than 1 mm
-// (the interdental col) that folds under any morph (~300 flips at 1 mm). With the papillae widened to
-// 2 mm (papilla.hpp) and the scan's own gum self-intersections relaxed (untangle.hpp), every tooth singly,
-// every clinical move at 1/3, 2/3 and full size (1, 2, 3 mm and 6.7°, 13°, 20°): the seam stays closed
-// exactly; up to 2 mm / 13° the RBF morph (the default) flips no gum face and the morph adds gum
-// self-intersections in at most 3 moves (t3ds, 9 pairs; an open defect); the biharmonic morph flips no face
-// up to 1 mm / 6.7°; at 3 mm / 20° fewer than 0.05 % of the gum faces flip per move. Prints one row per
-// (scan, method, size) for docs/gum.md, with the flips of the collision-free moves (the moved crown does not
-// cross a still one) apart.
+// (the interdental col) that folds under any morph (~300 flips at 1 mm). The papillae are widened
+// (papilla.hpp) and the scan's own gum self-intersections relaxed (untangle.hpp); then every tooth singly,
+// every clinical move at 1/3, 2/3 and full size (1, 2, 3 mm and 6.7°, 13°, 20°), and the seam stays closed
+// exactly. A move is collision-free when the moved crown (as cut, not widened) crosses no still crown.
+// Two set-ups:
+// - the default (2 mm papillae, scan border fixed): no flip up to 2 mm / 13° for the RBF morph (the
+//   biharmonic one up to 1 mm), at most 3 moves with gum self-intersections at 2 mm (t3ds, 9 pairs), and at
+//   3 mm / 20° 21 (t3ds) / 33 (iosseg) flipped faces in the collision-free moves: the papilla sheared 3 mm
+//   across 2-4 mm and, for 37 of iosseg, the gum 4 mm between its margin and the fixed border;
+// - the flip-free one (3.5 mm papillae, the border within 6 mm of a margin following its tooth in part,
+//   RbfMorphOptions::border_follow_distance): NO flipped face and NO gum self-intersection in any
+//   collision-free move of either scan at any size. Its cost (docs/gum.md): 59-60 % of the crown faces
+//   are handed to the gum and bend with it (up to 4.9 mm off their tooth's rigid motion at 3 mm).
+// Prints one row per (scan, set-up, method, size) for docs/gum.md.
 TEST(MorphQuality, RealScansSingleToothMovesKeepTheGumValidWithWidenedPapillae) {
   ORTHOSET_REQUIRE_SHARED_DATA();
+  struct Setup {
+    const char* name;
+    double papilla;        // mm
+    double border_follow;  // mm
+    bool flip_free;
+  };
+  const Setup setups[] = {{"default", 2.0, 0.0, false}, {"flip-free", 3.5, 6.0, true}};
   for (const std::string& id : {std::string("t3ds-013H18FF-upper"), std::string("iosseg-066-lower")}) {
     SCOPED_TRACE(id);
-    test::Scan s = test::load_scan(id);
-    const ArchParts cut = extract_parts(s.mesh, s.labels);
-    const ArchParts parts = widen_papillae(s.mesh, cut, 2.0);
-    ASSERT_EQ(cut.teeth.size(), parts.teeth.size());
-    ASSERT_EQ(untangle_gum(s.mesh, parts).intersections_after, 0);  // the scan's own (t3ds: 5 pairs)
-    const ArchFrames frames = tooth_frames(s.mesh, parts);
+    const test::Scan scan = test::load_scan(id);
+    const ArchParts cut = extract_parts(scan.mesh, scan.labels);
     std::vector<Bvh> crowns;
     for (const ToothPart& tooth : cut.teeth) crowns.emplace_back(tooth.crown);
-    // A move is a collision when the moved crown's surface crosses another (still) crown's: the whole
-    // crowns of the cut as is (touching at their contacts), not the widened ones, and the contact the
-    // scan itself shows is not counted (the crowns' surfaces are disjoint at rest: one gum ring apart).
+    // The whole crowns of the cut as is (touching at their contacts), not the widened ones, and the contact
+    // the scan itself shows is not counted (the crowns' surfaces are disjoint at rest: one gum ring apart).
     auto collides = [&](size_t t, const Eigen::Isometry3d& m) {
       const Pose moved{m.linear(), m.translation()};
       for (size_t u = 0; u < crowns.size(); ++u) {
@@ -163,54 +171,85 @@ TEST(MorphQuality, RealScansSingleToothMovesKeepTheGumValidWithWidenedPapillae) 
       }
       return false;
     };
-    for (const Method& method : {kMethods[0], kMethods[2]}) {
-      SCOPED_TRACE(method.name);
-      const bool rbf = method.name == std::string("rbf");
-      const GumMorph morph(s.mesh, parts, method.build(s.mesh, parts));
-      std::vector<Vec3> out(s.mesh.positions.size());
-      for (const int size : {1, 2, 3}) {
-        int flips = 0, intersections = 0, gum_faces = 0, free_moves = 0, free_flips = 0;
-        double p99 = 0;
-        for (size_t t = 0; t < parts.teeth.size(); ++t) {
-          for (test::LocalMove m : test::clinical_moves()) {
-            m.shift *= size / 3.0;
-            m.turn *= size / 3.0;
-            std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());
-            motions[t] = test::to_motion(frames.teeth[t], m);
-            ASSERT_TRUE(morph.apply(motions, out));
-            EXPECT_LT(test::seam_error(s.mesh, parts, motions, out), 1e-9);
-            const MorphQuality q = morph_quality(s.mesh, parts, out);
-            flips += q.flipped_faces;
-            if (!collides(t, motions[t])) {
-              ++free_moves;
-              free_flips += q.flipped_faces;
+    for (const Setup& setup : setups) {
+      SCOPED_TRACE(setup.name);
+      Mesh mesh = scan.mesh;
+      const ArchParts parts = widen_papillae(mesh, cut, setup.papilla);
+      ASSERT_EQ(cut.teeth.size(), parts.teeth.size());
+      ASSERT_EQ(untangle_gum(mesh, parts).intersections_after, 0);  // the scan's own (t3ds: 5 pairs)
+      const ArchFrames frames = tooth_frames(mesh, parts);
+      std::vector<Method> methods;
+      if (setup.flip_free) {
+        methods.push_back({"rbf", [](const Mesh& m, const ArchParts& p) {
+                             RbfMorphOptions o;
+                             o.border_follow_distance = 6.0;
+                             return rbf_gum_weights(m, p, o);
+                           }});
+      } else {
+        methods = {kMethods[0], kMethods[2]};
+      }
+      for (const Method& method : methods) {
+        SCOPED_TRACE(method.name);
+        const bool rbf = method.name == std::string("rbf");
+        const GumMorph morph(mesh, parts, method.build(mesh, parts));
+        std::vector<Vec3> out(mesh.positions.size());
+        for (const int size : {1, 2, 3}) {
+          int flips = 0, gum_faces = 0, free_moves = 0, free_flips = 0, free_intersections = 0,
+              intersections = 0;
+          double p99 = 0;
+          const bool count_intersections = rbf && (setup.flip_free || size == 2);
+          for (size_t t = 0; t < parts.teeth.size(); ++t) {
+            for (test::LocalMove m : test::clinical_moves()) {
+              m.shift *= size / 3.0;
+              m.turn *= size / 3.0;
+              std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());
+              motions[t] = test::to_motion(frames.teeth[t], m);
+              ASSERT_TRUE(morph.apply(motions, out));
+              EXPECT_LT(test::seam_error(mesh, parts, motions, out), 1e-9);
+              const MorphQuality q = morph_quality(mesh, parts, out);
+              const bool free = !collides(t, motions[t]);
+              const int pairs = count_intersections ? test::gum_self_intersections(mesh, parts, out) : 0;
+              flips += q.flipped_faces;
+              intersections += pairs;
+              if (free) {
+                ++free_moves;
+                free_flips += q.flipped_faces;
+                free_intersections += pairs;
+                if (setup.flip_free) {
+                  EXPECT_EQ(q.flipped_faces, 0) << parts.teeth[t].fdi << " " << m.name;
+                  EXPECT_EQ(pairs, 0) << parts.teeth[t].fdi << " " << m.name;
+                }
+              }
+              gum_faces = q.gum_faces;
+              p99 = std::max(p99, q.p99_dihedral_change_deg);
             }
-            gum_faces = q.gum_faces;
-            p99 = std::max(p99, q.p99_dihedral_change_deg);
-            if (rbf && size == 2) intersections += test::gum_self_intersections(s.mesh, parts, out);
           }
+          const double scenarios = static_cast<double>(parts.teeth.size() * test::clinical_moves().size());
+          std::printf(
+              "%s %s %s %d mm: flips %d over %.0f moves (%d gum faces); %d in the %d collision-free moves; "
+              "p99 "
+              "dihedral change %.1f°%s\n",
+              id.c_str(), setup.name, method.name, size, flips, scenarios, gum_faces, free_flips, free_moves,
+              p99,
+              count_intersections ? fmt::format(", gum self-intersections {} ({} collision-free)",
+                                                intersections, free_intersections)
+                                        .c_str()
+                                  : "");
+          if (size == 1 || (rbf && size == 2)) {
+            EXPECT_EQ(flips, 0) << size << " mm";
+          }
+          if (!setup.flip_free && rbf && size == 2) {
+            // Measured: 0 on iosseg-066-lower; 9 on t3ds-013H18FF-upper (3 pairs in each of three moves of
+            // 14 and 15, 2 mm extrusion / intrusion / combination).
+            EXPECT_LE(intersections, 9);
+          }
+          if (!setup.flip_free && rbf && size == 3) {
+            // Measured 21 (t3ds, 8 moves) / 33 (iosseg, 12 moves).
+            EXPECT_LE(free_flips, id == "t3ds-013H18FF-upper" ? 21 : 33);
+          }
+          EXPECT_LT(flips / scenarios, 0.0005 * gum_faces) << size << " mm";
+          EXPECT_LT(p99, setup.flip_free ? 15.0 : 25.0) << size << " mm";  // measured 13.4° / 20.0° at 3 mm
         }
-        const double scenarios = static_cast<double>(parts.teeth.size() * test::clinical_moves().size());
-        std::printf(
-            "%s %s %d mm: flips %d over %.0f moves (%d gum faces); %d in the %d collision-free moves; p99 "
-            "dihedral change %.1f°%s\n",
-            id.c_str(), method.name, size, flips, scenarios, gum_faces, free_flips, free_moves, p99,
-            rbf && size == 2 ? fmt::format(", gum self-intersections {}", intersections).c_str() : "");
-        if (size == 1 || (rbf && size == 2)) {
-          EXPECT_EQ(flips, 0) << size << " mm";
-        }
-        if (rbf && size == 2) {
-          // Measured: 0 on iosseg-066-lower; 9 on t3ds-013H18FF-upper (3 pairs in each of three moves of
-          // 14 and 15, 2 mm extrusion / intrusion / combination): an open defect (docs/gum.md).
-          EXPECT_LE(intersections, 9);
-        }
-        if (rbf && size == 3) {
-          // Measured 21 (t3ds, 8 moves) / 33 (iosseg, 12 moves): papilla faces 1-2.5 mm from both margins
-          // and, for 37 intruded on iosseg, gum 2 mm from the fixed scan border (docs/gum.md).
-          EXPECT_LE(free_flips, id == "t3ds-013H18FF-upper" ? 21 : 33);
-        }
-        EXPECT_LT(flips / scenarios, 0.0005 * gum_faces) << size << " mm";
-        EXPECT_LT(p99, 25.0) << size << " mm";
       }
     }
   }
