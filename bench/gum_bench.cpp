@@ -5,6 +5,7 @@
 // 1-to-n² (every triangle into n² with its label, positions on the original flat triangles): n = 7 gives
 // ~390k vertices of which ~187k are free gum vertices (the count is printed as a counter).
 // Update = every tooth moved (1 mm and 5° each), all arch vertices written (teeth rigid, gum blended).
+// Method 3 is the RBF in the flip-free set-up (papillae widened by 3.5 mm, border following within 6 mm).
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
@@ -13,6 +14,7 @@
 #include <memory>
 
 #include "orthoset/gum/harmonic_morph.hpp"
+#include "orthoset/gum/papilla.hpp"
 #include "orthoset/gum/rbf_morph.hpp"
 #include "orthoset/io/labels.hpp"
 #include "orthoset/io/mesh_io.hpp"
@@ -87,6 +89,7 @@ void subdivide(const Mesh& in, const std::vector<int>& labels_in, int n, Mesh& o
 struct Case {
   Mesh arch;
   ArchParts parts;
+  ArchParts wide_parts;  // the flip-free set-up: papillae widened by 3.5 mm (on the scan, then split)
   ArchFrames frames;
   std::vector<Eigen::Isometry3d> motions;
 };
@@ -102,6 +105,10 @@ const Case* bench_case() {
     std::vector<int> fine_labels;
     subdivide(coarse, coarse_parts.face_label, 7, out->arch, fine_labels);
     out->parts = extract_parts_from_face_labels(out->arch, fine_labels);
+    std::vector<int> wide_labels;
+    Mesh unused;
+    subdivide(coarse, widen_papillae(coarse, coarse_parts, 3.5).face_label, 7, unused, wide_labels);
+    out->wide_parts = extract_parts_from_face_labels(out->arch, wide_labels);
     out->frames = tooth_frames(out->arch, out->parts);
     for (const auto& fr : out->frames.teeth) {
       ToothMotion m;
@@ -115,13 +122,23 @@ const Case* bench_case() {
   return c.get();
 }
 
+// Method 3: the RBF in the flip-free set-up of docs/gum.md (3.5 mm papillae, border following within 6 mm).
+const ArchParts& parts_of(const Case& c, int method) {
+  return method == 3 ? c.wide_parts : c.parts;
+}
+
 GumWeights weights(const Case& c, int method) {
   if (method == 0) return rbf_gum_weights(c.arch, c.parts);
+  if (method == 3) {
+    RbfMorphOptions o;
+    o.border_follow_distance = 6.0;
+    return rbf_gum_weights(c.arch, c.wide_parts, o);
+  }
   HarmonicMorphOptions o;
   o.order = method;  // 1 harmonic, 2 biharmonic
   return harmonic_gum_weights(c.arch, c.parts, o);
 }
-const char* kNames[] = {"rbf_wendland_c2", "harmonic", "biharmonic"};
+const char* kNames[] = {"rbf_wendland_c2", "harmonic", "biharmonic", "rbf_flip_free"};
 
 void BM_Precompute(benchmark::State& state) {
   const Case* c = bench_case();
@@ -137,7 +154,7 @@ void BM_Precompute(benchmark::State& state) {
   state.counters["arch_vertices"] = static_cast<double>(c->arch.num_vertices());
   state.counters["weight_entries"] = static_cast<double>(entries);
 }
-BENCHMARK(BM_Precompute)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+BENCHMARK(BM_Precompute)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
 
 void BM_Update(benchmark::State& state) {
   const Case* c = bench_case();
@@ -148,7 +165,7 @@ void BM_Update(benchmark::State& state) {
                                     static_cast<size_t>(state.range(1)));
   static std::map<int, std::unique_ptr<GumMorph>> morphs;
   auto& morph = morphs[method];
-  if (!morph) morph = std::make_unique<GumMorph>(c->arch, c->parts, weights(*c, method));
+  if (!morph) morph = std::make_unique<GumMorph>(c->arch, parts_of(*c, method), weights(*c, method));
   std::vector<Vec3> out(c->arch.positions.size());
   for (auto _ : state) {
     morph->apply(c->motions, out);
@@ -158,7 +175,7 @@ void BM_Update(benchmark::State& state) {
   state.counters["arch_vertices"] = static_cast<double>(c->arch.num_vertices());
   state.counters["threads"] = static_cast<double>(state.range(1));
 }
-BENCHMARK(BM_Update)->ArgsProduct({{0, 1, 2}, {1, 2}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Update)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond);
 
 void BM_Extraction(benchmark::State& state) {
   const Case* c = bench_case();
@@ -169,6 +186,17 @@ void BM_Extraction(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Extraction)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Widening the papillae of the split arch by 3.5 mm (once per segmentation, before the precompute).
+void BM_Widening(benchmark::State& state) {
+  const Case* c = bench_case();
+  if (!c) return state.SkipWithError("../shared/data absent");
+  for (auto _ : state) {
+    const ArchParts p = widen_papillae(c->arch, c->parts, 3.5);
+    benchmark::DoNotOptimize(p.teeth.size());
+  }
+}
+BENCHMARK(BM_Widening)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
