@@ -3,6 +3,8 @@
 
 #include <fmt/core.h>
 
+#include <string_view>
+
 #include "gum/morph_properties.hpp"
 #include "orthoset/collision/overlap.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
@@ -252,6 +254,67 @@ TEST(MorphQuality, RealScansSingleToothMovesKeepTheGumValidWithWidenedPapillae) 
         }
       }
     }
+  }
+}
+
+// Real scans, several teeth at once in the flip-free set-up: every tooth the same clinical move (full size:
+// 3 mm / 20°), or every second tooth (both parities) with its neighbours still. In every such arrangement
+// where no two crowns (as cut, moved) cross, no gum face flips and no gum face intersects another. Neighbours
+// moving in opposite directions (6 mm / 40° between them) are printed, not asserted: they fold 1-11 faces in
+// 8 of their 11 collision-free moves (docs/gum.md).
+TEST(MorphQuality, RealScansWholeArchCombinationsKeepTheGumValidInTheFlipFreeSetup) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const std::string& id : {std::string("t3ds-013H18FF-upper"), std::string("iosseg-066-lower")}) {
+    SCOPED_TRACE(id);
+    test::Scan s = test::load_scan(id);
+    const ArchParts cut = extract_parts(s.mesh, s.labels);
+    const ArchParts parts = widen_papillae(s.mesh, cut, 3.5);
+    ASSERT_EQ(untangle_gum(s.mesh, parts).intersections_after, 0);
+    const ArchFrames frames = tooth_frames(s.mesh, parts);
+    std::vector<Bvh> crowns;
+    for (const ToothPart& tooth : cut.teeth) crowns.emplace_back(tooth.crown);
+    RbfMorphOptions o;
+    o.border_follow_distance = 6.0;
+    const GumMorph morph(s.mesh, parts, rbf_gum_weights(s.mesh, parts, o));
+    std::vector<Vec3> out(s.mesh.positions.size());
+    int checked = 0;
+    for (const char* mode : {"same", "even", "odd", "alternating"}) {
+      for (const test::LocalMove& m : test::clinical_moves()) {
+        SCOPED_TRACE(std::string(mode) + " " + m.name);
+        std::vector<Eigen::Isometry3d> motions;
+        for (size_t t = 0; t < parts.teeth.size(); ++t) {
+          test::LocalMove mt = m;
+          const bool odd = t % 2 == 1;
+          const std::string_view md(mode);
+          if ((md == "even" && odd) || (md == "odd" && !odd)) mt.shift.setZero(), mt.turn.setZero();
+          if (md == "alternating" && odd) mt.shift = -mt.shift, mt.turn = -mt.turn;
+          motions.push_back(test::to_motion(frames.teeth[t], mt));
+        }
+        bool collision = false;
+        for (size_t a = 0; a < crowns.size() && !collision; ++a) {
+          for (size_t b = a + 1; b < crowns.size() && !collision; ++b) {
+            collision = overlap(crowns[a], Pose{motions[a].linear(), motions[a].translation()}, crowns[b],
+                                Pose{motions[b].linear(), motions[b].translation()})
+                            .overlapping;
+          }
+        }
+        if (collision) continue;
+        ASSERT_TRUE(morph.apply(motions, out));
+        EXPECT_LT(test::seam_error(s.mesh, parts, motions, out), 1e-9);
+        const MorphQuality q = morph_quality(s.mesh, parts, out);
+        const int pairs = test::gum_self_intersections(s.mesh, parts, out);
+        if (std::string_view(mode) == "alternating") {
+          std::printf("%s alternating %s: flips %d, gum self-intersections %d\n", id.c_str(), m.name.c_str(),
+                      q.flipped_faces, pairs);
+          continue;
+        }
+        EXPECT_EQ(q.flipped_faces, 0);
+        EXPECT_EQ(pairs, 0);
+        EXPECT_LT(q.p99_dihedral_change_deg, 25.0);  // measured up to 23.7° (every second tooth intruded)
+        ++checked;
+      }
+    }
+    EXPECT_GE(checked, 8);  // collision-free arrangements checked: measured 8 (t3ds) / 12 (iosseg)
   }
 }
 
