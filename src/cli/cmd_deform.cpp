@@ -2,7 +2,8 @@
 //
 //   orthoset deform CASE [--arch upper|lower] [--poses POSES.json] -o OUT.stl
 //   orthoset deform SCAN.ply --labels LABELS.json --poses POSES.json -o OUT.stl
-//            [--method rbf|biharmonic|harmonic|none] [--papilla MM] [--base MM] [--json]
+//            [--method rbf|biharmonic|harmonic|none] [--papilla MM] [--border-follow MM] [--base MM]
+//            [--json]
 #include <fmt/core.h>
 
 #include <chrono>
@@ -31,7 +32,8 @@ namespace {
 
 struct DeformArgs {
   std::string input, labels, poses, output, arch, method = "rbf";
-  double papilla = 2.0;  // mm
+  double papilla = 2.0;        // mm
+  double border_follow = 0.0;  // mm
   std::optional<double> base_height;
   bool json = false;
 };
@@ -120,7 +122,9 @@ void run_deform(const DeformArgs& args) {
   }
   GumWeights weights;
   if (args.method == "rbf") {
-    weights = rbf_gum_weights(arch, parts);
+    RbfMorphOptions ro;
+    ro.border_follow_distance = args.border_follow;
+    weights = rbf_gum_weights(arch, parts, ro);
   } else if (args.method == "none") {
     // The teeth move, the gum stays: the "without gum deformation" picture (the seam tears open).
     weights =
@@ -150,6 +154,7 @@ void run_deform(const DeformArgs& args) {
                         {"dropped_labels", parts.dropped},
                         {"free_gum_vertices", morph.num_free_gum_vertices()},
                         {"papilla_mm", args.papilla},
+                        {"border_follow_mm", args.border_follow},
                         {"untangled",
                          {{"intersections_before", untangled.intersections_before},
                           {"intersections_after", untangled.intersections_after},
@@ -218,6 +223,11 @@ void add_deform_command(CLI::App& app) {
                   "Widen the interdental papillae: crown faces this close to a neighbour's margin join the "
                   "gum (mm, default 2; 0 keeps the cut as it is)")
       ->check(CLI::Range(0.0, 5.0));
+  cmd->add_option(
+         "--border-follow", args->border_follow,
+         "RBF: the scan border this close to a margin follows its tooth in part instead of staying "
+         "fixed (mm, default 0 = fixed; 6 with --papilla 3.5 is the flip-free set-up of docs/gum.md)")
+      ->check(CLI::Range(0.0, 20.0));
   cmd->add_option("--base", args->base_height, "Add a flat base this high below the margins (mm, 13-19)")
       ->check(CLI::Range(1.0, 100.0));
   cmd->add_flag("--json", args->json, "Print the result as JSON");
