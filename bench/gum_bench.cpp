@@ -187,16 +187,18 @@ void BM_Extraction(benchmark::State& state) {
 }
 BENCHMARK(BM_Extraction)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-// Widening the papillae of the split arch by 3.5 mm (once per segmentation, before the precompute).
+// Widening the papillae of the split arch (once per segmentation, before the precompute); argument: the width
+// in tenths of a mm (20: the default, 35: the flip-free set-up).
 void BM_Widening(benchmark::State& state) {
   const Case* c = bench_case();
   if (!c) return state.SkipWithError("../shared/data absent");
+  const double width = static_cast<double>(state.range(0)) / 10.0;
   for (auto _ : state) {
-    const ArchParts p = widen_papillae(c->arch, c->parts, 3.5);
+    const ArchParts p = widen_papillae(c->arch, c->parts, width);
     benchmark::DoNotOptimize(p.teeth.size());
   }
 }
-BENCHMARK(BM_Widening)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Widening)->Arg(20)->Arg(35)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
