@@ -146,8 +146,9 @@ TEST(MorphQuality, PapillaStretchesWhenNeighboursMoveApart) {
 //   across 2-4 mm and, for 37 of iosseg, the gum 4 mm between its margin and the fixed border;
 // - the flip-free one (3.5 mm papillae, the border within 6 mm of a margin following its tooth in part,
 //   RbfMorphOptions::border_follow_distance): NO flipped face and NO gum self-intersection in any
-//   collision-free move of either scan at any size. Its cost (docs/gum.md): 59-60 % of the crown faces
-//   are handed to the gum and bend with it (up to 4.9 mm off their tooth's rigid motion at 3 mm).
+//   collision-free move of either scan at any size, nor at 3 mm / 20° on two more scans. Its cost
+//   (docs/gum.md): 59-60 % of the crown faces are handed to the gum and bend with it (up to 4.9 mm off their
+//   tooth's rigid motion at 3 mm).
 // Prints one row per (scan, set-up, method, size) for docs/gum.md.
 TEST(MorphQuality, RealScansSingleToothMovesKeepTheGumValidWithWidenedPapillae) {
   ORTHOSET_REQUIRE_SHARED_DATA();
@@ -158,8 +159,13 @@ TEST(MorphQuality, RealScansSingleToothMovesKeepTheGumValidWithWidenedPapillae) 
     bool flip_free;
   };
   const Setup setups[] = {{"default", 2.0, 0.0, false}, {"flip-free", 3.5, 6.0, true}};
-  for (const std::string& id : {std::string("t3ds-013H18FF-upper"), std::string("iosseg-066-lower")}) {
+  // Two more scans from the sample of docs/gum.md (the two worst in the default set-up there: 189 / 138
+  // collision-free flips at 3 mm), flip-free set-up at 3 mm only.
+  const std::string extra_scans[] = {"iosseg-048-lower", "iosseg-081-lower"};
+  for (const std::string& id : {std::string("t3ds-013H18FF-upper"), std::string("iosseg-066-lower"),
+                                extra_scans[0], extra_scans[1]}) {
     SCOPED_TRACE(id);
+    const bool extra = id == extra_scans[0] || id == extra_scans[1];
     const test::Scan scan = test::load_scan(id);
     const ArchParts cut = extract_parts(scan.mesh, scan.labels);
     std::vector<Bvh> crowns;
@@ -174,6 +180,7 @@ TEST(MorphQuality, RealScansSingleToothMovesKeepTheGumValidWithWidenedPapillae) 
       return false;
     };
     for (const Setup& setup : setups) {
+      if (extra && !setup.flip_free) continue;
       SCOPED_TRACE(setup.name);
       Mesh mesh = scan.mesh;
       const ArchParts parts = widen_papillae(mesh, cut, setup.papilla);
@@ -196,6 +203,7 @@ TEST(MorphQuality, RealScansSingleToothMovesKeepTheGumValidWithWidenedPapillae) 
         const GumMorph morph(mesh, parts, method.build(mesh, parts));
         std::vector<Vec3> out(mesh.positions.size());
         for (const int size : {1, 2, 3}) {
+          if (extra && size != 3) continue;
           int flips = 0, gum_faces = 0, free_moves = 0, free_flips = 0, free_intersections = 0,
               intersections = 0;
           double p99 = 0;
@@ -250,7 +258,8 @@ TEST(MorphQuality, RealScansSingleToothMovesKeepTheGumValidWithWidenedPapillae) 
             EXPECT_LE(free_flips, id == "t3ds-013H18FF-upper" ? 21 : 33);
           }
           EXPECT_LT(flips / scenarios, 0.0005 * gum_faces) << size << " mm";
-          EXPECT_LT(p99, setup.flip_free ? 15.0 : 25.0) << size << " mm";  // measured 13.4° / 20.0° at 3 mm
+          EXPECT_LT(p99, setup.flip_free ? 16.0 : 25.0)
+              << size << " mm";  // measured 12.9-15.3° / 20.0° at 3 mm
         }
       }
     }
