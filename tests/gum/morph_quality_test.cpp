@@ -3,6 +3,8 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <string_view>
 
 #include "gum/morph_properties.hpp"
@@ -134,6 +136,17 @@ TEST(MorphQuality, PapillaStretchesWhenNeighboursMoveApart) {
   }
 }
 
+// Whether crown t moved by m crosses another, still crown. `crowns` are the whole crowns of the cut as is
+// (touching at their contacts), not the widened ones; the contact the scan itself shows is not counted (the
+// crowns' surfaces are disjoint at rest: one gum ring apart).
+bool moved_crown_collides(const std::vector<Bvh>& crowns, size_t t, const Eigen::Isometry3d& m) {
+  const Pose moved{m.linear(), m.translation()};
+  for (size_t u = 0; u < crowns.size(); ++u) {
+    if (u != t && overlap(crowns[t], moved, crowns[u], Pose{}).overlapping) return true;
+  }
+  return false;
+}
+
 // Real scans: crowns touch their neighbours, so the gum between two crowns is a strip narrower than 1 mm
 // (the interdental col) that folds under any morph (~300 flips at 1 mm). The papillae are widened
 // (papilla.hpp) and the scan's own gum self-intersections relaxed (untangle.hpp); then every tooth singly,
@@ -170,15 +183,6 @@ TEST(MorphQuality, RealScansSingleToothMovesKeepTheGumValidWithWidenedPapillae) 
     const ArchParts cut = extract_parts(scan.mesh, scan.labels);
     std::vector<Bvh> crowns;
     for (const ToothPart& tooth : cut.teeth) crowns.emplace_back(tooth.crown);
-    // The whole crowns of the cut as is (touching at their contacts), not the widened ones, and the contact
-    // the scan itself shows is not counted (the crowns' surfaces are disjoint at rest: one gum ring apart).
-    auto collides = [&](size_t t, const Eigen::Isometry3d& m) {
-      const Pose moved{m.linear(), m.translation()};
-      for (size_t u = 0; u < crowns.size(); ++u) {
-        if (u != t && overlap(crowns[t], moved, crowns[u], Pose{}).overlapping) return true;
-      }
-      return false;
-    };
     for (const Setup& setup : setups) {
       if (extra && !setup.flip_free) continue;
       SCOPED_TRACE(setup.name);
@@ -217,7 +221,7 @@ TEST(MorphQuality, RealScansSingleToothMovesKeepTheGumValidWithWidenedPapillae) 
               ASSERT_TRUE(morph.apply(motions, out));
               EXPECT_LT(test::seam_error(mesh, parts, motions, out), 1e-9);
               const MorphQuality q = morph_quality(mesh, parts, out);
-              const bool free = !collides(t, motions[t]);
+              const bool free = !moved_crown_collides(crowns, t, motions[t]);
               const int pairs = count_intersections ? test::gum_self_intersections(mesh, parts, out) : 0;
               flips += q.flipped_faces;
               intersections += pairs;
@@ -324,6 +328,65 @@ TEST(MorphQuality, RealScansWholeArchCombinationsKeepTheGumValidInTheFlipFreeSet
       }
     }
     EXPECT_GE(checked, 8);  // collision-free arrangements checked: measured 8 (t3ds) / 12 (iosseg)
+  }
+}
+
+// The sample table of docs/gum.md ("Flip-free"): every 20th scan of ../shared/data/scans that is not an alsh
+// scan (those need welding first), single-tooth clinical moves at 3 mm / 20°, RBF, for papilla widths 2 /
+// 2.5 / 3 / 3.5 mm with the border fixed or following within 6 mm. Prints collision-free flips and gum
+// self-intersections, the share of crown faces handed to the gum and the largest deviation of a handed-over
+// crown vertex from its tooth's rigid motion. DISABLED: a measurement, not a property (about 10 minutes of
+// CPU); run with --gtest_also_run_disabled_tests --gtest_filter='MorphQuality.DISABLED_SampleScans*'.
+TEST(MorphQuality, DISABLED_SampleScansFlipsBySetup) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  std::vector<std::string> ids;
+  for (const auto& entry : std::filesystem::directory_iterator(test::scans_dir())) {
+    if (entry.path().extension() == ".ply") ids.push_back(entry.path().stem().string());
+  }
+  std::sort(ids.begin(), ids.end());
+  for (size_t k = 0; k < ids.size(); k += 20) {
+    const std::string& id = ids[k];
+    if (id.rfind("alsh", 0) == 0) continue;
+    const test::Scan scan = test::load_scan(id);
+    const ArchParts cut = extract_parts(scan.mesh, scan.labels);
+    std::vector<Bvh> crowns;
+    for (const ToothPart& tooth : cut.teeth) crowns.emplace_back(tooth.crown);
+    double crown_faces = 0;
+    for (int l : cut.face_label) crown_faces += l != 0;
+    for (const double width : {2.0, 2.5, 3.0, 3.5}) {
+      for (const double follow : {0.0, 6.0}) {
+        Mesh mesh = scan.mesh;
+        const ArchParts parts = widen_papillae(mesh, cut, width);
+        untangle_gum(mesh, parts);
+        const ArchFrames frames = tooth_frames(mesh, parts);
+        RbfMorphOptions o;
+        o.border_follow_distance = follow;
+        const GumMorph morph(mesh, parts, rbf_gum_weights(mesh, parts, o));
+        std::vector<Vec3> out(mesh.positions.size());
+        int flips = 0, pairs = 0;
+        double deviation = 0, handed = 0;
+        for (size_t f = 0; f < cut.face_label.size(); ++f) handed += cut.face_label[f] != parts.face_label[f];
+        for (size_t t = 0; t < parts.teeth.size(); ++t) {
+          for (const test::LocalMove& m : test::clinical_moves()) {
+            std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());
+            motions[t] = test::to_motion(frames.teeth[t], m);
+            if (moved_crown_collides(crowns, t, motions[t])) continue;
+            ASSERT_TRUE(morph.apply(motions, out));
+            flips += morph_quality(mesh, parts, out).flipped_faces;
+            pairs += test::gum_self_intersections(mesh, parts, out);
+            for (size_t v = 0; v < out.size(); ++v) {
+              if (cut.vertex_tooth[v] != static_cast<int>(t) || parts.vertex_tooth[v] >= 0) continue;
+              deviation = std::max(deviation, (out[v] - motions[t] * mesh.positions[v]).norm());
+            }
+          }
+        }
+        std::printf(
+            "%s papillae %.1f mm, border %s: collision-free flips %d, gum self-intersections %d; crown "
+            "faces handed %.1f %%, crown deviation %.2f mm\n",
+            id.c_str(), width, follow > 0 ? "follows within 6 mm" : "fixed", flips, pairs,
+            100.0 * handed / crown_faces, deviation);
+      }
+    }
   }
 }
 
