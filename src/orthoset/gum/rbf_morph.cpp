@@ -221,7 +221,8 @@ GumWeights rbf_gum_weights(const Mesh& arch, const ArchParts& parts, const RbfMo
     row_offsets[static_cast<size_t>(i) + 1] = static_cast<int>(row_tooth.size());
   }
 
-  // Free gum vertices: not on a tooth, not on the scan border, within the support of a tooth anchor.
+  // Free gum vertices: not on a tooth, not on the scan border (unless it follows a tooth), within the
+  // support of a tooth anchor.
   std::vector<int> free_vertices;
   for (int v = 0; v < arch.num_vertices(); ++v) {
     if (parts.vertex_tooth[static_cast<size_t>(v)] >= 0 || flags[static_cast<size_t>(v)] == 2) continue;

@@ -37,7 +37,8 @@ struct RbfMorphOptions {
   double regularization = 1e-9;    ///< added to the anchor matrix diagonal (relative to phi(0) = 1)
   double weight_tolerance = 1e-5;  ///< mm; see sparsify_weights
   /// mm; scan border closer than this to a tooth margin follows that tooth in part (1 at the margin, a
-  /// smoothstep down to 0 at this distance) instead of staying fixed; 0 = the whole border is fixed
+  /// smoothstep down to 0 at this distance; distances beyond support_radius count as beyond it) instead of
+  /// staying fixed; 0 = the whole border is fixed
   double border_follow_distance = 0.0;
   ProgressCallback progress = {};
 };
