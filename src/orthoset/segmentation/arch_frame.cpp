@@ -122,6 +122,46 @@ CrownCurve fit_crown_curve(const ArchFrame& frame, const std::vector<Vec3>& poin
   return c;
 }
 
+double mirror_axis_position(const CrownCurve& curve, const std::vector<Vec3>& points,
+                            const std::vector<double>& weights, double outlier, double max_angle,
+                            double max_shift) {
+  const double xa = curve.x_apex, ya = curve.y(xa);
+  std::vector<double> px, py, w;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (weights[i] <= 0) continue;
+    const Vec3 q = curve.frame.local(points[i]);
+    if (std::abs(q.y() - curve.y(q.x())) > outlier) continue;
+    px.push_back(q.x() - xa), py.push_back(q.y() - ya), w.push_back(weights[i]);
+  }
+  if (px.size() < 6) return 0.0;
+  double best = std::numeric_limits<double>::infinity(), bu = 0, bv = 0, bt = 0;
+  for (double deg = -max_angle; deg <= max_angle + 1e-9; deg += 1.0) {
+    const double t = deg * M_PI / 180.0, ct = std::cos(t), st = std::sin(t);
+    for (double u0 = -max_shift; u0 <= max_shift + 1e-9; u0 += 0.5) {
+      Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d r = Eigen::Vector3d::Zero();
+      double vv = 0;
+      for (size_t i = 0; i < px.size(); ++i) {
+        const double u = px[i] * ct + py[i] * st - u0, v = -px[i] * st + py[i] * ct;
+        const double u2 = u * u;
+        const Eigen::Vector3d b(1.0, u2, u2 * u2);
+        A += w[i] * b * b.transpose();
+        r += w[i] * b * v;
+        vv += w[i] * v * v;
+      }
+      A.diagonal() += Eigen::Vector3d(1e-9, 1e-7, 1e-5) * A(0, 0) * 1e-6;
+      const Eigen::Vector3d sol = A.ldlt().solve(r);
+      const double res = vv - sol.dot(r);  // weighted residual of the least-squares fit
+      if (res < best) best = res, bu = u0, bv = sol[0], bt = t;
+    }
+  }
+  // The axis' vertex (u0, b0) back to the frame's coordinates, then along the curve.
+  const double ct = std::cos(bt), st = std::sin(bt);
+  const double x = xa + bu * ct - bv * st, y = ya + bu * st + bv * ct;
+  const ArchFrame& f = curve.frame;
+  return curve.locate(f.origin + x * f.lateral + y * f.anterior).first;
+}
+
 ArchFrame find_arch_frame(const Mesh& mesh, const MeshTopology& topo, const Curvature& curvature) {
   const int n = mesh.num_vertices();
   if (n < 10) throw InvalidInput("arch frame: the mesh has too few vertices");

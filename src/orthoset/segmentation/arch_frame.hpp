@@ -59,6 +59,17 @@ struct CrownCurve {
 CrownCurve fit_crown_curve(const ArchFrame& frame, const std::vector<Vec3>& points,
                            const std::vector<double>& weights, double outlier = 8.0);
 
+/// Arch position (mm along `curve`) of the arch's mirror axis: the in-plane line about which the points
+/// (weights >= 0, those within `outlier` mm of the curve) lie most symmetrically, found as the axis of the
+/// best-fitting even quartic v = b0 + b2 u² + b4 u⁴ over axis directions within ±`max_angle` degrees of
+/// the frame's anterior and axis positions within ±`max_shift` mm of the curve's apex. A tooth missing
+/// on one side moves it little (the fit is to the curve's shape, not to the teeth's count), unlike the
+/// apex of a flat anterior segment, which a slight tilt of the frame moves by a tooth width. Returns 0
+/// (the apex) with fewer than 6 points.
+double mirror_axis_position(const CrownCurve& curve, const std::vector<Vec3>& points,
+                            const std::vector<double>& weights, double outlier = 8.0, double max_angle = 20.0,
+                            double max_shift = 12.0);
+
 /// Throws InvalidInput for a mesh with fewer than 10 vertices.
 ArchFrame find_arch_frame(const Mesh& mesh, const MeshTopology& topo, const Curvature& curvature);
 

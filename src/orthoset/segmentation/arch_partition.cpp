@@ -234,9 +234,18 @@ ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw, cons
     best.cost = 0;
     return best;
   }
-  const int nm = static_cast<int>(std::round(o.midline_range / std::max(o.midline_step, 1e-3)));
-  for (int im = -nm; im <= nm; ++im) {
-    const double m = im * o.midline_step;
+  const double mstep = std::max(o.midline_step, 1e-3);
+  std::vector<double> priors{0.0};
+  for (double p : o.midline_priors) priors.push_back(p);
+  double mlo = 0, mhi = 0;
+  for (double p : priors) mlo = std::min(mlo, p), mhi = std::max(mhi, p);
+  const int ilo = static_cast<int>(std::floor((mlo - o.midline_range) / mstep + 1e-9));
+  const int ihi = static_cast<int>(std::ceil((mhi + o.midline_range) / mstep - 1e-9));
+  for (int im = ilo; im <= ihi; ++im) {
+    const double m = im * mstep;
+    double prior_dist = kInf;
+    for (double p : priors) prior_dist = std::min(prior_dist, std::abs(m - p));
+    if (prior_dist > o.midline_range + 1e-9) continue;
     std::vector<Item> side[2];  // 0: s >= m, 1: s < m
     double cut_cost = 0;
     for (size_t pi = 0; pi < pieces.size(); ++pi) {
@@ -259,7 +268,7 @@ ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw, cons
         side[sd].push_back(it);
       }
     }
-    double total = o.midline_weight * std::abs(m) + cut_cost;
+    double total = o.midline_weight * prior_dist + cut_cost;
     // Both sides' costs per scale; the two sides of one mouth have teeth of nearly one size, so the scales
     // are chosen together with a cost on their difference.
     std::vector<double> per_k[2];

@@ -41,8 +41,9 @@ struct PartitionOptions {
   double split_cost = 1.0;        ///< per extra tooth cut out of one piece
   double min_scale = 0.85, max_scale = 1.15, scale_step = 0.01;
   double scale_symmetry_weight = 100;  ///< cost per unit of scale difference between the two sides
-  double midline_range = 3.0;          ///< mm either side of the arch apex
-  double midline_weight = 0.5;         ///< cost per mm of midline away from the apex
+  double midline_range = 3.0;          ///< mm either side of the arch apex (and of each midline_prior)
+  double midline_weight = 0.5;         ///< cost per mm of midline away from the apex (or the nearest prior)
+  std::vector<double> midline_priors;  ///< mm of arch position: more likely midlines besides the apex (0)
   double midline_cut_cost = 3.0;       ///< for a piece cut in two even halves at the midline
   double midline_step = 0.5;           ///< mm
   int max_group = 6;                   ///< pieces in one tooth at most

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Dense>
+
 #include "orthoset/segmentation/feature_region.hpp"
 #include "orthoset/segmentation/seeds_from_labels.hpp"
 
@@ -25,6 +27,38 @@ void describe(const Mesh& mesh, const std::vector<double>& area, const std::vect
     t.arch_max = std::max(t.arch_max, s);
   }
   if (t.area > 0) t.centroid /= t.area, t.arch_position /= t.area;
+}
+
+/// The bend of the arch's occlusal outline: the highest surface within `band` mm of the crown curve per
+/// 3 mm of arch, fitted by h = a + b s + c |s| + d s² (s = arch position, mm; b takes up a sideways tilt of
+/// the frame, c a tilt to the front); returns d (1/mm), 0 with fewer than 8 bins. At most ~20000 vertices
+/// are visited (evenly strided): the tops do not need every vertex.
+double occlusal_bend(const Mesh& mesh, const CrownCurve& curve, const std::vector<double>& h, double band) {
+  const size_t n = mesh.positions.size();
+  const size_t stride = std::max<size_t>(1, n / 20000);
+  std::vector<std::pair<int, std::pair<double, double>>> tops;  // bin, (height, s)
+  for (size_t v = 0; v < n; v += stride) {
+    const auto [s, off] = curve.locate(mesh.positions[v]);
+    if (std::abs(off) > band) continue;
+    tops.push_back({static_cast<int>(std::floor(s / 3.0)), {h[v], s}});
+  }
+  std::sort(tops.begin(), tops.end());
+  Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d r = Eigen::Vector4d::Zero();
+  int bins = 0;
+  for (size_t i = 0; i < tops.size();) {
+    size_t j = i;
+    while (j < tops.size() && tops[j].first == tops[i].first) ++j;
+    const auto& top = tops[j - 1].second;  // highest of the bin
+    const Eigen::Vector4d b(1.0, top.second, std::abs(top.second), top.second * top.second);
+    A += b * b.transpose();
+    r += b * top.first;
+    ++bins;
+    i = j;
+  }
+  if (bins < 8) return 0.0;
+  const Eigen::Vector4d q = A.colPivHouseholderQr().solve(r);
+  return q.allFinite() ? q[3] : 0.0;
 }
 
 }  // namespace
@@ -103,14 +137,22 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
   size_t gum = 0;
   for (size_t i = 0; i < pieces.size(); ++i)
     if (pieces[i].vertices.size() > pieces[gum].vertices.size()) gum = i;
-  // Crowns swallowed by the gingiva piece (weak grooves, often incisors): its parts near the crown level.
+  // Crowns swallowed by a gingiva piece (weak grooves, often incisors): the parts near the crown level of
+  // the largest piece and of every piece along the scan's border (the gingiva often falls into a buccal
+  // and a lingual piece, and crowns flood into either).
   {
+    const size_t npieces = pieces.size();
     std::vector<char> high(static_cast<size_t>(n), 0);
-    for (int v : pieces[gum].vertices)
+    std::vector<int> gum_vertices;
+    for (size_t i = 0; i < npieces; ++i) {
+      if (i != gum && !(options.cut_border_pieces && border_count[i] > options.max_border_vertices)) continue;
+      gum_vertices.insert(gum_vertices.end(), pieces[i].vertices.begin(), pieces[i].vertices.end());
+    }
+    for (int v : gum_vertices)
       high[static_cast<size_t>(v)] = h[static_cast<size_t>(v)] > crown_level(v) - options.gum_cut_depth;
     std::vector<char> seen(static_cast<size_t>(n), 0);
     std::vector<ToothCandidate> extra;
-    for (int s0 : pieces[gum].vertices) {
+    for (int s0 : gum_vertices) {
       if (!high[static_cast<size_t>(s0)] || seen[static_cast<size_t>(s0)]) continue;
       ToothCandidate t;
       stack.assign(1, s0);
@@ -137,7 +179,7 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
   // (the palate and the vestibule lie off it and are flatter than crowns).
   std::vector<ToothCandidate> cand;
   for (size_t i = 0; i < pieces.size(); ++i) {
-    if (i == gum || border_count[i] > 10 || top[i] < -options.max_depth) continue;
+    if (i == gum || border_count[i] > options.max_border_vertices || top[i] < -options.max_depth) continue;
     describe(mesh, area, arch_s, pieces[i]);
     if (pieces[i].area < options.min_piece_area) continue;
     double kmax = 0;
@@ -212,6 +254,7 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
       wts.push_back(cand_top[i] > -options.crown_top_depth ? cand[i].area : 0.0);
     }
     out.curve = fit_crown_curve(fr, pts, wts);
+    out.mirror_axis = mirror_axis_position(out.curve, pts, wts);
   }
   const CrownCurve& curve = out.curve;
   std::vector<double> cand_off(cand.size());
@@ -273,22 +316,32 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
     }
     out.palate_fraction = total > 0 ? inside / total : 0;
   }
-  // Teeth and numbers together, for the jaw given or for both (the cheaper partition wins).
+  out.occlusal_bend = occlusal_bend(mesh, curve, h, options.bend_band);
+  // Teeth and numbers together, for the jaw given or for both (the cheaper partition wins); the midline
+  // near the curve's apex or near the arch's mirror axis.
+  PartitionOptions popt = options.partition;
+  if (options.mirror_midline) popt.midline_priors.push_back(out.mirror_axis);
   ArchPartition part;
   if (jaw != Jaw::kUnknown) {
-    part = partition_arch(arch_pieces, jaw, options.partition);
+    part = partition_arch(arch_pieces, jaw, popt);
     out.jaw = jaw;
   } else {
-    ArchPartition up = partition_arch(arch_pieces, Jaw::kUpper, options.partition);
-    ArchPartition lo = partition_arch(arch_pieces, Jaw::kLower, options.partition);
+    ArchPartition up = partition_arch(arch_pieces, Jaw::kUpper, popt);
+    ArchPartition lo = partition_arch(arch_pieces, Jaw::kLower, popt);
     out.upper_cost = up.cost, out.lower_cost = lo.cost;
-    // The palate decides where it was scanned; else the widths (lower incisors are narrow, lower molars
-    // wide), with a margin: an upper arch whose palate was trimmed away fits the upper widths clearly.
-    const bool upper =
-        out.palate_fraction >= options.palate_upper_fraction || up.cost < lo.cost - options.upper_cost_margin;
+    // Three cues weighed together (none decides alone): the palate (trimmed away on some scans, and a
+    // filled floor of the mouth or a plaster base looks like one), the widths (lower incisors are narrow,
+    // lower molars wide: the partition with the jaw's widths is the cheaper one) and the bend of the
+    // occlusal outline (curve of Spee: in the jaw's own frame a lower arch rises to its ends, an upper
+    // one falls away).
+    out.jaw_score = options.jaw_bias + options.jaw_palate_weight * out.palate_fraction +
+                    options.jaw_cost_weight * (lo.cost - up.cost) -
+                    options.jaw_bend_weight * 1e3 * out.occlusal_bend;
+    const bool upper = out.jaw_score > 0;
     out.jaw = upper ? Jaw::kUpper : Jaw::kLower;
     part = upper ? std::move(up) : std::move(lo);
   }
+  out.midline = part.midline;
   // Each part of a piece in a tooth gets a seed at its most central vertex (several seeds with one number
   // grow into one tooth).
   std::vector<int> lab(static_cast<size_t>(n), 0);

@@ -34,20 +34,28 @@ struct AutoSeedOptions {
   double max_arch_offset = 25.0;     ///< mm: pieces farther from the arch curve are gingiva
   double flat_arch_offset = 14.0;    ///< mm: pieces farther than this need crown-like convexity...
   double min_crown_kmax = 0.33;      ///< 1/mm: ...a mean k_max of at least this
-  double gum_cut_depth = 4.0;    ///< mm: parts of the gingiva piece this close to the crown level are crowns
-  double crown_top_depth = 3.0;  ///< mm: pieces whose top is within this of the crown level are crowns
-  double max_top_depth = 5.0;    ///< mm: pieces whose top lies deeper are gingiva
-  double crown_curve_offset = 5.0;      ///< mm from the arch curve: crowns...
-  double max_curve_offset = 10.0;       ///< mm: ...and farther, gingiva
-  double palate_offset = 12.0;          ///< mm lingual of the arch curve: the palate (upper jaw)
-  double palate_upper_fraction = 0.17;  ///< this share of the surface inside the arch: an upper jaw...
-  double upper_cost_margin = 5.0;       ///< ...else upper only when its partition is this much cheaper (mm)
+  double gum_cut_depth = 4.0;     ///< mm: parts of the gingiva piece this close to the crown level are crowns
+  int max_border_vertices = 10;   ///< pieces with more scan-border vertices are gingiva...
+  bool cut_border_pieces = true;  ///< ...and their parts near the crown level are crowns, as for the largest
+  double crown_top_depth = 3.0;   ///< mm: pieces whose top is within this of the crown level are crowns
+  double max_top_depth = 5.0;     ///< mm: pieces whose top lies deeper are gingiva
+  double crown_curve_offset = 5.0;  ///< mm from the arch curve: crowns...
+  double max_curve_offset = 10.0;   ///< mm: ...and farther, gingiva
+  double palate_offset = 12.0;      ///< mm lingual of the arch curve: the palate (upper jaw)
+  /// Jaw (when not given): upper when bias + palate_weight * palate_fraction + cost_weight * (lower cost -
+  /// upper cost) - bend_weight * occlusal_bend (in 1/m) > 0 (logistic fit on the corpus: docs).
+  double jaw_bias = -1.6;
+  double jaw_palate_weight = 9.7;  ///< per unit of palate_fraction
+  double jaw_cost_weight = 0.21;   ///< per mm-equivalent of partition cost
+  double jaw_bend_weight = 0.50;   ///< per 1/m of occlusal bend
+  double bend_band = 6.0;  ///< mm either side of the crown curve: the surface whose tops give the bend
   double discard_per_area = 0.12;   ///< cost of leaving a piece out, per mm² of it (arch_partition.hpp)...
   double discard_area_cap = 100.0;  ///< mm²: ...counting at most this much of its area
   double subdivide_width = 9.0;     ///< mm of arch: wider pieces are cut again (several crowns joined)...
   std::vector<double> subdivide_concavity = {0.15, 0.08};  ///< 1/mm: ...where k_min < -this...
   std::vector<double> subdivide_depth = {2.5, 1.5};        ///< mm: ...then below the local crown level - this
   double subdivide_min_area = 6.0;  ///< mm²: smaller parts of a cut piece are left out
+  bool mirror_midline = true;       ///< search the midline near the arch's mirror axis too
   PartitionOptions partition = {};
 };
 
@@ -65,11 +73,14 @@ struct ToothCandidate {
 
 struct AutoSeeds {
   ArchFrame frame;
-  CrownCurve curve;         ///< through the crowns; arch positions are along it
-  Jaw jaw = Jaw::kUnknown;  ///< given or chosen
-  double upper_cost = 0, lower_cost = 0;
+  CrownCurve curve;                       ///< through the crowns; arch positions are along it
+  Jaw jaw = Jaw::kUnknown;                ///< given or chosen
+  double upper_cost = 0, lower_cost = 0;  ///< partition costs of both jaws when the jaw was not given
   double palate_fraction = 0;  ///< share of the surface area lying inside the arch, palate_offset lingual
-                               ///< ///< partition costs of both jaws when the jaw was not given
+  double occlusal_bend = 0;    ///< 1/mm: d of the crown tops' fit h = a + b s + c |s| + d s² along the arch
+  double jaw_score = 0;        ///< > 0: upper (when the jaw was not given)
+  double midline = 0;          ///< mm: arch position of the midline chosen by the partition
+  double mirror_axis = 0;      ///< mm: arch position of the arch's mirror axis (arch_frame.hpp)
   std::vector<ToothCandidate> teeth;  ///< ordered along the arch (ascending arch_position)
 };
 
