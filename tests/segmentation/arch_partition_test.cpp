@@ -97,5 +97,30 @@ TEST(ArchPartition, UpperJawMirrorsTheQuadrantsAndEmptyInputGivesNoTeeth) {
   EXPECT_TRUE(partition_arch({}, Jaw::kLower).teeth.empty());
 }
 
+// An asymmetric arch whose true midline lies a whole lower incisor (5.4 mm) from the curve's apex, beyond
+// midline_range: searched only near the apex, every number shifts by one; a midline prior there (the
+// arch's mirror axis, arch_frame.hpp) puts it right.
+TEST(ArchPartition, MidlinePriorFarFromTheApexGivesTheRightNumbers) {
+  auto pieces = lower_arch();
+  for (auto& p : pieces)
+    for (double& s : p.s) s += 5.4;
+  const auto shifted = pieces_by_tooth(partition_arch(pieces, Jaw::kLower));
+  EXPECT_NE(shifted.count(41) ? shifted.at(41) : std::vector<int>{}, std::vector<int>{0});
+  PartitionOptions o;
+  o.midline_priors = {5.4};
+  const ArchPartition r = partition_arch(pieces, Jaw::kLower, o);
+  EXPECT_NEAR(r.midline, 5.4, 0.51);
+  const auto by = pieces_by_tooth(r);
+  for (int p = 1; p <= 7; ++p) {
+    ASSERT_TRUE(by.count(40 + p) && by.count(30 + p)) << p;
+    EXPECT_EQ(by.at(40 + p), std::vector<int>{p - 1});
+    EXPECT_EQ(by.at(30 + p), std::vector<int>{p + 6});
+  }
+  // A prior at the apex itself changes nothing.
+  o.midline_priors = {0.0};
+  EXPECT_EQ(pieces_by_tooth(partition_arch(lower_arch(), Jaw::kLower, o)),
+            pieces_by_tooth(partition_arch(lower_arch(), Jaw::kLower)));
+}
+
 }  // namespace
 }  // namespace orthoset

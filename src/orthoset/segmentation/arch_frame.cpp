@@ -135,25 +135,31 @@ double mirror_axis_position(const CrownCurve& curve, const std::vector<Vec3>& po
   }
   if (px.size() < 6) return 0.0;
   double best = std::numeric_limits<double>::infinity(), bu = 0, bv = 0, bt = 0;
-  for (double deg = -max_angle; deg <= max_angle + 1e-9; deg += 1.0) {
-    const double t = deg * M_PI / 180.0, ct = std::cos(t), st = std::sin(t);
-    for (double u0 = -max_shift; u0 <= max_shift + 1e-9; u0 += 0.5) {
-      Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-      Eigen::Vector3d r = Eigen::Vector3d::Zero();
-      double vv = 0;
-      for (size_t i = 0; i < px.size(); ++i) {
-        const double u = px[i] * ct + py[i] * st - u0, v = -px[i] * st + py[i] * ct;
-        const double u2 = u * u;
-        const Eigen::Vector3d b(1.0, u2, u2 * u2);
-        A += w[i] * b * b.transpose();
-        r += w[i] * b * v;
-        vv += w[i] * v * v;
-      }
-      A.diagonal() += Eigen::Vector3d(1e-9, 1e-7, 1e-5) * A(0, 0) * 1e-6;
-      const Eigen::Vector3d sol = A.ldlt().solve(r);
-      const double res = vv - sol.dot(r);  // weighted residual of the least-squares fit
-      if (res < best) best = res, bu = u0, bv = sol[0], bt = t;
+  auto fit = [&](double t, double u0) {
+    const double ct = std::cos(t), st = std::sin(t);
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d r = Eigen::Vector3d::Zero();
+    double vv = 0;
+    for (size_t i = 0; i < px.size(); ++i) {
+      const double u = px[i] * ct + py[i] * st - u0, v = -px[i] * st + py[i] * ct;
+      const double u2 = u * u;
+      const Eigen::Vector3d b(1.0, u2, u2 * u2);
+      A += w[i] * b * b.transpose();
+      r += w[i] * b * v;
+      vv += w[i] * v * v;
     }
+    A.diagonal() += Eigen::Vector3d(1e-9, 1e-7, 1e-5) * A(0, 0) * 1e-6;
+    const Eigen::Vector3d sol = A.ldlt().solve(r);
+    const double res = vv - sol.dot(r);  // weighted residual of the least-squares fit
+    if (res < best) best = res, bu = u0, bv = sol[0], bt = t;
+  };
+  // A coarse grid (1 degree, 0.5 mm), then finer ones around the best so far (steps / 5, twice).
+  for (double deg = -max_angle; deg <= max_angle + 1e-9; deg += 1.0)
+    for (double u0 = -max_shift; u0 <= max_shift + 1e-9; u0 += 0.5) fit(deg * M_PI / 180.0, u0);
+  for (double dt = 0.2, du = 0.1; dt > 0.005; dt /= 5, du /= 5) {
+    const double t0 = bt, c0 = bu;
+    for (int i = -10; i <= 10; ++i)
+      for (int j = -10; j <= 10; ++j) fit(t0 + dt * i * M_PI / 180.0, c0 + du * j);
   }
   // The axis' vertex (u0, b0) back to the frame's coordinates, then along the curve.
   const double ct = std::cos(bt), st = std::sin(bt);
