@@ -64,5 +64,22 @@ TEST(ArchFrame, MirrorAxisFollowsARigidMotionOfTheScan) {
   EXPECT_DOUBLE_EQ(mirror_axis_position(c, {}, {}), 0.0);  // too few points: the apex
 }
 
+// A point deep inside the arch has two feet on the parabola; its arch position must be one of them (a
+// full Newton step from between them ran off by kilometres on real scans, and the crown-level bins sized
+// from that range cost seconds).
+TEST(ArchFrame, ArchPositionOfPointsInsideTheArchStaysOnTheArch) {
+  ArchFrame f;
+  f.curvature = 0.02;
+  for (double x = -30; x <= 30; x += 1.5)
+    for (double y = -60; y <= 5; y += 2.5) {
+      const double s = f.arch_position(Vec3(x, y, 0));
+      EXPECT_LT(std::abs(s), 120.0) << x << " " << y;
+      // The foot lies on the side of the point (or on the axis).
+      if (std::abs(x) > 1) {
+        EXPECT_GE(s * x, 0.0) << x << " " << y;
+      }
+    }
+}
+
 }  // namespace
 }  // namespace orthoset

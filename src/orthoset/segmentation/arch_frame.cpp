@@ -24,12 +24,14 @@ double ArchFrame::arch_position(const Vec3& p) const {
   // Foot of the perpendicular from (px, py) onto y = -c x²: minimise (x - px)² + (c x² + py)² by Newton.
   const Vec3 q = local(p);
   const double c = curvature, px = q.x(), py = q.y();
+  // Newton steps, each at most 5 mm (a point deep inside the parabola has two feet and a Hessian near 0
+  // between them, where a full step would run off to the far side: kilometres, on real scans).
   double x = px;
-  for (int it = 0; it < 8; ++it) {
+  for (int it = 0; it < 12; ++it) {
     const double g = (x - px) + 2 * c * x * (c * x * x + py);
     const double hss = 1 + 2 * c * (3 * c * x * x + py);
-    if (hss <= 1e-9) break;
-    x -= g / hss;
+    const double step = hss > 1e-9 ? g / hss : g;
+    x -= std::clamp(step, -5.0, 5.0);
   }
   return arc_length(curvature, x);
 }

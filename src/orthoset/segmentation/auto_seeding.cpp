@@ -86,6 +86,8 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
     smin = std::min(smin, arch_s[static_cast<size_t>(v)]);
     smax = std::max(smax, arch_s[static_cast<size_t>(v)]);
   }
+  // Bins over at most 200 mm either side (positions beyond fall into the end bins).
+  smin = std::max(smin, -200.0), smax = std::min(smax, 200.0);
   const double bin = 3.0;
   const int nbins = std::max(1, static_cast<int>((smax - smin) / bin) + 1);
   std::vector<double> bin_top(static_cast<size_t>(nbins), -std::numeric_limits<double>::infinity());
