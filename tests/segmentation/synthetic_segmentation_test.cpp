@@ -5,6 +5,8 @@
 // The bounds below guard those measurements; they do not claim the goal.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <tuple>
 
 #include "orthoset/segmentation/automatic_segmentation.hpp"
@@ -75,6 +77,37 @@ TEST(SyntheticSegmentation, AutomaticModeOnAClosedLowerArch) {
   EXPECT_LE(r.missed, 1);
   EXPECT_GE(r.tooth_iou, 0.80);
   EXPECT_GE(r.id_rate, 0.9);
+}
+
+// The jaw is detected from the scan alone (palate, partition costs, occlusal bend), for open and closed
+// synthetic arches of both jaws, and a rigid motion of the scan changes neither the jaw nor the numbers.
+TEST(SyntheticSegmentation, DetectsTheJawAndNumbersIndependentlyOfTheFrame) {
+  for (const auto& [jaw, seed, closed] :
+       {std::tuple{Jaw::kUpper, 4, true}, std::tuple{Jaw::kLower, 3, false},
+        std::tuple{Jaw::kUpper, 6, false}, std::tuple{Jaw::kLower, 5, true}}) {
+    SynthOptions o;
+    o.seed = static_cast<std::uint64_t>(seed);
+    o.closed = closed;
+    o.target_vertices = 12000;
+    const SynthArch arch = synthesize_arch(jaw, o);
+    std::vector<std::vector<int>> numbers;
+    for (int motion = 0; motion < 2; ++motion) {
+      Mesh m = weld_duplicate_vertices(arch.mesh).mesh;
+      if (motion == 1) {
+        const Eigen::Matrix3d R =
+            Eigen::AngleAxisd(2.4, Vec3(-0.6, 0.3, 0.7).normalized()).toRotationMatrix();
+        for (auto& p : m.positions) p = Vec3(R * p) + Vec3(-20, 35, 8);
+      }
+      ToothSegmenter seg(m);
+      const AutoSeeds found = find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature());
+      EXPECT_EQ(found.jaw, jaw) << seed << " motion " << motion << " score " << found.jaw_score;
+      std::vector<int> fdi;
+      for (const auto& t : found.teeth) fdi.push_back(t.fdi);
+      std::sort(fdi.begin(), fdi.end());
+      numbers.push_back(fdi);
+    }
+    EXPECT_EQ(numbers[0], numbers[1]) << seed;
+  }
 }
 
 }  // namespace
