@@ -109,11 +109,9 @@ void run_deform(const DeformArgs& args) {
     }
     motions[t] = motion.to_isometry(frames.teeth[t].origin);
   }
-  // A base needs the border region to be a graph over the base plane: done on the rest arch, before the
-  // precompute, so every stage shares it.
+  // The base plane and its trim surface come from the rest arch, so every stage shares them.
   std::optional<BasePlane> plane;
   if (args.base_height) {
-    prepare_border_for_base(arch, parts, frames.occlusal);
     BaseOptions bo;
     bo.height = *args.base_height;
     plane = base_plane(arch, parts, frames.occlusal, bo);

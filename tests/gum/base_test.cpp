@@ -1,12 +1,20 @@
 #include "orthoset/gum/base.hpp"
 
+#include <fmt/core.h>
+
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/mesh/measures.hpp"
+#include "orthoset/mesh/topology.hpp"
 #include "orthoset/teeth/solid_check.hpp"
 #include "teeth/arch_fixture.hpp"
 
 namespace orthoset {
 namespace {
+
+std::string describe(const SolidCheck& c) {
+  return fmt::format("manifold {} closed {} outward {} self-intersections {}", c.manifold, c.closed,
+                     c.outward, c.self_intersections);
+}
 
 TEST(Base, PlaneLiesHeightBelowTheLowestMarginAndClearOfTheScan) {
   const test::SyntheticArch a = test::synthetic_arch();
@@ -23,6 +31,15 @@ TEST(Base, PlaneLiesHeightBelowTheLowestMarginAndClearOfTheScan) {
   EXPECT_NEAR(p.offset, lowest_margin - 15.0, 1e-12);
   EXPECT_NEAR(p.height, 15.0, 1e-12);
   EXPECT_LT(p.offset, lowest - o.clearance + 1e-12);
+  // The trim surface passes trim_clearance above every border vertex and far below every crown.
+  EXPECT_GT(p.min_crown_clearance, 2.0);
+  const MeshTopology topo(a.mesh);
+  for (const auto& loop : boundary_loops(a.mesh, topo)) {
+    for (int v : loop) {
+      const Vec3& q = a.mesh.positions[static_cast<size_t>(v)];
+      EXPECT_GE(trim_height(p, q), q.z() + o.trim_clearance - 1e-9);
+    }
+  }
   // A height too small to clear the scan is extended and says so.
   o.height = 0.5;
   const BasePlane q = base_plane(a.mesh, parts, Vec3::UnitZ(), o);
@@ -32,35 +49,86 @@ TEST(Base, PlaneLiesHeightBelowTheLowestMarginAndClearOfTheScan) {
   EXPECT_THROW(base_plane(a.mesh, parts, Vec3::UnitZ(), o), InvalidInput);
 }
 
+// The properties every based model has: watertight; the trimmed surface lies on or above the trim
+// surface; the walls are vertical (each wall vertex lies on the vertical of a cut point); the last ring
+// lies on the bottom plane.
+void expect_based_solid(const Mesh& surface, const BasePlane& p, const FlatBase& b) {
+  const SolidCheck c = check_solid(b.mesh);
+  EXPECT_TRUE(c.watertight()) << describe(c);
+  EXPECT_NEAR(c.volume, enclosed_volume(b.mesh), 1e-6 * c.volume);
+  EXPECT_FALSE(b.mesh.has_normals());
+  EXPECT_GE(b.loops, 1);
+  const Vec3 up = p.up.normalized();
+  int on_bottom = 0;
+  for (int v = 0; v < b.mesh.num_vertices(); ++v) {
+    const Vec3& q = b.mesh.positions[static_cast<size_t>(v)];
+    const double h = q.dot(up);
+    if (v < b.surface_vertices) {
+      // The trimmed surface never lies below the trim surface (but for the linear interpolation along
+      // the cut edges: f is curved on the scale of an edge).
+      EXPECT_GE(h - trim_height(p, q), -0.05);
+    } else {
+      on_bottom += std::abs(h - p.offset) < 1e-9;
+    }
+  }
+  EXPECT_EQ(3 * on_bottom, b.mesh.num_vertices() - b.surface_vertices);
+  EXPECT_LT(b.mesh.num_faces(), surface.num_faces() * 2);
+}
+
 TEST(Base, ClosesAnOpenArchIntoAWatertightSolidWithAFlatBottom) {
   const test::SyntheticArch a = test::synthetic_arch();
   const ArchParts parts = extract_parts(a.mesh, a.labels);
   const BasePlane p = base_plane(a.mesh, parts, Vec3::UnitZ());
-  const Mesh solid = add_flat_base(a.mesh, p);
-  const SolidCheck c = check_solid(solid);
-  EXPECT_TRUE(c.watertight()) << c.manifold << c.closed << c.outward << " " << c.self_intersections;
-  // The surface is untouched; the wall adds three rings of border-loop size (0.3 mm below the border,
-  // 0.3 mm above the bottom, on the bottom); the last ring lies on the bottom plane and every face below
-  // the border faces down or sideways (a flat bottom, vertical walls: this border is a simple polygon
-  // seen from above, so no smoothing moved it).
-  for (int v = 0; v < a.mesh.num_vertices(); ++v)
-    EXPECT_EQ(solid.positions[static_cast<size_t>(v)], a.mesh.positions[static_cast<size_t>(v)]);
-  const int added = solid.num_vertices() - a.mesh.num_vertices();
-  ASSERT_EQ(added % 3, 0);
-  const int n = added / 3;
-  for (int v = a.mesh.num_vertices() + 2 * n; v < solid.num_vertices(); ++v) {
-    EXPECT_NEAR(solid.positions[static_cast<size_t>(v)].z(), p.offset, 1e-9);
+  const FlatBase b = add_flat_base(a.mesh, p);
+  expect_based_solid(a.mesh, p, b);
+  EXPECT_EQ(b.loops, 1);
+  EXPECT_EQ(b.dropped_faces, 0);
+  // Only the border strip is trimmed: fewer faces than four rows of grid cells around the border.
+  EXPECT_GT(b.trimmed_faces, 0);
+  EXPECT_LT(b.trimmed_faces, 4 * 2 * 2 * (160 + 80));
+  // The walls are vertical: every bottom vertex has a cut point straight above it.
+  const int n = b.mesh.num_vertices();
+  int bottom = 0;
+  for (int v = 0; v < n; ++v)
+    bottom += std::abs(b.mesh.positions[static_cast<size_t>(v)].z() - p.offset) < 1e-9;
+  for (int v = n - bottom; v < n; ++v) {
+    const Vec3& q = b.mesh.positions[static_cast<size_t>(v)];
+    const Vec3& mid = b.mesh.positions[static_cast<size_t>(v - bottom)];
+    EXPECT_NEAR((q - mid).head<2>().norm(), 0.0, 1e-9);
+    EXPECT_NEAR(mid.z(), p.offset + 0.3, 1e-9);
   }
-  for (int v = a.mesh.num_vertices() + n; v < a.mesh.num_vertices() + 2 * n; ++v) {
-    EXPECT_NEAR(solid.positions[static_cast<size_t>(v)].z(), p.offset + 0.3, 1e-9);
-    const Vec3& above = solid.positions[static_cast<size_t>(v + n)];
-    EXPECT_NEAR((solid.positions[static_cast<size_t>(v)] - above).head<2>().norm(), 0.0, 1e-9);
-  }
-  EXPECT_FALSE(solid.has_normals());
-  EXPECT_NEAR(c.volume, enclosed_volume(solid), 1e-6 * c.volume);
 }
 
-TEST(Base, RefusesClosedOrMultiplyBorderedSurfaces) {
+// A border that curls under itself (seen from above, the last 2 mm of the labial gum fold back under
+// the gum): walls extruded from that border would cross the gum; the trimmed base is still a solid.
+TEST(Base, FoldedBorderStillGivesAWatertightSolid) {
+  test::SyntheticArch a = test::synthetic_arch();
+  const double fold = -22.0;  // mm: rows labial of this fold back under it, 1 mm down per mm
+  auto gum_z = [](double x, double y) {
+    const double ya = -0.015 * x * x;
+    return 4.0 * std::exp(-(y - ya) * (y - ya) / 30.0);
+  };
+  for (Vec3& q : a.mesh.positions) {
+    if (q.y() >= fold) continue;
+    const double d = fold - q.y();
+    q = Vec3(q.x(), fold + 0.8 * d, gum_z(q.x(), fold) - d);
+  }
+  const ArchParts parts = extract_parts(a.mesh, a.labels);
+  ASSERT_EQ(self_intersecting_faces(a.mesh).size(), 0u);
+  const BasePlane p = base_plane(a.mesh, parts, Vec3::UnitZ());
+  const FlatBase b = add_flat_base(a.mesh, p);
+  expect_based_solid(a.mesh, p, b);
+  EXPECT_EQ(b.loops, 1);
+  // The folded tip is cut away (the trimmed surface ends above the old border) and the rest of the
+  // overhang stays: the cut passes within 0.5 mm of the folded border's height.
+  double lowest = 1e9;
+  for (const Vec3& q : b.mesh.positions)
+    if (q.z() > p.offset + 1.0) lowest = std::min(lowest, q.z() - gum_z(q.x(), fold));
+  EXPECT_GT(lowest, -2.5);
+  EXPECT_LT(lowest, -1.5);
+}
+
+TEST(Base, RefusesClosedSurfaces) {
   const Mesh sphere = test::icosphere(1);
   BasePlane p;
   p.offset = -5;

@@ -2,12 +2,16 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <filesystem>
+
 #include "gum/morph_properties.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
 #include "orthoset/gum/papilla.hpp"
 #include "orthoset/gum/rbf_morph.hpp"
 #include "orthoset/gum/untangle.hpp"
 #include "orthoset/mesh/error.hpp"
+#include "orthoset/mesh/topology.hpp"
 #include "teeth/arch_fixture.hpp"
 
 namespace orthoset {
@@ -41,15 +45,13 @@ TEST(StageModel, SyntheticArchWithMovedTeethIsOneWatertightSolid) {
   EXPECT_THROW(assemble_stage_model(a.mesh, std::vector<Vec3>(3), plane), InvalidInput);
 }
 
-// Real scans, the pipeline of `orthoset deform`: the scan's own gum self-intersections relaxed away
-// (untangle.hpp), papillae widened to 2 mm, RBF morph, flat base. t3ds-013H18FF-upper (5 gum-gum
-// intersections in the scan, border simple seen from above): the stage model is a watertight solid at
-// rest and with a central incisor moved 1 mm labially and tipped 5°. The other clean scans have borders
-// that fold under themselves seen along the occlusal axis (undercuts at the cut edge): the border region
-// is first moved sideways onto a simple outline (prepare_border_for_base), which takes their based models
-// from 91, 211, 51 intersecting pairs to 7, 12, 24 (base walls against gum that overhangs further in;
-// docs/gum.md), so for them closed + manifold, at most 24 pairs and "the moved incisor adds no
-// intersection" are asserted.
+// Real scans, the pipeline of `orthoset deform --base`: the scan's own gum self-intersections relaxed
+// away (untangle.hpp), papillae widened to 2 mm, RBF morph, flat base trimmed along its trim surface.
+// Three of the four clean scans have borders that fold under themselves seen along the occlusal axis
+// (undercuts at the cut edge; walls extruded from the border itself crossed the gum: 7, 12 and 24
+// intersecting pairs even after moving the border region sideways). The stage model must be a
+// watertight solid (CGAL: closed, manifold, outward, no self-intersection) at rest and with a central
+// incisor moved 1 mm labially and tipped 5°, and the trim never touches a crown.
 TEST(StageModel, RealScansWithAMovedIncisorAreWatertightSolids) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   for (const std::string& id : test::clean_scan_ids()) {
@@ -59,18 +61,13 @@ TEST(StageModel, RealScansWithAMovedIncisorAreWatertightSolids) {
     const UntangleResult untangled = untangle_gum(s.mesh, parts);
     EXPECT_EQ(untangled.intersections_after, 0);
     EXPECT_LT(untangled.max_displacement, 1.0);
+    if (id == "t3ds-013H18FF-upper") {
+      EXPECT_EQ(untangled.intersections_before, 5);
+    }
     const ArchFrames frames = tooth_frames(s.mesh, parts);
-    const BorderPreparation border = prepare_border_for_base(s.mesh, parts, frames.occlusal);
-    EXPECT_LT(border.max_displacement, 2.0);
     const BasePlane plane = base_plane(s.mesh, parts, frames.occlusal);
     const SolidCheck rest = check_solid(assemble_stage_model(s.mesh, s.mesh.positions, plane));
-    const bool strict = id == "t3ds-013H18FF-upper";
-    if (strict) {
-      EXPECT_EQ(untangled.intersections_before, 5);
-      ASSERT_TRUE(rest.watertight()) << "rest arch with base: " << describe(rest);
-    }
-    EXPECT_TRUE(rest.manifold && rest.closed && rest.outward) << describe(rest);
-    EXPECT_LE(rest.self_intersections, 24) << describe(rest);  // measured 7, 12, 24 (91, 211, 51 before)
+    EXPECT_TRUE(rest.watertight()) << "rest arch with base: " << describe(rest);
     const GumMorph morph(s.mesh, parts, rbf_gum_weights(s.mesh, parts));
     // A central incisor moved 1 mm labially and tipped 5°: a realistic part of a set-up.
     std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());
@@ -81,12 +78,56 @@ TEST(StageModel, RealScansWithAMovedIncisorAreWatertightSolids) {
     std::vector<Vec3> moved(s.mesh.positions.size());
     ASSERT_TRUE(morph.apply(motions, moved));
     const SolidCheck c = check_solid(assemble_stage_model(s.mesh, moved, plane));
-    if (strict) {
-      EXPECT_TRUE(c.watertight()) << describe(c);
-    }
-    EXPECT_TRUE(c.manifold && c.closed && c.outward) << describe(c);
-    EXPECT_LE(c.self_intersections, rest.self_intersections) << describe(c);
+    EXPECT_TRUE(c.watertight()) << describe(c);
   }
+}
+
+// The based rest model of more real scans (every 4th labelled scan that is one manifold piece, that the
+// extraction cuts cleanly and whose own surface is free of self-intersections once untangled): a
+// watertight solid each time, whatever its border looks like.
+TEST(StageModel, BasedRestModelsOfASampleOfRealScansAreWatertightSolids) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  std::vector<std::string> ids;
+  for (const auto& e : std::filesystem::directory_iterator(test::scans_dir())) {
+    if (e.path().extension() == ".ply") ids.push_back(e.path().stem().string());
+  }
+  std::sort(ids.begin(), ids.end());
+  int checked = 0;
+  for (size_t k = 0; k < ids.size(); k += 4) {
+    SCOPED_TRACE(ids[k]);
+    test::Scan s = test::load_scan(ids[k]);
+    const ManifoldReport input = manifold_report(s.mesh);
+    if (!input.is_manifold() || input.components != 1) continue;  // repair first (orthoset repair)
+    ArchParts parts;
+    try {
+      parts = widen_papillae(s.mesh, extract_parts(s.mesh, s.labels), 2.0);
+    } catch (const TopologyError&) {
+      continue;  // refused by the extraction (handles, holes in a crown): not a stage-model case
+    }
+    if (untangle_gum(s.mesh, parts).intersections_after > 0) continue;
+    if (!self_intersecting_faces(s.mesh).empty()) continue;  // intersections inside a crown: scan defect
+    const ArchFrames frames = tooth_frames(s.mesh, parts);
+    BasePlane plane;
+    try {
+      plane = base_plane(s.mesh, parts, frames.occlusal);
+    } catch (const TopologyError&) {
+      continue;  // a closed scan needs no base
+    }
+    FlatBase b;
+    try {
+      b = add_flat_base(assemble_stage_model(s.mesh, s.mesh.positions, std::nullopt), plane);
+    } catch (const TopologyError& e) {
+      ADD_FAILURE() << e.what();
+      continue;
+    }
+    const SolidCheck c = check_solid(b.mesh);
+    EXPECT_TRUE(c.watertight()) << describe(c);
+    fmt::print("{}: {} loops, {} faces trimmed, {} dropped, snap {:.3f} mm, crown clearance {:.2f} mm, {}\n",
+               ids[k], b.loops, b.trimmed_faces, b.dropped_faces, b.max_snap, plane.min_crown_clearance,
+               describe(c));
+    ++checked;
+  }
+  EXPECT_GE(checked, 12);  // 14 of the 40 sampled scans qualify
 }
 
 }  // namespace

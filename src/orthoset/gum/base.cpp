@@ -1,4 +1,4 @@
-// CGAL's containers trip GCC's -Wnull-dereference (and Polygon_2::is_simple -Wmaybe-uninitialized) in inlined
+// CGAL's containers trip GCC's -Wnull-dereference (and the triangulation -Wmaybe-uninitialized) in inlined
 // header code (a false positive of its path analysis), so that warning is off for this file only.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wnull-dereference"
@@ -10,13 +10,15 @@
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <list>
+#include <map>
 
+#include "orthoset/gum/point_grid.hpp"
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/mesh/topology.hpp"
 
@@ -65,115 +67,181 @@ void mark_domains(Cdt& cdt) {
   }
 }
 
-// The border loop seen along the occlusal axis (coordinates along e1, e2), smoothed in the plane
-// (umbrella steps; a few suffice for local folds) until it is a simple polygon; *rounds gets the steps.
-std::vector<K::Point_2> simple_outline(const Mesh& surface, const std::vector<int>& loop, const Vec3& e1,
-                                       const Vec3& e2, int* rounds) {
-  const size_t n = loop.size();
-  std::vector<K::Point_2> outline(n);
-  for (size_t k = 0; k < n; ++k) {
-    const Vec3& p = surface.positions[static_cast<size_t>(loop[k])];
-    outline[k] = K::Point_2(p.dot(e1), p.dot(e2));
+struct PlaneFrame {
+  Vec3 up, e1, e2;
+  explicit PlaneFrame(const Vec3& u) : up(u.normalized()), e1(up.unitOrthogonal()), e2(up.cross(e1)) {}
+  Vec3 local(const Vec3& p) const { return {p.dot(e1), p.dot(e2), p.dot(up)}; }
+};
+
+// The paraboloids fall by `kDrop` mm at the edge of their support; beyond it an apex is ignored.
+constexpr double kDrop = 15.0;  // mm
+// Height above the trim surface of a vertex beyond every apex's support (the surface is -infinity there).
+constexpr double kFar = 1e3;  // mm
+// Height above the trim surface given to a protected vertex that lies below it.
+constexpr double kProtected = 1e-9;  // mm
+// A vertex is moved onto the cut when the cut crosses one of its edges within kSnap of the edge's
+// length and within kMaxSnap from it.
+constexpr double kSnap = 0.2;
+constexpr double kMaxSnap = 0.3;  // mm
+
+// The trim surface over the plane, evaluated through a grid of its apices.
+class TrimSurface {
+ public:
+  TrimSurface(const std::vector<Vec3>& apices, double radius)
+      : inv_2r_(0.5 / radius),
+        support_(std::sqrt(2.0 * radius * kDrop)),
+        grid_(flat(apices), support_),
+        heights_(heights(apices)) {}
+  // Height of the trim surface over (x, y) (plane coordinates); -infinity beyond every support.
+  double at(double x, double y) const {
+    double f = -std::numeric_limits<double>::infinity();
+    grid_.for_each_within(Vec3(x, y, 0.0), [&](int i, double d) {
+      f = std::max(f, heights_[static_cast<size_t>(i)] - d * d * inv_2r_);
+    });
+    return f;
   }
-  auto simple = [&] {
-    const CGAL::Polygon_2<K> poly(outline.begin(), outline.end());
-    return poly.is_simple();
-  };
-  int round = 0;
-  for (; round < 200 && !simple(); ++round) {
-    std::vector<K::Point_2> next(n);
-    for (size_t k = 0; k < n; ++k) {
-      const K::Point_2& a = outline[(k + n - 1) % n];
-      const K::Point_2& b = outline[k];
-      const K::Point_2& c = outline[(k + 1) % n];
-      next[k] = K::Point_2(0.5 * b.x() + 0.25 * (a.x() + c.x()), 0.5 * b.y() + 0.25 * (a.y() + c.y()));
+
+ private:
+  static std::vector<Vec3> flat(const std::vector<Vec3>& a) {
+    std::vector<Vec3> out;
+    out.reserve(a.size());
+    for (const Vec3& p : a) out.emplace_back(p.x(), p.y(), 0.0);
+    return out;
+  }
+  static std::vector<double> heights(const std::vector<Vec3>& a) {
+    std::vector<double> out;
+    out.reserve(a.size());
+    for (const Vec3& p : a) out.push_back(p.z());
+    return out;
+  }
+  double inv_2r_, support_;
+  detail::PointGrid grid_;
+  std::vector<double> heights_;
+};
+
+std::vector<Vec3> border_apices(const Mesh& mesh, const PlaneFrame& frame, double clearance) {
+  const MeshTopology topo(mesh);
+  std::vector<Vec3> apices;
+  for (const auto& loop : boundary_loops(mesh, topo)) {
+    for (int v : loop) {
+      const Vec3 l = frame.local(mesh.positions[static_cast<size_t>(v)]);
+      apices.emplace_back(l.x(), l.y(), l.z() + clearance);
     }
-    outline = std::move(next);
   }
-  if (!simple()) {
-    throw TopologyError(
-        "flat base: the scan border seen along the occlusal axis crosses itself (an undercut) and "
-        "smoothing did not untangle it; it cannot be extruded down to a flat base");
+  if (apices.empty()) {
+    throw TopologyError("flat base: the surface has no border (a closed scan is already a solid)");
   }
-  if (rounds) *rounds = round;
-  return outline;
+  return apices;
 }
 
-const std::vector<int>& single_loop(const std::vector<std::vector<int>>& loops) {
-  if (loops.size() != 1) {
-    throw TopologyError(
-        fmt::format("flat base: the surface has {} border loops; a flat base needs exactly one "
-                    "(fill the scan's holes first)",
-                    loops.size()));
+// The surface cut along the zero set of s (kept: s >= 0), its largest piece, vertices compacted.
+struct Trimmed {
+  Mesh mesh;
+  std::vector<int> source;  ///< per output vertex: the input vertex, or -1 for a point on a cut edge
+  int trimmed_faces = 0, dropped_faces = 0;
+};
+
+Trimmed cut_surface(const Mesh& surface, const std::vector<double>& s) {
+  Trimmed t;
+  const size_t nv = surface.positions.size();
+  std::vector<int> index(nv, -1);
+  std::map<std::pair<int, int>, int> edge_point;
+  Mesh& m = t.mesh;
+  std::vector<int> source;
+  auto vertex = [&](int v) {
+    if (index[static_cast<size_t>(v)] < 0) {
+      index[static_cast<size_t>(v)] = m.num_vertices();
+      m.positions.push_back(surface.positions[static_cast<size_t>(v)]);
+      if (surface.has_colors()) m.colors.push_back(surface.colors[static_cast<size_t>(v)]);
+      source.push_back(v);
+    }
+    return index[static_cast<size_t>(v)];
+  };
+  auto crossing = [&](int a, int b) {
+    const auto key = std::minmax(a, b);
+    const auto [it, inserted] = edge_point.try_emplace({key.first, key.second}, m.num_vertices());
+    if (inserted) {
+      const double sa = s[static_cast<size_t>(key.first)], sb = s[static_cast<size_t>(key.second)];
+      const double u = sa / (sa - sb);
+      const Vec3& pa = surface.positions[static_cast<size_t>(key.first)];
+      const Vec3& pb = surface.positions[static_cast<size_t>(key.second)];
+      m.positions.push_back(pa + u * (pb - pa));
+      if (surface.has_colors())
+        m.colors.push_back(surface.colors[static_cast<size_t>(u < 0.5 ? key.first : key.second)]);
+      source.push_back(-1);
+    }
+    return it->second;
+  };
+  for (const Face& f : surface.faces) {
+    const double sf[3] = {s[static_cast<size_t>(f[0])], s[static_cast<size_t>(f[1])],
+                          s[static_cast<size_t>(f[2])]};
+    if (sf[0] >= 0 && sf[1] >= 0 && sf[2] >= 0) {
+      m.faces.push_back({vertex(f[0]), vertex(f[1]), vertex(f[2])});
+      continue;
+    }
+    ++t.trimmed_faces;
+    // Sutherland-Hodgman against s >= 0: keeps the face's orientation.
+    int poly[4];
+    int n = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int a = f[static_cast<size_t>(k)], b = f[static_cast<size_t>((k + 1) % 3)];
+      const double sa = sf[k], sb = sf[(k + 1) % 3];
+      if (sa >= 0) poly[n++] = vertex(a);
+      if ((sa < 0 && sb > 0) || (sa > 0 && sb < 0)) poly[n++] = crossing(a, b);
+    }
+    if (n == 3) {
+      m.faces.push_back({poly[0], poly[1], poly[2]});
+    } else if (n == 4) {
+      // The shorter diagonal: no needle triangles.
+      auto d2 = [&](int i, int j) {
+        return (m.positions[static_cast<size_t>(poly[i])] - m.positions[static_cast<size_t>(poly[j])])
+            .squaredNorm();
+      };
+      if (d2(0, 2) <= d2(1, 3)) {
+        m.faces.push_back({poly[0], poly[1], poly[2]});
+        m.faces.push_back({poly[0], poly[2], poly[3]});
+      } else {
+        m.faces.push_back({poly[0], poly[1], poly[3]});
+        m.faces.push_back({poly[1], poly[2], poly[3]});
+      }
+    }
   }
-  return loops.front();
+  // The largest piece (the arch); pieces the cut separated from it are dropped.
+  const MeshTopology topo(m);
+  const Components comp = connected_components(topo);
+  Mesh kept;
+  std::vector<int> remap(m.positions.size(), -1);
+  for (size_t f = 0; f < m.faces.size(); ++f) {
+    if (comp.face_component[f] != 0) {
+      ++t.dropped_faces;
+      continue;
+    }
+    Face g{};
+    for (size_t k = 0; k < 3; ++k) {
+      const auto v = static_cast<size_t>(m.faces[f][k]);
+      if (remap[v] < 0) {
+        remap[v] = kept.num_vertices();
+        kept.positions.push_back(m.positions[v]);
+        if (m.has_colors()) kept.colors.push_back(m.colors[v]);
+        t.source.push_back(source[v]);
+      }
+      g[k] = remap[v];
+    }
+    kept.faces.push_back(g);
+  }
+  t.mesh = std::move(kept);
+  return t;
 }
 
 }  // namespace
 
-BorderPreparation prepare_border_for_base(Mesh& arch, const ArchParts& parts, const Vec3& up_in, int rings) {
-  if (parts.vertex_tooth.size() != arch.positions.size() || up_in.norm() < 1e-12) {
-    throw InvalidInput("flat base: the segmentation does not belong to this arch, or no direction");
-  }
-  const Vec3 up = up_in.normalized();
-  const Vec3 e1 = up.unitOrthogonal(), e2 = up.cross(e1);
-  const MeshTopology topo(arch);
-  const std::vector<int> loop = single_loop(boundary_loops(arch, topo));
-  BorderPreparation r;
-  const std::vector<K::Point_2> outline = simple_outline(arch, loop, e1, e2, &r.smoothing_rounds);
-  if (r.smoothing_rounds == 0) return r;
-  const std::vector<Vec3> rest = arch.positions;
-  // Rings of gum inward from the border (BFS over gum vertices).
-  const size_t nv = arch.positions.size();
-  std::vector<int> depth(nv, -1);
-  std::vector<int> front;
-  for (size_t k = 0; k < loop.size(); ++k) {
-    const auto v = static_cast<size_t>(loop[k]);
-    if (parts.vertex_tooth[v] >= 0) continue;
-    depth[v] = 0;
-    front.push_back(loop[k]);
-    const Vec3& p = arch.positions[v];
-    arch.positions[v] = p - p.dot(e1) * e1 - p.dot(e2) * e2 + outline[k].x() * e1 + outline[k].y() * e2;
-  }
-  std::vector<int> region;
-  for (int d = 1; d <= rings && !front.empty(); ++d) {
-    std::vector<int> next;
-    for (int v : front) {
-      for (int w : topo.vertex_neighbors(v)) {
-        if (depth[static_cast<size_t>(w)] >= 0 || parts.vertex_tooth[static_cast<size_t>(w)] >= 0) continue;
-        depth[static_cast<size_t>(w)] = d;
-        next.push_back(w);
-        region.push_back(w);
-      }
-    }
-    front = std::move(next);
-  }
-  for (int step = 0; step < 20; ++step) {
-    std::vector<Vec3> moved = arch.positions;
-    for (int v : region) {
-      const auto nb = topo.vertex_neighbors(v);
-      Vec3 mean = Vec3::Zero();
-      for (int w : nb) mean += arch.positions[static_cast<size_t>(w)];
-      mean /= static_cast<double>(nb.size());
-      const Vec3 d = mean - arch.positions[static_cast<size_t>(v)];
-      moved[static_cast<size_t>(v)] += d - d.dot(up) * up;  // sideways only: heights kept
-    }
-    arch.positions = std::move(moved);
-  }
-  for (size_t v = 0; v < nv; ++v) {
-    const double d = (arch.positions[v] - rest[v]).norm();
-    if (d > 0) {
-      ++r.moved_vertices;
-      r.max_displacement = std::max(r.max_displacement, d);
-    }
-  }
-  return r;
-}
-
 BasePlane base_plane(const Mesh& arch, const ArchParts& parts, const Vec3& occlusal,
                      const BaseOptions& options) {
-  if (!(options.height > 0.0) || !(options.clearance > 0.0) || occlusal.norm() < 1e-12) {
-    throw InvalidInput("flat base: height and clearance must be > 0 mm and the occlusal direction non-zero");
+  if (!(options.height > 0.0) || !(options.clearance > 0.0) || !(options.trim_radius > 0.0) ||
+      !(options.trim_clearance >= 0.0) || occlusal.norm() < 1e-12) {
+    throw InvalidInput(
+        "flat base: height, clearance and trim radius must be > 0 mm, the trim clearance >= 0 mm and the "
+        "occlusal direction non-zero");
   }
   BasePlane plane;
   plane.up = occlusal.normalized();
@@ -187,77 +255,191 @@ BasePlane base_plane(const Mesh& arch, const ArchParts& parts, const Vec3& occlu
   if (!std::isfinite(lowest_margin)) lowest_margin = lowest;
   plane.offset = std::min(lowest_margin - options.height, lowest - options.clearance);
   plane.height = lowest_margin - plane.offset;
+  plane.trim_radius = options.trim_radius;
+  plane.trim_clearance = options.trim_clearance;
+  const PlaneFrame frame(plane.up);
+  plane.trim_apices = border_apices(arch, frame, options.trim_clearance);
+  plane.protected_vertices.assign(arch.positions.size(), 0);
+  for (size_t v = 0; v < arch.positions.size() && v < parts.vertex_tooth.size(); ++v)
+    plane.protected_vertices[v] = parts.vertex_tooth[v] >= 0;
+  const TrimSurface trim(plane.trim_apices, plane.trim_radius);
+  plane.min_crown_clearance = std::numeric_limits<double>::infinity();
+  for (size_t v = 0; v < arch.positions.size() && v < parts.vertex_tooth.size(); ++v) {
+    if (parts.vertex_tooth[v] < 0) continue;
+    const Vec3 l = frame.local(arch.positions[v]);
+    plane.min_crown_clearance = std::min(plane.min_crown_clearance, l.z() - trim.at(l.x(), l.y()));
+  }
   return plane;
 }
 
-Mesh add_flat_base(const Mesh& surface, const BasePlane& plane) {
-  const MeshTopology topo(surface);
-  const auto loops = boundary_loops(surface, topo);
-  const std::vector<int>& loop = single_loop(loops);
-  const size_t n = loop.size();
-  Mesh out = surface;
-  const Vec3 up = plane.up.normalized();
-  const Vec3 e1 = up.unitOrthogonal(), e2 = up.cross(e1);
-  // The bottom outline: the border seen along the occlusal axis. A scan border that folds under itself
-  // (an undercut, or two border points above each other) is not a simple polygon there; it is smoothed
-  // in the plane (umbrella steps; a few suffice for local folds) until it is.
-  std::vector<K::Point_2> outline = simple_outline(surface, loop, e1, e2, nullptr);
-  // Walls in three bands: border -> 0.3 mm below it -> 0.3 mm above the bottom -> bottom. The middle band
-  // touches only wall faces, so its vertex normals are horizontal and the wall shades evenly (with two
-  // rings the normals averaged with the gum above and the bottom below gave stripes).
-  constexpr double kBand = 0.3;  // mm; every border point lies >= clearance (> 2 kBand) above the plane
-  const int first = out.num_vertices();
-  for (size_t k = 0; k < n; ++k) {
-    const Vec3& p = surface.positions[static_cast<size_t>(loop[k])];
-    out.positions.push_back(p - kBand * up);
+double trim_height(const BasePlane& plane, const Vec3& p) {
+  const PlaneFrame frame(plane.up);
+  const Vec3 l = frame.local(p);
+  return TrimSurface(plane.trim_apices, plane.trim_radius).at(l.x(), l.y());
+}
+
+FlatBase add_flat_base(const Mesh& surface, const BasePlane& plane) {
+  const PlaneFrame frame(plane.up);
+  const std::vector<Vec3> apices =
+      plane.trim_apices.empty() ? border_apices(surface, frame, plane.trim_clearance) : plane.trim_apices;
+  const TrimSurface trim(apices, plane.trim_radius);
+  // s = height above the trim surface, per vertex.
+  const size_t nv = surface.positions.size();
+  std::vector<double> s(nv);
+  for (size_t v = 0; v < nv; ++v) {
+    const Vec3 l = frame.local(surface.positions[v]);
+    s[v] = std::min(l.z() - trim.at(l.x(), l.y()), kFar);
   }
-  for (size_t k = 0; k < n; ++k) {
-    out.positions.push_back(outline[k].x() * e1 + outline[k].y() * e2 + (plane.offset + kBand) * up);
+  // Protected vertices (crowns) are kept: just above the trim surface where they lie below it, so the cut
+  // meets them at their own position.
+  const bool any_protected = !plane.protected_vertices.empty();
+  if (any_protected && plane.protected_vertices.size() != nv) {
+    throw InvalidInput(fmt::format("flat base: {} protected-vertex flags for a surface of {} vertices",
+                                   plane.protected_vertices.size(), nv));
   }
-  for (size_t k = 0; k < n; ++k) {
-    out.positions.push_back(outline[k].x() * e1 + outline[k].y() * e2 + plane.offset * up);
+  auto is_protected = [&](size_t v) { return any_protected && plane.protected_vertices[v] != 0; };
+  for (size_t v = 0; v < nv; ++v) {
+    if (is_protected(v)) s[v] = std::max(s[v], kProtected);
   }
-  if (out.has_colors()) out.colors.resize(out.positions.size(), out.colors.back());
-  out.normals.clear();  // the new vertices have none; consumers recompute them from the faces
-  // Walls: the loop follows its faces' orientation (a -> b), so each band runs b -> a.
-  auto ring = [&](int r, size_t k) { return first + r * static_cast<int>(n) + static_cast<int>(k % n); };
-  for (size_t k = 0; k < n; ++k) {
-    const int a = loop[k], b = loop[(k + 1) % n];
-    out.faces.push_back({b, a, ring(0, k)});
-    out.faces.push_back({b, ring(0, k), ring(0, k + 1)});
-    for (int r = 0; r < 2; ++r) {
-      out.faces.push_back({ring(r, k + 1), ring(r, k), ring(r + 1, k)});
-      out.faces.push_back({ring(r, k + 1), ring(r + 1, k), ring(r + 1, k + 1)});
+  // A vertex next to the cut (the cut crosses one of its edges within kSnap of the edge's length from
+  // it) is moved along that edge onto the crossing, so the cut runs through the vertex instead of
+  // leaving a sliver face. A snapped vertex the cut would pinch (kept faces on two sides, removed ones
+  // between) is put back.
+  std::vector<double> snap_u(nv, kSnap);
+  std::vector<int> snap_to(nv, -1);
+  for (const Face& f : surface.faces) {
+    for (size_t k = 0; k < 3; ++k) {
+      const auto a = static_cast<size_t>(f[k]), b = static_cast<size_t>(f[(k + 1) % 3]);
+      if (!((s[a] < 0 && s[b] > 0) || (s[a] > 0 && s[b] < 0))) continue;
+      const double u = s[a] / (s[a] - s[b]);
+      const double length = (surface.positions[a] - surface.positions[b]).norm();
+      if (u < snap_u[a] && u * length < kMaxSnap && !is_protected(a)) {
+        snap_u[a] = u;
+        snap_to[a] = static_cast<int>(b);
+      }
+      if (1 - u < snap_u[b] && (1 - u) * length < kMaxSnap && !is_protected(b)) {
+        snap_u[b] = 1 - u;
+        snap_to[b] = static_cast<int>(a);
+      }
     }
   }
-  const int bottom = first + 2 * static_cast<int>(n);
-  // Bottom: constrained Delaunay triangulation of the outline.
+  FlatBase out;
+  Mesh work = surface;
+  std::vector<double> ss = s;
+  Trimmed t;
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    for (size_t v = 0; v < nv; ++v) {
+      const bool snap = snap_to[v] >= 0;
+      ss[v] = snap ? 0.0 : s[v];
+      work.positions[v] =
+          snap ? Vec3(surface.positions[v] +
+                      snap_u[v] * (surface.positions[static_cast<size_t>(snap_to[v])] - surface.positions[v]))
+               : surface.positions[v];
+    }
+    t = cut_surface(work, ss);
+    const MeshTopology topo(t.mesh);
+    bool pinched = false;
+    for (int v = 0; v < t.mesh.num_vertices(); ++v) {
+      const int src = t.source[static_cast<size_t>(v)];
+      if (src < 0 || snap_to[static_cast<size_t>(src)] < 0 || !topo.is_boundary_vertex(v)) continue;
+      // A manifold boundary vertex has exactly two boundary edges.
+      int border_edges = 0;
+      for (int f : topo.vertex_faces(v)) {
+        for (int k = 0; k < 3; ++k) {
+          const int e = topo.face_edge(f, k);
+          const auto ev = topo.edge_vertices(e);
+          if ((ev[0] == v || ev[1] == v) && topo.is_boundary_edge(e)) ++border_edges;
+        }
+      }
+      if (border_edges != 2) {
+        snap_to[static_cast<size_t>(src)] = -1;
+        pinched = true;
+      }
+    }
+    if (!pinched) break;
+  }
+  for (size_t v = 0; v < nv; ++v)
+    out.max_snap = std::max(out.max_snap, (work.positions[v] - surface.positions[v]).norm());
+  out.trimmed_faces = t.trimmed_faces;
+  out.dropped_faces = t.dropped_faces;
+  Mesh& m = t.mesh;
+  const MeshTopology topo(m);
+  const auto loops = boundary_loops(m, topo);
+  if (loops.empty()) {
+    throw TopologyError("flat base: the trimmed surface has no border; nothing to close");
+  }
+  out.loops = static_cast<int>(loops.size());
+  out.surface_vertices = m.num_vertices();
+  // Walls in three bands per loop: cut -> 0.3 mm below it -> 0.3 mm above the bottom -> bottom, all on
+  // the vertical through each cut point. The middle band touches only wall faces, so its vertex normals
+  // are horizontal.
+  constexpr double kBand = 0.3;  // mm
+  out.min_wall_height = std::numeric_limits<double>::infinity();
+  for (const Vec3& p : m.positions)
+    out.min_wall_height = std::min(out.min_wall_height, frame.up.dot(p) - plane.offset);
+  if (!(out.min_wall_height > 3 * kBand)) {
+    throw InvalidInput(
+        fmt::format("flat base: the bottom plane lies only {:.2f} mm below the lowest point of the surface "
+                    "(at least {:.1f} "
+                    "mm needed); compute the plane from this arch",
+                    out.min_wall_height, 3 * kBand));
+  }
+  m.normals.clear();  // consumers recompute them from the faces
   Cdt cdt;
-  std::vector<Cdt::Vertex_handle> handles(n);
-  try {
-    for (size_t k = 0; k < n; ++k) {
-      handles[k] = cdt.insert(outline[k]);
-      handles[k]->info() = bottom + static_cast<int>(k);
+  std::size_t bottom_points = 0;
+  for (const auto& loop : loops) {
+    const size_t n = loop.size();
+    const int first = m.num_vertices();
+    for (int r = 0; r < 3; ++r) {
+      for (size_t k = 0; k < n; ++k) {
+        const Vec3 p = m.positions[static_cast<size_t>(loop[k])];
+        const double h = frame.up.dot(p);
+        const double z = r == 0 ? h - kBand : r == 1 ? plane.offset + kBand : plane.offset;
+        m.positions.push_back(p + (z - h) * frame.up);
+        if (m.has_colors()) m.colors.push_back(m.colors[static_cast<size_t>(loop[k])]);
+      }
     }
-    for (size_t k = 0; k < n; ++k) cdt.insert_constraint(handles[k], handles[(k + 1) % n]);
-  } catch (const std::exception&) {
-    throw TopologyError(
-        "flat base: the scan border seen along the occlusal axis crosses itself (an undercut); "
-        "it cannot be extruded straight down to a flat base");
+    // Walls: the loop follows its faces' orientation (a -> b), so each band runs b -> a.
+    auto ring = [&](int r, size_t k) { return first + r * static_cast<int>(n) + static_cast<int>(k % n); };
+    for (size_t k = 0; k < n; ++k) {
+      const int a = loop[k], b = loop[(k + 1) % n];
+      m.faces.push_back({b, a, ring(0, k)});
+      m.faces.push_back({b, ring(0, k), ring(0, k + 1)});
+      for (int r = 0; r < 2; ++r) {
+        m.faces.push_back({ring(r, k + 1), ring(r, k), ring(r + 1, k)});
+        m.faces.push_back({ring(r, k + 1), ring(r + 1, k), ring(r + 1, k + 1)});
+      }
+    }
+    // The loop seen along up, as constraints of the bottom's triangulation.
+    try {
+      std::vector<Cdt::Vertex_handle> handles(n);
+      for (size_t k = 0; k < n; ++k) {
+        const Vec3& q = m.positions[static_cast<size_t>(ring(2, k))];
+        handles[k] = cdt.insert(K::Point_2(q.dot(frame.e1), q.dot(frame.e2)));
+        handles[k]->info() = ring(2, k);
+      }
+      for (size_t k = 0; k < n; ++k) cdt.insert_constraint(handles[k], handles[(k + 1) % n]);
+    } catch (const std::exception&) {
+      throw TopologyError("flat base: the trimmed border seen along the occlusal axis crosses itself");
+    }
+    bottom_points += n;
   }
-  if (cdt.number_of_vertices() != n) {
-    throw TopologyError("flat base: two border points project onto the same point of the base plane");
+  if (cdt.number_of_vertices() != bottom_points) {
+    throw TopologyError(
+        "flat base: two points of the trimmed border project onto the same point of the base plane or the "
+        "border crosses itself seen along the occlusal axis (the surface intersects itself there)");
   }
   mark_domains(cdt);
   for (auto fh : cdt.finite_face_handles()) {
     if (fh->info().nesting % 2 != 1) continue;
     Face f{fh->vertex(0)->info(), fh->vertex(1)->info(), fh->vertex(2)->info()};
     const Vec3 nrm =
-        (out.positions[static_cast<size_t>(f[1])] - out.positions[static_cast<size_t>(f[0])])
-            .cross(out.positions[static_cast<size_t>(f[2])] - out.positions[static_cast<size_t>(f[0])]);
-    if (nrm.dot(up) > 0) std::swap(f[1], f[2]);  // the bottom faces down
-    out.faces.push_back(f);
+        (m.positions[static_cast<size_t>(f[1])] - m.positions[static_cast<size_t>(f[0])])
+            .cross(m.positions[static_cast<size_t>(f[2])] - m.positions[static_cast<size_t>(f[0])]);
+    if (nrm.dot(frame.up) > 0) std::swap(f[1], f[2]);  // the bottom faces down
+    m.faces.push_back(f);
   }
+  out.mesh = std::move(m);
   return out;
 }
 

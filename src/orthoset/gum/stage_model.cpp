@@ -16,7 +16,7 @@ Mesh assemble_stage_model(const Mesh& arch, std::span<const Vec3> moved,
   stage.positions.assign(moved.begin(), moved.end());
   stage.faces = arch.faces;
   stage.colors = arch.colors;
-  if (base) return add_flat_base(stage, *base);
+  if (base) return add_flat_base(stage, *base).mesh;
   return stage;
 }
 
