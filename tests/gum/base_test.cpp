@@ -75,6 +75,41 @@ void expect_based_solid(const Mesh& surface, const BasePlane& p, const FlatBase&
   EXPECT_LT(b.mesh.num_faces(), surface.num_faces() * 2);
 }
 
+// The wall of a single-loop base: the three rings below the cut (0.3 mm below it, 0.3 mm above the
+// bottom, on the bottom) stand on one vertical line per point (so each band is made of vertical planar
+// quads: even shading), no two consecutive points closer than 0.01 mm (no sliver faces), and the wall
+// faces below the top band are oriented outward like the surface (the solid check's `outward` sees only
+// the total volume): their normals point away from the centre of this convex outline.
+void expect_clean_wall(const FlatBase& b, const BasePlane& p) {
+  ASSERT_EQ(b.loops, 1);
+  const int n = (b.mesh.num_vertices() - b.surface_vertices) / 3;
+  auto ring = [&](int r, int k) -> const Vec3& {
+    return b.mesh.positions[static_cast<size_t>(b.surface_vertices + r * n + (k + n) % n)];
+  };
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (int k = 0; k < n; ++k) centre += ring(2, k).head<2>() / n;
+  for (int k = 0; k < n; ++k) {
+    EXPECT_NEAR((ring(0, k) - ring(1, k)).head<2>().norm(), 0.0, 1e-9);
+    EXPECT_NEAR((ring(1, k) - ring(2, k)).head<2>().norm(), 0.0, 1e-9);
+    EXPECT_NEAR(ring(1, k).z(), p.offset + 0.3, 1e-9);
+    EXPECT_NEAR(ring(2, k).z(), p.offset, 1e-9);
+    EXPECT_GT((ring(2, k + 1) - ring(2, k)).norm(), 0.01);
+  }
+  // The wall faces follow the surface's faces, 6 per point (2 per band).
+  const int first_wall_face = b.surface_faces;
+  int inward = 0;
+  for (int f = first_wall_face; f < first_wall_face + 6 * n; ++f) {
+    if ((f - first_wall_face) % 6 < 2) continue;  // the top band joins the cut's jags to the outline
+    const Face& t = b.mesh.faces[static_cast<size_t>(f)];
+    const Vec3& a = b.mesh.positions[static_cast<size_t>(t[0])];
+    const Vec3 nrm = (b.mesh.positions[static_cast<size_t>(t[1])] - a)
+                         .cross(b.mesh.positions[static_cast<size_t>(t[2])] - a);
+    if (nrm.norm() < 1e-12) continue;
+    inward += nrm.head<2>().dot(a.head<2>() - centre) < 0;
+  }
+  EXPECT_EQ(inward, 0);
+}
+
 TEST(Base, ClosesAnOpenArchIntoAWatertightSolidWithAFlatBottom) {
   const test::SyntheticArch a = test::synthetic_arch();
   const ArchParts parts = extract_parts(a.mesh, a.labels);
@@ -86,17 +121,48 @@ TEST(Base, ClosesAnOpenArchIntoAWatertightSolidWithAFlatBottom) {
   // Only the border strip is trimmed: fewer faces than four rows of grid cells around the border.
   EXPECT_GT(b.trimmed_faces, 0);
   EXPECT_LT(b.trimmed_faces, 4 * 2 * 2 * (160 + 80));
-  // The walls are vertical: every bottom vertex has a cut point straight above it.
-  const int n = b.mesh.num_vertices();
-  int bottom = 0;
-  for (int v = 0; v < n; ++v)
-    bottom += std::abs(b.mesh.positions[static_cast<size_t>(v)].z() - p.offset) < 1e-9;
-  for (int v = n - bottom; v < n; ++v) {
-    const Vec3& q = b.mesh.positions[static_cast<size_t>(v)];
-    const Vec3& mid = b.mesh.positions[static_cast<size_t>(v - bottom)];
-    EXPECT_NEAR((q - mid).head<2>().norm(), 0.0, 1e-9);
-    EXPECT_NEAR(mid.z(), p.offset + 0.3, 1e-9);
+  expect_clean_wall(b, p);
+}
+
+// A jagged border (the surface's cross-section zigzags by ±0.1 mm from one border vertex to the next,
+// like a marching-cubes or scanner edge): the wall below the first 0.3 mm band follows a smoothed
+// outline, so it does not repeat the zigzag (which shades as vertical stripes).
+TEST(Base, WallDoesNotRepeatTheJagsOfTheBorder) {
+  test::SyntheticArch a = test::synthetic_arch();
+  const MeshTopology topo(a.mesh);
+  std::vector<char> border(a.mesh.positions.size(), 0);
+  for (const auto& loop : boundary_loops(a.mesh, topo))
+    for (int v : loop) border[static_cast<size_t>(v)] = 1;
+  // Zigzag the two outermost rows sideways, alternating per vertex.
+  for (size_t v = 0; v < a.mesh.positions.size(); ++v) {
+    bool near_border = border[v] != 0;
+    for (int w : topo.vertex_neighbors(static_cast<int>(v)))
+      near_border |= border[static_cast<size_t>(w)] != 0;
+    if (!near_border) continue;
+    Vec3& q = a.mesh.positions[v];
+    const double s = (static_cast<int>(std::round(q.x() / 0.4 + q.y() / 0.4)) % 2 == 0) ? 0.1 : -0.1;
+    q.x() += s;
+    q.y() += s;
   }
+  const ArchParts parts = extract_parts(a.mesh, a.labels);
+  const BasePlane p = base_plane(a.mesh, parts, Vec3::UnitZ());
+  const FlatBase b = add_flat_base(a.mesh, p);
+  expect_based_solid(a.mesh, p, b);
+  EXPECT_TRUE(b.smoothed_wall);
+  expect_clean_wall(b, p);
+  // The smoothed outline turns by less than 15° at every point but near the four corners of this
+  // rectangular arch (raw: the zigzag turns by up to 90°).
+  const int n = (b.mesh.num_vertices() - b.surface_vertices) / 3;
+  int sharp = 0;
+  for (int k = 0; k < n; ++k) {
+    auto at = [&](int i) {
+      return b.mesh.positions[static_cast<size_t>(b.mesh.num_vertices() - n + (i + n) % n)].head<2>();
+    };
+    const Eigen::Vector2d d0 = at(k) - at(k - 1), d1 = at(k + 1) - at(k);
+    const double turn = std::acos(std::clamp(d0.normalized().dot(d1.normalized()), -1.0, 1.0)) * 180 / M_PI;
+    sharp += turn > 15.0;
+  }
+  EXPECT_LE(sharp, 4 * 8);
 }
 
 // A border that curls under itself (seen from above, the last 2 mm of the labial gum fold back under

@@ -83,6 +83,9 @@ constexpr double kProtected = 1e-9;  // mm
 // length and within kMaxSnap from it.
 constexpr double kSnap = 0.2;
 constexpr double kMaxSnap = 0.3;  // mm
+// The lower wall's outline: umbrella steps, and the most a point moves sideways.
+constexpr int kSmoothSteps = 12;
+constexpr double kMaxSmooth = 0.15;  // mm
 
 // The trim surface over the plane, evaluated through a grid of its apices.
 class TrimSurface {
@@ -370,9 +373,11 @@ FlatBase add_flat_base(const Mesh& surface, const BasePlane& plane) {
   }
   out.loops = static_cast<int>(loops.size());
   out.surface_vertices = m.num_vertices();
-  // Walls in three bands per loop: cut -> 0.3 mm below it -> 0.3 mm above the bottom -> bottom, all on
-  // the vertical through each cut point. The middle band touches only wall faces, so its vertex normals
-  // are horizontal.
+  out.surface_faces = m.num_faces();
+  // Walls in three bands per loop: cut -> 0.3 mm below it -> 0.3 mm above the bottom -> bottom, the
+  // last three rings on the smoothed outline (the first band takes the cut's jags). The middle band
+  // touches only wall faces, so its vertex normals are horizontal, and it is a ruled band between two
+  // smooth curves: no stripes.
   constexpr double kBand = 0.3;  // mm
   out.min_wall_height = std::numeric_limits<double>::infinity();
   for (const Vec3& p : m.positions)
@@ -385,59 +390,103 @@ FlatBase add_flat_base(const Mesh& surface, const BasePlane& plane) {
                     out.min_wall_height, 3 * kBand));
   }
   m.normals.clear();  // consumers recompute them from the faces
-  Cdt cdt;
-  std::size_t bottom_points = 0;
-  for (const auto& loop : loops) {
+  // The outline of the lower wall: each loop seen along up, smoothed (umbrella steps) so that the wall
+  // does not repeat the jags of the surface's cross-section (marching-cubes steps, scan noise), which
+  // shade as vertical stripes. A point moves at most kMaxSmooth sideways, and only where the trim surface
+  // over its new place stays above the band's top (a kept point there lies above the trim surface, so
+  // above the wall); crown (protected) points and a smoothed outline that crosses itself stay as cut.
+  std::vector<std::vector<Eigen::Vector2d>> raw(loops.size()), smooth(loops.size());
+  for (size_t l = 0; l < loops.size(); ++l) {
+    const auto& loop = loops[l];
     const size_t n = loop.size();
-    const int first = m.num_vertices();
-    for (int r = 0; r < 3; ++r) {
-      for (size_t k = 0; k < n; ++k) {
-        const Vec3 p = m.positions[static_cast<size_t>(loop[k])];
-        const double h = frame.up.dot(p);
-        const double z = r == 0 ? h - kBand : r == 1 ? plane.offset + kBand : plane.offset;
-        m.positions.push_back(p + (z - h) * frame.up);
-        if (m.has_colors()) m.colors.push_back(m.colors[static_cast<size_t>(loop[k])]);
-      }
+    for (int v : loop) {
+      const Vec3 q = frame.local(m.positions[static_cast<size_t>(v)]);
+      raw[l].emplace_back(q.x(), q.y());
     }
-    // Walls: the loop follows its faces' orientation (a -> b), so each band runs b -> a.
-    auto ring = [&](int r, size_t k) { return first + r * static_cast<int>(n) + static_cast<int>(k % n); };
+    std::vector<Eigen::Vector2d> c = raw[l];
+    for (int step = 0; step < kSmoothSteps && n >= 3; ++step) {
+      std::vector<Eigen::Vector2d> next(n);
+      for (size_t k = 0; k < n; ++k) next[k] = 0.5 * c[k] + 0.25 * (c[(k + n - 1) % n] + c[(k + 1) % n]);
+      c = std::move(next);
+    }
     for (size_t k = 0; k < n; ++k) {
-      const int a = loop[k], b = loop[(k + 1) % n];
-      m.faces.push_back({b, a, ring(0, k)});
-      m.faces.push_back({b, ring(0, k), ring(0, k + 1)});
-      for (int r = 0; r < 2; ++r) {
-        m.faces.push_back({ring(r, k + 1), ring(r, k), ring(r + 1, k)});
-        m.faces.push_back({ring(r, k + 1), ring(r + 1, k), ring(r + 1, k + 1)});
-      }
+      const auto v = static_cast<size_t>(loop[k]);
+      const int src = t.source[v];
+      Eigen::Vector2d d = c[k] - raw[l][k];
+      if (d.norm() > kMaxSmooth) d *= kMaxSmooth / d.norm();
+      const double top = frame.up.dot(m.positions[v]) - kBand;
+      const Eigen::Vector2d q = raw[l][k] + d;
+      const bool keep_raw =
+          (src >= 0 && is_protected(static_cast<size_t>(src))) || trim.at(q.x(), q.y()) < top + kBand / 2;
+      c[k] = keep_raw ? raw[l][k] : q;
     }
-    // The loop seen along up, as constraints of the bottom's triangulation.
-    try {
-      std::vector<Cdt::Vertex_handle> handles(n);
+    smooth[l] = std::move(c);
+  }
+  const int surface_faces = m.num_faces();
+  const int surface_vertices = m.num_vertices();
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const auto& outline = attempt == 0 ? smooth : raw;
+    m.positions.resize(static_cast<size_t>(surface_vertices));
+    if (m.has_colors()) m.colors.resize(static_cast<size_t>(surface_vertices));
+    m.faces.resize(static_cast<size_t>(surface_faces));
+    Cdt cdt;
+    std::size_t bottom_points = 0;
+    bool crossed = false;
+    for (size_t l = 0; l < loops.size(); ++l) {
+      const auto& loop = loops[l];
+      const size_t n = loop.size();
+      const int first = m.num_vertices();
+      for (int r = 0; r < 3; ++r) {
+        for (size_t k = 0; k < n; ++k) {
+          const Vec3 p = m.positions[static_cast<size_t>(loop[k])];
+          const Eigen::Vector2d& q = outline[l][k];
+          const double z = r == 0 ? frame.up.dot(p) - kBand : r == 1 ? plane.offset + kBand : plane.offset;
+          m.positions.push_back(q.x() * frame.e1 + q.y() * frame.e2 + z * frame.up);
+          if (m.has_colors()) m.colors.push_back(m.colors[static_cast<size_t>(loop[k])]);
+        }
+      }
+      // Walls: the loop follows its faces' orientation (a -> b), so each band runs b -> a.
+      auto ring = [&](int r, size_t k) { return first + r * static_cast<int>(n) + static_cast<int>(k % n); };
       for (size_t k = 0; k < n; ++k) {
-        const Vec3& q = m.positions[static_cast<size_t>(ring(2, k))];
-        handles[k] = cdt.insert(K::Point_2(q.dot(frame.e1), q.dot(frame.e2)));
-        handles[k]->info() = ring(2, k);
+        const int a = loop[k], b = loop[(k + 1) % n];
+        m.faces.push_back({b, a, ring(0, k)});
+        m.faces.push_back({b, ring(0, k), ring(0, k + 1)});
+        for (int r = 0; r < 2; ++r) {
+          m.faces.push_back({ring(r, k + 1), ring(r, k), ring(r + 1, k)});
+          m.faces.push_back({ring(r, k + 1), ring(r + 1, k), ring(r + 1, k + 1)});
+        }
       }
-      for (size_t k = 0; k < n; ++k) cdt.insert_constraint(handles[k], handles[(k + 1) % n]);
-    } catch (const std::exception&) {
-      throw TopologyError("flat base: the trimmed border seen along the occlusal axis crosses itself");
+      // The loop seen along up, as constraints of the bottom's triangulation.
+      try {
+        std::vector<Cdt::Vertex_handle> handles(n);
+        for (size_t k = 0; k < n; ++k) {
+          handles[k] = cdt.insert(K::Point_2(outline[l][k].x(), outline[l][k].y()));
+          handles[k]->info() = ring(2, k);
+        }
+        for (size_t k = 0; k < n; ++k) cdt.insert_constraint(handles[k], handles[(k + 1) % n]);
+      } catch (const std::exception&) {
+        crossed = true;
+      }
+      bottom_points += n;
     }
-    bottom_points += n;
-  }
-  if (cdt.number_of_vertices() != bottom_points) {
-    throw TopologyError(
-        "flat base: two points of the trimmed border project onto the same point of the base plane or the "
-        "border crosses itself seen along the occlusal axis (the surface intersects itself there)");
-  }
-  mark_domains(cdt);
-  for (auto fh : cdt.finite_face_handles()) {
-    if (fh->info().nesting % 2 != 1) continue;
-    Face f{fh->vertex(0)->info(), fh->vertex(1)->info(), fh->vertex(2)->info()};
-    const Vec3 nrm =
-        (m.positions[static_cast<size_t>(f[1])] - m.positions[static_cast<size_t>(f[0])])
-            .cross(m.positions[static_cast<size_t>(f[2])] - m.positions[static_cast<size_t>(f[0])]);
-    if (nrm.dot(frame.up) > 0) std::swap(f[1], f[2]);  // the bottom faces down
-    m.faces.push_back(f);
+    if (crossed || cdt.number_of_vertices() != bottom_points) {
+      if (attempt == 0) continue;  // the smoothed outline crosses itself: the outline as cut
+      throw TopologyError(
+          "flat base: two points of the trimmed border project onto the same point of the base plane or "
+          "the border crosses itself seen along the occlusal axis (the surface intersects itself there)");
+    }
+    out.smoothed_wall = attempt == 0;
+    mark_domains(cdt);
+    for (auto fh : cdt.finite_face_handles()) {
+      if (fh->info().nesting % 2 != 1) continue;
+      Face f{fh->vertex(0)->info(), fh->vertex(1)->info(), fh->vertex(2)->info()};
+      const Vec3 nrm =
+          (m.positions[static_cast<size_t>(f[1])] - m.positions[static_cast<size_t>(f[0])])
+              .cross(m.positions[static_cast<size_t>(f[2])] - m.positions[static_cast<size_t>(f[0])]);
+      if (nrm.dot(frame.up) > 0) std::swap(f[1], f[2]);  // the bottom faces down
+      m.faces.push_back(f);
+    }
+    break;
   }
   out.mesh = std::move(m);
   return out;

@@ -67,12 +67,14 @@ BasePlane base_plane(const Mesh& arch, const ArchParts& parts, const Vec3& occlu
 double trim_height(const BasePlane& plane, const Vec3& p);
 
 struct FlatBase {
-  Mesh mesh;                     ///< the trimmed surface, its walls and the bottom
-  int surface_vertices = 0;      ///< the first surface_vertices vertices are the trimmed surface's
-  int trimmed_faces = 0;         ///< faces of the surface cut away wholly or in part
-  int dropped_faces = 0;         ///< kept faces of pieces the cut separated from the largest piece (dropped)
-  int loops = 0;                 ///< border loops of the trimmed surface (one wall each)
-  double max_snap = 0.0;         ///< mm, largest move of a vertex onto the cut (to avoid sliver faces)
+  Mesh mesh;                   ///< the trimmed surface, its walls and the bottom
+  int surface_vertices = 0;    ///< the first surface_vertices vertices are the trimmed surface's
+  int surface_faces = 0;       ///< the first surface_faces faces are the trimmed surface's; the walls follow
+  int trimmed_faces = 0;       ///< faces of the surface cut away wholly or in part
+  int dropped_faces = 0;       ///< kept faces of pieces the cut separated from the largest piece (dropped)
+  bool smoothed_wall = false;  ///< the lower wall follows the smoothed outline (else the cut's own)
+  int loops = 0;               ///< border loops of the trimmed surface (one wall each)
+  double max_snap = 0.0;       ///< mm, largest move of a vertex onto the cut (to avoid sliver faces)
   double min_wall_height = 0.0;  ///< mm, lowest cut point above the bottom
 };
 
