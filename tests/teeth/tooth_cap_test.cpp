@@ -1,5 +1,13 @@
 #include "orthoset/teeth/tooth_cap.hpp"
 
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "orthoset/mesh/error.hpp"
+#include "orthoset/mesh/topology.hpp"
+
 #include "orthoset/mesh/measures.hpp"
 #include "orthoset/teeth/solid_check.hpp"
 #include "orthoset/teeth/tooth_frame.hpp"
@@ -43,33 +51,64 @@ TEST(ToothCap, SyntheticCrownsBecomeWatertightSolids) {
   }
 }
 
-// Real crowns: every solid is closed, manifold and outward, and the cap never cuts the crown; the only
-// self-intersections left are those already inside the scanned crown surface (scan defects).
-// KNOWN FAILURE, disabled until fixed (issue 6 open: 1 of 57 real crowns, tooth 25 of t3ds-3SVY023X-upper,
-// gets a cap that crosses the crown: 15 face pairs with the faired cap, 53-58 with the root stub; tooth 17
-// of t3ds-013H18FF-upper is closed by the root stub now); run with --gtest_also_run_disabled_tests.
-TEST(ToothCap, DISABLED_RealCrownsBecomeWatertightSolids) {
+// Real crowns of the four clean scans and of every 2nd labelled scan that is one manifold piece and that
+// the extraction cuts cleanly: every solid is closed, manifold and outward, and the cap never cuts the
+// crown (the only self-intersections left are those already inside the scanned crown surface, scan
+// defects), with one known exception, asserted as such so that a fix shows: tooth 25 of
+// t3ds-3SVY023X-upper. Its margin loop (69 points) folds over itself: seen along any axis (margin plane
+// normal, crown centre to margin centre, the arch's occlusal axis) it crosses itself, one stretch of it
+// runs into the middle of the opening 3.5 mm occlusal of the rest (a wedge of gum-labelled faces reaching
+// into the crown) and another passes twice over the same sector at two heights. Every cap spanning such an
+// opening crosses the crown (faired 15 pairs, root stub 53-58; CGAL's unrestricted triangulation search
+// gives the same 15).
+TEST(ToothCap, RealCrownsBecomeWatertightSolids) {
   ORTHOSET_REQUIRE_SHARED_DATA();
-  for (const std::string& id : test::clean_scan_ids()) {
+  std::vector<std::string> ids = test::clean_scan_ids();
+  std::vector<std::string> all;
+  for (const auto& e : std::filesystem::directory_iterator(test::scans_dir())) {
+    if (e.path().extension() == ".ply") all.push_back(e.path().stem().string());
+  }
+  std::sort(all.begin(), all.end());
+  for (size_t k = 0; k < all.size(); k += 2) {
+    if (std::find(ids.begin(), ids.end(), all[k]) == ids.end()) ids.push_back(all[k]);
+  }
+  int crowns = 0, watertight = 0, scans = 0, known = 0;
+  for (const std::string& id : ids) {
     SCOPED_TRACE(id);
     const test::Scan s = test::load_scan(id);
-    const ArchParts parts = extract_parts(s.mesh, s.labels);
-    int watertight = 0, scan_defects = 0;
+    const ManifoldReport input = manifold_report(s.mesh);
+    if (!input.is_manifold() || input.components != 1) continue;  // repair first (orthoset repair)
+    ArchParts parts;
+    try {
+      parts = extract_parts(s.mesh, s.labels);
+    } catch (const TopologyError&) {
+      continue;  // refused by the extraction (handles, holes in a crown)
+    }
+    ++scans;
     for (const ToothPart& tooth : parts.teeth) {
       SCOPED_TRACE(tooth.fdi);
       const ToothSolid solid = close_tooth(tooth);
       expect_solid_keeps_crown(tooth, solid);
       const SolidCheck c = check_solid(solid.mesh);
-      // The cap adds no intersection: any left are the scan's own, inside the crown surface.
       const size_t in_crown = self_intersecting_faces(tooth.crown).size();
       EXPECT_TRUE(c.manifold && c.closed && c.outward);
+      // mm³: a lower incisor holds more than 10; the smallest labelled crown of the sample (24 of
+      // t3ds-01A6HAN6-upper, a sliver of a crown) 2.6.
+      EXPECT_GT(c.volume, 1.0);
+      ++crowns;
+      if (id == "t3ds-3SVY023X-upper" && tooth.fdi == 25) {
+        EXPECT_GT(static_cast<size_t>(c.self_intersections), in_crown) << "fixed? update the test";
+        ++known;
+        continue;
+      }
+      // The cap adds no intersection: any left are the scan's own, inside the crown surface.
       EXPECT_EQ(static_cast<size_t>(c.self_intersections), in_crown);
       watertight += c.watertight();
-      scan_defects += in_crown > 0;
-      EXPECT_GT(c.volume, 10.0);  // mm³: every crown, even a lower incisor, holds more
     }
-    EXPECT_EQ(watertight + scan_defects, static_cast<int>(parts.teeth.size()));
   }
+  fmt::print("{} crowns of {} scans: {} watertight, {} known exception\n", crowns, scans, watertight, known);
+  EXPECT_EQ(known, 1);
+  EXPECT_GE(scans, 20);  // 23 of the 4 + 79 scans qualify
 }
 
 TEST(SolidCheck, DetectsOpenAndSelfIntersectingMeshes) {

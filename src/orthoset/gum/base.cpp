@@ -8,64 +8,18 @@
 
 #include <fmt/core.h>
 
-#include <CGAL/Constrained_Delaunay_triangulation_2.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Triangulation_face_base_with_info_2.h>
-#include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <list>
 #include <map>
 
 #include "orthoset/gum/point_grid.hpp"
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/mesh/topology.hpp"
+#include "orthoset/teeth/planar_triangulation.hpp"
 
 namespace orthoset {
 namespace {
-
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-struct FaceInfo {
-  int nesting = -1;
-};
-using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
-using Fbb = CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>;
-using Fb = CGAL::Constrained_triangulation_face_base_2<K, Fbb>;
-using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
-using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
-
-// Nesting levels of the faces (0 outside, 1 inside the polygon, ...), the classic flood fill.
-void mark_domains(Cdt& cdt) {
-  std::list<Cdt::Edge> border;
-  auto fill = [&](Cdt::Face_handle start, int level) {
-    std::list<Cdt::Face_handle> queue{start};
-    while (!queue.empty()) {
-      auto fh = queue.front();
-      queue.pop_front();
-      if (fh->info().nesting != -1) continue;
-      fh->info().nesting = level;
-      for (int i = 0; i < 3; ++i) {
-        const Cdt::Edge e(fh, i);
-        auto n = fh->neighbor(i);
-        if (n->info().nesting == -1) {
-          if (cdt.is_constrained(e)) {
-            border.push_back(e);
-          } else {
-            queue.push_back(n);
-          }
-        }
-      }
-    }
-  };
-  fill(cdt.infinite_face(), 0);
-  while (!border.empty()) {
-    const Cdt::Edge e = border.front();
-    border.pop_front();
-    auto n = e.first->neighbor(e.second);
-    if (n->info().nesting == -1) fill(n, e.first->info().nesting + 1);
-  }
-}
 
 struct PlaneFrame {
   Vec3 up, e1, e2;
@@ -429,9 +383,7 @@ FlatBase add_flat_base(const Mesh& surface, const BasePlane& plane) {
     m.positions.resize(static_cast<size_t>(surface_vertices));
     if (m.has_colors()) m.colors.resize(static_cast<size_t>(surface_vertices));
     m.faces.resize(static_cast<size_t>(surface_faces));
-    Cdt cdt;
-    std::size_t bottom_points = 0;
-    bool crossed = false;
+    std::vector<int> bottom_index;  // per loop: its first bottom-ring vertex
     for (size_t l = 0; l < loops.size(); ++l) {
       const auto& loop = loops[l];
       const size_t n = loop.size();
@@ -456,35 +408,24 @@ FlatBase add_flat_base(const Mesh& surface, const BasePlane& plane) {
           m.faces.push_back({ring(r, k + 1), ring(r + 1, k), ring(r + 1, k + 1)});
         }
       }
-      // The loop seen along up, as constraints of the bottom's triangulation.
-      try {
-        std::vector<Cdt::Vertex_handle> handles(n);
-        for (size_t k = 0; k < n; ++k) {
-          handles[k] = cdt.insert(K::Point_2(outline[l][k].x(), outline[l][k].y()));
-          handles[k]->info() = ring(2, k);
-        }
-        for (size_t k = 0; k < n; ++k) cdt.insert_constraint(handles[k], handles[(k + 1) % n]);
-      } catch (const std::exception&) {
-        crossed = true;
-      }
-      bottom_points += n;
+      bottom_index.push_back(first + 2 * static_cast<int>(n));
     }
-    if (crossed || cdt.number_of_vertices() != bottom_points) {
+    // The bottom: the outlines' constrained Delaunay triangulation.
+    const auto bottom = triangulate_planar_loops(outline);
+    if (!bottom) {
       if (attempt == 0) continue;  // the smoothed outline crosses itself: the outline as cut
       throw TopologyError(
           "flat base: two points of the trimmed border project onto the same point of the base plane or "
           "the border crosses itself seen along the occlusal axis (the surface intersects itself there)");
     }
     out.smoothed_wall = attempt == 0;
-    mark_domains(cdt);
-    for (auto fh : cdt.finite_face_handles()) {
-      if (fh->info().nesting % 2 != 1) continue;
-      Face f{fh->vertex(0)->info(), fh->vertex(1)->info(), fh->vertex(2)->info()};
-      const Vec3 nrm =
-          (m.positions[static_cast<size_t>(f[1])] - m.positions[static_cast<size_t>(f[0])])
-              .cross(m.positions[static_cast<size_t>(f[2])] - m.positions[static_cast<size_t>(f[0])]);
-      if (nrm.dot(frame.up) > 0) std::swap(f[1], f[2]);  // the bottom faces down
-      m.faces.push_back(f);
+    std::vector<int> to_vertex;
+    for (size_t l = 0; l < loops.size(); ++l)
+      for (size_t k = 0; k < loops[l].size(); ++k) to_vertex.push_back(bottom_index[l] + static_cast<int>(k));
+    for (const auto& tri : *bottom) {
+      // Counter-clockwise seen along up: reversed, so the bottom faces down.
+      m.faces.push_back({to_vertex[static_cast<size_t>(tri[0])], to_vertex[static_cast<size_t>(tri[2])],
+                         to_vertex[static_cast<size_t>(tri[1])]});
     }
     break;
   }
