@@ -36,8 +36,8 @@ namespace orthoset {
 struct BaseOptions {
   double height = 16.0;    ///< mm, bottom plane to the lowest margin point (13-19 mm clinically)
   double clearance = 1.0;  ///< mm, minimum distance of the bottom below every scan vertex
-  double trim_radius =
-      3.0;  ///< mm, curvature radius of the trim surface's paraboloids (larger: smoother cut, more trimmed)
+  /// mm, curvature radius of the trim surface's paraboloids (larger: smoother cut, more trimmed)
+  double trim_radius = 1.5;
   double trim_clearance = 0.1;  ///< mm, how far above each border vertex the trim surface passes
 };
 
