@@ -1,9 +1,3 @@
-// CGAL's containers trip GCC's -Wnull-dereference (and the triangulation -Wmaybe-uninitialized) in inlined
-// header code (a false positive of its path analysis), so that warning is off for this file only.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wnull-dereference"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
 #include "orthoset/gum/base.hpp"
 
 #include <fmt/core.h>
