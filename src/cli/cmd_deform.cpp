@@ -135,41 +135,52 @@ void run_deform(const DeformArgs& args) {
   morph.apply(motions, moved);
   const double update_s = seconds_since(t1);
 
-  const Mesh stage = assemble_stage_model(arch, moved, plane);
+  // The stage model; with a base, its trim figures too (add_flat_base is what assemble_stage_model runs).
+  std::optional<FlatBase> based;
+  if (plane) based = add_flat_base(assemble_stage_model(arch, moved, std::nullopt), *plane);
+  const Mesh stage = based ? std::move(based->mesh) : assemble_stage_model(arch, moved, std::nullopt);
   const SolidCheck check = check_solid(stage);
   const MorphQuality quality = morph_quality(arch, parts, moved);
   write_mesh(stage, args.output);
 
   if (args.json) {
-    nlohmann::json j = {{"output", args.output},
-                        {"method", args.method},
-                        {"teeth", parts.teeth.size()},
-                        {"teeth_moved", poses.size()},
-                        {"dropped_labels", parts.dropped},
-                        {"free_gum_vertices", morph.num_free_gum_vertices()},
-                        {"papilla_mm", args.papilla},
-                        {"untangled",
-                         {{"intersections_before", untangled.intersections_before},
-                          {"intersections_after", untangled.intersections_after},
-                          {"moved_vertices", untangled.moved_vertices},
-                          {"max_displacement_mm", untangled.max_displacement}}},
-                        {"precompute_s", precompute_s},
-                        {"update_s", update_s},
-                        {"base_height_mm", plane ? nlohmann::json(plane->height) : nlohmann::json(nullptr)},
-                        {"quality",
-                         {{"flipped_faces", quality.flipped_faces},
-                          {"flipped_bridge_faces", quality.flipped_bridge_faces},
-                          {"max_dihedral_change_deg", quality.max_dihedral_change_deg},
-                          {"p99_dihedral_change_deg", quality.p99_dihedral_change_deg},
-                          {"max_stretch", quality.max_stretch},
-                          {"max_gum_displacement_mm", quality.max_gum_displacement}}},
-                        {"solid",
-                         {{"manifold", check.manifold},
-                          {"closed", check.closed},
-                          {"outward", check.outward},
-                          {"self_intersections", check.self_intersections},
-                          {"volume_mm3", check.volume},
-                          {"watertight", check.watertight()}}}};
+    nlohmann::json j = {
+        {"output", args.output},
+        {"method", args.method},
+        {"teeth", parts.teeth.size()},
+        {"teeth_moved", poses.size()},
+        {"dropped_labels", parts.dropped},
+        {"free_gum_vertices", morph.num_free_gum_vertices()},
+        {"papilla_mm", args.papilla},
+        {"untangled",
+         {{"intersections_before", untangled.intersections_before},
+          {"intersections_after", untangled.intersections_after},
+          {"moved_vertices", untangled.moved_vertices},
+          {"max_displacement_mm", untangled.max_displacement}}},
+        {"precompute_s", precompute_s},
+        {"update_s", update_s},
+        {"base_height_mm", plane ? nlohmann::json(plane->height) : nlohmann::json(nullptr)},
+        {"base", based ? nlohmann::json{{"trimmed_faces", based->trimmed_faces},
+                                        {"dropped_faces", based->dropped_faces},
+                                        {"loops", based->loops},
+                                        {"smoothed_wall", based->smoothed_wall},
+                                        {"max_snap_mm", based->max_snap},
+                                        {"min_crown_clearance_mm", plane->min_crown_clearance}}
+                       : nlohmann::json(nullptr)},
+        {"quality",
+         {{"flipped_faces", quality.flipped_faces},
+          {"flipped_bridge_faces", quality.flipped_bridge_faces},
+          {"max_dihedral_change_deg", quality.max_dihedral_change_deg},
+          {"p99_dihedral_change_deg", quality.p99_dihedral_change_deg},
+          {"max_stretch", quality.max_stretch},
+          {"max_gum_displacement_mm", quality.max_gum_displacement}}},
+        {"solid",
+         {{"manifold", check.manifold},
+          {"closed", check.closed},
+          {"outward", check.outward},
+          {"self_intersections", check.self_intersections},
+          {"volume_mm3", check.volume},
+          {"watertight", check.watertight()}}}};
     fmt::print("{}\n", j.dump(2));
   } else {
     fmt::print(
@@ -182,6 +193,13 @@ void run_deform(const DeformArgs& args) {
           "scan repair: {} gum self-intersections relaxed to {} ({} vertices moved, at most {:.2f} mm)\n",
           untangled.intersections_before, untangled.intersections_after, untangled.moved_vertices,
           untangled.max_displacement);
+    }
+    if (based) {
+      fmt::print("base: {:.1f} mm high, border strip trimmed ({} faces cut, {} dropped){}\n", plane->height,
+                 based->trimmed_faces, based->dropped_faces,
+                 plane->min_crown_clearance < 0
+                     ? ", the cut follows a crown margin where the scan ends under it"
+                     : "");
     }
     fmt::print("gum: {} flipped faces, worst dihedral change {:.1f} deg, max stretch {:.2f}\n",
                quality.flipped_faces, quality.max_dihedral_change_deg, quality.max_stretch);
