@@ -83,16 +83,17 @@ TEST(StageModel, RealScansWithAMovedIncisorAreWatertightSolids) {
 }
 
 // The based rest model of more real scans (every 4th labelled scan that is one manifold piece, that the
-// extraction cuts cleanly and whose own surface is free of self-intersections once untangled): a
-// watertight solid each time, whatever its border looks like.
-TEST(StageModel, BasedRestModelsOfASampleOfRealScansAreWatertightSolids) {
+// extraction cuts cleanly and whose own surface is free of self-intersections once untangled), and the
+// stage with every tooth moved 0.5 mm buccally and tipped 2° (about two aligner steps): a watertight
+// solid each time, whatever its border looks like.
+TEST(StageModel, BasedModelsOfASampleOfRealScansAreWatertightSolids) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   std::vector<std::string> ids;
   for (const auto& e : std::filesystem::directory_iterator(test::scans_dir())) {
     if (e.path().extension() == ".ply") ids.push_back(e.path().stem().string());
   }
   std::sort(ids.begin(), ids.end());
-  int checked = 0;
+  int checked = 0, staged_watertight = 0;
   for (size_t k = 0; k < ids.size(); k += 4) {
     SCOPED_TRACE(ids[k]);
     test::Scan s = test::load_scan(ids[k]);
@@ -122,12 +123,31 @@ TEST(StageModel, BasedRestModelsOfASampleOfRealScansAreWatertightSolids) {
     }
     const SolidCheck c = check_solid(b.mesh);
     EXPECT_TRUE(c.watertight()) << describe(c);
-    fmt::print("{}: {} loops, {} faces trimmed, {} dropped, snap {:.3f} mm, crown clearance {:.2f} mm, {}\n",
-               ids[k], b.loops, b.trimmed_faces, b.dropped_faces, b.max_snap, plane.min_crown_clearance,
-               describe(c));
+    // A set-up stage: every tooth moved 0.5 mm buccally and tipped 2° (papillae 2 mm, RBF): still one solid.
+    const GumMorph morph(s.mesh, parts, rbf_gum_weights(s.mesh, parts));
+    std::vector<Eigen::Isometry3d> motions;
+    for (const ToothFrame& f : frames.teeth)
+      motions.push_back(test::to_motion(f, {"", {0, 0.5, 0}, {0, 2, 0}}));
+    std::vector<Vec3> moved(s.mesh.positions.size());
+    ASSERT_TRUE(morph.apply(motions, moved));
+    const SolidCheck staged = check_solid(assemble_stage_model(s.mesh, moved, plane));
+    // The base adds nothing: intersections of the moved open surface itself (crowns meeting, folded
+    // gum: the morph's and the plan's business) are all the based model may have.
+    const size_t open_pairs =
+        self_intersecting_faces(assemble_stage_model(s.mesh, moved, std::nullopt)).size();
+    EXPECT_TRUE(staged.manifold && staged.closed && staged.outward) << describe(staged);
+    EXPECT_EQ(static_cast<size_t>(staged.self_intersections), open_pairs) << describe(staged);
+    staged_watertight += staged.watertight();
+    fmt::print(
+        "{}: {} loops, {} faces trimmed, {} dropped, snap {:.3f} mm, crown clearance {:.2f} mm, rest {}, all "
+        "teeth "
+        "moved {} ({} pairs without base)\n",
+        ids[k], b.loops, b.trimmed_faces, b.dropped_faces, b.max_snap, plane.min_crown_clearance, describe(c),
+        describe(staged), open_pairs);
     ++checked;
   }
   EXPECT_GE(checked, 12);  // 14 of the 40 sampled scans qualify
+  EXPECT_EQ(staged_watertight, checked);
 }
 
 }  // namespace

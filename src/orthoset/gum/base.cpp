@@ -25,7 +25,8 @@ struct PlaneFrame {
 constexpr double kDrop = 15.0;  // mm
 // Height above the trim surface of a vertex beyond every apex's support (the surface is -infinity there).
 constexpr double kFar = 1e3;  // mm
-// Height above the trim surface given to a protected vertex that lies below it.
+// Height above the trim surface given to a protected vertex below it that the cut would pinch (others
+// are put on the cut).
 constexpr double kProtected = 1e-9;  // mm
 // A vertex is moved onto the cut when the cut crosses one of its edges within kSnap of the edge's
 // length and within kMaxSnap from it.
@@ -241,16 +242,20 @@ FlatBase add_flat_base(const Mesh& surface, const BasePlane& plane) {
     const Vec3 l = frame.local(surface.positions[v]);
     s[v] = std::min(l.z() - trim.at(l.x(), l.y()), kFar);
   }
-  // Protected vertices (crowns) are kept: just above the trim surface where they lie below it, so the cut
-  // meets them at their own position.
+  // Protected vertices (crowns) are kept: one below the trim surface is put on the cut (s = 0), so the cut
+  // runs through it and follows the crown's margin.
   const bool any_protected = !plane.protected_vertices.empty();
   if (any_protected && plane.protected_vertices.size() != nv) {
     throw InvalidInput(fmt::format("flat base: {} protected-vertex flags for a surface of {} vertices",
                                    plane.protected_vertices.size(), nv));
   }
   auto is_protected = [&](size_t v) { return any_protected && plane.protected_vertices[v] != 0; };
+  std::vector<char> forced(nv, 0);
   for (size_t v = 0; v < nv; ++v) {
-    if (is_protected(v)) s[v] = std::max(s[v], kProtected);
+    if (is_protected(v) && s[v] < 0) {
+      s[v] = 0.0;  // on the cut: the cut passes through it, no sliver beside it
+      forced[v] = 1;
+    }
   }
   // A vertex next to the cut (the cut crosses one of its edges within kSnap of the edge's length from
   // it) is moved along that edge onto the crossing, so the cut runs through the vertex instead of
@@ -292,7 +297,9 @@ FlatBase add_flat_base(const Mesh& surface, const BasePlane& plane) {
     bool pinched = false;
     for (int v = 0; v < t.mesh.num_vertices(); ++v) {
       const int src = t.source[static_cast<size_t>(v)];
-      if (src < 0 || snap_to[static_cast<size_t>(src)] < 0 || !topo.is_boundary_vertex(v)) continue;
+      if (src < 0 || !topo.is_boundary_vertex(v)) continue;
+      const auto u = static_cast<size_t>(src);
+      if (snap_to[u] < 0 && !forced[u]) continue;
       // A manifold boundary vertex has exactly two boundary edges.
       int border_edges = 0;
       for (int f : topo.vertex_faces(v)) {
@@ -303,7 +310,11 @@ FlatBase add_flat_base(const Mesh& surface, const BasePlane& plane) {
         }
       }
       if (border_edges != 2) {
-        snap_to[static_cast<size_t>(src)] = -1;
+        if (forced[u]) {
+          s[u] = kProtected;  // a pinched crown vertex stays just above the cut instead
+          forced[u] = 0;
+        }
+        snap_to[u] = -1;
         pinched = true;
       }
     }
