@@ -30,7 +30,7 @@ TEST(Base, PlaneLiesHeightBelowTheLowestMarginAndClearOfTheScan) {
   for (const Vec3& q : a.mesh.positions) lowest = std::min(lowest, q.z());
   EXPECT_NEAR(p.offset, lowest_margin - 15.0, 1e-12);
   EXPECT_NEAR(p.height, 15.0, 1e-12);
-  EXPECT_LT(p.offset, lowest - o.clearance + 1e-12);
+  EXPECT_LT(p.offset, lowest - o.clearance + 1e-12);  // this arch has no vault below the bottom
   // The trim surface passes trim_clearance above every border vertex and far below every crown.
   EXPECT_GT(p.min_crown_clearance, 2.0);
   const MeshTopology topo(a.mesh);
@@ -40,10 +40,14 @@ TEST(Base, PlaneLiesHeightBelowTheLowestMarginAndClearOfTheScan) {
       EXPECT_GE(trim_height(p, q), q.z() + o.trim_clearance - 1e-9);
     }
   }
-  // A height too small to clear the scan is extended and says so.
+  // A height too small to keep the crowns two clearances above the bottom is extended and says so.
+  double lowest_crown = 1e9;
+  for (size_t v = 0; v < a.mesh.positions.size(); ++v)
+    if (parts.vertex_tooth[v] >= 0) lowest_crown = std::min(lowest_crown, a.mesh.positions[v].z());
   o.height = 0.5;
   const BasePlane q = base_plane(a.mesh, parts, Vec3::UnitZ(), o);
-  EXPECT_NEAR(q.offset, lowest - 1.0, 1e-12);
+  EXPECT_NEAR(q.offset, lowest_crown - 2.0, 1e-12);
+  EXPECT_NEAR(q.trim_floor, q.offset + 1.0, 1e-12);
   EXPECT_GT(q.height, 0.5);
   o.height = 0;
   EXPECT_THROW(base_plane(a.mesh, parts, Vec3::UnitZ(), o), InvalidInput);
@@ -192,6 +196,37 @@ TEST(Base, FoldedBorderStillGivesAWatertightSolid) {
     if (q.z() > p.offset + 1.0) lowest = std::min(lowest, q.z() - gum_z(q.x(), fold));
   EXPECT_GT(lowest, -2.5);
   EXPECT_LT(lowest, -1.5);
+}
+
+// A palate vault reaching 25 mm below the gum: the base keeps the asked height (the bottom is not
+// lowered to clear the vault); the vault is cut flat 1 mm above the bottom and closed by a flat cap
+// facing up, and the model is a watertight solid.
+TEST(Base, DeepVaultIsCutFlatAndTheBaseKeepsItsHeight) {
+  test::SyntheticArch a = test::synthetic_arch();
+  for (Vec3& q : a.mesh.positions) {
+    const double r2 = q.x() * q.x() + (q.y() + 10.0) * (q.y() + 10.0);  // inside the arch
+    q.z() -= 25.0 * std::exp(-r2 / 9.0);
+  }
+  const ArchParts parts = extract_parts(a.mesh, a.labels);
+  const BasePlane p = base_plane(a.mesh, parts, Vec3::UnitZ());
+  EXPECT_NEAR(p.height, 16.0, 1e-12);
+  const FlatBase b = add_flat_base(a.mesh, p);
+  expect_based_solid(a.mesh, p, b);
+  EXPECT_EQ(b.loops, 2);  // the border and the vault's cut
+  int cap_faces = 0;
+  for (size_t f = static_cast<size_t>(b.surface_faces); f < b.mesh.faces.size(); ++f) {
+    const Face& t = b.mesh.faces[f];
+    bool on_floor = true;
+    for (int v : t)
+      on_floor = on_floor && std::abs(b.mesh.positions[static_cast<size_t>(v)].z() - p.trim_floor) < 1e-9;
+    if (!on_floor) continue;
+    const Vec3& o = b.mesh.positions[static_cast<size_t>(t[0])];
+    const Vec3 n = (b.mesh.positions[static_cast<size_t>(t[1])] - o)
+                       .cross(b.mesh.positions[static_cast<size_t>(t[2])] - o);
+    EXPECT_GT(n.z(), 0.0);  // the cap faces up, out of the solid
+    ++cap_faces;
+  }
+  EXPECT_GT(cap_faces, 10);
 }
 
 TEST(Base, RefusesClosedSurfaces) {

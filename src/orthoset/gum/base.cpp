@@ -39,14 +39,15 @@ constexpr double kMaxSmooth = 0.15;  // mm
 // The trim surface over the plane, evaluated through a grid of its apices.
 class TrimSurface {
  public:
-  TrimSurface(const std::vector<Vec3>& apices, double radius)
-      : inv_2r_(0.5 / radius),
+  TrimSurface(const std::vector<Vec3>& apices, double radius, double floor)
+      : floor_(floor),
+        inv_2r_(0.5 / radius),
         support_(std::sqrt(2.0 * radius * kDrop)),
         grid_(flat(apices), support_),
         heights_(heights(apices)) {}
-  // Height of the trim surface over (x, y) (plane coordinates); -infinity beyond every support.
+  // Height of the trim surface over (x, y) (plane coordinates); the floor beyond every support.
   double at(double x, double y) const {
-    double f = -std::numeric_limits<double>::infinity();
+    double f = floor_;
     grid_.for_each_within(Vec3(x, y, 0.0), [&](int i, double d) {
       f = std::max(f, heights_[static_cast<size_t>(i)] - d * d * inv_2r_);
     });
@@ -66,7 +67,7 @@ class TrimSurface {
     for (const Vec3& p : a) out.push_back(p.z());
     return out;
   }
-  double inv_2r_, support_;
+  double floor_, inv_2r_, support_;
   detail::PointGrid grid_;
   std::vector<double> heights_;
 };
@@ -202,11 +203,19 @@ BasePlane base_plane(const Mesh& arch, const ArchParts& parts, const Vec3& occlu
     for (int v : tooth.margin)
       lowest_margin = std::min(lowest_margin, plane.up.dot(arch.positions[static_cast<size_t>(v)]));
   }
-  double lowest = std::numeric_limits<double>::infinity();
-  for (const Vec3& p : arch.positions) lowest = std::min(lowest, plane.up.dot(p));
+  double lowest_crown = std::numeric_limits<double>::infinity(), lowest = lowest_crown;
+  for (size_t v = 0; v < arch.positions.size(); ++v) {
+    const double h = plane.up.dot(arch.positions[v]);
+    lowest = std::min(lowest, h);
+    if (v < parts.vertex_tooth.size() && parts.vertex_tooth[v] >= 0) lowest_crown = std::min(lowest_crown, h);
+  }
   if (!std::isfinite(lowest_margin)) lowest_margin = lowest;
-  plane.offset = std::min(lowest_margin - options.height, lowest - options.clearance);
+  if (!std::isfinite(lowest_crown)) lowest_crown = lowest_margin;
+  // The bottom at the asked height, lower only where a crown would come within two clearances of it;
+  // gum deeper than one clearance above the bottom (a palate vault) is trimmed flat by the floor.
+  plane.offset = std::min(lowest_margin - options.height, lowest_crown - 2 * options.clearance);
   plane.height = lowest_margin - plane.offset;
+  plane.trim_floor = plane.offset + options.clearance;
   plane.trim_radius = options.trim_radius;
   plane.trim_clearance = options.trim_clearance;
   const PlaneFrame frame(plane.up);
@@ -214,7 +223,7 @@ BasePlane base_plane(const Mesh& arch, const ArchParts& parts, const Vec3& occlu
   plane.protected_vertices.assign(arch.positions.size(), 0);
   for (size_t v = 0; v < arch.positions.size() && v < parts.vertex_tooth.size(); ++v)
     plane.protected_vertices[v] = parts.vertex_tooth[v] >= 0;
-  const TrimSurface trim(plane.trim_apices, plane.trim_radius);
+  const TrimSurface trim(plane.trim_apices, plane.trim_radius, plane.trim_floor);
   plane.min_crown_clearance = std::numeric_limits<double>::infinity();
   for (size_t v = 0; v < arch.positions.size() && v < parts.vertex_tooth.size(); ++v) {
     if (parts.vertex_tooth[v] < 0) continue;
@@ -227,14 +236,14 @@ BasePlane base_plane(const Mesh& arch, const ArchParts& parts, const Vec3& occlu
 double trim_height(const BasePlane& plane, const Vec3& p) {
   const PlaneFrame frame(plane.up);
   const Vec3 l = frame.local(p);
-  return TrimSurface(plane.trim_apices, plane.trim_radius).at(l.x(), l.y());
+  return TrimSurface(plane.trim_apices, plane.trim_radius, plane.trim_floor).at(l.x(), l.y());
 }
 
 FlatBase add_flat_base(const Mesh& surface, const BasePlane& plane) {
   const PlaneFrame frame(plane.up);
   const std::vector<Vec3> apices =
       plane.trim_apices.empty() ? border_apices(surface, frame, plane.trim_clearance) : plane.trim_apices;
-  const TrimSurface trim(apices, plane.trim_radius);
+  const TrimSurface trim(apices, plane.trim_radius, plane.trim_floor);
   // s = height above the trim surface, per vertex.
   const size_t nv = surface.positions.size();
   std::vector<double> s(nv);
@@ -381,22 +390,62 @@ FlatBase add_flat_base(const Mesh& surface, const BasePlane& plane) {
     }
     smooth[l] = std::move(c);
   }
+  // A hole the floor cut (a palate vault deeper than bottom + clearance): its loop lies on the floor and
+  // runs clockwise seen along up; it is closed by a flat cap facing up instead of walls.
+  std::vector<char> floor_cap(loops.size(), 0);
+  for (size_t l = 0; l < loops.size(); ++l) {
+    bool on_floor = std::isfinite(plane.trim_floor);
+    for (int v : loops[l])
+      on_floor =
+          on_floor && std::abs(frame.up.dot(m.positions[static_cast<size_t>(v)]) - plane.trim_floor) < 1e-6;
+    double area = 0;
+    const size_t n = raw[l].size();
+    for (size_t k = 0; k < n; ++k) {
+      const Eigen::Vector2d& a = raw[l][k];
+      const Eigen::Vector2d& b = raw[l][(k + 1) % n];
+      area += a.x() * b.y() - a.y() * b.x();
+    }
+    floor_cap[l] = on_floor && area < 0;
+  }
   const int surface_faces = m.num_faces();
   const int surface_vertices = m.num_vertices();
   for (int attempt = 0; attempt < 2; ++attempt) {
-    const auto& outline = attempt == 0 ? smooth : raw;
+    std::vector<std::vector<Eigen::Vector2d>> outline;
+    std::vector<size_t> walled;
+    for (size_t l = 0; l < loops.size(); ++l) {
+      if (floor_cap[l]) continue;
+      walled.push_back(l);
+      outline.push_back(attempt == 0 ? smooth[l] : raw[l]);
+    }
     m.positions.resize(static_cast<size_t>(surface_vertices));
     if (m.has_colors()) m.colors.resize(static_cast<size_t>(surface_vertices));
     m.faces.resize(static_cast<size_t>(surface_faces));
-    std::vector<int> bottom_index;  // per loop: its first bottom-ring vertex
+    std::vector<int> bottom_index;  // per walled loop: its first bottom-ring vertex
+    bool capped = true;
     for (size_t l = 0; l < loops.size(); ++l) {
+      if (!floor_cap[l]) continue;
+      const auto cap = triangulate_planar_loops({raw[l]});
+      if (!cap) {
+        capped = false;
+        break;
+      }
+      // Counter-clockwise seen along up: faces up, against the clockwise loop.
+      for (const auto& tri : *cap) {
+        m.faces.push_back({loops[l][static_cast<size_t>(tri[0])], loops[l][static_cast<size_t>(tri[1])],
+                           loops[l][static_cast<size_t>(tri[2])]});
+      }
+    }
+    if (!capped)
+      throw TopologyError("flat base: a hole cut by the floor crosses itself seen along the occlusal axis");
+    for (size_t w = 0; w < walled.size(); ++w) {
+      const size_t l = walled[w];
       const auto& loop = loops[l];
       const size_t n = loop.size();
       const int first = m.num_vertices();
       for (int r = 0; r < 3; ++r) {
         for (size_t k = 0; k < n; ++k) {
           const Vec3 p = m.positions[static_cast<size_t>(loop[k])];
-          const Eigen::Vector2d& q = outline[l][k];
+          const Eigen::Vector2d& q = outline[w][k];
           const double z = r == 0 ? frame.up.dot(p) - kBand : r == 1 ? plane.offset + kBand : plane.offset;
           m.positions.push_back(q.x() * frame.e1 + q.y() * frame.e2 + z * frame.up);
           if (m.has_colors()) m.colors.push_back(m.colors[static_cast<size_t>(loop[k])]);
@@ -425,8 +474,9 @@ FlatBase add_flat_base(const Mesh& surface, const BasePlane& plane) {
     }
     out.smoothed_wall = attempt == 0;
     std::vector<int> to_vertex;
-    for (size_t l = 0; l < loops.size(); ++l)
-      for (size_t k = 0; k < loops[l].size(); ++k) to_vertex.push_back(bottom_index[l] + static_cast<int>(k));
+    for (size_t w = 0; w < walled.size(); ++w)
+      for (size_t k = 0; k < loops[walled[w]].size(); ++k)
+        to_vertex.push_back(bottom_index[w] + static_cast<int>(k));
     for (const auto& tri : *bottom) {
       // Counter-clockwise seen along up: reversed, so the bottom faces down.
       m.faces.push_back({to_vertex[static_cast<size_t>(tri[0])], to_vertex[static_cast<size_t>(tri[2])],

@@ -2,17 +2,19 @@
 // milled models: solid, flat base, 13-19 mm high").
 //
 // Height: `height` is measured along the occlusal axis from the bottom plane up to the lowest point of
-// the gingival margins (the crowns stand on 13-19 mm of gum and base). The bottom is moved further down
-// when needed so that it lies at least `clearance` below every scan vertex (upper arches with a palate
-// vault reach deeper than their margins); `BasePlane::height` then reports the height actually used.
-// The plane is computed once from the rest arch so that every stage of a case shares it.
+// the gingival margins (the crowns stand on 13-19 mm of gum and base). Gum reaching deeper than
+// `clearance` above the bottom (a palate vault, the deep cut edge of a scan) is trimmed flat there (the
+// trim surface's floor); a hole that cut makes inside the gum is closed by a flat cap facing up. The
+// bottom is moved further down only to stay two clearances below every crown vertex;
+// `BasePlane::height` then reports the height actually used. The plane is computed once from the rest
+// arch so that every stage of a case shares it.
 //
 // Why the base cannot self-intersect: a scan's cut edge is ragged and often folds under itself seen along
 // the occlusal axis, so walls extruded from it cross the gum. Instead the surface is first trimmed along
 // a TRIM SURFACE that is a height field over the base plane, z = f(x, y): everything below it is cut
 // away, and the walls go straight down from the cut. f is the upper envelope of downward paraboloids, one
-// per rest border vertex b, f(x) = max_b (h_b + trim_clearance - |x - x_b|² / (2 trim_radius)), so every
-// border vertex lies below f and is cut away, and f falls off quickly inward (little gum is trimmed,
+// per rest border vertex b, f(x) = max(floor, max_b (h_b + trim_clearance - |x - x_b|² / (2 trim_radius))),
+// so every border vertex lies below f and is cut away, and f falls off quickly inward (little gum is trimmed,
 // the palate and everything farther than a few mm from the border are kept). Because f depends on the
 // position over the plane only, a kept point directly above or below a point of the cut has a height of
 // at least f there, i.e. at least the cut's height: nothing kept lies in the wall below the cut, and two
@@ -26,6 +28,7 @@
 // own margin.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "orthoset/mesh/mesh.hpp"
@@ -34,8 +37,11 @@
 namespace orthoset {
 
 struct BaseOptions {
-  double height = 16.0;    ///< mm, bottom plane to the lowest margin point (13-19 mm clinically)
-  double clearance = 1.0;  ///< mm, minimum distance of the bottom below every scan vertex
+  double height = 16.0;  ///< mm, bottom plane to the lowest margin point (13-19 mm clinically)
+  /// mm: the trim surface's floor lies this far above the bottom (gum deeper down, a palate vault, is cut
+  /// flat there), and the bottom is lowered below the asked height only to stay two clearances below
+  /// every crown vertex.
+  double clearance = 1.0;
   /// mm, curvature radius of the trim surface's paraboloids (larger: smoother cut, more trimmed)
   double trim_radius = 1.5;
   double trim_clearance = 0.1;  ///< mm, how far above each border vertex the trim surface passes
@@ -49,8 +55,11 @@ struct BasePlane {
   /// trim_clearance) with e1 = up.unitOrthogonal(), e2 = up x e1 (mm). Empty: the border of the surface
   /// given to add_flat_base is used.
   std::vector<Vec3> trim_apices;
-  double trim_radius = 3.0;          ///< mm
-  double trim_clearance = 0.1;       ///< mm, used when trim_apices is empty
+  double trim_radius = 3.0;     ///< mm
+  double trim_clearance = 0.1;  ///< mm, used when trim_apices is empty
+  /// mm along up: the trim surface never lies lower (bottom + clearance), so gum deeper than that (a
+  /// palate vault) is cut flat there and closed by a flat cap.
+  double trim_floor = -std::numeric_limits<double>::infinity();
   double min_crown_clearance = 0.0;  ///< mm, lowest crown vertex above the trim surface (rest arch; < 0:
                                      ///< the cut follows that crown's margin there)
   /// Per arch vertex, non-zero: never trimmed (the crown vertices of the arch given to base_plane). Empty:
