@@ -1,8 +1,11 @@
 #include "orthoset/segmentation/boundary_smoothing.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 
 namespace orthoset {
 namespace {
@@ -143,7 +146,241 @@ bool majority_sweep(const MeshTopology& topo, const std::vector<char>& is_seed, 
   return !updates.empty();
 }
 
+// Maximum flow (Dinic) on a small graph; nodes 0..n-1, arcs in pairs (a, a^1).
+class MaxFlow {
+ public:
+  void reset(int nodes) {
+    head_.assign(static_cast<size_t>(nodes), -1);
+    to_.clear(), next_.clear(), cap_.clear();
+  }
+  void add(int u, int v, double cap_uv, double cap_vu) {
+    arc(u, v, cap_uv);
+    arc(v, u, cap_vu);
+  }
+  void run(int s, int t) {
+    const auto n = head_.size();
+    while (true) {
+      level_.assign(n, -1);
+      std::vector<int>& q = queue_;
+      q.assign(1, s);
+      level_[static_cast<size_t>(s)] = 0;
+      for (size_t i = 0; i < q.size(); ++i)
+        for (int a = head_[static_cast<size_t>(q[i])]; a >= 0; a = next_[static_cast<size_t>(a)]) {
+          const int w = to_[static_cast<size_t>(a)];
+          if (cap_[static_cast<size_t>(a)] > kEps && level_[static_cast<size_t>(w)] < 0) {
+            level_[static_cast<size_t>(w)] = level_[static_cast<size_t>(q[i])] + 1;
+            q.push_back(w);
+          }
+        }
+      if (level_[static_cast<size_t>(t)] < 0) return;
+      iter_ = head_;
+      while (push(s, t, std::numeric_limits<double>::infinity()) > kEps) {
+      }
+    }
+  }
+  /// After run(): nodes reachable from s in the residual graph (the source side of a minimum cut).
+  std::vector<char> source_side(int s) {
+    std::vector<char> in(head_.size(), 0);
+    std::vector<int>& q = queue_;
+    q.assign(1, s);
+    in[static_cast<size_t>(s)] = 1;
+    for (size_t i = 0; i < q.size(); ++i)
+      for (int a = head_[static_cast<size_t>(q[i])]; a >= 0; a = next_[static_cast<size_t>(a)]) {
+        const int w = to_[static_cast<size_t>(a)];
+        if (cap_[static_cast<size_t>(a)] > kEps && !in[static_cast<size_t>(w)]) {
+          in[static_cast<size_t>(w)] = 1;
+          q.push_back(w);
+        }
+      }
+    return in;
+  }
+
+ private:
+  static constexpr double kEps = 1e-12;
+  void arc(int u, int v, double c) {
+    to_.push_back(v);
+    cap_.push_back(c);
+    next_.push_back(head_[static_cast<size_t>(u)]);
+    head_[static_cast<size_t>(u)] = static_cast<int>(to_.size()) - 1;
+  }
+  double push(int u, int t, double f) {
+    if (u == t) return f;
+    for (int& a = iter_[static_cast<size_t>(u)]; a >= 0; a = next_[static_cast<size_t>(a)]) {
+      const auto ai = static_cast<size_t>(a);
+      const int w = to_[ai];
+      if (cap_[ai] <= kEps || level_[static_cast<size_t>(w)] != level_[static_cast<size_t>(u)] + 1) continue;
+      const double got = push(w, t, std::min(f, cap_[ai]));
+      if (got > kEps) {
+        cap_[ai] -= got;
+        cap_[ai ^ 1] += got;
+        return got;
+      }
+    }
+    return 0;
+  }
+  std::vector<int> head_, to_, next_, level_, iter_, queue_;
+  std::vector<double> cap_;
+};
+
 }  // namespace
+
+void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                     std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,
+                     std::span<const int> region) {
+  for (int pass = 0; pass < options.cut_passes; ++pass)
+    cut_outlines(mesh, topo, barrier, seeds, labels, options, region);
+}
+
+void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                  std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,
+                  std::span<const int> region) {
+  if (options.cut_rings <= 0) return;
+  const int n = topo.num_vertices();
+  std::vector<char> allowed;
+  if (!region.empty()) {
+    allowed.assign(static_cast<size_t>(n), 0);
+    for (int v : region) allowed[static_cast<size_t>(v)] = 1;
+  }
+  auto may = [&](int v) { return allowed.empty() || allowed[static_cast<size_t>(v)]; };
+  std::vector<int> seed_label(static_cast<size_t>(n), -1);
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) seed_label[static_cast<size_t>(s.vertex)] = s.label;
+  // Teeth to cut, with their outline vertices.
+  std::map<int, std::vector<int>> outline;
+  auto add_outline = [&](int v) {
+    const int l = labels[static_cast<size_t>(v)];
+    for (int w : topo.vertex_neighbors(v))
+      if (labels[static_cast<size_t>(w)] != l) {
+        if (l > 0) outline[l].push_back(v);
+        const int lw = labels[static_cast<size_t>(w)];
+        if (lw > 0) outline[lw].push_back(w);
+      }
+  };
+  if (region.empty())
+    for (int v = 0; v < n; ++v) add_outline(v);
+  else
+    for (int v : region) add_outline(v);
+  std::vector<int> local(static_cast<size_t>(n), -1);
+  std::vector<int> band, ring, next;
+  MaxFlow flow;
+  auto concavity = [&](int v) {
+    return std::min(barrier[static_cast<size_t>(v)], options.cut_max_concavity);
+  };
+  for (auto& [t, starts] : outline) {
+    // The band: `cut_rings` rings on each side of the outline (both sides of every outline edge).
+    band.clear();
+    std::sort(starts.begin(), starts.end());
+    starts.erase(std::unique(starts.begin(), starts.end()), starts.end());
+    for (int v : starts)
+      for (int w : topo.vertex_neighbors(v))
+        for (int u : {v, w})
+          if (local[static_cast<size_t>(u)] < 0 && may(u) &&
+              (labels[static_cast<size_t>(u)] == t) != (labels[static_cast<size_t>(v == u ? w : v)] == t)) {
+            local[static_cast<size_t>(u)] = static_cast<int>(band.size());
+            band.push_back(u);
+          }
+    ring = band;
+    for (int r = 1; r < options.cut_rings; ++r) {
+      next.clear();
+      for (int v : ring)
+        for (int w : topo.vertex_neighbors(v))
+          if (local[static_cast<size_t>(w)] < 0 && may(w)) {
+            local[static_cast<size_t>(w)] = static_cast<int>(band.size());
+            band.push_back(w);
+            next.push_back(w);
+          }
+      ring.swap(next);
+    }
+    const int src = static_cast<int>(band.size()), snk = src + 1;
+    flow.reset(snk + 1);
+    constexpr double kInf = 1e30;
+    auto cost = [&](int tail, int head) {  // tail on the tooth's side, head outside it
+      const double share = labels[static_cast<size_t>(head)] == 0 ? options.cut_outer_share : 0.5;
+      const double c = share * concavity(head) + (1 - share) * concavity(tail);
+      const double len =
+          (mesh.positions[static_cast<size_t>(tail)] - mesh.positions[static_cast<size_t>(head)]).norm();
+      return len * (options.cut_floor + std::exp(-options.cut_beta * c));
+    };
+    for (size_t i = 0; i < band.size(); ++i) {
+      const int u = band[i];
+      const int sl = seed_label[static_cast<size_t>(u)];
+      if (sl == t) flow.add(src, static_cast<int>(i), kInf, 0);
+      if (sl >= 0 && sl != t) flow.add(static_cast<int>(i), snk, kInf, 0);
+      for (int w : topo.vertex_neighbors(u)) {
+        const int j = local[static_cast<size_t>(w)];
+        if (j >= 0) {
+          if (w > u) flow.add(static_cast<int>(i), j, cost(u, w), cost(w, u));
+        } else if (labels[static_cast<size_t>(w)] == t) {
+          flow.add(src, static_cast<int>(i), cost(w, u), 0);
+        } else {
+          flow.add(static_cast<int>(i), snk, cost(u, w), 0);
+        }
+      }
+    }
+    flow.run(src, snk);
+    const std::vector<char> side = flow.source_side(src);
+    // The tooth's size before and after (its vertices outside the band stay).
+    int before = 0, lost = 0;
+    {
+      std::vector<int>& stack = ring;
+      stack.clear();
+      for (size_t i = 0; i < band.size(); ++i)
+        if (labels[static_cast<size_t>(band[i])] == t) {
+          stack.push_back(band[i]);
+          lost += !side[i];
+        } else {
+          lost -= side[i];
+        }
+      std::vector<int> seen = stack;
+      for (int v : stack) local[static_cast<size_t>(v)] -= n + 1;  // mark visited (restored below)
+      while (!stack.empty()) {
+        const int v = stack.back();
+        stack.pop_back();
+        ++before;
+        for (int w : topo.vertex_neighbors(v))
+          if (labels[static_cast<size_t>(w)] == t && local[static_cast<size_t>(w)] >= -1) {
+            local[static_cast<size_t>(w)] -= n + 1;
+            seen.push_back(w);
+            stack.push_back(w);
+          }
+      }
+      for (int v : seen) local[static_cast<size_t>(v)] += n + 1;
+    }
+    if (before - lost < options.cut_min_kept * before) {
+      for (int u : band) local[static_cast<size_t>(u)] = -1;
+      continue;
+    }
+    // Gained vertices become the tooth's; given-up ones take the label next to them (a flood from the
+    // vertices that keep a label other than the tooth's).
+    std::vector<int>& released = next;
+    released.clear();
+    for (size_t i = 0; i < band.size(); ++i) {
+      const int u = band[i];
+      if (side[i])
+        labels[static_cast<size_t>(u)] = t;
+      else if (labels[static_cast<size_t>(u)] == t)
+        released.push_back(u), labels[static_cast<size_t>(u)] = -2;
+    }
+    for (size_t k = 0; k < released.size(); ++k) {  // breadth-first: each takes a labelled neighbour
+      const int u = released[k];
+      if (labels[static_cast<size_t>(u)] != -2) continue;
+      int best = -2;
+      for (int w : topo.vertex_neighbors(u)) {
+        const int lw = labels[static_cast<size_t>(w)];
+        if (lw != t && lw != -2) best = best == -2 ? lw : std::min(best, lw);
+      }
+      if (best == -2) {
+        released.push_back(u);  // no labelled neighbour yet: try again later
+        if (released.size() > 4 * band.size() + 16)
+          best = 0;
+        else
+          continue;
+      }
+      labels[static_cast<size_t>(u)] = best;
+    }
+    for (int u : band) local[static_cast<size_t>(u)] = -1;
+  }
+}
 
 void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::vector<int>& labels,
                   const SmoothingOptions& options, std::span<const int> region) {
@@ -237,6 +474,222 @@ void refine_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
     if (after > 0 && ca.second < options.min_kept * ca.first) continue;
     labels[static_cast<size_t>(v)] = after;
   }
+}
+
+namespace {
+
+// Fans of label `t`'s faces around v (faces all of whose vertices carry t, joined across the edges at v):
+// 0 = a spur, 1 = clean, 2+ = a pinch.
+int face_fans(const Mesh& mesh, const MeshTopology& topo, const std::vector<int>& labels, int v, int t) {
+  const auto faces = topo.vertex_faces(v);
+  std::array<int, 64> in{};
+  int k = 0;
+  for (int f : faces) {
+    const auto& fv = mesh.faces[static_cast<size_t>(f)];
+    if (labels[static_cast<size_t>(fv[0])] == t && labels[static_cast<size_t>(fv[1])] == t &&
+        labels[static_cast<size_t>(fv[2])] == t && k < 64)
+      in[static_cast<size_t>(k++)] = f;
+  }
+  if (k <= 1) return k;
+  // Union-find over the t-faces at v: two are joined when they share an edge (two vertices).
+  std::array<int, 64> parent{};
+  for (int i = 0; i < k; ++i) parent[static_cast<size_t>(i)] = i;
+  auto root = [&](int i) {
+    while (parent[static_cast<size_t>(i)] != i) i = parent[static_cast<size_t>(i)];
+    return i;
+  };
+  for (int i = 0; i < k; ++i)
+    for (int j = i + 1; j < k; ++j) {
+      const auto& a = mesh.faces[static_cast<size_t>(in[static_cast<size_t>(i)])];
+      const auto& b = mesh.faces[static_cast<size_t>(in[static_cast<size_t>(j)])];
+      int shared = 0;
+      for (int x : a)
+        for (int y : b) shared += x == y;
+      if (shared == 2) parent[static_cast<size_t>(root(i))] = root(j);
+    }
+  int fans = 0;
+  for (int i = 0; i < k; ++i) fans += root(i) == i;
+  return fans;
+}
+
+}  // namespace
+
+int tidy_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
+                  std::vector<int>& labels, std::span<const int> region) {
+  const int n = topo.num_vertices();
+  std::vector<char> is_seed(static_cast<size_t>(n), 0), queued(static_cast<size_t>(n), 0);
+  std::vector<int> seed_label(static_cast<size_t>(n), -1);
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) {
+      is_seed[static_cast<size_t>(s.vertex)] = 1;
+      seed_label[static_cast<size_t>(s.vertex)] = s.label;
+    }
+  std::vector<int> work;
+  if (region.empty())
+    for (int v = 0; v < n; ++v) work.push_back(v);
+  else
+    work.assign(region.begin(), region.end());
+  for (int v : work) queued[static_cast<size_t>(v)] = 1;
+  int changed = 0;
+  std::map<int, int> count;
+  // Pieces of a tooth joined only by an edge or a vertex (no face of the tooth across): the vertices not
+  // reached over the tooth's faces from its seeds are queued first, as if they were spurs.
+  std::map<int, std::vector<int>> tooth_seeds;
+  for (const Seed& s : seeds)
+    if (s.label > 0 && s.vertex >= 0 && s.vertex < n) tooth_seeds[s.label].push_back(s.vertex);
+  std::vector<char> reached(static_cast<size_t>(n), 0);
+  std::vector<int> stack, touched, loose;
+  auto is_tooth_face = [&](int f, int t) {
+    const auto& fv = mesh.faces[static_cast<size_t>(f)];
+    return labels[static_cast<size_t>(fv[0])] == t && labels[static_cast<size_t>(fv[1])] == t &&
+           labels[static_cast<size_t>(fv[2])] == t;
+  };
+  std::set<int> teeth;
+  for (int v : work)
+    if (labels[static_cast<size_t>(v)] > 0) teeth.insert(labels[static_cast<size_t>(v)]);
+  for (int t : teeth) {
+    stack.clear();
+    touched.clear();
+    for (int s : tooth_seeds[t])
+      if (labels[static_cast<size_t>(s)] == t && !reached[static_cast<size_t>(s)]) {
+        reached[static_cast<size_t>(s)] = 1;
+        touched.push_back(s);
+        stack.push_back(s);
+      }
+    // Flood over vertices, stepping from v to w only across an edge that has a tooth face.
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      for (int f : topo.vertex_faces(v)) {
+        if (!is_tooth_face(f, t)) continue;
+        for (int w : mesh.faces[static_cast<size_t>(f)])
+          if (!reached[static_cast<size_t>(w)]) {
+            reached[static_cast<size_t>(w)] = 1;
+            touched.push_back(w);
+            stack.push_back(w);
+          }
+      }
+    }
+    if (touched.empty()) continue;
+    // A tooth vertex next to a reached one but not reached hangs on by an edge only: the faces on that
+    // edge get the tooth's label on their third vertex (the notch across the edge is filled).
+    loose.clear();
+    for (int v : touched)
+      for (int w : topo.vertex_neighbors(v))
+        if (labels[static_cast<size_t>(w)] == t && !reached[static_cast<size_t>(w)])
+          loose.push_back(v), loose.push_back(w);
+    for (int v : touched) reached[static_cast<size_t>(v)] = 0;
+    for (size_t i = 0; i + 1 < loose.size(); i += 2) {
+      const int a = loose[i], b = loose[i + 1];
+      for (int f : topo.vertex_faces(a)) {
+        const auto& fv = mesh.faces[static_cast<size_t>(f)];
+        if (fv[0] != b && fv[1] != b && fv[2] != b) continue;
+        for (int x : fv)
+          if (labels[static_cast<size_t>(x)] != t && !is_seed[static_cast<size_t>(x)]) {
+            labels[static_cast<size_t>(x)] = t;
+            ++changed;
+            for (int y : topo.vertex_neighbors(x))
+              if (!queued[static_cast<size_t>(y)]) queued[static_cast<size_t>(y)] = 1, work.push_back(y);
+          }
+        break;  // one face across the edge is enough
+      }
+    }
+  }
+  while (!work.empty() && changed < 4 * n) {
+    const int v = work.back();
+    work.pop_back();
+    queued[static_cast<size_t>(v)] = 0;
+    const int t = labels[static_cast<size_t>(v)];
+    if (t <= 0 || is_seed[static_cast<size_t>(v)] || face_fans(mesh, topo, labels, v, t) == 1) continue;
+    count.clear();
+    for (int w : topo.vertex_neighbors(v))
+      if (labels[static_cast<size_t>(w)] != t) ++count[labels[static_cast<size_t>(w)]];
+    int best = t, top = 0;
+    for (const auto& [l, c] : count)
+      if (c > top) top = c, best = l;
+    if (best == t) continue;
+    labels[static_cast<size_t>(v)] = best;
+    ++changed;
+    for (int w : topo.vertex_neighbors(v))
+      if (!queued[static_cast<size_t>(w)]) {
+        queued[static_cast<size_t>(w)] = 1;
+        work.push_back(w);
+      }
+  }
+  if (changed > 0) {
+    for (int round = 0; round < 2; ++round) {
+      const bool again = region.empty() ? reassign_islands(topo, seeds, labels)
+                                        : reassign_islands_near(topo, seed_label, labels, region);
+      if (!again) break;
+    }
+  }
+  return changed;
+}
+
+OutlineReport outline_report(const Mesh& mesh, const MeshTopology& topo, std::span<const int> labels,
+                             int label) {
+  OutlineReport r;
+  const int n = topo.num_vertices();
+  auto is_in = [&](int v) { return labels[static_cast<size_t>(v)] == label; };
+  std::vector<char> in_face(static_cast<size_t>(n), 0);
+  std::vector<char> face_in(mesh.faces.size(), 0);
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    const auto& fv = mesh.faces[f];
+    if (!is_in(fv[0]) || !is_in(fv[1]) || !is_in(fv[2])) continue;
+    face_in[f] = 1;
+    for (int v : fv) in_face[static_cast<size_t>(v)] = 1;
+  }
+  // Outline edges and their vertices' degrees; loops = pieces of the outline-edge graph (union-find).
+  std::vector<int> degree(static_cast<size_t>(n), 0), parent(static_cast<size_t>(n), -1);
+  auto root = [&](int v) {
+    while (parent[static_cast<size_t>(v)] != v)
+      v = parent[static_cast<size_t>(v)] = parent[static_cast<size_t>(parent[static_cast<size_t>(v)])];
+    return v;
+  };
+  for (int e = 0; e < topo.num_edges(); ++e) {
+    int inside = 0;
+    for (int f : topo.edge_faces(e)) inside += face_in[static_cast<size_t>(f)];
+    if (inside != 1) continue;
+    ++r.length;
+    const auto ev = topo.edge_vertices(e);
+    for (int v : ev) {
+      ++degree[static_cast<size_t>(v)];
+      if (parent[static_cast<size_t>(v)] < 0) parent[static_cast<size_t>(v)] = v;
+    }
+    const int a = root(ev[0]), b = root(ev[1]);
+    if (a != b) parent[static_cast<size_t>(a)] = b;
+  }
+  // A piece of outline made of scan-border edges only is a hole of the scan, not of the tooth.
+  std::vector<char> cuts(static_cast<size_t>(n), 0);
+  for (int e = 0; e < topo.num_edges(); ++e) {
+    if (topo.is_boundary_edge(e)) continue;
+    int inside = 0;
+    for (int f : topo.edge_faces(e)) inside += face_in[static_cast<size_t>(f)];
+    if (inside == 1) cuts[static_cast<size_t>(root(topo.edge_vertices(e)[0]))] = 1;
+  }
+  for (int v = 0; v < n; ++v) {
+    if (parent[static_cast<size_t>(v)] == v) ++(cuts[static_cast<size_t>(v)] ? r.loops : r.scan_holes);
+    if (degree[static_cast<size_t>(v)] > 2) ++r.pinches;
+    if (is_in(v) && !in_face[static_cast<size_t>(v)]) ++r.spurs;
+  }
+  std::vector<char> seen(static_cast<size_t>(n), 0);
+  std::vector<int> stack;
+  for (int s = 0; s < n; ++s) {
+    if (!is_in(s) || seen[static_cast<size_t>(s)]) continue;
+    ++r.pieces;
+    stack.assign(1, s);
+    seen[static_cast<size_t>(s)] = 1;
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      for (int w : topo.vertex_neighbors(v))
+        if (is_in(w) && !seen[static_cast<size_t>(w)]) {
+          seen[static_cast<size_t>(w)] = 1;
+          stack.push_back(w);
+        }
+    }
+  }
+  return r;
 }
 
 }  // namespace orthoset

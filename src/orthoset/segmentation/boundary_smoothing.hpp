@@ -21,6 +21,21 @@ struct SmoothingOptions {
   int band_rings = 2;  ///< outline refinement: vertex rings on each side of an outline re-flooded (0 = off)
   /// A tooth the refinement would shrink below this share of its vertices keeps its outline.
   double min_kept = 0.7;
+  /// Outline cut (smooth_outlines): vertex rings on each side of a tooth's outline within which the
+  /// outline may move per pass (0 = off), and the passes.
+  int cut_rings = 4;
+  int cut_passes = 2;
+  /// An outline edge costs its length x (cut_floor + exp(-cut_beta x c)), c = concavity (1/mm), capped
+  /// at cut_max_concavity (the thinned boundary's wall counts as that), mixed from the edge's two
+  /// vertices: cut_outer_share from the one outside the tooth (0.5 = symmetric; 1 = the outline runs
+  /// just inside the groove's deepest line).
+  double cut_beta = 4.0;           ///< mm
+  double cut_floor = 0.02;         ///< the cost of an edge on the deepest groove, relative to a flat one
+  double cut_max_concavity = 2.0;  ///< 1/mm
+  double cut_outer_share = 0.5;
+  /// A tooth the cut would shrink below this share of its vertices keeps its outline (in that pass).
+  double cut_min_kept = 0.7;
+  bool tidy = true;  ///< tidy_outlines after the cut (spurs and pinches removed)
 };
 
 /// Outline refinement: the vertices within `band_rings` rings of an outline between two labels are
@@ -32,11 +47,52 @@ void refine_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
                      std::span<const Seed> seeds, std::vector<int>& labels, const GrowingOptions& growing,
                      const SmoothingOptions& options = {}, std::span<const int> region = {});
 
+/// Smoothing along the groove: every tooth's outline is replaced by the cheapest closed cut within
+/// `cut_rings` rings of it (a minimum s-t cut on the band: the tooth's vertices inside the band are the
+/// source, the other labels' vertices outside it the sink; an edge costs its length x (cut_floor +
+/// exp(-cut_beta x concavity)), so the outline runs along the groove's most concave line and is as short as
+/// the groove allows: a discrete geodesic active contour). Vertices the tooth gives up go to the label
+/// next to them. `barrier` = concavity (1/mm) per vertex (the thinned boundary's wall is the deepest line).
+/// Seeds keep their label. With a `region`, only teeth holding a vertex of it are cut, within it.
+/// Cost O(band x flow augmentations) per tooth.
+void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                     std::span<const Seed> seeds, std::vector<int>& labels,
+                     const SmoothingOptions& options = {}, std::span<const int> region = {});
+/// One pass of smooth_outlines.
+void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                  std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,
+                  std::span<const int> region = {});
+
 /// Cleans `labels` in place (one label per vertex, -1 = unreached, which is treated as gingiva 0).
 /// With a `region` (the vertices an incremental update changed, plus a margin), only the pieces touching
 /// it are checked for a seed and only its vertices are swept, so the cost follows the change, not the mesh
 /// (islands are found from their region vertices, so a change must lie inside the region).
 void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::vector<int>& labels,
                   const SmoothingOptions& options = {}, std::span<const int> region = {});
+
+/// Makes every tooth outline a clean loop where it is not: a tooth vertex in none of the tooth's faces
+/// (a spur) or where the tooth's faces meet in more than one fan (a pinch) goes to the label most of its
+/// other neighbours carry, until none is left (then islands are re-assigned as in clean_labels). Seeds
+/// keep their label. With a `region`, only its vertices are checked. Returns the vertices changed.
+int tidy_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
+                  std::vector<int>& labels, std::span<const int> region = {});
+
+/// The shape of one label's outline. The label's area is the set of faces whose three vertices carry it;
+/// its outline = the edges with exactly one such face (scan-border edges of the area included: a tooth
+/// cut by the scan's border has them in its loop).
+struct OutlineReport {
+  int pieces = 0;      ///< connected pieces of the label's vertices (edge-connected)
+  int loops = 0;       ///< connected pieces of the outline edges (not counting the scan_holes)
+  int scan_holes = 0;  ///< pieces of the outline made of scan-border edges only (holes in the scan)
+  int pinches = 0;     ///< outline vertices with more than two outline edges (figure-eight, touching loops)
+  int spurs = 0;       ///< vertices of the label in none of its faces (one-vertex spikes, one-ring strings)
+  int length = 0;      ///< outline edges
+  /// One clean closed loop: one piece, one loop, no pinch, no spur.
+  bool clean() const noexcept { return pieces == 1 && loops == 1 && pinches == 0 && spurs == 0; }
+};
+
+/// Outline of `label` in `labels` (one per vertex). O(V + F).
+OutlineReport outline_report(const Mesh& mesh, const MeshTopology& topo, std::span<const int> labels,
+                             int label);
 
 }  // namespace orthoset

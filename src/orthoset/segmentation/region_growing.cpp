@@ -15,7 +15,8 @@ struct Item {
   int rank;  // tie-break at equal levels: 0 gingiva onto a ridge, 1 tooth onto a ridge, 2 any other step
   double dist;
   int vertex, label, origin;
-  double radius;  // the origin seed's tooth_radius (mm)
+  double radius;       // the origin seed's tooth_radius (mm)
+  double free_radius;  // the origin seed's tooth_free_radius (mm)
   bool operator>(const Item& o) const {
     if (level != o.level) return level > o.level;
     if (rank != o.rank) return rank > o.rank;
@@ -34,12 +35,15 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
   for (const Seed& s : seeds) {
     if (s.vertex < 0 || s.vertex >= n) throw InvalidInput("region growing: a seed vertex is out of range");
     if (!is_free[static_cast<size_t>(s.vertex)]) continue;
-    heap.push({0.0, 2, 0.0, s.vertex, s.label, s.vertex, s.radius > 0 ? s.radius : options.tooth_radius});
+    heap.push({0.0, 2, 0.0, s.vertex, s.label, s.vertex, s.radius > 0 ? s.radius : options.tooth_radius,
+               s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius});
   }
-  auto radius_of = [&](int origin) {
+  auto radii_of = [&](int origin) {
     for (const Seed& s : seeds)
-      if (s.vertex == origin && s.radius > 0) return s.radius;
-    return options.tooth_radius;
+      if (s.vertex == origin)
+        return std::pair{s.radius > 0 ? s.radius : options.tooth_radius,
+                         s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius};
+    return std::pair{options.tooth_radius, options.tooth_free_radius};
   };
   // Unchanged vertices next to the free area re-emit their front.
   for (int f : free_list)
@@ -47,8 +51,9 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
       const auto vi = static_cast<size_t>(v);
       if (is_free[vi] || st.labels[vi] < 0 || done[vi]) continue;
       done[vi] = 1;
-      heap.push({st.level[vi], 2, st.dist[vi], v, st.labels[vi], st.origin[vi],
-                 st.labels[vi] > 0 ? radius_of(st.origin[vi]) : 0.0});
+      const auto [radius, free_radius] =
+          st.labels[vi] > 0 ? radii_of(st.origin[vi]) : std::pair{0.0, options.tooth_free_radius};
+      heap.push({st.level[vi], 2, st.dist[vi], v, st.labels[vi], st.origin[vi], radius, free_radius});
     }
   while (!heap.empty()) {
     const Item it = heap.top();
@@ -68,7 +73,7 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
       const double d = it.dist + (mesh.positions[wi] - mesh.positions[v]).norm() *
                                      (1.0 + options.concavity_weight * 0.5 * (barrier[v] + barrier[wi]));
       double lvl = it.level;
-      if (it.label == 0 || d > options.tooth_free_radius) lvl = std::max(lvl, level_of(w));
+      if (it.label == 0 || d > it.free_radius) lvl = std::max(lvl, level_of(w));
       if (it.label != 0) {
         const double reach =
             options.euclidean_size
@@ -83,7 +88,7 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
       int rank = 2;
       if (ridge && it.label == 0 && options.gingiva_takes_ridges) rank = 0;
       if (ridge && it.label != 0 && options.teeth_take_ridges) rank = 1;
-      heap.push({lvl, rank, d, w, it.label, it.origin, it.radius});
+      heap.push({lvl, rank, d, w, it.label, it.origin, it.radius, it.free_radius});
     }
   }
 }

@@ -18,9 +18,10 @@
 namespace orthoset {
 
 struct Seed {
-  int vertex = -1;    ///< seed vertex
-  int label = 0;      ///< region id: 0 = gingiva, teeth > 0
-  double radius = 0;  ///< mm: this tooth's GrowingOptions::tooth_radius (0 = the options' value)
+  int vertex = -1;          ///< seed vertex
+  int label = 0;            ///< region id: 0 = gingiva, teeth > 0
+  double radius = 0;        ///< mm: this tooth's GrowingOptions::tooth_radius (0 = the options' value)
+  double free_radius = -1;  ///< mm: this tooth's GrowingOptions::tooth_free_radius (< 0 = the options' value)
 };
 
 struct GrowingOptions {

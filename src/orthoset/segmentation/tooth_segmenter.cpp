@@ -23,6 +23,15 @@ double crown_radius(int fdi, double margin) {
   return 0.5 * (quadrant <= 2 ? kUpper[position] : kLower[position]) + margin;
 }
 
+// A numbered tooth's free radius (GrowingOptions::tooth_free_radius, mm): at most half its mean crown
+// width plus `margin`, so that a small tooth's free disk does not reach over its neighbour. -1 (the
+// options' value) for a tooth not numbered yet or a negative margin.
+double free_radius(int fdi, double options_free, double margin) {
+  const double half = crown_radius(fdi, 0.0);
+  if (margin < 0 || half <= 0) return -1;
+  return std::min(options_free, half + margin);
+}
+
 Curvature compute_curvature(const Mesh& mesh, const SegmentationOptions& o) {
   if (mesh.faces.empty()) throw InvalidInput("segmentation: the mesh has no faces");
   CurvatureOptions co;
@@ -42,8 +51,16 @@ ToothSegmenter::ToothSegmenter(Mesh mesh, SegmentationOptions options)
       painter_(mesh_, topo_, detected_) {
   report(options_.progress, 0.6, "thinning");
   rethin_and_barrier(nullptr);
-  for (int v = 0; v < mesh_.num_vertices(); ++v)
-    if (topo_.is_boundary_vertex(v)) border_.push_back(v);
+  // The gingiva is seeded on the scan's border, not on the rims of holes (a hole in a crown would
+  // otherwise keep a ring of gingiva inside the tooth).
+  for (const auto& loop : boundary_loops(mesh_, topo_)) {
+    double length = 0;
+    for (size_t i = 0; i < loop.size(); ++i)
+      length += (mesh_.positions[static_cast<size_t>(loop[i])] -
+                 mesh_.positions[static_cast<size_t>(loop[(i + 1) % loop.size()])])
+                    .norm();
+    if (length >= options_.min_gum_border) border_.insert(border_.end(), loop.begin(), loop.end());
+  }
   growth_ = GrowthState{
       std::vector<int>(mesh_.positions.size(), 0), std::vector<double>(mesh_.positions.size(), 0),
       std::vector<double>(mesh_.positions.size(), 0), std::vector<int>(mesh_.positions.size(), -1)};
@@ -88,8 +105,10 @@ int ToothSegmenter::region_id(int seed_index) const {
 std::vector<Seed> ToothSegmenter::growth_seeds() const {
   std::vector<Seed> out;
   for (size_t i = 0; i < seeds_.size(); ++i)
-    out.push_back({seeds_[i].vertex, region_id(static_cast<int>(i)),
-                   crown_radius(seeds_[i].fdi, options_.crown_radius_margin)});
+    out.push_back(
+        {seeds_[i].vertex, region_id(static_cast<int>(i)),
+         crown_radius(seeds_[i].fdi, options_.crown_radius_margin),
+         free_radius(seeds_[i].fdi, options_.growing.tooth_free_radius, options_.free_radius_margin)});
   const double c2 = options_.gum_seed_clearance * options_.gum_seed_clearance;
   auto far_from_teeth = [&](int v, double limit2) {
     for (const ToothSeed& s : seeds_)
@@ -173,6 +192,8 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
     if (l < 0) l = 0;
   refine_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.growing, options_.smoothing, region);
   clean_labels(topo_, seeds, labels_, options_.smoothing, region);
+  smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, region);
+  if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_, region);
   report(options_.progress, 1.0, "done");
 }
 

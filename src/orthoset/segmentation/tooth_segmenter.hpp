@@ -32,16 +32,20 @@ struct SegmentationOptions {
   GrowingOptions growing = {0.08, 1e3, 0.0, 2.5, 6.0, 0.1, true};
   /// mm: tooth_free_radius for seeds a user placed at the crown's centre (seeded mode; see
   /// with_centred_seeds). The automatic seeds are not always central and keep growing.tooth_free_radius.
-  double centred_seed_free_radius = 3.5;
+  double centred_seed_free_radius = 6.5;
   /// mm: a numbered tooth (FDI known: seeded mode, or corrections after numbering) grows with
   /// tooth_radius = half the mean mesio-distal width of its type + this; < 0: growing.tooth_radius for
   /// every tooth. Teeth not numbered yet always use growing.tooth_radius.
   double crown_radius_margin = 1.5;
+  /// mm: a numbered tooth's free radius is at most half the mean mesio-distal width of its type + this
+  /// (< 0: growing.tooth_free_radius for every tooth).
+  double free_radius_margin = 1.0;
   SmoothingOptions smoothing = {};
   bool boundary_walls = true;       ///< thinned feature boundary blocks the flood (else only concavity does)
   double gum_seed_clearance = 5.0;  ///< mm: border vertices nearer than this to a tooth seed seed no gingiva
-  double local_gum_radius = 8.0;    ///< mm: incremental updates re-flood the gingiva within this of a change
-  double rethin_margin = 4.0;       ///< mm: a paint stroke re-thins the feature within its radius + this
+  double min_gum_border = 15.0;   ///< mm: border loops shorter than this (holes in the scan) seed no gingiva
+  double local_gum_radius = 8.0;  ///< mm: incremental updates re-flood the gingiva within this of a change
+  double rethin_margin = 4.0;     ///< mm: a paint stroke re-thins the feature within its radius + this
   ProgressCallback progress = {};
 };
 
