@@ -42,14 +42,27 @@ void BM_AutomaticSegmentation(benchmark::State& state, const fs::path& path) {
 BENCHMARK_CAPTURE(BM_AutomaticSegmentation, scan16k, kSmall)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_AutomaticSegmentation, scan200k, kLarge)->Unit(benchmark::kMillisecond)->Iterations(2);
 
-// One paint stroke (2 mm brush on a tooth's outline), re-segmented incrementally; then its undo.
-void BM_PaintStroke(benchmark::State& state, const fs::path& path) {
+// One paint stroke (2 mm brush on a tooth's outline, nearest its seed), re-segmented incrementally; then
+// its undo.
+void BM_PaintStroke(benchmark::State& state, const fs::path& path, PaintMode mode) {
   Mesh m;
   if (!load(path, m, state)) return;
   ToothSegmenter seg(m);
   segment_automatically(seg);
-  const int v = seg.seeds().at(seg.seeds().size() / 2).vertex;
-  const PaintStroke stroke{seg.mesh().positions[static_cast<size_t>(v)], 2.0, PaintMode::kAdd};
+  // The outline vertex of the middle seed's tooth nearest to its seed.
+  const ToothSeed seed = seg.seeds().at(seg.seeds().size() / 2);
+  const Vec3 at = seg.mesh().positions[static_cast<size_t>(seed.vertex)];
+  int v = seed.vertex;
+  double best = 1e30;
+  for (int u = 0; u < seg.mesh().num_vertices(); ++u) {
+    if (seg.labels()[static_cast<size_t>(u)] != seg.labels()[static_cast<size_t>(seed.vertex)]) continue;
+    bool outline = false;
+    for (int w : seg.topology().vertex_neighbors(u))
+      outline = outline || seg.labels()[static_cast<size_t>(w)] != seg.labels()[static_cast<size_t>(u)];
+    const double d = (seg.mesh().positions[static_cast<size_t>(u)] - at).squaredNorm();
+    if (outline && d < best) best = d, v = u;
+  }
+  const PaintStroke stroke{seg.mesh().positions[static_cast<size_t>(v)], 2.0, mode};
   for (auto _ : state) {
     seg.paint(stroke);
     seg.undo_paint();
@@ -57,18 +70,31 @@ void BM_PaintStroke(benchmark::State& state, const fs::path& path) {
   state.counters["faces"] = static_cast<double>(m.num_faces());
   state.counters["ops_per_iter"] = 2;
 }
-BENCHMARK_CAPTURE(BM_PaintStroke, scan16k, kSmall)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PaintStroke, scan200k, kLarge)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PaintStroke, scan16k, kSmall, PaintMode::kAdd)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PaintStroke, scan200k, kLarge, PaintMode::kAdd)->Unit(benchmark::kMillisecond);
+// The same with an erasing stroke: the groove's wall is taken away there, the tooth floods on.
+BENCHMARK_CAPTURE(BM_PaintStroke, scan16k_erase, kSmall, PaintMode::kErase)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PaintStroke, scan200k_erase, kLarge, PaintMode::kErase)->Unit(benchmark::kMillisecond);
 
-// One seed moved to a neighbouring vertex and back (two incremental re-segmentations per iteration).
-void BM_MoveSeed(benchmark::State& state, const fs::path& path) {
+// One seed moved and back (two incremental re-segmentations per iteration): to a neighbouring vertex
+// (`distance` 0), or to the vertex nearest to `distance` mm away along the first edge's direction.
+void BM_MoveSeed(benchmark::State& state, const fs::path& path, double distance) {
   Mesh m;
   if (!load(path, m, state)) return;
   ToothSegmenter seg(m);
   segment_automatically(seg);
   const int i = static_cast<int>(seg.seeds().size() / 2);
   const int v = seg.seeds()[static_cast<size_t>(i)].vertex;
-  const int w = seg.topology().vertex_neighbors(v)[0];
+  int w = seg.topology().vertex_neighbors(v)[0];
+  if (distance > 0) {
+    const Vec3 p = seg.mesh().positions[static_cast<size_t>(v)];
+    const Vec3 target = p + distance * (seg.mesh().positions[static_cast<size_t>(w)] - p).normalized();
+    double best = 1e30;
+    for (int u = 0; u < seg.mesh().num_vertices(); ++u) {
+      const double d = (seg.mesh().positions[static_cast<size_t>(u)] - target).squaredNorm();
+      if (d < best) best = d, w = u;
+    }
+  }
   for (auto _ : state) {
     seg.move_seed(i, w);
     seg.move_seed(i, v);
@@ -76,8 +102,10 @@ void BM_MoveSeed(benchmark::State& state, const fs::path& path) {
   state.counters["faces"] = static_cast<double>(m.num_faces());
   state.counters["ops_per_iter"] = 2;
 }
-BENCHMARK_CAPTURE(BM_MoveSeed, scan16k, kSmall)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_MoveSeed, scan200k, kLarge)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_MoveSeed, scan16k, kSmall, 0.0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_MoveSeed, scan200k, kLarge, 0.0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_MoveSeed, scan16k_2mm, kSmall, 2.0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_MoveSeed, scan200k_2mm, kLarge, 2.0)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,5 +1,12 @@
 #include "orthoset/segmentation/boundary_smoothing.hpp"
 
+// Boost's BK max flow trips GCC's -Wmaybe-uninitialized on an iterator it assigns before use (a false
+// positive inside Boost); it is silenced for this file's instantiation only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/boykov_kolmogorov_max_flow.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -80,8 +87,9 @@ bool reassign_islands_near(const MeshTopology& topo, const std::vector<int>& see
                            std::vector<int>& labels, std::span<const int> region) {
   const auto n = static_cast<size_t>(topo.num_vertices());
   enum : char { kUnseen, kQueued, kSeeded, kDone };
-  std::vector<char> state(n, kUnseen);
-  std::vector<int> stack, comp;
+  thread_local std::vector<char> state;  // per thread, all kUnseen between calls
+  if (state.size() != n) state.assign(n, kUnseen);
+  std::vector<int> stack, comp, touched;
   bool changed = false;
   for (int s : region) {
     if (state[static_cast<size_t>(s)] != kUnseen) continue;
@@ -115,9 +123,12 @@ bool reassign_islands_near(const MeshTopology& topo, const std::vector<int>& see
     const char mark = seeded ? kSeeded : kDone;
     for (int v : comp) state[static_cast<size_t>(v)] = mark;
     for (int v : stack) state[static_cast<size_t>(v)] = mark;
+    touched.insert(touched.end(), comp.begin(), comp.end());
+    touched.insert(touched.end(), stack.begin(), stack.end());
     if (seeded) continue;
     changed = give_to_majority(comp, around, lab, labels) || changed;
   }
+  for (int v : touched) state[static_cast<size_t>(v)] = kUnseen;
   return changed;
 }
 
@@ -146,81 +157,46 @@ bool majority_sweep(const MeshTopology& topo, const std::vector<char>& is_seed, 
   return !updates.empty();
 }
 
-// Maximum flow (Dinic) on a small graph; nodes 0..n-1, arcs in pairs (a, a^1).
+// Maximum flow on a small graph (Boost's Boykov-Kolmogorov, made for such cut problems on grids and
+// meshes: near-linear here, where Dinic needed a phase per arc of the band's length).
 class MaxFlow {
  public:
   void reset(int nodes) {
-    head_.assign(static_cast<size_t>(nodes), -1);
-    to_.clear(), next_.clear(), cap_.clear();
+    graph_.clear();
+    for (int i = 0; i < nodes; ++i) boost::add_vertex(graph_);
   }
   void add(int u, int v, double cap_uv, double cap_vu) {
-    arc(u, v, cap_uv);
-    arc(v, u, cap_vu);
+    const auto e = boost::add_edge(static_cast<size_t>(u), static_cast<size_t>(v), graph_).first;
+    const auto r = boost::add_edge(static_cast<size_t>(v), static_cast<size_t>(u), graph_).first;
+    boost::put(boost::edge_capacity, graph_, e, cap_uv);
+    boost::put(boost::edge_capacity, graph_, r, cap_vu);
+    boost::put(boost::edge_reverse, graph_, e, r);
+    boost::put(boost::edge_reverse, graph_, r, e);
   }
   void run(int s, int t) {
-    const auto n = head_.size();
-    while (true) {
-      level_.assign(n, -1);
-      std::vector<int>& q = queue_;
-      q.assign(1, s);
-      level_[static_cast<size_t>(s)] = 0;
-      for (size_t i = 0; i < q.size(); ++i)
-        for (int a = head_[static_cast<size_t>(q[i])]; a >= 0; a = next_[static_cast<size_t>(a)]) {
-          const int w = to_[static_cast<size_t>(a)];
-          if (cap_[static_cast<size_t>(a)] > kEps && level_[static_cast<size_t>(w)] < 0) {
-            level_[static_cast<size_t>(w)] = level_[static_cast<size_t>(q[i])] + 1;
-            q.push_back(w);
-          }
-        }
-      if (level_[static_cast<size_t>(t)] < 0) return;
-      iter_ = head_;
-      while (push(s, t, std::numeric_limits<double>::infinity()) > kEps) {
-      }
-    }
+    boost::boykov_kolmogorov_max_flow(graph_, static_cast<size_t>(s), static_cast<size_t>(t));
   }
-  /// After run(): nodes reachable from s in the residual graph (the source side of a minimum cut).
+  /// After run(): the source side of a minimum cut (the source's search tree).
   std::vector<char> source_side(int s) {
-    std::vector<char> in(head_.size(), 0);
-    std::vector<int>& q = queue_;
-    q.assign(1, s);
-    in[static_cast<size_t>(s)] = 1;
-    for (size_t i = 0; i < q.size(); ++i)
-      for (int a = head_[static_cast<size_t>(q[i])]; a >= 0; a = next_[static_cast<size_t>(a)]) {
-        const int w = to_[static_cast<size_t>(a)];
-        if (cap_[static_cast<size_t>(a)] > kEps && !in[static_cast<size_t>(w)]) {
-          in[static_cast<size_t>(w)] = 1;
-          q.push_back(w);
-        }
-      }
+    const auto source_color = boost::get(boost::vertex_color, graph_, static_cast<size_t>(s));
+    std::vector<char> in(boost::num_vertices(graph_), 0);
+    for (size_t v = 0; v < in.size(); ++v) in[v] = boost::get(boost::vertex_color, graph_, v) == source_color;
     return in;
   }
 
  private:
-  static constexpr double kEps = 1e-12;
-  void arc(int u, int v, double c) {
-    to_.push_back(v);
-    cap_.push_back(c);
-    next_.push_back(head_[static_cast<size_t>(u)]);
-    head_[static_cast<size_t>(u)] = static_cast<int>(to_.size()) - 1;
-  }
-  double push(int u, int t, double f) {
-    if (u == t) return f;
-    for (int& a = iter_[static_cast<size_t>(u)]; a >= 0; a = next_[static_cast<size_t>(a)]) {
-      const auto ai = static_cast<size_t>(a);
-      const int w = to_[ai];
-      if (cap_[ai] <= kEps || level_[static_cast<size_t>(w)] != level_[static_cast<size_t>(u)] + 1) continue;
-      const double got = push(w, t, std::min(f, cap_[ai]));
-      if (got > kEps) {
-        cap_[ai] -= got;
-        cap_[ai ^ 1] += got;
-        return got;
-      }
-    }
-    return 0;
-  }
-  std::vector<int> head_, to_, next_, level_, iter_, queue_;
-  std::vector<double> cap_;
+  using Traits = boost::adjacency_list_traits<boost::vecS, boost::vecS, boost::directedS>;
+  using Graph = boost::adjacency_list<
+      boost::vecS, boost::vecS, boost::directedS,
+      boost::property<boost::vertex_color_t, boost::default_color_type,
+                      boost::property<boost::vertex_distance_t, long,
+                                      boost::property<boost::vertex_predecessor_t, Traits::edge_descriptor>>>,
+      boost::property<boost::edge_capacity_t, double,
+                      boost::property<boost::edge_residual_capacity_t, double,
+                                      boost::property<boost::edge_reverse_t, Traits::edge_descriptor>>>>;
+  Graph graph_;
 };
+#pragma GCC diagnostic pop
 
 }  // namespace
 
@@ -236,13 +212,16 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
                   std::span<const int> region) {
   if (options.cut_rings <= 0) return;
   const int n = topo.num_vertices();
-  std::vector<char> allowed;
-  if (!region.empty()) {
+  // Per-thread work arrays, neutral between calls (a local update costs what it touches).
+  thread_local std::vector<char> allowed;
+  thread_local std::vector<int> seed_label, local;
+  if (allowed.size() != static_cast<size_t>(n)) {
     allowed.assign(static_cast<size_t>(n), 0);
-    for (int v : region) allowed[static_cast<size_t>(v)] = 1;
+    seed_label.assign(static_cast<size_t>(n), -1);
+    local.assign(static_cast<size_t>(n), -1);
   }
-  auto may = [&](int v) { return allowed.empty() || allowed[static_cast<size_t>(v)]; };
-  std::vector<int> seed_label(static_cast<size_t>(n), -1);
+  for (int v : region) allowed[static_cast<size_t>(v)] = 1;
+  auto may = [&](int v) { return region.empty() || allowed[static_cast<size_t>(v)]; };
   for (const Seed& s : seeds)
     if (s.vertex >= 0 && s.vertex < n) seed_label[static_cast<size_t>(s.vertex)] = s.label;
   // Teeth to cut, with their outline vertices.
@@ -260,7 +239,6 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
     for (int v = 0; v < n; ++v) add_outline(v);
   else
     for (int v : region) add_outline(v);
-  std::vector<int> local(static_cast<size_t>(n), -1);
   std::vector<int> band, ring, next;
   MaxFlow flow;
   auto concavity = [&](int v) {
@@ -380,6 +358,9 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
     }
     for (int u : band) local[static_cast<size_t>(u)] = -1;
   }
+  for (int v : region) allowed[static_cast<size_t>(v)] = 0;
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) seed_label[static_cast<size_t>(s.vertex)] = -1;
 }
 
 void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::vector<int>& labels,
@@ -387,8 +368,12 @@ void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::ve
   const int n = topo.num_vertices();
   for (int& l : labels)
     if (l < 0) l = 0;
-  std::vector<char> is_seed(static_cast<size_t>(n), 0);
-  std::vector<int> seed_label(static_cast<size_t>(n), -1);
+  thread_local std::vector<char> is_seed;    // per thread, all zero between calls
+  thread_local std::vector<int> seed_label;  // per thread, all -1 between calls
+  if (is_seed.size() != static_cast<size_t>(n)) {
+    is_seed.assign(static_cast<size_t>(n), 0);
+    seed_label.assign(static_cast<size_t>(n), -1);
+  }
   for (const Seed& s : seeds)
     if (s.vertex >= 0 && s.vertex < n) {
       is_seed[static_cast<size_t>(s.vertex)] = 1;
@@ -411,6 +396,11 @@ void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::ve
   }
   for (int round = 0; round < 2 && islands(); ++round) {
   }
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) {
+      is_seed[static_cast<size_t>(s.vertex)] = 0;
+      seed_label[static_cast<size_t>(s.vertex)] = -1;
+    }
 }
 
 void refine_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
@@ -418,18 +408,26 @@ void refine_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
                      const SmoothingOptions& options, std::span<const int> region) {
   if (options.band_rings <= 0) return;
   const int n = topo.num_vertices();
-  std::vector<char> band(static_cast<size_t>(n), 0), allowed;
-  if (!region.empty()) {
+  // Per-thread work arrays, all zero between calls (a local update costs what it touches).
+  thread_local std::vector<char> band, allowed;
+  thread_local GrowthState st;
+  if (band.size() != static_cast<size_t>(n)) {
+    band.assign(static_cast<size_t>(n), 0);
     allowed.assign(static_cast<size_t>(n), 0);
-    for (int v : region) allowed[static_cast<size_t>(v)] = 1;
+    st = GrowthState{
+        std::vector<int>(static_cast<size_t>(n), -1), std::vector<double>(static_cast<size_t>(n), 0.0),
+        std::vector<double>(static_cast<size_t>(n), 0.0), std::vector<int>(static_cast<size_t>(n))};
+    for (int v = 0; v < n; ++v) st.origin[static_cast<size_t>(v)] = v;
   }
-  auto may = [&](int v) { return allowed.empty() || allowed[static_cast<size_t>(v)]; };
-  std::vector<int> ring;
+  for (int v : region) allowed[static_cast<size_t>(v)] = 1;
+  auto may = [&](int v) { return region.empty() || allowed[static_cast<size_t>(v)]; };
+  std::vector<int> ring, band_list;
   auto consider = [&](int v) {
     for (int w : topo.vertex_neighbors(v))
       if (labels[static_cast<size_t>(w)] != labels[static_cast<size_t>(v)]) {
         band[static_cast<size_t>(v)] = 1;
         ring.push_back(v);
+        band_list.push_back(v);
         return;
       }
   };
@@ -444,36 +442,52 @@ void refine_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
         if (!band[static_cast<size_t>(w)] && may(w)) {
           band[static_cast<size_t>(w)] = 1;
           next.push_back(w);
+          band_list.push_back(w);
         }
     ring.swap(next);
   }
   for (const Seed& s : seeds)
     if (s.vertex >= 0 && s.vertex < n) band[static_cast<size_t>(s.vertex)] = 0;
-  GrowthState st{labels, std::vector<double>(static_cast<size_t>(n), 0.0),
-                 std::vector<double>(static_cast<size_t>(n), 0.0), std::vector<int>(static_cast<size_t>(n))};
-  for (int v = 0; v < n; ++v) st.origin[static_cast<size_t>(v)] = v;
+  std::erase_if(band_list, [&](int v) { return !band[static_cast<size_t>(v)]; });
+  // The flood starts from the band's neighbours, at level 0 from themselves.
+  for (int v : band_list) {
+    st.labels[static_cast<size_t>(v)] = labels[static_cast<size_t>(v)];
+    for (int w : topo.vertex_neighbors(v)) st.labels[static_cast<size_t>(w)] = labels[static_cast<size_t>(w)];
+  }
   GrowingOptions o = growing;
   o.tooth_free_radius = 0;
   o.tooth_radius = std::numeric_limits<double>::infinity();
-  regrow_regions(mesh, topo, barrier, {}, band, st, o);
+  regrow_regions(mesh, topo, barrier, {}, band, band_list, st, o);
   // A thin tooth that is all band can be flooded from its edges: such a tooth (left with less than
   // `min_kept` of its vertices) keeps its outline as it was.
-  std::map<int, std::pair<int, int>> count;  // label -> (before, after)
-  for (int v = 0; v < n; ++v) {
-    if (st.labels[static_cast<size_t>(v)] < 0)
-      st.labels[static_cast<size_t>(v)] = labels[static_cast<size_t>(v)];
-    ++count[labels[static_cast<size_t>(v)]].first;
-    ++count[st.labels[static_cast<size_t>(v)]].second;
-  }
-  for (int v = 0; v < n; ++v) {
+  int top = 0;
+  for (int l : labels) top = std::max(top, l);
+  std::vector<std::pair<int, int>> count(static_cast<size_t>(top) + 1);  // label -> (before, after)
+  for (int l : labels)
+    if (l > 0) ++count[static_cast<size_t>(l)].first, ++count[static_cast<size_t>(l)].second;
+  for (int v : band_list) {
+    int& after = st.labels[static_cast<size_t>(v)];
+    if (after < 0) after = labels[static_cast<size_t>(v)];
     const int before = labels[static_cast<size_t>(v)];
-    const auto& c = count[before];
-    if (before > 0 && c.second < options.min_kept * c.first) continue;
-    const int after = st.labels[static_cast<size_t>(v)];
-    const auto& ca = count[after];
-    if (after > 0 && ca.second < options.min_kept * ca.first) continue;
-    labels[static_cast<size_t>(v)] = after;
+    if (before > 0) --count[static_cast<size_t>(before)].second;
+    if (after > 0) ++count[static_cast<size_t>(after)].second;
   }
+  auto shrunk = [&](int l) {
+    return l > 0 &&
+           count[static_cast<size_t>(l)].second < options.min_kept * count[static_cast<size_t>(l)].first;
+  };
+  for (int v : band_list) {
+    const int before = labels[static_cast<size_t>(v)], after = st.labels[static_cast<size_t>(v)];
+    if (!shrunk(before) && !shrunk(after)) labels[static_cast<size_t>(v)] = after;
+  }
+  for (int v : band_list) {
+    band[static_cast<size_t>(v)] = 0;
+    st.level[static_cast<size_t>(v)] = st.dist[static_cast<size_t>(v)] = 0;
+    st.origin[static_cast<size_t>(v)] = v;
+  }
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) band[static_cast<size_t>(s.vertex)] = 0;
+  for (int v : region) allowed[static_cast<size_t>(v)] = 0;
 }
 
 namespace {
@@ -517,84 +531,35 @@ int face_fans(const Mesh& mesh, const MeshTopology& topo, const std::vector<int>
 int tidy_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
                   std::vector<int>& labels, std::span<const int> region) {
   const int n = topo.num_vertices();
-  std::vector<char> is_seed(static_cast<size_t>(n), 0), queued(static_cast<size_t>(n), 0);
-  std::vector<int> seed_label(static_cast<size_t>(n), -1);
+  thread_local std::vector<char> is_seed, queued;  // per thread, all zero between calls
+  thread_local std::vector<int> seed_label;        // per thread, all -1 between calls
+  if (is_seed.size() != static_cast<size_t>(n)) {
+    is_seed.assign(static_cast<size_t>(n), 0);
+    queued.assign(static_cast<size_t>(n), 0);
+    seed_label.assign(static_cast<size_t>(n), -1);
+  }
   for (const Seed& s : seeds)
     if (s.vertex >= 0 && s.vertex < n) {
       is_seed[static_cast<size_t>(s.vertex)] = 1;
       seed_label[static_cast<size_t>(s.vertex)] = s.label;
     }
+  // Spurs and pinches lie on outlines: only the vertices with a neighbour of another label are checked.
   std::vector<int> work;
-  if (region.empty())
-    for (int v = 0; v < n; ++v) work.push_back(v);
-  else
-    work.assign(region.begin(), region.end());
+  auto on_outline = [&](int v) {
+    for (int w : topo.vertex_neighbors(v))
+      if (labels[static_cast<size_t>(w)] != labels[static_cast<size_t>(v)]) return true;
+    return false;
+  };
+  if (region.empty()) {
+    for (int v = 0; v < n; ++v)
+      if (on_outline(v)) work.push_back(v);
+  } else {
+    for (int v : region)
+      if (on_outline(v)) work.push_back(v);
+  }
   for (int v : work) queued[static_cast<size_t>(v)] = 1;
   int changed = 0;
   std::map<int, int> count;
-  // Pieces of a tooth joined only by an edge or a vertex (no face of the tooth across): the vertices not
-  // reached over the tooth's faces from its seeds are queued first, as if they were spurs.
-  std::map<int, std::vector<int>> tooth_seeds;
-  for (const Seed& s : seeds)
-    if (s.label > 0 && s.vertex >= 0 && s.vertex < n) tooth_seeds[s.label].push_back(s.vertex);
-  std::vector<char> reached(static_cast<size_t>(n), 0);
-  std::vector<int> stack, touched, loose;
-  auto is_tooth_face = [&](int f, int t) {
-    const auto& fv = mesh.faces[static_cast<size_t>(f)];
-    return labels[static_cast<size_t>(fv[0])] == t && labels[static_cast<size_t>(fv[1])] == t &&
-           labels[static_cast<size_t>(fv[2])] == t;
-  };
-  std::set<int> teeth;
-  for (int v : work)
-    if (labels[static_cast<size_t>(v)] > 0) teeth.insert(labels[static_cast<size_t>(v)]);
-  for (int t : teeth) {
-    stack.clear();
-    touched.clear();
-    for (int s : tooth_seeds[t])
-      if (labels[static_cast<size_t>(s)] == t && !reached[static_cast<size_t>(s)]) {
-        reached[static_cast<size_t>(s)] = 1;
-        touched.push_back(s);
-        stack.push_back(s);
-      }
-    // Flood over vertices, stepping from v to w only across an edge that has a tooth face.
-    while (!stack.empty()) {
-      const int v = stack.back();
-      stack.pop_back();
-      for (int f : topo.vertex_faces(v)) {
-        if (!is_tooth_face(f, t)) continue;
-        for (int w : mesh.faces[static_cast<size_t>(f)])
-          if (!reached[static_cast<size_t>(w)]) {
-            reached[static_cast<size_t>(w)] = 1;
-            touched.push_back(w);
-            stack.push_back(w);
-          }
-      }
-    }
-    if (touched.empty()) continue;
-    // A tooth vertex next to a reached one but not reached hangs on by an edge only: the faces on that
-    // edge get the tooth's label on their third vertex (the notch across the edge is filled).
-    loose.clear();
-    for (int v : touched)
-      for (int w : topo.vertex_neighbors(v))
-        if (labels[static_cast<size_t>(w)] == t && !reached[static_cast<size_t>(w)])
-          loose.push_back(v), loose.push_back(w);
-    for (int v : touched) reached[static_cast<size_t>(v)] = 0;
-    for (size_t i = 0; i + 1 < loose.size(); i += 2) {
-      const int a = loose[i], b = loose[i + 1];
-      for (int f : topo.vertex_faces(a)) {
-        const auto& fv = mesh.faces[static_cast<size_t>(f)];
-        if (fv[0] != b && fv[1] != b && fv[2] != b) continue;
-        for (int x : fv)
-          if (labels[static_cast<size_t>(x)] != t && !is_seed[static_cast<size_t>(x)]) {
-            labels[static_cast<size_t>(x)] = t;
-            ++changed;
-            for (int y : topo.vertex_neighbors(x))
-              if (!queued[static_cast<size_t>(y)]) queued[static_cast<size_t>(y)] = 1, work.push_back(y);
-          }
-        break;  // one face across the edge is enough
-      }
-    }
-  }
   while (!work.empty() && changed < 4 * n) {
     const int v = work.back();
     work.pop_back();
@@ -616,6 +581,7 @@ int tidy_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const Se
         work.push_back(w);
       }
   }
+  for (int v : work) queued[static_cast<size_t>(v)] = 0;
   if (changed > 0) {
     for (int round = 0; round < 2; ++round) {
       const bool again = region.empty() ? reassign_islands(topo, seeds, labels)
@@ -623,6 +589,11 @@ int tidy_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const Se
       if (!again) break;
     }
   }
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) {
+      is_seed[static_cast<size_t>(s.vertex)] = 0;
+      seed_label[static_cast<size_t>(s.vertex)] = -1;
+    }
   return changed;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <queue>
+#include <tuple>
 
 #include "orthoset/mesh/error.hpp"
 
@@ -25,25 +26,88 @@ struct Item {
 };
 
 // `free_list`: the vertices flagged in is_free (empty: all of them, a full run).
-void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
-           std::span<const Seed> seeds, const std::vector<char>& is_free, std::span<const int> free_list,
-           GrowthState& st, const GrowingOptions& options) {
+// Returns, for a local run, the unchanged vertices next to the free area whose state no longer follows
+// from their neighbours' (see regrow_regions).
+std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                       std::span<const Seed> seeds, const std::vector<char>& is_free,
+                       std::span<const int> free_list, GrowthState& st, const GrowingOptions& options) {
   const int n = topo.num_vertices();
   std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
-  std::vector<char> done(static_cast<size_t>(n), 0);
+  // done: a full run allocates it; a local one takes a per-thread array kept all zero between calls.
+  thread_local std::vector<char> local_done;
+  std::vector<char> full_done;
+  if (free_list.empty()) full_done.assign(static_cast<size_t>(n), 0);
+  if (!free_list.empty() && local_done.size() != static_cast<size_t>(n))
+    local_done.assign(static_cast<size_t>(n), 0);
+  std::vector<char>& done = free_list.empty() ? full_done : local_done;
+  std::vector<int> boundary;  // non-free vertices flagged in done (reset at the end)
+  // The best key pushed so far for each free vertex (level and dist in st, rank here): a push that
+  // cannot win is left out, which keeps the heap small. rank: per-thread array, all 3 between calls.
+  thread_local std::vector<char> local_rank;
+  std::vector<char> full_rank;
+  if (free_list.empty()) full_rank.assign(static_cast<size_t>(n), 3);
+  if (!free_list.empty() && local_rank.size() != static_cast<size_t>(n))
+    local_rank.assign(static_cast<size_t>(n), 3);
+  std::vector<char>& best_rank = free_list.empty() ? full_rank : local_rank;
+  constexpr double kNever = std::numeric_limits<double>::infinity();
+  if (free_list.empty())
+    std::fill(st.level.begin(), st.level.end(), kNever);
+  else
+    for (int v : free_list) st.level[static_cast<size_t>(v)] = kNever;
+  // Pushes (level, rank, dist) for w unless w already has a key at least as good.
+  auto better = [&](size_t w, double lvl, int rank, double d) {
+    const double bl = st.level[w];
+    if (lvl > bl) return false;
+    if (lvl == bl && (rank > best_rank[w] || (rank == best_rank[w] && d >= st.dist[w]))) return false;
+    st.level[w] = lvl;
+    st.dist[w] = d;
+    best_rank[w] = static_cast<char>(rank);
+    return true;
+  };
   auto level_of = [&](int v) { return std::floor(barrier[static_cast<size_t>(v)] / options.level_step); };
   for (const Seed& s : seeds) {
     if (s.vertex < 0 || s.vertex >= n) throw InvalidInput("region growing: a seed vertex is out of range");
     if (!is_free[static_cast<size_t>(s.vertex)]) continue;
+    if (!better(static_cast<size_t>(s.vertex), 0.0, 2, 0.0)) continue;
     heap.push({0.0, 2, 0.0, s.vertex, s.label, s.vertex, s.radius > 0 ? s.radius : options.tooth_radius,
                s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius});
   }
+  // The tooth seeds' radii, for the fronts re-emitted from unchanged vertices (found by origin).
+  std::vector<std::pair<int, std::pair<double, double>>> tooth_radii;
+  for (const Seed& s : seeds)
+    if (s.label > 0)
+      tooth_radii.push_back({s.vertex,
+                             {s.radius > 0 ? s.radius : options.tooth_radius,
+                              s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius}});
+  std::sort(tooth_radii.begin(), tooth_radii.end());
   auto radii_of = [&](int origin) {
-    for (const Seed& s : seeds)
-      if (s.vertex == origin)
-        return std::pair{s.radius > 0 ? s.radius : options.tooth_radius,
-                         s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius};
+    const auto it = std::lower_bound(tooth_radii.begin(), tooth_radii.end(), origin,
+                                     [](const auto& e, int o) { return e.first < o; });
+    if (it != tooth_radii.end() && it->first == origin) return it->second;
     return std::pair{options.tooth_radius, options.tooth_free_radius};
+  };
+  // One step of a front (level, dist, label, origin, radii of its seed) from v to w: (level, rank, dist).
+  auto step = [&](double level, double dist, int label, int origin, double radius, double free_radius,
+                  size_t v, size_t wi) {
+    const double d = dist + (mesh.positions[wi] - mesh.positions[v]).norm() *
+                                (1.0 + options.concavity_weight * 0.5 * (barrier[v] + barrier[wi]));
+    double lvl = level;
+    const int w = static_cast<int>(wi);
+    if (label == 0 || d > free_radius) lvl = std::max(lvl, level_of(w));
+    if (label != 0) {
+      const double reach = options.euclidean_size
+                               ? (mesh.positions[wi] - mesh.positions[static_cast<size_t>(origin)]).norm()
+                               : d;
+      if (reach > radius)
+        lvl = std::max(lvl, std::floor((reach - radius) * options.size_slope / options.level_step));
+    }
+    // Ridge rule (see the header): a front stepping from a flat vertex onto a vertex whose own barrier
+    // sets the level wins a tie of levels there, the gingiva before a tooth.
+    const bool ridge = lvl > level && lvl == level_of(w) && barrier[v] < options.ridge_entry;
+    int rank = 2;
+    if (ridge && label == 0 && options.gingiva_takes_ridges) rank = 0;
+    if (ridge && label != 0 && options.teeth_take_ridges) rank = 1;
+    return std::tuple{lvl, rank, d};
   };
   // Unchanged vertices next to the free area re-emit their front.
   for (int f : free_list)
@@ -51,6 +115,7 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
       const auto vi = static_cast<size_t>(v);
       if (is_free[vi] || st.labels[vi] < 0 || done[vi]) continue;
       done[vi] = 1;
+      boundary.push_back(v);
       const auto [radius, free_radius] =
           st.labels[vi] > 0 ? radii_of(st.origin[vi]) : std::pair{0.0, options.tooth_free_radius};
       heap.push({st.level[vi], 2, st.dist[vi], v, st.labels[vi], st.origin[vi], radius, free_radius});
@@ -70,27 +135,52 @@ void flood(const Mesh& mesh, const MeshTopology& topo, std::span<const double> b
     for (int w : topo.vertex_neighbors(it.vertex)) {
       const auto wi = static_cast<size_t>(w);
       if (done[wi] || !is_free[wi]) continue;
-      const double d = it.dist + (mesh.positions[wi] - mesh.positions[v]).norm() *
-                                     (1.0 + options.concavity_weight * 0.5 * (barrier[v] + barrier[wi]));
-      double lvl = it.level;
-      if (it.label == 0 || d > it.free_radius) lvl = std::max(lvl, level_of(w));
-      if (it.label != 0) {
-        const double reach =
-            options.euclidean_size
-                ? (mesh.positions[wi] - mesh.positions[static_cast<size_t>(it.origin)]).norm()
-                : d;
-        if (reach > it.radius)
-          lvl = std::max(lvl, std::floor((reach - it.radius) * options.size_slope / options.level_step));
-      }
-      // Ridge rule (see the header): a front stepping from a flat vertex onto a vertex whose own barrier
-      // sets the level wins a tie of levels there, the gingiva before a tooth.
-      const bool ridge = lvl > it.level && lvl == level_of(w) && barrier[v] < options.ridge_entry;
-      int rank = 2;
-      if (ridge && it.label == 0 && options.gingiva_takes_ridges) rank = 0;
-      if (ridge && it.label != 0 && options.teeth_take_ridges) rank = 1;
-      heap.push({lvl, rank, d, w, it.label, it.origin, it.radius, it.free_radius});
+      const auto [lvl, rank, d] =
+          step(it.level, it.dist, it.label, it.origin, it.radius, it.free_radius, v, wi);
+      if (better(wi, lvl, rank, d))
+        heap.push({lvl, rank, d, w, it.label, it.origin, it.radius, it.free_radius});
     }
   }
+  for (int v : boundary) done[static_cast<size_t>(v)] = 0;
+  for (int v : free_list) done[static_cast<size_t>(v)] = 0, best_rank[static_cast<size_t>(v)] = 3;
+  // Consistency of the unchanged vertices next to the free area: each must hold the best key its
+  // neighbours offer it now (as in a full run), unless it is a seed.
+  std::vector<int> inconsistent;
+  if (!free_list.empty() && !seeds.empty()) {
+    std::vector<int> seed_vertices;
+    for (const Seed& s : seeds) seed_vertices.push_back(s.vertex);
+    std::sort(seed_vertices.begin(), seed_vertices.end());
+    for (int w : boundary) {
+      const auto wi = static_cast<size_t>(w);
+      if (std::binary_search(seed_vertices.begin(), seed_vertices.end(), w)) continue;
+      bool found = false;
+      std::tuple<double, int, double> best{};
+      int best_label = -1, best_origin = -1;
+      for (int u : topo.vertex_neighbors(w)) {
+        const auto ui = static_cast<size_t>(u);
+        if (st.labels[ui] < 0) continue;
+        const auto [radius, free_radius] =
+            st.labels[ui] > 0 ? radii_of(st.origin[ui]) : std::pair{0.0, options.tooth_free_radius};
+        const auto key =
+            step(st.level[ui], st.dist[ui], st.labels[ui], st.origin[ui], radius, free_radius, ui, wi);
+        if (!found || key < best)
+          found = true, best = key, best_label = st.labels[ui], best_origin = st.origin[ui];
+      }
+      if (!found || std::get<0>(best) != st.level[wi] || std::get<2>(best) != st.dist[wi] ||
+          best_label != st.labels[wi] || best_origin != st.origin[wi])
+        inconsistent.push_back(w);
+    }
+  }
+  // A free vertex no front reached keeps no key.
+  if (free_list.empty()) {
+    for (size_t v = 0; v < st.level.size(); ++v)
+      if (st.labels[v] < 0) st.level[v] = 0, st.dist[v] = 0;
+  } else {
+    for (int v : free_list)
+      if (st.labels[static_cast<size_t>(v)] < 0)
+        st.level[static_cast<size_t>(v)] = 0, st.dist[static_cast<size_t>(v)] = 0;
+  }
+  return inconsistent;
 }
 
 }  // namespace
@@ -105,16 +195,22 @@ GrowthState grow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<c
   return st;
 }
 
-void regrow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
-                    std::span<const Seed> seeds, const std::vector<char>& free_mask, GrowthState& state,
-                    const GrowingOptions& options) {
+std::vector<int> regrow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                                std::span<const Seed> seeds, const std::vector<char>& free_mask,
+                                GrowthState& state, const GrowingOptions& options) {
   std::vector<int> free_list;
   for (size_t v = 0; v < free_mask.size(); ++v)
-    if (free_mask[v]) {
-      state.labels[v] = -1;
-      free_list.push_back(static_cast<int>(v));
-    }
-  flood(mesh, topo, barrier, seeds, free_mask, free_list, state, options);
+    if (free_mask[v]) free_list.push_back(static_cast<int>(v));
+  return regrow_regions(mesh, topo, barrier, seeds, free_mask, free_list, state, options);
+}
+
+std::vector<int> regrow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                                std::span<const Seed> seeds, const std::vector<char>& free_mask,
+                                std::span<const int> free_list, GrowthState& state,
+                                const GrowingOptions& options) {
+  if (free_list.empty()) return {};
+  for (int v : free_list) state.labels[static_cast<size_t>(v)] = -1;
+  return flood(mesh, topo, barrier, seeds, free_mask, free_list, state, options);
 }
 
 }  // namespace orthoset

@@ -63,10 +63,19 @@ GrowthState grow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<c
 
 /// Incremental form: the vertices flagged in `free_mask` are cleared and flooded again, from the seeds
 /// inside the mask and from every unchanged vertex next to it (with the key it was reached with); the
-/// rest keeps its state. Equals a full run when nothing outside the mask would change. Cost proportional
-/// to the masked area (plus O(V) for clearing).
-void regrow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
-                    std::span<const Seed> seeds, const std::vector<char>& free_mask, GrowthState& state,
-                    const GrowingOptions& options = {});
+/// rest keeps its state. Returns the unchanged vertices next to the mask whose state no longer is the best
+/// their neighbours offer (a full run would change them): with none, and every seed that changed inside
+/// the mask, the result equals a full run (up to exact ties of keys); else the caller widens the mask
+/// (ToothSegmenter adds their tooth or the gingiva near them) and runs again. Cost proportional to the
+/// masked area (plus O(V) to list it).
+std::vector<int> regrow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                                std::span<const Seed> seeds, const std::vector<char>& free_mask,
+                                GrowthState& state, const GrowingOptions& options = {});
+/// The same with the list of the flagged vertices given (`free_list`: every vertex flagged in free_mask,
+/// each once): cost proportional to the masked area only.
+std::vector<int> regrow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                                std::span<const Seed> seeds, const std::vector<char>& free_mask,
+                                std::span<const int> free_list, GrowthState& state,
+                                const GrowingOptions& options = {});
 
 }  // namespace orthoset

@@ -91,10 +91,34 @@ void ToothSegmenter::rethin_and_barrier(const PaintStroke* stroke) {
       boundary_[v] = region[v];
     }
   thin_region(topo_, curvature_.k_min, boundary_, &movable);
-  for (int v : ball)
-    barrier_[static_cast<size_t>(v)] =
+  changed_barrier_.clear();
+  for (int v : ball) {
+    double& b = barrier_[static_cast<size_t>(v)];
+    const double now =
         std::max(0.0, -curvature_.k_min[static_cast<size_t>(v)]) +
         (options_.boundary_walls && boundary_[static_cast<size_t>(v)] ? options_.growing.wall : 0.0);
+    if (now != b) changed_barrier_.push_back(v);
+    b = now;
+  }
+}
+
+void ToothSegmenter::resegment_after_paint() {
+  // Only the teeth on or next to a vertex whose barrier changed can change (and the gingiva near it).
+  if (seeds_.empty() || changed_barrier_.empty()) return;
+  std::set<int> ids;
+  Vec3 centre = Vec3::Zero();
+  for (int v : changed_barrier_) {
+    centre += mesh_.positions[static_cast<size_t>(v)];
+    for (int w : topo_.vertex_neighbors(v))
+      if (growth_.labels[static_cast<size_t>(w)] > 0) ids.insert(growth_.labels[static_cast<size_t>(w)]);
+  }
+  centre /= static_cast<double>(changed_barrier_.size());
+  std::vector<Vec3> centres{centre};
+  for (int v : changed_barrier_)  // a long stroke: every changed vertex far from the centres is one too
+    if ((mesh_.positions[static_cast<size_t>(v)] - centres.back()).norm() > 0.5 * options_.local_gum_radius &&
+        (mesh_.positions[static_cast<size_t>(v)] - centre).norm() > 0.5 * options_.local_gum_radius)
+      centres.push_back(mesh_.positions[static_cast<size_t>(v)]);
+  local_segment(std::vector<int>(ids.begin(), ids.end()), centres);
 }
 
 int ToothSegmenter::region_id(int seed_index) const {
@@ -141,32 +165,70 @@ void ToothSegmenter::full_segment() {
   report(options_.progress, 0.8, "region growing");
   const std::vector<Seed> seeds = growth_seeds();
   growth_ = grow_regions(mesh_, topo_, barrier_, seeds, options_.growing);
+  flood_seeds_ = seeds;
   finish(seeds);
 }
 
 void ToothSegmenter::local_segment(const std::vector<int>& ids, const std::vector<Vec3>& centres) {
   const auto n = mesh_.positions.size();
   std::vector<char> mask(n, 0);
+  std::vector<int> region;
   const double r2 = options_.local_gum_radius * options_.local_gum_radius;
   for (size_t v = 0; v < n; ++v) {
     const int l = growth_.labels[v];
-    if (l < 0 || std::find(ids.begin(), ids.end(), l) != ids.end()) {
-      mask[v] = 1;
-      continue;
-    }
+    bool in = l < 0 || std::find(ids.begin(), ids.end(), l) != ids.end();
     if (l == 0)
-      for (const Vec3& c : centres)
-        if ((mesh_.positions[v] - c).squaredNorm() < r2) {
-          mask[v] = 1;
-          break;
-        }
+      for (const Vec3& c : centres) in = in || (mesh_.positions[v] - c).squaredNorm() < r2;
+    if (in) mask[v] = 1, region.push_back(static_cast<int>(v));
   }
+  // Widening: the rest of w's tooth, or the gingiva within local_gum_radius of w.
+  std::vector<int> stack;
+  auto widen = [&](int w) {
+    const int l = growth_.labels[static_cast<size_t>(w)];
+    const Vec3 c = mesh_.positions[static_cast<size_t>(w)];
+    auto joins = [&](int u) {
+      return l > 0 ? growth_.labels[static_cast<size_t>(u)] == l
+                   : (mesh_.positions[static_cast<size_t>(u)] - c).squaredNorm() < r2;
+    };
+    if (mask[static_cast<size_t>(w)]) return;
+    mask[static_cast<size_t>(w)] = 1;
+    region.push_back(w);
+    stack.assign(1, w);
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      for (int u : topo_.vertex_neighbors(v))
+        if (!mask[static_cast<size_t>(u)] && joins(u)) {
+          if (l == 0 && growth_.labels[static_cast<size_t>(u)] != 0) continue;  // gingiva only
+          mask[static_cast<size_t>(u)] = 1;
+          region.push_back(u);
+          stack.push_back(u);
+        }
+    }
+  };
   const std::vector<Seed> seeds = growth_seeds();
-  regrow_regions(mesh_, topo_, barrier_, seeds, mask, growth_, options_.growing);
+  // Seeds that appeared or went since the last flood (the gingiva's border seeds move with the teeth's).
+  auto key = [](const Seed& s) { return std::pair{s.vertex, s.label}; };
+  std::vector<std::pair<int, int>> now, before, changed;
+  for (const Seed& s : seeds) now.push_back(key(s));
+  for (const Seed& s : flood_seeds_) before.push_back(key(s));
+  std::sort(now.begin(), now.end());
+  std::sort(before.begin(), before.end());
+  std::set_symmetric_difference(now.begin(), now.end(), before.begin(), before.end(),
+                                std::back_inserter(changed));
+  if (options_.exact_flood)
+    for (const auto& [v, l] : changed) widen(v);
+  // Flood; where an unchanged vertex next to the re-flooded area would change in a full run, widen and
+  // flood again, so that the result is the full run's.
+  for (int round = 0; round < 8; ++round) {
+    std::sort(region.begin(), region.end());
+    const std::vector<int> bad =
+        regrow_regions(mesh_, topo_, barrier_, seeds, mask, region, growth_, options_.growing);
+    if (bad.empty() || !options_.exact_flood) break;
+    for (int w : bad) widen(w);
+  }
+  flood_seeds_ = seeds;
   // The refinement and clean-up run on the re-flooded area and a margin of rings around it only.
-  std::vector<int> region;
-  for (size_t v = 0; v < n; ++v)
-    if (mask[v]) region.push_back(static_cast<int>(v));
   size_t from = 0;
   for (int r = 0; r < options_.smoothing.band_rings + 2; ++r) {
     const size_t to = region.size();
@@ -182,18 +244,54 @@ void ToothSegmenter::local_segment(const std::vector<int>& ids, const std::vecto
 }
 
 void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int> region) {
-  if (region.empty() || labels_.size() != growth_.labels.size()) {
-    labels_ = growth_.labels;
-    region = {};
-  } else {
-    for (int v : region) labels_[static_cast<size_t>(v)] = growth_.labels[static_cast<size_t>(v)];
+  if (region.empty() || precut_.size() != growth_.labels.size()) {
+    // Full run: flood -> outline refinement -> clean-up -> (kept: the labels before the cut) -> cut -> tidy.
+    precut_ = growth_.labels;
+    for (int& l : precut_)
+      if (l < 0) l = 0;
+    refine_outlines(mesh_, topo_, barrier_, seeds, precut_, options_.growing, options_.smoothing);
+    clean_labels(topo_, seeds, precut_, options_.smoothing);
+    labels_ = precut_;
+    smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing);
+    if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_);
+    report(options_.progress, 1.0, "done");
+    return;
   }
-  for (int& l : labels_)
-    if (l < 0) l = 0;
-  refine_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.growing, options_.smoothing, region);
-  clean_labels(topo_, seeds, labels_, options_.smoothing, region);
-  smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, region);
-  if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_, region);
+  // Incremental: the labels before the cut are updated in the region (with the unchanged ones around as
+  // context, as in a full run); only where they changed is the cut redone, within the rings it can move.
+  std::vector<int> before;
+  before.reserve(region.size());
+  for (int v : region) {
+    before.push_back(precut_[static_cast<size_t>(v)]);
+    precut_[static_cast<size_t>(v)] = std::max(0, growth_.labels[static_cast<size_t>(v)]);
+  }
+  refine_outlines(mesh_, topo_, barrier_, seeds, precut_, options_.growing, options_.smoothing, region);
+  clean_labels(topo_, seeds, precut_, options_.smoothing, region);
+  std::vector<int> recut;
+  for (size_t i = 0; i < region.size(); ++i)
+    if (precut_[static_cast<size_t>(region[i])] != before[i]) recut.push_back(region[i]);
+  if (!recut.empty()) {
+    if (mark_.size() != precut_.size()) mark_.assign(precut_.size(), 0);
+    for (int v : recut) mark_[static_cast<size_t>(v)] = 1;
+    size_t from = 0;
+    const int rings = options_.smoothing.cut_rings * options_.smoothing.cut_passes + 2;
+    for (int r = 0; r < rings; ++r) {
+      const size_t to = recut.size();
+      for (size_t i = from; i < to; ++i)
+        for (int w : topo_.vertex_neighbors(recut[i]))
+          if (!mark_[static_cast<size_t>(w)]) {
+            mark_[static_cast<size_t>(w)] = 1;
+            recut.push_back(w);
+          }
+      from = to;
+    }
+    for (int v : recut) {
+      mark_[static_cast<size_t>(v)] = 0;
+      labels_[static_cast<size_t>(v)] = precut_[static_cast<size_t>(v)];
+    }
+    smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, recut);
+    if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_, recut);
+  }
   report(options_.progress, 1.0, "done");
 }
 
@@ -266,17 +364,14 @@ void ToothSegmenter::renumber(int old_fdi, int new_fdi) {
     if (l == old_fdi) l = new_fdi;
   for (int& l : labels_)
     if (l == old_fdi) l = new_fdi;
+  for (int& l : precut_)
+    if (l == old_fdi) l = new_fdi;
 }
 
 void ToothSegmenter::paint(const PaintStroke& stroke) {
   painter_.paint(stroke);
   rethin_and_barrier(&stroke);
-  std::set<int> ids;
-  const double r2 = (stroke.radius + 3.0) * (stroke.radius + 3.0);
-  for (size_t v = 0; v < mesh_.positions.size(); ++v)
-    if (growth_.labels[v] > 0 && (mesh_.positions[v] - stroke.center).squaredNorm() < r2)
-      ids.insert(growth_.labels[v]);
-  if (!seeds_.empty()) local_segment(std::vector<int>(ids.begin(), ids.end()), {stroke.center});
+  resegment_after_paint();
 }
 
 bool ToothSegmenter::undo_paint() {
@@ -285,12 +380,7 @@ bool ToothSegmenter::undo_paint() {
   std::vector<int> changed;
   painter_.undo(&changed);
   rethin_and_barrier(&s);
-  std::set<int> ids;
-  const double r2 = (s.radius + 3.0) * (s.radius + 3.0);
-  for (size_t v = 0; v < mesh_.positions.size(); ++v)
-    if (growth_.labels[v] > 0 && (mesh_.positions[v] - s.center).squaredNorm() < r2)
-      ids.insert(growth_.labels[v]);
-  if (!seeds_.empty()) local_segment(std::vector<int>(ids.begin(), ids.end()), {s.center});
+  resegment_after_paint();
   return true;
 }
 
@@ -300,12 +390,7 @@ bool ToothSegmenter::redo_paint() {
   painter_.redo(&changed);
   const PaintStroke s = painter_.strokes().back();
   rethin_and_barrier(&s);
-  std::set<int> ids;
-  const double r2 = (s.radius + 3.0) * (s.radius + 3.0);
-  for (size_t v = 0; v < mesh_.positions.size(); ++v)
-    if (growth_.labels[v] > 0 && (mesh_.positions[v] - s.center).squaredNorm() < r2)
-      ids.insert(growth_.labels[v]);
-  if (!seeds_.empty()) local_segment(std::vector<int>(ids.begin(), ids.end()), {s.center});
+  resegment_after_paint();
   return true;
 }
 

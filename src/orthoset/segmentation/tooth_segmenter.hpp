@@ -46,6 +46,11 @@ struct SegmentationOptions {
   double min_gum_border = 15.0;   ///< mm: border loops shorter than this (holes in the scan) seed no gingiva
   double local_gum_radius = 8.0;  ///< mm: incremental updates re-flood the gingiva within this of a change
   double rethin_margin = 4.0;     ///< mm: a paint stroke re-thins the feature within its radius + this
+  /// Incremental updates widen the re-flooded area until the flood equals a full run's (the teeth and
+  /// gingiva next to it that a full run would change are flooded again too; see regrow_regions). Off: the
+  /// touched teeth and the gingiva within local_gum_radius only (about half the time for a seed move at
+  /// 213k faces; a seed move then differs from a full run's flood in up to ~1 % of the vertices).
+  bool exact_flood = false;
   ProgressCallback progress = {};
 };
 
@@ -110,7 +115,11 @@ class ToothSegmenter {
  private:
   int region_id(int seed_index) const;
   std::vector<Seed> growth_seeds() const;
+  /// Re-thins around `stroke` (everywhere without one) and updates the barrier; changed_barrier_ = the
+  /// vertices whose barrier changed (stroke only).
   void rethin_and_barrier(const PaintStroke* stroke);
+  /// After a stroke, undo or redo: re-segments the teeth next to a changed barrier and the gingiva near it.
+  void resegment_after_paint();
   void full_segment();
   /// Re-floods teeth `ids` and the gingiva within local_gum_radius of `centres`.
   void local_segment(const std::vector<int>& ids, const std::vector<Vec3>& centres);
@@ -129,6 +138,10 @@ class ToothSegmenter {
   std::vector<ToothSeed> seeds_;
   GrowthState growth_;
   std::vector<int> labels_;
+  std::vector<int> precut_;  ///< labels before the outline cut (refined, cleaned): what a change re-cuts from
+  std::vector<char> mark_;   ///< work flags, all zero between calls
+  std::vector<int> changed_barrier_;
+  std::vector<Seed> flood_seeds_;  ///< the seeds growth_ was flooded from
 };
 
 }  // namespace orthoset

@@ -1,0 +1,189 @@
+#include "orthoset/segmentation/boundary_smoothing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "orthoset/io/mesh_io.hpp"
+#include "orthoset/segmentation/seeds_from_labels.hpp"
+#include "orthoset/segmentation/segmentation_metrics.hpp"
+#include "orthoset/segmentation/tooth_segmenter.hpp"
+#include "test_support.hpp"
+
+namespace orthoset {
+namespace {
+
+int top_vertex(const Mesh& m) {
+  int best = 0;
+  for (int v = 0; v < m.num_vertices(); ++v)
+    if (m.positions[static_cast<size_t>(v)].z() > m.positions[static_cast<size_t>(best)].z()) best = v;
+  return best;
+}
+
+TEST(OutlineReport, CapAnnulusAndSpur) {
+  const Mesh m = test::icosphere(4, 10.0);
+  const MeshTopology topo(m);
+  std::vector<int> labels(m.positions.size(), 0);
+  for (size_t v = 0; v < labels.size(); ++v) labels[v] = m.positions[v].z() > 5.0 ? 1 : 0;
+  OutlineReport r = outline_report(m, topo, labels, 1);
+  EXPECT_TRUE(r.clean());
+  EXPECT_EQ(r.loops, 1);
+  EXPECT_GT(r.length, 10);
+  // A ring (2 < z < 6) has two outline loops.
+  for (size_t v = 0; v < labels.size(); ++v) labels[v] = std::abs(m.positions[v].z() - 4.0) < 2.0 ? 1 : 0;
+  r = outline_report(m, topo, labels, 1);
+  EXPECT_EQ(r.loops, 2);
+  EXPECT_FALSE(r.clean());
+  // A one-vertex spike out of the cap is a spur.
+  for (size_t v = 0; v < labels.size(); ++v) labels[v] = m.positions[v].z() > 5.0 ? 1 : 0;
+  int spike = -1;
+  for (int v = 0; v < m.num_vertices() && spike < 0; ++v) {
+    if (labels[static_cast<size_t>(v)] != 0) continue;
+    int in = 0;
+    for (int w : topo.vertex_neighbors(v)) in += labels[static_cast<size_t>(w)] == 1;
+    if (in == 1) spike = v;
+  }
+  if (spike < 0)  // no vertex touches the cap by one edge only: take any vertex next to it
+    for (int v = 0; v < m.num_vertices() && spike < 0; ++v)
+      for (int w : topo.vertex_neighbors(v))
+        if (labels[static_cast<size_t>(v)] == 0 && labels[static_cast<size_t>(w)] == 1) spike = v;
+  ASSERT_GE(spike, 0);
+  // A gum vertex joined to the cap: if it hangs on by one edge (no face of the cap's label), it is a spur.
+  labels[static_cast<size_t>(spike)] = 1;
+  r = outline_report(m, topo, labels, 1);
+  int in = 0;
+  for (int w : topo.vertex_neighbors(spike)) in += labels[static_cast<size_t>(w)] == 1;
+  if (in == 1) {
+    EXPECT_EQ(r.spurs, 1);
+    EXPECT_FALSE(r.clean());
+  }
+}
+
+// The cut puts a jagged outline onto the groove (a concave ring) next to it, as one clean loop.
+TEST(SmoothOutlines, MovesAJaggedOutlineOntoTheGroove) {
+  const Mesh m = test::icosphere(5, 10.0);  // ~0.5 mm edges
+  const MeshTopology topo(m);
+  const double groove_z = 5.0;
+  std::vector<double> barrier(m.positions.size(), 0.0);
+  for (size_t v = 0; v < barrier.size(); ++v)
+    barrier[v] = std::abs(m.positions[v].z() - groove_z) < 0.35 ? 1.5 : 0.0;
+  // Jagged outline: z > groove +- 0.9 mm depending on the angle.
+  std::vector<int> labels(m.positions.size(), 0);
+  for (size_t v = 0; v < labels.size(); ++v) {
+    const Vec3& p = m.positions[v];
+    const double wobble = 0.9 * std::sin(7.0 * std::atan2(p.y(), p.x()));
+    labels[v] = p.z() > groove_z + wobble ? 1 : 0;
+  }
+  const std::vector<Seed> seeds{{top_vertex(m), 1}};
+  smooth_outlines(m, topo, barrier, seeds, labels);
+  int wrong = 0, far_wrong = 0;
+  for (size_t v = 0; v < labels.size(); ++v) {
+    const double z = m.positions[v].z();
+    const bool want = z > groove_z;
+    if ((labels[v] == 1) != want) {
+      ++wrong;
+      if (std::abs(z - groove_z) > 0.6) ++far_wrong;
+    }
+  }
+  EXPECT_EQ(far_wrong, 0);  // every vertex off the groove's two rings is on its side
+  const OutlineReport r = outline_report(m, topo, labels, 1);
+  EXPECT_TRUE(r.clean()) << r.pieces << " " << r.loops << " " << r.pinches << " " << r.spurs;
+}
+
+// Tidying removes spurs and pinches and leaves a clean cap alone.
+TEST(TidyOutlines, RemovesSpursAndKeepsCleanOutlines) {
+  const Mesh m = test::icosphere(4, 10.0);
+  const MeshTopology topo(m);
+  std::vector<int> labels(m.positions.size(), 0);
+  for (size_t v = 0; v < labels.size(); ++v) labels[v] = m.positions[v].z() > 5.0 ? 1 : 0;
+  const std::vector<Seed> seeds{{top_vertex(m), 1}};
+  std::vector<int> tidy = labels;
+  EXPECT_EQ(tidy_outlines(m, topo, seeds, tidy), 0);
+  EXPECT_EQ(tidy, labels);
+  // Spikes: gum vertices next to the cap that touch it by one or two edges become tooth.
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    if (labels[static_cast<size_t>(v)] != 0) continue;
+    int in = 0;
+    for (int w : topo.vertex_neighbors(v)) in += labels[static_cast<size_t>(w)] == 1;
+    if (in == 1) tidy[static_cast<size_t>(v)] = 1;
+  }
+  tidy_outlines(m, topo, seeds, tidy);
+  const OutlineReport r = outline_report(m, topo, tidy, 1);
+  EXPECT_EQ(r.spurs, 0);
+  EXPECT_EQ(r.pinches, 0);
+  EXPECT_EQ(r.pieces, 1);
+}
+
+struct Scan {
+  Mesh mesh;
+  LabelSet gt;
+  std::vector<ToothSeed> seeds;
+};
+
+Scan load(const std::string& id) {
+  Scan s{
+      read_mesh(test::scans_dir() / (id + ".ply")), read_label_set(test::scans_dir() / (id + ".json")), {}};
+  for (const auto& c : central_vertices(s.mesh, MeshTopology(s.mesh), s.gt.labels))
+    s.seeds.push_back({c.vertex, c.label});
+  return s;
+}
+
+// Every tooth outline of a seeded segmentation of real scans (manifold, no handles) is one clean loop.
+TEST(SmoothOutlines, EveryToothOutlineIsOneCleanLoopOnRealScans) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const std::string id : {"iosseg-065-lower", "t3ds-013H18FF-upper", "iosseg-011-upper"}) {
+    const Scan s = load(id);
+    ToothSegmenter seg(s.mesh, with_centred_seeds({}));
+    seg.set_seeds(s.seeds);
+    std::set<int> teeth(seg.labels().begin(), seg.labels().end());
+    teeth.erase(0);
+    EXPECT_EQ(teeth.size(), s.seeds.size()) << id;
+    for (int t : teeth) {
+      const OutlineReport r = outline_report(seg.mesh(), seg.topology(), seg.labels(), t);
+      EXPECT_TRUE(r.clean()) << id << " tooth " << t << ": pieces " << r.pieces << " loops " << r.loops
+                             << " pinches " << r.pinches << " spurs " << r.spurs;
+    }
+  }
+}
+
+// With the exact flood and no outline post-processing, an incremental seed move or paint stroke gives
+// exactly the labels of a full run (the flood's widening makes it so even where the change reaches the
+// neighbouring teeth).
+TEST(ToothSegmenterIncremental, ExactFloodEqualsAFullRun) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  SegmentationOptions o = with_centred_seeds({});
+  o.exact_flood = true;
+  o.smoothing.band_rings = 0;
+  o.smoothing.iterations = 0;
+  o.smoothing.cut_rings = 0;
+  o.smoothing.tidy = false;
+  for (const std::string id : {"t3ds-013H18FF-upper", "iosseg-011-upper"}) {
+    const Scan s = load(id);
+    ToothSegmenter seg(s.mesh, o);
+    seg.set_seeds(s.seeds);
+    for (size_t i = 0; i < s.seeds.size(); i += 3) {
+      const int v = s.seeds[i].vertex, w = seg.topology().vertex_neighbors(v)[0];
+      seg.move_seed(static_cast<int>(i), w);
+      auto moved = s.seeds;
+      moved[i].vertex = w;
+      ToothSegmenter full(s.mesh, o);
+      full.set_seeds(moved);
+      EXPECT_EQ(seg.labels(), full.labels()) << id << " seed " << i;
+      seg.move_seed(static_cast<int>(i), v);
+    }
+    for (size_t i = 1; i < s.seeds.size(); i += 4) {
+      const PaintStroke stroke{s.mesh.positions[static_cast<size_t>(s.seeds[i].vertex)], 2.0,
+                               PaintMode::kErase};
+      seg.paint(stroke);
+      ToothSegmenter full(s.mesh, o);
+      full.paint(stroke);
+      full.set_seeds(s.seeds);
+      EXPECT_EQ(seg.labels(), full.labels()) << id << " stroke " << i;
+      seg.undo_paint();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace orthoset
