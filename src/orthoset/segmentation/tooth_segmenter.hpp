@@ -45,7 +45,7 @@ struct SegmentationOptions {
   double gum_seed_clearance = 5.0;  ///< mm: border vertices nearer than this to a tooth seed seed no gingiva
   double min_gum_border = 15.0;   ///< mm: border loops shorter than this (holes in the scan) seed no gingiva
   double local_gum_radius = 8.0;  ///< mm: incremental updates re-flood the gingiva within this of a change
-  double rethin_margin = 4.0;     ///< mm: a paint stroke re-thins the feature within its radius + this
+  double rethin_margin = 2.0;     ///< mm: a paint stroke re-thins the feature within its radius + this
   /// Incremental updates widen the re-flooded area until the flood equals a full run's (the teeth and
   /// gingiva next to it that a full run would change are flooded again too; see regrow_regions). Off: the
   /// touched teeth and the gingiva within local_gum_radius only (about half the time for a seed move at
