@@ -1,11 +1,15 @@
-// Clean-up of a grown labelling so that each tooth outline is one clean closed loop.
+// Where the outlines of a grown labelling settle, and their clean-up, so that each tooth outline is one
+// clean closed loop along its groove:
 //
-// 1. Islands: every connected piece of a label that holds none of that label's seeds is handed to the
+// 1. Refinement (refine_outlines): a band around every outline is flooded again from its edges.
+// 2. Islands: every connected piece of a label that holds none of that label's seeds is handed to the
 //    label that surrounds it most (repeated until stable), so each tooth is one connected patch and the
 //    gingiva has no specks inside a crown.
-// 2. Smoothing: a vertex whose neighbours are in strict majority of another label takes that label
-//    (`iterations` sweeps; seeds never change). This straightens the one-vertex zigzags the watershed
-//    leaves along a groove without moving the outline off the groove.
+// 3. Smoothing: a vertex whose neighbours are in strict majority of another label takes that label
+//    (`iterations` sweeps; seeds never change).
+// 4. Cut along the groove (smooth_outlines): each tooth's outline becomes the cheapest closed cut near it
+//    (a minimum s-t cut weighted by concavity: a discrete geodesic active contour).
+// 5. Tidy (tidy_outlines): spurs and pinches left are removed. outline_report checks the result.
 #pragma once
 
 #include <span>

@@ -32,6 +32,21 @@ double free_radius(int fdi, double options_free, double margin) {
   return std::min(options_free, half + margin);
 }
 
+// Appends to `vertices` (all flagged in `flags`) the vertices within `rings` rings of them, flagging them.
+void add_rings(const MeshTopology& topo, int rings, std::vector<int>& vertices, std::vector<char>& flags) {
+  size_t from = 0;
+  for (int r = 0; r < rings; ++r) {
+    const size_t to = vertices.size();
+    for (size_t i = from; i < to; ++i)
+      for (int w : topo.vertex_neighbors(vertices[i]))
+        if (!flags[static_cast<size_t>(w)]) {
+          flags[static_cast<size_t>(w)] = 1;
+          vertices.push_back(w);
+        }
+    from = to;
+  }
+}
+
 Curvature compute_curvature(const Mesh& mesh, const SegmentationOptions& o) {
   if (mesh.faces.empty()) throw InvalidInput("segmentation: the mesh has no faces");
   CurvatureOptions co;
@@ -229,17 +244,7 @@ void ToothSegmenter::local_segment(const std::vector<int>& ids, const std::vecto
   }
   flood_seeds_ = seeds;
   // The refinement and clean-up run on the re-flooded area and a margin of rings around it only.
-  size_t from = 0;
-  for (int r = 0; r < options_.smoothing.band_rings + 2; ++r) {
-    const size_t to = region.size();
-    for (size_t i = from; i < to; ++i)
-      for (int w : topo_.vertex_neighbors(region[i]))
-        if (!mask[static_cast<size_t>(w)]) {
-          mask[static_cast<size_t>(w)] = 1;
-          region.push_back(w);
-        }
-    from = to;
-  }
+  add_rings(topo_, options_.smoothing.band_rings + 2, region, mask);
   finish(seeds, region);
 }
 
@@ -273,18 +278,7 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
   if (!recut.empty()) {
     if (mark_.size() != precut_.size()) mark_.assign(precut_.size(), 0);
     for (int v : recut) mark_[static_cast<size_t>(v)] = 1;
-    size_t from = 0;
-    const int rings = options_.smoothing.cut_rings * options_.smoothing.cut_passes + 2;
-    for (int r = 0; r < rings; ++r) {
-      const size_t to = recut.size();
-      for (size_t i = from; i < to; ++i)
-        for (int w : topo_.vertex_neighbors(recut[i]))
-          if (!mark_[static_cast<size_t>(w)]) {
-            mark_[static_cast<size_t>(w)] = 1;
-            recut.push_back(w);
-          }
-      from = to;
-    }
+    add_rings(topo_, options_.smoothing.cut_rings * options_.smoothing.cut_passes + 2, recut, mark_);
     for (int v : recut) {
       mark_[static_cast<size_t>(v)] = 0;
       labels_[static_cast<size_t>(v)] = precut_[static_cast<size_t>(v)];
