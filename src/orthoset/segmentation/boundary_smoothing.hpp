@@ -31,8 +31,8 @@ struct SmoothingOptions {
   int cut_passes = 2;
   /// An outline edge costs its length x (cut_floor + exp(-cut_beta x c)), c = concavity (1/mm), capped
   /// at cut_max_concavity (the thinned boundary's wall counts as that), mixed from the edge's two
-  /// vertices: cut_outer_share from the one outside the tooth (0.5 = symmetric; 1 = the outline runs
-  /// just inside the groove's deepest line).
+  /// vertices: cut_outer_share from the one outside the tooth where that is gingiva (0.5 = symmetric;
+  /// 1 = the outline runs just inside the groove's deepest line; between two teeth always 0.5).
   double cut_beta = 4.0;           ///< mm
   double cut_floor = 0.02;         ///< the cost of an edge on the deepest groove, relative to a flat one
   double cut_max_concavity = 2.0;  ///< 1/mm
