@@ -1,8 +1,18 @@
 #include "orthoset/segmentation/boundary_smoothing.hpp"
 
+// Boost's BK max flow trips GCC's -Wmaybe-uninitialized on an iterator it assigns before use (a false
+// positive inside Boost); it is silenced for this file's instantiation only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/boykov_kolmogorov_max_flow.hpp>
+
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 
 namespace orthoset {
 namespace {
@@ -77,8 +87,9 @@ bool reassign_islands_near(const MeshTopology& topo, const std::vector<int>& see
                            std::vector<int>& labels, std::span<const int> region) {
   const auto n = static_cast<size_t>(topo.num_vertices());
   enum : char { kUnseen, kQueued, kSeeded, kDone };
-  std::vector<char> state(n, kUnseen);
-  std::vector<int> stack, comp;
+  thread_local std::vector<char> state;  // per thread, all kUnseen between calls
+  if (state.size() != n) state.assign(n, kUnseen);
+  std::vector<int> stack, comp, touched;
   bool changed = false;
   for (int s : region) {
     if (state[static_cast<size_t>(s)] != kUnseen) continue;
@@ -112,9 +123,12 @@ bool reassign_islands_near(const MeshTopology& topo, const std::vector<int>& see
     const char mark = seeded ? kSeeded : kDone;
     for (int v : comp) state[static_cast<size_t>(v)] = mark;
     for (int v : stack) state[static_cast<size_t>(v)] = mark;
+    touched.insert(touched.end(), comp.begin(), comp.end());
+    touched.insert(touched.end(), stack.begin(), stack.end());
     if (seeded) continue;
     changed = give_to_majority(comp, around, lab, labels) || changed;
   }
+  for (int v : touched) state[static_cast<size_t>(v)] = kUnseen;
   return changed;
 }
 
@@ -143,15 +157,223 @@ bool majority_sweep(const MeshTopology& topo, const std::vector<char>& is_seed, 
   return !updates.empty();
 }
 
+// Maximum flow on a small graph (Boost's Boykov-Kolmogorov, made for such cut problems on grids and
+// meshes: near-linear here, where Dinic needed a phase per arc of the band's length).
+class MaxFlow {
+ public:
+  void reset(int nodes) {
+    graph_.clear();
+    for (int i = 0; i < nodes; ++i) boost::add_vertex(graph_);
+  }
+  void add(int u, int v, double cap_uv, double cap_vu) {
+    const auto e = boost::add_edge(static_cast<size_t>(u), static_cast<size_t>(v), graph_).first;
+    const auto r = boost::add_edge(static_cast<size_t>(v), static_cast<size_t>(u), graph_).first;
+    boost::put(boost::edge_capacity, graph_, e, cap_uv);
+    boost::put(boost::edge_capacity, graph_, r, cap_vu);
+    boost::put(boost::edge_reverse, graph_, e, r);
+    boost::put(boost::edge_reverse, graph_, r, e);
+  }
+  void run(int s, int t) {
+    boost::boykov_kolmogorov_max_flow(graph_, static_cast<size_t>(s), static_cast<size_t>(t));
+  }
+  /// After run(): the source side of a minimum cut (the source's search tree).
+  std::vector<char> source_side(int s) {
+    const auto source_color = boost::get(boost::vertex_color, graph_, static_cast<size_t>(s));
+    std::vector<char> in(boost::num_vertices(graph_), 0);
+    for (size_t v = 0; v < in.size(); ++v) in[v] = boost::get(boost::vertex_color, graph_, v) == source_color;
+    return in;
+  }
+
+ private:
+  using Traits = boost::adjacency_list_traits<boost::vecS, boost::vecS, boost::directedS>;
+  using Graph = boost::adjacency_list<
+      boost::vecS, boost::vecS, boost::directedS,
+      boost::property<boost::vertex_color_t, boost::default_color_type,
+                      boost::property<boost::vertex_distance_t, long,
+                                      boost::property<boost::vertex_predecessor_t, Traits::edge_descriptor>>>,
+      boost::property<boost::edge_capacity_t, double,
+                      boost::property<boost::edge_residual_capacity_t, double,
+                                      boost::property<boost::edge_reverse_t, Traits::edge_descriptor>>>>;
+  Graph graph_;
+};
+#pragma GCC diagnostic pop
+
 }  // namespace
+
+void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                     std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,
+                     std::span<const int> region) {
+  for (int pass = 0; pass < options.cut_passes; ++pass)
+    cut_outlines(mesh, topo, barrier, seeds, labels, options, region);
+}
+
+void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                  std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,
+                  std::span<const int> region) {
+  if (options.cut_rings <= 0) return;
+  const int n = topo.num_vertices();
+  // Per-thread work arrays, neutral between calls (a local update costs what it touches).
+  thread_local std::vector<char> allowed;
+  thread_local std::vector<int> seed_label, local;
+  if (allowed.size() != static_cast<size_t>(n)) {
+    allowed.assign(static_cast<size_t>(n), 0);
+    seed_label.assign(static_cast<size_t>(n), -1);
+    local.assign(static_cast<size_t>(n), -1);
+  }
+  for (int v : region) allowed[static_cast<size_t>(v)] = 1;
+  auto may = [&](int v) { return region.empty() || allowed[static_cast<size_t>(v)]; };
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) seed_label[static_cast<size_t>(s.vertex)] = s.label;
+  // Teeth to cut, with their outline vertices.
+  std::map<int, std::vector<int>> outline;
+  auto add_outline = [&](int v) {
+    const int l = labels[static_cast<size_t>(v)];
+    for (int w : topo.vertex_neighbors(v))
+      if (labels[static_cast<size_t>(w)] != l) {
+        if (l > 0) outline[l].push_back(v);
+        const int lw = labels[static_cast<size_t>(w)];
+        if (lw > 0) outline[lw].push_back(w);
+      }
+  };
+  if (region.empty())
+    for (int v = 0; v < n; ++v) add_outline(v);
+  else
+    for (int v : region) add_outline(v);
+  std::vector<int> band, ring, next;
+  MaxFlow flow;
+  auto concavity = [&](int v) {
+    return std::min(barrier[static_cast<size_t>(v)], options.cut_max_concavity);
+  };
+  for (auto& [t, starts] : outline) {
+    // The band: `cut_rings` rings on each side of the outline (both sides of every outline edge).
+    band.clear();
+    std::sort(starts.begin(), starts.end());
+    starts.erase(std::unique(starts.begin(), starts.end()), starts.end());
+    for (int v : starts)
+      for (int w : topo.vertex_neighbors(v))
+        for (int u : {v, w})
+          if (local[static_cast<size_t>(u)] < 0 && may(u) &&
+              (labels[static_cast<size_t>(u)] == t) != (labels[static_cast<size_t>(v == u ? w : v)] == t)) {
+            local[static_cast<size_t>(u)] = static_cast<int>(band.size());
+            band.push_back(u);
+          }
+    ring = band;
+    for (int r = 1; r < options.cut_rings; ++r) {
+      next.clear();
+      for (int v : ring)
+        for (int w : topo.vertex_neighbors(v))
+          if (local[static_cast<size_t>(w)] < 0 && may(w)) {
+            local[static_cast<size_t>(w)] = static_cast<int>(band.size());
+            band.push_back(w);
+            next.push_back(w);
+          }
+      ring.swap(next);
+    }
+    const int src = static_cast<int>(band.size()), snk = src + 1;
+    flow.reset(snk + 1);
+    constexpr double kInf = 1e30;
+    auto cost = [&](int tail, int head) {  // tail on the tooth's side, head outside it
+      const double share = labels[static_cast<size_t>(head)] == 0 ? options.cut_outer_share : 0.5;
+      const double c = share * concavity(head) + (1 - share) * concavity(tail);
+      const double len =
+          (mesh.positions[static_cast<size_t>(tail)] - mesh.positions[static_cast<size_t>(head)]).norm();
+      return len * (options.cut_floor + std::exp(-options.cut_beta * c));
+    };
+    for (size_t i = 0; i < band.size(); ++i) {
+      const int u = band[i];
+      const int sl = seed_label[static_cast<size_t>(u)];
+      if (sl == t) flow.add(src, static_cast<int>(i), kInf, 0);
+      if (sl >= 0 && sl != t) flow.add(static_cast<int>(i), snk, kInf, 0);
+      for (int w : topo.vertex_neighbors(u)) {
+        const int j = local[static_cast<size_t>(w)];
+        if (j >= 0) {
+          if (w > u) flow.add(static_cast<int>(i), j, cost(u, w), cost(w, u));
+        } else if (labels[static_cast<size_t>(w)] == t) {
+          flow.add(src, static_cast<int>(i), cost(w, u), 0);
+        } else {
+          flow.add(static_cast<int>(i), snk, cost(u, w), 0);
+        }
+      }
+    }
+    flow.run(src, snk);
+    const std::vector<char> side = flow.source_side(src);
+    // The tooth's size before and after (its vertices outside the band stay).
+    int before = 0, lost = 0;
+    {
+      std::vector<int>& stack = ring;
+      stack.clear();
+      for (size_t i = 0; i < band.size(); ++i)
+        if (labels[static_cast<size_t>(band[i])] == t) {
+          stack.push_back(band[i]);
+          lost += !side[i];
+        } else {
+          lost -= side[i];
+        }
+      std::vector<int> seen = stack;
+      for (int v : stack) local[static_cast<size_t>(v)] -= n + 1;  // mark visited (restored below)
+      while (!stack.empty()) {
+        const int v = stack.back();
+        stack.pop_back();
+        ++before;
+        for (int w : topo.vertex_neighbors(v))
+          if (labels[static_cast<size_t>(w)] == t && local[static_cast<size_t>(w)] >= -1) {
+            local[static_cast<size_t>(w)] -= n + 1;
+            seen.push_back(w);
+            stack.push_back(w);
+          }
+      }
+      for (int v : seen) local[static_cast<size_t>(v)] += n + 1;
+    }
+    if (before - lost < options.cut_min_kept * before) {
+      for (int u : band) local[static_cast<size_t>(u)] = -1;
+      continue;
+    }
+    // Gained vertices become the tooth's; given-up ones take the label next to them (a flood from the
+    // vertices that keep a label other than the tooth's).
+    std::vector<int>& released = next;
+    released.clear();
+    for (size_t i = 0; i < band.size(); ++i) {
+      const int u = band[i];
+      if (side[i])
+        labels[static_cast<size_t>(u)] = t;
+      else if (labels[static_cast<size_t>(u)] == t)
+        released.push_back(u), labels[static_cast<size_t>(u)] = -2;
+    }
+    for (size_t k = 0; k < released.size(); ++k) {  // breadth-first: each takes a labelled neighbour
+      const int u = released[k];
+      if (labels[static_cast<size_t>(u)] != -2) continue;
+      int best = -2;
+      for (int w : topo.vertex_neighbors(u)) {
+        const int lw = labels[static_cast<size_t>(w)];
+        if (lw != t && lw != -2) best = best == -2 ? lw : std::min(best, lw);
+      }
+      if (best == -2) {
+        released.push_back(u);  // no labelled neighbour yet: try again later
+        if (released.size() > 4 * band.size() + 16)
+          best = 0;
+        else
+          continue;
+      }
+      labels[static_cast<size_t>(u)] = best;
+    }
+    for (int u : band) local[static_cast<size_t>(u)] = -1;
+  }
+  for (int v : region) allowed[static_cast<size_t>(v)] = 0;
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) seed_label[static_cast<size_t>(s.vertex)] = -1;
+}
 
 void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::vector<int>& labels,
                   const SmoothingOptions& options, std::span<const int> region) {
   const int n = topo.num_vertices();
   for (int& l : labels)
     if (l < 0) l = 0;
-  std::vector<char> is_seed(static_cast<size_t>(n), 0);
-  std::vector<int> seed_label(static_cast<size_t>(n), -1);
+  thread_local std::vector<char> is_seed;    // per thread, all zero between calls
+  thread_local std::vector<int> seed_label;  // per thread, all -1 between calls
+  if (is_seed.size() != static_cast<size_t>(n)) {
+    is_seed.assign(static_cast<size_t>(n), 0);
+    seed_label.assign(static_cast<size_t>(n), -1);
+  }
   for (const Seed& s : seeds)
     if (s.vertex >= 0 && s.vertex < n) {
       is_seed[static_cast<size_t>(s.vertex)] = 1;
@@ -174,6 +396,11 @@ void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::ve
   }
   for (int round = 0; round < 2 && islands(); ++round) {
   }
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) {
+      is_seed[static_cast<size_t>(s.vertex)] = 0;
+      seed_label[static_cast<size_t>(s.vertex)] = -1;
+    }
 }
 
 void refine_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
@@ -181,18 +408,26 @@ void refine_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
                      const SmoothingOptions& options, std::span<const int> region) {
   if (options.band_rings <= 0) return;
   const int n = topo.num_vertices();
-  std::vector<char> band(static_cast<size_t>(n), 0), allowed;
-  if (!region.empty()) {
+  // Per-thread work arrays, all zero between calls (a local update costs what it touches).
+  thread_local std::vector<char> band, allowed;
+  thread_local GrowthState st;
+  if (band.size() != static_cast<size_t>(n)) {
+    band.assign(static_cast<size_t>(n), 0);
     allowed.assign(static_cast<size_t>(n), 0);
-    for (int v : region) allowed[static_cast<size_t>(v)] = 1;
+    st = GrowthState{
+        std::vector<int>(static_cast<size_t>(n), -1), std::vector<double>(static_cast<size_t>(n), 0.0),
+        std::vector<double>(static_cast<size_t>(n), 0.0), std::vector<int>(static_cast<size_t>(n))};
+    for (int v = 0; v < n; ++v) st.origin[static_cast<size_t>(v)] = v;
   }
-  auto may = [&](int v) { return allowed.empty() || allowed[static_cast<size_t>(v)]; };
-  std::vector<int> ring;
+  for (int v : region) allowed[static_cast<size_t>(v)] = 1;
+  auto may = [&](int v) { return region.empty() || allowed[static_cast<size_t>(v)]; };
+  std::vector<int> ring, band_list;
   auto consider = [&](int v) {
     for (int w : topo.vertex_neighbors(v))
       if (labels[static_cast<size_t>(w)] != labels[static_cast<size_t>(v)]) {
         band[static_cast<size_t>(v)] = 1;
         ring.push_back(v);
+        band_list.push_back(v);
         return;
       }
   };
@@ -207,36 +442,225 @@ void refine_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
         if (!band[static_cast<size_t>(w)] && may(w)) {
           band[static_cast<size_t>(w)] = 1;
           next.push_back(w);
+          band_list.push_back(w);
         }
     ring.swap(next);
   }
   for (const Seed& s : seeds)
     if (s.vertex >= 0 && s.vertex < n) band[static_cast<size_t>(s.vertex)] = 0;
-  GrowthState st{labels, std::vector<double>(static_cast<size_t>(n), 0.0),
-                 std::vector<double>(static_cast<size_t>(n), 0.0), std::vector<int>(static_cast<size_t>(n))};
-  for (int v = 0; v < n; ++v) st.origin[static_cast<size_t>(v)] = v;
+  std::erase_if(band_list, [&](int v) { return !band[static_cast<size_t>(v)]; });
+  // The flood starts from the band's neighbours, at level 0 from themselves.
+  for (int v : band_list) {
+    st.labels[static_cast<size_t>(v)] = labels[static_cast<size_t>(v)];
+    for (int w : topo.vertex_neighbors(v)) st.labels[static_cast<size_t>(w)] = labels[static_cast<size_t>(w)];
+  }
   GrowingOptions o = growing;
   o.tooth_free_radius = 0;
   o.tooth_radius = std::numeric_limits<double>::infinity();
-  regrow_regions(mesh, topo, barrier, {}, band, st, o);
+  regrow_regions(mesh, topo, barrier, {}, band, band_list, st, o);
   // A thin tooth that is all band can be flooded from its edges: such a tooth (left with less than
   // `min_kept` of its vertices) keeps its outline as it was.
-  std::map<int, std::pair<int, int>> count;  // label -> (before, after)
-  for (int v = 0; v < n; ++v) {
-    if (st.labels[static_cast<size_t>(v)] < 0)
-      st.labels[static_cast<size_t>(v)] = labels[static_cast<size_t>(v)];
-    ++count[labels[static_cast<size_t>(v)]].first;
-    ++count[st.labels[static_cast<size_t>(v)]].second;
-  }
-  for (int v = 0; v < n; ++v) {
+  int top = 0;
+  for (int l : labels) top = std::max(top, l);
+  std::vector<std::pair<int, int>> count(static_cast<size_t>(top) + 1);  // label -> (before, after)
+  for (int l : labels)
+    if (l > 0) ++count[static_cast<size_t>(l)].first, ++count[static_cast<size_t>(l)].second;
+  for (int v : band_list) {
+    int& after = st.labels[static_cast<size_t>(v)];
+    if (after < 0) after = labels[static_cast<size_t>(v)];
     const int before = labels[static_cast<size_t>(v)];
-    const auto& c = count[before];
-    if (before > 0 && c.second < options.min_kept * c.first) continue;
-    const int after = st.labels[static_cast<size_t>(v)];
-    const auto& ca = count[after];
-    if (after > 0 && ca.second < options.min_kept * ca.first) continue;
-    labels[static_cast<size_t>(v)] = after;
+    if (before > 0) --count[static_cast<size_t>(before)].second;
+    if (after > 0) ++count[static_cast<size_t>(after)].second;
   }
+  auto shrunk = [&](int l) {
+    return l > 0 &&
+           count[static_cast<size_t>(l)].second < options.min_kept * count[static_cast<size_t>(l)].first;
+  };
+  for (int v : band_list) {
+    const int before = labels[static_cast<size_t>(v)], after = st.labels[static_cast<size_t>(v)];
+    if (!shrunk(before) && !shrunk(after)) labels[static_cast<size_t>(v)] = after;
+  }
+  for (int v : band_list) {
+    band[static_cast<size_t>(v)] = 0;
+    st.level[static_cast<size_t>(v)] = st.dist[static_cast<size_t>(v)] = 0;
+    st.origin[static_cast<size_t>(v)] = v;
+  }
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) band[static_cast<size_t>(s.vertex)] = 0;
+  for (int v : region) allowed[static_cast<size_t>(v)] = 0;
+}
+
+namespace {
+
+// Fans of label `t`'s faces around v (faces all of whose vertices carry t, joined across the edges at v):
+// 0 = a spur, 1 = clean, 2+ = a pinch.
+int face_fans(const Mesh& mesh, const MeshTopology& topo, const std::vector<int>& labels, int v, int t) {
+  const auto faces = topo.vertex_faces(v);
+  std::array<int, 64> in{};
+  int k = 0;
+  for (int f : faces) {
+    const auto& fv = mesh.faces[static_cast<size_t>(f)];
+    if (labels[static_cast<size_t>(fv[0])] == t && labels[static_cast<size_t>(fv[1])] == t &&
+        labels[static_cast<size_t>(fv[2])] == t && k < 64)
+      in[static_cast<size_t>(k++)] = f;
+  }
+  if (k <= 1) return k;
+  // Union-find over the t-faces at v: two are joined when they share an edge (two vertices).
+  std::array<int, 64> parent{};
+  for (int i = 0; i < k; ++i) parent[static_cast<size_t>(i)] = i;
+  auto root = [&](int i) {
+    while (parent[static_cast<size_t>(i)] != i) i = parent[static_cast<size_t>(i)];
+    return i;
+  };
+  for (int i = 0; i < k; ++i)
+    for (int j = i + 1; j < k; ++j) {
+      const auto& a = mesh.faces[static_cast<size_t>(in[static_cast<size_t>(i)])];
+      const auto& b = mesh.faces[static_cast<size_t>(in[static_cast<size_t>(j)])];
+      int shared = 0;
+      for (int x : a)
+        for (int y : b) shared += x == y;
+      if (shared == 2) parent[static_cast<size_t>(root(i))] = root(j);
+    }
+  int fans = 0;
+  for (int i = 0; i < k; ++i) fans += root(i) == i;
+  return fans;
+}
+
+}  // namespace
+
+int tidy_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
+                  std::vector<int>& labels, std::span<const int> region) {
+  const int n = topo.num_vertices();
+  thread_local std::vector<char> is_seed, queued;  // per thread, all zero between calls
+  thread_local std::vector<int> seed_label;        // per thread, all -1 between calls
+  if (is_seed.size() != static_cast<size_t>(n)) {
+    is_seed.assign(static_cast<size_t>(n), 0);
+    queued.assign(static_cast<size_t>(n), 0);
+    seed_label.assign(static_cast<size_t>(n), -1);
+  }
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) {
+      is_seed[static_cast<size_t>(s.vertex)] = 1;
+      seed_label[static_cast<size_t>(s.vertex)] = s.label;
+    }
+  // Spurs and pinches lie on outlines: only the vertices with a neighbour of another label are checked.
+  std::vector<int> work;
+  auto on_outline = [&](int v) {
+    for (int w : topo.vertex_neighbors(v))
+      if (labels[static_cast<size_t>(w)] != labels[static_cast<size_t>(v)]) return true;
+    return false;
+  };
+  if (region.empty()) {
+    for (int v = 0; v < n; ++v)
+      if (on_outline(v)) work.push_back(v);
+  } else {
+    for (int v : region)
+      if (on_outline(v)) work.push_back(v);
+  }
+  for (int v : work) queued[static_cast<size_t>(v)] = 1;
+  int changed = 0;
+  std::map<int, int> count;
+  while (!work.empty() && changed < 4 * n) {
+    const int v = work.back();
+    work.pop_back();
+    queued[static_cast<size_t>(v)] = 0;
+    const int t = labels[static_cast<size_t>(v)];
+    if (t <= 0 || is_seed[static_cast<size_t>(v)] || face_fans(mesh, topo, labels, v, t) == 1) continue;
+    count.clear();
+    for (int w : topo.vertex_neighbors(v))
+      if (labels[static_cast<size_t>(w)] != t) ++count[labels[static_cast<size_t>(w)]];
+    int best = t, top = 0;
+    for (const auto& [l, c] : count)
+      if (c > top) top = c, best = l;
+    if (best == t) continue;
+    labels[static_cast<size_t>(v)] = best;
+    ++changed;
+    for (int w : topo.vertex_neighbors(v))
+      if (!queued[static_cast<size_t>(w)]) {
+        queued[static_cast<size_t>(w)] = 1;
+        work.push_back(w);
+      }
+  }
+  for (int v : work) queued[static_cast<size_t>(v)] = 0;
+  if (changed > 0) {
+    for (int round = 0; round < 2; ++round) {
+      const bool again = region.empty() ? reassign_islands(topo, seeds, labels)
+                                        : reassign_islands_near(topo, seed_label, labels, region);
+      if (!again) break;
+    }
+  }
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) {
+      is_seed[static_cast<size_t>(s.vertex)] = 0;
+      seed_label[static_cast<size_t>(s.vertex)] = -1;
+    }
+  return changed;
+}
+
+OutlineReport outline_report(const Mesh& mesh, const MeshTopology& topo, std::span<const int> labels,
+                             int label) {
+  OutlineReport r;
+  const int n = topo.num_vertices();
+  auto is_in = [&](int v) { return labels[static_cast<size_t>(v)] == label; };
+  std::vector<char> in_face(static_cast<size_t>(n), 0);
+  std::vector<char> face_in(mesh.faces.size(), 0);
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    const auto& fv = mesh.faces[f];
+    if (!is_in(fv[0]) || !is_in(fv[1]) || !is_in(fv[2])) continue;
+    face_in[f] = 1;
+    for (int v : fv) in_face[static_cast<size_t>(v)] = 1;
+  }
+  // Outline edges and their vertices' degrees; loops = pieces of the outline-edge graph (union-find).
+  std::vector<int> degree(static_cast<size_t>(n), 0), parent(static_cast<size_t>(n), -1);
+  auto root = [&](int v) {
+    while (parent[static_cast<size_t>(v)] != v)
+      v = parent[static_cast<size_t>(v)] = parent[static_cast<size_t>(parent[static_cast<size_t>(v)])];
+    return v;
+  };
+  for (int e = 0; e < topo.num_edges(); ++e) {
+    int inside = 0;
+    for (int f : topo.edge_faces(e)) inside += face_in[static_cast<size_t>(f)];
+    if (inside != 1) continue;
+    ++r.length;
+    const auto ev = topo.edge_vertices(e);
+    for (int v : ev) {
+      ++degree[static_cast<size_t>(v)];
+      if (parent[static_cast<size_t>(v)] < 0) parent[static_cast<size_t>(v)] = v;
+    }
+    const int a = root(ev[0]), b = root(ev[1]);
+    if (a != b) parent[static_cast<size_t>(a)] = b;
+  }
+  // A piece of outline made of scan-border edges only is a hole of the scan, not of the tooth.
+  std::vector<char> cuts(static_cast<size_t>(n), 0);
+  for (int e = 0; e < topo.num_edges(); ++e) {
+    if (topo.is_boundary_edge(e)) continue;
+    int inside = 0;
+    for (int f : topo.edge_faces(e)) inside += face_in[static_cast<size_t>(f)];
+    if (inside == 1) cuts[static_cast<size_t>(root(topo.edge_vertices(e)[0]))] = 1;
+  }
+  for (int v = 0; v < n; ++v) {
+    if (parent[static_cast<size_t>(v)] == v) ++(cuts[static_cast<size_t>(v)] ? r.loops : r.scan_holes);
+    if (degree[static_cast<size_t>(v)] > 2) ++r.pinches;
+    if (is_in(v) && !in_face[static_cast<size_t>(v)]) ++r.spurs;
+  }
+  std::vector<char> seen(static_cast<size_t>(n), 0);
+  std::vector<int> stack;
+  for (int s = 0; s < n; ++s) {
+    if (!is_in(s) || seen[static_cast<size_t>(s)]) continue;
+    ++r.pieces;
+    stack.assign(1, s);
+    seen[static_cast<size_t>(s)] = 1;
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      for (int w : topo.vertex_neighbors(v))
+        if (is_in(w) && !seen[static_cast<size_t>(w)]) {
+          seen[static_cast<size_t>(w)] = 1;
+          stack.push_back(w);
+        }
+    }
+  }
+  return r;
 }
 
 }  // namespace orthoset
