@@ -255,6 +255,9 @@ void BM_Distance(benchmark::State& state, const Case* c) {
     benchmark::DoNotOptimize(
         distance(*c->bvh_a, Pose{}, *c->bvh_b, c->separated[k++ % c->separated.size()]).distance);
   }
+  double tests = 0.0;  // node-pair bounds per query, over the poses
+  for (const Pose& p : c->separated) tests += distance(*c->bvh_a, Pose{}, *c->bvh_b, p).node_tests;
+  state.counters["node_tests"] = tests / static_cast<double>(c->separated.size());
 }
 
 // The servo loop's queries: consecutive poses along an approach, cold (no cache) and warm (the

@@ -1,5 +1,7 @@
 #include "orthoset/collision/distance.hpp"
 
+#include <array>
+
 #include "orthoset/collision/box_pair.hpp"
 #include "orthoset/collision/traversal_stack.hpp"
 
@@ -10,20 +12,58 @@ struct PairEntry {
   int a, b;
   double lb;
 };
-}  // namespace
 
-DistanceResult distance(const Bvh& a, const Pose& pose_a, const Bvh& b, const Pose& pose_b,
-                        const DistanceQuery& query) {
-  const Pose rel = pose_a.inverse() * pose_b;
-  const auto na = a.nodes();
-  const auto nb = b.nodes();
-  const auto ta = a.triangles();
-  const auto tb = b.triangles();
+// Fixed-capacity binary min-heap of node pairs by their lower bound (no allocation in a query).
+constexpr int kHeapCapacity = 1024;
+class PairHeap {
+ public:
+  bool full() const noexcept { return size_ == kHeapCapacity; }
+  bool empty() const noexcept { return size_ == 0; }
+  double top_lb() const noexcept { return items_[0].lb; }
+  void push(const PairEntry& e) noexcept {
+    int i = size_++;
+    while (i > 0) {
+      const int parent = (i - 1) / 2;
+      if (items_[static_cast<size_t>(parent)].lb <= e.lb) break;
+      items_[static_cast<size_t>(i)] = items_[static_cast<size_t>(parent)];
+      i = parent;
+    }
+    items_[static_cast<size_t>(i)] = e;
+  }
+  PairEntry pop() noexcept {
+    const PairEntry top = items_[0];
+    const PairEntry last = items_[static_cast<size_t>(--size_)];
+    int i = 0;
+    for (;;) {
+      int child = 2 * i + 1;
+      if (child >= size_) break;
+      if (child + 1 < size_ &&
+          items_[static_cast<size_t>(child + 1)].lb < items_[static_cast<size_t>(child)].lb)
+        ++child;
+      if (last.lb <= items_[static_cast<size_t>(child)].lb) break;
+      items_[static_cast<size_t>(i)] = items_[static_cast<size_t>(child)];
+      i = child;
+    }
+    if (size_ > 0) items_[static_cast<size_t>(i)] = last;
+    return top;
+  }
+
+ private:
+  std::array<PairEntry, kHeapCapacity> items_;
+  int size_ = 0;
+};
+
+struct Search {
+  const Pose& rel;
+  std::span<const BvhNode> na, nb;
+  std::span<const Triangle> ta, tb;
+  double tol;
   double best = std::numeric_limits<double>::infinity();
   int best_a = -1, best_b = -1;
   Vec3 pa = Vec3::Zero(), pb = Vec3::Zero();
+  int node_tests = 0;
 
-  auto test_pair = [&](int i, int j) {
+  void test_pair(int i, int j) {
     Vec3 x, y;
     const double d = triangle_distance(ta[static_cast<size_t>(i)],
                                        detail::map_triangle(rel, tb[static_cast<size_t>(j)]), &x, &y);
@@ -34,62 +74,116 @@ DistanceResult distance(const Bvh& a, const Pose& pose_a, const Bvh& b, const Po
       pa = x;
       pb = y;
     }
-  };
-  DistanceCache* cache = query.cache;
-  if (cache && cache->tri_a >= 0 && cache->tri_b >= 0 && cache->tri_a < static_cast<int>(ta.size()) &&
-      cache->tri_b < static_cast<int>(tb.size()))
-    test_pair(cache->tri_a, cache->tri_b);
+  }
 
-  const double tol = query.tolerance;
-  TraversalStack<PairEntry> stack;
-  stack.push({0, 0, detail::node_lower_bound(na[0], nb[0], rel, best - tol)});
-  while (!stack.empty() && best > 0.0) {
-    const PairEntry e = stack.pop();
-    if (e.lb >= best - tol) continue;
-    const BvhNode& x = na[static_cast<size_t>(e.a)];
-    const BvhNode& y = nb[static_cast<size_t>(e.b)];
-    if (x.leaf() && y.leaf()) {
-      for (int j = y.first; j < y.first + y.count; ++j) {
-        const Triangle tj = detail::map_triangle(rel, tb[static_cast<size_t>(j)]);
-        for (int i = x.first; i < x.first + x.count; ++i) {
-          Vec3 p, q, n;
-          if (triangle_plane_bound(ta[static_cast<size_t>(i)], tj, &n) >= best - tol) continue;
-          const double d = triangle_distance(ta[static_cast<size_t>(i)], tj, &p, &q);
-          if (d < best) {
-            best = d;
-            best_a = i;
-            best_b = j;
-            pa = p;
-            pb = q;
-          }
+  void leaves(const BvhNode& x, const BvhNode& y) {
+    for (int j = y.first; j < y.first + y.count; ++j) {
+      const Triangle tj = detail::map_triangle(rel, tb[static_cast<size_t>(j)]);
+      for (int i = x.first; i < x.first + x.count; ++i) {
+        Vec3 p, q, n;
+        if (triangle_plane_bound(ta[static_cast<size_t>(i)], tj, &n) >= best - tol) continue;
+        const double d = triangle_distance(ta[static_cast<size_t>(i)], tj, &p, &q);
+        if (d < best) {
+          best = d;
+          best_a = i;
+          best_b = j;
+          pa = p;
+          pb = q;
         }
       }
-      continue;
     }
-    const bool split_a = !x.leaf() && (y.leaf() || x.radius >= y.radius);
-    PairEntry c0, c1;
-    if (split_a) {
-      c0 = {x.first, e.b, 0.0};
-      c1 = {x.first + 1, e.b, 0.0};
-    } else {
-      c0 = {e.a, y.first, 0.0};
-      c1 = {e.a, y.first + 1, 0.0};
-    }
-    c0.lb = detail::node_lower_bound(na[static_cast<size_t>(c0.a)], nb[static_cast<size_t>(c0.b)], rel,
-                                     best - tol);
-    c1.lb = detail::node_lower_bound(na[static_cast<size_t>(c1.a)], nb[static_cast<size_t>(c1.b)], rel,
-                                     best - tol);
-    if (c0.lb > c1.lb) std::swap(c0, c1);
-    if (c1.lb < best - tol) stack.push(c1);
-    if (c0.lb < best - tol) stack.push(c0);
   }
+
+  // The two children of the split of (x, y), with their bounds, the smaller first.
+  void children(const PairEntry& e, const BvhNode& x, const BvhNode& y, PairEntry* c0, PairEntry* c1) {
+    const bool split_a = !x.leaf() && (y.leaf() || x.radius >= y.radius);
+    if (split_a) {
+      *c0 = {x.first, e.b, 0.0};
+      *c1 = {x.first + 1, e.b, 0.0};
+    } else {
+      *c0 = {e.a, y.first, 0.0};
+      *c1 = {e.a, y.first + 1, 0.0};
+    }
+    node_tests += 2;
+    c0->lb = detail::node_lower_bound(na[static_cast<size_t>(c0->a)], nb[static_cast<size_t>(c0->b)], rel,
+                                      best - tol);
+    c1->lb = detail::node_lower_bound(na[static_cast<size_t>(c1->a)], nb[static_cast<size_t>(c1->b)], rel,
+                                      best - tol);
+    if (c0->lb > c1->lb) std::swap(*c0, *c1);
+  }
+
+  // Depth first from `start` (closer child first).
+  void depth_first(const PairEntry& start) {
+    TraversalStack<PairEntry> stack;
+    stack.push(start);
+    while (!stack.empty() && best > 0.0) {
+      const PairEntry e = stack.pop();
+      if (e.lb >= best - tol) continue;
+      const BvhNode& x = na[static_cast<size_t>(e.a)];
+      const BvhNode& y = nb[static_cast<size_t>(e.b)];
+      if (x.leaf() && y.leaf()) {
+        leaves(x, y);
+        continue;
+      }
+      PairEntry c0, c1;
+      children(e, x, y, &c0, &c1);
+      if (c1.lb < best - tol) stack.push(c1);
+      if (c0.lb < best - tol) stack.push(c0);
+    }
+  }
+
+  // Best first: the pair of smallest bound is split next, so that no pair whose bound reaches the
+  // final distance is split; but the closer child of a split is followed at once (a dive to a leaf:
+  // an upper bound early, so that the bounds exit early), the other waits in the heap. A pair that
+  // finds the heap full is searched depth first instead.
+  void best_first(const PairEntry& root) {
+    PairHeap heap;
+    PairEntry e = root;
+    for (;;) {
+      if (e.lb < best - tol) {
+        const BvhNode& x = na[static_cast<size_t>(e.a)];
+        const BvhNode& y = nb[static_cast<size_t>(e.b)];
+        if (x.leaf() && y.leaf()) {
+          leaves(x, y);
+        } else {
+          PairEntry c0, c1;
+          children(e, x, y, &c0, &c1);
+          if (c1.lb < best - tol) {
+            if (heap.full())
+              depth_first(c1);
+            else
+              heap.push(c1);
+          }
+          e = c0;
+          continue;
+        }
+      }
+      if (heap.empty() || !(best > 0.0) || heap.top_lb() >= best - tol) return;
+      e = heap.pop();
+    }
+  }
+};
+}  // namespace
+
+DistanceResult distance(const Bvh& a, const Pose& pose_a, const Bvh& b, const Pose& pose_b,
+                        const DistanceQuery& query) {
+  const Pose rel = pose_a.inverse() * pose_b;
+  Search s{rel, a.nodes(), b.nodes(), a.triangles(), b.triangles(), query.tolerance};
+  DistanceCache* cache = query.cache;
+  if (cache && cache->tri_a >= 0 && cache->tri_b >= 0 && cache->tri_a < static_cast<int>(s.ta.size()) &&
+      cache->tri_b < static_cast<int>(s.tb.size()))
+    s.test_pair(cache->tri_a, cache->tri_b);
+  s.node_tests = 1;
+  const PairEntry root{0, 0, detail::node_lower_bound(s.na[0], s.nb[0], rel, s.best - s.tol)};
+  s.best_first(root);
   DistanceResult r;
-  r.distance = best;
-  r.point_a = pose_a.apply(pa);
-  r.point_b = pose_a.apply(pb);
-  r.face_a = best_a >= 0 ? a.face_id(best_a) : -1;
-  r.face_b = best_b >= 0 ? b.face_id(best_b) : -1;
-  if (cache) *cache = {best_a, best_b};
+  r.distance = s.best;
+  r.point_a = pose_a.apply(s.pa);
+  r.point_b = pose_a.apply(s.pb);
+  r.face_a = s.best_a >= 0 ? a.face_id(s.best_a) : -1;
+  r.face_b = s.best_b >= 0 ? b.face_id(s.best_b) : -1;
+  r.node_tests = s.node_tests;
+  if (cache) *cache = {s.best_a, s.best_b};
   return r;
 }
 

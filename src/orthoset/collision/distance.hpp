@@ -26,6 +26,7 @@ struct DistanceResult {
   Vec3 point_b = Vec3::Zero();                                ///< closest point on B (world, mm)
   int face_a = -1;                                            ///< mesh face of A holding point_a
   int face_b = -1;                                            ///< mesh face of B holding point_b
+  int node_tests = 0;  ///< node-pair bounds evaluated (a measure of the work, for benchmarks)
 };
 
 /// Exact (to `tolerance`, else to floating point) minimum distance between the surfaces of A and B at
