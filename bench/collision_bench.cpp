@@ -287,6 +287,9 @@ void BM_TimeOfContact(benchmark::State& state, const Case* c) {
     const auto& [a, b] = c->motions[k++ % c->motions.size()];
     benchmark::DoNotOptimize(time_of_contact(a, b, {.tolerance = kTolerance}).toi);
   }
+  double events = 0.0;  // node-pair events per query, over the motions
+  for (const auto& [a, b] : c->motions) events += time_of_contact(a, b, {.tolerance = kTolerance}).iterations;
+  state.counters["events"] = events / static_cast<double>(c->motions.size());
 }
 
 // The previous method (one traversal per advancement step), for the comparison in the same run.

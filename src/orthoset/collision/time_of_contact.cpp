@@ -110,24 +110,19 @@ class Evaluator {
     const BvhNode& y = nb_[static_cast<size_t>(ib)];
     const double rho_a = c_.ma.rho(x.center) + x.radius;
     const double rho_b = c_.mb.rho(y.center) + y.radius;
-    Vec3 line;
-    double sep_sphere;
-    const double sep_line = std::max(detail::centre_line_separation(x, y, rel, &line, &sep_sphere), 0.0);
-    sep_sphere = std::max(sep_sphere, sep_line);  // both separations along the centre line
-    Vec3 axis;
-    const double sep_box = detail::box_separation_axis(x, y, rel, &axis);
-    const double lb = std::max(sep_sphere, sep_box);
+    const detail::NodeSeparations sep = detail::node_separations(x, y, rel, std::max(c_.gap, 0.0));
+    const double lb = std::max(sep.line, sep.box);
     *lb_out = lb;
     if (lb - c_.gap <= 0.0) return 0.0;
-    auto directional = [&](const Vec3& l_body, double sep) {
+    auto directional = [&](const Vec3& l_body, double along) {
       const double m = mu(rot_a_ * l_body, rho_a, rho_b);
-      return m > 0.0 ? (sep - c_.gap) / m : kInf;
+      return m > 0.0 ? (along - c_.gap) / m : kInf;
     };
     const double mu_iso =
         c_.ma.translation_norm + c_.ma.omega * rho_a + c_.mb.translation_norm + c_.mb.omega * rho_b;
     double k = mu_iso > 0.0 ? (lb - c_.gap) / mu_iso : kInf;
-    if (sep_box - c_.gap > 0.0) k = std::max(k, directional(axis, sep_box));
-    if (sep_sphere - c_.gap > 0.0) k = std::max(k, directional(line, sep_sphere));
+    if (sep.box - c_.gap > 0.0) k = std::max(k, directional(sep.box_dir, sep.box));
+    if (sep.line - c_.gap > 0.0) k = std::max(k, directional(sep.line_dir, sep.line));
     return k;
   }
 
