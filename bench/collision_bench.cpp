@@ -30,7 +30,7 @@
 #include "orthoset/synth/arch_synth.hpp"
 
 #ifdef ORTHOSET_HAVE_FCL
-#include <fcl/fcl.h>
+#include "peers/fcl_adapter.hpp"
 #endif
 
 namespace {
@@ -92,34 +92,11 @@ Vec3 center_of(const Mesh& m) {
 }
 
 #ifdef ORTHOSET_HAVE_FCL
-using FclModel = fcl::BVHModel<fcl::OBBRSSd>;
+using FclModel = fcl_adapter::FclMesh;
 std::shared_ptr<FclModel> fcl_model(const Mesh& m) {
   auto model = std::make_shared<FclModel>();
-  std::vector<fcl::Vector3d> v(m.positions.begin(), m.positions.end());
-  std::vector<fcl::Triangle> t;
-  for (const Face& f : m.faces) t.emplace_back(f[0], f[1], f[2]);
-  model->beginModel();
-  model->addSubModel(v, t);
-  model->endModel();
+  fcl_adapter::fill(*model, m);
   return model;
-}
-fcl::Transform3d fcl_pose(const Pose& p) {
-  fcl::Transform3d tf = fcl::Transform3d::Identity();
-  tf.linear() = p.rotation;
-  tf.translation() = p.translation;
-  return tf;
-}
-double fcl_distance(const FclModel& a, const Pose& pa, const FclModel& b, const Pose& pb) {
-  fcl::DistanceRequestd req;
-  req.enable_nearest_points = true;
-  fcl::DistanceResultd res;
-  return fcl::distance(&a, fcl_pose(pa), &b, fcl_pose(pb), req, res);
-}
-bool fcl_collide(const FclModel& a, const Pose& pa, const FclModel& b, const Pose& pb) {
-  fcl::CollisionRequestd req;
-  fcl::CollisionResultd res;
-  fcl::collide(&a, fcl_pose(pa), &b, fcl_pose(pb), req, res);
-  return res.isCollision();
 }
 #endif
 
@@ -325,20 +302,21 @@ void BM_FclDistance(benchmark::State& state, const Case* c) {
   size_t k = 0;
   for (auto _ : state)
     benchmark::DoNotOptimize(
-        fcl_distance(*c->fcl_a, Pose{}, *c->fcl_b, c->separated[k++ % c->separated.size()]));
+        fcl_adapter::distance(*c->fcl_a, Pose{}, *c->fcl_b, c->separated[k++ % c->separated.size()]));
 }
 
 void BM_FclDistanceServo(benchmark::State& state, const Case* c) {
   size_t k = 0;
   for (auto _ : state)
-    benchmark::DoNotOptimize(fcl_distance(*c->fcl_a, Pose{}, *c->fcl_b, c->servo[k++ % c->servo.size()]));
+    benchmark::DoNotOptimize(
+        fcl_adapter::distance(*c->fcl_a, Pose{}, *c->fcl_b, c->servo[k++ % c->servo.size()]));
 }
 
 void BM_FclOverlap(benchmark::State& state, const Case* c) {
   size_t k = 0;
   for (auto _ : state)
     benchmark::DoNotOptimize(
-        fcl_collide(*c->fcl_a, Pose{}, *c->fcl_b, c->overlapping[k++ % c->overlapping.size()]));
+        fcl_adapter::collide(*c->fcl_a, Pose{}, *c->fcl_b, c->overlapping[k++ % c->overlapping.size()]));
 }
 
 // Conservative advancement on FCL's distance with the sound global bound: Δt = (d − gap) / speed.
@@ -348,8 +326,8 @@ void BM_FclConservativeAdvancement(benchmark::State& state, const Case* c) {
     const auto& [a, b] = c->motions[k++ % c->motions.size()];
     double t = 0.0;
     while (t < 1.0) {
-      const double d =
-          fcl_distance(*c->fcl_a, pose_at(a.motion, a.start, t), *c->fcl_b, pose_at(b.motion, b.start, t));
+      const double d = fcl_adapter::distance(*c->fcl_a, pose_at(a.motion, a.start, t), *c->fcl_b,
+                                             pose_at(b.motion, b.start, t));
       if (d <= kTolerance) break;
       t += d / c->motion_speed;
     }
@@ -368,7 +346,8 @@ void BM_FclNaive(benchmark::State& state, const Case* c) {
     double hit = 1.0;
     for (int i = 0; i <= n; ++i) {
       const double t = static_cast<double>(i) / n;
-      if (fcl_collide(*c->fcl_a, pose_at(a.motion, a.start, t), *c->fcl_b, pose_at(b.motion, b.start, t))) {
+      if (fcl_adapter::collide(*c->fcl_a, pose_at(a.motion, a.start, t), *c->fcl_b,
+                               pose_at(b.motion, b.start, t))) {
         hit = t;
         break;
       }
@@ -496,6 +475,12 @@ class TableReporter : public benchmark::ConsoleReporter {
             break;
         }
         median_us[r.run_name.function_name] = t;
+        // counters under "family/#counter/case" (e.g. distance/ours/#node_tests/molars-20k)
+        const std::string& name = r.run_name.function_name;
+        const size_t slash = name.rfind('/');
+        if (slash != std::string::npos)
+          for (const auto& [counter, value] : r.counters)
+            median_us[name.substr(0, slash + 1) + "#" + counter + name.substr(slash)] = value;
         if (r.run_name.function_name.rfind("arch-step", 0) == 0)
           median_us[r.run_name.function_name + "/cpu"] = t / r.GetAdjustedRealTime() * r.GetAdjustedCPUTime();
       }
@@ -576,46 +561,62 @@ int main(int argc, char** argv) {
     const auto it = reporter.median_us.find(k);
     return it == reporter.median_us.end() ? -1.0 : it->second;
   };
-  std::printf(
-      "\n| case | tris A/B | overlap ours | overlap FCL | ratio | distance ours | distance FCL | ratio | TOI "
-      "ours | TOI CA on FCL | ratio | TOI FCL naive | ratio |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const auto& c : g_cases) {
-    const double ov = get("overlap/ours/" + c->name), ovf = get("overlap/fcl/" + c->name);
-    const double d = get("distance/ours/" + c->name), df = get("distance/fcl/" + c->name);
-    const double t = get("toi/ours/" + c->name), tca = get("toi/fcl-ca/" + c->name),
-                 tn = get("toi/fcl-naive/" + c->name);
-    auto ratio = [](double ref, double ours) { return ref > 0 && ours > 0 ? ref / ours : -1.0; };
-    std::printf(
-        "| %s | %d/%d | %.1f µs | %.1f µs | %.1fx | %.1f µs | %.1f µs | %.1fx | %.1f µs | %.1f µs | %.1fx | "
-        "%.0f µs | %.0fx |\n",
-        c->name.c_str(), c->a.num_faces(), c->b.num_faces(), ov, ovf, ratio(ovf, ov), d, df, ratio(df, d), t,
-        tca, ratio(tca, t), tn, ratio(tn, t));
-  }
-  std::printf(
-      "\n| case | servo distance FCL | ours cold | ratio | ours warm (cache) | ratio "
-      "|\n|---|---|---|---|---|---|\n");
-  for (const auto& c : g_cases) {
-    const double f = get("servo/fcl/" + c->name), cold = get("servo-cold/ours/" + c->name),
-                 warm = get("servo-warm/ours/" + c->name);
-    std::printf("| %s | %.1f µs | %.1f µs | %.1fx | %.1f µs | %.1fx |\n", c->name.c_str(), f, cold,
-                f > 0 && cold > 0 ? f / cold : -1.0, warm, f > 0 && warm > 0 ? f / warm : -1.0);
-  }
-  std::printf(
-      "\n| case | TOI events (default) | TOI advancement (previous) | speed-up | TOI CA on FCL | ratio "
-      "events "
-      "|\n|---|---|---|---|---|---|\n");
-  for (const auto& c : g_cases) {
-    const double ev = get("toi/ours/" + c->name), adv = get("toi/ours-advancement/" + c->name),
-                 ca = get("toi/fcl-ca/" + c->name);
-    std::printf("| %s | %.1f µs | %.1f µs | %.1fx | %.1f µs | %.1fx |\n", c->name.c_str(), ev, adv,
-                ev > 0 && adv > 0 ? adv / ev : -1.0, ca, ev > 0 && ca > 0 ? ca / ev : -1.0);
-  }
-  std::printf("\n| case | distance OBB | distance AABB | TOI OBB | TOI AABB |\n|---|---|---|---|---|\n");
-  for (const auto& c : g_cases)
-    std::printf("| %s | %.1f µs | %.1f µs | %.1f µs | %.1f µs |\n", c->name.c_str(),
-                get("distance/ours/" + c->name), get("distance/ours-aabb/" + c->name),
-                get("toi/ours/" + c->name), get("toi/ours-aabb/" + c->name));
+  // Per-case tables: each column the median of a benchmark (µs), a ratio of two medians, or a counter.
+  struct Column {
+    std::string head;
+    std::string num, den = {};  // benchmark names without the case; den: the column is num / den
+    int digits = 1;
+    bool counter = false;  // num is "benchmark#counter"
+  };
+  auto table = [&](const std::vector<Column>& cols) {
+    std::printf("\n| case | tris A/B |");
+    for (const Column& col : cols) std::printf(" %s |", col.head.c_str());
+    std::printf("\n|---|---|");
+    for (size_t k = 0; k < cols.size(); ++k) std::printf("---|");
+    std::printf("\n");
+    for (const auto& c : g_cases) {
+      std::printf("| %s | %d/%d |", c->name.c_str(), c->a.num_faces(), c->b.num_faces());
+      for (const Column& col : cols) {
+        const double v = get(col.num + c->name);
+        if (col.counter) {
+          std::printf(" %.0f |", v);
+        } else if (col.den.empty()) {
+          std::printf(" %.*f µs |", col.digits, v);
+        } else {
+          const double d = get(col.den + c->name);
+          std::printf(" %.*fx |", col.digits, v > 0 && d > 0 ? v / d : -1.0);
+        }
+      }
+      std::printf("\n");
+    }
+  };
+  table({{"overlap ours", "overlap/ours/"},
+         {"overlap FCL", "overlap/fcl/"},
+         {"ratio", "overlap/fcl/", "overlap/ours/"},
+         {"distance ours", "distance/ours/"},
+         {"distance FCL", "distance/fcl/"},
+         {"ratio", "distance/fcl/", "distance/ours/"},
+         {"TOI ours", "toi/ours/"},
+         {"TOI CA on FCL", "toi/fcl-ca/"},
+         {"ratio", "toi/fcl-ca/", "toi/ours/"},
+         {"TOI FCL naive", "toi/fcl-naive/", {}, 0},
+         {"ratio", "toi/fcl-naive/", "toi/ours/", 0}});
+  table({{"distance node tests per query", "distance/ours/#node_tests/", {}, 0, true},
+         {"TOI events per query", "toi/ours/#events/", {}, 0, true}});
+  table({{"servo distance FCL", "servo/fcl/"},
+         {"ours cold", "servo-cold/ours/"},
+         {"ratio", "servo/fcl/", "servo-cold/ours/"},
+         {"ours warm (cache)", "servo-warm/ours/"},
+         {"ratio", "servo/fcl/", "servo-warm/ours/"}});
+  table({{"TOI events (default)", "toi/ours/"},
+         {"TOI advancement (previous)", "toi/ours-advancement/"},
+         {"speed-up", "toi/ours-advancement/", "toi/ours/"},
+         {"TOI CA on FCL", "toi/fcl-ca/"},
+         {"ratio events", "toi/fcl-ca/", "toi/ours/"}});
+  table({{"distance OBB", "distance/ours/"},
+         {"distance AABB", "distance/ours-aabb/"},
+         {"TOI OBB", "toi/ours/"},
+         {"TOI AABB", "toi/ours-aabb/"}});
   std::printf(
       "\n| arch step | teeth | triangles per tooth (mean) | pairs (within arch / upper x lower) | hits | "
       "wall | CPU (all threads) |\n");

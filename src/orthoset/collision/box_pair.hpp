@@ -17,6 +17,19 @@ inline double sphere_separation(const BvhNode& a, const BvhNode& b, const Pose& 
 }
 
 namespace box {
+// Edge axis L = e_i × r.col(j) (A's box axis i crossed with B's box axis j, in A's box frame):
+// *len2 = |L|², *p = t·L and the return value |t·L| − (A's and B's box radii along L), all unnormalised.
+inline double edge_axis(const Eigen::Matrix3d& r, const Eigen::Matrix3d& ar, const Vec3& t, const Vec3& ha,
+                        const Vec3& hb, int i, int j, double* len2, double* p) {
+  const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+  const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+  *len2 = r(i1, j) * r(i1, j) + r(i2, j) * r(i2, j);
+  *p = t[i2] * r(i1, j) - t[i1] * r(i2, j);
+  const double ra = ha[i1] * ar(i2, j) + ha[i2] * ar(i1, j);
+  const double rb = hb[j1] * ar(i, j2) + hb[j2] * ar(i, j1);
+  return std::abs(*p) - ra - rb;
+}
+
 // The 15-axis test. r: B's box axes in A's box frame (A^T R B), t: B's box centre in A's box frame;
 // the result starts at `floor` (a bound already known, e.g. the sphere's) and returns as soon as one
 // axis reaches `enough`.
@@ -37,15 +50,11 @@ inline double separation_in_frame(const Eigen::Matrix3d& r, const Vec3& t, const
     best = std::max(best, s);
   }
   for (int i = 0; i < 3; ++i) {
-    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
     for (int j = 0; j < 3; ++j) {
-      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
-      const double len2 = r(i1, j) * r(i1, j) + r(i2, j) * r(i2, j);
+      double len2, p;
+      const double num = edge_axis(r, ar, t, ha, hb, i, j, &len2, &p);
       if (len2 < 1e-12) continue;
-      const double p = t[i2] * r(i1, j) - t[i1] * r(i2, j);
-      const double ra = ha[i1] * ar(i2, j) + ha[i2] * ar(i1, j);
-      const double rb = hb[j1] * ar(i, j2) + hb[j2] * ar(i, j1);
-      const double s = (std::abs(p) - ra - rb) / std::sqrt(len2);
+      const double s = num / std::sqrt(len2);
       if (s >= enough) return s;
       best = std::max(best, s);
     }
@@ -117,13 +126,9 @@ inline NodeSeparations node_separations(const BvhNode& a, const BvhNode& b, cons
   for (int i = 0; i < 3; ++i) {
     const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
     for (int j = 0; j < 3; ++j) {
-      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
-      const double len2 = r(i1, j) * r(i1, j) + r(i2, j) * r(i2, j);
+      double len2, p;
+      const double num = box::edge_axis(r, ar, t, ha, hb, i, j, &len2, &p);
       if (len2 < 1e-12) continue;
-      const double p = t[i2] * r(i1, j) - t[i1] * r(i2, j);
-      const double ra = ha[i1] * ar(i2, j) + ha[i2] * ar(i1, j);
-      const double rb = hb[j1] * ar(i, j2) + hb[j2] * ar(i, j1);
-      const double num = std::abs(p) - ra - rb;
       // num / len > best ≥ 0 needs num > 0 and num² > best²·len²
       if (num <= 0.0 || num * num <= best * best * len2) continue;
       const double len = std::sqrt(len2);

@@ -13,45 +13,8 @@ struct PairEntry {
   double lb;
 };
 
-// Fixed-capacity binary min-heap of node pairs by their lower bound (no allocation in a query).
 constexpr int kHeapCapacity = 1024;
-class PairHeap {
- public:
-  bool full() const noexcept { return size_ == kHeapCapacity; }
-  bool empty() const noexcept { return size_ == 0; }
-  double top_lb() const noexcept { return items_[0].lb; }
-  void push(const PairEntry& e) noexcept {
-    int i = size_++;
-    while (i > 0) {
-      const int parent = (i - 1) / 2;
-      if (items_[static_cast<size_t>(parent)].lb <= e.lb) break;
-      items_[static_cast<size_t>(i)] = items_[static_cast<size_t>(parent)];
-      i = parent;
-    }
-    items_[static_cast<size_t>(i)] = e;
-  }
-  PairEntry pop() noexcept {
-    const PairEntry top = items_[0];
-    const PairEntry last = items_[static_cast<size_t>(--size_)];
-    int i = 0;
-    for (;;) {
-      int child = 2 * i + 1;
-      if (child >= size_) break;
-      if (child + 1 < size_ &&
-          items_[static_cast<size_t>(child + 1)].lb < items_[static_cast<size_t>(child)].lb)
-        ++child;
-      if (last.lb <= items_[static_cast<size_t>(child)].lb) break;
-      items_[static_cast<size_t>(i)] = items_[static_cast<size_t>(child)];
-      i = child;
-    }
-    if (size_ > 0) items_[static_cast<size_t>(i)] = last;
-    return top;
-  }
-
- private:
-  std::array<PairEntry, kHeapCapacity> items_;
-  int size_ = 0;
-};
+using PairHeap = FixedHeap<PairEntry, &PairEntry::lb, kHeapCapacity>;
 
 struct Search {
   const Pose& rel;
@@ -63,17 +26,21 @@ struct Search {
   Vec3 pa = Vec3::Zero(), pb = Vec3::Zero();
   int node_tests = 0;
 
-  void test_pair(int i, int j) {
-    Vec3 x, y;
-    const double d = triangle_distance(ta[static_cast<size_t>(i)],
-                                       detail::map_triangle(rel, tb[static_cast<size_t>(j)]), &x, &y);
+  void keep(double d, int i, int j, const Vec3& p, const Vec3& q) {
     if (d < best) {
       best = d;
       best_a = i;
       best_b = j;
-      pa = x;
-      pb = y;
+      pa = p;
+      pb = q;
     }
+  }
+
+  void test_pair(int i, int j) {
+    Vec3 p, q;
+    const double d = triangle_distance(ta[static_cast<size_t>(i)],
+                                       detail::map_triangle(rel, tb[static_cast<size_t>(j)]), &p, &q);
+    keep(d, i, j, p, q);
   }
 
   void leaves(const BvhNode& x, const BvhNode& y) {
@@ -82,14 +49,7 @@ struct Search {
       for (int i = x.first; i < x.first + x.count; ++i) {
         Vec3 p, q, n;
         if (triangle_plane_bound(ta[static_cast<size_t>(i)], tj, &n) >= best - tol) continue;
-        const double d = triangle_distance(ta[static_cast<size_t>(i)], tj, &p, &q);
-        if (d < best) {
-          best = d;
-          best_a = i;
-          best_b = j;
-          pa = p;
-          pb = q;
-        }
+        keep(triangle_distance(ta[static_cast<size_t>(i)], tj, &p, &q), i, j, p, q);
       }
     }
   }
@@ -158,7 +118,7 @@ struct Search {
           continue;
         }
       }
-      if (heap.empty() || !(best > 0.0) || heap.top_lb() >= best - tol) return;
+      if (heap.empty() || !(best > 0.0) || heap.top().lb >= best - tol) return;
       e = heap.pop();
     }
   }

@@ -276,41 +276,10 @@ struct Event {
 
 constexpr int kEventCapacity = 4096;
 
-class EventHeap {
+// The queue; full() leaves room for one split.
+class EventHeap : public FixedHeap<Event, &Event::t, kEventCapacity> {
  public:
-  bool full() const noexcept { return size_ + 2 > kEventCapacity; }  // room for one split
-  bool empty() const noexcept { return size_ == 0; }
-  void push(const Event& e) noexcept {
-    int i = size_++;
-    while (i > 0) {
-      const int parent = (i - 1) / 2;
-      if (items_[static_cast<size_t>(parent)].t <= e.t) break;
-      items_[static_cast<size_t>(i)] = items_[static_cast<size_t>(parent)];
-      i = parent;
-    }
-    items_[static_cast<size_t>(i)] = e;
-  }
-  Event pop() noexcept {
-    const Event top = items_[0];
-    const Event last = items_[static_cast<size_t>(--size_)];
-    int i = 0;
-    for (;;) {
-      int child = 2 * i + 1;
-      if (child >= size_) break;
-      if (child + 1 < size_ &&
-          items_[static_cast<size_t>(child + 1)].t < items_[static_cast<size_t>(child)].t)
-        ++child;
-      if (last.t <= items_[static_cast<size_t>(child)].t) break;
-      items_[static_cast<size_t>(i)] = items_[static_cast<size_t>(child)];
-      i = child;
-    }
-    if (size_ > 0) items_[static_cast<size_t>(i)] = last;
-    return top;
-  }
-
- private:
-  std::array<Event, kEventCapacity> items_;
-  int size_ = 0;
+  bool full() const noexcept { return size() + 2 > kEventCapacity; }
 };
 
 ContactResult event_queue(const Context& c, const MovingBody& a, const MovingBody& b,

@@ -1,4 +1,4 @@
-// Fixed-capacity stack for hierarchy traversals: no allocation in a query. Hierarchies deeper than
+// Fixed-capacity stack and heap for hierarchy traversals: no allocation in a query. Hierarchies deeper than
 // kTraversalStackDepth / 2 are refused at build time, so a traversal never overflows it (each pop
 // pushes at most two entries, one level deeper).
 #pragma once
@@ -20,6 +20,51 @@ class TraversalStack {
  private:
   std::array<T, kTraversalStackDepth> items_{};
   size_t size_ = 0;
+};
+
+}  // namespace orthoset
+
+namespace orthoset {
+
+/// Fixed-capacity binary min-heap of T by `T::*key` (no allocation in a query); push() needs
+/// !full(), pop() and top() need !empty().
+template <class T, auto kKey, int kCapacity>
+class FixedHeap {
+ public:
+  bool full() const noexcept { return size_ == kCapacity; }
+  bool empty() const noexcept { return size_ == 0; }
+  int size() const noexcept { return size_; }
+  const T& top() const noexcept { return items_[0]; }
+  void push(const T& e) noexcept {
+    int i = size_++;
+    while (i > 0) {
+      const int parent = (i - 1) / 2;
+      if (at(parent).*kKey <= e.*kKey) break;
+      at(i) = at(parent);
+      i = parent;
+    }
+    at(i) = e;
+  }
+  T pop() noexcept {
+    const T top = items_[0];
+    const T last = at(--size_);
+    int i = 0;
+    for (;;) {
+      int child = 2 * i + 1;
+      if (child >= size_) break;
+      if (child + 1 < size_ && at(child + 1).*kKey < at(child).*kKey) ++child;
+      if (last.*kKey <= at(child).*kKey) break;
+      at(i) = at(child);
+      i = child;
+    }
+    if (size_ > 0) at(i) = last;
+    return top;
+  }
+
+ private:
+  T& at(int i) noexcept { return items_[static_cast<size_t>(i)]; }
+  std::array<T, kCapacity> items_;
+  int size_ = 0;
 };
 
 }  // namespace orthoset
