@@ -275,6 +275,13 @@ struct Event {
 };
 
 constexpr int kEventCapacity = 4096;
+// An internal pair whose time is at most this much after the time of the current poses is split at
+// those poses, earlier than its own time: its children's bounds stay valid from there, and a child
+// never gets a time before its parent's, which covers them already. Saves recomputing the poses
+// (measured: 1.03-1.19x faster on all 9 benchmark cases at 0.005, ~250 -> ~50-120 pose updates per
+// query; 0.01 was mixed). Leaf pairs and re-evaluations of far pairs use the exact time of their
+// event (a contact is found at its time, and each re-evaluation makes progress).
+constexpr double kPoseReuse = 0.005;
 
 // The queue; full() leaves room for one split.
 class EventHeap : public FixedHeap<Event, &Event::t, kEventCapacity> {
@@ -302,7 +309,8 @@ ContactResult event_queue(const Context& c, const MovingBody& a, const MovingBod
   while (!heap.empty()) {
     const Event e = heap.pop();
     ++events;
-    if (e.t != tc) {
+    const bool exact = e.far || (na[static_cast<size_t>(e.a)].leaf() && nb[static_cast<size_t>(e.b)].leaf());
+    if (e.t != tc && (exact || e.t - tc > kPoseReuse)) {
       tc = e.t;
       pa = pose_at(a.motion, a.start, tc);
       pb = pose_at(b.motion, b.start, tc);
@@ -334,7 +342,7 @@ ContactResult event_queue(const Context& c, const MovingBody& a, const MovingBod
       double lb;
       const double key = ev.key(e.a, e.b, &lb);
       if (lb - c.gap > kFrontierRatio * (x.radius + y.radius)) {
-        if (key < kInf) push({tc + key, e.a, e.b, true});
+        if (key < kInf) push({std::max(e.t, tc + key), e.a, e.b, true});
         continue;
       }
     }
@@ -350,7 +358,7 @@ ContactResult event_queue(const Context& c, const MovingBody& a, const MovingBod
       if (!(key < kInf)) continue;
       const bool far = lb - c.gap > kFrontierRatio * (na[static_cast<size_t>(ia)].radius +
                                                       nb[static_cast<size_t>(ib)].radius);
-      push({tc + key, ia, ib, far});
+      push({std::max(e.t, tc + key), ia, ib, far});
     }
   }
   return r;  // no pair reaches the gap before t = 1
