@@ -78,7 +78,7 @@ struct NodeSeparations {
   double line = -std::numeric_limits<double>::infinity();  ///< mm: sphere bound and boxes' separation
                                                            ///< along the centre line (the larger)
   Vec3 line_dir = Vec3::UnitX();                           ///< the centre line
-  double box = -std::numeric_limits<double>::infinity();   ///< mm: largest of the 15 box axes, only
+  double box = -std::numeric_limits<double>::infinity();   ///< mm: largest of the box axes tried, only
                                                            ///< when above `floor` (else -inf)
   Vec3 box_dir = Vec3::UnitX();                            ///< that axis
 };
