@@ -76,5 +76,36 @@ TEST(Distance, FarApartAndTouchingBoxes) {
   EXPECT_EQ(distance(a, Pose{}, b, pb).distance, 0.0);
 }
 
+// A flat n x n grid of squares (two triangles each) over [0, size]^2 at z = 0.
+Mesh flat_grid(int n, double size) {
+  Mesh m;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) m.positions.emplace_back(size * i / n, size * j / n, 0.0);
+  auto v = [n](int i, int j) { return j * (n + 1) + i; };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      m.faces.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1)});
+      m.faces.push_back({v(i, j), v(i + 1, j + 1), v(i, j + 1)});
+    }
+  return m;
+}
+
+// Two parallel grids 1 mm apart: every overlapping node pair has a bound just below the distance, so
+// the best-first search fills its heap (1024 pairs) and goes on depth first; the answer stays exact.
+TEST(Distance, ParallelGridsOverflowTheHeap) {
+  const Bvh a(flat_grid(60, 10.0)), b(flat_grid(60, 10.0));
+  Pose pb;
+  pb.translation = Vec3(0.05, 0.03, 1.0);
+  const DistanceResult r = distance(a, Pose{}, b, pb);
+  EXPECT_NEAR(r.distance, 1.0, 1e-12);
+  EXPECT_NEAR(r.point_b.z() - r.point_a.z(), 1.0, 1e-12);
+  EXPECT_GT(r.node_tests, 4 * 1024);  // many more pairs than the heap holds were bounded
+  // A tolerance stops the search early, within it.
+  const DistanceResult approx = distance(a, Pose{}, b, pb, {.tolerance = 0.01});
+  EXPECT_GE(approx.distance, 1.0 - 1e-12);
+  EXPECT_LE(approx.distance, 1.01);
+  EXPECT_LT(approx.node_tests, r.node_tests / 10);
+}
+
 }  // namespace
 }  // namespace orthoset
