@@ -100,7 +100,7 @@ struct Search {
     PairHeap heap;
     PairEntry e = root;
     for (;;) {
-      if (e.lb < best - tol) {
+      if (best > 0.0 && e.lb < best - tol) {  // 0: the surfaces intersect, nothing is closer
         const BvhNode& x = na[static_cast<size_t>(e.a)];
         const BvhNode& y = nb[static_cast<size_t>(e.b)];
         if (x.leaf() && y.leaf()) {
