@@ -37,6 +37,7 @@ MotionBound motion_bound(const RigidMotion& motion, const Pose& start) {
   const Pose inv = start.inverse();
   b.axis_body = inv.rotation * b.axis_world;
   b.pivot_body = inv.apply(motion.pivot);
+  b.spin_body = motion.angle_deg < 0.0 ? Vec3(-b.axis_body) : b.axis_body;
   return b;
 }
 

@@ -54,6 +54,7 @@ struct MotionBound {
   double omega = 0.0;               ///< |angle| in radians
   Vec3 axis_body = Vec3::UnitZ();   ///< the rotation axis in the body frame (unit)
   Vec3 pivot_body = Vec3::Zero();   ///< the pivot in the body frame (mm)
+  Vec3 spin_body = Vec3::UnitZ();   ///< axis_body oriented so that the body turns positively about it
 
   /// Distance (mm) of a body-frame point from the rotation axis line.
   double rho(const Vec3& p_body) const { return (p_body - pivot_body).cross(axis_body).norm(); }

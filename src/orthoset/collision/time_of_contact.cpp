@@ -55,9 +55,12 @@ class Evaluator {
   explicit Evaluator(const Context& c)
       : c_(c), dtrans_(c.ma.translation - c.mb.translation), na_(c.a.nodes()), nb_(c.b.nodes()) {}
 
-  void at(const Pose& pose_a, const Pose& pose_b) {
+  // The poses at time t.
+  void at(const Pose& pose_a, const Pose& pose_b, double t) {
     rel = pose_a.inverse() * pose_b;
     rot_a_ = pose_a.rotation;
+    left_a_ = c_.ma.omega * (1.0 - t);
+    left_b_ = c_.mb.omega * (1.0 - t);
   }
 
   Pose rel;  // B body -> A body
@@ -67,6 +70,24 @@ class Evaluator {
   double mu(const Vec3& n, double rho_a, double rho_b) const {
     return dtrans_.dot(n) + c_.ma.omega * rho_a * c_.ma.axis_world.cross(n).norm() +
            c_.mb.omega * rho_b * c_.mb.axis_world.cross(n).norm();
+  }
+
+  // As mu, along a unit direction l of A's body frame, for the points of nodes x and y: the rotation
+  // moves a point p along l at most at ω·w·(l × u) (w = p − pivot, u the axis oriented with the
+  // turn), which over the node's sphere is at most ω·[(c − pivot)·(l × u) + r·|l × u|] now and grows
+  // by at most ω·(angle left)·ρ(c)·|l × u| until t = 1 (the centre turns by at most that angle about
+  // the axis); the smaller of that and the isotropic ω·(ρ(c) + r)·|l × u| is taken.
+  double mu_nodes(const Vec3& l, const BvhNode& x, const BvhNode& y, double rho_xc, double rho_yc) const {
+    double m = dtrans_.dot(rot_a_ * l);
+    const Vec3 ka = l.cross(c_.ma.spin_body);
+    const double sa = ka.norm();
+    const double near_a = (x.center - c_.ma.pivot_body).dot(ka) + x.radius * sa + left_a_ * rho_xc * sa;
+    m += c_.ma.omega * std::min((rho_xc + x.radius) * sa, near_a);
+    const Vec3 kb = (rel.rotation.transpose() * l).cross(c_.mb.spin_body);
+    const double sb = kb.norm();
+    const double near_b = -(y.center - c_.mb.pivot_body).dot(kb) + y.radius * sb + left_b_ * rho_yc * sb;
+    m += c_.mb.omega * std::min((rho_yc + y.radius) * sb, near_b);
+    return m;
   }
 
   // Triangle i of A against triangle j of B (tj: mapped into A's frame). Pairs whose bound reaches
@@ -108,14 +129,15 @@ class Evaluator {
   double key(int ia, int ib, double* lb_out) const {
     const BvhNode& x = na_[static_cast<size_t>(ia)];
     const BvhNode& y = nb_[static_cast<size_t>(ib)];
-    const double rho_a = c_.ma.rho(x.center) + x.radius;
-    const double rho_b = c_.mb.rho(y.center) + y.radius;
+    const double rho_xc = c_.ma.rho(x.center), rho_yc = c_.mb.rho(y.center);
+    const double rho_a = rho_xc + x.radius;
+    const double rho_b = rho_yc + y.radius;
     const detail::NodeSeparations sep = detail::node_separations(x, y, rel, std::max(c_.gap, 0.0));
     const double lb = std::max(sep.line, sep.box);
     *lb_out = lb;
     if (lb - c_.gap <= 0.0) return 0.0;
     auto directional = [&](const Vec3& l_body, double along) {
-      const double m = mu(rot_a_ * l_body, rho_a, rho_b);
+      const double m = mu_nodes(l_body, x, y, rho_xc, rho_yc);
       return m > 0.0 ? (along - c_.gap) / m : kInf;
     };
     const double mu_iso =
@@ -131,13 +153,14 @@ class Evaluator {
   Vec3 dtrans_;
   std::span<const BvhNode> na_, nb_;
   Eigen::Matrix3d rot_a_ = Eigen::Matrix3d::Identity();
+  double left_a_ = 0.0, left_b_ = 0.0;  // angle (rad) each body still turns until t = 1
 };
 
 // One advancement step at the poses pose_a, pose_b; pairs whose bound reaches `horizon` are ignored.
-Step advance(const Context& c, const Pose& pose_a, const Pose& pose_b, double horizon,
+Step advance(const Context& c, const Pose& pose_a, const Pose& pose_b, double t, double horizon,
              const DistanceCache* cache) {
   Evaluator ev(c);
-  ev.at(pose_a, pose_b);
+  ev.at(pose_a, pose_b, t);
   const auto na = c.a.nodes();
   const auto nb = c.b.nodes();
   const auto ta = c.a.triangles();
@@ -251,7 +274,7 @@ ContactResult advancement(const Context& c, const MovingBody& a, const MovingBod
     const Pose pa = pose_at(a.motion, a.start, t);
     const Pose pb = pose_at(b.motion, b.start, t);
     const double horizon = 1.0 - t;
-    const Step s = advance(c, pa, pb, horizon, cache);
+    const Step s = advance(c, pa, pb, t, horizon, cache);
     r.iterations = iterations_before + it + 1;
     if (s.pair_a >= 0) *cache = {s.pair_a, s.pair_b};
     if (s.contact || it + 1 >= query.max_iterations) {
@@ -314,7 +337,7 @@ ContactResult event_queue(const Context& c, const MovingBody& a, const MovingBod
       tc = e.t;
       pa = pose_at(a.motion, a.start, tc);
       pb = pose_at(b.motion, b.start, tc);
-      ev.at(pa, pb);
+      ev.at(pa, pb, tc);
     }
     r.iterations = static_cast<int>(std::min<long>(events, std::numeric_limits<int>::max()));
     if (heap.full() || events >= max_events) {
