@@ -10,8 +10,9 @@
 // (T the translations, ω the angles in radians, u the axes, ρ the largest distance of the triangle's
 // vertices from the body's rotation axis: rotation keeps it, so this holds at every time). Node pairs
 // are pruned with the isotropic bound (lb − gap) / (|T_A| + ω_A·ρ_A(node) + |T_B| + ω_B·ρ_B(node)),
-// and with the same directional bound along their best separating axis and their centre line; each
-// never exceeds the Δt of a triangle pair inside. A node pair farther apart than its size is not
+// and with the same directional bound along their best separating axis and their centre line, whose
+// rotational part may also use the node centre's lever about the axis now plus the angle left to
+// turn (the smaller is taken); each never exceeds the Δt of a triangle pair inside. A node pair farther apart than its size is not
 // descended (its bound is its advance). Time advances by the smallest bound, so the distance never
 // drops below the gap; it stops when a triangle pair is within gap + tolerance. That is
 // ContactMethod::kAdvancement; the default, kEventQueue, uses the same bounds but keeps node pairs in a
