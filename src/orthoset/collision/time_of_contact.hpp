@@ -12,12 +12,12 @@
 // are pruned with the isotropic bound (lb − gap) / (|T_A| + ω_A·ρ_A(node) + |T_B| + ω_B·ρ_B(node)),
 // and with the same directional bound along their best separating axis and their centre line, whose
 // rotational part may also use the node centre's lever about the axis now plus the angle left to
-// turn (the smaller is taken); each never exceeds the Δt of a triangle pair inside. A node pair farther apart than its size is not
-// descended (its bound is its advance). Time advances by the smallest bound, so the distance never
-// drops below the gap; it stops when a triangle pair is within gap + tolerance. That is
-// ContactMethod::kAdvancement; the default, kEventQueue, uses the same bounds but keeps node pairs in a
-// priority queue by the absolute time before which they cannot touch and re-evaluates each only when
-// that time comes (see ContactMethod).
+// turn (the smaller is taken); each never exceeds the Δt of a triangle pair inside. A node pair
+// farther apart than its size is not descended (its bound is its advance). Time advances by the
+// smallest bound, so the distance never drops below the gap; it stops when a triangle pair is within
+// gap + tolerance. That is ContactMethod::kAdvancement; the default, kEventQueue, uses the same
+// bounds but keeps node pairs in a priority queue by the absolute time before which they cannot touch
+// and re-evaluates each only when that time comes (see ContactMethod).
 //
 // Guarantee (the tolerance is in distance): when hit, the returned toi is never later than the first
 // time the true distance reaches the gap, and the distance at toi lies in [gap, gap + tolerance]
