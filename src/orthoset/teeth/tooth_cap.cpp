@@ -18,6 +18,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/teeth/cgal_surface.hpp"
@@ -95,6 +96,44 @@ ToothSolid stub_cap(const ToothPart& tooth, double depth) {
 
 }  // namespace
 
+ToothSolid shell_solid(const ToothPart& tooth, double thickness) {
+  const Mesh& crown = tooth.crown;
+  const int n = crown.num_vertices();
+  std::vector<Vec3> normal(static_cast<size_t>(n), Vec3::Zero());
+  for (const Face& f : crown.faces) {
+    const Vec3& a = crown.positions[static_cast<size_t>(f[0])];
+    const Vec3 fn = (crown.positions[static_cast<size_t>(f[1])] - a)
+                        .cross(crown.positions[static_cast<size_t>(f[2])] - a);
+    for (const int v : f) normal[static_cast<size_t>(v)] += fn;  // area-weighted
+  }
+  ToothSolid solid;
+  solid.fdi = tooth.fdi;
+  solid.crown_vertices = n;
+  solid.crown_faces = crown.num_faces();
+  solid.mesh = crown;
+  solid.mesh.colors.clear();
+  solid.mesh.normals.clear();
+  solid.cap = 5;
+  for (int v = 0; v < n; ++v) {
+    const Vec3& nv = normal[static_cast<size_t>(v)];
+    const double len = nv.norm();
+    solid.mesh.positions.push_back(crown.positions[static_cast<size_t>(v)] -
+                                   (len > 0 ? thickness / len : 0.0) * nv);
+  }
+  for (const Face& f : crown.faces) solid.mesh.faces.push_back({f[0] + n, f[2] + n, f[1] + n});
+  // Boundary half-edges a -> b of the crown (no b -> a): the strip (b, a, a'), (b, a', b').
+  std::set<std::pair<int, int>> half;
+  for (const Face& f : crown.faces) {
+    for (int k = 0; k < 3; ++k) half.emplace(f[static_cast<size_t>(k)], f[static_cast<size_t>((k + 1) % 3)]);
+  }
+  for (const auto& [a, b] : half) {
+    if (half.count({b, a})) continue;
+    solid.mesh.faces.push_back({b, a, a + n});
+    solid.mesh.faces.push_back({b, a + n, b + n});
+  }
+  return solid;
+}
+
 ToothSolid close_tooth(const ToothPart& tooth, const CapOptions& options) {
   // Strategies, smoothest first; the first cap that does not cut through the crown wins.
   enum class Cap { kFaired, kMembrane, kRefined, kPlain };
@@ -143,6 +182,11 @@ ToothSolid close_tooth(const ToothPart& tooth, const CapOptions& options) {
   for (const double depth : {3.0, 5.0, 8.0}) {
     ToothSolid stub = stub_cap(tooth, depth);
     if (self_intersecting_faces(stub.mesh).empty()) return stub;
+  }
+  // A margin folded over itself: the inner shell, thinner until it does not cross the crown.
+  for (const double thickness : {0.5, 0.3, 0.2, 0.1}) {
+    ToothSolid shell = shell_solid(tooth, thickness);
+    if (self_intersecting_faces(shell.mesh).empty()) return shell;
   }
   if (best.mesh.empty()) {
     throw TopologyError(fmt::format("tooth {}: CGAL could not triangulate the gingival opening", tooth.fdi));
