@@ -102,7 +102,8 @@ TEST(ToothCap, RealCrownsBecomeWatertightSolids) {
       ++crowns;
       ++caps[static_cast<size_t>(solid.cap)];
       if (solid.cap == 5)
-        fmt::print("{} tooth {}: inner shell, volume {:.1f} mm³\n", id, tooth.fdi, c.volume);
+        fmt::print("{} tooth {}: inner shell, volume {:.1f} mm³ = {:.2f} mm x the crown's area\n", id,
+                   tooth.fdi, c.volume, c.volume / surface_area(tooth.crown));
       // The cap adds no intersection: any left are the scan's own, inside the crown surface.
       EXPECT_EQ(static_cast<size_t>(c.self_intersections), in_crown);
       watertight += c.watertight();
