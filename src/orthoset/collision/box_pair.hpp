@@ -6,6 +6,11 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__) || defined(_M_X64)
+#include <emmintrin.h>
+#define ORTHOSET_NODE_BOUND_SSE 1
+#endif
+
 #include "orthoset/collision/bvh.hpp"
 #include "orthoset/collision/rigid_motion.hpp"
 
@@ -170,6 +175,158 @@ inline double node_lower_bound(const BvhNode& a, const BvhNode& b, const Pose& r
     if (s >= enough) return s;
   }
   return box::separation_in_frame(r, t, a.half, b.half, enough, s);
+}
+
+/// The node bound of node_lower_bound in single precision, 4 lanes wide with SSE (x86-64 baseline,
+/// no -march flag; other targets fall back to node_lower_bound). `NodeBoundFrame` holds the
+/// per-query data (the relative pose and its rotation's entries as broadcast float vectors).
+///
+/// Same candidates as node_lower_bound: the sphere bound (double), the centre line and the 15 box
+/// axes (float). Rows of B's axes are rotated by R (M = R·B, rows), then r = Aᵀ·M (rows, vectors over
+/// B's axes), its columns by one 4×4 transpose; t = Aᵀ·dc with dc = R·c_b + T − c_a in double (the
+/// cancellation of the large body-frame coordinates happens in double, so every float quantity is
+/// at most S = |dc| + Σ ha + Σ hb in size).
+///
+/// Margin (why the float value is still a lower bound of the exact one): u = 2⁻²⁴. Inputs rounded to
+/// float err by ≤ u relative; the axes and R are orthonormal, so every entry of M and r is a 3-term
+/// dot of numbers ≤ 1 with unit row/column norms: |Δr_ij| ≤ 16u (3u rounding per product stage, u
+/// input rounding, the first stage's error summed over a unit column). |Δt_i| ≤ 6u·|dc|. Each
+/// axis numerator N = |t·L| − Σ ha|a·L| − Σ hb|b·L| is then wrong by ≤ ΔN: face axes of A ≤ 26u·S,
+/// face axes of B ≤ 70u·S (p_j = Σ t_i r_ij carries √3·16u·|dc|), centre line ≤ 50u·S, edge axes
+/// ≤ 50u·S (two products of r and t, the radii two terms each). The value N/|L| also moves by
+/// |N/|L||·Δ|L|/|L̃| ≤ S·Δ|L|/|L̃| when |L| (1 for the face axes, √(r²+r²) for the edges) is computed
+/// as |L̃|, Δ|L| ≤ 28u; so (Ñ − ΔN − S·Δ|L|)/|L̃| ≤ N/|L|. The code subtracts kMargin·S with
+/// kMargin = 128u (≥ 98u + the sqrt/division rounding) from every float numerator before the
+/// division: 7.6e-6·S, e.g. 8e-6 mm on leaf pairs of 1 mm, 2e-4 mm at the root of two molars. A
+/// degenerate edge axis (|L| → 0) has N ≤ |t|·|L| → 0, so its Ñ − margin is negative: harmless.
+struct NodeBoundFrame {
+  const Pose& rel;
+#ifdef ORTHOSET_NODE_BOUND_SSE
+  __m128 rot[3][3];  // rot[i][k] = R(i, k) in all lanes
+#endif
+  explicit NodeBoundFrame(const Pose& pose) : rel(pose) {
+#ifdef ORTHOSET_NODE_BOUND_SSE
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) rot[i][k] = _mm_set1_ps(static_cast<float>(pose.rotation(i, k)));
+#endif
+  }
+};
+
+inline constexpr double kNodeBoundMargin = 128.0 / 16777216.0;  // 128·2⁻²⁴ (see NodeBoundFrame)
+
+#ifdef ORTHOSET_NODE_BOUND_SSE
+namespace sse {
+template <int I>
+inline __m128 lane(__m128 v) {
+  return _mm_shuffle_ps(v, v, _MM_SHUFFLE(I, I, I, I));
+}
+inline __m128 abs(__m128 v) {
+  return _mm_andnot_ps(_mm_set1_ps(-0.0f), v);
+}
+inline float hmax(__m128 v) {
+  v = _mm_max_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 0, 3, 2)));
+  v = _mm_max_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 3, 0, 1)));
+  return _mm_cvtss_f32(v);
+}
+inline float hsum3(__m128 v) {  // lanes 0-2
+  const __m128 s = _mm_add_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(3, 3, 3, 1)));
+  return _mm_cvtss_f32(_mm_add_ss(s, _mm_shuffle_ps(v, v, _MM_SHUFFLE(3, 3, 3, 2))));
+}
+// Lanes (1, 2, 0) and (2, 0, 1) of lanes 0-2 (i + 1 and i + 2 mod 3); lane 3 kept.
+inline __m128 next1(__m128 v) {
+  return _mm_shuffle_ps(v, v, _MM_SHUFFLE(3, 0, 2, 1));
+}
+inline __m128 next2(__m128 v) {
+  return _mm_shuffle_ps(v, v, _MM_SHUFFLE(3, 1, 0, 2));
+}
+}  // namespace sse
+#endif
+
+/// node_lower_bound in float (see NodeBoundFrame): a lower bound of the nodes' distance (mm) that is
+/// at most kNodeBoundMargin·S (plus the edge axes' 1/|L| of it) below the double one; stops early
+/// once it reaches `enough`.
+inline double node_lower_bound_f(const BvhNode& a, const BvhNode& b, const NodeBoundFrame& f, double enough) {
+#ifndef ORTHOSET_NODE_BOUND_SSE
+  return node_lower_bound(a, b, f.rel, enough);
+#else
+  const Vec3 dc = f.rel.apply(b.center) - a.center;
+  const double dn = dc.norm();
+  const double sphere = dn - a.radius - b.radius;
+  if (sphere >= enough) return sphere;
+  const __m128 ha = _mm_loadu_ps(a.half_f.data());
+  const __m128 hb = _mm_loadu_ps(b.half_f.data());
+  const double scale = dn + a.half.sum() + b.half.sum();
+  const __m128 margin = _mm_set1_ps(static_cast<float>(kNodeBoundMargin * scale));
+  const __m128 a0 = _mm_loadu_ps(a.axes_rows_f[0].data());
+  const __m128 a1 = _mm_loadu_ps(a.axes_rows_f[1].data());
+  const __m128 a2 = _mm_loadu_ps(a.axes_rows_f[2].data());
+  const __m128 b0 = _mm_loadu_ps(b.axes_rows_f[0].data());
+  const __m128 b1 = _mm_loadu_ps(b.axes_rows_f[1].data());
+  const __m128 b2 = _mm_loadu_ps(b.axes_rows_f[2].data());
+  // M = R·B by rows, then r = Aᵀ·M by rows (r_i[j] = r(i, j); lane 3 is 0).
+  __m128 m[3];
+  for (int i = 0; i < 3; ++i)
+    m[i] = _mm_add_ps(_mm_add_ps(_mm_mul_ps(f.rot[i][0], b0), _mm_mul_ps(f.rot[i][1], b1)),
+                      _mm_mul_ps(f.rot[i][2], b2));
+  const auto row = [&](__m128 c0, __m128 c1, __m128 c2) {  // Σ_k A(k, i)·M.row(k)
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(c0, m[0]), _mm_mul_ps(c1, m[1])), _mm_mul_ps(c2, m[2]));
+  };
+  __m128 r0 = row(sse::lane<0>(a0), sse::lane<0>(a1), sse::lane<0>(a2));
+  __m128 r1 = row(sse::lane<1>(a0), sse::lane<1>(a1), sse::lane<1>(a2));
+  __m128 r2 = row(sse::lane<2>(a0), sse::lane<2>(a1), sse::lane<2>(a2));
+  const __m128 t = _mm_add_ps(_mm_add_ps(_mm_mul_ps(a0, _mm_set1_ps(static_cast<float>(dc[0]))),
+                                         _mm_mul_ps(a1, _mm_set1_ps(static_cast<float>(dc[1])))),
+                              _mm_mul_ps(a2, _mm_set1_ps(static_cast<float>(dc[2]))));
+  const __m128 at = sse::abs(t);
+  // B's face axes (lanes j) and the centre line: p_j = t·r.col(j).
+  const __m128 ar0 = sse::abs(r0), ar1 = sse::abs(r1), ar2 = sse::abs(r2);
+  const __m128 p = _mm_add_ps(_mm_add_ps(_mm_mul_ps(sse::lane<0>(t), r0), _mm_mul_ps(sse::lane<1>(t), r1)),
+                              _mm_mul_ps(sse::lane<2>(t), r2));
+  const __m128 ap = sse::abs(p);
+  const __m128 ra_b =
+      _mm_add_ps(_mm_add_ps(_mm_mul_ps(sse::lane<0>(ha), ar0), _mm_mul_ps(sse::lane<1>(ha), ar1)),
+                 _mm_mul_ps(sse::lane<2>(ha), ar2));
+  double s = sphere;
+  if (dn > 0.0) {  // dn − (ha·|t| + hb·|p|) / dn
+    const float proj = sse::hsum3(_mm_add_ps(_mm_mul_ps(ha, at), _mm_mul_ps(hb, ap)));
+    s = std::max(s, dn - static_cast<double>(proj) / dn - kNodeBoundMargin * scale);
+    if (s >= enough) return s;
+  }
+  const __m128 face_b = _mm_sub_ps(_mm_sub_ps(_mm_sub_ps(ap, ra_b), hb), margin);
+  // Columns of r (lanes i): c_j[i] = r(i, j).
+  __m128 c0 = r0, c1 = r1, c2 = r2, c3 = _mm_setzero_ps();
+  _MM_TRANSPOSE4_PS(c0, c1, c2, c3);
+  const __m128 ac0 = sse::abs(c0), ac1 = sse::abs(c1), ac2 = sse::abs(c2);
+  const __m128 rb_a =
+      _mm_add_ps(_mm_add_ps(_mm_mul_ps(sse::lane<0>(hb), ac0), _mm_mul_ps(sse::lane<1>(hb), ac1)),
+                 _mm_mul_ps(sse::lane<2>(hb), ac2));
+  const __m128 face_a = _mm_sub_ps(_mm_sub_ps(_mm_sub_ps(at, ha), rb_a), margin);
+  // Lane 3 of both is −margin ≤ 0: harmless in a lower bound of a distance (≥ 0).
+  s = std::max(s, static_cast<double>(sse::hmax(_mm_max_ps(face_a, face_b))));
+  if (s >= enough) return s;
+  // Edge axes L = e_i × r.col(j) (lanes i): |L|² = r(i1, j)² + r(i2, j)², t·L = t_i2·r(i1, j) −
+  // t_i1·r(i2, j), radii ha_i1·|r(i2, j)| + ha_i2·|r(i1, j)| and hb_j1·|r(i, j2)| + hb_j2·|r(i, j1)|.
+  const __m128 t1 = sse::next1(t), t2 = sse::next2(t);
+  const __m128 h1 = sse::next1(ha), h2 = sse::next2(ha);
+  const __m128 hb0 = sse::lane<0>(hb), hb1 = sse::lane<1>(hb), hb2 = sse::lane<2>(hb);
+  const __m128 tiny = _mm_set1_ps(1e-12f);
+  const auto edge = [&](__m128 c, __m128 acj1, __m128 acj2, __m128 hbj1, __m128 hbj2) {
+    const __m128 x1 = sse::next1(c), x2 = sse::next2(c);  // r(i1, j), r(i2, j)
+    const __m128 len2 = _mm_add_ps(_mm_mul_ps(x1, x1), _mm_mul_ps(x2, x2));
+    const __m128 tl = sse::abs(_mm_sub_ps(_mm_mul_ps(t2, x1), _mm_mul_ps(t1, x2)));
+    const __m128 ra = _mm_add_ps(_mm_mul_ps(h1, sse::abs(x2)), _mm_mul_ps(h2, sse::abs(x1)));
+    const __m128 rb = _mm_add_ps(_mm_mul_ps(hbj1, acj2), _mm_mul_ps(hbj2, acj1));
+    const __m128 num = _mm_sub_ps(_mm_sub_ps(_mm_sub_ps(tl, ra), rb), margin);
+    const __m128 ok = _mm_cmpgt_ps(len2, tiny);
+    const __m128 v = _mm_div_ps(num, _mm_sqrt_ps(_mm_max_ps(len2, tiny)));
+    return _mm_or_ps(_mm_and_ps(ok, v),
+                     _mm_andnot_ps(ok, _mm_set1_ps(-std::numeric_limits<float>::infinity())));
+  };
+  const __m128 e0 = edge(c0, ac1, ac2, hb1, hb2);
+  const __m128 e1 = edge(c1, ac2, ac0, hb2, hb0);
+  const __m128 e2 = edge(c2, ac0, ac1, hb0, hb1);
+  return std::max(s, static_cast<double>(sse::hmax(_mm_max_ps(_mm_max_ps(e0, e1), e2))));
+#endif
 }
 
 /// Triangle `t` of body B mapped into body A's frame.

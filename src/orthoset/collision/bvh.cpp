@@ -171,6 +171,14 @@ Bvh::Bvh(const Mesh& mesh, const BvhOptions& options) : volume_(options.volume) 
   }
   b.build(0, 0, n, 0);
   depth_ = b.max_depth;
+  for (BvhNode& node : nodes_) {
+    for (int k = 0; k < 3; ++k) {
+      for (int j = 0; j < 3; ++j)
+        node.axes_rows_f[static_cast<size_t>(k)][static_cast<size_t>(j)] =
+            static_cast<float>(node.axes(k, j));
+      node.half_f[static_cast<size_t>(k)] = static_cast<float>(node.half[k]);
+    }
+  }
   if (depth_ + 2 > kTraversalStackDepth / 2)
     throw InvalidInput("The collision hierarchy is too deep (" + std::to_string(depth_) + " levels).");
   triangles_.resize(static_cast<size_t>(n));

@@ -12,6 +12,7 @@
 // (inside/outside) for penetration depth.
 #pragma once
 
+#include <array>
 #include <span>
 #include <vector>
 
@@ -34,6 +35,10 @@ struct BvhNode {
   double radius = 0.0;   ///< radius of the bounding sphere about `center` (mm)
   int first = 0;  ///< internal node: index of the first child (the second is first + 1); leaf: first triangle
   int count = 0;  ///< leaf: number of triangles (> 0); internal node: 0
+  /// Float copies for the float node bound (box_pair.hpp): the rows of `axes` and `half` (mm), each
+  /// rounded to nearest and padded with a 0 to 4 lanes. Set by Bvh.
+  std::array<std::array<float, 4>, 3> axes_rows_f{};
+  std::array<float, 4> half_f{};
   bool leaf() const noexcept { return count > 0; }
 };
 

@@ -21,6 +21,7 @@ struct Search {
   std::span<const BvhNode> na, nb;
   std::span<const Triangle> ta, tb;
   double tol;
+  detail::NodeBoundFrame frame{rel};  // the relative pose's rotation in float, once per query
   double best = std::numeric_limits<double>::infinity();
   int best_a = -1, best_b = -1;
   Vec3 pa = Vec3::Zero(), pb = Vec3::Zero();
@@ -65,10 +66,10 @@ struct Search {
       *c1 = {e.a, y.first + 1, 0.0};
     }
     node_tests += 2;
-    c0->lb = detail::node_lower_bound(na[static_cast<size_t>(c0->a)], nb[static_cast<size_t>(c0->b)], rel,
-                                      best - tol);
-    c1->lb = detail::node_lower_bound(na[static_cast<size_t>(c1->a)], nb[static_cast<size_t>(c1->b)], rel,
-                                      best - tol);
+    c0->lb = detail::node_lower_bound_f(na[static_cast<size_t>(c0->a)], nb[static_cast<size_t>(c0->b)], frame,
+                                        best - tol);
+    c1->lb = detail::node_lower_bound_f(na[static_cast<size_t>(c1->a)], nb[static_cast<size_t>(c1->b)], frame,
+                                        best - tol);
     if (c0->lb > c1->lb) std::swap(*c0, *c1);
   }
 
@@ -134,7 +135,7 @@ DistanceResult distance(const Bvh& a, const Pose& pose_a, const Bvh& b, const Po
       cache->tri_b < static_cast<int>(s.tb.size()))
     s.test_pair(cache->tri_a, cache->tri_b);
   s.node_tests = 1;
-  const PairEntry root{0, 0, detail::node_lower_bound(s.na[0], s.nb[0], rel, s.best - s.tol)};
+  const PairEntry root{0, 0, detail::node_lower_bound_f(s.na[0], s.nb[0], s.frame, s.best - s.tol)};
   s.best_first(root);
   DistanceResult r;
   r.distance = s.best;
