@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "collision_fixtures.hpp"
+#include "orthoset/collision/box_pair.hpp"
 
 namespace orthoset {
 namespace {
@@ -61,6 +62,65 @@ TEST(Distance, MatchesFclOnRealToothPairs) {
     const int separated = compare_with_fcl(c, 500, 6.0, 0.8, static_cast<unsigned>(x));
     EXPECT_GT(separated, 50) << c.name;
   }
+}
+
+// Smallest distance between the triangles under node x of A and node y of B (B mapped by rel).
+double subtree_distance(const Bvh& a, int x, const Bvh& b, int y, const Pose& rel) {
+  const BvhNode& nx = a.nodes()[static_cast<size_t>(x)];
+  const BvhNode& ny = b.nodes()[static_cast<size_t>(y)];
+  if (!nx.leaf())
+    return std::min(subtree_distance(a, nx.first, b, y, rel), subtree_distance(a, nx.first + 1, b, y, rel));
+  if (!ny.leaf())
+    return std::min(subtree_distance(a, x, b, ny.first, rel), subtree_distance(a, x, b, ny.first + 1, rel));
+  double d = std::numeric_limits<double>::infinity();
+  for (int i = nx.first; i < nx.first + nx.count; ++i)
+    for (int j = ny.first; j < ny.first + ny.count; ++j) {
+      Vec3 p, q;
+      d = std::min(
+          d, triangle_distance(a.triangles()[static_cast<size_t>(i)],
+                               detail::map_triangle(rel, b.triangles()[static_cast<size_t>(j)]), &p, &q));
+    }
+  return d;
+}
+
+// The float node bound (SSE) stays below the true distance of the nodes' triangles, far from the
+// body origins (50 mm: the float rounding of large coordinates), and within its margin of the double
+// bound (same candidates: the sphere, the centre line and the 15 axes; measured gap ≤ 4e-3 mm, on
+// near-parallel edge axes).
+TEST(Distance, FloatNodeBoundIsALowerBoundNearTheDoubleOne) {
+  const Vec3 ca(50, -40, 30), cb(-45, 35, 20);
+  const Bvh a(test::synthetic_tooth(3, Vec3(4, 5, 6), 0.12, ca));
+  const Bvh b(test::synthetic_tooth(3, Vec3(5, 4, 6), 0.2, cb));
+  std::mt19937 rng(7);
+  const auto random_node = [&rng](const Bvh& h) {
+    int k = 0;
+    std::uniform_int_distribution<int> depth(std::max(2, h.depth() - 6), h.depth()), side(0, 1);
+    for (int d = depth(rng); d > 0 && !h.nodes()[static_cast<size_t>(k)].leaf(); --d)
+      k = h.nodes()[static_cast<size_t>(k)].first + side(rng);
+    return k;
+  };
+  int close = 0;
+  double worst_gap = 0.0;  // float bound minus double bound
+  for (int pose = 0; pose < 100; ++pose) {
+    const Pose rel = test::random_pose_near(rng, ca, cb, 7.0);
+    const detail::NodeBoundFrame frame(rel);
+    for (int k = 0; k < 40; ++k) {
+      const int x = random_node(a), y = random_node(b);
+      const BvhNode& nx = a.nodes()[static_cast<size_t>(x)];
+      const BvhNode& ny = b.nodes()[static_cast<size_t>(y)];
+      const double inf = std::numeric_limits<double>::infinity();
+      const double f = detail::node_lower_bound_f(nx, ny, frame, inf);
+      const double d = detail::node_lower_bound(nx, ny, rel, inf);
+      const double exact = subtree_distance(a, x, b, y, rel);
+      EXPECT_LE(f, exact) << "pose " << pose << " nodes " << x << ", " << y;
+      // The margin is 7.6e-6 of the nodes' scale, divided by |L| on a near-parallel edge axis.
+      EXPECT_NEAR(f, d, 5e-3) << "pose " << pose << " nodes " << x << ", " << y;
+      worst_gap = std::max(worst_gap, std::abs(f - d));
+      if (exact < 1.0) ++close;
+    }
+  }
+  EXPECT_GT(close, 40);  // near pairs, where the bound matters, were tried (36 within 0.5 mm)
+  EXPECT_LT(worst_gap, 5e-3);
 }
 
 TEST(Distance, FarApartAndTouchingBoxes) {

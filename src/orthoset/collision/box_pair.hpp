@@ -301,8 +301,11 @@ inline double node_lower_bound_f(const BvhNode& a, const BvhNode& b, const NodeB
       _mm_add_ps(_mm_add_ps(_mm_mul_ps(sse::lane<0>(hb), ac0), _mm_mul_ps(sse::lane<1>(hb), ac1)),
                  _mm_mul_ps(sse::lane<2>(hb), ac2));
   const __m128 face_a = _mm_sub_ps(_mm_sub_ps(_mm_sub_ps(at, ha), rb_a), margin);
-  // Lane 3 of both is −margin ≤ 0: harmless in a lower bound of a distance (≥ 0).
-  s = std::max(s, static_cast<double>(sse::hmax(_mm_max_ps(face_a, face_b))));
+  // Lane 3 of both is −margin; made −inf, so that overlapping nodes keep their (negative) overlap
+  // as the bound: the dive follows the child of deeper overlap (with 0 there, ties: +17% node
+  // tests on antagonists-20k).
+  const __m128 lane3_off = _mm_setr_ps(0.0f, 0.0f, 0.0f, -std::numeric_limits<float>::infinity());
+  s = std::max(s, static_cast<double>(sse::hmax(_mm_add_ps(_mm_max_ps(face_a, face_b), lane3_off))));
   if (s >= enough) return s;
   // Edge axes L = e_i × r.col(j) (lanes i): |L|² = r(i1, j)² + r(i2, j)², t·L = t_i2·r(i1, j) −
   // t_i1·r(i2, j), radii ha_i1·|r(i2, j)| + ha_i2·|r(i1, j)| and hb_j1·|r(i, j2)| + hb_j2·|r(i, j1)|.
