@@ -123,6 +123,43 @@ TEST(Distance, FloatNodeBoundIsALowerBoundNearTheDoubleOne) {
   EXPECT_LT(worst_gap, 5e-3);
 }
 
+// Where the node bound is exact (two boxes, B's nearest corner straight over A's face), the float
+// bound's margin is what keeps it from exceeding the distance by float rounding: without the margin
+// (kNodeBoundMargin = 0) this fails.
+TEST(Distance, FloatNodeBoundStaysBelowTheExactBoxDistance) {
+  const Vec3 lo(50, -40, 30);
+  const BvhOptions exact_box{BoundingVolume::kAabb, 64};  // root = leaf = the box itself
+  const Bvh a(test::box(lo, lo + Vec3(2, 4, 6)), exact_box);
+  const Bvh b(test::box(-lo - Vec3(1, 2, 3), -lo), exact_box);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> gap(0.01, 2.0);
+  int tight = 0;
+  for (int k = 0; k < 2000; ++k) {
+    Pose rel;
+    rel.rotation = test::random_rotation(rng);
+    // B's corner nearest to A's +x face, then B moved so that it lies gap(rng) beyond the face centre.
+    const BvhNode& rb = b.root();
+    double best_x = std::numeric_limits<double>::infinity();
+    Vec3 corner = Vec3::Zero();
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 sign((c & 1) ? 1 : -1, (c & 2) ? 1 : -1, (c & 4) ? 1 : -1);
+      const Vec3 v = rel.rotation * (rb.center + rb.axes * rb.half.cwiseProduct(sign));
+      if (v.x() < best_x) {
+        best_x = v.x();
+        corner = v;
+      }
+    }
+    const double g = gap(rng);
+    rel.translation = lo + Vec3(2.0 + g, 2.0, 3.0) - corner;
+    const double exact = distance(a, Pose{}, b, rel).distance;
+    const double f = detail::node_lower_bound_f(a.root(), b.root(), detail::NodeBoundFrame(rel),
+                                                std::numeric_limits<double>::infinity());
+    EXPECT_LE(f, exact) << "pose " << k;
+    if (exact - f < 1e-3) ++tight;
+  }
+  EXPECT_GT(tight, 1000);  // the bound is (nearly) exact on most poses: the margin is what is tested
+}
+
 TEST(Distance, FarApartAndTouchingBoxes) {
   const Bvh a(test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)));
   const Bvh b(test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)));
