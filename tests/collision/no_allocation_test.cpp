@@ -26,6 +26,11 @@ void* operator new[](std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
+// GCC 12 with -fsanitize=address inlines these and reports free() on memory from operator new
+// (-Wmismatched-new-delete); here both sides are the malloc/free pair above, so the warning is a false
+// positive of replacing the global operators.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void operator delete(void* p) noexcept {
   std::free(p);
 }
@@ -38,6 +43,7 @@ void operator delete(void* p, std::size_t) noexcept {
 void operator delete[](void* p, std::size_t) noexcept {
   std::free(p);
 }
+#pragma GCC diagnostic pop
 
 namespace orthoset {
 namespace {
