@@ -25,6 +25,18 @@ struct Item {
   }
 };
 
+// n values all `init` for one flood: a full run fills `full`; a local run takes the per-thread `local`,
+// which its caller leaves all `init` again before it returns.
+std::vector<char>& scratch_array(std::vector<char>& local, std::vector<char>& full, bool is_local, int n,
+                                 char init) {
+  if (!is_local) {
+    full.assign(static_cast<size_t>(n), init);
+    return full;
+  }
+  if (local.size() != static_cast<size_t>(n)) local.assign(static_cast<size_t>(n), init);
+  return local;
+}
+
 // `free_list`: the vertices flagged in is_free (empty: all of them, a full run).
 // Returns, for a local run, the unchanged vertices next to the free area whose state no longer follows
 // from their neighbours' (see regrow_regions).
@@ -33,22 +45,17 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
                        std::span<const int> free_list, GrowthState& st, const GrowingOptions& options) {
   const int n = topo.num_vertices();
   std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  const bool local = !free_list.empty();
   // done: a full run allocates it; a local one takes a per-thread array kept all zero between calls.
   thread_local std::vector<char> local_done;
   std::vector<char> full_done;
-  if (free_list.empty()) full_done.assign(static_cast<size_t>(n), 0);
-  if (!free_list.empty() && local_done.size() != static_cast<size_t>(n))
-    local_done.assign(static_cast<size_t>(n), 0);
-  std::vector<char>& done = free_list.empty() ? full_done : local_done;
+  std::vector<char>& done = scratch_array(local_done, full_done, local, n, 0);
   std::vector<int> boundary;  // non-free vertices flagged in done (reset at the end)
   // The best key pushed so far for each free vertex (level and dist in st, rank here): a push that
   // cannot win is left out, which keeps the heap small. rank: per-thread array, all 3 between calls.
   thread_local std::vector<char> local_rank;
   std::vector<char> full_rank;
-  if (free_list.empty()) full_rank.assign(static_cast<size_t>(n), 3);
-  if (!free_list.empty() && local_rank.size() != static_cast<size_t>(n))
-    local_rank.assign(static_cast<size_t>(n), 3);
-  std::vector<char>& best_rank = free_list.empty() ? full_rank : local_rank;
+  std::vector<char>& best_rank = scratch_array(local_rank, full_rank, local, n, 3);
   constexpr double kNever = std::numeric_limits<double>::infinity();
   if (free_list.empty())
     std::fill(st.level.begin(), st.level.end(), kNever);
