@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <vector>
 
 #include "orthoset/io/mesh_io.hpp"
 #include "orthoset/segmentation/automatic_segmentation.hpp"
@@ -42,8 +43,8 @@ void BM_AutomaticSegmentation(benchmark::State& state, const fs::path& path) {
 BENCHMARK_CAPTURE(BM_AutomaticSegmentation, scan16k, kSmall)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_AutomaticSegmentation, scan200k, kLarge)->Unit(benchmark::kMillisecond)->Iterations(2);
 
-// One paint stroke (2 mm brush on a tooth's outline, nearest its seed), re-segmented incrementally; then
-// its undo.
+// One paint stroke (2 mm brush on a tooth's outline, nearest its seed), re-segmented incrementally
+// (timed); then its undo (not timed). `relabelled` counts the vertices the stroke changes.
 void BM_PaintStroke(benchmark::State& state, const fs::path& path, PaintMode mode) {
   Mesh m;
   if (!load(path, m, state)) return;
@@ -63,12 +64,22 @@ void BM_PaintStroke(benchmark::State& state, const fs::path& path, PaintMode mod
     if (outline && d < best) best = d, v = u;
   }
   const PaintStroke stroke{seg.mesh().positions[static_cast<size_t>(v)], 2.0, mode};
-  for (auto _ : state) {
+  // How much the stroke changes (so a stroke that changes nothing cannot pass for a fast one).
+  const std::vector<int> before = seg.labels();
+  seg.paint(stroke);
+  int relabelled = 0;
+  for (size_t u = 0; u < before.size(); ++u) relabelled += seg.labels()[u] != before[u] ? 1 : 0;
+  seg.undo_paint();
+  if (seg.labels() != before) state.SkipWithError("undo did not restore the labels");
+  for (auto _ : state) {  // the stroke only: its undo (an exact restore, not timed) follows untimed
     seg.paint(stroke);
+    state.PauseTiming();
     seg.undo_paint();
+    state.ResumeTiming();
   }
   state.counters["faces"] = static_cast<double>(m.num_faces());
-  state.counters["ops_per_iter"] = 2;
+  state.counters["ops_per_iter"] = 1;
+  state.counters["relabelled"] = relabelled;
 }
 BENCHMARK_CAPTURE(BM_PaintStroke, scan16k, kSmall, PaintMode::kAdd)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PaintStroke, scan200k, kLarge, PaintMode::kAdd)->Unit(benchmark::kMillisecond);

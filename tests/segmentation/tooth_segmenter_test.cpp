@@ -1,6 +1,9 @@
 #include "orthoset/segmentation/tooth_segmenter.hpp"
 
 #include <gtest/gtest.h>
+#include <algorithm>
+#include <cstdio>
+#include <map>
 
 #include <Eigen/Geometry>
 
@@ -140,6 +143,153 @@ TEST(AutomaticSegmentation, FindsAndNumbersTheTeethOfARealScan) {
   const auto m = score_segmentation(s.gt, p);
   EXPECT_GE(m.matched, 8);  // of 12 (measured, see docs/segmentation.md)
   EXPECT_GT(m.tooth_iou, 0.75);
+}
+
+int count_label(const std::vector<int>& labels, int t) {
+  return static_cast<int>(std::count(labels.begin(), labels.end(), t));
+}
+
+// The paint tool repairs what detection missed: where a tooth flooded the gum, painting its true margin
+// (small dabs along the ground-truth outline) gives the gum back, even inside the seed's free radius;
+// the incremental result agrees with a full run over the same strokes.
+TEST(ToothSegmenterPaint, PaintingTheTrueMarginStopsAFloodedTooth) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const std::string id : {"t3ds-013H18FF-upper", "iosseg-011-upper", "iosseg-040-upper"}) {
+    const Scan s = load(id);
+    const std::vector<ToothSeed> seeds = gt_seeds(s);
+    ToothSegmenter seg(s.mesh);
+    seg.set_seeds(seeds);
+    const std::vector<int> base = seg.labels();
+    std::map<int, int> flooded;  // tooth -> its vertices that are gum in the ground truth
+    for (size_t v = 0; v < base.size(); ++v)
+      if (base[v] > 0 && s.gt.labels[v] == 0) ++flooded[base[v]];
+    const auto worst = std::max_element(flooded.begin(), flooded.end(),
+                                        [](const auto& a, const auto& b) { return a.second < b.second; });
+    ASSERT_NE(worst, flooded.end()) << id;
+    const int t = worst->first;
+    ASSERT_GE(worst->second, 5) << id;
+    std::vector<PaintStroke> strokes;
+    for (int v = 0; v < s.mesh.num_vertices(); ++v) {
+      if (s.gt.labels[static_cast<size_t>(v)] != t) continue;
+      bool outline = false;
+      for (int w : seg.topology().vertex_neighbors(v))
+        outline = outline || s.gt.labels[static_cast<size_t>(w)] != t;
+      if (outline) strokes.push_back({s.mesh.positions[static_cast<size_t>(v)], 0.5, PaintMode::kAdd});
+    }
+    for (const PaintStroke& stroke : strokes) seg.paint(stroke);
+    int flooded_after = 0;
+    for (size_t v = 0; v < base.size(); ++v)
+      flooded_after += seg.labels()[v] == t && s.gt.labels[v] == 0 ? 1 : 0;
+    LabelSet one_tooth_gt = s.gt;
+    for (int& l : one_tooth_gt.labels) l = l == t ? t : 0;
+    auto iou_of_t = [&](const std::vector<int>& labels) {
+      std::vector<int> only(labels.size());
+      for (size_t v = 0; v < labels.size(); ++v) only[v] = labels[v] == t ? t : 0;
+      return tooth_iou(only, one_tooth_gt);
+    };
+    EXPECT_LE(flooded_after, worst->second / 3) << id << " tooth " << t << " flooded " << worst->second;
+    // The painted line itself is the tooth's outermost ring, and either side may take it: a flood of a
+    // few vertices is then within that noise.
+    if (worst->second >= 10)
+      EXPECT_GT(iou_of_t(seg.labels()), iou_of_t(base) + 0.01) << id << " tooth " << t;
+    else
+      EXPECT_GT(iou_of_t(seg.labels()), iou_of_t(base) - 0.005) << id << " tooth " << t;
+    ToothSegmenter full(s.mesh);
+    for (const PaintStroke& stroke : strokes) full.paint(stroke);
+    full.set_seeds(seeds);
+    EXPECT_GT(tooth_iou(seg.labels(),
+                        [&] {
+                          LabelSet l;
+                          l.labels = full.labels();
+                          return l;
+                        }()),
+              0.98)  // the incremental outline clean-up is local (docs/segmentation.md): measured 0.990-1
+        << id;
+  }
+}
+
+// A groove drawn across a crown cuts its far part off (the gum takes it: the tooth would have to cross
+// the drawn wall); erasing the same groove gives it back.
+TEST(ToothSegmenterPaint, AGrooveDrawnAcrossACrownCutsItAndErasingItHealsIt) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  const Scan s = load("iosseg-065-lower");
+  const std::vector<ToothSeed> seeds = gt_seeds(s);
+  ToothSegmenter seg(s.mesh);
+  seg.set_seeds(seeds);
+  const std::vector<int> base = seg.labels();
+  const std::vector<char> base_boundary = seg.boundary();
+  int tested = 0;
+  for (const ToothSeed& seed : seeds) {
+    const int t = base[static_cast<size_t>(seed.vertex)];
+    if (t <= 0) continue;
+    const Vec3 c = s.mesh.positions[static_cast<size_t>(seed.vertex)];
+    Vec3 far = c;
+    for (int v = 0; v < s.mesh.num_vertices(); ++v)
+      if (base[static_cast<size_t>(v)] == t &&
+          (s.mesh.positions[static_cast<size_t>(v)] - c).norm() > (far - c).norm())
+        far = s.mesh.positions[static_cast<size_t>(v)];
+    // A groove across the crown, 60 % of the way from the seed to its farthest vertex, in the plane
+    // there normal to that direction: on every edge of (or next to) the tooth that crosses the plane, a
+    // small dab on the endpoint nearer to it (so no edge of the vertex graph crosses the line unpainted).
+    const Vec3 dir = (far - c).normalized();
+    const Vec3 mid = c + 0.6 * (far - c);
+    auto side = [&](int v) { return (s.mesh.positions[static_cast<size_t>(v)] - mid).dot(dir); };
+    auto near_tooth = [&](int v) {
+      bool near = base[static_cast<size_t>(v)] == t;
+      for (int w : seg.topology().vertex_neighbors(v)) near = near || base[static_cast<size_t>(w)] == t;
+      return near && (s.mesh.positions[static_cast<size_t>(v)] - c).norm() < (far - c).norm() + 1.5;
+    };
+    std::vector<int> line;
+    for (int v = 0; v < s.mesh.num_vertices(); ++v)
+      for (int w : seg.topology().vertex_neighbors(v))
+        if (side(v) <= 0 && side(w) > 0 && near_tooth(v) && near_tooth(w))
+          line.push_back(-side(v) < side(w) ? v : w);
+    std::sort(line.begin(), line.end());
+    line.erase(std::unique(line.begin(), line.end()), line.end());
+    std::vector<Vec3> centres;
+    for (int v : line) centres.push_back(s.mesh.positions[static_cast<size_t>(v)]);
+    // The tooth's vertices more than 1 mm beyond the groove; the test needs them next to the gum (a
+    // groove that rings a cusp tip encloses it: nothing but its own tooth can reach it, and it stays).
+    int beyond = 0, beyond_on_gum = 0;
+    for (int v = 0; v < s.mesh.num_vertices(); ++v) {
+      if (base[static_cast<size_t>(v)] != t ||
+          (s.mesh.positions[static_cast<size_t>(v)] - mid).dot(dir) <= 1.0)
+        continue;
+      ++beyond;
+      bool on_gum = false;
+      for (int w : seg.topology().vertex_neighbors(v)) on_gum |= base[static_cast<size_t>(w)] == 0;
+      beyond_on_gum += on_gum;
+    }
+    if (beyond < 5 || beyond_on_gum < 3) continue;
+    for (const Vec3& p : centres) seg.paint({p, 0.05, PaintMode::kAdd});
+    int beyond_cut = 0;
+    for (int v = 0; v < s.mesh.num_vertices(); ++v)
+      beyond_cut += seg.labels()[static_cast<size_t>(v)] == t &&
+                    (s.mesh.positions[static_cast<size_t>(v)] - mid).dot(dir) > 1.0;
+    const int cut = count_label(seg.labels(), t);
+    // Erased again on the crown (the ends on the gum stay: erasing there would take the real groove's
+    // wall away too).
+    int erased = 0;
+    for (size_t i = 0; i < line.size(); ++i)
+      if (base[static_cast<size_t>(line[i])] == t) {
+        seg.paint({centres[i], 0.05, PaintMode::kErase});
+        ++erased;
+      }
+    const int healed = count_label(seg.labels(), t);
+    const int before = count_label(base, t);
+    EXPECT_EQ(beyond_cut, 0) << "tooth " << t << ": " << beyond << " vertices beyond the groove before";
+    EXPECT_LT(cut, before) << "tooth " << t;
+    // Mostly healed: the re-thinning around the strokes is local and order-dependent, so the detected
+    // groove next to the drawn one can come back thinner (measured: 10 of 12 teeth within 5 %, two
+    // lateral incisors at 88-91 %); undo, below, is exact.
+    EXPECT_GT(healed, 0.85 * before) << "tooth " << t << " cut " << cut;
+    EXPECT_LT(healed, 1.05 * before) << "tooth " << t << " cut " << cut;
+    for (size_t i = 0; i < centres.size() + static_cast<size_t>(erased); ++i) seg.undo_paint();
+    EXPECT_EQ(seg.labels(), base) << "undo gives back the labels exactly";
+    EXPECT_EQ(seg.boundary(), base_boundary);
+    ++tested;
+  }
+  EXPECT_GE(tested, 8);
 }
 
 }  // namespace

@@ -43,16 +43,21 @@ void apply_strokes(const Mesh& mesh, const MeshTopology& topo, std::span<const P
 FeaturePainter::FeaturePainter(const Mesh& mesh, const MeshTopology& topo, std::vector<char> detected)
     : mesh_(mesh), topo_(topo), region_(std::move(detected)) {
   region_.resize(mesh.positions.size(), 0);
+  marks_.assign(mesh.positions.size(), 0);
 }
 
 std::vector<int> FeaturePainter::paint(const PaintStroke& stroke) {
   const char value = stroke.mode == PaintMode::kAdd;
+  const signed char mark = stroke.mode == PaintMode::kAdd ? 1 : -1;
   Change c;
-  for (int v : stroke_vertices(mesh_, topo_, stroke))
+  for (int v : stroke_vertices(mesh_, topo_, stroke)) {
     if (region_[static_cast<size_t>(v)] != value) {
       region_[static_cast<size_t>(v)] = value;
       c.vertices.push_back(v);
     }
+    c.marks.emplace_back(v, marks_[static_cast<size_t>(v)]);
+    marks_[static_cast<size_t>(v)] = mark;
+  }
   strokes_.push_back(stroke);
   changes_.push_back(c);
   redo_.clear();
@@ -63,6 +68,7 @@ bool FeaturePainter::undo(std::vector<int>* changed) {
   if (strokes_.empty()) return false;
   const Change& c = changes_.back();
   for (int v : c.vertices) region_[static_cast<size_t>(v)] = !region_[static_cast<size_t>(v)];
+  for (const auto& [v, before] : c.marks) marks_[static_cast<size_t>(v)] = before;
   if (changed) *changed = c.vertices;
   redo_.push_back(strokes_.back());
   strokes_.pop_back();

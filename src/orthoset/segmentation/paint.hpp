@@ -7,6 +7,7 @@
 #pragma once
 
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "orthoset/mesh/mesh.hpp"
@@ -45,16 +46,23 @@ class FeaturePainter {
   bool can_redo() const noexcept { return !redo_.empty(); }
 
   const std::vector<char>& region() const noexcept { return region_; }
+  /// Per vertex, what the user's strokes say of it (the last stroke covering it wins): +1 painted in (a
+  /// groove the user drew or confirmed), -1 erased (the user says there is no groove), 0 untouched (the
+  /// detection stands). ToothSegmenter makes painted vertices walls that even a seed's free radius
+  /// respects and erased ones wall-free, so a stroke repairs what detection missed.
+  const std::vector<signed char>& marks() const noexcept { return marks_; }
   /// The strokes now in effect, in order (what a case records).
   const std::vector<PaintStroke>& strokes() const noexcept { return strokes_; }
 
  private:
   struct Change {
-    std::vector<int> vertices;  ///< flipped by the stroke
+    std::vector<int> vertices;                       ///< flipped by the stroke
+    std::vector<std::pair<int, signed char>> marks;  ///< covered vertices and their mark before it
   };
   const Mesh& mesh_;
   const MeshTopology& topo_;
   std::vector<char> region_;
+  std::vector<signed char> marks_;
   std::vector<PaintStroke> strokes_, redo_;
   std::vector<Change> changes_;
 };

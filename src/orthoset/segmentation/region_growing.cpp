@@ -100,7 +100,8 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
                                 (1.0 + options.concavity_weight * 0.5 * (barrier[v] + barrier[wi]));
     double lvl = level;
     const int w = static_cast<int>(wi);
-    if (label == 0 || d > free_radius) lvl = std::max(lvl, level_of(w));
+    if (label == 0 || d > free_radius || barrier[wi] == options.painted_wall)
+      lvl = std::max(lvl, level_of(w));
     if (label != 0) {
       const double reach = options.euclidean_size
                                ? (mesh.positions[wi] - mesh.positions[static_cast<size_t>(origin)]).norm()

@@ -45,6 +45,10 @@ struct GrowingOptions {
   bool gingiva_takes_ridges = true;
   bool teeth_take_ridges = true;
   double ridge_entry = 0.15;
+  /// The barrier value of a painted wall (a groove the user drew: ToothSegmenter gives its vertices this
+  /// value), which, unlike every other barrier, a tooth respects even within its free radius. Matched
+  /// exactly: curvature barriers can be anything, up to +inf on degenerate vertices.
+  double painted_wall = 1e9;
 };
 
 /// The flood's result per vertex: label (-1 = unreached), and the key it was reached with, so that a

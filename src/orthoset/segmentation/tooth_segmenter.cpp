@@ -82,16 +82,29 @@ ToothSegmenter::ToothSegmenter(Mesh mesh, SegmentationOptions options)
   labels_.assign(mesh_.positions.size(), 0);
 }
 
+double ToothSegmenter::barrier_at(size_t v) const {
+  // What the user painted overrules the detection: a painted vertex is a wall that even a seed's free
+  // radius respects (GrowingOptions::painted_wall), an erased one no wall (only its concavity is left).
+  const signed char mark = painter_.marks()[v];
+  if (mark > 0) return options_.growing.painted_wall;
+  return std::max(0.0, -curvature_.k_min[v]) +
+         (options_.boundary_walls && boundary_[v] && mark == 0 ? options_.growing.wall : 0.0);
+}
+
 void ToothSegmenter::rethin_and_barrier(const PaintStroke* stroke) {
   const auto n = mesh_.positions.size();
   const std::vector<char>& region = painter_.region();
+  // Thinning removes the least concave first; painted-in vertices go last, so the skeleton runs along
+  // what the user drew wherever that keeps the topology.
+  const std::vector<signed char>& marks = painter_.marks();
+  auto priority = [&](size_t v) { return marks[v] > 0 ? -1e9 : curvature_.k_min[v]; };
   if (!stroke) {
     boundary_ = region;
-    thin_region(topo_, curvature_.k_min, boundary_);
+    thin_priority_.resize(n);
+    for (size_t v = 0; v < n; ++v) thin_priority_[v] = priority(v);
+    thin_region(topo_, thin_priority_, boundary_);
     barrier_.resize(n);
-    for (size_t v = 0; v < n; ++v)
-      barrier_[v] = std::max(0.0, -curvature_.k_min[v]) +
-                    (options_.boundary_walls && boundary_[v] ? options_.growing.wall : 0.0);
+    for (size_t v = 0; v < n; ++v) barrier_[v] = barrier_at(v);
     return;
   }
   // Re-thin only around the stroke: there the painted feature comes back in full and is thinned again,
@@ -104,14 +117,13 @@ void ToothSegmenter::rethin_and_barrier(const PaintStroke* stroke) {
       movable[v] = 1;
       ball.push_back(static_cast<int>(v));
       boundary_[v] = region[v];
+      thin_priority_[v] = priority(v);
     }
-  thin_region(topo_, curvature_.k_min, boundary_, &movable);
+  thin_region(topo_, thin_priority_, boundary_, &movable);
   changed_barrier_.clear();
   for (int v : ball) {
     double& b = barrier_[static_cast<size_t>(v)];
-    const double now =
-        std::max(0.0, -curvature_.k_min[static_cast<size_t>(v)]) +
-        (options_.boundary_walls && boundary_[static_cast<size_t>(v)] ? options_.growing.wall : 0.0);
+    const double now = barrier_at(static_cast<size_t>(v));
     if (now != b) changed_barrier_.push_back(v);
     b = now;
   }
@@ -290,6 +302,7 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
 }
 
 void ToothSegmenter::set_seeds(std::vector<ToothSeed> seeds) {
+  forget_paint_edits();
   for (const auto& s : seeds)
     if (s.vertex < 0 || s.vertex >= mesh_.num_vertices())
       throw InvalidInput("segmentation: a seed vertex is out of range");
@@ -298,6 +311,7 @@ void ToothSegmenter::set_seeds(std::vector<ToothSeed> seeds) {
 }
 
 void ToothSegmenter::move_seed(int seed_index, int vertex) {
+  forget_paint_edits();
   if (seed_index < 0 || seed_index >= static_cast<int>(seeds_.size()) || vertex < 0 ||
       vertex >= mesh_.num_vertices())
     throw InvalidInput("segmentation: move_seed out of range");
@@ -311,6 +325,7 @@ void ToothSegmenter::move_seed(int seed_index, int vertex) {
 }
 
 int ToothSegmenter::add_seed(int vertex, int fdi) {
+  forget_paint_edits();
   if (vertex < 0 || vertex >= mesh_.num_vertices()) throw InvalidInput("segmentation: add_seed out of range");
   seeds_.push_back({vertex, fdi});
   std::vector<int> ids{region_id(static_cast<int>(seeds_.size()) - 1)};
@@ -321,6 +336,7 @@ int ToothSegmenter::add_seed(int vertex, int fdi) {
 }
 
 void ToothSegmenter::delete_seed(int seed_index) {
+  forget_paint_edits();
   if (seed_index < 0 || seed_index >= static_cast<int>(seeds_.size()))
     throw InvalidInput("segmentation: delete_seed out of range");
   seeds_.erase(seeds_.begin() + seed_index);
@@ -328,11 +344,13 @@ void ToothSegmenter::delete_seed(int seed_index) {
 }
 
 void ToothSegmenter::delete_tooth(int fdi) {
+  forget_paint_edits();
   std::erase_if(seeds_, [&](const ToothSeed& s) { return s.fdi == fdi; });
   full_segment();
 }
 
 void ToothSegmenter::merge_teeth(int kept, int absorbed) {
+  forget_paint_edits();
   std::vector<Vec3> centres;
   for (auto& s : seeds_)
     if (s.fdi == absorbed) {
@@ -343,6 +361,7 @@ void ToothSegmenter::merge_teeth(int kept, int absorbed) {
 }
 
 void ToothSegmenter::split_tooth(int fdi, int vertex_a, int vertex_b, int new_fdi) {
+  forget_paint_edits();
   if (vertex_a < 0 || vertex_b < 0 || vertex_a >= mesh_.num_vertices() || vertex_b >= mesh_.num_vertices())
     throw InvalidInput("segmentation: split_tooth vertex out of range");
   std::erase_if(seeds_, [&](const ToothSeed& s) { return s.fdi == fdi; });
@@ -352,6 +371,7 @@ void ToothSegmenter::split_tooth(int fdi, int vertex_a, int vertex_b, int new_fd
 }
 
 void ToothSegmenter::renumber(int old_fdi, int new_fdi) {
+  forget_paint_edits();
   for (auto& s : seeds_)
     if (s.fdi == old_fdi) s.fdi = new_fdi;
   for (int& l : growth_.labels)
@@ -362,10 +382,73 @@ void ToothSegmenter::renumber(int old_fdi, int new_fdi) {
     if (l == old_fdi) l = new_fdi;
 }
 
+namespace {
+
+template <class T>
+void diff_into(const std::vector<T>& before, const std::vector<T>& after,
+               std::vector<std::tuple<int, T, T>>& out) {
+  for (size_t v = 0; v < after.size(); ++v)
+    if (v >= before.size() || before[v] != after[v])
+      out.emplace_back(static_cast<int>(v), v < before.size() ? before[v] : T{}, after[v]);
+}
+
+template <class T>
+void apply_changes(const std::vector<std::tuple<int, T, T>>& changes, bool after, std::vector<T>& into) {
+  for (const auto& [v, was, now] : changes) into[static_cast<size_t>(v)] = after ? now : was;
+}
+
+}  // namespace
+
+void ToothSegmenter::copy_state() {
+  before_.boundary = boundary_;
+  before_.priority = thin_priority_;
+  before_.barrier = barrier_;
+  before_.level = growth_.level;
+  before_.dist = growth_.dist;
+  before_.growth_labels = growth_.labels;
+  before_.origin = growth_.origin;
+  before_.labels = labels_;
+  before_.precut = precut_;
+}
+
+ToothSegmenter::PaintEdit ToothSegmenter::diff_state() const {
+  PaintEdit e;
+  diff_into(before_.boundary, boundary_, e.boundary);
+  diff_into(before_.priority, thin_priority_, e.priority);
+  diff_into(before_.barrier, barrier_, e.barrier);
+  diff_into(before_.level, growth_.level, e.level);
+  diff_into(before_.dist, growth_.dist, e.dist);
+  diff_into(before_.growth_labels, growth_.labels, e.growth_labels);
+  diff_into(before_.origin, growth_.origin, e.origin);
+  diff_into(before_.labels, labels_, e.labels);
+  diff_into(before_.precut, precut_, e.precut);
+  return e;
+}
+
+void ToothSegmenter::restore(const PaintEdit& e, bool after) {
+  apply_changes(e.boundary, after, boundary_);
+  apply_changes(e.priority, after, thin_priority_);
+  apply_changes(e.barrier, after, barrier_);
+  apply_changes(e.level, after, growth_.level);
+  apply_changes(e.dist, after, growth_.dist);
+  apply_changes(e.growth_labels, after, growth_.labels);
+  apply_changes(e.origin, after, growth_.origin);
+  apply_changes(e.labels, after, labels_);
+  apply_changes(e.precut, after, precut_);
+}
+
+void ToothSegmenter::forget_paint_edits() {
+  undo_edits_.clear();
+  redo_edits_.clear();
+}
+
 void ToothSegmenter::paint(const PaintStroke& stroke) {
+  copy_state();
   painter_.paint(stroke);
   rethin_and_barrier(&stroke);
   resegment_after_paint();
+  redo_edits_.clear();
+  undo_edits_.push_back(diff_state());
 }
 
 bool ToothSegmenter::undo_paint() {
@@ -373,6 +456,13 @@ bool ToothSegmenter::undo_paint() {
   const PaintStroke s = painter_.strokes().back();
   std::vector<int> changed;
   painter_.undo(&changed);
+  if (!undo_edits_.empty()) {  // exact: no seed changed since the stroke
+    restore(undo_edits_.back(), false);
+    redo_edits_.push_back(std::move(undo_edits_.back()));
+    undo_edits_.pop_back();
+    return true;
+  }
+  forget_paint_edits();
   rethin_and_barrier(&s);
   resegment_after_paint();
   return true;
@@ -382,6 +472,13 @@ bool ToothSegmenter::redo_paint() {
   if (!painter_.can_redo()) return false;
   std::vector<int> changed;
   painter_.redo(&changed);
+  if (!redo_edits_.empty()) {  // exact: no seed changed since the undo
+    restore(redo_edits_.back(), true);
+    undo_edits_.push_back(std::move(redo_edits_.back()));
+    redo_edits_.pop_back();
+    return true;
+  }
+  forget_paint_edits();
   const PaintStroke s = painter_.strokes().back();
   rethin_and_barrier(&s);
   resegment_after_paint();

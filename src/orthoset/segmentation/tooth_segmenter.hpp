@@ -13,6 +13,7 @@
 #pragma once
 
 #include <optional>
+#include <tuple>
 #include <vector>
 
 #include "orthoset/geometry/curvature.hpp"
@@ -29,7 +30,13 @@ namespace orthoset {
 
 struct SegmentationOptions {
   FeatureOptions feature = {0.5, 0.5, 1.5};  ///< threshold 1/mm, curvature radius mm, speck area mm²
-  GrowingOptions growing = {0.08, 1e3, 0.0, 2.5, 6.0, 0.1, true};
+  GrowingOptions growing = {.level_step = 0.08,
+                            .wall = 1e3,
+                            .concavity_weight = 0.0,
+                            .tooth_free_radius = 2.5,
+                            .tooth_radius = 6.0,
+                            .size_slope = 0.1,
+                            .euclidean_size = true};
   /// mm: tooth_free_radius for seeds a user placed at the crown's centre (seeded mode; see
   /// with_centred_seeds). The automatic seeds are not always central and keep growing.tooth_free_radius.
   double centred_seed_free_radius = 6.5;
@@ -95,6 +102,12 @@ class ToothSegmenter {
   void renumber(int old_fdi, int new_fdi);
 
   // --- paint (incremental) ----------------------------------------------------------------------------
+  /// A stroke repairs the detection: painted-in vertices become walls that no tooth crosses, not even
+  /// within its seed's free radius (so a groove drawn where the scan smoothed it away stops a tooth that
+  /// flooded the gum or its neighbour, and a groove drawn across a crown cuts it); erased vertices lose
+  /// their wall, detected or painted (only their concavity is left, so erasing a false groove lets the
+  /// tooth flood on, and erasing near a real groove does not open the crown to the gum). Painting over a
+  /// detected groove confirms it as a painted wall.
   void paint(const PaintStroke& stroke);
   bool undo_paint();
   bool redo_paint();
@@ -118,6 +131,7 @@ class ToothSegmenter {
   /// Re-thins around `stroke` (everywhere without one) and updates the barrier; changed_barrier_ = the
   /// vertices whose barrier changed (stroke only).
   void rethin_and_barrier(const PaintStroke* stroke);
+  double barrier_at(size_t v) const;  // the flood barrier of vertex v (1/mm; walls, paint)
   /// After a stroke, undo or redo: re-segments the teeth next to a changed barrier and the gingiva near it.
   void resegment_after_paint();
   void full_segment();
@@ -133,6 +147,7 @@ class ToothSegmenter {
   std::vector<char> detected_;
   FeaturePainter painter_;
   std::vector<char> boundary_;
+  std::vector<double> thin_priority_;  ///< thinning order: k_min, painted-in vertices last
   std::vector<double> barrier_;
   std::vector<int> border_;  ///< vertices on the scan's open border
   std::vector<ToothSeed> seeds_;
@@ -142,6 +157,28 @@ class ToothSegmenter {
   std::vector<char> mark_;   ///< work flags, all zero between calls
   std::vector<int> changed_barrier_;
   std::vector<Seed> flood_seeds_;  ///< the seeds growth_ was flooded from
+
+  /// What one stroke changed (vertex, before, after) in the state a stroke touches, so that undo and redo
+  /// give back exactly the state before / after it. The stacks hold the latest strokes' edits; a seed
+  /// operation empties them (undo and redo then re-segment around the stroke instead).
+  template <class T>
+  using Changes = std::vector<std::tuple<int, T, T>>;
+  struct PaintEdit {
+    Changes<char> boundary;
+    Changes<double> priority, barrier, level, dist;
+    Changes<int> growth_labels, origin, labels, precut;
+  };
+  struct StateCopy {  ///< the arrays a stroke changes, copied before it (reused between strokes)
+    std::vector<char> boundary;
+    std::vector<double> priority, barrier, level, dist;
+    std::vector<int> growth_labels, origin, labels, precut;
+  };
+  void copy_state();
+  PaintEdit diff_state() const;
+  void restore(const PaintEdit& edit, bool after);
+  void forget_paint_edits();
+  StateCopy before_;
+  std::vector<PaintEdit> undo_edits_, redo_edits_;
 };
 
 }  // namespace orthoset
