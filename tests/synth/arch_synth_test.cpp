@@ -5,7 +5,9 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
+#include "orthoset/geometry/curvature.hpp"
 #include "orthoset/io/labels.hpp"
 #include "orthoset/io/mesh_io.hpp"
 #include "orthoset/mesh/error.hpp"
@@ -219,6 +221,48 @@ TEST(ArchSynth, PairIsInOcclusionWithoutInterpenetration) {
     if (occ.lower.labels.labels[v]) lower_teeth_z += occ.lower.mesh.positions[v].z(), ++nl;
   }
   EXPECT_GT(upper_teeth_z / nu, lower_teeth_z / nl + 4.0);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// The gingival groove is as deep as on the real scans and labelled by their majority convention
+// (docs/segmentation.md, "Synthetic arches (seg5a)"): k_min (0.5 mm fit, as the segmentation uses) of the
+// labels' outline rings, T = tooth vertices next to the gum, G = gum vertices next to a tooth; on real
+// scans (every 4th of the corpus, crown edges ~0.78 mm) iosseg T -0.56 / G -0.69, t3ds -0.52 / -0.80. With
+// the old 1 mm crown-gum blend and labels at the deepest line the synthetic arches had T -0.61 / G -0.31.
+TEST(ArchSynth, GingivalGrooveIsAsDeepAsOnRealScansAndItsDeepestLineIsGum) {
+  for (const auto& [jaw, seed, closed] :
+       {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
+    SynthOptions o;
+    o.seed = static_cast<std::uint64_t>(seed);
+    o.closed = closed;
+    o.target_vertices = 20000;
+    const SynthArch a = synthesize_arch(jaw, o);
+    CurvatureOptions co;
+    co.radius = 0.5;
+    const Curvature c = principal_curvature(a.mesh, co);
+    const MeshTopology topo(a.mesh);
+    const auto& l = a.labels.labels;
+    std::vector<double> t_ring, g_ring;
+    for (int v = 0; v < a.mesh.num_vertices(); ++v) {
+      const int lv = l[static_cast<size_t>(v)];
+      bool across = false;
+      for (int w : topo.vertex_neighbors(v))
+        across = across || ((l[static_cast<size_t>(w)] == 0) != (lv == 0));
+      if (across) (lv > 0 ? t_ring : g_ring).push_back(c.k_min[static_cast<size_t>(v)]);
+    }
+    const double t = median(t_ring), g = median(g_ring);
+    RecordProperty("k_min_T_" + std::to_string(seed), std::to_string(t));
+    RecordProperty("k_min_G_" + std::to_string(seed), std::to_string(g));
+    EXPECT_LT(g, t) << "the deepest line of the groove is gingiva";
+    EXPECT_LT(g, -0.6) << seed;  // measured -0.85 (upper, seed 1), -0.75 (lower, seed 2)
+    EXPECT_LT(t, -0.4) << seed;  // measured -0.55, -0.55
+    EXPECT_GT(t, -0.7) << seed;
+  }
 }
 
 TEST(ArchSynth, RejectsBadOptionsWithAMessage) {

@@ -211,11 +211,17 @@ Meshed mesh_arch(const ArchField& field, const SynthOptions& o, double progress_
   return m;
 }
 
-std::vector<int> label_vertices(const Mesh& mesh, const ArchField& field) {
+// The labels' crown-gum line lies this share of a voxel on the crown's side of the groove's deepest line
+// (where the crown and gum fields are equal), so that the vertices on the deepest line are gingiva, as in
+// the labels of 146 of the 157 real scans (docs/segmentation.md, "Synthetic arches (seg5a)").
+constexpr double kLabelMarginVoxels = 0.4;
+
+std::vector<int> label_vertices(const Mesh& mesh, const ArchField& field, double voxel) {
   std::vector<int> labels(mesh.positions.size(), 0);
+  const double margin = kLabelMarginVoxels * voxel;
   tbb::parallel_for(size_t{0}, mesh.positions.size(), [&](size_t v) {
     const ArchField::Parts p = field.parts(mesh.positions[v]);
-    if (p.tooth >= 0 && p.tooth_distance < p.gum_distance) {
+    if (p.tooth >= 0 && p.tooth_distance < p.gum_distance - margin) {
       labels[v] = field.layout().teeth[static_cast<size_t>(p.tooth)].fdi;
     }
   });
@@ -227,7 +233,7 @@ SynthArch finish(Jaw jaw, const SynthOptions& o, ArchLayout layout, const ArchFi
   SynthArch a;
   a.labels.id_patient = fmt::format("synth-{}", o.seed);
   a.labels.jaw = jaw;
-  a.labels.labels = label_vertices(meshed.mesh, field);
+  a.labels.labels = label_vertices(meshed.mesh, field, meshed.voxel);
   for (const ToothPlacement& t : layout.teeth) {
     if (std::find(a.labels.labels.begin(), a.labels.labels.end(), t.fdi) == a.labels.labels.end()) {
       throw InvalidInput(
