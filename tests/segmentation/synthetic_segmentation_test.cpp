@@ -1,8 +1,11 @@
-// Automatic segmentation of synthetic arches (orthoset synth: exact ground truth).
-// The issue's goal is mean tooth IoU >= 0.98 here; measured (docs/segmentation.md) before the two
-// segmentation branches met: 0.79 on the open upper arch and 0.83 on the closed lower one, all 14 teeth
-// found and numbered (jaw detected); with the ground-truth seeds (the outlines alone) 0.869 and 0.883.
-// The bounds below guard those measurements; they do not claim the goal.
+// Segmentation of synthetic arches (orthoset synth: exact ground truth).
+// The issue's goal is mean tooth IoU >= 0.98 here in automatic mode; it is not reached (see
+// DISABLED_ReachesTheIssueGoal below and docs/segmentation.md, "Synthetic arches (seg5a)"). Measured at
+// 20k vertices since the synthetic groove was made as deep as on real scans (crown-gum blend 0.5 mm,
+// labels' deepest groove line = gingiva): with the ground-truth seeds (the outlines alone) 0.924 (open
+// upper, seed 1), 0.922 (closed lower, seed 2), 0.923 (open lower, seed 3); automatic 0.861 (13/14
+// matched) and 0.891 (14/14). Before (1 mm blend, labels at the deepest line): seeded 0.892 / 0.907,
+// automatic 0.874 / 0.892. The bounds below guard those measurements; they do not claim the goal.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -35,9 +38,9 @@ SegmentationScore segment_synthetic(Jaw jaw, std::uint64_t seed, bool closed, Ja
   return score_segmentation(gt, pred);
 }
 
-// Measured after both branches met (2026-12-15): 13/14 matched, tooth IoU 0.818, id 0.93: tooth 26's
-// flood (four cusp seeds) takes the buccal half of 25 across 25's central fissure, so 25 falls under the
-// 0.5 IoU match threshold (the seeds are the same as before the outline work, which had 14/14 at 0.785).
+// Measured 2026-12-15 (seg5a): 13/14 matched, tooth IoU 0.861, id 0.93: the automatic seeds give 24's
+// buccal cusp to 25 (24 falls under the 0.5 IoU match threshold) and part of 17 to 16; with the
+// ground-truth seeds the same arch measures 0.924 with 14/14 (SeededOutlines).
 TEST(SyntheticSegmentation, AutomaticModeOnAnOpenUpperArch) {
   const auto r = segment_synthetic(Jaw::kUpper, 1, false, Jaw::kUnknown);
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
@@ -47,10 +50,11 @@ TEST(SyntheticSegmentation, AutomaticModeOnAnOpenUpperArch) {
 }
 
 // Seeded mode (one seed per tooth at its crown's most central vertex): measures where the outlines lie,
-// independently of the automatic seeds. Measured 0.869 (open upper, seed 1), 0.883 (closed lower, seed 2).
+// independently of the automatic seeds. Measured 0.924 (open upper, seed 1), 0.922 (closed lower, seed 2),
+// 0.923 (open lower, seed 3).
 TEST(SyntheticSegmentation, SeededOutlines) {
-  for (const auto& [jaw, seed, closed] :
-       {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
+  for (const auto& [jaw, seed, closed] : {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true},
+                                          std::tuple{Jaw::kLower, 3, false}}) {
     SynthOptions o;
     o.seed = static_cast<std::uint64_t>(seed);
     o.closed = closed;
@@ -66,17 +70,33 @@ TEST(SyntheticSegmentation, SeededOutlines) {
     gt.labels = arch.labels.labels;
     pred.labels = unweld(seg.labels(), w.to_welded);
     const auto r = score_segmentation(gt, pred);
-    EXPECT_LE(r.missed, 1) << seed;
-    EXPECT_GE(r.tooth_iou, 0.85) << seed;
+    EXPECT_EQ(r.missed, 0) << seed;
+    EXPECT_GE(r.tooth_iou, 0.91) << seed;
   }
 }
 
+// Measured 2026-12-15 (seg5a): 14/14 matched, id 1.0, tooth IoU 0.891 (36's buccal cusp goes to 37).
 TEST(SyntheticSegmentation, AutomaticModeOnAClosedLowerArch) {
   const auto r = segment_synthetic(Jaw::kLower, 2, true, Jaw::kUnknown);
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
   EXPECT_LE(r.missed, 1);
   EXPECT_GE(r.tooth_iou, 0.80);
   EXPECT_GE(r.id_rate, 0.9);
+}
+
+// The issue's goal: mean tooth IoU >= 0.98 in automatic mode on the synthetic arches. Disabled because it
+// is not reached (measured 0.861 and 0.891 automatic; 0.924 and 0.922 even with the ground-truth seeds).
+// What is missing (docs/segmentation.md, "Synthetic arches (seg5a)"): at 20k vertices a crown has 260-690
+// vertices and about 50 of them on its outline, so 0.98 allows 5-14 wrong vertices per tooth, a quarter of
+// one ring; the outlines are right to about one vertex ring (ring-1 vertices are 80-99 % of the wrong
+// ones with ground-truth seeds), and the automatic seeds split or merge a premolar or molar cusp.
+TEST(SyntheticSegmentation, DISABLED_ReachesTheIssueGoal) {
+  for (const auto& [jaw, seed, closed] :
+       {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
+    const auto r = segment_synthetic(jaw, static_cast<std::uint64_t>(seed), closed, Jaw::kUnknown);
+    EXPECT_EQ(r.missed, 0) << seed;
+    EXPECT_GE(r.tooth_iou, 0.98) << seed;
+  }
 }
 
 // The jaw is detected from the scan alone (palate, partition costs, occlusal bend), for open and closed
