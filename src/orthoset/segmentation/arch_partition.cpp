@@ -23,6 +23,17 @@ struct Item {
 
 struct Stats {
   double centre = 0, width = 0, gap = 0;
+  double groove = 0;  // cost of the grooves the tooth spans and of the shallow passes it is cut from
+};
+
+/// Groove depths between pieces (PieceGroove), NaN where none is known.
+struct GrooveTable {
+  size_t pieces = 0;
+  std::vector<double> depth;
+  double at(int a, int b) const {
+    if (a < 0 || b < 0 || a == b || depth.empty()) return std::numeric_limits<double>::quiet_NaN();
+    return depth[static_cast<size_t>(a) * pieces + static_cast<size_t>(b)];
+  }
 };
 
 struct Step {
@@ -38,8 +49,9 @@ struct SideResult {
 
 constexpr int kMaxSplit = 8;
 
-/// Builds an item from the vertices of piece `pc` with arch position in [s_lo, s_hi).
-Item make_item(const ArchPiece& pc, int piece, double s_lo, double s_hi, double m, double sign) {
+/// Builds an item from the vertices of piece `pc` with arch position in [s_lo, s_hi); its extent [lo, hi]
+/// leaves out `trim` of its area at either end.
+Item make_item(const ArchPiece& pc, int piece, double s_lo, double s_hi, double m, double sign, double trim) {
   Item it;
   it.piece = piece, it.s_lo = s_lo, it.s_hi = s_hi;
   std::vector<std::pair<double, double>> da;
@@ -56,8 +68,13 @@ Item make_item(const ArchPiece& pc, int piece, double s_lo, double s_hi, double 
   }
   it.area = it.cum_a.back();
   it.centre = it.area > 0 ? it.cum_ad.back() / it.area : 0;
-  it.lo = da.empty() ? 0 : it.d.front();
-  it.hi = da.empty() ? 0 : it.d.back();
+  it.lo = it.hi = 0;
+  if (!da.empty()) {
+    size_t b = 0, e = it.d.size() - 1;
+    while (b < e && it.cum_a[b + 1] < trim * it.area) ++b;
+    while (e > b && it.cum_a[e] > (1 - trim) * it.area) --e;
+    it.lo = it.d[b], it.hi = it.d[e];
+  }
   return it;
 }
 
@@ -85,13 +102,18 @@ std::array<double, kMaxSplit + 1> cut_points(const Item& it, int q, int t, const
 }
 
 /// The side's best partition over scales k = k0, k0 + step, .. <= k1; `per_k` (when given) receives the
-/// best cost at each scale.
+/// best cost at each scale. `closed` (1..8, 0 = none) is a position whose tooth is missing with its space
+/// closed: no tooth takes it and the teeth behind it move towards the midline by its width.
 SideResult solve_side(const std::vector<Item>& items, double m, double sign, const std::array<double, 8>& W,
-                      const PartitionOptions& o, double k0, double k1, std::vector<double>* per_k) {
+                      const PartitionOptions& o, const GrooveTable& grooves, double k0, double k1,
+                      std::vector<double>* per_k, int closed = 0) {
   const size_t n = items.size();
   std::array<double, 8> c{};
   double acc = 0;
-  for (size_t p = 0; p < 8; ++p) c[p] = acc + W[p] / 2, acc += W[p];
+  for (size_t p = 0; p < 8; ++p) {
+    c[p] = acc + W[p] / 2, acc += W[p];
+    if (static_cast<int>(p) + 1 == closed) acc -= W[p];
+  }
   const int G = std::clamp(o.max_group, 1, 16);
   // Group statistics for items [i, j).
   std::vector<std::vector<Stats>> gs(n);
@@ -110,8 +132,31 @@ SideResult solve_side(const std::vector<Item>& items, double m, double sign, con
         gap += std::max(0.0, iv[t].first - run);
         run = std::max(run, iv[t].second);
       }
-      gs[i].push_back({a > 0 ? ce / a : items[i].centre, run - iv[0].first, gap});
+      gs[i].push_back({a > 0 ? ce / a : items[i].centre, run - iv[0].first, gap, 0.0});
     }
+  }
+  // Grooves: a tooth over pieces parted by a deep groove, or cut off from pieces it meets at a shallow
+  // pass (the items just before it, within one group's reach), pays for it.
+  auto cut_from_previous = [&](size_t i, size_t j) {
+    double cost = 0;
+    for (size_t a = i >= static_cast<size_t>(G) ? i - static_cast<size_t>(G) : 0; a < i; ++a)
+      for (size_t b = i; b < j; ++b) {
+        const double d = grooves.at(items[a].piece, items[b].piece);
+        if (std::isfinite(d)) cost += o.groove_cut_weight * std::max(0.0, o.groove_shallow - d);
+      }
+    return cost;
+  };
+  std::vector<double> split_groove(n, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    double inside = 0;
+    for (size_t g = 0; g < gs[i].size(); ++g) {
+      for (size_t a = i; a < i + g; ++a) {
+        const double d = grooves.at(items[a].piece, items[i + g].piece);
+        if (std::isfinite(d)) inside += o.groove_weight * std::max(0.0, d - o.groove_deep);
+      }
+      gs[i][g].groove += inside + cut_from_previous(i, i + g + 1);
+    }
+    split_groove[i] = cut_from_previous(i, i + 1);
   }
   // Split statistics: item i cut into t = 2..8 teeth at positions q.. (0-based), sub-part u.
   auto split_index = [](size_t i, int t, int q, int u) {
@@ -142,7 +187,7 @@ SideResult solve_side(const std::vector<Item>& items, double m, double sign, con
     auto tooth = [&](const Stats& s, size_t q) {
       const double dw = std::abs(s.width + o.erosion - k * W[q]);
       return std::abs(s.centre - k * c[q]) + o.width_weight * dw +
-             o.type_weight * std::max(0.0, dw - o.type_tolerance) + o.gap_weight * s.gap;
+             o.type_weight * std::max(0.0, dw - o.type_tolerance) + o.gap_weight * s.gap + s.groove;
     };
     for (auto& row : dp) row.fill(kInf);
     dp[0][0] = 0;
@@ -162,13 +207,15 @@ SideResult solve_side(const std::vector<Item>& items, double m, double sign, con
           group_lo = std::min(group_lo, items[i + g].lo);
           const double overlap = p > 0 ? o.overlap_weight * std::max(0.0, prev_hi[i] - group_lo) : 0.0;
           for (int q = p + 1; q <= 8; ++q)
-            relax(i + 1 + g, q,
-                  base + tooth(s, static_cast<size_t>(q - 1)) + o.skip_cost * (q - p - 1) + overlap,
-                  {static_cast<int>(i), p, 1, 1});
+            if (q != closed)
+              relax(i + 1 + g, q,
+                    base + tooth(s, static_cast<size_t>(q - 1)) + o.skip_cost * (q - p - 1) + overlap,
+                    {static_cast<int>(i), p, 1, 1});
         }
         for (int t = 2; t <= kMaxSplit; ++t)
           for (int q = p + 1; q + t - 1 <= 8; ++q) {
-            double cost = base + o.split_cost * (t - 1) + o.skip_cost * (q - p - 1);
+            if (closed >= q && closed <= q + t - 1) continue;
+            double cost = base + o.split_cost * (t - 1) + o.skip_cost * (q - p - 1) + split_groove[i];
             for (int u = 0; u < t; ++u)
               cost += tooth(split[split_index(i, t, q - 1, u)], static_cast<size_t>(q - 1 + u));
             relax(i + 1, q + t - 1, cost, {static_cast<int>(i), p, 2, t});
@@ -221,7 +268,8 @@ SideResult solve_side(const std::vector<Item>& items, double m, double sign, con
 
 }  // namespace
 
-ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw, const PartitionOptions& o) {
+ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw, const PartitionOptions& o,
+                             const std::vector<PieceGroove>& grooves) {
   static constexpr std::array<double, 8> kUpper{8.6, 6.6, 7.6, 7.0, 6.6, 10.2, 9.2, 8.6};
   static constexpr std::array<double, 8> kLower{5.4, 5.9, 6.9, 7.0, 7.1, 11.0, 10.5, 10.0};
   static constexpr std::array<double, 8> kNeutral{7.0, 6.25, 7.25, 7.0, 6.85, 10.6, 9.85, 9.3};
@@ -233,6 +281,18 @@ ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw, cons
   if (pieces.empty()) {
     best.cost = 0;
     return best;
+  }
+  GrooveTable table;
+  if (!grooves.empty()) {
+    table.pieces = pieces.size();
+    table.depth.assign(table.pieces * table.pieces, std::numeric_limits<double>::quiet_NaN());
+    for (const PieceGroove& g : grooves) {
+      if (g.a < 0 || g.b < 0 || static_cast<size_t>(g.a) >= table.pieces ||
+          static_cast<size_t>(g.b) >= table.pieces || !std::isfinite(g.depth))
+        continue;
+      table.depth[static_cast<size_t>(g.a) * table.pieces + static_cast<size_t>(g.b)] = g.depth;
+      table.depth[static_cast<size_t>(g.b) * table.pieces + static_cast<size_t>(g.a)] = g.depth;
+    }
   }
   const double mstep = std::max(o.midline_step, 1e-3);
   std::vector<double> priors{0.0};
@@ -261,7 +321,7 @@ ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw, cons
         const double sign = sd == 0 ? 1.0 : -1.0;
         double lo = -1e300, hi = 1e300;
         if (cut) (sd == 0 ? lo : hi) = m;
-        Item it = make_item(pc, static_cast<int>(pi), lo, hi, m, sign);
+        Item it = make_item(pc, static_cast<int>(pi), lo, hi, m, sign, pc.low ? o.low_extent_trim : 0.0);
         it.discard = pc.discard_cost * (cut ? share / total : 1.0);
         // Cutting a crown at the midline is paid for (by both halves), the more the more even the cut.
         if (cut) cut_cost += 0.5 * o.midline_cut_cost * 2.0 * std::min(a_pos, a_neg) / total;
@@ -271,12 +331,27 @@ ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw, cons
     double total = o.midline_weight * prior_dist + cut_cost;
     // Both sides' costs per scale; the two sides of one mouth have teeth of nearly one size, so the scales
     // are chosen together with a cost on their difference.
+    // Per side and scale, the best of: no closed space, or one missing tooth whose space has closed
+    // (orthodontic extractions: the teeth behind it stand a whole tooth nearer the midline).
     std::vector<double> per_k[2];
+    std::vector<int> closed_k[2];
     for (int sd = 0; sd < 2; ++sd) {
       std::sort(side[sd].begin(), side[sd].end(),
                 [](const Item& a, const Item& b) { return a.centre < b.centre; });
-      solve_side(side[sd], m, sd == 0 ? 1.0 : -1.0, W, o, o.min_scale, o.max_scale, &per_k[sd]);
-      if (side[sd].empty()) std::fill(per_k[sd].begin(), per_k[sd].end(), 0.0);
+      solve_side(side[sd], m, sd == 0 ? 1.0 : -1.0, W, o, table, o.min_scale, o.max_scale, &per_k[sd]);
+      closed_k[sd].assign(per_k[sd].size(), 0);
+      if (side[sd].empty()) {
+        std::fill(per_k[sd].begin(), per_k[sd].end(), 0.0);
+        continue;
+      }
+      std::vector<double> alt;
+      for (int cp : o.closed_positions) {
+        if (cp < 1 || cp > 8) continue;
+        solve_side(side[sd], m, sd == 0 ? 1.0 : -1.0, W, o, table, o.min_scale, o.max_scale, &alt, cp);
+        for (size_t a = 0; a < alt.size() && a < per_k[sd].size(); ++a)
+          if (alt[a] + o.closed_space_cost < per_k[sd][a])
+            per_k[sd][a] = alt[a] + o.closed_space_cost, closed_k[sd][a] = cp;
+      }
     }
     size_t ka = 0, kb = 0;
     double pair = kInf;
@@ -294,7 +369,7 @@ ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw, cons
       auto& items = side[sd];
       const double sign = sd == 0 ? 1.0 : -1.0;
       const double k = o.min_scale + o.scale_step * static_cast<double>(sd == 0 ? ka : kb);
-      SideResult r = solve_side(items, m, sign, W, o, k, k, nullptr);
+      SideResult r = solve_side(items, m, sign, W, o, table, k, k, nullptr, closed_k[sd][sd == 0 ? ka : kb]);
       for (auto& t : r.teeth) {
         t.fdi += (sd == 0 ? quad_pos : quad_neg) * 10;
         t.centre = m + sign * t.centre;

@@ -27,6 +27,9 @@ struct ArchPiece {
   std::vector<double> s;     ///< mm: signed arch position of each vertex of the piece
   std::vector<double> area;  ///< mm²: area of each vertex (same length as s)
   double discard_cost = 10;  ///< cost (mm-equivalent) of leaving the piece out of every tooth
+  /// Low (gingiva-like, its top well below the crowns): its extent along the arch leaves out
+  /// PartitionOptions::low_extent_trim of its area at either end.
+  bool low = false;
 };
 
 struct PartitionOptions {
@@ -49,6 +52,20 @@ struct PartitionOptions {
   int max_group = 6;                   ///< pieces in one tooth at most
   bool neutral_widths = false;  ///< the mean of both jaws' widths (to tell the jaws apart), numbered as `jaw`
   double max_tooth_width = 14;  ///< mm: a group wider than this is not one tooth
+  /// Share of a low piece's area left out at either end of its extent along the arch: a gingival strip
+  /// whose tail runs along the gingiva behind the last molar would make every group over it too wide.
+  double low_extent_trim = 0.25;
+  /// Positions (1..8) that may be missing with their space closed (extractions): on a side, at most one;
+  /// no tooth takes it and the expected centres behind it move towards the midline by its width.
+  std::vector<int> closed_positions = {3, 4, 5};
+  double closed_space_cost = 4.0;  ///< for a side with a closed space (besides the position's skip_cost)
+  /// Grooves between pieces (PieceGroove): a tooth over two pieces parted by a groove deeper than
+  /// groove_deep pays groove_weight per mm beyond it; a tooth cut off from a piece (just before it along
+  /// the arch) that it meets at a pass shallower than groove_shallow pays groove_cut_weight per mm short.
+  double groove_weight = 2.0;
+  double groove_deep = 1.5;  ///< mm
+  double groove_cut_weight = 2.0;
+  double groove_shallow = 0.7;  ///< mm
 };
 
 /// A part of a piece: its vertices with arch position in [s_lo, s_hi).
@@ -69,10 +86,19 @@ struct ArchPartition {
   std::vector<PartitionTooth> teeth;  ///< ascending arch position
 };
 
+/// The groove between two pieces: how far (mm) the highest pass from one to the other lies below the
+/// lower of their two tops (auto_seeding.hpp). Shallow between the cusps of one crown, deep between crowns.
+struct PieceGroove {
+  int a = -1, b = -1;  ///< indices into the pieces
+  double depth = 0;    ///< mm
+};
+
 /// Partitions `pieces` into teeth numbered for `jaw` (kUpper or kLower; kUnknown is treated as kUpper).
 /// Positive arch positions are the patient's left in an upper jaw and the right in a lower one
-/// (fdi_numbering.hpp). Throws nothing; no pieces give no teeth.
+/// (fdi_numbering.hpp). `grooves` (optional, any order, unknown pairs left out) price the grouping.
+/// Throws nothing; no pieces give no teeth.
 ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw,
-                             const PartitionOptions& options = {});
+                             const PartitionOptions& options = {},
+                             const std::vector<PieceGroove>& grooves = {});
 
 }  // namespace orthoset

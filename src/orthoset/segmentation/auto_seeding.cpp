@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <queue>
 
 #include <Eigen/Dense>
 
@@ -59,6 +60,59 @@ double occlusal_bend(const Mesh& mesh, const CrownCurve& curve, const std::vecto
   if (bins < 8) return 0.0;
   const Eigen::Vector4d q = A.colPivHouseholderQr().solve(r);
   return q.allFinite() ? q[3] : 0.0;
+}
+
+/// For every pair of pieces within reach of each other the highest pass between them (PiecePass): a
+/// widest-path search from each piece over the vertices of no piece (the concave band and the rest),
+/// each vertex worth `rel` (its height relative to the crown level), stopping below `-max_depth` and
+/// beyond `radius` mm of the start piece's vertices' centroid.
+std::vector<PiecePass> piece_passes(const Mesh& mesh, const MeshTopology& topo,
+                                    const std::vector<std::vector<int>>& pieces,
+                                    const std::vector<double>& rel, double max_depth, double radius) {
+  const size_t n = mesh.positions.size();
+  std::vector<int> owner(n, -1);
+  for (size_t i = 0; i < pieces.size(); ++i)
+    for (int v : pieces[i]) owner[static_cast<size_t>(v)] = static_cast<int>(i);
+  std::vector<double> best(n, -std::numeric_limits<double>::infinity());
+  std::vector<int> stamp(n, -1);
+  std::vector<double> reach(pieces.size());
+  std::vector<PiecePass> out;
+  using Entry = std::pair<double, int>;
+  for (size_t a = 0; a < pieces.size(); ++a) {
+    Vec3 c = Vec3::Zero();
+    for (int v : pieces[a]) c += mesh.positions[static_cast<size_t>(v)];
+    c /= static_cast<double>(std::max<size_t>(1, pieces[a].size()));
+    std::fill(reach.begin(), reach.end(), -std::numeric_limits<double>::infinity());
+    std::priority_queue<Entry> queue;
+    const int tag = static_cast<int>(a);
+    for (int v : pieces[a]) {
+      stamp[static_cast<size_t>(v)] = tag,
+      best[static_cast<size_t>(v)] = std::numeric_limits<double>::infinity();
+      queue.push({std::numeric_limits<double>::infinity(), v});
+    }
+    while (!queue.empty()) {
+      const auto [val, v] = queue.top();
+      queue.pop();
+      if (val < best[static_cast<size_t>(v)]) continue;
+      for (int w : topo.vertex_neighbors(v)) {
+        const size_t wi = static_cast<size_t>(w);
+        const int o = owner[wi];
+        if (o == tag) continue;
+        const double nv = std::min(val, rel[wi]);
+        if (o >= 0) {  // another piece: the pass ends here
+          reach[static_cast<size_t>(o)] = std::max(reach[static_cast<size_t>(o)], nv);
+          continue;
+        }
+        if (nv < -max_depth || (mesh.positions[wi] - c).norm() > radius) continue;
+        if (stamp[wi] == tag && best[wi] >= nv) continue;
+        stamp[wi] = tag, best[wi] = nv;
+        queue.push({nv, w});
+      }
+    }
+    for (size_t b = a + 1; b < pieces.size(); ++b)
+      if (std::isfinite(reach[b])) out.push_back({static_cast<int>(a), static_cast<int>(b), reach[b]});
+  }
+  return out;
 }
 
 }  // namespace
@@ -288,6 +342,13 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
       sorted.push_back(std::move(cand[i])), st.push_back(cand_top[i]), so.push_back(cand_off[i]);
     cand = std::move(sorted), cand_top = std::move(st), cand_off = std::move(so);
   }
+  {
+    std::vector<double> rel(static_cast<size_t>(n));
+    for (int v = 0; v < n; ++v) rel[static_cast<size_t>(v)] = h[static_cast<size_t>(v)] - crown_level(v);
+    for (const auto& c : cand) out.pieces.push_back(c.vertices);
+    out.piece_tops = cand_top;
+    out.passes = piece_passes(mesh, topo, out.pieces, rel, options.pass_max_depth, options.pass_radius);
+  }
   std::vector<ArchPiece> arch_pieces(cand.size());
   for (size_t i = 0; i < cand.size(); ++i) {
     ArchPiece& ap = arch_pieces[i];
@@ -303,6 +364,7 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
                                     0.0, 1.0);
     ap.discard_cost =
         options.discard_per_area * std::min(cand[i].area, options.discard_area_cap) * f_top * f_off;
+    ap.low = options.low_pieces && cand_top[i] < -options.low_piece_depth;
   }
   // Surface inside the arch, well lingual of the crowns: the palate of an upper jaw (a lower scan ends at
   // the floor of the mouth, close to the teeth).
@@ -321,15 +383,28 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
   out.occlusal_bend = occlusal_bend(mesh, curve, h, options.bend_band);
   // Teeth and numbers together, for the jaw given or for both (the cheaper partition wins); the midline
   // near the curve's apex or near the arch's mirror axis.
+  // Grooves between crown pieces whose tops both reach the crowns (a low piece's passes say little).
+  std::vector<PieceGroove> grooves;
+  for (const PiecePass& pp : out.passes) {
+    const double ta = cand_top[static_cast<size_t>(pp.a)], tb = cand_top[static_cast<size_t>(pp.b)];
+    if (std::min(ta, tb) > -options.seed_top_depth)
+      grooves.push_back({pp.a, pp.b, std::min(ta, tb) - pp.height});
+  }
   PartitionOptions popt = options.partition;
   if (options.mirror_midline) popt.midline_priors.push_back(out.mirror_axis);
   ArchPartition part;
   if (jaw != Jaw::kUnknown) {
-    part = partition_arch(arch_pieces, jaw, popt);
+    part = partition_arch(arch_pieces, jaw, popt, grooves);
     out.jaw = jaw;
   } else {
-    ArchPartition up = partition_arch(arch_pieces, Jaw::kUpper, popt);
-    ArchPartition lo = partition_arch(arch_pieces, Jaw::kLower, popt);
+    // The jaw's cost cue is that of partitions without closed spaces and groove costs (the weights below
+    // were fitted so); the teeth are then partitioned again for the chosen jaw with them.
+    PartitionOptions jopt = popt;
+    jopt.closed_positions.clear();
+    jopt.groove_weight = jopt.groove_cut_weight = 0;
+    const bool again = !popt.closed_positions.empty() || popt.groove_weight > 0 || popt.groove_cut_weight > 0;
+    ArchPartition up = partition_arch(arch_pieces, Jaw::kUpper, jopt, grooves);
+    ArchPartition lo = partition_arch(arch_pieces, Jaw::kLower, jopt, grooves);
     out.upper_cost = up.cost, out.lower_cost = lo.cost;
     // Three cues weighed together (none decides alone): the palate (trimmed away on some scans, and a
     // filled floor of the mouth or a plaster base looks like one), the widths (lower incisors are narrow,
@@ -341,7 +416,10 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
                     options.jaw_bend_weight * 1e3 * out.occlusal_bend;
     const bool upper = out.jaw_score > 0;
     out.jaw = upper ? Jaw::kUpper : Jaw::kLower;
-    part = upper ? std::move(up) : std::move(lo);
+    if (!again)
+      part = upper ? std::move(up) : std::move(lo);
+    else
+      part = partition_arch(arch_pieces, out.jaw, popt, grooves);
   }
   out.midline = part.midline;
   // Each part of a piece in a tooth gets a seed at its most central vertex (several seeds with one number

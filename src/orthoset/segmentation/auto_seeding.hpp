@@ -56,6 +56,10 @@ struct AutoSeedOptions {
   std::vector<double> subdivide_depth = {2.5, 1.5};        ///< mm: ...then below the local crown level - this
   double subdivide_min_area = 6.0;  ///< mm²: smaller parts of a cut piece are left out
   bool mirror_midline = true;       ///< search the midline near the arch's mirror axis too
+  bool low_pieces = true;           ///< pieces with their top deeper than this are low (arch_partition.hpp)
+  double low_piece_depth = 3.5;     ///< mm below the crown level
+  double pass_max_depth = 8.0;  ///< mm below the crown level: deeper passes between pieces are not searched
+  double pass_radius = 15.0;    ///< mm from a piece's centroid: the search for passes stays within
   PartitionOptions partition = {};
 };
 
@@ -71,6 +75,13 @@ struct ToothCandidate {
   int fdi = 0;                        ///< FDI number
 };
 
+/// The highest pass between two crown pieces (auto_seeding.cpp, `piece_passes`): of the paths from one to
+/// the other through surface that belongs to no piece, the one whose lowest vertex is highest.
+struct PiecePass {
+  int a = -1, b = -1;  ///< pieces (a < b), indices into AutoSeeds::pieces
+  double height = 0;   ///< mm: the pass's lowest vertex, relative to the local crown level (<= 0 mostly)
+};
+
 struct AutoSeeds {
   ArchFrame frame;
   CrownCurve curve;                       ///< through the crowns; arch positions are along it
@@ -81,7 +92,10 @@ struct AutoSeeds {
   double jaw_score = 0;        ///< > 0: upper (when the jaw was not given)
   double midline = 0;          ///< mm: arch position of the midline chosen by the partition
   double mirror_axis = 0;      ///< mm: arch position of the arch's mirror axis (arch_frame.hpp)
-  std::vector<ToothCandidate> teeth;  ///< ordered along the arch (ascending arch_position)
+  std::vector<ToothCandidate> teeth;     ///< ordered along the arch (ascending arch_position)
+  std::vector<std::vector<int>> pieces;  ///< the crown pieces given to the partition (their vertices)
+  std::vector<double> piece_tops;        ///< mm: each piece's highest vertex relative to the crown level
+  std::vector<PiecePass> passes;         ///< between pieces within reach of each other
 };
 
 AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Curvature& curvature,
