@@ -5,9 +5,13 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <map>
+#include <set>
+#include <tuple>
 
 #include "orthoset/io/mesh_io.hpp"
 #include "orthoset/segmentation/welding.hpp"
+#include "orthoset/synth/arch_synth.hpp"
 #include "test_support.hpp"
 
 namespace orthoset {
@@ -48,6 +52,55 @@ TEST(AutomaticSegmentation, NumbersFollowRigidMotionsAndMirrorsOfARealScan) {
     std::sort(swapped.begin(), swapped.end());
     EXPECT_EQ(numbers_of(mirrored, &j2), swapped) << id;
     EXPECT_EQ(j2, j0) << id;
+  }
+}
+
+// The passes between crown pieces (AutoSeeds::passes) on synthetic arches, whose labels are exact: the
+// groove between two cusp pieces of one crown is shallower than the one between pieces of two crowns
+// (measured 2026-12-15, 20k vertices: medians 1.1 / 2.0 mm upper, 0.9 / 1.8 mm lower), which is what the
+// partition's groove costs (arch_partition.hpp) rely on. Every pass joins two different pieces once.
+TEST(AutomaticSegmentation, PassesBetweenCuspsOfOneCrownAreShallowerThanBetweenCrowns) {
+  for (const auto& [jaw, seed, closed] :
+       {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
+    SynthOptions o;
+    o.seed = static_cast<std::uint64_t>(seed);
+    o.closed = closed;
+    o.target_vertices = 20000;
+    const SynthArch arch = synthesize_arch(jaw, o);
+    const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
+    std::vector<int> label(w.mesh.positions.size(), 0);
+    for (size_t v = 0; v < arch.labels.labels.size(); ++v)
+      label[static_cast<size_t>(w.to_welded[v])] = arch.labels.labels[v];
+    ToothSegmenter seg(w.mesh);
+    const AutoSeeds found = find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(), {}, jaw);
+    ASSERT_EQ(found.pieces.size(), found.piece_tops.size());
+    std::vector<int> tooth(found.pieces.size(), 0);  // majority label of each piece
+    for (size_t i = 0; i < found.pieces.size(); ++i) {
+      std::map<int, int> count;
+      for (int v : found.pieces[i]) ++count[label[static_cast<size_t>(v)]];
+      int best = -1;
+      for (const auto& [l, c] : count)
+        if (c > best) best = c, tooth[i] = l;
+    }
+    std::vector<double> same, other;
+    std::set<std::pair<int, int>> seen;
+    for (const PiecePass& p : found.passes) {
+      ASSERT_LT(p.a, p.b);
+      ASSERT_LT(static_cast<size_t>(p.b), found.pieces.size());
+      EXPECT_TRUE(seen.insert({p.a, p.b}).second);
+      const double ta = found.piece_tops[static_cast<size_t>(p.a)],
+                   tb = found.piece_tops[static_cast<size_t>(p.b)];
+      const int la = tooth[static_cast<size_t>(p.a)], lb = tooth[static_cast<size_t>(p.b)];
+      if (la == 0 || lb == 0 || std::min(ta, tb) < -2.0) continue;  // crown pieces only
+      (la == lb ? same : other).push_back(std::min(ta, tb) - p.height);
+    }
+    ASSERT_GE(same.size(), 5u);
+    ASSERT_GE(other.size(), 5u);
+    auto median = [](std::vector<double> x) {
+      std::nth_element(x.begin(), x.begin() + static_cast<long>(x.size() / 2), x.end());
+      return x[x.size() / 2];
+    };
+    EXPECT_GT(median(other), median(same) + 0.3) << (jaw == Jaw::kUpper ? "upper" : "lower");
   }
 }
 
