@@ -397,12 +397,14 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
     part = partition_arch(arch_pieces, jaw, popt, grooves);
     out.jaw = jaw;
   } else {
-    // The jaw's cost cue is that of partitions without closed spaces and groove costs (the weights below
-    // were fitted so); the teeth are then partitioned again for the chosen jaw with them.
+    // The jaw's cost cue is that of partitions without closed spaces, groove costs and trimmed low pieces
+    // (the weights below were fitted so); the teeth are then partitioned again for the chosen jaw.
     PartitionOptions jopt = popt;
     jopt.closed_positions.clear();
     jopt.groove_weight = jopt.groove_cut_weight = 0;
-    const bool again = !popt.closed_positions.empty() || popt.groove_weight > 0 || popt.groove_cut_weight > 0;
+    jopt.low_extent_trim = 0;
+    const bool again = !popt.closed_positions.empty() || popt.groove_weight > 0 ||
+                       popt.groove_cut_weight > 0 || popt.low_extent_trim > 0;
     ArchPartition up = partition_arch(arch_pieces, Jaw::kUpper, jopt, grooves);
     ArchPartition lo = partition_arch(arch_pieces, Jaw::kLower, jopt, grooves);
     out.upper_cost = up.cost, out.lower_cost = lo.cost;
