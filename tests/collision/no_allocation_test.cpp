@@ -1,5 +1,6 @@
 // The queries run in the 1 kHz haptic loop: they must not allocate. Global operator new is replaced
-// in this test program to count allocations.
+// in this test program (test_collision_noalloc, its own program: see tests/CMakeLists.txt) to count
+// allocations.
 #include <gtest/gtest.h>
 
 #include <atomic>
