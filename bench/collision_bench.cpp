@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -211,6 +212,15 @@ Pose antagonist_pose(const Mesh& upper, const Mesh& lower) {
   return p;
 }
 
+// ORTHOSET_BENCH_CASES="incisors-20k,molars-full" builds only those cases (the setup of all nine
+// takes most of a filtered run on the loaded machine); unset: all.
+bool case_wanted(const std::string& name) {
+  const char* only = std::getenv("ORTHOSET_BENCH_CASES");
+  if (!only || !*only) return true;
+  const std::string list = std::string(",") + only + ",";
+  return list.find("," + name + ",") != std::string::npos;
+}
+
 void setup_cases() {
   auto upper = cut_teeth(kUpperScan);
   auto lower = cut_teeth(kLowerScan);
@@ -218,9 +228,12 @@ void setup_cases() {
   for (const auto& [label, target] :
        std::vector<std::pair<std::string, int>>{{"full", 0}, {"20k", 20000}, {"80k", 80000}}) {
     auto res = [&](const Mesh& m) { return target > 0 ? upsample(m, target) : m; };
-    add_case("molars-" + label, res(upper.at(16)), res(upper.at(17)), Pose{});
-    add_case("incisors-" + label, res(upper.at(11)), res(upper.at(21)), Pose{});
-    add_case("antagonists-" + label, res(upper.at(16)), res(lower.at(46)), molar_antagonist);
+    if (case_wanted("molars-" + label))
+      add_case("molars-" + label, res(upper.at(16)), res(upper.at(17)), Pose{});
+    if (case_wanted("incisors-" + label))
+      add_case("incisors-" + label, res(upper.at(11)), res(upper.at(21)), Pose{});
+    if (case_wanted("antagonists-" + label))
+      add_case("antagonists-" + label, res(upper.at(16)), res(lower.at(46)), molar_antagonist);
   }
 }
 
@@ -509,15 +522,17 @@ int main(int argc, char** argv) {
     return 0;
   }
   setup_cases();
-  setup_arch("full", 0);
-  setup_arch("20k", 20000);
-  // the synthetic occlusion takes ~15 s to build: only when its benchmark may run
+  // the arches (the synthetic occlusion takes ~15 s to build): only when their benchmark may run
   bool arch_filtered_out = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg.rfind("--benchmark_filter=", 0) == 0) arch_filtered_out = arg.find("arch") == std::string::npos;
   }
-  if (!arch_filtered_out) setup_occlusion();
+  if (!arch_filtered_out) {
+    setup_arch("full", 0);
+    setup_arch("20k", 20000);
+    setup_occlusion();
+  }
   for (const auto& c : g_cases) {
     const Case* p = c.get();
     benchmark::RegisterBenchmark(("overlap/ours/" + c->name).c_str(), BM_Overlap, p)
