@@ -160,6 +160,77 @@ TEST(Distance, FloatNodeBoundStaysBelowTheExactBoxDistance) {
   EXPECT_GT(tight, 1000);  // the bound is (nearly) exact on most poses: the margin is what is tested
 }
 
+// Extent [min, max] of the subtree's triangle vertices along `dir` (B's mapped by `pose`).
+std::pair<double, double> subtree_extent(const Bvh& h, int node, const Pose& pose, const Vec3& dir) {
+  const BvhNode& n = h.nodes()[static_cast<size_t>(node)];
+  if (!n.leaf()) {
+    const auto [l0, h0] = subtree_extent(h, n.first, pose, dir);
+    const auto [l1, h1] = subtree_extent(h, n.first + 1, pose, dir);
+    return {std::min(l0, l1), std::max(h0, h1)};
+  }
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int i = n.first; i < n.first + n.count; ++i)
+    for (const Vec3& v : h.triangles()[static_cast<size_t>(i)]) {
+      const double x = pose.apply(v).dot(dir);
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  return {lo, hi};
+}
+
+// The time of contact's float node separations: along each returned direction (unit, A towards B)
+// the two subtrees are really separated by at least the returned value (what the directional motion
+// bound needs), and the values are near the double node_separations'.
+TEST(Distance, FloatNodeSeparationsHoldAlongTheirDirections) {
+  const Vec3 ca(50, -40, 30), cb(-45, 35, 20);
+  const Bvh a(test::synthetic_tooth(3, Vec3(4, 5, 6), 0.12, ca));
+  const Bvh b(test::synthetic_tooth(3, Vec3(5, 4, 6), 0.2, cb));
+  std::mt19937 rng(9);
+  const auto random_node = [&rng](const Bvh& h) {
+    int k = 0;
+    std::uniform_int_distribution<int> depth(std::max(2, h.depth() - 6), h.depth()), side(0, 1);
+    for (int d = depth(rng); d > 0 && !h.nodes()[static_cast<size_t>(k)].leaf(); --d)
+      k = h.nodes()[static_cast<size_t>(k)].first + side(rng);
+    return k;
+  };
+  const auto separation = [&](int x, int y, const Pose& rel, const Vec3& dir) {
+    return subtree_extent(b, y, rel, dir).first - subtree_extent(a, x, Pose{}, dir).second;
+  };
+  int boxes = 0, edges_or_close = 0;
+  for (int pose = 0; pose < 100; ++pose) {
+    const Pose rel = test::random_pose_near(rng, ca, cb, 7.0);
+    const detail::NodeBoundFrame frame(rel);
+    for (int k = 0; k < 40; ++k) {
+      const int x = random_node(a), y = random_node(b);
+      const BvhNode& nx = a.nodes()[static_cast<size_t>(x)];
+      const BvhNode& ny = b.nodes()[static_cast<size_t>(y)];
+      const double floor = k % 4 == 0 ? 0.3 : 0.0;
+      const detail::NodeSeparations f = detail::node_separations_f(nx, ny, frame, floor);
+      const detail::NodeSeparations d = detail::node_separations(nx, ny, rel, floor);
+      EXPECT_NEAR(f.line_dir.norm(), 1.0, 1e-12);
+      // (line is clamped at 0, like node_separations': only a positive one is used)
+      if (f.line > 0.0) {
+        EXPECT_LE(f.line, separation(x, y, rel, f.line_dir)) << "pose " << pose;
+      }
+      EXPECT_NEAR(f.line, d.line, 5e-3);
+      EXPECT_EQ(f.box == -std::numeric_limits<double>::infinity(),
+                d.box == -std::numeric_limits<double>::infinity())
+          << "pose " << pose << " f " << f.box << " d " << d.box;
+      if (f.box > -std::numeric_limits<double>::infinity()) {
+        ++boxes;
+        EXPECT_GT(f.box, floor);
+        EXPECT_NEAR(f.box_dir.norm(), 1.0, 1e-12);
+        const double along = separation(x, y, rel, f.box_dir);
+        EXPECT_LE(f.box, along) << "pose " << pose;
+        EXPECT_NEAR(f.box, d.box, 5e-3) << "pose " << pose;
+        if (along - f.box < 0.05) ++edges_or_close;
+      }
+    }
+  }
+  EXPECT_GT(boxes, 500);
+  EXPECT_GT(edges_or_close, 50);  // the separation along the axis is (nearly) the value: tight cases
+}
+
 TEST(Distance, FarApartAndTouchingBoxes) {
   const Bvh a(test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)));
   const Bvh b(test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)));

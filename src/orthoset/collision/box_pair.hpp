@@ -205,9 +205,13 @@ struct NodeBoundFrame {
   __m128 rot[3][3];  // rot[i][k] = R(i, k) in all lanes
 #endif
   explicit NodeBoundFrame(const Pose& pose) : rel(pose) {
+    refresh();
+  }
+  /// Re-reads the pose (after it changed).
+  void refresh() {
 #ifdef ORTHOSET_NODE_BOUND_SSE
     for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < 3; ++k) rot[i][k] = _mm_set1_ps(static_cast<float>(pose.rotation(i, k)));
+      for (int k = 0; k < 3; ++k) rot[i][k] = _mm_set1_ps(static_cast<float>(rel.rotation(i, k)));
 #endif
   }
 };
@@ -242,6 +246,112 @@ inline __m128 next2(__m128 v) {
 }  // namespace sse
 #endif
 
+#ifdef ORTHOSET_NODE_BOUND_SSE
+namespace sse {
+// M = R·B by rows (m[i][j] = (R·B)(i, j); lane 3 is 0): shared by every node of A paired with b.
+inline void rotated_rows(const NodeBoundFrame& f, const BvhNode& b, __m128 m[3]) {
+  const __m128 b0 = _mm_loadu_ps(b.axes_rows_f[0].data());
+  const __m128 b1 = _mm_loadu_ps(b.axes_rows_f[1].data());
+  const __m128 b2 = _mm_loadu_ps(b.axes_rows_f[2].data());
+  for (int i = 0; i < 3; ++i)
+    m[i] = _mm_add_ps(_mm_add_ps(_mm_mul_ps(f.rot[i][0], b0), _mm_mul_ps(f.rot[i][1], b1)),
+                      _mm_mul_ps(f.rot[i][2], b2));
+}
+
+// One node pair after the sphere: B's box in A's box frame (r = Aᵀ·M by rows, t = Aᵀ·dc) and the
+// candidates in three stages (centre line, 6 face axes, 9 edge axes), each a lower bound.
+struct BoxPairF {
+  __m128 r0, r1, r2, t, ha, hb, margin;
+  double dn, margin_d;
+
+  BoxPairF(const BvhNode& a, const BvhNode& b, const __m128 m[3], const Vec3& dc, double dist) : dn(dist) {
+    ha = _mm_loadu_ps(a.half_f.data());
+    hb = _mm_loadu_ps(b.half_f.data());
+    margin_d = kNodeBoundMargin * (dn + a.half.sum() + b.half.sum());
+    margin = _mm_set1_ps(static_cast<float>(margin_d));
+    const __m128 a0 = _mm_loadu_ps(a.axes_rows_f[0].data());
+    const __m128 a1 = _mm_loadu_ps(a.axes_rows_f[1].data());
+    const __m128 a2 = _mm_loadu_ps(a.axes_rows_f[2].data());
+    r0 = row(lane<0>(a0), lane<0>(a1), lane<0>(a2), m);
+    r1 = row(lane<1>(a0), lane<1>(a1), lane<1>(a2), m);
+    r2 = row(lane<2>(a0), lane<2>(a1), lane<2>(a2), m);
+    t = _mm_add_ps(_mm_add_ps(_mm_mul_ps(a0, _mm_set1_ps(static_cast<float>(dc[0]))),
+                              _mm_mul_ps(a1, _mm_set1_ps(static_cast<float>(dc[1])))),
+                   _mm_mul_ps(a2, _mm_set1_ps(static_cast<float>(dc[2]))));
+  }
+  static __m128 row(__m128 c0, __m128 c1, __m128 c2, const __m128 m[3]) {  // Σ_k A(k, i)·M.row(k)
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(c0, m[0]), _mm_mul_ps(c1, m[1])), _mm_mul_ps(c2, m[2]));
+  }
+  // p_j = t·r.col(j) (B's face axes, lanes j).
+  __m128 p() const {
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(lane<0>(t), r0), _mm_mul_ps(lane<1>(t), r1)),
+                      _mm_mul_ps(lane<2>(t), r2));
+  }
+  // The centre line: dn − (ha·|t| + hb·|p|) / dn (−inf when the centres coincide).
+  double line(__m128 ap) const {
+    if (!(dn > 0.0)) return -std::numeric_limits<double>::infinity();
+    const float proj = hsum3(_mm_add_ps(_mm_mul_ps(ha, abs(t)), _mm_mul_ps(hb, ap)));
+    return dn - static_cast<double>(proj) / dn - margin_d;
+  }
+  // The 6 face axes.
+  double faces(__m128 ap) const {
+    __m128 face_a, face_b;
+    face_lanes(ap, &face_a, &face_b);
+    return static_cast<double>(hmax(_mm_max_ps(face_a, face_b)));
+  }
+  // The 6 face axes by lanes: A's axes i (lanes i), B's axes j (lanes j); lane 3 −inf.
+  void face_lanes(__m128 ap, __m128* out_a, __m128* out_b) const {
+    const __m128 ar0 = abs(r0), ar1 = abs(r1), ar2 = abs(r2);
+    const __m128 ra_b = _mm_add_ps(_mm_add_ps(_mm_mul_ps(lane<0>(ha), ar0), _mm_mul_ps(lane<1>(ha), ar1)),
+                                   _mm_mul_ps(lane<2>(ha), ar2));
+    const __m128 face_b = _mm_sub_ps(_mm_sub_ps(_mm_sub_ps(ap, ra_b), hb), margin);
+    __m128 c0 = r0, c1 = r1, c2 = r2, c3 = _mm_setzero_ps();  // columns of r (lanes i)
+    _MM_TRANSPOSE4_PS(c0, c1, c2, c3);
+    const __m128 rb_a =
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(lane<0>(hb), abs(c0)), _mm_mul_ps(lane<1>(hb), abs(c1))),
+                   _mm_mul_ps(lane<2>(hb), abs(c2)));
+    const __m128 face_a = _mm_sub_ps(_mm_sub_ps(_mm_sub_ps(abs(t), ha), rb_a), margin);
+    // Lane 3 of both is −margin; made −inf, so that overlapping nodes keep their (negative) overlap
+    // as the bound: the dive follows the child of deeper overlap (with 0 there, ties: +17% node
+    // tests on antagonists-20k).
+    const __m128 lane3_off = _mm_setr_ps(0.0f, 0.0f, 0.0f, -std::numeric_limits<float>::infinity());
+    *out_a = _mm_add_ps(face_a, lane3_off);
+    *out_b = _mm_add_ps(face_b, lane3_off);
+  }
+  // The 9 edge axes L = e_i × r.col(j) (lanes i): |L|² = r(i1, j)² + r(i2, j)², t·L = t_i2·r(i1, j) −
+  // t_i1·r(i2, j), radii ha_i1·|r(i2, j)| + ha_i2·|r(i1, j)| and hb_j1·|r(i, j2)| + hb_j2·|r(i, j1)|.
+  double edges() const {
+    __m128 e[3];
+    edge_lanes(e);
+    return static_cast<double>(hmax(_mm_max_ps(_mm_max_ps(e[0], e[1]), e[2])));
+  }
+  // e[j][i]: the edge axis e_i × r.col(j); lane 3 −inf.
+  void edge_lanes(__m128 e[3]) const {
+    __m128 c0 = r0, c1 = r1, c2 = r2, c3 = _mm_setzero_ps();
+    _MM_TRANSPOSE4_PS(c0, c1, c2, c3);
+    const __m128 ac0 = abs(c0), ac1 = abs(c1), ac2 = abs(c2);
+    const __m128 hb0 = lane<0>(hb), hb1 = lane<1>(hb), hb2 = lane<2>(hb);
+    e[0] = edge(c0, ac1, ac2, hb1, hb2);
+    e[1] = edge(c1, ac2, ac0, hb2, hb0);
+    e[2] = edge(c2, ac0, ac1, hb0, hb1);
+  }
+  __m128 edge(__m128 c, __m128 acj1, __m128 acj2, __m128 hbj1, __m128 hbj2) const {
+    const __m128 tiny = _mm_set1_ps(1e-12f);
+    const __m128 x1 = next1(c), x2 = next2(c);  // r(i1, j), r(i2, j)
+    const __m128 len2 = _mm_add_ps(_mm_mul_ps(x1, x1), _mm_mul_ps(x2, x2));
+    const __m128 tl = abs(_mm_sub_ps(_mm_mul_ps(next2(t), x1), _mm_mul_ps(next1(t), x2)));
+    const __m128 ra = _mm_add_ps(_mm_mul_ps(next1(ha), abs(x2)), _mm_mul_ps(next2(ha), abs(x1)));
+    const __m128 rb = _mm_add_ps(_mm_mul_ps(hbj1, acj2), _mm_mul_ps(hbj2, acj1));
+    const __m128 num = _mm_sub_ps(_mm_sub_ps(_mm_sub_ps(tl, ra), rb), margin);
+    const __m128 ok = _mm_cmpgt_ps(len2, tiny);
+    const __m128 v = _mm_div_ps(num, _mm_sqrt_ps(_mm_max_ps(len2, tiny)));
+    return _mm_or_ps(_mm_and_ps(ok, v),
+                     _mm_andnot_ps(ok, _mm_set1_ps(-std::numeric_limits<float>::infinity())));
+  }
+};
+}  // namespace sse
+#endif
+
 /// node_lower_bound in float (see NodeBoundFrame): a lower bound of the nodes' distance (mm) that is
 /// at most kNodeBoundMargin·S (plus the edge axes' 1/|L| of it) below the double one; stops early
 /// once it reaches `enough`.
@@ -251,84 +361,83 @@ inline double node_lower_bound_f(const BvhNode& a, const BvhNode& b, const NodeB
 #else
   const Vec3 dc = f.rel.apply(b.center) - a.center;
   const double dn = dc.norm();
-  const double sphere = dn - a.radius - b.radius;
-  if (sphere >= enough) return sphere;
-  const __m128 ha = _mm_loadu_ps(a.half_f.data());
-  const __m128 hb = _mm_loadu_ps(b.half_f.data());
-  const double scale = dn + a.half.sum() + b.half.sum();
-  const __m128 margin = _mm_set1_ps(static_cast<float>(kNodeBoundMargin * scale));
-  const __m128 a0 = _mm_loadu_ps(a.axes_rows_f[0].data());
-  const __m128 a1 = _mm_loadu_ps(a.axes_rows_f[1].data());
-  const __m128 a2 = _mm_loadu_ps(a.axes_rows_f[2].data());
-  const __m128 b0 = _mm_loadu_ps(b.axes_rows_f[0].data());
-  const __m128 b1 = _mm_loadu_ps(b.axes_rows_f[1].data());
-  const __m128 b2 = _mm_loadu_ps(b.axes_rows_f[2].data());
-  // M = R·B by rows, then r = Aᵀ·M by rows (r_i[j] = r(i, j); lane 3 is 0).
-  __m128 m[3];
-  for (int i = 0; i < 3; ++i)
-    m[i] = _mm_add_ps(_mm_add_ps(_mm_mul_ps(f.rot[i][0], b0), _mm_mul_ps(f.rot[i][1], b1)),
-                      _mm_mul_ps(f.rot[i][2], b2));
-  const auto row = [&](__m128 c0, __m128 c1, __m128 c2) {  // Σ_k A(k, i)·M.row(k)
-    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(c0, m[0]), _mm_mul_ps(c1, m[1])), _mm_mul_ps(c2, m[2]));
-  };
-  __m128 r0 = row(sse::lane<0>(a0), sse::lane<0>(a1), sse::lane<0>(a2));
-  __m128 r1 = row(sse::lane<1>(a0), sse::lane<1>(a1), sse::lane<1>(a2));
-  __m128 r2 = row(sse::lane<2>(a0), sse::lane<2>(a1), sse::lane<2>(a2));
-  const __m128 t = _mm_add_ps(_mm_add_ps(_mm_mul_ps(a0, _mm_set1_ps(static_cast<float>(dc[0]))),
-                                         _mm_mul_ps(a1, _mm_set1_ps(static_cast<float>(dc[1])))),
-                              _mm_mul_ps(a2, _mm_set1_ps(static_cast<float>(dc[2]))));
-  const __m128 at = sse::abs(t);
-  // B's face axes (lanes j) and the centre line: p_j = t·r.col(j).
-  const __m128 ar0 = sse::abs(r0), ar1 = sse::abs(r1), ar2 = sse::abs(r2);
-  const __m128 p = _mm_add_ps(_mm_add_ps(_mm_mul_ps(sse::lane<0>(t), r0), _mm_mul_ps(sse::lane<1>(t), r1)),
-                              _mm_mul_ps(sse::lane<2>(t), r2));
-  const __m128 ap = sse::abs(p);
-  const __m128 ra_b =
-      _mm_add_ps(_mm_add_ps(_mm_mul_ps(sse::lane<0>(ha), ar0), _mm_mul_ps(sse::lane<1>(ha), ar1)),
-                 _mm_mul_ps(sse::lane<2>(ha), ar2));
-  double s = sphere;
-  if (dn > 0.0) {  // dn − (ha·|t| + hb·|p|) / dn
-    const float proj = sse::hsum3(_mm_add_ps(_mm_mul_ps(ha, at), _mm_mul_ps(hb, ap)));
-    s = std::max(s, dn - static_cast<double>(proj) / dn - kNodeBoundMargin * scale);
-    if (s >= enough) return s;
-  }
-  const __m128 face_b = _mm_sub_ps(_mm_sub_ps(_mm_sub_ps(ap, ra_b), hb), margin);
-  // Columns of r (lanes i): c_j[i] = r(i, j).
-  __m128 c0 = r0, c1 = r1, c2 = r2, c3 = _mm_setzero_ps();
-  _MM_TRANSPOSE4_PS(c0, c1, c2, c3);
-  const __m128 ac0 = sse::abs(c0), ac1 = sse::abs(c1), ac2 = sse::abs(c2);
-  const __m128 rb_a =
-      _mm_add_ps(_mm_add_ps(_mm_mul_ps(sse::lane<0>(hb), ac0), _mm_mul_ps(sse::lane<1>(hb), ac1)),
-                 _mm_mul_ps(sse::lane<2>(hb), ac2));
-  const __m128 face_a = _mm_sub_ps(_mm_sub_ps(_mm_sub_ps(at, ha), rb_a), margin);
-  // Lane 3 of both is −margin; made −inf, so that overlapping nodes keep their (negative) overlap
-  // as the bound: the dive follows the child of deeper overlap (with 0 there, ties: +17% node
-  // tests on antagonists-20k).
-  const __m128 lane3_off = _mm_setr_ps(0.0f, 0.0f, 0.0f, -std::numeric_limits<float>::infinity());
-  s = std::max(s, static_cast<double>(sse::hmax(_mm_add_ps(_mm_max_ps(face_a, face_b), lane3_off))));
+  double s = dn - a.radius - b.radius;
   if (s >= enough) return s;
-  // Edge axes L = e_i × r.col(j) (lanes i): |L|² = r(i1, j)² + r(i2, j)², t·L = t_i2·r(i1, j) −
-  // t_i1·r(i2, j), radii ha_i1·|r(i2, j)| + ha_i2·|r(i1, j)| and hb_j1·|r(i, j2)| + hb_j2·|r(i, j1)|.
-  const __m128 t1 = sse::next1(t), t2 = sse::next2(t);
-  const __m128 h1 = sse::next1(ha), h2 = sse::next2(ha);
-  const __m128 hb0 = sse::lane<0>(hb), hb1 = sse::lane<1>(hb), hb2 = sse::lane<2>(hb);
-  const __m128 tiny = _mm_set1_ps(1e-12f);
-  const auto edge = [&](__m128 c, __m128 acj1, __m128 acj2, __m128 hbj1, __m128 hbj2) {
-    const __m128 x1 = sse::next1(c), x2 = sse::next2(c);  // r(i1, j), r(i2, j)
-    const __m128 len2 = _mm_add_ps(_mm_mul_ps(x1, x1), _mm_mul_ps(x2, x2));
-    const __m128 tl = sse::abs(_mm_sub_ps(_mm_mul_ps(t2, x1), _mm_mul_ps(t1, x2)));
-    const __m128 ra = _mm_add_ps(_mm_mul_ps(h1, sse::abs(x2)), _mm_mul_ps(h2, sse::abs(x1)));
-    const __m128 rb = _mm_add_ps(_mm_mul_ps(hbj1, acj2), _mm_mul_ps(hbj2, acj1));
-    const __m128 num = _mm_sub_ps(_mm_sub_ps(_mm_sub_ps(tl, ra), rb), margin);
-    const __m128 ok = _mm_cmpgt_ps(len2, tiny);
-    const __m128 v = _mm_div_ps(num, _mm_sqrt_ps(_mm_max_ps(len2, tiny)));
-    return _mm_or_ps(_mm_and_ps(ok, v),
-                     _mm_andnot_ps(ok, _mm_set1_ps(-std::numeric_limits<float>::infinity())));
-  };
-  const __m128 e0 = edge(c0, ac1, ac2, hb1, hb2);
-  const __m128 e1 = edge(c1, ac2, ac0, hb2, hb0);
-  const __m128 e2 = edge(c2, ac0, ac1, hb0, hb1);
-  return std::max(s, static_cast<double>(sse::hmax(_mm_max_ps(_mm_max_ps(e0, e1), e2))));
+  __m128 m[3];
+  sse::rotated_rows(f, b, m);
+  const sse::BoxPairF box(a, b, m, dc, dn);
+  const __m128 ap = sse::abs(box.p());
+  s = std::max(s, box.line(ap));
+  if (s >= enough) return s;
+  s = std::max(s, box.faces(ap));
+  if (s >= enough) return s;
+  return std::max(s, box.edges());
+#endif
+}
+
+/// node_separations with the float node bound (see NodeBoundFrame; frame of the same `rel`): each
+/// separation is the float value (a lower bound of the exact one along the exact axis, as in
+/// node_lower_bound_f), and the chosen axis is rebuilt in double from the lane that won (A's face
+/// axis, R·B's face axis or their cross product, oriented from A towards B), so that the direction
+/// is as exact as node_separations' and the separation along it is still a lower bound.
+inline NodeSeparations node_separations_f(const BvhNode& a, const BvhNode& b, const NodeBoundFrame& f,
+                                          double floor) {
+#ifndef ORTHOSET_NODE_BOUND_SSE
+  return node_separations(a, b, f.rel, floor);
+#else
+  NodeSeparations out;
+  const Vec3 dc = f.rel.apply(b.center) - a.center;
+  const double dn = dc.norm();
+  __m128 m[3];
+  sse::rotated_rows(f, b, m);
+  const sse::BoxPairF box(a, b, m, dc, dn);
+  const __m128 ap = sse::abs(box.p());
+  out.line = dn - a.radius - b.radius;
+  if (dn > 0.0) {
+    out.line_dir = dc / dn;
+    out.line = std::max(out.line, std::max(box.line(ap), 0.0));
+  }
+  const float best = static_cast<float>(std::max(floor, 0.0));
+  alignas(16) float lanes[3][4];
+  __m128 face_a, face_b;
+  box.face_lanes(ap, &face_a, &face_b);
+  _mm_store_ps(lanes[0], face_a);
+  _mm_store_ps(lanes[1], face_b);
+  int kind = -1, li = 0;  // 0: A's face axis li, 1: B's face axis li, 2: edge (li / 3, li % 3)
+  float v = best;
+  for (int k = 0; k < 2; ++k)
+    for (int i = 0; i < 3; ++i)
+      if (lanes[k][i] > v) {
+        v = lanes[k][i];
+        kind = k;
+        li = i;
+      }
+  if (kind < 0 && !(out.line > floor)) {  // nothing separates yet: the edge axes
+    __m128 e[3];
+    box.edge_lanes(e);
+    for (int j = 0; j < 3; ++j) {
+      _mm_store_ps(lanes[0], e[j]);
+      for (int i = 0; i < 3; ++i)
+        if (lanes[0][i] > v) {
+          v = lanes[0][i];
+          kind = 2;
+          li = 3 * i + j;
+        }
+    }
+  }
+  if (kind < 0) return out;
+  Vec3 axis;
+  if (kind == 0) {
+    axis = a.axes.col(li);
+  } else if (kind == 1) {
+    axis = f.rel.rotation * b.axes.col(li);
+  } else {
+    axis = a.axes.col(li / 3).cross(f.rel.rotation * b.axes.col(li % 3));
+    axis.normalize();
+  }
+  out.box = static_cast<double>(v);
+  out.box_dir = axis.dot(dc) >= 0.0 ? axis : Vec3(-axis);
+  return out;
 #endif
 }
 

@@ -54,10 +54,13 @@ class Evaluator {
  public:
   explicit Evaluator(const Context& c)
       : c_(c), dtrans_(c.ma.translation - c.mb.translation), na_(c.a.nodes()), nb_(c.b.nodes()) {}
+  Evaluator(const Evaluator&) = delete;  // frame_ refers to rel
+  Evaluator& operator=(const Evaluator&) = delete;
 
   // The poses at time t.
   void at(const Pose& pose_a, const Pose& pose_b, double t) {
     rel = pose_a.inverse() * pose_b;
+    frame_.refresh();
     rot_a_ = pose_a.rotation;
     left_a_ = c_.ma.omega * (1.0 - t);
     left_b_ = c_.mb.omega * (1.0 - t);
@@ -65,6 +68,10 @@ class Evaluator {
 
   Pose rel;  // B body -> A body
 
+ private:
+  detail::NodeBoundFrame frame_{rel};  // rel's rotation in float, for the float node bound
+
+ public:
   // Bound on how fast the separation along world unit direction n (A -> B) can shrink, for points of
   // A and B at most rho_a, rho_b from their rotation axes.
   double mu(const Vec3& n, double rho_a, double rho_b) const {
@@ -132,7 +139,7 @@ class Evaluator {
     const double rho_xc = c_.ma.rho(x.center), rho_yc = c_.mb.rho(y.center);
     const double rho_a = rho_xc + x.radius;
     const double rho_b = rho_yc + y.radius;
-    const detail::NodeSeparations sep = detail::node_separations(x, y, rel, std::max(c_.gap, 0.0));
+    const detail::NodeSeparations sep = detail::node_separations_f(x, y, frame_, std::max(c_.gap, 0.0));
     const double lb = std::max(sep.line, sep.box);
     *lb_out = lb;
     if (lb - c_.gap <= 0.0) return 0.0;
