@@ -83,42 +83,56 @@ double subtree_distance(const Bvh& a, int x, const Bvh& b, int y, const Pose& re
   return d;
 }
 
-// The float node bound (SSE) stays below the true distance of the nodes' triangles, far from the
-// body origins (50 mm: the float rounding of large coordinates), and within its margin of the double
-// bound (same candidates: the sphere, the centre line and the 15 axes; measured gap ≤ 4e-3 mm, on
-// near-parallel edge axes).
-TEST(Distance, FloatNodeBoundIsALowerBoundNearTheDoubleOne) {
-  const Vec3 ca(50, -40, 30), cb(-45, 35, 20);
-  const Bvh a(test::synthetic_tooth(3, Vec3(4, 5, 6), 0.12, ca));
-  const Bvh b(test::synthetic_tooth(3, Vec3(5, 4, 6), 0.2, cb));
-  std::mt19937 rng(7);
-  const auto random_node = [&rng](const Bvh& h) {
+// Two synthetic teeth 50 mm from their body origins (the float rounding of large coordinates), and a
+// random node of either hierarchy within 6 levels of the leaves.
+struct FarTeeth {
+  Vec3 ca{50, -40, 30}, cb{-45, 35, 20};
+  Bvh a{test::synthetic_tooth(3, Vec3(4, 5, 6), 0.12, ca)};
+  Bvh b{test::synthetic_tooth(3, Vec3(5, 4, 6), 0.2, cb)};
+  std::mt19937 rng;
+  explicit FarTeeth(unsigned seed) : rng(seed) {}
+  int random_node(const Bvh& h) {
     int k = 0;
     std::uniform_int_distribution<int> depth(std::max(2, h.depth() - 6), h.depth()), side(0, 1);
     for (int d = depth(rng); d > 0 && !h.nodes()[static_cast<size_t>(k)].leaf(); --d)
       k = h.nodes()[static_cast<size_t>(k)].first + side(rng);
     return k;
-  };
-  int close = 0;
-  double worst_gap = 0.0;  // float bound minus double bound
-  for (int pose = 0; pose < 100; ++pose) {
-    const Pose rel = test::random_pose_near(rng, ca, cb, 7.0);
-    const detail::NodeBoundFrame frame(rel);
-    for (int k = 0; k < 40; ++k) {
-      const int x = random_node(a), y = random_node(b);
-      const BvhNode& nx = a.nodes()[static_cast<size_t>(x)];
-      const BvhNode& ny = b.nodes()[static_cast<size_t>(y)];
-      const double inf = std::numeric_limits<double>::infinity();
-      const double f = detail::node_lower_bound_f(nx, ny, frame, inf);
-      const double d = detail::node_lower_bound(nx, ny, rel, inf);
-      const double exact = subtree_distance(a, x, b, y, rel);
-      EXPECT_LE(f, exact) << "pose " << pose << " nodes " << x << ", " << y;
-      // The margin is 7.6e-6 of the nodes' scale, divided by |L| on a near-parallel edge axis.
-      EXPECT_NEAR(f, d, 5e-3) << "pose " << pose << " nodes " << x << ", " << y;
-      worst_gap = std::max(worst_gap, std::abs(f - d));
-      if (exact < 1.0) ++close;
+  }
+  // f(rel, frame, x, y, nx, ny, pose, k) on 40 random node pairs at each of 100 random poses.
+  template <class F>
+  void for_node_pairs(F f) {
+    for (int pose = 0; pose < 100; ++pose) {
+      const Pose rel = test::random_pose_near(rng, ca, cb, 7.0);
+      const detail::NodeBoundFrame frame(rel);
+      for (int k = 0; k < 40; ++k) {
+        const int x = random_node(a), y = random_node(b);
+        f(rel, frame, x, y, a.nodes()[static_cast<size_t>(x)], b.nodes()[static_cast<size_t>(y)], pose, k);
+      }
     }
   }
+};
+
+// The float node bound (SSE) stays below the true distance of the nodes' triangles, far from the
+// body origins (50 mm: the float rounding of large coordinates), and within its margin of the double
+// bound (same candidates: the sphere, the centre line and the 15 axes; measured gap ≤ 4e-3 mm, on
+// near-parallel edge axes).
+TEST(Distance, FloatNodeBoundIsALowerBoundNearTheDoubleOne) {
+  FarTeeth teeth(7);
+  const Bvh &a = teeth.a, &b = teeth.b;
+  int close = 0;
+  double worst_gap = 0.0;  // float bound minus double bound
+  teeth.for_node_pairs([&](const Pose& rel, const detail::NodeBoundFrame& frame, int x, int y,
+                           const BvhNode& nx, const BvhNode& ny, int pose, int /*k*/) {
+    const double inf = std::numeric_limits<double>::infinity();
+    const double f = detail::node_lower_bound_f(nx, ny, frame, inf);
+    const double d = detail::node_lower_bound(nx, ny, rel, inf);
+    const double exact = subtree_distance(a, x, b, y, rel);
+    EXPECT_LE(f, exact) << "pose " << pose << " nodes " << x << ", " << y;
+    // The margin is 7.6e-6 of the nodes' scale, divided by |L| on a near-parallel edge axis.
+    EXPECT_NEAR(f, d, 5e-3) << "pose " << pose << " nodes " << x << ", " << y;
+    worst_gap = std::max(worst_gap, std::abs(f - d));
+    if (exact < 1.0) ++close;
+  });
   EXPECT_GT(close, 40);  // near pairs, where the bound matters, were tried (36 within 0.5 mm)
   EXPECT_LT(worst_gap, 5e-3);
 }
@@ -182,51 +196,36 @@ std::pair<double, double> subtree_extent(const Bvh& h, int node, const Pose& pos
 // the two subtrees are really separated by at least the returned value (what the directional motion
 // bound needs), and the values are near the double node_separations'.
 TEST(Distance, FloatNodeSeparationsHoldAlongTheirDirections) {
-  const Vec3 ca(50, -40, 30), cb(-45, 35, 20);
-  const Bvh a(test::synthetic_tooth(3, Vec3(4, 5, 6), 0.12, ca));
-  const Bvh b(test::synthetic_tooth(3, Vec3(5, 4, 6), 0.2, cb));
-  std::mt19937 rng(9);
-  const auto random_node = [&rng](const Bvh& h) {
-    int k = 0;
-    std::uniform_int_distribution<int> depth(std::max(2, h.depth() - 6), h.depth()), side(0, 1);
-    for (int d = depth(rng); d > 0 && !h.nodes()[static_cast<size_t>(k)].leaf(); --d)
-      k = h.nodes()[static_cast<size_t>(k)].first + side(rng);
-    return k;
-  };
+  FarTeeth teeth(9);
+  const Bvh &a = teeth.a, &b = teeth.b;
   const auto separation = [&](int x, int y, const Pose& rel, const Vec3& dir) {
     return subtree_extent(b, y, rel, dir).first - subtree_extent(a, x, Pose{}, dir).second;
   };
   int boxes = 0, edges_or_close = 0;
-  for (int pose = 0; pose < 100; ++pose) {
-    const Pose rel = test::random_pose_near(rng, ca, cb, 7.0);
-    const detail::NodeBoundFrame frame(rel);
-    for (int k = 0; k < 40; ++k) {
-      const int x = random_node(a), y = random_node(b);
-      const BvhNode& nx = a.nodes()[static_cast<size_t>(x)];
-      const BvhNode& ny = b.nodes()[static_cast<size_t>(y)];
-      const double floor = k % 4 == 0 ? 0.3 : 0.0;
-      const detail::NodeSeparations f = detail::node_separations_f(nx, ny, frame, floor);
-      const detail::NodeSeparations d = detail::node_separations(nx, ny, rel, floor);
-      EXPECT_NEAR(f.line_dir.norm(), 1.0, 1e-12);
-      // (line is clamped at 0, like node_separations': only a positive one is used)
-      if (f.line > 0.0) {
-        EXPECT_LE(f.line, separation(x, y, rel, f.line_dir)) << "pose " << pose;
-      }
-      EXPECT_NEAR(f.line, d.line, 5e-3);
-      EXPECT_EQ(f.box == -std::numeric_limits<double>::infinity(),
-                d.box == -std::numeric_limits<double>::infinity())
-          << "pose " << pose << " f " << f.box << " d " << d.box;
-      if (f.box > -std::numeric_limits<double>::infinity()) {
-        ++boxes;
-        EXPECT_GT(f.box, floor);
-        EXPECT_NEAR(f.box_dir.norm(), 1.0, 1e-12);
-        const double along = separation(x, y, rel, f.box_dir);
-        EXPECT_LE(f.box, along) << "pose " << pose;
-        EXPECT_NEAR(f.box, d.box, 5e-3) << "pose " << pose;
-        if (along - f.box < 0.05) ++edges_or_close;
-      }
+  teeth.for_node_pairs([&](const Pose& rel, const detail::NodeBoundFrame& frame, int x, int y,
+                           const BvhNode& nx, const BvhNode& ny, int pose, int k) {
+    const double floor = k % 4 == 0 ? 0.3 : 0.0;
+    const detail::NodeSeparations f = detail::node_separations_f(nx, ny, frame, floor);
+    const detail::NodeSeparations d = detail::node_separations(nx, ny, rel, floor);
+    EXPECT_NEAR(f.line_dir.norm(), 1.0, 1e-12);
+    // (line is clamped at 0, like node_separations': only a positive one is used)
+    if (f.line > 0.0) {
+      EXPECT_LE(f.line, separation(x, y, rel, f.line_dir)) << "pose " << pose;
     }
-  }
+    EXPECT_NEAR(f.line, d.line, 5e-3);
+    EXPECT_EQ(f.box == -std::numeric_limits<double>::infinity(),
+              d.box == -std::numeric_limits<double>::infinity())
+        << "pose " << pose << " f " << f.box << " d " << d.box;
+    if (f.box > -std::numeric_limits<double>::infinity()) {
+      ++boxes;
+      EXPECT_GT(f.box, floor);
+      EXPECT_NEAR(f.box_dir.norm(), 1.0, 1e-12);
+      const double along = separation(x, y, rel, f.box_dir);
+      EXPECT_LE(f.box, along) << "pose " << pose;
+      EXPECT_NEAR(f.box, d.box, 5e-3) << "pose " << pose;
+      if (along - f.box < 0.05) ++edges_or_close;
+    }
+  });
   EXPECT_GT(boxes, 500);
   EXPECT_GT(edges_or_close, 50);  // the separation along the axis is (nearly) the value: tight cases
 }
