@@ -1,7 +1,9 @@
 // A uniform hash grid over points for fixed-radius neighbour queries (the gum morphs' support radius).
-// Internal to the gum module; cell size = query radius, so a query visits 27 cells.
+// Internal to the gum module; cell size = query radius, so a query visits 27 cells. Also: spatial thinning
+// (SpacedSet), the scan border (border_flags) and the margin points shared by the gum morphs.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
@@ -67,6 +69,83 @@ class PointGrid {
   double cell_;
   std::unordered_map<std::uint64_t, std::vector<int>> cells_;
 };
+
+/// Points kept at least `spacing` apart (spatial thinning): add() keeps a point only when no kept point
+/// lies closer than `spacing` (a per-call spacing no larger than the construction one may be given).
+class SpacedSet {
+ public:
+  explicit SpacedSet(double spacing) : cell_(std::max(spacing, 1e-3)) {}
+  /// True when some kept point lies closer than `spacing` (<= the construction spacing) to p.
+  bool near(const Vec3& p, double spacing) const {
+    const Eigen::Vector3i c = cell_of(p);
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == cells_.end()) continue;
+          for (int i : it->second) {
+            if ((points_[static_cast<size_t>(i)] - p).norm() < spacing) return true;
+          }
+        }
+      }
+    }
+    return false;
+  }
+  bool near(const Vec3& p) const { return near(p, cell_); }
+  void insert(const Vec3& p) {
+    cells_[key(cell_of(p))].push_back(static_cast<int>(points_.size()));
+    points_.push_back(p);
+  }
+  /// Keeps p unless a kept point lies closer than `spacing`; returns whether it was kept.
+  bool add(const Vec3& p, double spacing) {
+    if (near(p, spacing)) return false;
+    insert(p);
+    return true;
+  }
+  bool add(const Vec3& p) { return add(p, cell_); }
+
+ private:
+  Eigen::Vector3i cell_of(const Vec3& p) const {
+    return {static_cast<int>(std::floor(p.x() / cell_)), static_cast<int>(std::floor(p.y() / cell_)),
+            static_cast<int>(std::floor(p.z() / cell_))};
+  }
+  static std::uint64_t key(const Eigen::Vector3i& c) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.x()) & 0x1FFFFF) << 42) |
+           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.y()) & 0x1FFFFF) << 21) |
+           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.z()) & 0x1FFFFF));
+  }
+  std::vector<Vec3> points_;
+  double cell_;
+  std::unordered_map<std::uint64_t, std::vector<int>> cells_;
+};
+
+// Per vertex: 1 on the border of the surface (an edge with one face), 2 when no face uses it, else 0.
+// A lean replacement for MeshTopology here (which cost ~2 s of the precompute at 392k vertices): one
+// sort of the 3F undirected edges.
+inline std::vector<char> border_flags(const Mesh& arch) {
+  std::vector<std::uint64_t> edges;
+  edges.reserve(arch.faces.size() * 3);
+  std::vector<char> flag(arch.positions.size(), 2);
+  for (const Face& f : arch.faces) {
+    for (int k = 0; k < 3; ++k) {
+      const auto a = static_cast<std::uint32_t>(f[static_cast<size_t>(k)]);
+      const auto b = static_cast<std::uint32_t>(f[static_cast<size_t>((k + 1) % 3)]);
+      flag[a] = 0;
+      edges.push_back(a < b ? (std::uint64_t{a} << 32 | b) : (std::uint64_t{b} << 32 | a));
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i + 1;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) {
+      flag[static_cast<size_t>(edges[i] >> 32)] = 1;
+      flag[static_cast<size_t>(edges[i] & 0xFFFFFFFFu)] = 1;
+    }
+    i = j;
+  }
+  return flag;
+}
 
 /// The margin vertices of every tooth: rest positions (mm) and the index of their tooth in
 /// ArchParts::teeth, in the same order (the points of a PointGrid over the margins).

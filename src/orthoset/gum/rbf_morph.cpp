@@ -30,34 +30,6 @@ void thin_loop(const Mesh& arch, const std::vector<int>& loop, double spacing, s
   }
 }
 
-// Per vertex: 1 on the border of the surface (an edge with one face), 2 when no face uses it, else 0.
-// A lean replacement for MeshTopology here (which cost ~2 s of the precompute at 392k vertices): one
-// sort of the 3F undirected edges.
-std::vector<char> border_flags(const Mesh& arch) {
-  std::vector<std::uint64_t> edges;
-  edges.reserve(arch.faces.size() * 3);
-  std::vector<char> flag(arch.positions.size(), 2);
-  for (const Face& f : arch.faces) {
-    for (int k = 0; k < 3; ++k) {
-      const auto a = static_cast<std::uint32_t>(f[static_cast<size_t>(k)]);
-      const auto b = static_cast<std::uint32_t>(f[static_cast<size_t>((k + 1) % 3)]);
-      flag[a] = 0;
-      edges.push_back(a < b ? (std::uint64_t{a} << 32 | b) : (std::uint64_t{b} << 32 | a));
-    }
-  }
-  std::sort(edges.begin(), edges.end());
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i + 1;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    if (j - i == 1) {
-      flag[static_cast<size_t>(edges[i] >> 32)] = 1;
-      flag[static_cast<size_t>(edges[i] & 0xFFFFFFFFu)] = 1;
-    }
-    i = j;
-  }
-  return flag;
-}
-
 }  // namespace
 
 double rbf_kernel(RbfKernel kernel, double r, double h) noexcept {
@@ -105,37 +77,44 @@ GumWeights rbf_gum_weights(const Mesh& arch, const ArchParts& parts, const RbfMo
   std::vector<Vec3> tooth_anchor_pos;
   for (int v : anchor_vertex) tooth_anchor_pos.push_back(arch.positions[static_cast<size_t>(v)] - origin);
   const detail::PointGrid tooth_grid(tooth_anchor_pos, h);
+  // Blend anchors: kept when no margin anchor and no kept blend anchor lies within their spacing.
+  std::vector<size_t> blend_kept;
+  if (!options.blend_anchors.empty()) {
+    double s = options.blend_anchor_spacing;
+    for (const BlendAnchor& b : options.blend_anchors) s = std::max(s, b.spacing);
+    detail::SpacedSet near_margin(s), kept(s);
+    for (const Vec3& p : tooth_anchor_pos) near_margin.insert(p);
+    for (size_t k = 0; k < options.blend_anchors.size(); ++k) {
+      const BlendAnchor& b = options.blend_anchors[k];
+      if (b.vertex < 0 || b.vertex >= arch.num_vertices() ||
+          parts.vertex_tooth[static_cast<size_t>(b.vertex)] >= 0) {
+        throw InvalidInput("RBF gum morph: a blend anchor is not a gum vertex of this arch");
+      }
+      for (int t : b.tooth) {
+        if (t >= nt) throw InvalidInput("RBF gum morph: a blend anchor names a tooth that does not exist");
+      }
+      const Vec3 p = arch.positions[static_cast<size_t>(b.vertex)] - origin;
+      const double sk = b.spacing > 0.0 ? b.spacing : s;
+      if (near_margin.near(p, sk) || !kept.add(p, sk)) continue;
+      blend_kept.push_back(k);
+      anchor_vertex.push_back(b.vertex);
+      anchor_tooth.push_back(-2);
+    }
+  }
+  const size_t num_moving_anchors = anchor_vertex.size();
+  // The gum that can move: within the support of a moving anchor (margin or blend).
+  std::vector<Vec3> moving_pos;
+  for (int v : anchor_vertex) moving_pos.push_back(arch.positions[static_cast<size_t>(v)] - origin);
+  const detail::PointGrid moving_grid(std::move(moving_pos), h);
   // Fixed anchors: scan border vertices within the support of a tooth anchor, thinned in space (a
   // border vertex is kept when no kept one lies within the spacing).
-  const std::vector<char> flags = border_flags(arch);
+  const std::vector<char> flags = detail::border_flags(arch);
   {
-    std::vector<Vec3> kept;
-    std::unordered_map<std::uint64_t, std::vector<size_t>> cells;
-    const double cell = std::max(options.anchor_spacing, 1e-3);
-    auto key = [&](const Vec3& p, int dx, int dy, int dz) {
-      const auto c = [&](double x, int d) {
-        return static_cast<std::uint64_t>(
-            static_cast<std::uint32_t>(static_cast<int>(std::floor(x / cell)) + d) & 0x1FFFFF);
-      };
-      return c(p.x(), dx) << 42 | c(p.y(), dy) << 21 | c(p.z(), dz);
-    };
+    detail::SpacedSet kept(options.anchor_spacing);
     for (int v = 0; v < arch.num_vertices(); ++v) {
       if (flags[static_cast<size_t>(v)] != 1 || parts.vertex_tooth[static_cast<size_t>(v)] >= 0) continue;
       const Vec3 p = arch.positions[static_cast<size_t>(v)] - origin;
-      if (!tooth_grid.any_within(p)) continue;
-      bool close = false;
-      for (int dx = -1; dx <= 1 && !close; ++dx) {
-        for (int dy = -1; dy <= 1 && !close; ++dy) {
-          for (int dz = -1; dz <= 1 && !close; ++dz) {
-            const auto it = cells.find(key(p, dx, dy, dz));
-            if (it == cells.end()) continue;
-            for (size_t i : it->second) close = close || (kept[i] - p).norm() < options.anchor_spacing;
-          }
-        }
-      }
-      if (close) continue;
-      cells[key(p, 0, 0, 0)].push_back(kept.size());
-      kept.push_back(p);
+      if (!moving_grid.any_within(p) || !kept.add(p, options.anchor_spacing)) continue;
       anchor_vertex.push_back(v);
       anchor_tooth.push_back(-1);
     }
@@ -190,9 +169,20 @@ GumWeights rbf_gum_weights(const Mesh& arch, const ArchParts& parts, const RbfMo
     q.block<1, 3>(static_cast<Eigen::Index>(i), 4 * t) = anchor_pos[i].transpose();
     q(static_cast<Eigen::Index>(i), 4 * t + 3) = 1.0;
   }
+  for (size_t k = 0; k < blend_kept.size(); ++k) {
+    const BlendAnchor& b = options.blend_anchors[blend_kept[k]];
+    const auto i = static_cast<Eigen::Index>(num_tooth_anchors + k);
+    for (int j = 0; j < 2; ++j) {
+      const int t = b.tooth[static_cast<size_t>(j)];
+      const double x = b.weight[static_cast<size_t>(j)];
+      if (t < 0 || x == 0.0) continue;
+      q.block<1, 3>(i, 4 * t) += x * anchor_pos[static_cast<size_t>(i)].transpose();
+      q(i, 4 * t + 3) += x;
+    }
+  }
   {
     std::vector<double> b(static_cast<size_t>(nt));
-    for (size_t i = num_tooth_anchors; i < static_cast<size_t>(na); ++i) {
+    for (size_t i = num_moving_anchors; i < static_cast<size_t>(na); ++i) {
       if (!follow_weights(anchor_pos[i], b)) continue;
       for (int t = 0; t < nt; ++t) {
         const double x = b[static_cast<size_t>(t)];
@@ -234,7 +224,7 @@ GumWeights rbf_gum_weights(const Mesh& arch, const ArchParts& parts, const RbfMo
       tooth_grid.for_each_within(p, [&](int, double r) { near = near || r < follow; });
       if (!near) continue;
     }
-    if (tooth_grid.any_within(p)) free_vertices.push_back(v);
+    if (moving_grid.any_within(p)) free_vertices.push_back(v);
   }
   const std::vector<int> fv = free_vertices;
   GumWeights out = gather_weights(

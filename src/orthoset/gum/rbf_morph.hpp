@@ -20,6 +20,9 @@
 // O(V k) for the weights (k anchors within the support of a vertex); see gum_morph.hpp for updates.
 #pragma once
 
+#include <array>
+#include <vector>
+
 #include "orthoset/gum/gum_morph.hpp"
 #include "orthoset/mesh/progress.hpp"
 
@@ -28,6 +31,17 @@ namespace orthoset {
 enum class RbfKernel {
   kWendlandC2,  ///< phi(r) = (1 - r/h)^4 (4 r/h + 1)
   kWendlandC4,  ///< phi(r) = (1 - r/h)^6 (35 (r/h)^2 + 18 r/h + 3) / 3
+};
+
+/// An interior anchor with a prescribed blend of tooth motions: it moves by sum_k weight[k] (M_tooth[k] - I)
+/// (a tooth index of -1 or a weight of 0 is unused). The default set-up puts them on the crown parts that the
+/// papilla widening hands to the gum and between a margin and a close scan border (blend_anchors.hpp).
+struct BlendAnchor {
+  int vertex = -1;                      ///< arch vertex (a gum vertex)
+  std::array<int, 2> tooth = {-1, -1};  ///< indices into ArchParts::teeth
+  std::array<double, 2> weight = {0.0, 0.0};
+  double spacing =
+      0.0;  ///< mm; kept only this far from other anchors (0 = RbfMorphOptions::blend_anchor_spacing)
 };
 
 struct RbfMorphOptions {
@@ -40,6 +54,11 @@ struct RbfMorphOptions {
   /// smoothstep down to 0 at this distance; distances beyond support_radius count as beyond it) instead of
   /// staying fixed; 0 = the whole border is fixed
   double border_follow_distance = 0.0;
+  /// interior anchors with prescribed blends (empty = none); one is kept when no margin anchor and no kept
+  /// blend anchor lies closer than its spacing (BlendAnchor::spacing, else blend_anchor_spacing, mm). The gum
+  /// within support_radius of a kept one moves too.
+  std::vector<BlendAnchor> blend_anchors = {};
+  double blend_anchor_spacing = 1.0;
   ProgressCallback progress = {};
 };
 
