@@ -16,8 +16,11 @@ namespace orthoset {
 struct UntangleResult {
   int intersections_before = 0;  ///< intersecting face pairs involving a gum face, at the start
   int intersections_after = 0;   ///< the same at the end (0 = repaired)
-  int moved_vertices = 0;        ///< gum vertices relaxed
-  double max_displacement = 0;   ///< mm, largest move of a relaxed vertex
+  int folds_before = 0;  ///< gum edges whose two faces' normals are more than 150° apart (a crease folded
+                         ///< onto itself, which the smallest deformation makes intersect), at the start
+  int folds_after = 0;          ///< the same at the end
+  int moved_vertices = 0;       ///< gum vertices relaxed
+  double max_displacement = 0;  ///< mm, largest move of a relaxed vertex
 };
 
 /// Relaxes gum vertices of `arch` (in place) until no gum face intersects another face, for at most
