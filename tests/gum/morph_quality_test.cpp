@@ -9,6 +9,7 @@
 
 #include "gum/morph_properties.hpp"
 #include "orthoset/collision/overlap.hpp"
+#include "orthoset/gum/blend_anchors.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
 #include "orthoset/gum/papilla.hpp"
 #include "orthoset/gum/rbf_morph.hpp"
@@ -147,155 +148,162 @@ bool moved_crown_collides(const std::vector<Bvh>& crowns, size_t t, const Eigen:
   return false;
 }
 
+// The gum set-ups of docs/gum.md on a real scan: papillae widened by `papilla` mm, with or without the blend
+// anchors (blend_anchors.hpp), the border fixed or following within `border_follow` mm.
+struct GumSetup {
+  const char* name;
+  double papilla;        // mm
+  bool blend;            // blend anchors on the handed-over crown parts (and by a close border when fixed)
+  double border_follow;  // mm, 0 = fixed
+};
+constexpr GumSetup kDefaultSetup{"default", 3.5, true, 0.0};
+
+struct PreparedScan {
+  Mesh mesh;
+  ArchParts cut, parts;
+  std::vector<Bvh> crowns;  // the crowns as cut (not widened), for the collision check
+};
+PreparedScan prepare(const test::Scan& scan, const GumSetup& setup) {
+  PreparedScan p;
+  p.mesh = scan.mesh;
+  p.cut = extract_parts(scan.mesh, scan.labels);
+  p.parts = widen_papillae(p.mesh, p.cut, setup.papilla);
+  EXPECT_EQ(p.cut.teeth.size(), p.parts.teeth.size());
+  EXPECT_EQ(untangle_gum(p.mesh, p.parts).intersections_after, 0);  // the scan's own (t3ds: 5 pairs)
+  for (const ToothPart& tooth : p.cut.teeth) p.crowns.emplace_back(tooth.crown);
+  return p;
+}
+GumWeights setup_weights(const PreparedScan& p, const GumSetup& setup) {
+  RbfMorphOptions o;
+  o.border_follow_distance = setup.border_follow;
+  if (setup.blend) {
+    BlendAnchorOptions bo;
+    if (setup.border_follow > 0) bo.border_gap = 0;  // the border moves: no straight fall to it
+    o.blend_anchors = gum_blend_anchors(p.mesh, p.cut, p.parts, bo);
+  }
+  return rbf_gum_weights(p.mesh, p.parts, o);
+}
+// Farthest a crown vertex of the cut that the widening handed to the gum ends from its own tooth's motion,
+// mm.
+double crown_deviation(const PreparedScan& p, const std::vector<Eigen::Isometry3d>& motions,
+                       const std::vector<Vec3>& out) {
+  double worst = 0;
+  for (size_t v = 0; v < out.size(); ++v) {
+    const int t = p.cut.vertex_tooth[v];
+    if (t < 0 || p.parts.vertex_tooth[v] >= 0) continue;
+    worst = std::max(worst, (out[v] - motions[static_cast<size_t>(t)] * p.mesh.positions[v]).norm());
+  }
+  return worst;
+}
+
 // Real scans: crowns touch their neighbours, so the gum between two crowns is a strip narrower than 1 mm
-// (the interdental col) that folds under any morph (~300 flips at 1 mm). The papillae are widened
-// (papilla.hpp) and the scan's own gum self-intersections relaxed (untangle.hpp); then every tooth singly,
-// every clinical move at 1/3, 2/3 and full size (1, 2, 3 mm and 6.7°, 13°, 20°), and the seam stays closed
-// exactly. A move is collision-free when the moved crown (as cut, not widened) crosses no still crown.
-// Two set-ups:
-// - the default (2 mm papillae, scan border fixed): no flip up to 2 mm / 13° for the RBF morph (the
-//   biharmonic one up to 1 mm), at most 3 moves with gum self-intersections at 2 mm (t3ds, 9 pairs), and at
-//   3 mm / 20° 21 (t3ds) / 33 (iosseg) flipped faces in the collision-free moves: the papilla sheared 3 mm
-//   across 2-4 mm and, for 37 of iosseg, the gum 4 mm between its margin and the fixed border;
-// - the flip-free one (3.5 mm papillae, the border within 6 mm of a margin following its tooth in part,
-//   RbfMorphOptions::border_follow_distance): NO flipped face and NO gum self-intersection in any
-//   collision-free move of either scan at any size, nor at 3 mm / 20° on two more scans. Its cost
-//   (docs/gum.md): 59-60 % of the crown faces are handed to the gum and bend with it (up to 4.9 mm off their
-//   tooth's rigid motion at 3 mm).
-// Prints one row per (scan, set-up, method, size) for docs/gum.md.
-TEST(MorphQuality, RealScansSingleToothMovesKeepTheGumValidWithWidenedPapillae) {
+// (the interdental col) that folds under any morph (~300 flips at 1 mm). In the default set-up the papillae
+// are widened by 3.5 mm (papilla.hpp), the handed-over crown parts and the gum by a close border carry blend
+// anchors (blend_anchors.hpp), the scan border stays fixed, and the scan's own gum self-intersections and
+// folds are relaxed (untangle.hpp). Every tooth singly, every clinical move at 1/3, 2/3 and full size (1, 2,
+// 3 mm and 6.7°, 13°, 20°); a move is collision-free when the moved crown (as cut, not widened) crosses no
+// still crown. On both scans: NO flipped gum face and NO gum self-intersection in any collision-free move at
+// any size (and no flip at all at 1 and 2 mm), the seam closed exactly, and no handed-over crown vertex more
+// than 2.5 mm off its tooth's rigid motion (measured 2.27 / 2.22 mm at 3 mm; 2.48 / 2.42 mm with the
+// previous default, 2 mm papillae without blend anchors). Prints one row per (scan, size) for docs/gum.md.
+TEST(MorphQuality, RealScansSingleToothMovesKeepTheGumValidInTheDefaultSetup) {
   ORTHOSET_REQUIRE_SHARED_DATA();
-  struct Setup {
-    const char* name;
-    double papilla;        // mm
-    double border_follow;  // mm
-    bool flip_free;
-  };
-  const Setup setups[] = {{"default", 2.0, 0.0, false}, {"flip-free", 3.5, 6.0, true}};
-  // Two more scans from the sample of docs/gum.md (the two worst in the default set-up there: 189 / 138
-  // collision-free flips at 3 mm), flip-free set-up at 3 mm only.
-  const std::string extra_scans[] = {"iosseg-048-lower", "iosseg-081-lower"};
-  for (const std::string& id : {std::string("t3ds-013H18FF-upper"), std::string("iosseg-066-lower"),
-                                extra_scans[0], extra_scans[1]}) {
+  for (const std::string& id : {std::string("t3ds-013H18FF-upper"), std::string("iosseg-066-lower")}) {
     SCOPED_TRACE(id);
-    const bool extra = id == extra_scans[0] || id == extra_scans[1];
-    const test::Scan scan = test::load_scan(id);
-    const ArchParts cut = extract_parts(scan.mesh, scan.labels);
-    std::vector<Bvh> crowns;
-    for (const ToothPart& tooth : cut.teeth) crowns.emplace_back(tooth.crown);
-    for (const Setup& setup : setups) {
-      if (extra && !setup.flip_free) continue;
-      SCOPED_TRACE(setup.name);
-      Mesh mesh = scan.mesh;
-      const ArchParts parts = widen_papillae(mesh, cut, setup.papilla);
-      ASSERT_EQ(cut.teeth.size(), parts.teeth.size());
-      ASSERT_EQ(untangle_gum(mesh, parts).intersections_after, 0);  // the scan's own (t3ds: 5 pairs)
-      const ArchFrames frames = tooth_frames(mesh, parts);
-      std::vector<Method> methods;
-      if (setup.flip_free) {
-        methods.push_back({"rbf", [](const Mesh& m, const ArchParts& p) {
-                             RbfMorphOptions o;
-                             o.border_follow_distance = 6.0;
-                             return rbf_gum_weights(m, p, o);
-                           }});
-      } else {
-        methods = {kMethods[0], kMethods[2]};
-      }
-      for (const Method& method : methods) {
-        SCOPED_TRACE(method.name);
-        const bool rbf = method.name == std::string("rbf");
-        const GumMorph morph(mesh, parts, method.build(mesh, parts));
-        std::vector<Vec3> out(mesh.positions.size());
-        for (const int size : {1, 2, 3}) {
-          if (extra && size != 3) continue;
-          int flips = 0, gum_faces = 0, free_moves = 0, free_flips = 0, free_intersections = 0,
-              intersections = 0;
-          double p99 = 0;
-          const bool count_intersections = rbf && (setup.flip_free || size == 2);
-          for (size_t t = 0; t < parts.teeth.size(); ++t) {
-            for (test::LocalMove m : test::clinical_moves()) {
-              m.shift *= size / 3.0;
-              m.turn *= size / 3.0;
-              std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());
-              motions[t] = test::to_motion(frames.teeth[t], m);
-              ASSERT_TRUE(morph.apply(motions, out));
-              EXPECT_LT(test::seam_error(mesh, parts, motions, out), 1e-9);
-              const MorphQuality q = morph_quality(mesh, parts, out);
-              const bool free = !moved_crown_collides(crowns, t, motions[t]);
-              const int pairs = count_intersections ? test::gum_self_intersections(mesh, parts, out) : 0;
-              flips += q.flipped_faces;
-              intersections += pairs;
-              if (free) {
-                ++free_moves;
-                free_flips += q.flipped_faces;
-                free_intersections += pairs;
-                if (setup.flip_free) {
-                  EXPECT_EQ(q.flipped_faces, 0) << parts.teeth[t].fdi << " " << m.name;
-                  EXPECT_EQ(pairs, 0) << parts.teeth[t].fdi << " " << m.name;
-                }
-              }
-              gum_faces = q.gum_faces;
-              p99 = std::max(p99, q.p99_dihedral_change_deg);
-            }
+    const PreparedScan p = prepare(test::load_scan(id), kDefaultSetup);
+    const ArchFrames frames = tooth_frames(p.mesh, p.parts);
+    const GumMorph morph(p.mesh, p.parts, setup_weights(p, kDefaultSetup));
+    std::vector<Vec3> out(p.mesh.positions.size());
+    for (const int size : {1, 2, 3}) {
+      int flips = 0, free_moves = 0, free_flips = 0, free_pairs = 0;
+      double p99 = 0, worst = 0, deviation = 0;
+      for (size_t t = 0; t < p.parts.teeth.size(); ++t) {
+        for (test::LocalMove m : test::clinical_moves()) {
+          m.shift *= size / 3.0;
+          m.turn *= size / 3.0;
+          std::vector<Eigen::Isometry3d> motions(p.parts.teeth.size(), Eigen::Isometry3d::Identity());
+          motions[t] = test::to_motion(frames.teeth[t], m);
+          ASSERT_TRUE(morph.apply(motions, out));
+          EXPECT_LT(test::seam_error(p.mesh, p.parts, motions, out), 1e-9);
+          const MorphQuality q = morph_quality(p.mesh, p.parts, out);
+          flips += q.flipped_faces;
+          if (size < 3) {
+            EXPECT_EQ(q.flipped_faces, 0) << p.parts.teeth[t].fdi << " " << m.name << " " << size;
           }
-          const double scenarios = static_cast<double>(parts.teeth.size() * test::clinical_moves().size());
-          std::printf(
-              "%s %s %s %d mm: flips %d over %.0f moves (%d gum faces); %d in the %d collision-free moves; "
-              "p99 "
-              "dihedral change %.1f°%s\n",
-              id.c_str(), setup.name, method.name, size, flips, scenarios, gum_faces, free_flips, free_moves,
-              p99,
-              count_intersections ? fmt::format(", gum self-intersections {} ({} collision-free)",
-                                                intersections, free_intersections)
-                                        .c_str()
-                                  : "");
-          if (size == 1 || (rbf && size == 2)) {
-            EXPECT_EQ(flips, 0) << size << " mm";
-          }
-          if (!setup.flip_free && rbf && size == 2) {
-            // Measured: 0 on iosseg-066-lower; 9 on t3ds-013H18FF-upper (3 pairs in each of three moves of
-            // 14 and 15, 2 mm extrusion / intrusion / combination).
-            EXPECT_LE(intersections, 9);
-          }
-          if (!setup.flip_free && rbf && size == 3) {
-            // Measured 21 (t3ds, 8 moves) / 33 (iosseg, 12 moves).
-            EXPECT_LE(free_flips, id == "t3ds-013H18FF-upper" ? 21 : 33);
-          }
-          EXPECT_LT(flips / scenarios, 0.0005 * gum_faces) << size << " mm";
-          EXPECT_LT(p99, setup.flip_free ? 16.0 : 25.0)
-              << size << " mm";  // measured 12.9-15.3° / 20.0° at 3 mm
+          if (moved_crown_collides(p.crowns, t, motions[t])) continue;
+          const int pairs = test::gum_self_intersections(p.mesh, p.parts, out);
+          ++free_moves;
+          free_flips += q.flipped_faces;
+          free_pairs += pairs;
+          EXPECT_EQ(q.flipped_faces, 0) << p.parts.teeth[t].fdi << " " << m.name << " " << size;
+          EXPECT_EQ(pairs, 0) << p.parts.teeth[t].fdi << " " << m.name << " " << size;
+          p99 = std::max(p99, q.p99_dihedral_change_deg);
+          worst = std::max(worst, q.max_dihedral_change_deg);
+          deviation = std::max(deviation, crown_deviation(p, motions, out));
         }
       }
+      std::printf(
+          "%s default %d mm: flips %d over %zu moves; collision-free: %d moves, %d flips, %d gum "
+          "self-intersections, p99 / worst dihedral change %.1f° / %.0f°, crown deviation %.2f mm\n",
+          id.c_str(), size, flips, p.parts.teeth.size() * test::clinical_moves().size(), free_moves,
+          free_flips, free_pairs, p99, worst, deviation);
+      EXPECT_GE(free_moves, 100) << size << " mm";  // measured 101-121
+      EXPECT_LT(p99, 16.0) << size << " mm";        // measured 12.7° / 14.3° at 3 mm
+      EXPECT_LE(deviation, 2.5) << size << " mm";
     }
   }
 }
 
-// Real scans, several teeth at once in the flip-free set-up: every tooth the same clinical move (full size:
+// Real scans cut close to a last molar (the two worst of the sample of docs/gum.md with a fixed border):
+// with the border following within 6 mm (RbfMorphOptions::border_follow_distance, an opt-in: the issue
+// asks for a fixed border) and the papilla blend anchors, no flip and no gum self-intersection in any
+// collision-free 3 mm / 20° move.
+TEST(MorphQuality, CloseCutScansKeepTheGumValidWhenTheBorderFollows) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  const GumSetup follows{"border follows", 3.5, true, 6.0};
+  for (const std::string& id : {std::string("iosseg-048-lower"), std::string("iosseg-081-lower")}) {
+    SCOPED_TRACE(id);
+    const PreparedScan p = prepare(test::load_scan(id), follows);
+    const ArchFrames frames = tooth_frames(p.mesh, p.parts);
+    const GumMorph morph(p.mesh, p.parts, setup_weights(p, follows));
+    std::vector<Vec3> out(p.mesh.positions.size());
+    int free_moves = 0;
+    for (size_t t = 0; t < p.parts.teeth.size(); ++t) {
+      for (const test::LocalMove& m : test::clinical_moves()) {
+        std::vector<Eigen::Isometry3d> motions(p.parts.teeth.size(), Eigen::Isometry3d::Identity());
+        motions[t] = test::to_motion(frames.teeth[t], m);
+        if (moved_crown_collides(p.crowns, t, motions[t])) continue;
+        ++free_moves;
+        ASSERT_TRUE(morph.apply(motions, out));
+        EXPECT_LT(test::seam_error(p.mesh, p.parts, motions, out), 1e-9);
+        EXPECT_EQ(morph_quality(p.mesh, p.parts, out).flipped_faces, 0)
+            << p.parts.teeth[t].fdi << " " << m.name;
+        EXPECT_EQ(test::gum_self_intersections(p.mesh, p.parts, out), 0)
+            << p.parts.teeth[t].fdi << " " << m.name;
+      }
+    }
+    EXPECT_GE(free_moves, 80);
+  }
+}
+
+// Real scans, several teeth at once in the default set-up: every tooth the same clinical move (full size:
 // 3 mm / 20°), or every second tooth (both parities) with its neighbours still. In every such arrangement
 // where no two crowns (as cut, moved) cross, no gum face flips and no gum face intersects another. Neighbours
-// moving in opposite directions (6 mm / 40° between them) are printed, not asserted: they fold 1-11 faces in
-// 8 of their 11 collision-free moves (docs/gum.md).
-TEST(MorphQuality, RealScansWholeArchCombinationsKeepTheGumValidInTheFlipFreeSetup) {
+// moving in opposite directions (6 mm / 40° between them) are printed, not asserted (docs/gum.md).
+TEST(MorphQuality, RealScansWholeArchCombinationsKeepTheGumValidInTheDefaultSetup) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   for (const std::string& id : {std::string("t3ds-013H18FF-upper"), std::string("iosseg-066-lower")}) {
     SCOPED_TRACE(id);
-    test::Scan s = test::load_scan(id);
-    const ArchParts cut = extract_parts(s.mesh, s.labels);
-    const ArchParts parts = widen_papillae(s.mesh, cut, 3.5);
-    ASSERT_EQ(untangle_gum(s.mesh, parts).intersections_after, 0);
-    const ArchFrames frames = tooth_frames(s.mesh, parts);
-    std::vector<Bvh> crowns;
-    for (const ToothPart& tooth : cut.teeth) crowns.emplace_back(tooth.crown);
-    RbfMorphOptions o;
-    o.border_follow_distance = 6.0;
-    const GumMorph morph(s.mesh, parts, rbf_gum_weights(s.mesh, parts, o));
-    std::vector<Vec3> out(s.mesh.positions.size());
+    const PreparedScan p = prepare(test::load_scan(id), kDefaultSetup);
+    const ArchFrames frames = tooth_frames(p.mesh, p.parts);
+    const GumMorph morph(p.mesh, p.parts, setup_weights(p, kDefaultSetup));
+    std::vector<Vec3> out(p.mesh.positions.size());
     int checked = 0;
     for (const char* mode : {"same", "even", "odd", "alternating"}) {
       for (const test::LocalMove& m : test::clinical_moves()) {
         SCOPED_TRACE(std::string(mode) + " " + m.name);
         std::vector<Eigen::Isometry3d> motions;
-        for (size_t t = 0; t < parts.teeth.size(); ++t) {
+        for (size_t t = 0; t < p.parts.teeth.size(); ++t) {
           test::LocalMove mt = m;
           const bool odd = t % 2 == 1;
           const std::string_view md(mode);
@@ -304,39 +312,39 @@ TEST(MorphQuality, RealScansWholeArchCombinationsKeepTheGumValidInTheFlipFreeSet
           motions.push_back(test::to_motion(frames.teeth[t], mt));
         }
         bool collision = false;
-        for (size_t a = 0; a < crowns.size() && !collision; ++a) {
-          for (size_t b = a + 1; b < crowns.size() && !collision; ++b) {
-            collision = overlap(crowns[a], Pose{motions[a].linear(), motions[a].translation()}, crowns[b],
+        for (size_t a = 0; a < p.crowns.size() && !collision; ++a) {
+          for (size_t b = a + 1; b < p.crowns.size() && !collision; ++b) {
+            collision = overlap(p.crowns[a], Pose{motions[a].linear(), motions[a].translation()}, p.crowns[b],
                                 Pose{motions[b].linear(), motions[b].translation()})
                             .overlapping;
           }
         }
         if (collision) continue;
         ASSERT_TRUE(morph.apply(motions, out));
-        EXPECT_LT(test::seam_error(s.mesh, parts, motions, out), 1e-9);
-        const MorphQuality q = morph_quality(s.mesh, parts, out);
-        const int pairs = test::gum_self_intersections(s.mesh, parts, out);
-        if (std::string_view(mode) == "alternating") {
-          std::printf("%s alternating %s: flips %d, gum self-intersections %d\n", id.c_str(), m.name.c_str(),
-                      q.flipped_faces, pairs);
-          continue;
-        }
+        EXPECT_LT(test::seam_error(p.mesh, p.parts, motions, out), 1e-9);
+        const MorphQuality q = morph_quality(p.mesh, p.parts, out);
+        const int pairs = test::gum_self_intersections(p.mesh, p.parts, out);
+        std::printf("%s %s %s: flips %d, gum self-intersections %d, p99 dihedral change %.1f°\n", id.c_str(),
+                    mode, m.name.c_str(), q.flipped_faces, pairs, q.p99_dihedral_change_deg);
+        if (std::string_view(mode) == "alternating") continue;
         EXPECT_EQ(q.flipped_faces, 0);
         EXPECT_EQ(pairs, 0);
-        EXPECT_LT(q.p99_dihedral_change_deg, 25.0);  // measured up to 23.7° (every second tooth intruded)
+        EXPECT_LT(q.p99_dihedral_change_deg, 25.0);
         ++checked;
       }
     }
-    EXPECT_GE(checked, 8);  // collision-free arrangements checked: measured 8 (t3ds) / 12 (iosseg)
+    EXPECT_GE(checked, 8);  // collision-free arrangements checked
   }
 }
 
-// The sample table of docs/gum.md ("Flip-free"): every 20th scan of ../shared/data/scans that is not an alsh
-// scan (those need welding first), single-tooth clinical moves at 3 mm / 20°, RBF, for papilla widths 2 /
-// 2.5 / 3 / 3.5 mm with the border fixed or following within 6 mm. Prints collision-free flips and gum
-// self-intersections, the share of crown faces handed to the gum and the largest deviation of a handed-over
-// crown vertex from its tooth's rigid motion. DISABLED: a measurement, not a property (about 10 minutes of
-// CPU); run with --gtest_also_run_disabled_tests --gtest_filter='MorphQuality.DISABLED_SampleScans*'.
+// The sample table of docs/gum.md: every 20th scan of ../shared/data/scans that is not an alsh scan (those
+// need welding first), single-tooth clinical moves at 3 mm / 20°, RBF, in four set-ups: the previous default
+// (2 mm papillae), the previous flip-free set-up (3.5 mm, border following within 6 mm), the default (3.5 mm
+// with blend anchors, border fixed) and the default with the border following. Prints collision-free flips
+// and gum self-intersections, the share of crown faces handed to the gum and the largest deviation of a
+// handed-over crown vertex from its tooth's rigid motion. DISABLED: a measurement, not a property (about 10
+// minutes of CPU); run with --gtest_also_run_disabled_tests
+// --gtest_filter='MorphQuality.DISABLED_SampleScans*'.
 TEST(MorphQuality, DISABLED_SampleScansFlipsBySetup) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   std::vector<std::string> ids;
@@ -344,48 +352,40 @@ TEST(MorphQuality, DISABLED_SampleScansFlipsBySetup) {
     if (entry.path().extension() == ".ply") ids.push_back(entry.path().stem().string());
   }
   std::sort(ids.begin(), ids.end());
+  const GumSetup setups[] = {{"2 mm (gum4 default)", 2.0, false, 0.0},
+                             {"3.5 mm + border follows (gum4 flip-free)", 3.5, false, 6.0},
+                             kDefaultSetup,
+                             {"default + border follows", 3.5, true, 6.0}};
   for (size_t k = 0; k < ids.size(); k += 20) {
     const std::string& id = ids[k];
     if (id.rfind("alsh", 0) == 0) continue;
     const test::Scan scan = test::load_scan(id);
-    const ArchParts cut = extract_parts(scan.mesh, scan.labels);
-    std::vector<Bvh> crowns;
-    for (const ToothPart& tooth : cut.teeth) crowns.emplace_back(tooth.crown);
-    double crown_faces = 0;
-    for (int l : cut.face_label) crown_faces += l != 0;
-    for (const double width : {2.0, 2.5, 3.0, 3.5}) {
-      for (const double follow : {0.0, 6.0}) {
-        Mesh mesh = scan.mesh;
-        const ArchParts parts = widen_papillae(mesh, cut, width);
-        untangle_gum(mesh, parts);
-        const ArchFrames frames = tooth_frames(mesh, parts);
-        RbfMorphOptions o;
-        o.border_follow_distance = follow;
-        const GumMorph morph(mesh, parts, rbf_gum_weights(mesh, parts, o));
-        std::vector<Vec3> out(mesh.positions.size());
-        int flips = 0, pairs = 0;
-        double deviation = 0, handed = 0;
-        for (size_t f = 0; f < cut.face_label.size(); ++f) handed += cut.face_label[f] != parts.face_label[f];
-        for (size_t t = 0; t < parts.teeth.size(); ++t) {
-          for (const test::LocalMove& m : test::clinical_moves()) {
-            std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());
-            motions[t] = test::to_motion(frames.teeth[t], m);
-            if (moved_crown_collides(crowns, t, motions[t])) continue;
-            ASSERT_TRUE(morph.apply(motions, out));
-            flips += morph_quality(mesh, parts, out).flipped_faces;
-            pairs += test::gum_self_intersections(mesh, parts, out);
-            for (size_t v = 0; v < out.size(); ++v) {
-              if (cut.vertex_tooth[v] != static_cast<int>(t) || parts.vertex_tooth[v] >= 0) continue;
-              deviation = std::max(deviation, (out[v] - motions[t] * mesh.positions[v]).norm());
-            }
-          }
-        }
-        std::printf(
-            "%s papillae %.1f mm, border %s: collision-free flips %d, gum self-intersections %d; crown "
-            "faces handed %.1f %%, crown deviation %.2f mm\n",
-            id.c_str(), width, follow > 0 ? "follows within 6 mm" : "fixed", flips, pairs,
-            100.0 * handed / crown_faces, deviation);
+    for (const GumSetup& setup : setups) {
+      const PreparedScan p = prepare(scan, setup);
+      const ArchFrames frames = tooth_frames(p.mesh, p.parts);
+      const GumMorph morph(p.mesh, p.parts, setup_weights(p, setup));
+      std::vector<Vec3> out(p.mesh.positions.size());
+      int flips = 0, pairs = 0;
+      double deviation = 0, handed = 0, crown_faces = 0;
+      for (size_t f = 0; f < p.cut.face_label.size(); ++f) {
+        crown_faces += p.cut.face_label[f] != 0;
+        handed += p.cut.face_label[f] != p.parts.face_label[f];
       }
+      for (size_t t = 0; t < p.parts.teeth.size(); ++t) {
+        for (const test::LocalMove& m : test::clinical_moves()) {
+          std::vector<Eigen::Isometry3d> motions(p.parts.teeth.size(), Eigen::Isometry3d::Identity());
+          motions[t] = test::to_motion(frames.teeth[t], m);
+          if (moved_crown_collides(p.crowns, t, motions[t])) continue;
+          ASSERT_TRUE(morph.apply(motions, out));
+          flips += morph_quality(p.mesh, p.parts, out).flipped_faces;
+          pairs += test::gum_self_intersections(p.mesh, p.parts, out);
+          deviation = std::max(deviation, crown_deviation(p, motions, out));
+        }
+      }
+      std::printf(
+          "%s %s: collision-free flips %d, gum self-intersections %d; crown faces handed %.1f %%, crown "
+          "deviation %.2f mm\n",
+          id.c_str(), setup.name, flips, pairs, 100.0 * handed / crown_faces, deviation);
     }
   }
 }

@@ -141,5 +141,43 @@ TEST(RbfMorph, BadOptionsAreRejected) {
   EXPECT_THROW(rbf_gum_weights(other, parts), InvalidInput);
 }
 
+// A blend anchor (a gum vertex with a prescribed blend of tooth motions) is interpolated: under a translation
+// t of its tooth it moves by weight x t; anchors on a tooth vertex or naming a missing tooth are rejected.
+TEST(RbfMorph, BlendAnchorsMoveByTheirPrescribedBlend) {
+  const test::SyntheticArch a = test::synthetic_arch();
+  const ArchParts parts = extract_parts(a.mesh, a.labels);
+  // A gum vertex 2-3 mm from tooth 0's margin, farther from every other margin.
+  int chosen = -1;
+  for (size_t v = 0; v < a.mesh.positions.size() && chosen < 0; ++v) {
+    if (parts.vertex_tooth[v] >= 0) continue;
+    double own = 1e9, other = 1e9;
+    for (size_t t = 0; t < parts.teeth.size(); ++t) {
+      for (int m : parts.teeth[t].margin) {
+        const double d = (a.mesh.positions[v] - a.mesh.positions[static_cast<size_t>(m)]).norm();
+        (t == 0 ? own : other) = std::min(t == 0 ? own : other, d);
+      }
+    }
+    if (own > 2.0 && own < 3.0 && other > own + 1.0) chosen = static_cast<int>(v);
+  }
+  ASSERT_GE(chosen, 0);
+  RbfMorphOptions o;
+  o.blend_anchors = {{chosen, {0, -1}, {0.3, 0.0}, 1.0}};
+  const GumMorph morph(a.mesh, parts, rbf_gum_weights(a.mesh, parts, o));
+  const GumMorph plain(a.mesh, parts, rbf_gum_weights(a.mesh, parts));
+  std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());
+  motions[0].translation() = Vec3(0, 2, 0);
+  std::vector<Vec3> out(a.mesh.positions.size()), out_plain(a.mesh.positions.size());
+  ASSERT_TRUE(morph.apply(motions, out));
+  ASSERT_TRUE(plain.apply(motions, out_plain));
+  const auto c = static_cast<size_t>(chosen);
+  EXPECT_NEAR((out[c] - a.mesh.positions[c]).y(), 0.6, 1e-4);                 // 0.3 x 2 mm
+  EXPECT_GT(std::abs((out_plain[c] - a.mesh.positions[c]).y() - 0.6), 0.05);  // the RBF alone differs
+  RbfMorphOptions bad;
+  bad.blend_anchors = {{parts.teeth[0].margin[0], {0, -1}, {0.5, 0.0}, 1.0}};
+  EXPECT_THROW(rbf_gum_weights(a.mesh, parts, bad), InvalidInput);
+  bad.blend_anchors = {{chosen, {static_cast<int>(parts.teeth.size()), -1}, {0.5, 0.0}, 1.0}};
+  EXPECT_THROW(rbf_gum_weights(a.mesh, parts, bad), InvalidInput);
+}
+
 }  // namespace
 }  // namespace orthoset
