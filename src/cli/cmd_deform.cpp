@@ -2,8 +2,8 @@
 //
 //   orthoset deform CASE [--arch upper|lower] [--poses POSES.json] -o OUT.stl
 //   orthoset deform SCAN.ply --labels LABELS.json --poses POSES.json -o OUT.stl
-//            [--method rbf|biharmonic|harmonic|none] [--papilla MM] [--border-follow MM] [--base MM]
-//            [--json]
+//            [--method rbf|biharmonic|harmonic|none] [--papilla MM] [--border-follow MM]
+//            [--no-blend-anchors] [--base MM] [--json]
 #include <fmt/core.h>
 
 #include <chrono>
@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "orthoset/caseio/case.hpp"
+#include "orthoset/gum/blend_anchors.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
 #include "orthoset/gum/morph_quality.hpp"
 #include "orthoset/gum/papilla.hpp"
@@ -32,8 +33,9 @@ namespace {
 
 struct DeformArgs {
   std::string input, labels, poses, output, arch, method = "rbf";
-  double papilla = 2.0;        // mm
+  double papilla = 3.5;        // mm
   double border_follow = 0.0;  // mm
+  bool no_blend_anchors = false;
   std::optional<double> base_height;
   bool json = false;
 };
@@ -98,7 +100,8 @@ void run_deform(const DeformArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
   // Papillae widened (the strip between touching crowns folds otherwise), then the scan's own gum
   // self-intersections relaxed away: both before the precompute, so every stage shares them.
-  const ArchParts parts = widen_papillae(arch, extract_parts(arch, labels.labels), args.papilla);
+  const ArchParts cut = extract_parts(arch, labels.labels);
+  const ArchParts parts = widen_papillae(arch, cut, args.papilla);
   const UntangleResult untangled = untangle_gum(arch, parts);
   const ArchFrames frames = tooth_frames(arch, parts);
   std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());
@@ -119,9 +122,16 @@ void run_deform(const DeformArgs& args) {
     plane = base_plane(arch, parts, frames.occlusal, bo);
   }
   GumWeights weights;
+  size_t num_blend_anchors = 0;
   if (args.method == "rbf") {
     RbfMorphOptions ro;
     ro.border_follow_distance = args.border_follow;
+    // The handed-over crown parts follow their own tooth in part, the gum by a close border falls straight.
+    // (A border that follows its tooth has no straight fall to it: no border anchors then.)
+    BlendAnchorOptions bo;
+    if (args.border_follow > 0) bo.border_gap = 0;
+    if (!args.no_blend_anchors) ro.blend_anchors = gum_blend_anchors(arch, cut, parts, bo);
+    num_blend_anchors = ro.blend_anchors.size();
     weights = rbf_gum_weights(arch, parts, ro);
   } else if (args.method == "none") {
     // The teeth move, the gum stays: the "without gum deformation" picture (the seam tears open).
@@ -157,6 +167,7 @@ void run_deform(const DeformArgs& args) {
         {"free_gum_vertices", morph.num_free_gum_vertices()},
         {"papilla_mm", args.papilla},
         {"border_follow_mm", args.border_follow},
+        {"blend_anchor_candidates", num_blend_anchors},
         {"untangled",
          {{"intersections_before", untangled.intersections_before},
           {"intersections_after", untangled.intersections_after},
@@ -237,13 +248,16 @@ void add_deform_command(CLI::App& app) {
       ->check(CLI::IsMember({"biharmonic", "harmonic", "rbf", "none"}));
   cmd->add_option("--papilla", args->papilla,
                   "Widen the interdental papillae: crown faces this close to a neighbour's margin join the "
-                  "gum (mm, default 2; 0 keeps the cut as it is)")
+                  "gum (mm, default 3.5; 0 keeps the cut as it is)")
       ->check(CLI::Range(0.0, 5.0));
-  cmd->add_option(
-         "--border-follow", args->border_follow,
-         "RBF: the scan border this close to a margin follows its tooth in part instead of staying "
-         "fixed (mm, default 0 = fixed; 6 with --papilla 3.5 is the flip-free set-up of docs/gum.md)")
+  cmd->add_option("--border-follow", args->border_follow,
+                  "RBF: the scan border this close to a margin follows its tooth in part instead of staying "
+                  "fixed (mm, default 0 = fixed; see docs/gum.md)")
       ->check(CLI::Range(0.0, 20.0));
+  cmd->add_flag(
+      "--no-blend-anchors", args->no_blend_anchors,
+      "RBF: no blend anchors on the handed-over crown parts and by a close border (the set-up before "
+      "gum5: handed-over crown parts bend with the gum, see docs/gum.md)");
   cmd->add_option("--base", args->base_height, "Add a flat base this high below the margins (mm, 13-19)")
       ->check(CLI::Range(1.0, 100.0));
   cmd->add_flag("--json", args->json, "Print the result as JSON");
