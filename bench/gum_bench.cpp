@@ -5,7 +5,9 @@
 // 1-to-n² (every triangle into n² with its label, positions on the original flat triangles): n = 7 gives
 // ~390k vertices of which ~187k are free gum vertices (the count is printed as a counter).
 // Update = every tooth moved (1 mm and 5° each), all arch vertices written (teeth rigid, gum blended).
-// Method 3 is the RBF in the flip-free set-up (papillae widened by 3.5 mm, border following within 6 mm).
+// Method 3 is the RBF in gum4's flip-free set-up (papillae widened by 3.5 mm, border following within 6 mm),
+// method 4 the default set-up (papillae widened by 3.5 mm, blend anchors, border fixed; the precompute
+// includes placing the blend anchors).
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
@@ -13,6 +15,7 @@
 #include <map>
 #include <memory>
 
+#include "orthoset/gum/blend_anchors.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
 #include "orthoset/gum/papilla.hpp"
 #include "orthoset/gum/rbf_morph.hpp"
@@ -89,7 +92,7 @@ void subdivide(const Mesh& in, const std::vector<int>& labels_in, int n, Mesh& o
 struct Case {
   Mesh arch;
   ArchParts parts;
-  ArchParts wide_parts;  // the flip-free set-up: papillae widened by 3.5 mm (on the scan, then split)
+  ArchParts wide_parts;  // papillae widened by 3.5 mm (on the scan, then split): methods 3 and 4
   ArchFrames frames;
   std::vector<Eigen::Isometry3d> motions;
 };
@@ -122,9 +125,10 @@ const Case* bench_case() {
   return c.get();
 }
 
-// Method 3: the RBF in the flip-free set-up of docs/gum.md (3.5 mm papillae, border following within 6 mm).
+// Method 3: the RBF in gum4's flip-free set-up (3.5 mm papillae, border following within 6 mm); method 4: the
+// default set-up (3.5 mm papillae with blend anchors, border fixed).
 const ArchParts& parts_of(const Case& c, int method) {
-  return method == 3 ? c.wide_parts : c.parts;
+  return method >= 3 ? c.wide_parts : c.parts;
 }
 
 GumWeights weights(const Case& c, int method) {
@@ -134,11 +138,16 @@ GumWeights weights(const Case& c, int method) {
     o.border_follow_distance = 6.0;
     return rbf_gum_weights(c.arch, c.wide_parts, o);
   }
+  if (method == 4) {
+    RbfMorphOptions o;
+    o.blend_anchors = gum_blend_anchors(c.arch, c.parts, c.wide_parts);
+    return rbf_gum_weights(c.arch, c.wide_parts, o);
+  }
   HarmonicMorphOptions o;
   o.order = method;  // 1 harmonic, 2 biharmonic
   return harmonic_gum_weights(c.arch, c.parts, o);
 }
-const char* kNames[] = {"rbf_wendland_c2", "harmonic", "biharmonic", "rbf_flip_free"};
+const char* kNames[] = {"rbf_wendland_c2", "harmonic", "biharmonic", "rbf_flip_free", "rbf_default"};
 
 void BM_Precompute(benchmark::State& state) {
   const Case* c = bench_case();
@@ -154,7 +163,7 @@ void BM_Precompute(benchmark::State& state) {
   state.counters["arch_vertices"] = static_cast<double>(c->arch.num_vertices());
   state.counters["weight_entries"] = static_cast<double>(entries);
 }
-BENCHMARK(BM_Precompute)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+BENCHMARK(BM_Precompute)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
 
 void BM_Update(benchmark::State& state) {
   const Case* c = bench_case();
@@ -175,7 +184,7 @@ void BM_Update(benchmark::State& state) {
   state.counters["arch_vertices"] = static_cast<double>(c->arch.num_vertices());
   state.counters["threads"] = static_cast<double>(state.range(1));
 }
-BENCHMARK(BM_Update)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Update)->ArgsProduct({{0, 1, 2, 3, 4}, {1, 2}})->Unit(benchmark::kMillisecond);
 
 void BM_Extraction(benchmark::State& state) {
   const Case* c = bench_case();
