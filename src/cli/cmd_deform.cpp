@@ -119,7 +119,8 @@ void run_deform(const DeformArgs& args) {
   if (args.base_height) {
     BaseOptions bo;
     bo.height = *args.base_height;
-    plane = base_plane(arch, parts, frames.occlusal, bo);
+    // From the cut as is (its crowns are never trimmed, its occlusal axis does not depend on the widening).
+    plane = base_plane(arch, cut, tooth_frames(arch, cut).occlusal, bo);
   }
   GumWeights weights;
   size_t num_blend_anchors = 0;

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "gum/morph_properties.hpp"
+#include "orthoset/gum/blend_anchors.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
 #include "orthoset/gum/papilla.hpp"
 #include "orthoset/gum/rbf_morph.hpp"
@@ -46,7 +47,10 @@ TEST(StageModel, SyntheticArchWithMovedTeethIsOneWatertightSolid) {
 }
 
 // Real scans, the pipeline of `orthoset deform --base`: the scan's own gum self-intersections relaxed
-// away (untangle.hpp), papillae widened to 2 mm, RBF morph, flat base trimmed along its trim surface.
+// away (untangle.hpp), the default gum set-up (papillae widened by 3.5 mm, RBF morph with blend anchors),
+// flat base trimmed along its trim surface (its plane from the cut as is, as `orthoset deform` does: the
+// occlusal axis of the widened margins differs a little, and with it iosseg-039-upper's rest model had 10
+// intersecting pairs between wall and gum).
 // Three of the four clean scans have borders that fold under themselves seen along the occlusal axis
 // (undercuts at the cut edge; walls extruded from the border itself crossed the gum: 7, 12 and 24
 // intersecting pairs even after moving the border region sideways). The stage model must be a
@@ -57,7 +61,8 @@ TEST(StageModel, RealScansWithAMovedIncisorAreWatertightSolids) {
   for (const std::string& id : test::clean_scan_ids()) {
     SCOPED_TRACE(id);
     test::Scan s = test::load_scan(id);
-    const ArchParts parts = widen_papillae(s.mesh, extract_parts(s.mesh, s.labels), 2.0);
+    const ArchParts cut = extract_parts(s.mesh, s.labels);
+    const ArchParts parts = widen_papillae(s.mesh, cut, 3.5);
     const UntangleResult untangled = untangle_gum(s.mesh, parts);
     EXPECT_EQ(untangled.intersections_after, 0);
     EXPECT_LT(untangled.max_displacement, 1.0);
@@ -65,10 +70,12 @@ TEST(StageModel, RealScansWithAMovedIncisorAreWatertightSolids) {
       EXPECT_EQ(untangled.intersections_before, 5);
     }
     const ArchFrames frames = tooth_frames(s.mesh, parts);
-    const BasePlane plane = base_plane(s.mesh, parts, frames.occlusal);
+    const BasePlane plane = base_plane(s.mesh, cut, tooth_frames(s.mesh, cut).occlusal);
     const SolidCheck rest = check_solid(assemble_stage_model(s.mesh, s.mesh.positions, plane));
     EXPECT_TRUE(rest.watertight()) << "rest arch with base: " << describe(rest);
-    const GumMorph morph(s.mesh, parts, rbf_gum_weights(s.mesh, parts));
+    RbfMorphOptions o;
+    o.blend_anchors = gum_blend_anchors(s.mesh, cut, parts);
+    const GumMorph morph(s.mesh, parts, rbf_gum_weights(s.mesh, parts, o));
     // A central incisor moved 1 mm labially and tipped 5°: a realistic part of a set-up.
     std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());
     size_t t = 0;
@@ -99,9 +106,10 @@ TEST(StageModel, BasedModelsOfASampleOfRealScansAreWatertightSolids) {
     test::Scan s = test::load_scan(ids[k]);
     const ManifoldReport input = manifold_report(s.mesh);
     if (!input.is_manifold() || input.components != 1) continue;  // repair first (orthoset repair)
-    ArchParts parts;
+    ArchParts cut, parts;
     try {
-      parts = widen_papillae(s.mesh, extract_parts(s.mesh, s.labels), 2.0);
+      cut = extract_parts(s.mesh, s.labels);
+      parts = widen_papillae(s.mesh, cut, 3.5);
     } catch (const TopologyError&) {
       continue;  // refused by the extraction (handles, holes in a crown): not a stage-model case
     }
@@ -110,7 +118,7 @@ TEST(StageModel, BasedModelsOfASampleOfRealScansAreWatertightSolids) {
     const ArchFrames frames = tooth_frames(s.mesh, parts);
     BasePlane plane;
     try {
-      plane = base_plane(s.mesh, parts, frames.occlusal);
+      plane = base_plane(s.mesh, cut, tooth_frames(s.mesh, cut).occlusal);
     } catch (const TopologyError&) {
       continue;  // a closed scan needs no base
     }
@@ -123,8 +131,11 @@ TEST(StageModel, BasedModelsOfASampleOfRealScansAreWatertightSolids) {
     }
     const SolidCheck c = check_solid(b.mesh);
     EXPECT_TRUE(c.watertight()) << describe(c);
-    // A set-up stage: every tooth moved 0.5 mm buccally and tipped 2° (papillae 2 mm, RBF): still one solid.
-    const GumMorph morph(s.mesh, parts, rbf_gum_weights(s.mesh, parts));
+    // A set-up stage: every tooth moved 0.5 mm buccally and tipped 2° (the default gum set-up): still one
+    // solid.
+    RbfMorphOptions o;
+    o.blend_anchors = gum_blend_anchors(s.mesh, cut, parts);
+    const GumMorph morph(s.mesh, parts, rbf_gum_weights(s.mesh, parts, o));
     std::vector<Eigen::Isometry3d> motions;
     for (const ToothFrame& f : frames.teeth)
       motions.push_back(test::to_motion(f, {"", {0, 0.5, 0}, {0, 2, 0}}));
