@@ -14,6 +14,17 @@
 
 namespace orthoset::detail {
 
+/// The cell of p in a uniform grid of cell size `cell` (mm), and its hash key (21 bits per axis).
+inline Eigen::Vector3i grid_cell(const Vec3& p, double cell) {
+  return {static_cast<int>(std::floor(p.x() / cell)), static_cast<int>(std::floor(p.y() / cell)),
+          static_cast<int>(std::floor(p.z() / cell))};
+}
+inline std::uint64_t grid_key(const Eigen::Vector3i& c) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.x()) & 0x1FFFFF) << 42) |
+         (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.y()) & 0x1FFFFF) << 21) |
+         (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.z()) & 0x1FFFFF));
+}
+
 class PointGrid {
  public:
   PointGrid(std::vector<Vec3> points, double radius) : points_(std::move(points)), cell_(radius) {
@@ -33,14 +44,24 @@ class PointGrid {
   bool any_within(const Vec3& p) const {
     return visit_within(p, [](int, double) { return true; });
   }
+  /// The same for a smaller radius (mm, at most the construction radius).
+  bool any_within(const Vec3& p, double radius) const {
+    return visit_within(
+        p, [](int, double) { return true; }, radius);
+  }
+  /// Adds a point (queries see it from then on).
+  void insert(const Vec3& p) {
+    cells_[key(cell_of(p))].push_back(static_cast<int>(points_.size()));
+    points_.push_back(p);
+  }
 
  private:
   // Calls stop(index, squared distance) for the points within the radius of p until it returns true;
   // returns whether it did.
   template <class Stop>
-  bool visit_within(const Vec3& p, Stop&& stop) const {
+  bool visit_within(const Vec3& p, Stop&& stop, double radius = -1.0) const {
     const Eigen::Vector3i c = cell_of(p);
-    const double r2 = cell_ * cell_;
+    const double r2 = radius < 0.0 ? cell_ * cell_ : radius * radius;
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dz = -1; dz <= 1; ++dz) {
@@ -56,15 +77,8 @@ class PointGrid {
     return false;
   }
 
-  Eigen::Vector3i cell_of(const Vec3& p) const {
-    return {static_cast<int>(std::floor(p.x() / cell_)), static_cast<int>(std::floor(p.y() / cell_)),
-            static_cast<int>(std::floor(p.z() / cell_))};
-  }
-  static std::uint64_t key(const Eigen::Vector3i& c) {
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.x()) & 0x1FFFFF) << 42) |
-           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.y()) & 0x1FFFFF) << 21) |
-           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.z()) & 0x1FFFFF));
-  }
+  Eigen::Vector3i cell_of(const Vec3& p) const { return grid_cell(p, cell_); }
+  static std::uint64_t key(const Eigen::Vector3i& c) { return grid_key(c); }
   std::vector<Vec3> points_;
   double cell_;
   std::unordered_map<std::uint64_t, std::vector<int>> cells_;
@@ -74,49 +88,22 @@ class PointGrid {
 /// lies closer than `spacing` (a per-call spacing no larger than the construction one may be given).
 class SpacedSet {
  public:
-  explicit SpacedSet(double spacing) : cell_(std::max(spacing, 1e-3)) {}
+  explicit SpacedSet(double spacing) : spacing_(spacing), grid_({}, std::max(spacing, 1e-3)) {}
   /// True when some kept point lies closer than `spacing` (<= the construction spacing) to p.
-  bool near(const Vec3& p, double spacing) const {
-    const Eigen::Vector3i c = cell_of(p);
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
-          if (it == cells_.end()) continue;
-          for (int i : it->second) {
-            if ((points_[static_cast<size_t>(i)] - p).norm() < spacing) return true;
-          }
-        }
-      }
-    }
-    return false;
-  }
-  bool near(const Vec3& p) const { return near(p, cell_); }
-  void insert(const Vec3& p) {
-    cells_[key(cell_of(p))].push_back(static_cast<int>(points_.size()));
-    points_.push_back(p);
-  }
+  bool near(const Vec3& p, double spacing) const { return grid_.any_within(p, spacing); }
+  bool near(const Vec3& p) const { return near(p, spacing_); }
+  void insert(const Vec3& p) { grid_.insert(p); }
   /// Keeps p unless a kept point lies closer than `spacing`; returns whether it was kept.
   bool add(const Vec3& p, double spacing) {
     if (near(p, spacing)) return false;
     insert(p);
     return true;
   }
-  bool add(const Vec3& p) { return add(p, cell_); }
+  bool add(const Vec3& p) { return add(p, spacing_); }
 
  private:
-  Eigen::Vector3i cell_of(const Vec3& p) const {
-    return {static_cast<int>(std::floor(p.x() / cell_)), static_cast<int>(std::floor(p.y() / cell_)),
-            static_cast<int>(std::floor(p.z() / cell_))};
-  }
-  static std::uint64_t key(const Eigen::Vector3i& c) {
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.x()) & 0x1FFFFF) << 42) |
-           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.y()) & 0x1FFFFF) << 21) |
-           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.z()) & 0x1FFFFF));
-  }
-  std::vector<Vec3> points_;
-  double cell_;
-  std::unordered_map<std::uint64_t, std::vector<int>> cells_;
+  double spacing_;
+  PointGrid grid_;
 };
 
 // Per vertex: 1 on the border of the surface (an edge with one face), 2 when no face uses it, else 0.
