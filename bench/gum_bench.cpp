@@ -196,6 +196,19 @@ void BM_Extraction(benchmark::State& state) {
 }
 BENCHMARK(BM_Extraction)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// Placing the blend anchors of the default set-up on the split arch (part of method 4's precompute).
+void BM_BlendAnchors(benchmark::State& state) {
+  const Case* c = bench_case();
+  if (!c) return state.SkipWithError("../shared/data absent");
+  size_t n = 0;
+  for (auto _ : state) {
+    n = gum_blend_anchors(c->arch, c->parts, c->wide_parts).size();
+    benchmark::DoNotOptimize(n);
+  }
+  state.counters["candidates"] = static_cast<double>(n);
+}
+BENCHMARK(BM_BlendAnchors)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+
 // Widening the papillae of the split arch (once per segmentation, before the precompute); argument: the width
 // in tenths of a mm (20: the default, 35: the flip-free set-up).
 void BM_Widening(benchmark::State& state) {
