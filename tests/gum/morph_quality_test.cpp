@@ -67,13 +67,23 @@ TEST(MorphQuality, DetectsAFlippedFace) {
 // single-tooth move (it flips 1-7 faces in three alternating combinations); the biharmonic morph overshoots
 // (no maximum principle) and flips 2-70 faces in 5 of the 81 scenarios (docs/gum.md), so it is not asserted
 // here.
+// The default set-up (`orthoset deform`: papillae widened by 3.5 mm, blend anchors) passes every scenario too
+// (measured over the single-tooth moves: p99 8.5°, worst 67.8°).
 TEST(MorphQuality, SyntheticArchClinicalMovesKeepTheGumValid) {
   const test::SyntheticArch a = test::synthetic_arch();
-  const ArchParts parts = extract_parts(a.mesh, a.labels);
-  const ArchFrames frames = tooth_frames(a.mesh, parts);
-  for (const Method& method : {kMethods[0], kMethods[1]}) {
+  const ArchParts cut = extract_parts(a.mesh, a.labels);
+  const ArchParts widened = widen_papillae(a.mesh, cut, 3.5);
+  const Method default_setup{"rbf, default set-up", [](const Mesh& m, const ArchParts& p) {
+                               RbfMorphOptions o;
+                               o.blend_anchors =
+                                   gum_blend_anchors(m, extract_parts(m, test::synthetic_arch().labels), p);
+                               return rbf_gum_weights(m, p, o);
+                             }};
+  for (const Method& method : {kMethods[0], kMethods[1], default_setup}) {
     SCOPED_TRACE(method.name);
-    const bool rbf = method.name == std::string("rbf");
+    const bool rbf = std::string(method.name).rfind("rbf", 0) == 0;
+    const ArchParts& parts = method.name == default_setup.name ? widened : cut;
+    const ArchFrames frames = tooth_frames(a.mesh, parts);
     const GumMorph morph(a.mesh, parts, method.build(a.mesh, parts));
     std::vector<Vec3> out(a.mesh.positions.size());
     double worst_dihedral = 0, worst_p99 = 0;
