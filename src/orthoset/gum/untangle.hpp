@@ -6,7 +6,10 @@
 // remove_self_intersections) would renumber vertices and drop labels; here the vertices of the
 // intersecting gum faces are instead relaxed toward the mean of their neighbours (Jacobi steps, the
 // region grown by one ring after every round that leaves an intersection), crowns, margins and the scan
-// border untouched. The vertex count and every face stay, so labels and segmentation stay valid.
+// border untouched. The vertex count and every face stay, so labels and segmentation stay valid. Gum edges
+// folded onto themselves (the normals of their two faces more than 150° apart: t3ds-013H18FF-upper has 9
+// near 14's margin) are relaxed the same way: they do not intersect at rest, but a 2-3 mm move nearby made
+// them (docs/gum.md).
 #pragma once
 
 #include "orthoset/teeth/tooth_extraction.hpp"
@@ -16,10 +19,10 @@ namespace orthoset {
 struct UntangleResult {
   int intersections_before = 0;  ///< intersecting face pairs involving a gum face, at the start
   int intersections_after = 0;   ///< the same at the end (0 = repaired)
-  int folds_before = 0;  ///< gum edges whose two faces' normals are more than 150° apart (a crease folded
-                         ///< onto itself, which the smallest deformation makes intersect), at the start
-  int folds_after = 0;          ///< the same at the end
-  int moved_vertices = 0;       ///< gum vertices relaxed
+  int folds_before = 0;    ///< gum edges whose two faces' normals are more than 150° apart (a crease folded
+                           ///< onto itself, which the smallest deformation makes intersect), at the start
+  int folds_after = 0;     ///< the same at the end
+  int moved_vertices = 0;  ///< gum vertices relaxed
   double max_displacement = 0;  ///< mm, largest move of a relaxed vertex
 };
 
