@@ -89,7 +89,10 @@ bool reassign_islands_near(const MeshTopology& topo, const std::vector<int>& see
   enum : char { kUnseen, kQueued, kSeeded, kDone };
   thread_local std::vector<char> state;  // per thread, all kUnseen between calls
   if (state.size() != n) state.assign(n, kUnseen);
-  std::vector<int> stack, comp, touched;
+  thread_local std::vector<int> stack, comp, touched;
+  // The labels around a piece and their counts (a piece has few neighbour labels: a linear search).
+  thread_local std::vector<std::pair<int, int>> around;
+  touched.clear();
   bool changed = false;
   for (int s : region) {
     if (state[static_cast<size_t>(s)] != kUnseen) continue;
@@ -97,7 +100,7 @@ bool reassign_islands_near(const MeshTopology& topo, const std::vector<int>& see
     comp.clear();
     stack.assign(1, s);
     state[static_cast<size_t>(s)] = kQueued;
-    std::map<int, int> around;
+    around.clear();
     bool seeded = false;
     while (!stack.empty() && !seeded) {
       const int v = stack.back();
@@ -114,7 +117,11 @@ bool reassign_islands_near(const MeshTopology& topo, const std::vector<int>& see
             stack.push_back(w);
           }
         } else {
-          ++around[lw];
+          auto it = std::find_if(around.begin(), around.end(), [lw](const auto& e) { return e.first == lw; });
+          if (it == around.end())
+            around.emplace_back(lw, 1);
+          else
+            ++it->second;
         }
       }
     }
@@ -125,8 +132,17 @@ bool reassign_islands_near(const MeshTopology& topo, const std::vector<int>& see
     for (int v : stack) state[static_cast<size_t>(v)] = mark;
     touched.insert(touched.end(), comp.begin(), comp.end());
     touched.insert(touched.end(), stack.begin(), stack.end());
-    if (seeded) continue;
-    changed = give_to_majority(comp, around, lab, labels) || changed;
+    if (!seeded) {
+      // The label most of the surroundings carry, the smallest of equal counts (as give_to_majority).
+      std::sort(around.begin(), around.end());
+      int best = lab, top = 0;
+      for (const auto& [l, c] : around)
+        if (c > top) top = c, best = l;
+      if (best != lab) {
+        for (int v : comp) labels[static_cast<size_t>(v)] = best;
+        changed = true;
+      }
+    }
   }
   for (int v : touched) state[static_cast<size_t>(v)] = kUnseen;
   return changed;
@@ -177,11 +193,10 @@ class MaxFlow {
     boost::boykov_kolmogorov_max_flow(graph_, static_cast<size_t>(s), static_cast<size_t>(t));
   }
   /// After run(): the source side of a minimum cut (the source's search tree).
-  std::vector<char> source_side(int s) {
+  void source_side(int s, std::vector<char>& in) {
     const auto source_color = boost::get(boost::vertex_color, graph_, static_cast<size_t>(s));
-    std::vector<char> in(boost::num_vertices(graph_), 0);
+    in.assign(boost::num_vertices(graph_), 0);
     for (size_t v = 0; v < in.size(); ++v) in[v] = boost::get(boost::vertex_color, graph_, v) == source_color;
-    return in;
   }
 
  private:
@@ -224,27 +239,39 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
   auto may = [&](int v) { return region.empty() || allowed[static_cast<size_t>(v)]; };
   for (const Seed& s : seeds)
     if (s.vertex >= 0 && s.vertex < n) seed_label[static_cast<size_t>(s.vertex)] = s.label;
-  // Teeth to cut, with their outline vertices.
-  std::map<int, std::vector<int>> outline;
+  // Teeth to cut, with their outline vertices: outline[t] for label t, taken in increasing label order
+  // (per-thread lists, kept empty between calls; `teeth` lists the labels that have one).
+  thread_local std::vector<std::vector<int>> outline;
+  thread_local std::vector<int> teeth;
+  teeth.clear();
+  auto add_to = [&](int l, int v) {
+    if (static_cast<size_t>(l) >= outline.size()) outline.resize(static_cast<size_t>(l) + 1);
+    std::vector<int>& o = outline[static_cast<size_t>(l)];
+    if (o.empty()) teeth.push_back(l);
+    o.push_back(v);
+  };
   auto add_outline = [&](int v) {
     const int l = labels[static_cast<size_t>(v)];
     for (int w : topo.vertex_neighbors(v))
       if (labels[static_cast<size_t>(w)] != l) {
-        if (l > 0) outline[l].push_back(v);
+        if (l > 0) add_to(l, v);
         const int lw = labels[static_cast<size_t>(w)];
-        if (lw > 0) outline[lw].push_back(w);
+        if (lw > 0) add_to(lw, w);
       }
   };
   if (region.empty())
     for (int v = 0; v < n; ++v) add_outline(v);
   else
     for (int v : region) add_outline(v);
-  std::vector<int> band, ring, next;
-  MaxFlow flow;
+  std::sort(teeth.begin(), teeth.end());
+  thread_local std::vector<int> band, ring, next, seen;
+  thread_local std::vector<char> side;
+  thread_local MaxFlow flow;
   auto concavity = [&](int v) {
     return std::min(barrier[static_cast<size_t>(v)], options.cut_max_concavity);
   };
-  for (auto& [t, starts] : outline) {
+  for (const int t : teeth) {
+    std::vector<int>& starts = outline[static_cast<size_t>(t)];
     // The band: `cut_rings` rings on each side of the outline (both sides of every outline edge).
     band.clear();
     std::sort(starts.begin(), starts.end());
@@ -296,7 +323,8 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
       }
     }
     flow.run(src, snk);
-    const std::vector<char> side = flow.source_side(src);
+    starts.clear();
+    flow.source_side(src, side);
     // The tooth's size before and after (its vertices outside the band stay).
     int before = 0, lost = 0;
     {
@@ -309,9 +337,21 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
         } else {
           lost -= side[i];
         }
-      std::vector<int> seen = stack;
+      seen = stack;
       for (int v : stack) local[static_cast<size_t>(v)] -= n + 1;  // mark visited (restored below)
+      // The size is only compared with cut_min_kept: once `before` vertices are found that keep enough,
+      // the whole tooth would too (the test is monotone in `before` for cut_min_kept < 1), so the search
+      // stops there. Counting pops as the full search does, a lower bound of `before` is the popped
+      // count plus what is still on the stack.
+      const bool can_stop = options.cut_min_kept < 0.99;
       while (!stack.empty()) {
+        if (can_stop) {
+          const int known = before + static_cast<int>(stack.size());
+          if (!(known - lost < options.cut_min_kept * known)) {
+            before = known;
+            break;
+          }
+        }
         const int v = stack.back();
         stack.pop_back();
         ++before;

@@ -44,13 +44,21 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
                        std::span<const Seed> seeds, const std::vector<char>& is_free,
                        std::span<const int> free_list, GrowthState& st, const GrowingOptions& options) {
   const int n = topo.num_vertices();
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
   const bool local = !free_list.empty();
+  // A min-heap on a per-thread vector (empty between calls, so a local run does not allocate it); the
+  // same operations as std::priority_queue's (push_heap / pop_heap), so the same order of equal keys.
+  thread_local std::vector<Item> heap;
+  heap.clear();
+  auto push = [&](const Item& item) {
+    heap.push_back(item);
+    std::push_heap(heap.begin(), heap.end(), std::greater<>{});
+  };
   // done: a full run allocates it; a local one takes a per-thread array kept all zero between calls.
   thread_local std::vector<char> local_done;
   std::vector<char> full_done;
   std::vector<char>& done = scratch_array(local_done, full_done, local, n, 0);
-  std::vector<int> boundary;  // non-free vertices flagged in done (reset at the end)
+  thread_local std::vector<int> boundary;  // non-free vertices flagged in done (reset at the end)
+  boundary.clear();
   // The best key pushed so far for each free vertex (level and dist in st, rank here): a push that
   // cannot win is left out, which keeps the heap small. rank: per-thread array, all 3 between calls.
   thread_local std::vector<char> local_rank;
@@ -76,11 +84,12 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
     if (s.vertex < 0 || s.vertex >= n) throw InvalidInput("region growing: a seed vertex is out of range");
     if (!is_free[static_cast<size_t>(s.vertex)]) continue;
     if (!better(static_cast<size_t>(s.vertex), 0.0, 2, 0.0)) continue;
-    heap.push({0.0, 2, 0.0, s.vertex, s.label, s.vertex, s.radius > 0 ? s.radius : options.tooth_radius,
-               s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius});
+    push({0.0, 2, 0.0, s.vertex, s.label, s.vertex, s.radius > 0 ? s.radius : options.tooth_radius,
+          s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius});
   }
   // The tooth seeds' radii, for the fronts re-emitted from unchanged vertices (found by origin).
-  std::vector<std::pair<int, std::pair<double, double>>> tooth_radii;
+  thread_local std::vector<std::pair<int, std::pair<double, double>>> tooth_radii;
+  tooth_radii.clear();
   for (const Seed& s : seeds)
     if (s.label > 0)
       tooth_radii.push_back({s.vertex,
@@ -126,11 +135,12 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
       boundary.push_back(v);
       const auto [radius, free_radius] =
           st.labels[vi] > 0 ? radii_of(st.origin[vi]) : std::pair{0.0, options.tooth_free_radius};
-      heap.push({st.level[vi], 2, st.dist[vi], v, st.labels[vi], st.origin[vi], radius, free_radius});
+      push({st.level[vi], 2, st.dist[vi], v, st.labels[vi], st.origin[vi], radius, free_radius});
     }
   while (!heap.empty()) {
-    const Item it = heap.top();
-    heap.pop();
+    std::pop_heap(heap.begin(), heap.end(), std::greater<>{});
+    const Item it = heap.back();
+    heap.pop_back();
     const auto v = static_cast<size_t>(it.vertex);
     if (is_free[v]) {
       if (done[v]) continue;
@@ -145,8 +155,7 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
       if (done[wi] || !is_free[wi]) continue;
       const auto [lvl, rank, d] =
           step(it.level, it.dist, it.label, it.origin, it.radius, it.free_radius, v, wi);
-      if (better(wi, lvl, rank, d))
-        heap.push({lvl, rank, d, w, it.label, it.origin, it.radius, it.free_radius});
+      if (better(wi, lvl, rank, d)) push({lvl, rank, d, w, it.label, it.origin, it.radius, it.free_radius});
     }
   }
   for (int v : boundary) done[static_cast<size_t>(v)] = 0;
@@ -155,7 +164,8 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
   // neighbours offer it now (as in a full run), unless it is a seed.
   std::vector<int> inconsistent;
   if (!free_list.empty() && !seeds.empty()) {
-    std::vector<int> seed_vertices;
+    thread_local std::vector<int> seed_vertices;
+    seed_vertices.clear();
     for (const Seed& s : seeds) seed_vertices.push_back(s.vertex);
     std::sort(seed_vertices.begin(), seed_vertices.end());
     for (int w : boundary) {

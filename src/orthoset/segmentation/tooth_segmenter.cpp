@@ -1,6 +1,7 @@
 #include "orthoset/segmentation/tooth_segmenter.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <map>
 #include <set>
 
@@ -110,7 +111,8 @@ void ToothSegmenter::rethin_and_barrier(const PaintStroke* stroke) {
   // Re-thin only around the stroke: there the painted feature comes back in full and is thinned again,
   // with the skeleton outside held fixed (so it reconnects to it).
   const double r = stroke->radius + options_.rethin_margin;
-  std::vector<char> movable(n, 0);
+  if (mask_.size() != n) mask_.assign(n, 0);
+  std::vector<char>& movable = mask_;
   std::vector<int> ball;
   for (size_t v = 0; v < n; ++v)
     if ((mesh_.positions[v] - stroke->center).squaredNorm() <= r * r) {
@@ -122,6 +124,7 @@ void ToothSegmenter::rethin_and_barrier(const PaintStroke* stroke) {
   thin_region(topo_, thin_priority_, boundary_, &movable);
   changed_barrier_.clear();
   for (int v : ball) {
+    movable[static_cast<size_t>(v)] = 0;
     double& b = barrier_[static_cast<size_t>(v)];
     const double now = barrier_at(static_cast<size_t>(v));
     if (now != b) changed_barrier_.push_back(v);
@@ -198,12 +201,26 @@ void ToothSegmenter::full_segment() {
 
 void ToothSegmenter::local_segment(const std::vector<int>& ids, const std::vector<Vec3>& centres) {
   const auto n = mesh_.positions.size();
-  std::vector<char> mask(n, 0);
+  if (mask_.size() != n) mask_.assign(n, 0);
+  std::vector<char>& mask = mask_;  // all zero again at the end, even when a step throws
   std::vector<int> region;
+  struct Reset {
+    std::vector<char>& mask;
+    std::vector<int>& region;
+    ~Reset() {
+      for (int v : region) mask[static_cast<size_t>(v)] = 0;
+    }
+  } reset{mask, region};
   const double r2 = options_.local_gum_radius * options_.local_gum_radius;
+  // The re-flooded teeth, as flags by label (ids holds labels > 0).
+  int top = 0;
+  for (int l : ids) top = std::max(top, l);
+  std::vector<char> is_id(static_cast<size_t>(top) + 1, 0);
+  for (int l : ids)
+    if (l >= 0) is_id[static_cast<size_t>(l)] = 1;
   for (size_t v = 0; v < n; ++v) {
     const int l = growth_.labels[v];
-    bool in = l < 0 || std::find(ids.begin(), ids.end(), l) != ids.end();
+    bool in = l < 0 || (l <= top && is_id[static_cast<size_t>(l)]);
     if (l == 0)
       for (const Vec3& c : centres) in = in || (mesh_.positions[v] - c).squaredNorm() < r2;
     if (in) mask[v] = 1, region.push_back(static_cast<int>(v));
@@ -387,7 +404,17 @@ namespace {
 template <class T>
 void diff_into(const std::vector<T>& before, const std::vector<T>& after,
                std::vector<std::tuple<int, T, T>>& out) {
-  for (size_t v = 0; v < after.size(); ++v)
+  // A stroke changes a few thousand entries: blocks whose bytes are equal are skipped with memcmp (equal
+  // bytes are equal values, and a NaN left as it was restores to itself), the others compared one by one.
+  constexpr size_t kBlock = 256;
+  size_t v = 0;
+  if (before.size() == after.size())
+    for (; v + kBlock <= after.size(); v += kBlock) {
+      if (std::memcmp(before.data() + v, after.data() + v, kBlock * sizeof(T)) == 0) continue;
+      for (size_t u = v; u < v + kBlock; ++u)
+        if (before[u] != after[u]) out.emplace_back(static_cast<int>(u), before[u], after[u]);
+    }
+  for (; v < after.size(); ++v)
     if (v >= before.size() || before[v] != after[v])
       out.emplace_back(static_cast<int>(v), v < before.size() ? before[v] : T{}, after[v]);
 }

@@ -155,6 +155,7 @@ class ToothSegmenter {
   std::vector<int> labels_;
   std::vector<int> precut_;  ///< labels before the outline cut (refined, cleaned): what a change re-cuts from
   std::vector<char> mark_;   ///< work flags, all zero between calls
+  std::vector<char> mask_;   ///< local_segment's re-flooded area and rethin's ball: all zero between calls
   std::vector<int> changed_barrier_;
   std::vector<Seed> flood_seeds_;  ///< the seeds growth_ was flooded from
 
