@@ -4,8 +4,8 @@
 // positive inside Boost); it is silenced for this file's instantiation only.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/boykov_kolmogorov_max_flow.hpp>
+#include <boost/graph/compressed_sparse_row_graph.hpp>
 
 #include <algorithm>
 #include <array>
@@ -174,41 +174,75 @@ bool majority_sweep(const MeshTopology& topo, const std::vector<char>& is_seed, 
 }
 
 // Maximum flow on a small graph (Boost's Boykov-Kolmogorov, made for such cut problems on grids and
-// meshes: near-linear here, where Dinic needed a phase per arc of the band's length).
+// meshes: near-linear here, where Dinic needed a phase per arc of the band's length). The graph is a
+// compressed sparse row graph with the properties in flat arrays (an adjacency_list allocates every edge's
+// properties); each vertex's out-edges are kept in the order they were added, the order the algorithm
+// visits them in, so the cut is the one an adjacency_list built by the same calls gives.
 class MaxFlow {
  public:
   void reset(int nodes) {
-    graph_.clear();
-    for (int i = 0; i < nodes; ++i) boost::add_vertex(graph_);
+    nodes_ = static_cast<size_t>(nodes);
+    tail_.clear();
+    head_.clear();
+    cap_.clear();
   }
-  void add(int u, int v, double cap_uv, double cap_vu) {
-    const auto e = boost::add_edge(static_cast<size_t>(u), static_cast<size_t>(v), graph_).first;
-    const auto r = boost::add_edge(static_cast<size_t>(v), static_cast<size_t>(u), graph_).first;
-    boost::put(boost::edge_capacity, graph_, e, cap_uv);
-    boost::put(boost::edge_capacity, graph_, r, cap_vu);
-    boost::put(boost::edge_reverse, graph_, e, r);
-    boost::put(boost::edge_reverse, graph_, r, e);
+  void add(int u, int v, double cap_uv, double cap_vu) {  // arc 2k = u->v, its reverse 2k+1 = v->u
+    tail_.push_back(u), head_.push_back(v), cap_.push_back(cap_uv);
+    tail_.push_back(v), head_.push_back(u), cap_.push_back(cap_vu);
   }
   void run(int s, int t) {
-    boost::boykov_kolmogorov_max_flow(graph_, static_cast<size_t>(s), static_cast<size_t>(t));
+    // Arcs sorted by tail, stably (a counting sort): pos_[a] = arc a's place in the row graph.
+    const size_t m = tail_.size();
+    start_.assign(nodes_ + 1, 0);
+    for (int u : tail_) ++start_[static_cast<size_t>(u) + 1];
+    for (size_t v = 0; v < nodes_; ++v) start_[v + 1] += start_[v];
+    pos_.resize(m);
+    fill_.assign(start_.begin(), start_.end() - 1);
+    for (size_t a = 0; a < m; ++a) pos_[a] = fill_[static_cast<size_t>(tail_[a])]++;
+    sorted_.resize(m);
+    capacity_.resize(m);
+    for (size_t a = 0; a < m; ++a) {
+      sorted_[pos_[a]] = {static_cast<size_t>(tail_[a]), static_cast<size_t>(head_[a])};
+      capacity_[pos_[a]] = cap_[a];
+    }
+    graph_ = Graph(boost::edges_are_sorted, sorted_.begin(), sorted_.end(), nodes_);
+    residual_.assign(m, 0.0);
+    reverse_.resize(m);
+    for (size_t a = 0; a < m; ++a) reverse_[pos_[a]] = Edge(static_cast<size_t>(head_[a]), pos_[a ^ 1]);
+    color_.assign(nodes_, boost::white_color);
+    distance_.assign(nodes_, 0);
+    predecessor_.assign(nodes_, Edge());
+    const auto edge_index = boost::get(boost::edge_index, graph_);
+    const auto vertex_index = boost::get(boost::vertex_index, graph_);
+    boost::boykov_kolmogorov_max_flow(graph_,
+                                      boost::make_iterator_property_map(capacity_.begin(), edge_index),
+                                      boost::make_iterator_property_map(residual_.begin(), edge_index),
+                                      boost::make_iterator_property_map(reverse_.begin(), edge_index),
+                                      boost::make_iterator_property_map(predecessor_.begin(), vertex_index),
+                                      boost::make_iterator_property_map(color_.begin(), vertex_index),
+                                      boost::make_iterator_property_map(distance_.begin(), vertex_index),
+                                      vertex_index, static_cast<size_t>(s), static_cast<size_t>(t));
   }
   /// After run(): the source side of a minimum cut (the source's search tree).
-  void source_side(int s, std::vector<char>& in) {
-    const auto source_color = boost::get(boost::vertex_color, graph_, static_cast<size_t>(s));
-    in.assign(boost::num_vertices(graph_), 0);
-    for (size_t v = 0; v < in.size(); ++v) in[v] = boost::get(boost::vertex_color, graph_, v) == source_color;
+  void source_side(int s, std::vector<char>& in) const {
+    const auto source_color = color_[static_cast<size_t>(s)];
+    in.assign(nodes_, 0);
+    for (size_t v = 0; v < nodes_; ++v) in[v] = color_[v] == source_color;
   }
 
  private:
-  using Traits = boost::adjacency_list_traits<boost::vecS, boost::vecS, boost::directedS>;
-  using Graph = boost::adjacency_list<
-      boost::vecS, boost::vecS, boost::directedS,
-      boost::property<boost::vertex_color_t, boost::default_color_type,
-                      boost::property<boost::vertex_distance_t, long,
-                                      boost::property<boost::vertex_predecessor_t, Traits::edge_descriptor>>>,
-      boost::property<boost::edge_capacity_t, double,
-                      boost::property<boost::edge_residual_capacity_t, double,
-                                      boost::property<boost::edge_reverse_t, Traits::edge_descriptor>>>>;
+  using Graph = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, boost::no_property,
+                                                   boost::no_property, size_t, size_t>;
+  using Edge = boost::graph_traits<Graph>::edge_descriptor;
+  size_t nodes_ = 0;
+  std::vector<int> tail_, head_;
+  std::vector<double> cap_;
+  std::vector<size_t> start_, fill_, pos_;
+  std::vector<std::pair<size_t, size_t>> sorted_;
+  std::vector<double> capacity_, residual_;
+  std::vector<Edge> reverse_, predecessor_;
+  std::vector<boost::default_color_type> color_;
+  std::vector<long> distance_;
   Graph graph_;
 };
 #pragma GCC diagnostic pop
