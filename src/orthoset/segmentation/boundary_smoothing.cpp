@@ -83,8 +83,12 @@ bool reassign_islands(const MeshTopology& topo, std::span<const Seed> seeds, std
 
 // Local form: only the pieces that hold a vertex of `region` are checked; a piece is left as soon as a seed
 // of its label is found in it, so the cost follows the changed area, not the mesh.
-bool reassign_islands_near(const MeshTopology& topo, const std::vector<int>& seed_label,
-                           std::vector<int>& labels, std::span<const int> region) {
+// With `mesh`, a piece of a tooth label that has one seed is searched nearest-to-the-seed first (a
+// best-first search): a seeded piece is left sooner, an unseeded one is still searched whole, so the
+// result is the same as the depth-first search's.
+bool reassign_islands_near(const MeshTopology& topo, std::span<const Seed> seeds,
+                           const std::vector<int>& seed_label, std::vector<int>& labels,
+                           std::span<const int> region, const Mesh* mesh) {
   const auto n = static_cast<size_t>(topo.num_vertices());
   enum : char { kUnseen, kQueued, kSeeded, kDone };
   thread_local std::vector<char> state;  // per thread, all kUnseen between calls
@@ -93,18 +97,50 @@ bool reassign_islands_near(const MeshTopology& topo, const std::vector<int>& see
   // The labels around a piece and their counts (a piece has few neighbour labels: a linear search).
   thread_local std::vector<std::pair<int, int>> around;
   touched.clear();
+  // The seed vertex of each label that has exactly one (-2: several, or the gingiva's).
+  thread_local std::vector<int> only_seed;
+  only_seed.clear();
+  if (mesh)
+    for (const Seed& sd : seeds) {
+      if (sd.label <= 0 || sd.vertex < 0 || static_cast<size_t>(sd.vertex) >= n) continue;
+      const auto l = static_cast<size_t>(sd.label);
+      if (l >= only_seed.size()) only_seed.resize(l + 1, -1);
+      only_seed[l] = only_seed[l] == -1 ? sd.vertex : -2;
+    }
+  thread_local std::vector<std::pair<double, int>> heap;  // (squared distance to the seed, vertex)
   bool changed = false;
   for (int s : region) {
     if (state[static_cast<size_t>(s)] != kUnseen) continue;
     const int lab = labels[static_cast<size_t>(s)];
     comp.clear();
-    stack.assign(1, s);
     state[static_cast<size_t>(s)] = kQueued;
     around.clear();
     bool seeded = false;
-    while (!stack.empty() && !seeded) {
-      const int v = stack.back();
-      stack.pop_back();
+    const int target =
+        lab > 0 && static_cast<size_t>(lab) < only_seed.size() ? only_seed[static_cast<size_t>(lab)] : -1;
+    const bool guided = target >= 0;
+    const Vec3 aim = guided ? mesh->positions[static_cast<size_t>(target)] : Vec3::Zero();
+    auto push = [&](int w) {
+      if (!guided) {
+        stack.push_back(w);
+        return;
+      }
+      heap.emplace_back((mesh->positions[static_cast<size_t>(w)] - aim).squaredNorm(), w);
+      std::push_heap(heap.begin(), heap.end(), std::greater<>{});
+    };
+    stack.clear();
+    heap.clear();
+    push(s);
+    while ((guided ? !heap.empty() : !stack.empty()) && !seeded) {
+      int v;
+      if (guided) {
+        std::pop_heap(heap.begin(), heap.end(), std::greater<>{});
+        v = heap.back().second;
+        heap.pop_back();
+      } else {
+        v = stack.back();
+        stack.pop_back();
+      }
       comp.push_back(v);
       seeded = seed_label[static_cast<size_t>(v)] == lab;
       for (int w : topo.vertex_neighbors(v)) {
@@ -114,7 +150,7 @@ bool reassign_islands_near(const MeshTopology& topo, const std::vector<int>& see
           if (sw == kSeeded) seeded = true;  // reaches a piece already known to hold its seed
           if (sw == kUnseen) {
             sw = kQueued;
-            stack.push_back(w);
+            push(w);
           }
         } else {
           auto it = std::find_if(around.begin(), around.end(), [lw](const auto& e) { return e.first == lw; });
@@ -128,6 +164,7 @@ bool reassign_islands_near(const MeshTopology& topo, const std::vector<int>& see
     // A seeded piece is left as soon as its seed is found: what was reached is marked, so a later search
     // from another of its vertices stops on reaching it.
     const char mark = seeded ? kSeeded : kDone;
+    for (const auto& e : heap) stack.push_back(e.second);
     for (int v : comp) state[static_cast<size_t>(v)] = mark;
     for (int v : stack) state[static_cast<size_t>(v)] = mark;
     touched.insert(touched.end(), comp.begin(), comp.end());
@@ -438,7 +475,7 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
 }
 
 void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::vector<int>& labels,
-                  const SmoothingOptions& options, std::span<const int> region) {
+                  const SmoothingOptions& options, std::span<const int> region, const Mesh* mesh) {
   const int n = topo.num_vertices();
   for (int& l : labels)
     if (l < 0) l = 0;
@@ -455,7 +492,7 @@ void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::ve
     }
   auto islands = [&] {
     return region.empty() ? reassign_islands(topo, seeds, labels)
-                          : reassign_islands_near(topo, seed_label, labels, region);
+                          : reassign_islands_near(topo, seeds, seed_label, labels, region, mesh);
   };
   for (int round = 0; round < 4 && islands(); ++round) {
   }
@@ -658,8 +695,9 @@ int tidy_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const Se
   for (int v : work) queued[static_cast<size_t>(v)] = 0;
   if (changed > 0) {
     for (int round = 0; round < 2; ++round) {
-      const bool again = region.empty() ? reassign_islands(topo, seeds, labels)
-                                        : reassign_islands_near(topo, seed_label, labels, region);
+      const bool again = region.empty()
+                             ? reassign_islands(topo, seeds, labels)
+                             : reassign_islands_near(topo, seeds, seed_label, labels, region, &mesh);
       if (!again) break;
     }
   }

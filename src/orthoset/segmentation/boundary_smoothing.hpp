@@ -70,9 +70,12 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
 /// Cleans `labels` in place (one label per vertex, -1 = unreached, which is treated as gingiva 0).
 /// With a `region` (the vertices an incremental update changed, plus a margin), only the pieces touching
 /// it are checked for a seed and only its vertices are swept, so the cost follows the change, not the mesh
-/// (islands are found from their region vertices, so a change must lie inside the region).
+/// (islands are found from their region vertices, so a change must lie inside the region). With the
+/// `mesh`, the search from a region vertex for its tooth's seed goes toward the seed first (the same
+/// result, found sooner).
 void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::vector<int>& labels,
-                  const SmoothingOptions& options = {}, std::span<const int> region = {});
+                  const SmoothingOptions& options = {}, std::span<const int> region = {},
+                  const Mesh* mesh = nullptr);
 
 /// Makes every tooth outline a clean loop where it is not: a tooth vertex in none of the tooth's faces
 /// (a spur) or where the tooth's faces meet in more than one fan (a pinch) goes to the label most of its

@@ -300,7 +300,7 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
     precut_[static_cast<size_t>(v)] = std::max(0, growth_.labels[static_cast<size_t>(v)]);
   }
   refine_outlines(mesh_, topo_, barrier_, seeds, precut_, options_.growing, options_.smoothing, region);
-  clean_labels(topo_, seeds, precut_, options_.smoothing, region);
+  clean_labels(topo_, seeds, precut_, options_.smoothing, region, &mesh_);
   std::vector<int> recut;
   for (size_t i = 0; i < region.size(); ++i)
     if (precut_[static_cast<size_t>(region[i])] != before[i]) recut.push_back(region[i]);
