@@ -4,8 +4,8 @@
 // positive inside Boost); it is silenced for this file's instantiation only.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/boykov_kolmogorov_max_flow.hpp>
+#include <boost/graph/compressed_sparse_row_graph.hpp>
 
 #include <algorithm>
 #include <array>
@@ -83,25 +83,64 @@ bool reassign_islands(const MeshTopology& topo, std::span<const Seed> seeds, std
 
 // Local form: only the pieces that hold a vertex of `region` are checked; a piece is left as soon as a seed
 // of its label is found in it, so the cost follows the changed area, not the mesh.
-bool reassign_islands_near(const MeshTopology& topo, const std::vector<int>& seed_label,
-                           std::vector<int>& labels, std::span<const int> region) {
+// With `mesh`, a piece of a tooth label that has one seed is searched nearest-to-the-seed first (a
+// best-first search): a seeded piece is left sooner, an unseeded one is still searched whole, so the
+// result is the same as the depth-first search's.
+bool reassign_islands_near(const MeshTopology& topo, std::span<const Seed> seeds,
+                           const std::vector<int>& seed_label, std::vector<int>& labels,
+                           std::span<const int> region, const Mesh* mesh) {
   const auto n = static_cast<size_t>(topo.num_vertices());
   enum : char { kUnseen, kQueued, kSeeded, kDone };
   thread_local std::vector<char> state;  // per thread, all kUnseen between calls
   if (state.size() != n) state.assign(n, kUnseen);
-  std::vector<int> stack, comp, touched;
+  thread_local std::vector<int> stack, comp, touched;
+  // The labels around a piece and their counts (a piece has few neighbour labels: a linear search).
+  thread_local std::vector<std::pair<int, int>> around;
+  touched.clear();
+  // The seed vertex of each label that has exactly one (-2: several, or the gingiva's).
+  thread_local std::vector<int> only_seed;
+  only_seed.clear();
+  if (mesh)
+    for (const Seed& sd : seeds) {
+      if (sd.label <= 0 || sd.vertex < 0 || static_cast<size_t>(sd.vertex) >= n) continue;
+      const auto l = static_cast<size_t>(sd.label);
+      if (l >= only_seed.size()) only_seed.resize(l + 1, -1);
+      only_seed[l] = only_seed[l] == -1 ? sd.vertex : -2;
+    }
+  thread_local std::vector<std::pair<double, int>> heap;  // (squared distance to the seed, vertex)
   bool changed = false;
   for (int s : region) {
     if (state[static_cast<size_t>(s)] != kUnseen) continue;
     const int lab = labels[static_cast<size_t>(s)];
     comp.clear();
-    stack.assign(1, s);
     state[static_cast<size_t>(s)] = kQueued;
-    std::map<int, int> around;
+    around.clear();
     bool seeded = false;
-    while (!stack.empty() && !seeded) {
-      const int v = stack.back();
-      stack.pop_back();
+    const int target =
+        lab > 0 && static_cast<size_t>(lab) < only_seed.size() ? only_seed[static_cast<size_t>(lab)] : -1;
+    const bool guided = target >= 0;
+    const Vec3 aim = guided ? mesh->positions[static_cast<size_t>(target)] : Vec3::Zero();
+    auto push = [&](int w) {
+      if (!guided) {
+        stack.push_back(w);
+        return;
+      }
+      heap.emplace_back((mesh->positions[static_cast<size_t>(w)] - aim).squaredNorm(), w);
+      std::push_heap(heap.begin(), heap.end(), std::greater<>{});
+    };
+    stack.clear();
+    heap.clear();
+    push(s);
+    while ((guided ? !heap.empty() : !stack.empty()) && !seeded) {
+      int v;
+      if (guided) {
+        std::pop_heap(heap.begin(), heap.end(), std::greater<>{});
+        v = heap.back().second;
+        heap.pop_back();
+      } else {
+        v = stack.back();
+        stack.pop_back();
+      }
       comp.push_back(v);
       seeded = seed_label[static_cast<size_t>(v)] == lab;
       for (int w : topo.vertex_neighbors(v)) {
@@ -111,22 +150,36 @@ bool reassign_islands_near(const MeshTopology& topo, const std::vector<int>& see
           if (sw == kSeeded) seeded = true;  // reaches a piece already known to hold its seed
           if (sw == kUnseen) {
             sw = kQueued;
-            stack.push_back(w);
+            push(w);
           }
         } else {
-          ++around[lw];
+          auto it = std::find_if(around.begin(), around.end(), [lw](const auto& e) { return e.first == lw; });
+          if (it == around.end())
+            around.emplace_back(lw, 1);
+          else
+            ++it->second;
         }
       }
     }
     // A seeded piece is left as soon as its seed is found: what was reached is marked, so a later search
     // from another of its vertices stops on reaching it.
     const char mark = seeded ? kSeeded : kDone;
+    for (const auto& e : heap) stack.push_back(e.second);
     for (int v : comp) state[static_cast<size_t>(v)] = mark;
     for (int v : stack) state[static_cast<size_t>(v)] = mark;
     touched.insert(touched.end(), comp.begin(), comp.end());
     touched.insert(touched.end(), stack.begin(), stack.end());
-    if (seeded) continue;
-    changed = give_to_majority(comp, around, lab, labels) || changed;
+    if (!seeded) {
+      // The label most of the surroundings carry, the smallest of equal counts (as give_to_majority).
+      std::sort(around.begin(), around.end());
+      int best = lab, top = 0;
+      for (const auto& [l, c] : around)
+        if (c > top) top = c, best = l;
+      if (best != lab) {
+        for (int v : comp) labels[static_cast<size_t>(v)] = best;
+        changed = true;
+      }
+    }
   }
   for (int v : touched) state[static_cast<size_t>(v)] = kUnseen;
   return changed;
@@ -158,42 +211,75 @@ bool majority_sweep(const MeshTopology& topo, const std::vector<char>& is_seed, 
 }
 
 // Maximum flow on a small graph (Boost's Boykov-Kolmogorov, made for such cut problems on grids and
-// meshes: near-linear here, where Dinic needed a phase per arc of the band's length).
+// meshes: near-linear here, where Dinic needed a phase per arc of the band's length). The graph is a
+// compressed sparse row graph with the properties in flat arrays (an adjacency_list allocates every edge's
+// properties); each vertex's out-edges are kept in the order they were added, the order the algorithm
+// visits them in, so the cut is the one an adjacency_list built by the same calls gives.
 class MaxFlow {
  public:
   void reset(int nodes) {
-    graph_.clear();
-    for (int i = 0; i < nodes; ++i) boost::add_vertex(graph_);
+    nodes_ = static_cast<size_t>(nodes);
+    tail_.clear();
+    head_.clear();
+    cap_.clear();
   }
-  void add(int u, int v, double cap_uv, double cap_vu) {
-    const auto e = boost::add_edge(static_cast<size_t>(u), static_cast<size_t>(v), graph_).first;
-    const auto r = boost::add_edge(static_cast<size_t>(v), static_cast<size_t>(u), graph_).first;
-    boost::put(boost::edge_capacity, graph_, e, cap_uv);
-    boost::put(boost::edge_capacity, graph_, r, cap_vu);
-    boost::put(boost::edge_reverse, graph_, e, r);
-    boost::put(boost::edge_reverse, graph_, r, e);
+  void add(int u, int v, double cap_uv, double cap_vu) {  // arc 2k = u->v, its reverse 2k+1 = v->u
+    tail_.push_back(u), head_.push_back(v), cap_.push_back(cap_uv);
+    tail_.push_back(v), head_.push_back(u), cap_.push_back(cap_vu);
   }
   void run(int s, int t) {
-    boost::boykov_kolmogorov_max_flow(graph_, static_cast<size_t>(s), static_cast<size_t>(t));
+    // Arcs sorted by tail, stably (a counting sort): pos_[a] = arc a's place in the row graph.
+    const size_t m = tail_.size();
+    start_.assign(nodes_ + 1, 0);
+    for (int u : tail_) ++start_[static_cast<size_t>(u) + 1];
+    for (size_t v = 0; v < nodes_; ++v) start_[v + 1] += start_[v];
+    pos_.resize(m);
+    fill_.assign(start_.begin(), start_.end() - 1);
+    for (size_t a = 0; a < m; ++a) pos_[a] = fill_[static_cast<size_t>(tail_[a])]++;
+    sorted_.resize(m);
+    capacity_.resize(m);
+    for (size_t a = 0; a < m; ++a) {
+      sorted_[pos_[a]] = {static_cast<size_t>(tail_[a]), static_cast<size_t>(head_[a])};
+      capacity_[pos_[a]] = cap_[a];
+    }
+    graph_ = Graph(boost::edges_are_sorted, sorted_.begin(), sorted_.end(), nodes_);
+    residual_.assign(m, 0.0);
+    reverse_.resize(m);
+    for (size_t a = 0; a < m; ++a) reverse_[pos_[a]] = Edge(static_cast<size_t>(head_[a]), pos_[a ^ 1]);
+    color_.assign(nodes_, boost::white_color);
+    distance_.assign(nodes_, 0);
+    predecessor_.assign(nodes_, Edge());
+    const auto edge_index = boost::get(boost::edge_index, graph_);
+    const auto vertex_index = boost::get(boost::vertex_index, graph_);
+    boost::boykov_kolmogorov_max_flow(graph_,
+                                      boost::make_iterator_property_map(capacity_.begin(), edge_index),
+                                      boost::make_iterator_property_map(residual_.begin(), edge_index),
+                                      boost::make_iterator_property_map(reverse_.begin(), edge_index),
+                                      boost::make_iterator_property_map(predecessor_.begin(), vertex_index),
+                                      boost::make_iterator_property_map(color_.begin(), vertex_index),
+                                      boost::make_iterator_property_map(distance_.begin(), vertex_index),
+                                      vertex_index, static_cast<size_t>(s), static_cast<size_t>(t));
   }
   /// After run(): the source side of a minimum cut (the source's search tree).
-  std::vector<char> source_side(int s) {
-    const auto source_color = boost::get(boost::vertex_color, graph_, static_cast<size_t>(s));
-    std::vector<char> in(boost::num_vertices(graph_), 0);
-    for (size_t v = 0; v < in.size(); ++v) in[v] = boost::get(boost::vertex_color, graph_, v) == source_color;
-    return in;
+  void source_side(int s, std::vector<char>& in) const {
+    const auto source_color = color_[static_cast<size_t>(s)];
+    in.assign(nodes_, 0);
+    for (size_t v = 0; v < nodes_; ++v) in[v] = color_[v] == source_color;
   }
 
  private:
-  using Traits = boost::adjacency_list_traits<boost::vecS, boost::vecS, boost::directedS>;
-  using Graph = boost::adjacency_list<
-      boost::vecS, boost::vecS, boost::directedS,
-      boost::property<boost::vertex_color_t, boost::default_color_type,
-                      boost::property<boost::vertex_distance_t, long,
-                                      boost::property<boost::vertex_predecessor_t, Traits::edge_descriptor>>>,
-      boost::property<boost::edge_capacity_t, double,
-                      boost::property<boost::edge_residual_capacity_t, double,
-                                      boost::property<boost::edge_reverse_t, Traits::edge_descriptor>>>>;
+  using Graph = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, boost::no_property,
+                                                   boost::no_property, size_t, size_t>;
+  using Edge = boost::graph_traits<Graph>::edge_descriptor;
+  size_t nodes_ = 0;
+  std::vector<int> tail_, head_;
+  std::vector<double> cap_;
+  std::vector<size_t> start_, fill_, pos_;
+  std::vector<std::pair<size_t, size_t>> sorted_;
+  std::vector<double> capacity_, residual_;
+  std::vector<Edge> reverse_, predecessor_;
+  std::vector<boost::default_color_type> color_;
+  std::vector<long> distance_;
   Graph graph_;
 };
 #pragma GCC diagnostic pop
@@ -224,27 +310,39 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
   auto may = [&](int v) { return region.empty() || allowed[static_cast<size_t>(v)]; };
   for (const Seed& s : seeds)
     if (s.vertex >= 0 && s.vertex < n) seed_label[static_cast<size_t>(s.vertex)] = s.label;
-  // Teeth to cut, with their outline vertices.
-  std::map<int, std::vector<int>> outline;
+  // Teeth to cut, with their outline vertices: outline[t] for label t, taken in increasing label order
+  // (per-thread lists, kept empty between calls; `teeth` lists the labels that have one).
+  thread_local std::vector<std::vector<int>> outline;
+  thread_local std::vector<int> teeth;
+  teeth.clear();
+  auto add_to = [&](int l, int v) {
+    if (static_cast<size_t>(l) >= outline.size()) outline.resize(static_cast<size_t>(l) + 1);
+    std::vector<int>& o = outline[static_cast<size_t>(l)];
+    if (o.empty()) teeth.push_back(l);
+    o.push_back(v);
+  };
   auto add_outline = [&](int v) {
     const int l = labels[static_cast<size_t>(v)];
     for (int w : topo.vertex_neighbors(v))
       if (labels[static_cast<size_t>(w)] != l) {
-        if (l > 0) outline[l].push_back(v);
+        if (l > 0) add_to(l, v);
         const int lw = labels[static_cast<size_t>(w)];
-        if (lw > 0) outline[lw].push_back(w);
+        if (lw > 0) add_to(lw, w);
       }
   };
   if (region.empty())
     for (int v = 0; v < n; ++v) add_outline(v);
   else
     for (int v : region) add_outline(v);
-  std::vector<int> band, ring, next;
-  MaxFlow flow;
+  std::sort(teeth.begin(), teeth.end());
+  thread_local std::vector<int> band, ring, next, seen;
+  thread_local std::vector<char> side;
+  thread_local MaxFlow flow;
   auto concavity = [&](int v) {
     return std::min(barrier[static_cast<size_t>(v)], options.cut_max_concavity);
   };
-  for (auto& [t, starts] : outline) {
+  for (const int t : teeth) {
+    std::vector<int>& starts = outline[static_cast<size_t>(t)];
     // The band: `cut_rings` rings on each side of the outline (both sides of every outline edge).
     band.clear();
     std::sort(starts.begin(), starts.end());
@@ -296,7 +394,8 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
       }
     }
     flow.run(src, snk);
-    const std::vector<char> side = flow.source_side(src);
+    starts.clear();
+    flow.source_side(src, side);
     // The tooth's size before and after (its vertices outside the band stay).
     int before = 0, lost = 0;
     {
@@ -309,9 +408,21 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
         } else {
           lost -= side[i];
         }
-      std::vector<int> seen = stack;
+      seen = stack;
       for (int v : stack) local[static_cast<size_t>(v)] -= n + 1;  // mark visited (restored below)
+      // The size is only compared with cut_min_kept: once `before` vertices are found that keep enough,
+      // the whole tooth would too (the test is monotone in `before` for cut_min_kept < 1), so the search
+      // stops there. Counting pops as the full search does, a lower bound of `before` is the popped
+      // count plus what is still on the stack.
+      const bool can_stop = options.cut_min_kept < 0.99;
       while (!stack.empty()) {
+        if (can_stop) {
+          const int known = before + static_cast<int>(stack.size());
+          if (!(known - lost < options.cut_min_kept * known)) {
+            before = known;
+            break;
+          }
+        }
         const int v = stack.back();
         stack.pop_back();
         ++before;
@@ -364,7 +475,7 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
 }
 
 void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::vector<int>& labels,
-                  const SmoothingOptions& options, std::span<const int> region) {
+                  const SmoothingOptions& options, std::span<const int> region, const Mesh* mesh) {
   const int n = topo.num_vertices();
   for (int& l : labels)
     if (l < 0) l = 0;
@@ -381,7 +492,7 @@ void clean_labels(const MeshTopology& topo, std::span<const Seed> seeds, std::ve
     }
   auto islands = [&] {
     return region.empty() ? reassign_islands(topo, seeds, labels)
-                          : reassign_islands_near(topo, seed_label, labels, region);
+                          : reassign_islands_near(topo, seeds, seed_label, labels, region, mesh);
   };
   for (int round = 0; round < 4 && islands(); ++round) {
   }
@@ -584,8 +695,9 @@ int tidy_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const Se
   for (int v : work) queued[static_cast<size_t>(v)] = 0;
   if (changed > 0) {
     for (int round = 0; round < 2; ++round) {
-      const bool again = region.empty() ? reassign_islands(topo, seeds, labels)
-                                        : reassign_islands_near(topo, seed_label, labels, region);
+      const bool again = region.empty()
+                             ? reassign_islands(topo, seeds, labels)
+                             : reassign_islands_near(topo, seeds, seed_label, labels, region, &mesh);
       if (!again) break;
     }
   }
