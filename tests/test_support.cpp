@@ -86,4 +86,12 @@ Mesh box(const Vec3& lo, const Vec3& hi) {
   return m;
 }
 
+SynthArch synthetic_arch(Jaw jaw, int seed, bool closed, int vertices) {
+  SynthOptions o;
+  o.seed = static_cast<std::uint64_t>(seed);
+  o.closed = closed;
+  o.target_vertices = vertices;
+  return synthesize_arch(jaw, o);
+}
+
 }  // namespace orthoset::test

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "orthoset/mesh/mesh.hpp"
+#include "orthoset/synth/arch_synth.hpp"
 
 namespace orthoset::test {
 
@@ -25,6 +26,9 @@ int run_command(const std::string& command, std::string* output = nullptr);
 Mesh icosphere(int subdivisions, double radius = 1.0, const Vec3& center = Vec3::Zero());
 /// Closed, outward-oriented axis-aligned box [lo, hi] of 12 triangles.
 Mesh box(const Vec3& lo, const Vec3& hi);
+/// The synthetic arch the segmentation tests measure on: `orthoset synth --jaw JAW --seed SEED
+/// --vertices VERTICES`, with `--open` unless `closed`.
+SynthArch synthetic_arch(Jaw jaw, int seed, bool closed, int vertices = 20000);
 
 }  // namespace orthoset::test
 

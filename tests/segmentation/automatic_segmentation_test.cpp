@@ -62,11 +62,7 @@ TEST(AutomaticSegmentation, NumbersFollowRigidMotionsAndMirrorsOfARealScan) {
 TEST(AutomaticSegmentation, PassesBetweenCuspsOfOneCrownAreShallowerThanBetweenCrowns) {
   for (const auto& [jaw, seed, closed] :
        {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
-    SynthOptions o;
-    o.seed = static_cast<std::uint64_t>(seed);
-    o.closed = closed;
-    o.target_vertices = 20000;
-    const SynthArch arch = synthesize_arch(jaw, o);
+    const SynthArch arch = test::synthetic_arch(jaw, static_cast<int>(seed), closed);
     const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
     std::vector<int> label(w.mesh.positions.size(), 0);
     for (size_t v = 0; v < arch.labels.labels.size(); ++v)

@@ -17,16 +17,13 @@
 #include "orthoset/segmentation/segmentation_metrics.hpp"
 #include "orthoset/segmentation/welding.hpp"
 #include "orthoset/synth/arch_synth.hpp"
+#include "test_support.hpp"
 
 namespace orthoset {
 namespace {
 
 SegmentationScore segment_synthetic(Jaw jaw, std::uint64_t seed, bool closed, Jaw jaw_flag) {
-  SynthOptions o;
-  o.seed = seed;
-  o.closed = closed;
-  o.target_vertices = 20000;
-  const SynthArch arch = synthesize_arch(jaw, o);
+  const SynthArch arch = test::synthetic_arch(jaw, static_cast<int>(seed), closed);
   const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
   ToothSegmenter seg(w.mesh);
   AutomaticOptions ao;
@@ -55,11 +52,7 @@ TEST(SyntheticSegmentation, AutomaticModeOnAnOpenUpperArch) {
 TEST(SyntheticSegmentation, SeededOutlines) {
   for (const auto& [jaw, seed, closed] : {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true},
                                           std::tuple{Jaw::kLower, 3, false}}) {
-    SynthOptions o;
-    o.seed = static_cast<std::uint64_t>(seed);
-    o.closed = closed;
-    o.target_vertices = 20000;
-    const SynthArch arch = synthesize_arch(jaw, o);
+    const SynthArch arch = test::synthetic_arch(jaw, static_cast<int>(seed), closed);
     const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
     std::vector<ToothSeed> seeds;
     for (const auto& c : central_vertices(arch.mesh, MeshTopology(arch.mesh), arch.labels.labels))

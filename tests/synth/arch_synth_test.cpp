@@ -237,11 +237,7 @@ double median(std::vector<double> v) {
 TEST(ArchSynth, GingivalGrooveIsAsDeepAsOnRealScansAndItsDeepestLineIsGum) {
   for (const auto& [jaw, seed, closed] :
        {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
-    SynthOptions o;
-    o.seed = static_cast<std::uint64_t>(seed);
-    o.closed = closed;
-    o.target_vertices = 20000;
-    const SynthArch a = synthesize_arch(jaw, o);
+    const SynthArch a = test::synthetic_arch(jaw, static_cast<int>(seed), closed);
     CurvatureOptions co;
     co.radius = 0.5;
     const Curvature c = principal_curvature(a.mesh, co);
