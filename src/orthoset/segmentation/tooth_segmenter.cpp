@@ -479,34 +479,31 @@ void ToothSegmenter::paint(const PaintStroke& stroke) {
 }
 
 bool ToothSegmenter::undo_paint() {
-  if (!painter_.can_undo()) return false;
-  const PaintStroke s = painter_.strokes().back();
-  std::vector<int> changed;
-  painter_.undo(&changed);
-  if (!undo_edits_.empty()) {  // exact: no seed changed since the stroke
-    restore(undo_edits_.back(), false);
-    redo_edits_.push_back(std::move(undo_edits_.back()));
-    undo_edits_.pop_back();
-    return true;
-  }
-  forget_paint_edits();
-  rethin_and_barrier(&s);
-  resegment_after_paint();
-  return true;
+  return replay_paint(Replay::kUndo);
 }
 
 bool ToothSegmenter::redo_paint() {
-  if (!painter_.can_redo()) return false;
-  std::vector<int> changed;
-  painter_.redo(&changed);
-  if (!redo_edits_.empty()) {  // exact: no seed changed since the undo
-    restore(redo_edits_.back(), true);
-    undo_edits_.push_back(std::move(redo_edits_.back()));
-    redo_edits_.pop_back();
+  return replay_paint(Replay::kRedo);
+}
+
+bool ToothSegmenter::replay_paint(Replay direction) {
+  const bool redo = direction == Replay::kRedo;
+  if (redo ? !painter_.can_redo() : !painter_.can_undo()) return false;
+  std::vector<PaintEdit>& from = redo ? redo_edits_ : undo_edits_;
+  std::vector<PaintEdit>& to = redo ? undo_edits_ : redo_edits_;
+  const PaintStroke undone = redo ? PaintStroke{} : painter_.strokes().back();
+  if (redo)
+    painter_.redo();
+  else
+    painter_.undo();
+  if (!from.empty()) {  // exact: no seed changed since the stroke (or its undo)
+    restore(from.back(), redo);
+    to.push_back(std::move(from.back()));
+    from.pop_back();
     return true;
   }
   forget_paint_edits();
-  const PaintStroke s = painter_.strokes().back();
+  const PaintStroke s = redo ? painter_.strokes().back() : undone;
   rethin_and_barrier(&s);
   resegment_after_paint();
   return true;

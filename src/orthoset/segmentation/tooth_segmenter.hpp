@@ -178,6 +178,10 @@ class ToothSegmenter {
   PaintEdit diff_state() const;
   void restore(const PaintEdit& edit, bool after);
   void forget_paint_edits();
+  enum class Replay { kUndo, kRedo };
+  /// Undo or redo of the last / next stroke: exact from its edit while no seed changed, else re-segmented
+  /// around the stroke.
+  bool replay_paint(Replay direction);
   StateCopy before_;
   std::vector<PaintEdit> undo_edits_, redo_edits_;
 };
