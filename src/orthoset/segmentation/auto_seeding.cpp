@@ -430,6 +430,7 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
   struct PartRef {
     size_t tooth;
     double area, top;
+    Vec3 sum;  // area-weighted sum of its positions
     int vertex = -1;
   };
   std::vector<PartRef> refs;
@@ -441,33 +442,48 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
     for (const PiecePart& pp : pt.parts) {
       const int id = static_cast<int>(refs.size()) + 1;
       double a = 0, tp = -std::numeric_limits<double>::infinity();
+      Vec3 sum = Vec3::Zero();
       for (int v : cand[static_cast<size_t>(pp.piece)].vertices) {
         const double s = arch_s[static_cast<size_t>(v)];
         if (s < pp.s_lo || s >= pp.s_hi) continue;
         lab[static_cast<size_t>(v)] = id;
         t.vertices.push_back(v);
         a += area[static_cast<size_t>(v)];
+        sum += area[static_cast<size_t>(v)] * mesh.positions[static_cast<size_t>(v)];
         tp = std::max(tp, h[static_cast<size_t>(v)] - crown_level(v));
       }
-      refs.push_back({split.size(), a, tp});
+      refs.push_back({split.size(), a, tp, sum});
     }
     describe(mesh, area, arch_s, t);
     split.push_back(std::move(t));
   }
   for (const auto& s : central_vertices(mesh, topo, lab))
     refs[static_cast<size_t>(s.label - 1)].vertex = s.vertex;
-  // A tooth's largest part always gets a seed; its other parts when they are not specks and reach up to
-  // the crowns (a low part is more likely a papilla or a gingival fold than a cusp).
+  // A tooth's largest part that reaches up to the crowns (its largest part when none does) always gets a
+  // seed; its other parts when they are not specks and reach up to the crowns (a low part is more likely
+  // a papilla or a gingival fold than a cusp).
+  auto high = [&](const PartRef& r) { return r.top > -options.seed_top_depth; };
+  std::vector<char> has_high(split.size(), 0);
+  for (const PartRef& r : refs)
+    if (r.vertex >= 0 && high(r)) has_high[r.tooth] = 1;
   for (const PartRef& r : refs) {
     ToothCandidate& t = split[r.tooth];
-    if (r.vertex >= 0 && r.area > t.seed_area) t.seed = r.vertex, t.seed_area = r.area;
+    if (r.vertex >= 0 && (high(r) || !has_high[r.tooth]) && r.area > t.seed_area)
+      t.seed = r.vertex, t.seed_area = r.area;
   }
+  std::vector<double> crown_area(split.size(), 0);
   for (const PartRef& r : refs) {
     ToothCandidate& t = split[r.tooth];
     if (r.vertex < 0) continue;
-    if (r.vertex == t.seed || (r.area >= options.min_seed_area && r.top > -options.seed_top_depth))
+    if (r.vertex == t.seed || (r.area >= options.min_seed_area && high(r))) {
       t.seeds.push_back(r.vertex);
+      if (crown_area[r.tooth] == 0) t.crown_centroid = Vec3::Zero();
+      t.crown_centroid += r.sum;
+      crown_area[r.tooth] += r.area;
+    }
   }
+  for (size_t i = 0; i < split.size(); ++i)
+    if (crown_area[i] > 0) split[i].crown_centroid /= crown_area[i];
   std::erase_if(split, [](const ToothCandidate& t) { return t.seeds.empty(); });
   out.teeth = std::move(split);
   return out;

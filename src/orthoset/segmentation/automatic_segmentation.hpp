@@ -13,6 +13,17 @@ struct AutomaticOptions {
   AutoSeedOptions seeding = {};
   NumberingOptions numbering = {};
   Jaw jaw = Jaw::kUnknown;  ///< kUnknown: detected from the scan (auto_seeding.hpp)
+  /// Two passes: the first floods from the crown pieces' seeds (auto_seeding.hpp: one per piece, often off
+  /// the crown's centre, with the short free radius of SegmentationOptions::growing); the second regrows
+  /// every tooth from one seed near its crown's centre, as in seeded mode (ToothSegmenter::
+  /// set_centred_seeds): the vertex of its first-pass region nearest to the centroid of its seeded pieces
+  /// (ToothCandidate::crown_centroid), among those whose distance inside the region to its outline is at
+  /// least centre_depth_share of the region's largest. Its free radius is at most its distance along the
+  /// surface to the first pass's gingiva - gum_clearance (< 0: not limited), so the free disk stays on the
+  /// crown. Off: the first pass is the result.
+  bool reseed_at_centres = true;
+  double centre_depth_share = 0.3;
+  double gum_clearance = 0.5;  ///< mm
 };
 
 struct AutomaticResult {

@@ -158,11 +158,13 @@ int ToothSegmenter::region_id(int seed_index) const {
 
 std::vector<Seed> ToothSegmenter::growth_seeds() const {
   std::vector<Seed> out;
-  for (size_t i = 0; i < seeds_.size(); ++i)
-    out.push_back(
-        {seeds_[i].vertex, region_id(static_cast<int>(i)),
-         crown_radius(seeds_[i].fdi, options_.crown_radius_margin),
-         free_radius(seeds_[i].fdi, options_.growing.tooth_free_radius, options_.free_radius_margin)});
+  for (size_t i = 0; i < seeds_.size(); ++i) {
+    double free = free_radius(seeds_[i].fdi, options_.growing.tooth_free_radius, options_.free_radius_margin);
+    if (seeds_[i].free_radius >= 0)
+      free = std::min(free < 0 ? options_.growing.tooth_free_radius : free, seeds_[i].free_radius);
+    out.push_back({seeds_[i].vertex, region_id(static_cast<int>(i)),
+                   crown_radius(seeds_[i].fdi, options_.crown_radius_margin), free});
+  }
   const double c2 = options_.gum_seed_clearance * options_.gum_seed_clearance;
   auto far_from_teeth = [&](int v, double limit2) {
     for (const ToothSeed& s : seeds_)
@@ -325,6 +327,11 @@ void ToothSegmenter::set_seeds(std::vector<ToothSeed> seeds) {
       throw InvalidInput("segmentation: a seed vertex is out of range");
   seeds_ = std::move(seeds);
   full_segment();
+}
+
+void ToothSegmenter::set_centred_seeds(std::vector<ToothSeed> seeds) {
+  options_.growing.tooth_free_radius = options_.centred_seed_free_radius;
+  set_seeds(std::move(seeds));
 }
 
 void ToothSegmenter::move_seed(int seed_index, int vertex) {

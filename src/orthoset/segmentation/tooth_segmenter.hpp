@@ -71,6 +71,9 @@ inline SegmentationOptions with_centred_seeds(SegmentationOptions o) {
 struct ToothSeed {
   int vertex = -1;  ///< seed vertex
   int fdi = 0;      ///< FDI number, 0 = not numbered yet
+  /// mm: this seed's free radius (GrowingOptions::tooth_free_radius) is at most this; < 0: no limit of its
+  /// own (the options' value, capped by its number's crown width)
+  double free_radius = -1;
   friend bool operator==(const ToothSeed&, const ToothSeed&) = default;
 };
 
@@ -86,6 +89,10 @@ class ToothSegmenter {
   /// Replaces all seeds and segments from scratch. Throws InvalidInput on a vertex out of range.
   void set_seeds(std::vector<ToothSeed> seeds);
   const std::vector<ToothSeed>& seeds() const noexcept { return seeds_; }
+  /// set_seeds for seeds at the crowns' centres: from now on every tooth grows with
+  /// options().centred_seed_free_radius as its free radius (as with_centred_seeds; the corrections that
+  /// follow too). Automatic mode uses it to regrow from the centres of the teeth its first pass grew.
+  void set_centred_seeds(std::vector<ToothSeed> seeds);
 
   // --- corrections (incremental) ----------------------------------------------------------------------
   void move_seed(int seed_index, int vertex);
