@@ -10,6 +10,9 @@
 #include <tuple>
 
 #include "orthoset/io/mesh_io.hpp"
+#include "orthoset/segmentation/seeds_from_labels.hpp"
+#include "orthoset/segmentation/segmentation_io.hpp"
+#include "orthoset/segmentation/segmentation_metrics.hpp"
 #include "orthoset/segmentation/welding.hpp"
 #include "orthoset/synth/arch_synth.hpp"
 #include "test_support.hpp"
@@ -98,6 +101,90 @@ TEST(AutomaticSegmentation, PassesBetweenCuspsOfOneCrownAreShallowerThanBetweenC
     };
     EXPECT_GT(median(other), median(same) + 0.3) << (jaw == Jaw::kUpper ? "upper" : "lower");
   }
+}
+
+// Scores of one synthetic arch (20k vertices) segmented automatically (first pass only, or both passes)
+// and with the ground-truth seeds (one per tooth at its crown's most central vertex, centred options).
+struct SyntheticScores {
+  SegmentationScore first, automatic, seeded;
+};
+
+SyntheticScores score_synthetic(Jaw jaw, int seed, bool closed) {
+  const SynthArch arch = test::synthetic_arch(jaw, seed, closed);
+  const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
+  LabelSet gt;
+  gt.labels = arch.labels.labels;
+  auto score = [&](const ToothSegmenter& seg) {
+    LabelSet pred;
+    pred.labels = unweld(seg.labels(), w.to_welded);
+    return score_segmentation(gt, pred);
+  };
+  SyntheticScores out;
+  for (const bool second : {false, true}) {
+    ToothSegmenter seg(w.mesh);
+    AutomaticOptions o;
+    o.reseed_at_centres = second;
+    segment_automatically(seg, o);
+    (second ? out.automatic : out.first) = score(seg);
+  }
+  std::vector<ToothSeed> seeds;
+  for (const auto& c : central_vertices(arch.mesh, MeshTopology(arch.mesh), arch.labels.labels))
+    seeds.push_back({w.to_welded[static_cast<size_t>(c.vertex)], c.label});
+  ToothSegmenter seg(w.mesh, with_centred_seeds({}));
+  seg.set_seeds(seeds);
+  out.seeded = score(seg);
+  return out;
+}
+
+// The second pass (seeds regrown near the crowns' centres, AutomaticOptions::reseed_at_centres) makes the
+// automatic mode equal the seeded one on synthetic arches whose seeds all land on their own crowns:
+// every tooth found and numbered right, and the mean tooth IoU within 0.005 of the ground-truth seeds'.
+// Measured 2026-12-15 (seg6b), automatic / seeded: closed lower seed 2 0.9223 / 0.9223 (first pass
+// 0.8914), open lower seed 3 0.9231 / 0.9231 (0.9231), closed upper seed 4 0.8974 / 0.8974 (0.8614, 13
+// of 14 matched). On the open upper seed 1 (next test) it is not equal yet.
+TEST(AutomaticSegmentation, SecondPassEqualsTheSeededModeOnSyntheticArches) {
+  for (const auto& [jaw, seed, closed] : {std::tuple{Jaw::kLower, 2, true}, std::tuple{Jaw::kLower, 3, false},
+                                          std::tuple{Jaw::kUpper, 4, true}}) {
+    const SyntheticScores r = score_synthetic(jaw, seed, closed);
+    EXPECT_EQ(r.automatic.missed, 0) << seed;
+    EXPECT_EQ(r.automatic.extra, 0) << seed;
+    EXPECT_EQ(r.automatic.id_rate, 1.0) << seed;
+    EXPECT_NEAR(r.automatic.tooth_iou, r.seeded.tooth_iou, 0.005) << seed;
+    EXPECT_GE(r.automatic.tooth_iou, r.first.tooth_iou - 1e-4) << seed;
+  }
+}
+
+// Open upper seed 1: every tooth numbered right (the first pass lost 24 to 25), tooth IoU 0.8776 against
+// 0.9241 seeded (measured 2026-12-15, seg6b): 12 floods 155 vertices of its labial gingiva (22 does so
+// with the ground-truth seeds too), 17's distal cusps go to 16.
+TEST(AutomaticSegmentation, SecondPassNumbersEveryToothOfTheOpenUpperArch) {
+  const SyntheticScores r = score_synthetic(Jaw::kUpper, 1, false);
+  EXPECT_EQ(r.first.missed, 1);
+  EXPECT_EQ(r.automatic.missed, 0);
+  EXPECT_EQ(r.automatic.extra, 0);
+  EXPECT_EQ(r.automatic.id_rate, 1.0);
+  EXPECT_GT(r.automatic.tooth_iou, r.first.tooth_iou + 0.01);
+  EXPECT_GE(r.automatic.tooth_iou, 0.87);
+}
+
+// The automatic mode's seeds, as written in the case record (with their free radii), give the same labels
+// when given back as seeds in seeded mode (`orthoset segment --seeds`): the record reproduces the result.
+TEST(AutomaticSegmentation, RecordedSeedsReproduceTheAutomaticLabels) {
+  const SynthArch arch = test::synthetic_arch(Jaw::kLower, 2, true, 12000);
+  const Mesh mesh = weld_duplicate_vertices(arch.mesh).mesh;
+  ToothSegmenter automatic(mesh);
+  segment_automatically(automatic);
+  SegmentationRecord rec;
+  rec.seeds = automatic.seeds();
+  const SegmentationRecord back =
+      segmentation_record_from_json(segmentation_record_json(rec, mesh), "x.json");
+  ASSERT_EQ(back.seeds, automatic.seeds());
+  size_t limited = 0;
+  for (const ToothSeed& s : back.seeds) limited += s.free_radius >= 0;
+  EXPECT_EQ(limited, back.seeds.size());
+  ToothSegmenter seeded(mesh, with_centred_seeds({}));
+  seeded.set_seeds(back.seeds);
+  EXPECT_EQ(seeded.labels(), automatic.labels());
 }
 
 }  // namespace
