@@ -187,5 +187,29 @@ TEST(AutomaticSegmentation, RecordedSeedsReproduceTheAutomaticLabels) {
   EXPECT_EQ(seeded.labels(), automatic.labels());
 }
 
+// A crown the arch partition leaves out (t3ds-I3PL4JRE-upper: 21, whose pieces it discards) but that lies
+// between two found teeth with one free number between them gets that number in the second pass
+// (AutomaticOptions::add_unclaimed_pieces), and is segmented (IoU > 0.8 against the ground truth).
+TEST(AutomaticSegmentation, ALeftOutCrownBetweenTwoTeethGetsTheFreeNumber) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  const std::string id = "t3ds-I3PL4JRE-upper";
+  const Mesh mesh = read_mesh(test::scans_dir() / (id + ".ply"));
+  const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+  auto iou_of_21 = [&](bool add) {
+    ToothSegmenter seg(mesh);
+    AutomaticOptions o;
+    o.add_unclaimed_pieces = add;
+    segment_automatically(seg, o);
+    int both = 0, either = 0;
+    for (size_t v = 0; v < gt.labels.size(); ++v) {
+      both += gt.labels[v] == 21 && seg.labels()[v] == 21;
+      either += gt.labels[v] == 21 || seg.labels()[v] == 21;
+    }
+    return either > 0 ? static_cast<double>(both) / either : 0.0;
+  };
+  EXPECT_LT(iou_of_21(false), 0.5);
+  EXPECT_GT(iou_of_21(true), 0.8);
+}
+
 }  // namespace
 }  // namespace orthoset

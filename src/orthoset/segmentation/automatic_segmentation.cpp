@@ -89,6 +89,75 @@ std::vector<ToothSeed> centred_seeds(const ToothSegmenter& seg, const AutoSeeds&
   return out;
 }
 
+// Crown pieces the partition left out that the first pass gave to the gingiva, in a gap of the numbering
+// (AutomaticOptions::add_unclaimed_pieces): one seed each, numbered with the free number there.
+std::vector<ToothSeed> unclaimed_teeth(const ToothSegmenter& seg, const AutoSeeds& found,
+                                       const AutomaticOptions& o) {
+  const Mesh& mesh = seg.mesh();
+  const std::vector<int>& labels = seg.labels();
+  std::vector<ToothSeed> out;
+  if (found.teeth.size() < 2) return out;
+  const std::vector<double> area = vertex_areas(mesh);
+  std::vector<char> in_tooth(labels.size(), 0);
+  for (const auto& t : found.teeth)
+    for (int v : t.vertices) in_tooth[static_cast<size_t>(v)] = 1;
+  // Slots along the arch: 17..11 -> -7..-1, 21..27 -> 1..7 (41..47 -> -7..-1, 31..37 -> 1..7 for the
+  // lower jaw, which faces the other way); `dir` = whether slots grow with the arch position.
+  auto slot = [](int fdi) {
+    const int q = fdi / 10, p = fdi % 10;
+    return (q == 1 || q == 4) ? -p : p;
+  };
+  double corr = 0;
+  for (const auto& t : found.teeth) corr += t.arch_position * slot(t.fdi);
+  const int dir = corr >= 0 ? 1 : -1;
+  const bool upper = found.teeth.front().fdi / 10 <= 2;
+  auto fdi_of = [&](int sl) { return sl < 0 ? (upper ? 10 : 40) - sl : (upper ? 20 : 30) + sl; };
+  std::vector<std::pair<double, int>> taken;  // (arch position, slot)
+  for (const auto& t : found.teeth) taken.emplace_back(t.arch_position, slot(t.fdi));
+  std::sort(taken.begin(), taken.end());
+  std::vector<int> used;
+  for (size_t i = 0; i < found.pieces.size(); ++i) {
+    const std::vector<int>& piece = found.pieces[i];
+    if (found.piece_tops[i] < -o.unclaimed_top_depth) continue;
+    double a = 0, gum = 0;
+    Vec3 c = Vec3::Zero();
+    bool free = true;
+    for (int v : piece) {
+      const auto u = static_cast<size_t>(v);
+      free = free && !in_tooth[u];
+      a += area[u];
+      c += area[u] * mesh.positions[u];
+      if (labels[u] == 0) gum += area[u];
+    }
+    if (!free || a < o.unclaimed_min_area || gum < 0.8 * a) continue;
+    c /= a;
+    const auto [s, off] = found.curve.locate(c);
+    if (std::abs(off) > o.seeding.crown_curve_offset) continue;
+    // Its neighbours along the arch, and the free slots between them.
+    const auto next = std::lower_bound(taken.begin(), taken.end(), std::pair{s, -1000});
+    // Between two teeth only: behind the last molars the pieces are mostly gingiva (retromolar pad, the
+    // scan's end).
+    if (next == taken.end() || next == taken.begin()) continue;
+    if (next->first - s < o.unclaimed_clearance || s - std::prev(next)->first < o.unclaimed_clearance)
+      continue;
+    const int lo = std::prev(next)->second, hi = next->second;
+    if ((hi - lo) * dir <= 1) continue;  // no number between them (or the teeth are out of order)
+    int chosen = 0, count = 0;
+    for (int sl = lo + dir; sl != hi; sl += dir)
+      if (sl != 0 && std::find(used.begin(), used.end(), sl) == used.end() && count++ == 0) chosen = sl;
+    if (count != 1) continue;  // the gap's number is ambiguous
+    int seed = piece.front();
+    double best = std::numeric_limits<double>::infinity();
+    for (int v : piece) {
+      const double d = (mesh.positions[static_cast<size_t>(v)] - c).squaredNorm();
+      if (d < best) best = d, seed = v;
+    }
+    used.push_back(chosen);
+    out.push_back({seed, fdi_of(chosen)});
+  }
+  return out;
+}
+
 }  // namespace
 
 Jaw renumber_teeth(ToothSegmenter& seg, const ArchFrame& frame, Jaw jaw, const NumberingOptions& options) {
@@ -139,6 +208,8 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
   seg.set_seeds(seeds);
   if (options.reseed_at_centres) {
     std::vector<ToothSeed> centred = centred_seeds(seg, found, options);
+    if (options.add_unclaimed_pieces)
+      for (const ToothSeed& t : unclaimed_teeth(seg, found, options)) centred.push_back(t);
     if (!centred.empty()) seg.set_centred_seeds(std::move(centred));
   }
   out.teeth = static_cast<int>(found.teeth.size());

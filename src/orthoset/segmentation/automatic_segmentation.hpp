@@ -24,6 +24,15 @@ struct AutomaticOptions {
   bool reseed_at_centres = true;
   double centre_depth_share = 0.3;
   double gum_clearance = 0.5;  ///< mm
+  /// The second pass also seeds each crown piece that the partition left out and the first pass gave to
+  /// the gingiva, when its top lies within unclaimed_top_depth of the crown level, it has
+  /// unclaimed_min_area, lies within crown_curve_offset of the arch curve, at least unclaimed_clearance
+  /// along the arch from the teeth on either side, and exactly one number is free between them (behind
+  /// the last teeth such pieces are mostly gingiva: never there). It gets that number.
+  bool add_unclaimed_pieces = true;
+  double unclaimed_top_depth = 1.0;  ///< mm
+  double unclaimed_min_area = 8.0;   ///< mm²
+  double unclaimed_clearance = 4.0;  ///< mm
 };
 
 struct AutomaticResult {
