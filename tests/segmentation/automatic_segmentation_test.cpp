@@ -154,17 +154,18 @@ TEST(AutomaticSegmentation, SecondPassEqualsTheSeededModeOnSyntheticArches) {
   }
 }
 
-// Open upper seed 1: every tooth numbered right (the first pass lost 24 to 25), tooth IoU 0.8776 against
-// 0.9241 seeded (measured 2026-12-15, seg6b): 12 floods 155 vertices of its labial gingiva (22 does so
-// with the ground-truth seeds too), 17's distal cusps go to 16.
+// Open upper seed 1: every tooth numbered right (the first pass lost 24 to 25), tooth IoU 0.8969 against
+// 0.9241 seeded (measured 2026-12-15, seg6b): 16 and 17 share 17's distal cusps. From its new seed 12
+// floods 155 vertices of its labial gingiva (22 does so with the ground-truth seeds too); the leak guard
+// (AutomaticOptions::leak_share) gives it back its first-pass seeds (0.8776 without the guard).
 TEST(AutomaticSegmentation, SecondPassNumbersEveryToothOfTheOpenUpperArch) {
   const SyntheticScores r = score_synthetic(Jaw::kUpper, 1, false);
   EXPECT_EQ(r.first.missed, 1);
   EXPECT_EQ(r.automatic.missed, 0);
   EXPECT_EQ(r.automatic.extra, 0);
   EXPECT_EQ(r.automatic.id_rate, 1.0);
-  EXPECT_GT(r.automatic.tooth_iou, r.first.tooth_iou + 0.01);
-  EXPECT_GE(r.automatic.tooth_iou, 0.87);
+  EXPECT_GT(r.automatic.tooth_iou, r.first.tooth_iou + 0.03);
+  EXPECT_GE(r.automatic.tooth_iou, 0.89);
 }
 
 // The automatic mode's seeds, as written in the case record (with their free radii), give the same labels

@@ -210,7 +210,32 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
     std::vector<ToothSeed> centred = centred_seeds(seg, found, options);
     if (options.add_unclaimed_pieces)
       for (const ToothSeed& t : unclaimed_teeth(seg, found, options)) centred.push_back(t);
-    if (!centred.empty()) seg.set_centred_seeds(std::move(centred));
+    const std::vector<int> first = seg.labels();
+    const double first_free = seg.options().growing.tooth_free_radius;  // the first pass's free radius
+    if (!centred.empty()) seg.set_centred_seeds(centred);
+    if (options.leak_share > 0 && !centred.empty()) {
+      // A tooth that took much of the first pass's gingiva has most likely flooded it through a weak
+      // groove from its new seed: it grows from its first-pass seeds again, with their free radius.
+      std::map<int, std::pair<int, int>> count;  // FDI -> (vertices, of which first-pass gingiva)
+      for (size_t v = 0; v < first.size(); ++v)
+        if (seg.labels()[v] > 0) {
+          auto& c = count[seg.labels()[v]];
+          ++c.first;
+          if (first[v] == 0) ++c.second;
+        }
+      std::vector<ToothSeed> next;
+      bool reverted = false;
+      for (const ToothSeed& c : centred) {
+        const auto it = count.find(c.fdi);
+        const bool leak = it != count.end() && it->second.second > options.leak_share * it->second.first;
+        bool back = false;
+        for (const ToothSeed& f : seeds)
+          if (leak && f.fdi == c.fdi) next.push_back({f.vertex, f.fdi, first_free}), back = true;
+        if (!back) next.push_back(c);
+        reverted = reverted || back;
+      }
+      if (reverted) seg.set_centred_seeds(std::move(next));
+    }
   }
   out.teeth = static_cast<int>(found.teeth.size());
   return out;

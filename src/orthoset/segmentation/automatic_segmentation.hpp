@@ -29,6 +29,9 @@ struct AutomaticOptions {
   /// unclaimed_min_area, lies within crown_curve_offset of the arch curve, at least unclaimed_clearance
   /// along the arch from the teeth on either side, and exactly one number is free between them (behind
   /// the last teeth such pieces are mostly gingiva: never there). It gets that number.
+  /// A tooth whose second-pass region holds more than this share of first-pass gingiva grows from its
+  /// first-pass seeds (with the first pass's free radius) in a third flood (<= 0: never).
+  double leak_share = 0.15;
   bool add_unclaimed_pieces = true;
   double unclaimed_top_depth = 1.0;  ///< mm
   double unclaimed_min_area = 8.0;   ///< mm²
