@@ -45,7 +45,9 @@ struct AutomaticResult {
 };
 
 /// Seeds `segmenter` automatically, segments and numbers the teeth (the segmenter then holds numbered seeds
-/// and can be corrected as usual).
+/// and can be corrected as usual). With reseed_at_centres it floods two or three times (first pass, second
+/// pass, and the leak guard's third flood when a tooth leaked), then holds the last pass's seeds, which
+/// reproduce the result in seeded mode (free radii included).
 AutomaticResult segment_automatically(ToothSegmenter& segmenter, const AutomaticOptions& options = {});
 
 /// Numbers the segmenter's current teeth from their grown regions (after corrections, too).
