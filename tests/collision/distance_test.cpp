@@ -36,6 +36,10 @@ int compare_with_fcl(const test::MeshPair& c, int n, double deg, double shift, u
     // Another volume and the coherence cache give the same distance.
     EXPECT_NEAR(distance(a, Pose{}, b_aabb, pb).distance, r.distance, 1e-12);
     EXPECT_NEAR(distance(a, Pose{}, b, pb, {.tolerance = 0.0, .cache = &cache}).distance, r.distance, 1e-12);
+    {  // the 4-lane SSE node bound (the default where the CPU has AVX2 is the 8-lane one)
+      const detail::NarrowNodeBoundScope narrow;
+      EXPECT_NEAR(distance(a, Pose{}, b, pb).distance, r.distance, 1e-12);
+    }
     // With a tolerance the result is within it.
     const double approx = distance(a, Pose{}, b, pb, {.tolerance = 0.01}).distance;
     EXPECT_GE(approx, r.distance - 1e-12);
@@ -169,6 +173,13 @@ TEST(Distance, FloatNodeBoundStaysBelowTheExactBoxDistance) {
     const double f = detail::node_lower_bound_f(a.root(), b.root(), detail::NodeBoundFrame(rel),
                                                 std::numeric_limits<double>::infinity());
     EXPECT_LE(f, exact) << "pose " << k;
+    if (detail::wide_node_bound()) {  // the 8-lane bound (FMA: other rounding) keeps the same margin
+      const std::array<double, 2> w =
+          detail::node_lower_bounds2(a.root(), b.root(), a.root(), b.root(), detail::NodeBoundFrame(rel),
+                                     std::numeric_limits<double>::infinity());
+      EXPECT_LE(w[0], exact) << "pose " << k;
+      EXPECT_EQ(w[0], w[1]);
+    }
     if (exact - f < 1e-3) ++tight;
   }
   EXPECT_GT(tight, 1000);  // the bound is (nearly) exact on most poses: the margin is what is tested
@@ -228,6 +239,57 @@ TEST(Distance, FloatNodeSeparationsHoldAlongTheirDirections) {
   });
   EXPECT_GT(boxes, 500);
   EXPECT_GT(edges_or_close, 50);  // the separation along the axis is (nearly) the value: tight cases
+}
+
+// The 8-lane bounds (AVX2: two node pairs at once) against the 4-lane ones, pair by pair: the same
+// lower bounds up to float rounding (and at least the 4-lane value where it stopped earlier), and
+// below the nodes' true distance.
+TEST(Distance, EightLaneNodeBoundsMatchTheFourLaneOnes) {
+  if (!detail::wide_node_bound()) GTEST_SKIP() << "no AVX2 + FMA on this CPU";
+  FarTeeth teeth(13);
+  const Bvh &a = teeth.a, &b = teeth.b;
+  int previous_x = 0, previous_y = 0, pairs = 0;
+  teeth.for_node_pairs([&](const Pose& rel, const detail::NodeBoundFrame& frame, int x, int y,
+                           const BvhNode& nx, const BvhNode& ny, int pose, int k) {
+    // pair 1: the previous pair, or a sibling split (same A node / same B node) as in a search
+    const int x1 = k % 3 == 0 ? x : previous_x, y1 = k % 3 == 1 ? y : previous_y;
+    const BvhNode& mx = a.nodes()[static_cast<size_t>(x1)];
+    const BvhNode& my = b.nodes()[static_cast<size_t>(y1)];
+    for (const double enough : {std::numeric_limits<double>::infinity(), 0.5}) {
+      const std::array<double, 2> w = detail::node_lower_bounds2(nx, ny, mx, my, frame, enough);
+      const double n0 = detail::node_lower_bound_f(nx, ny, frame, enough);
+      const double n1 = detail::node_lower_bound_f(mx, my, frame, enough);
+      EXPECT_LE(w[0], subtree_distance(a, x, b, y, rel)) << "pose " << pose;
+      EXPECT_LE(w[1], subtree_distance(a, x1, b, y1, rel)) << "pose " << pose;
+      if (enough > 1.0) {  // all stages ran in both: equal up to rounding
+        EXPECT_NEAR(w[0], n0, 1e-4) << "pose " << pose;
+        EXPECT_NEAR(w[1], n1, 1e-4) << "pose " << pose;
+      } else {  // a stage may run for one pair because the other needed it
+        EXPECT_GE(w[0], std::min(n0, enough) - 1e-4) << "pose " << pose;
+        EXPECT_GE(w[1], std::min(n1, enough) - 1e-4) << "pose " << pose;
+      }
+    }
+    for (const double floor : {0.0, 0.3}) {
+      const std::array<detail::NodeSeparations, 2> w =
+          detail::node_separations2(nx, ny, mx, my, frame, floor);
+      const detail::NodeSeparations n[2] = {detail::node_separations_f(nx, ny, frame, floor),
+                                            detail::node_separations_f(mx, my, frame, floor)};
+      for (size_t i = 0; i < 2; ++i) {
+        EXPECT_NEAR(w[i].line, n[i].line, 1e-4) << "pose " << pose;
+        EXPECT_NEAR((w[i].line_dir - n[i].line_dir).norm(), 0.0, 1e-12);
+        if (w[i].box > -std::numeric_limits<double>::infinity() &&
+            n[i].box > -std::numeric_limits<double>::infinity()) {
+          EXPECT_NEAR(w[i].box, n[i].box, 1e-4) << "pose " << pose;
+          ++pairs;
+        } else {  // only where both are near the floor may one of them find no axis above it
+          EXPECT_LT(std::max(w[i].box, n[i].box), floor + 1e-4) << "pose " << pose;
+        }
+      }
+    }
+    previous_x = x;
+    previous_y = y;
+  });
+  EXPECT_GT(pairs, 1000);
 }
 
 TEST(Distance, FarApartAndTouchingBoxes) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -204,15 +205,19 @@ struct NodeBoundFrame {
 #ifdef ORTHOSET_NODE_BOUND_SSE
   __m128 rot[3][3];  // rot[i][k] = R(i, k) in all lanes
 #endif
+  std::array<float, 9> rot_f{};  // R(i, k) at 3·i + k (for the 8-lane bound's broadcasts)
   explicit NodeBoundFrame(const Pose& pose) : rel(pose) {
     refresh();
   }
   /// Re-reads the pose (after it changed).
   void refresh() {
-#ifdef ORTHOSET_NODE_BOUND_SSE
     for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < 3; ++k) rot[i][k] = _mm_set1_ps(static_cast<float>(rel.rotation(i, k)));
+      for (int k = 0; k < 3; ++k) {
+        rot_f[static_cast<size_t>(3 * i + k)] = static_cast<float>(rel.rotation(i, k));
+#ifdef ORTHOSET_NODE_BOUND_SSE
+        rot[i][k] = _mm_set1_ps(rot_f[static_cast<size_t>(3 * i + k)]);
 #endif
+      }
   }
 };
 
@@ -375,6 +380,59 @@ inline double node_lower_bound_f(const BvhNode& a, const BvhNode& b, const NodeB
 #endif
 }
 
+/// Helpers of node_separations_f and node_separations2 (the float lanes to the result).
+/// The centre line: the sphere bound and the float centre-line value `box_line` (clamped at 0).
+inline void set_line(NodeSeparations* out, const BvhNode& a, const BvhNode& b, const Vec3& dc, double dn,
+                     double box_line) {
+  out->line = dn - a.radius - b.radius;
+  if (dn > 0.0) {
+    out->line_dir = dc / dn;
+    out->line = std::max(out->line, std::max(box_line, 0.0));
+  }
+}
+/// The box lane that separates most: kind 0: A's face axis li, 1: B's face axis li, 2: edge axis
+/// (li / 3, li % 3); -1: none above the floor.
+struct BoxLane {
+  float v = 0.0f;
+  int kind = -1, li = 0;
+};
+inline BoxLane best_face_lane(const float* face_a, const float* face_b, double floor) {
+  BoxLane best;
+  best.v = static_cast<float>(std::max(floor, 0.0));
+  const float* lanes[2] = {face_a, face_b};
+  for (int k = 0; k < 2; ++k)
+    for (int i = 0; i < 3; ++i)
+      if (lanes[k][i] > best.v) best = {lanes[k][i], k, i};
+  return best;
+}
+/// The 9 edge axes are tried only when nothing separates the nodes above the floor yet.
+inline bool needs_edges(const BoxLane& faces, const NodeSeparations& out, double floor) {
+  return faces.kind < 0 && !(out.line > floor);
+}
+/// Edge lanes e_j[i] (the axis e_i x r.col(j)).
+inline void best_edge_lane(const float* e0, const float* e1, const float* e2, BoxLane* best) {
+  const float* e[3] = {e0, e1, e2};
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i)
+      if (e[j][i] > best->v) *best = {e[j][i], 2, 3 * i + j};
+}
+/// The winning lane's axis rebuilt in double, oriented from A towards B.
+inline void set_box(NodeSeparations* out, const BoxLane& best, const BvhNode& a, const BvhNode& b,
+                    const Pose& rel, const Vec3& dc) {
+  if (best.kind < 0) return;
+  Vec3 axis;
+  if (best.kind == 0) {
+    axis = a.axes.col(best.li);
+  } else if (best.kind == 1) {
+    axis = rel.rotation * b.axes.col(best.li);
+  } else {
+    axis = a.axes.col(best.li / 3).cross(rel.rotation * b.axes.col(best.li % 3));
+    axis.normalize();
+  }
+  out->box = static_cast<double>(best.v);
+  out->box_dir = axis.dot(dc) >= 0.0 ? axis : Vec3(-axis);
+}
+
 /// node_separations with the float node bound (see NodeBoundFrame; frame of the same `rel`): each
 /// separation is the float value (a lower bound of the exact one along the exact axis, as in
 /// node_lower_bound_f), and the chosen axis is rebuilt in double from the lane that won (A's face
@@ -392,54 +450,53 @@ inline NodeSeparations node_separations_f(const BvhNode& a, const BvhNode& b, co
   sse::rotated_rows(f, b, m);
   const sse::BoxPairF box(a, b, m, dc, dn);
   const __m128 ap = sse::abs(box.p());
-  out.line = dn - a.radius - b.radius;
-  if (dn > 0.0) {
-    out.line_dir = dc / dn;
-    out.line = std::max(out.line, std::max(box.line(ap), 0.0));
-  }
-  const float best = static_cast<float>(std::max(floor, 0.0));
-  alignas(16) float lanes[3][4];
+  set_line(&out, a, b, dc, dn, box.line(ap));
+  alignas(16) float lanes[2][4];
   __m128 face_a, face_b;
   box.face_lanes(ap, &face_a, &face_b);
   _mm_store_ps(lanes[0], face_a);
   _mm_store_ps(lanes[1], face_b);
-  int kind = -1, li = 0;  // 0: A's face axis li, 1: B's face axis li, 2: edge (li / 3, li % 3)
-  float v = best;
-  for (int k = 0; k < 2; ++k)
-    for (int i = 0; i < 3; ++i)
-      if (lanes[k][i] > v) {
-        v = lanes[k][i];
-        kind = k;
-        li = i;
-      }
-  if (kind < 0 && !(out.line > floor)) {  // nothing separates yet: the edge axes
+  BoxLane best = best_face_lane(lanes[0], lanes[1], floor);
+  if (needs_edges(best, out, floor)) {
     __m128 e[3];
     box.edge_lanes(e);
-    for (int j = 0; j < 3; ++j) {
-      _mm_store_ps(lanes[0], e[j]);
-      for (int i = 0; i < 3; ++i)
-        if (lanes[0][i] > v) {
-          v = lanes[0][i];
-          kind = 2;
-          li = 3 * i + j;
-        }
-    }
+    alignas(16) float edges[3][4];
+    for (int j = 0; j < 3; ++j) _mm_store_ps(edges[j], e[j]);
+    best_edge_lane(edges[0], edges[1], edges[2], &best);
   }
-  if (kind < 0) return out;
-  Vec3 axis;
-  if (kind == 0) {
-    axis = a.axes.col(li);
-  } else if (kind == 1) {
-    axis = f.rel.rotation * b.axes.col(li);
-  } else {
-    axis = a.axes.col(li / 3).cross(f.rel.rotation * b.axes.col(li % 3));
-    axis.normalize();
-  }
-  out.box = static_cast<double>(v);
-  out.box_dir = axis.dot(dc) >= 0.0 ? axis : Vec3(-axis);
+  set_box(&out, best, a, b, f.rel, dc);
   return out;
 #endif
 }
+
+/// The 8-lane node bound (AVX2 + FMA, chosen at run time: the build has no -march): the float bound
+/// of node_lower_bound_f for two node pairs at once, pair 0 in lanes 0-3 and pair 1 in lanes 4-7 (the
+/// SSE code's lanes, twice), so that the two children of a split cost one pass
+/// (box_pair_avx2.cpp). Same candidates and margin: an FMA rounds once where the SSE code rounds
+/// twice, so NodeBoundFrame's derivation holds. A stage runs for both pairs while either is below
+/// `enough`, and every stage is a lower bound, so each value is a lower bound of its pair's distance.
+/// Needs wide_node_bound() (where it is false it computes the two node_lower_bound_f).
+std::array<double, 2> node_lower_bounds2(const BvhNode& a0, const BvhNode& b0, const BvhNode& a1,
+                                         const BvhNode& b1, const NodeBoundFrame& f, double enough);
+
+/// node_separations_f of two node pairs at once with the 8-lane code (as node_lower_bounds2; the
+/// edge axes run for both when either needs them). Needs wide_node_bound() (else two node_separations_f).
+std::array<NodeSeparations, 2> node_separations2(const BvhNode& a0, const BvhNode& b0, const BvhNode& a1,
+                                                 const BvhNode& b1, const NodeBoundFrame& f, double floor);
+
+/// True when the 8-lane bounds run: the CPU has AVX2 and FMA (checked once) and no
+/// NarrowNodeBoundScope lives. Queries read it once.
+bool wide_node_bound();
+
+/// For tests: while one lives, wide_node_bound() is false (the 4-lane SSE bounds run). Not for
+/// concurrent queries (a global switch).
+class NarrowNodeBoundScope {
+ public:
+  NarrowNodeBoundScope();
+  ~NarrowNodeBoundScope();
+  NarrowNodeBoundScope(const NarrowNodeBoundScope&) = delete;
+  NarrowNodeBoundScope& operator=(const NarrowNodeBoundScope&) = delete;
+};
 
 /// Triangle `t` of body B mapped into body A's frame.
 inline Triangle map_triangle(const Pose& rel, const Triangle& t) {

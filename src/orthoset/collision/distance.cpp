@@ -21,7 +21,8 @@ struct Search {
   std::span<const BvhNode> na, nb;
   std::span<const Triangle> ta, tb;
   double tol;
-  detail::NodeBoundFrame frame{rel};  // the relative pose's rotation in float, once per query
+  detail::NodeBoundFrame frame{rel};      // the relative pose's rotation in float, once per query
+  bool wide = detail::wide_node_bound();  // both children's bounds in one 8-lane pass (AVX2)
   double best = std::numeric_limits<double>::infinity();
   int best_a = -1, best_b = -1;
   Vec3 pa = Vec3::Zero(), pb = Vec3::Zero();
@@ -66,10 +67,18 @@ struct Search {
       *c1 = {e.a, y.first + 1, 0.0};
     }
     node_tests += 2;
-    c0->lb = detail::node_lower_bound_f(na[static_cast<size_t>(c0->a)], nb[static_cast<size_t>(c0->b)], frame,
-                                        best - tol);
-    c1->lb = detail::node_lower_bound_f(na[static_cast<size_t>(c1->a)], nb[static_cast<size_t>(c1->b)], frame,
-                                        best - tol);
+    const BvhNode& a0 = na[static_cast<size_t>(c0->a)];
+    const BvhNode& b0 = nb[static_cast<size_t>(c0->b)];
+    const BvhNode& a1 = na[static_cast<size_t>(c1->a)];
+    const BvhNode& b1 = nb[static_cast<size_t>(c1->b)];
+    if (wide) {
+      const std::array<double, 2> lb = detail::node_lower_bounds2(a0, b0, a1, b1, frame, best - tol);
+      c0->lb = lb[0];
+      c1->lb = lb[1];
+    } else {
+      c0->lb = detail::node_lower_bound_f(a0, b0, frame, best - tol);
+      c1->lb = detail::node_lower_bound_f(a1, b1, frame, best - tol);
+    }
     if (c0->lb > c1->lb) std::swap(*c0, *c1);
   }
 

@@ -136,10 +136,27 @@ class Evaluator {
   double key(int ia, int ib, double* lb_out) const {
     const BvhNode& x = na_[static_cast<size_t>(ia)];
     const BvhNode& y = nb_[static_cast<size_t>(ib)];
+    return key_of(x, y, detail::node_separations_f(x, y, frame_, std::max(c_.gap, 0.0)), lb_out);
+  }
+
+  // key() of two node pairs at once (their separations in one 8-lane pass where wide_).
+  void keys(const int ia[2], const int ib[2], double key_out[2], double lb_out[2]) const {
+    if (!wide_) {
+      for (int k = 0; k < 2; ++k) key_out[k] = key(ia[k], ib[k], &lb_out[k]);
+      return;
+    }
+    const BvhNode* x[2] = {&na_[static_cast<size_t>(ia[0])], &na_[static_cast<size_t>(ia[1])]};
+    const BvhNode* y[2] = {&nb_[static_cast<size_t>(ib[0])], &nb_[static_cast<size_t>(ib[1])]};
+    const std::array<detail::NodeSeparations, 2> sep =
+        detail::node_separations2(*x[0], *y[0], *x[1], *y[1], frame_, std::max(c_.gap, 0.0));
+    for (size_t k = 0; k < 2; ++k) key_out[k] = key_of(*x[k], *y[k], sep[k], &lb_out[k]);
+  }
+
+  double key_of(const BvhNode& x, const BvhNode& y, const detail::NodeSeparations& sep,
+                double* lb_out) const {
     const double rho_xc = c_.ma.rho(x.center), rho_yc = c_.mb.rho(y.center);
     const double rho_a = rho_xc + x.radius;
     const double rho_b = rho_yc + y.radius;
-    const detail::NodeSeparations sep = detail::node_separations_f(x, y, frame_, std::max(c_.gap, 0.0));
     const double lb = std::max(sep.line, sep.box);
     *lb_out = lb;
     if (lb - c_.gap <= 0.0) return 0.0;
@@ -159,6 +176,7 @@ class Evaluator {
   const Context& c_;
   Vec3 dtrans_;
   std::span<const BvhNode> na_, nb_;
+  bool wide_ = detail::wide_node_bound();
   Eigen::Matrix3d rot_a_ = Eigen::Matrix3d::Identity();
   double left_a_ = 0.0, left_b_ = 0.0;  // angle (rad) each body still turns until t = 1
 };
@@ -231,8 +249,12 @@ Step advance(const Context& c, const Pose& pose_a, const Pose& pose_b, double t,
       c0 = {e.a, y.first, 0.0, 0.0};
       c1 = {e.a, y.first + 1, 0.0, 0.0};
     }
-    c0.key = ev.key(c0.a, c0.b, &c0.lb);
-    c1.key = ev.key(c1.a, c1.b, &c1.lb);
+    {
+      const int ia[2] = {c0.a, c1.a}, ib[2] = {c0.b, c1.b};
+      double key[2], lb[2];
+      ev.keys(ia, ib, key, lb);
+      c0.key = key[0], c0.lb = lb[0], c1.key = key[1], c1.lb = lb[1];
+    }
     if (c0.key > c1.key) std::swap(c0, c1);
     if (c1.key < s.dt) stack.push(c1);
     if (c0.key < s.dt) stack.push(c0);
@@ -382,13 +404,14 @@ ContactResult event_queue(const Context& c, const MovingBody& a, const MovingBod
     } else {
       c0a = c1a = e.a, c0b = y.first, c1b = y.first + 1;
     }
-    for (const auto& [ia, ib] : {std::pair{c0a, c0b}, std::pair{c1a, c1b}}) {
-      double lb;
-      const double key = ev.key(ia, ib, &lb);
-      if (!(key < kInf)) continue;
-      const bool far = lb - c.gap > kFrontierRatio * (na[static_cast<size_t>(ia)].radius +
-                                                      nb[static_cast<size_t>(ib)].radius);
-      push({std::max(e.t, tc + key), ia, ib, far});
+    const int ia[2] = {c0a, c1a}, ib[2] = {c0b, c1b};
+    double key[2], lb[2];
+    ev.keys(ia, ib, key, lb);
+    for (int k = 0; k < 2; ++k) {
+      if (!(key[k] < kInf)) continue;
+      const bool far = lb[k] - c.gap > kFrontierRatio * (na[static_cast<size_t>(ia[k])].radius +
+                                                         nb[static_cast<size_t>(ib[k])].radius);
+      push({std::max(e.t, tc + key[k]), ia[k], ib[k], far});
     }
   }
   return r;  // no pair reaches the gap before t = 1
