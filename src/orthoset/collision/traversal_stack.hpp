@@ -45,19 +45,26 @@ class FixedHeap {
     }
     at(i) = e;
   }
+  // Bottom-up (Floyd): the hole at the root goes down to a leaf along the smaller child, one
+  // comparison per level and no branch on it, then the last entry rises from there (usually at
+  // once: it came from the bottom).
   T pop() noexcept {
     const T top = items_[0];
     const T last = at(--size_);
+    if (size_ == 0) return top;
     int i = 0;
-    for (;;) {
-      int child = 2 * i + 1;
-      if (child >= size_) break;
-      if (child + 1 < size_ && at(child + 1).*kKey < at(child).*kKey) ++child;
-      if (last.*kKey <= at(child).*kKey) break;
+    for (int child = 1; child < size_; child = 2 * i + 1) {
+      if (child + 1 < size_) child += static_cast<int>(at(child + 1).*kKey < at(child).*kKey);
       at(i) = at(child);
       i = child;
     }
-    if (size_ > 0) at(i) = last;
+    while (i > 0) {
+      const int parent = (i - 1) / 2;
+      if (at(parent).*kKey <= last.*kKey) break;
+      at(i) = at(parent);
+      i = parent;
+    }
+    at(i) = last;
     return top;
   }
 
