@@ -35,16 +35,7 @@ class FixedHeap {
   bool empty() const noexcept { return size_ == 0; }
   int size() const noexcept { return size_; }
   const T& top() const noexcept { return items_[0]; }
-  void push(const T& e) noexcept {
-    int i = size_++;
-    while (i > 0) {
-      const int parent = (i - 1) / 2;
-      if (at(parent).*kKey <= e.*kKey) break;
-      at(i) = at(parent);
-      i = parent;
-    }
-    at(i) = e;
-  }
+  void push(const T& e) noexcept { rise(size_++, e); }
   // Bottom-up (Floyd): the hole at the root goes down to a leaf along the smaller child, one
   // comparison per level and no branch on it, then the last entry rises from there (usually at
   // once: it came from the bottom).
@@ -58,17 +49,21 @@ class FixedHeap {
       at(i) = at(child);
       i = child;
     }
-    while (i > 0) {
-      const int parent = (i - 1) / 2;
-      if (at(parent).*kKey <= last.*kKey) break;
-      at(i) = at(parent);
-      i = parent;
-    }
-    at(i) = last;
+    rise(i, last);
     return top;
   }
 
  private:
+  // Puts e into the hole at i, moving it up past the larger parents.
+  void rise(int i, const T& e) noexcept {
+    while (i > 0) {
+      const int parent = (i - 1) / 2;
+      if (at(parent).*kKey <= e.*kKey) break;
+      at(i) = at(parent);
+      i = parent;
+    }
+    at(i) = e;
+  }
   T& at(int i) noexcept { return items_[static_cast<size_t>(i)]; }
   std::array<T, kCapacity> items_;
   int size_ = 0;
