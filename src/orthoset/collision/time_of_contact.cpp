@@ -345,7 +345,6 @@ ContactResult event_queue(const Context& c, const MovingBody& a, const MovingBod
                           const ContactQuery& query, DistanceCache* cache) {
   const auto na = c.a.nodes();
   const auto nb = c.b.nodes();
-  const auto ta = c.a.triangles();
   const auto tb = c.b.triangles();
   const long max_events = 256L * std::max(query.max_iterations, 1);
   ContactResult r;
