@@ -171,12 +171,15 @@ struct BoxPair8 {
 // The mapped centres and their distances (double, as node_lower_bound_f).
 struct Centres {
   Vec3 dc[2];
-  double dn[2];
+  double dn2[2], dn[2];
   ORTHOSET_AVX2_FMA Centres(const BvhNode* const a[2], const BvhNode* const b[2], const Pose& rel) {
     for (int k = 0; k < 2; ++k) {
       dc[k] = rel.apply(b[k]->center) - a[k]->center;
-      dn[k] = dc[k].norm();
+      dn2[k] = dc[k].squaredNorm();
     }
+  }
+  ORTHOSET_AVX2_FMA void roots() {
+    for (int k = 0; k < 2; ++k) dn[k] = std::sqrt(dn2[k]);
   }
 };
 
@@ -188,7 +191,15 @@ ORTHOSET_AVX2_FMA std::array<double, 2> node_lower_bounds2(const BvhNode& a0, co
                                                            const NodeBoundFrame& f, double enough) {
   const BvhNode* const a[2] = {&a0, &a1};
   const BvhNode* const b[2] = {&b0, &b1};
-  const avx::Centres c(a, b, f.rel);
+  avx::Centres c(a, b, f.rel);
+  // Both spheres apart by at least `enough`: decided on the squares, before the square roots (the
+  // value returned is then `enough` itself, still a lower bound; 1e-12 of slack against rounding).
+  const auto sphere_apart = [&](int k) {
+    const double q = enough + a[k]->radius + b[k]->radius;
+    return q <= 0.0 || c.dn2[k] >= q * q * (1.0 + 1e-12);
+  };
+  if (sphere_apart(0) && sphere_apart(1)) return {enough, enough};
+  c.roots();
   std::array<double, 2> s = {c.dn[0] - a0.radius - b0.radius, c.dn[1] - a1.radius - b1.radius};
   const auto done = [&] { return s[0] >= enough && s[1] >= enough; };
   if (done()) return s;
@@ -214,7 +225,8 @@ ORTHOSET_AVX2_FMA std::array<NodeSeparations, 2> node_separations2(const BvhNode
                                                                    const NodeBoundFrame& f, double floor) {
   const BvhNode* const a[2] = {&a0, &a1};
   const BvhNode* const b[2] = {&b0, &b1};
-  const avx::Centres c(a, b, f.rel);
+  avx::Centres c(a, b, f.rel);
+  c.roots();
   const avx::BoxPair8 box(a, b, f, c.dc, c.dn);
   const __m256 ap = box.abs_p();
   const std::array<double, 2> line = box.lines(ap);
