@@ -35,8 +35,27 @@ class FixedHeap {
   bool empty() const noexcept { return size_ == 0; }
   int size() const noexcept { return size_; }
   const T& top() const noexcept { return items_[0]; }
-  void push(const T& e) noexcept {
-    int i = size_++;
+  void push(const T& e) noexcept { rise(size_++, e); }
+  // Bottom-up (Floyd): the hole at the root goes down to a leaf along the smaller child, one
+  // comparison per level and no branch on it, then the last entry rises from there (usually at
+  // once: it came from the bottom).
+  T pop() noexcept {
+    const T top = items_[0];
+    const T last = at(--size_);
+    if (size_ == 0) return top;
+    int i = 0;
+    for (int child = 1; child < size_; child = 2 * i + 1) {
+      if (child + 1 < size_) child += static_cast<int>(at(child + 1).*kKey < at(child).*kKey);
+      at(i) = at(child);
+      i = child;
+    }
+    rise(i, last);
+    return top;
+  }
+
+ private:
+  // Puts e into the hole at i, moving it up past the larger parents.
+  void rise(int i, const T& e) noexcept {
     while (i > 0) {
       const int parent = (i - 1) / 2;
       if (at(parent).*kKey <= e.*kKey) break;
@@ -45,23 +64,6 @@ class FixedHeap {
     }
     at(i) = e;
   }
-  T pop() noexcept {
-    const T top = items_[0];
-    const T last = at(--size_);
-    int i = 0;
-    for (;;) {
-      int child = 2 * i + 1;
-      if (child >= size_) break;
-      if (child + 1 < size_ && at(child + 1).*kKey < at(child).*kKey) ++child;
-      if (last.*kKey <= at(child).*kKey) break;
-      at(i) = at(child);
-      i = child;
-    }
-    if (size_ > 0) at(i) = last;
-    return top;
-  }
-
- private:
   T& at(int i) noexcept { return items_[static_cast<size_t>(i)]; }
   std::array<T, kCapacity> items_;
   int size_ = 0;
