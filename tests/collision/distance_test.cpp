@@ -36,10 +36,8 @@ int compare_with_fcl(const test::MeshPair& c, int n, double deg, double shift, u
     // Another volume and the coherence cache give the same distance.
     EXPECT_NEAR(distance(a, Pose{}, b_aabb, pb).distance, r.distance, 1e-12);
     EXPECT_NEAR(distance(a, Pose{}, b, pb, {.tolerance = 0.0, .cache = &cache}).distance, r.distance, 1e-12);
-    {  // the 4-lane SSE node bound (the default where the CPU has AVX2 is the 8-lane one)
-      const detail::NarrowNodeBoundScope narrow;
-      EXPECT_NEAR(distance(a, Pose{}, b, pb).distance, r.distance, 1e-12);
-    }
+    // The 4-lane SSE node bound (the default where the CPU has AVX2 is the 8-lane one).
+    EXPECT_NEAR(distance(a, Pose{}, b, pb, {.lanes = NodeBoundLanes::kFour}).distance, r.distance, 1e-12);
     // With a tolerance the result is within it.
     const double approx = distance(a, Pose{}, b, pb, {.tolerance = 0.01}).distance;
     EXPECT_GE(approx, r.distance - 1e-12);

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <optional>
 
 #include "collision_fixtures.hpp"
 #include "orthoset/collision/box_pair.hpp"
@@ -108,12 +107,13 @@ void random_motions(const test::MeshPair& c, int n, unsigned seed, double max_sh
     // Both search methods, alternately, on the same kind of motions, and every other pair of motions
     // with the 4-lane SSE node bounds instead of the 8-lane AVX2 ones (where the CPU has AVX2).
     const ContactMethod method = k % 2 ? ContactMethod::kAdvancement : ContactMethod::kEventQueue;
-    std::optional<detail::NarrowNodeBoundScope> narrow;
-    if (k % 4 >= 2) narrow.emplace();
-    check_against_oracle(*fa, ma, *fb, mb, {.gap = gap, .method = method},
-                         c.name + " motion " + std::to_string(k) + (k % 2 ? " (advancement" : " (events") +
-                             (narrow ? ", 4 lanes)" : ")"),
-                         stats);
+    const bool narrow = k % 4 >= 2;
+    check_against_oracle(
+        *fa, ma, *fb, mb,
+        {.gap = gap, .method = method, .lanes = narrow ? NodeBoundLanes::kFour : NodeBoundLanes::kWidest},
+        c.name + " motion " + std::to_string(k) + (k % 2 ? " (advancement" : " (events") +
+            (narrow ? ", 4 lanes)" : ")"),
+        stats);
   }
 }
 

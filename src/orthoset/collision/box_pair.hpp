@@ -484,19 +484,8 @@ std::array<double, 2> node_lower_bounds2(const BvhNode& a0, const BvhNode& b0, c
 std::array<NodeSeparations, 2> node_separations2(const BvhNode& a0, const BvhNode& b0, const BvhNode& a1,
                                                  const BvhNode& b1, const NodeBoundFrame& f, double floor);
 
-/// True when the 8-lane bounds run: the CPU has AVX2 and FMA (checked once) and no
-/// NarrowNodeBoundScope lives. Queries read it once.
+/// True when the CPU has AVX2 and FMA (checked once), so the 8-lane bounds can run.
 bool wide_node_bound();
-
-/// For tests: while one lives, wide_node_bound() is false (the 4-lane SSE bounds run). Not for
-/// concurrent queries (a global switch).
-class NarrowNodeBoundScope {
- public:
-  NarrowNodeBoundScope();
-  ~NarrowNodeBoundScope();
-  NarrowNodeBoundScope(const NarrowNodeBoundScope&) = delete;
-  NarrowNodeBoundScope& operator=(const NarrowNodeBoundScope&) = delete;
-};
 
 /// Triangle `t` of body B mapped into body A's frame.
 inline Triangle map_triangle(const Pose& rel, const Triangle& t) {

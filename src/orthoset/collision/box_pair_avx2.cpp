@@ -2,8 +2,6 @@
 // for that target function by function (the build has no -march) and chosen at run time by
 // wide_node_bound(). Two node pairs at once: pair 0 in lanes 0-3, pair 1 in lanes 4-7, each half the
 // SSE code's four lanes (every shuffle below stays within its 128-bit half).
-#include <atomic>
-
 #include "orthoset/collision/box_pair.hpp"
 
 #ifdef ORTHOSET_NODE_BOUND_SSE
@@ -14,8 +12,6 @@
 namespace orthoset::detail {
 
 namespace {
-std::atomic<int> g_narrow_scopes{0};
-
 bool cpu_has_avx2_fma() {
 #ifdef ORTHOSET_NODE_BOUND_SSE
   __builtin_cpu_init();
@@ -28,14 +24,7 @@ bool cpu_has_avx2_fma() {
 
 bool wide_node_bound() {
   static const bool cpu = cpu_has_avx2_fma();
-  return cpu && g_narrow_scopes.load(std::memory_order_relaxed) == 0;
-}
-
-NarrowNodeBoundScope::NarrowNodeBoundScope() {
-  g_narrow_scopes.fetch_add(1);
-}
-NarrowNodeBoundScope::~NarrowNodeBoundScope() {
-  g_narrow_scopes.fetch_sub(1);
+  return cpu;
 }
 
 #ifdef ORTHOSET_NODE_BOUND_SSE

@@ -21,8 +21,8 @@ struct Search {
   std::span<const BvhNode> na, nb;
   std::span<const Triangle> ta, tb;
   double tol;
-  detail::NodeBoundFrame frame{rel};      // the relative pose's rotation in float, once per query
-  bool wide = detail::wide_node_bound();  // both children's bounds in one 8-lane pass (AVX2)
+  detail::NodeBoundFrame frame{rel};  // the relative pose's rotation in float, once per query
+  bool wide = false;                  // both children's bounds in one 8-lane pass (AVX2; set from the query)
   double best = std::numeric_limits<double>::infinity();
   int best_a = -1, best_b = -1;
   Vec3 pa = Vec3::Zero(), pb = Vec3::Zero();
@@ -139,6 +139,7 @@ DistanceResult distance(const Bvh& a, const Pose& pose_a, const Bvh& b, const Po
                         const DistanceQuery& query) {
   const Pose rel = pose_a.inverse() * pose_b;
   Search s{rel, a.nodes(), b.nodes(), a.triangles(), b.triangles(), query.tolerance};
+  s.wide = query.lanes == NodeBoundLanes::kWidest && detail::wide_node_bound();
   DistanceCache* cache = query.cache;
   if (cache && cache->tri_a >= 0 && cache->tri_b >= 0 && cache->tri_a < static_cast<int>(s.ta.size()) &&
       cache->tri_b < static_cast<int>(s.tb.size()))

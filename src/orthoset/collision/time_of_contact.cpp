@@ -36,6 +36,7 @@ struct Context {
   const Bvh& b;
   MotionBound ma, mb;
   double gap, tol;
+  bool wide;  // the 8-lane node bounds (ContactQuery::lanes and the CPU)
 };
 
 double triangle_rho(const MotionBound& m, const Triangle& t) {
@@ -176,7 +177,7 @@ class Evaluator {
   const Context& c_;
   Vec3 dtrans_;
   std::span<const BvhNode> na_, nb_;
-  bool wide_ = detail::wide_node_bound();
+  bool wide_ = c_.wide;
   Eigen::Matrix3d rot_a_ = Eigen::Matrix3d::Identity();
   double left_a_ = 0.0, left_b_ = 0.0;  // angle (rad) each body still turns until t = 1
 };
@@ -284,7 +285,8 @@ void finish(const Context& c, const Pose& pa, const Pose& pb, double t, bool con
     r->face_a = c.a.face_id(ia);
     r->face_b = c.b.face_id(ib);
   } else {
-    const DistanceResult dr = distance(c.a, pa, c.b, pb);
+    const DistanceResult dr =
+        distance(c.a, pa, c.b, pb, {.lanes = c.wide ? NodeBoundLanes::kWidest : NodeBoundLanes::kFour});
     r->distance = dr.distance;
     r->point_a = dr.point_a;
     r->point_b = dr.point_b;
@@ -424,7 +426,8 @@ ContactResult time_of_contact(const MovingBody& a, const MovingBody& b, const Co
             motion_bound(a.motion, a.start),
             motion_bound(b.motion, b.start),
             query.gap,
-            std::max(query.tolerance, 0.0)};
+            std::max(query.tolerance, 0.0),
+            query.lanes == NodeBoundLanes::kWidest && detail::wide_node_bound()};
   DistanceCache local;
   DistanceCache* cache = query.cache ? query.cache : &local;
   if (query.method == ContactMethod::kAdvancement) return advancement(c, a, b, query, 0.0, cache, 0);

@@ -56,6 +56,7 @@ struct ContactQuery {
                               ///< (the result stays conservative)
   DistanceCache* cache = nullptr;  ///< optional coherence between successive queries on this pair
   ContactMethod method = ContactMethod::kEventQueue;
+  NodeBoundLanes lanes = NodeBoundLanes::kWidest;  ///< node-pair bound code (distance.hpp)
 };
 
 struct ContactResult {
