@@ -10,10 +10,13 @@
 #include "gum/morph_properties.hpp"
 #include "orthoset/collision/overlap.hpp"
 #include "orthoset/gum/blend_anchors.hpp"
+#include "orthoset/gum/border_feasibility.hpp"
+#include "orthoset/gum/fold_relax.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
 #include "orthoset/gum/papilla.hpp"
 #include "orthoset/gum/rbf_morph.hpp"
 #include "orthoset/gum/untangle.hpp"
+#include "orthoset/mesh/topology.hpp"
 #include "teeth/arch_fixture.hpp"
 
 namespace orthoset {
@@ -294,6 +297,72 @@ TEST(MorphQuality, CloseCutScansKeepTheGumValidWhenTheBorderFollows) {
     }
     EXPECT_GE(free_moves, 80);
   }
+}
+
+// Real scans cut 1-4 mm behind or below a molar's margin (the five close-cut scans of the sample in
+// docs/gum.md), default set-up with the border FIXED, the FoldRelaxer run after every update
+// (fold_relax.hpp): every collision-free 3 mm / 20° single-tooth move that BorderFeasibility calls feasible
+// (no margin point advances toward a fixed border point by more than 0.9 of the band between them) keeps
+// every gum face unflipped and free of self-intersections, the seam and the border exact. The infeasible
+// moves are printed (tooth, move, pass, band, advance, flips and self-intersections left) for docs/gum.md,
+// and they are few: each is a move that the criterion says no surface can take (pass >= 1) or nearly (pass >
+// 0.9).
+TEST(MorphQuality, CloseCutScansWithTheBorderFixedKeepTheGumValidInEveryFeasibleMove) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  int feasible_moves = 0, infeasible_moves = 0;
+  for (const std::string& id :
+       {std::string("iosseg-048-lower"), std::string("iosseg-068-lower"), std::string("iosseg-081-lower"),
+        std::string("iosseg-093-lower"), std::string("iosseg-011-upper")}) {
+    SCOPED_TRACE(id);
+    const PreparedScan p = prepare(test::load_scan(id), kDefaultSetup);
+    const ArchFrames frames = tooth_frames(p.mesh, p.parts);
+    const GumMorph morph(p.mesh, p.parts, setup_weights(p, kDefaultSetup));
+    FoldRelaxer relaxer(p.mesh, p.parts, morph.weights());
+    const BorderFeasibility feasibility(p.mesh, p.parts, morph.weights());
+    std::vector<char> border(p.mesh.positions.size(), 0);
+    for (const auto& loop : boundary_loops(p.mesh, MeshTopology(p.mesh)))
+      for (int v : loop) border[static_cast<size_t>(v)] = 1;
+    std::vector<Vec3> out(p.mesh.positions.size());
+    int flips_left = 0, pairs_left = 0, relaxed = 0;
+    for (size_t t = 0; t < p.parts.teeth.size(); ++t) {
+      for (const test::LocalMove& m : test::clinical_moves()) {
+        std::vector<Eigen::Isometry3d> motions(p.parts.teeth.size(), Eigen::Isometry3d::Identity());
+        motions[t] = test::to_motion(frames.teeth[t], m);
+        if (moved_crown_collides(p.crowns, t, motions[t])) continue;
+        ASSERT_TRUE(morph.apply(motions, out));
+        const FoldRelaxResult r = relaxer.relax(out);
+        relaxed += r.flipped_before > 0 && r.flipped_after == 0;
+        const MoveFeasibility f = feasibility.check(motions);
+        const int flips = morph_quality(p.mesh, p.parts, out).flipped_faces;
+        const int pairs = test::gum_self_intersections(p.mesh, p.parts, out);
+        if (!f.feasible) {
+          ++infeasible_moves;
+          flips_left += flips;
+          pairs_left += pairs;
+          EXPECT_EQ(f.worst.tooth, static_cast<int>(t));
+          std::printf(
+              "%s %d %s: infeasible with the border fixed, pass %.2f (margin advances %.2f mm toward a "
+              "border point %.2f mm away); flips %d, gum self-intersections %d\n",
+              id.c_str(), p.parts.teeth[t].fdi, m.name.c_str(), f.worst.pass, f.worst.toward, f.worst.band,
+              flips, pairs);
+          continue;
+        }
+        ++feasible_moves;
+        EXPECT_EQ(flips, 0) << p.parts.teeth[t].fdi << " " << m.name;
+        EXPECT_EQ(pairs, 0) << p.parts.teeth[t].fdi << " " << m.name;
+        EXPECT_LT(test::seam_error(p.mesh, p.parts, motions, out), 1e-9);
+        int border_moved = 0;
+        for (size_t v = 0; v < out.size(); ++v) border_moved += border[v] && out[v] != p.mesh.positions[v];
+        EXPECT_EQ(border_moved, 0);
+      }
+    }
+    std::printf("%s: %d folds relaxed away; infeasible moves keep %d flips, %d gum self-intersections\n",
+                id.c_str(), relaxed, flips_left, pairs_left);
+  }
+  std::printf("close-cut scans: %d feasible collision-free moves, %d infeasible\n", feasible_moves,
+              infeasible_moves);
+  EXPECT_GE(feasible_moves, 350);  // measured 357 of 384
+  EXPECT_LE(infeasible_moves, 30);
 }
 
 // Real scans, several teeth at once in the default set-up: every tooth the same clinical move (full size:
