@@ -14,8 +14,11 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <string>
 
 #include "orthoset/gum/blend_anchors.hpp"
+#include "orthoset/gum/border_feasibility.hpp"
+#include "orthoset/gum/fold_relax.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
 #include "orthoset/gum/papilla.hpp"
 #include "orthoset/gum/rbf_morph.hpp"
@@ -97,31 +100,40 @@ struct Case {
   std::vector<Eigen::Isometry3d> motions;
 };
 
+std::unique_ptr<Case> make_case(const char* id) {
+  const std::filesystem::path dir = std::filesystem::path(ORTHOSET_SHARED_DIR) / "data" / "scans";
+  if (!std::filesystem::exists(dir / (std::string(id) + ".ply"))) return std::unique_ptr<Case>();
+  const Mesh coarse = read_mesh(dir / (std::string(id) + ".ply"));
+  const ToothLabels labels = read_labels(dir / (std::string(id) + ".json"));
+  const ArchParts coarse_parts = extract_parts(coarse, labels.labels);
+  auto out = std::make_unique<Case>();
+  std::vector<int> fine_labels;
+  subdivide(coarse, coarse_parts.face_label, 7, out->arch, fine_labels);
+  out->parts = extract_parts_from_face_labels(out->arch, fine_labels);
+  std::vector<int> wide_labels;
+  Mesh unused;
+  subdivide(coarse, widen_papillae(coarse, coarse_parts, 3.5).face_label, 7, unused, wide_labels);
+  out->wide_parts = extract_parts_from_face_labels(out->arch, wide_labels);
+  out->frames = tooth_frames(out->arch, out->parts);
+  for (const auto& fr : out->frames.teeth) {
+    ToothMotion m;
+    m.translation = 1.0 * fr.buccal;
+    m.axis = fr.mesial;
+    m.angle_deg = 5.0;
+    out->motions.push_back(m.to_isometry(fr.origin));
+  }
+  return out;
+}
+
+// The bench's arch: t3ds-013H18FF-upper split 1-to-49 (its scan border, a small hole, lies far from the
+// teeth).
 const Case* bench_case() {
-  static std::unique_ptr<Case> c = [] {
-    const std::filesystem::path dir = std::filesystem::path(ORTHOSET_SHARED_DIR) / "data" / "scans";
-    if (!std::filesystem::exists(dir / "t3ds-013H18FF-upper.ply")) return std::unique_ptr<Case>();
-    const Mesh coarse = read_mesh(dir / "t3ds-013H18FF-upper.ply");
-    const ToothLabels labels = read_labels(dir / "t3ds-013H18FF-upper.json");
-    const ArchParts coarse_parts = extract_parts(coarse, labels.labels);
-    auto out = std::make_unique<Case>();
-    std::vector<int> fine_labels;
-    subdivide(coarse, coarse_parts.face_label, 7, out->arch, fine_labels);
-    out->parts = extract_parts_from_face_labels(out->arch, fine_labels);
-    std::vector<int> wide_labels;
-    Mesh unused;
-    subdivide(coarse, widen_papillae(coarse, coarse_parts, 3.5).face_label, 7, unused, wide_labels);
-    out->wide_parts = extract_parts_from_face_labels(out->arch, wide_labels);
-    out->frames = tooth_frames(out->arch, out->parts);
-    for (const auto& fr : out->frames.teeth) {
-      ToothMotion m;
-      m.translation = 1.0 * fr.buccal;
-      m.axis = fr.mesial;
-      m.angle_deg = 5.0;
-      out->motions.push_back(m.to_isometry(fr.origin));
-    }
-    return out;
-  }();
+  static std::unique_ptr<Case> c = make_case("t3ds-013H18FF-upper");
+  return c.get();
+}
+// A close-cut intra-oral scan split the same way: iosseg-048-lower (cut 1-2 mm behind 37 and 47).
+const Case* close_cut_case() {
+  static std::unique_ptr<Case> c = make_case("iosseg-048-lower");
   return c.get();
 }
 
@@ -185,6 +197,85 @@ void BM_Update(benchmark::State& state) {
   state.counters["threads"] = static_cast<double>(state.range(1));
 }
 BENCHMARK(BM_Update)->ArgsProduct({{0, 1, 2, 3, 4}, {1, 2}})->Unit(benchmark::kMillisecond);
+
+// The default set-up's update as `orthoset deform` runs it: the morph, then the FoldRelaxer's check of the
+// watched faces (and a relaxation where one folded), then the BorderFeasibility check. First argument: 0 the
+// bench arch with its motions (every tooth 1 mm buccal + 5° torque); 1 the close-cut arch, same motions; 2
+// the close-cut arch, every tooth 3 mm intrusion + 20° tip (folds by the border, some forced). Second:
+// threads (the morph; the relaxer and the check are serial). Third: 1 with relaxer and check, 0 the morph
+// alone (baseline).
+void BM_UpdateRelaxed(benchmark::State& state) {
+  const int scenario = static_cast<int>(state.range(0));
+  const Case* c = scenario == 0 ? bench_case() : close_cut_case();
+  if (!c) return state.SkipWithError("../shared/data absent");
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                                    static_cast<size_t>(state.range(1)));
+  struct Prepared {
+    std::unique_ptr<GumMorph> morph;
+    std::unique_ptr<FoldRelaxer> relaxer;
+    std::unique_ptr<BorderFeasibility> feasibility;
+  };
+  static std::map<const Case*, Prepared> prepared;
+  Prepared& p = prepared[c];
+  if (!p.morph) {
+    p.morph = std::make_unique<GumMorph>(c->arch, c->wide_parts, weights(*c, 4));
+    p.relaxer = std::make_unique<FoldRelaxer>(c->arch, c->wide_parts, p.morph->weights());
+    p.feasibility = std::make_unique<BorderFeasibility>(c->arch, c->wide_parts, p.morph->weights());
+  }
+  std::vector<Eigen::Isometry3d> motions = c->motions;
+  if (scenario == 2) {
+    const ArchFrames frames = tooth_frames(c->arch, c->wide_parts);
+    for (size_t t = 0; t < motions.size(); ++t) {
+      ToothMotion m;
+      m.translation = -3.0 * frames.teeth[t].occlusal;
+      m.axis = frames.teeth[t].buccal;
+      m.angle_deg = 20.0;
+      motions[t] = m.to_isometry(frames.teeth[t].origin);
+    }
+  }
+  const bool relax = state.range(2) != 0;
+  std::vector<Vec3> out(c->arch.positions.size());
+  FoldRelaxResult r;
+  MoveFeasibility f;
+  for (auto _ : state) {
+    p.morph->apply(motions, out);
+    if (relax) {
+      r = p.relaxer->relax(out);
+      f = p.feasibility->check(motions);
+    }
+    benchmark::ClobberMemory();
+  }
+  state.counters["arch_vertices"] = static_cast<double>(c->arch.num_vertices());
+  state.counters["free_gum_vertices"] = static_cast<double>(p.morph->num_free_gum_vertices());
+  state.counters["watched_faces"] = static_cast<double>(p.relaxer->num_watched_faces());
+  state.counters["flipped_before"] = r.flipped_before;
+  state.counters["flipped_after"] = r.flipped_after;
+  state.counters["relaxed_vertices"] = r.relaxed_vertices;
+  state.counters["patches"] = r.patches;
+  state.counters["resolved"] = r.resolved;
+  state.counters["border_pairs"] = static_cast<double>(p.feasibility->num_pairs());
+  state.counters["worst_pass"] = f.worst.pass;
+  state.counters["threads"] = static_cast<double>(state.range(1));
+}
+BENCHMARK(BM_UpdateRelaxed)->ArgsProduct({{0, 1, 2}, {1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+
+// The precompute that the FoldRelaxer and BorderFeasibility add to the default set-up's.
+void BM_RelaxerAndFeasibilitySetup(benchmark::State& state) {
+  const Case* c = state.range(0) == 0 ? bench_case() : close_cut_case();
+  if (!c) return state.SkipWithError("../shared/data absent");
+  const GumWeights w = weights(*c, 4);
+  for (auto _ : state) {
+    const FoldRelaxer relaxer(c->arch, c->wide_parts, w);
+    const BorderFeasibility feasibility(c->arch, c->wide_parts, w);
+    benchmark::DoNotOptimize(relaxer.num_watched_faces() + feasibility.num_pairs());
+  }
+}
+BENCHMARK(BM_RelaxerAndFeasibilitySetup)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3);
 
 void BM_Extraction(benchmark::State& state) {
   const Case* c = bench_case();

@@ -331,7 +331,7 @@ TEST(MorphQuality, CloseCutScansWithTheBorderFixedKeepTheGumValidInEveryFeasible
         if (moved_crown_collides(p.crowns, t, motions[t])) continue;
         ASSERT_TRUE(morph.apply(motions, out));
         const FoldRelaxResult r = relaxer.relax(out);
-        relaxed += r.flipped_before > 0 && r.flipped_after == 0;
+        relaxed += r.resolved;
         const MoveFeasibility f = feasibility.check(motions);
         const int flips = morph_quality(p.mesh, p.parts, out).flipped_faces;
         const int pairs = test::gum_self_intersections(p.mesh, p.parts, out);
@@ -356,8 +356,9 @@ TEST(MorphQuality, CloseCutScansWithTheBorderFixedKeepTheGumValidInEveryFeasible
         EXPECT_EQ(border_moved, 0);
       }
     }
-    std::printf("%s: %d folds relaxed away; infeasible moves keep %d flips, %d gum self-intersections\n",
-                id.c_str(), relaxed, flips_left, pairs_left);
+    std::printf(
+        "%s: %d folded patches relaxed away; infeasible moves keep %d flips, %d gum self-intersections\n",
+        id.c_str(), relaxed, flips_left, pairs_left);
   }
   std::printf("close-cut scans: %d feasible collision-free moves, %d infeasible\n", feasible_moves,
               infeasible_moves);

@@ -1,6 +1,10 @@
 #include "orthoset/gum/fold_relax.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
 #include <algorithm>
+#include <functional>
 
 #include "orthoset/gum/point_grid.hpp"
 #include "orthoset/mesh/error.hpp"
@@ -13,6 +17,51 @@ Vec3 raw_normal(std::span<const Vec3> p, const Face& f) {
       .cross(p[static_cast<size_t>(f[2])] - p[static_cast<size_t>(f[0])]);
 }
 
+// Largest gradient (1/mm) over the face of any tooth's translation weight w_T = g_T[3] (tooth vertices: 1 for
+// their own tooth, fixed vertices 0), interpolated linearly across the face.
+double weight_gradient(const Mesh& arch, const ArchParts& parts, const GumWeights& w,
+                       const std::vector<int>& row, const Face& f) {
+  std::array<int, 12> teeth{};
+  int nt = 0;
+  auto weight = [&](int v, int t) {
+    const auto vi = static_cast<size_t>(v);
+    if (parts.vertex_tooth[vi] >= 0) return parts.vertex_tooth[vi] == t ? 1.0 : 0.0;
+    if (const int i = row[vi]; i >= 0) {
+      for (int k = w.offsets[static_cast<size_t>(i)]; k < w.offsets[static_cast<size_t>(i) + 1]; ++k)
+        if (w.tooth[static_cast<size_t>(k)] == t) return double{w.g[static_cast<size_t>(k)][3]};
+    }
+    return 0.0;
+  };
+  auto note = [&](int t) {
+    for (int i = 0; i < nt; ++i)
+      if (teeth[static_cast<size_t>(i)] == t) return;
+    if (nt < static_cast<int>(teeth.size())) teeth[static_cast<size_t>(nt++)] = t;
+  };
+  for (int v : f) {
+    const auto vi = static_cast<size_t>(v);
+    if (parts.vertex_tooth[vi] >= 0) note(parts.vertex_tooth[vi]);
+    if (const int i = row[vi]; i >= 0) {
+      for (int k = w.offsets[static_cast<size_t>(i)]; k < w.offsets[static_cast<size_t>(i) + 1]; ++k)
+        note(w.tooth[static_cast<size_t>(k)]);
+    }
+  }
+  const Vec3& p0 = arch.positions[static_cast<size_t>(f[0])];
+  const Vec3& p1 = arch.positions[static_cast<size_t>(f[1])];
+  const Vec3& p2 = arch.positions[static_cast<size_t>(f[2])];
+  const Vec3 n = (p1 - p0).cross(p2 - p0);
+  const double a2 = n.squaredNorm();
+  if (!(a2 > 1e-24)) return 0.0;
+  double worst = 0.0;
+  for (int i = 0; i < nt; ++i) {
+    const int t = teeth[static_cast<size_t>(i)];
+    const Vec3 g = (weight(f[0], t) * n.cross(p2 - p1) + weight(f[1], t) * n.cross(p0 - p2) +
+                    weight(f[2], t) * n.cross(p1 - p0)) /
+                   a2;
+    worst = std::max(worst, g.norm());
+  }
+  return worst;
+}
+
 }  // namespace
 
 FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeights& weights,
@@ -21,62 +70,74 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
   if (parts.vertex_tooth.size() != arch.positions.size() || parts.face_label.size() != arch.faces.size()) {
     throw InvalidInput("fold relaxation: the segmentation does not belong to this arch");
   }
+  if (!(options.min_area >= 0.0) || !(options.squeezed_min_area >= 0.0) || options.iterations < 1 ||
+      options.max_rounds < 1) {
+    throw InvalidInput("fold relaxation: areas must be >= 0, iterations and rounds >= 1");
+  }
   const size_t n = arch.positions.size();
   const std::vector<char> flags = detail::border_flags(arch);
-  std::vector<char> is_free(n, 0);
-  for (int v : weights.vertex) {
+  std::vector<int> row(n, -1);
+  for (size_t i = 0; i < weights.vertex.size(); ++i) {
+    const int v = weights.vertex[i];
     if (v < 0 || static_cast<size_t>(v) >= n)
       throw InvalidInput("fold relaxation: weights name a vertex out of range");
-    is_free[static_cast<size_t>(v)] = 1;
+    row[static_cast<size_t>(v)] = static_cast<int>(i);
   }
   movable_.assign(n, 0);
-  std::vector<Vec3> fixed_border;
-  for (size_t v = 0; v < n; ++v) {
-    movable_[v] = is_free[v] && flags[v] == 0 && parts.vertex_tooth[v] < 0;
-    if (flags[v] == 1 && !is_free[v]) fixed_border.push_back(arch.positions[v]);
-  }
-  const double watch = options.watch_distance;
-  const detail::PointGrid border_grid(std::move(fixed_border), watch > 0.0 ? watch : 1.0);
+  for (size_t v = 0; v < n; ++v) movable_[v] = row[v] >= 0 && flags[v] == 0 && parts.vertex_tooth[v] < 0;
   rest_normal_.assign(faces_.size(), Vec3::Zero());
-  std::vector<int> vf_count(n + 1, 0);
+  vf_offset_.assign(n + 1, 0);
+  vv_offset_.assign(n + 1, 0);
   for (size_t f = 0; f < faces_.size(); ++f) {
-    if (parts.face_label[f] != 0) continue;
     const Face& fc = faces_[f];
-    rest_normal_[f] = raw_normal(arch.positions, fc);
-    bool watched = false;
+    bool any = false;
     for (int v : fc) {
       if (!movable_[static_cast<size_t>(v)]) continue;
-      ++vf_count[static_cast<size_t>(v)];
-      watched = watched || !(watch > 0.0) || border_grid.any_within(arch.positions[static_cast<size_t>(v)]);
+      any = true;
+      ++vf_offset_[static_cast<size_t>(v) + 1];
+      vv_offset_[static_cast<size_t>(v) + 1] += 2;
     }
-    if (watched) watched_.push_back(static_cast<int>(f));
+    if (parts.face_label[f] != 0) continue;
+    rest_normal_[f] = raw_normal(arch.positions, fc);
+    if (any && weight_gradient(arch, parts, weights, row, fc) >= options.watch_gradient)
+      watched_.push_back(static_cast<int>(f));
   }
-  vf_offset_.assign(n + 1, 0);
-  for (size_t v = 0; v < n; ++v) vf_offset_[v + 1] = vf_offset_[v] + vf_count[v];
+  for (size_t v = 0; v < n; ++v) {
+    vf_offset_[v + 1] += vf_offset_[v];
+    vv_offset_[v + 1] += vv_offset_[v];
+  }
+  // Faces and neighbours (with repeats, then made unique per vertex) of the movable vertices. A movable
+  // vertex is a gum vertex, so all its faces are gum faces.
   vf_.assign(static_cast<size_t>(vf_offset_[n]), -1);
-  // Neighbours of the movable vertices over every face (tooth faces too: a margin vertex is a neighbour).
-  std::vector<std::vector<int>> nbr(n);
+  vv_.assign(static_cast<size_t>(vv_offset_[n]), -1);
   {
-    std::vector<int> fill(vf_offset_.begin(), vf_offset_.end() - 1);
+    std::vector<int> nf(vf_offset_.begin(), vf_offset_.end() - 1),
+        nv(vv_offset_.begin(), vv_offset_.end() - 1);
     for (size_t f = 0; f < faces_.size(); ++f) {
       const Face& fc = faces_[f];
-      for (int k = 0; k < 3; ++k) {
-        const auto v = static_cast<size_t>(fc[static_cast<size_t>(k)]);
+      for (size_t k = 0; k < 3; ++k) {
+        const auto v = static_cast<size_t>(fc[k]);
         if (!movable_[v]) continue;
-        if (parts.face_label[f] == 0) vf_[static_cast<size_t>(fill[v]++)] = static_cast<int>(f);
-        nbr[v].push_back(fc[static_cast<size_t>((k + 1) % 3)]);
-        nbr[v].push_back(fc[static_cast<size_t>((k + 2) % 3)]);
+        vf_[static_cast<size_t>(nf[v]++)] = static_cast<int>(f);
+        vv_[static_cast<size_t>(nv[v]++)] = fc[(k + 1) % 3];
+        vv_[static_cast<size_t>(nv[v]++)] = fc[(k + 2) % 3];
       }
     }
   }
-  vv_offset_.assign(n + 1, 0);
-  for (size_t v = 0; v < n; ++v) {
-    std::sort(nbr[v].begin(), nbr[v].end());
-    nbr[v].erase(std::unique(nbr[v].begin(), nbr[v].end()), nbr[v].end());
-    vv_offset_[v + 1] = vv_offset_[v] + static_cast<int>(nbr[v].size());
+  {
+    size_t out = 0;
+    int begin = 0;
+    for (size_t v = 0; v < n; ++v) {
+      const auto b = vv_.begin() + begin, e = vv_.begin() + vv_offset_[v + 1];
+      std::sort(b, e);
+      const auto last = std::unique(b, e);
+      begin = vv_offset_[v + 1];
+      vv_offset_[v] = static_cast<int>(out);
+      for (auto it = b; it != last; ++it) vv_[out++] = *it;
+    }
+    vv_offset_[n] = static_cast<int>(out);
+    vv_.resize(out);
   }
-  vv_.reserve(static_cast<size_t>(vv_offset_[n]));
-  for (size_t v = 0; v < n; ++v) vv_.insert(vv_.end(), nbr[v].begin(), nbr[v].end());
   // Scratch at its largest: every movable vertex, every face.
   region_.reserve(n);
   saved_.reserve(n);
@@ -91,11 +152,11 @@ bool FoldRelaxer::flipped(std::span<const Vec3> p, int f) const noexcept {
 }
 
 // Moves free vertex v into the kernel of its faces: the positions where every face of v keeps its rest
-// orientation with at least min_area of its rest area (a linear constraint per face: for the face (v, a, b)
+// orientation with at least `min_area` of its rest area (a linear constraint per face: for the face (v, a, b)
 // with rest unit normal n, n . ((a - v) x (b - v)) >= m  <=>  v . (n x (a - b)) <= n . (a x b) - m). Each
 // step projects v onto the most violated constraint; the steps are orthogonal to the faces' normals, so the
 // vertex slides along the surface.
-void FoldRelaxer::fix_vertex(std::span<Vec3> p, int v) const noexcept {
+void FoldRelaxer::fix_vertex(std::span<Vec3> p, int v, double min_area) const noexcept {
   const auto vi = static_cast<size_t>(v);
   for (int step = 0; step < 8; ++step) {
     double worst = 0.0;
@@ -103,17 +164,17 @@ void FoldRelaxer::fix_vertex(std::span<Vec3> p, int v) const noexcept {
     for (int k = vf_offset_[vi]; k < vf_offset_[vi + 1]; ++k) {
       const auto f = static_cast<size_t>(vf_[static_cast<size_t>(k)]);
       const Face& fc = faces_[f];
-      int c = 0;
-      while (fc[static_cast<size_t>(c)] != v) ++c;
-      const Vec3& a = p[static_cast<size_t>(fc[static_cast<size_t>((c + 1) % 3)])];
-      const Vec3& b = p[static_cast<size_t>(fc[static_cast<size_t>((c + 2) % 3)])];
+      size_t c = 0;
+      while (fc[c] != v) ++c;
+      const Vec3& a = p[static_cast<size_t>(fc[(c + 1) % 3])];
+      const Vec3& b = p[static_cast<size_t>(fc[(c + 2) % 3])];
       const double area0 = rest_normal_[f].norm();
       if (!(area0 > 0.0)) continue;
       const Vec3 n = rest_normal_[f] / area0;
       const Vec3 g = n.cross(a - b);
       const double g2 = g.squaredNorm();
       if (!(g2 > 1e-20)) continue;
-      const double violation = p[vi].dot(g) - (n.dot(a.cross(b)) - options_.min_area * area0);
+      const double violation = p[vi].dot(g) - (n.dot(a.cross(b)) - min_area * area0);
       if (violation <= 0.0) continue;
       const double distance = violation / std::sqrt(g2);
       if (distance > worst) worst = distance, move = -(violation / g2) * g;
@@ -123,9 +184,7 @@ void FoldRelaxer::fix_vertex(std::span<Vec3> p, int v) const noexcept {
   }
 }
 
-FoldRelaxResult FoldRelaxer::relax(std::span<Vec3> positions) noexcept {
-  FoldRelaxResult r;
-  if (positions.size() != movable_.size()) return r;
+bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_area, long& budget) noexcept {
   const std::span<const Vec3> p(positions);
   region_.clear();
   saved_.clear();
@@ -136,15 +195,16 @@ FoldRelaxResult FoldRelaxer::relax(std::span<Vec3> positions) noexcept {
     region_.push_back(v);
     saved_.push_back(positions[vi]);
   };
-  for (int f : watched_) {
-    if (!flipped(p, f)) continue;
-    ++r.flipped_before;
-    for (int v : faces_[static_cast<size_t>(f)]) add(v);
+  if (seed >= 0) {
+    for (int v : faces_[static_cast<size_t>(seed)]) add(v);
+  } else {  // every flipped watched face at once
+    for (int f : watched_) {
+      if (!flipped(p, f)) continue;
+      for (int v : faces_[static_cast<size_t>(f)]) add(v);
+    }
   }
-  if (r.flipped_before == 0) return r;
-  int left = r.flipped_before;
-  for (int round = 0; round < options_.max_rounds && left > 0; ++round) {
-    ++r.rounds;
+  bool resolved = false;
+  for (int round = 0; round < options_.max_rounds && !region_.empty() && budget > 0; ++round) {
     if (round > 0) {  // grow by one ring
       const size_t size = region_.size();
       for (size_t i = 0; i < size; ++i) {
@@ -153,10 +213,11 @@ FoldRelaxResult FoldRelaxer::relax(std::span<Vec3> positions) noexcept {
       }
     }
     for (int it = 0; it < options_.iterations; ++it) {
-      for (int v : region_) fix_vertex(positions, v);
+      for (int v : region_) fix_vertex(positions, v, min_area);
     }
+    budget -= static_cast<long>(region_.size()) * options_.iterations;
     // Faces of the patch still flipped.
-    left = 0;
+    int left = 0;
     for (int v : region_) {
       const auto vi = static_cast<size_t>(v);
       for (int k = vf_offset_[vi]; k < vf_offset_[vi + 1]; ++k) {
@@ -169,34 +230,56 @@ FoldRelaxResult FoldRelaxer::relax(std::span<Vec3> positions) noexcept {
     }
     for (int f : marked_faces_) face_mark_[static_cast<size_t>(f)] = 0;
     marked_faces_.clear();
-  }
-  r.relaxed_vertices = static_cast<int>(region_.size());
-  for (int v : region_) in_region_[static_cast<size_t>(v)] = 0;
-  // Flipped faces left: the patch's and the watched ones (counted once).
-  for (int v : region_) {
-    const auto vi = static_cast<size_t>(v);
-    for (int k = vf_offset_[vi]; k < vf_offset_[vi + 1]; ++k) {
-      const int f = vf_[static_cast<size_t>(k)];
-      if (!face_mark_[static_cast<size_t>(f)])
-        face_mark_[static_cast<size_t>(f)] = 1, marked_faces_.push_back(f);
+    if (left == 0) {
+      resolved = true;
+      break;
     }
   }
-  for (int f : watched_) {
-    if (!face_mark_[static_cast<size_t>(f)])
-      face_mark_[static_cast<size_t>(f)] = 1, marked_faces_.push_back(f);
-  }
-  for (int f : marked_faces_) {
-    r.flipped_after += flipped(p, f);
-    face_mark_[static_cast<size_t>(f)] = 0;
-  }
-  marked_faces_.clear();
   // A fold the relaxation could not undo (the margin passes the border: no surface avoids it) is left as the
   // morph made it: pushing its vertices further only tangles the gum more.
-  if (r.flipped_after > 0 && options_.restore_unresolved) {
+  if (!resolved) {
     for (size_t i = 0; i < region_.size(); ++i) positions[static_cast<size_t>(region_[i])] = saved_[i];
-    r.flipped_after = r.flipped_before;
-    r.relaxed_vertices = 0;
   }
+  for (int v : region_) in_region_[static_cast<size_t>(v)] = 0;
+  return resolved;
+}
+
+int FoldRelaxer::count_flipped(std::span<const Vec3> p) const noexcept {
+  return tbb::parallel_reduce(
+      tbb::blocked_range<size_t>(0, watched_.size(), 4096), 0,
+      [&](const tbb::blocked_range<size_t>& range, int count) {
+        for (size_t i = range.begin(); i != range.end(); ++i) count += flipped(p, watched_[i]);
+        return count;
+      },
+      std::plus<int>());
+}
+
+FoldRelaxResult FoldRelaxer::relax(std::span<Vec3> positions) noexcept {
+  FoldRelaxResult r;
+  if (positions.size() != movable_.size()) return r;
+  r.flipped_before = count_flipped(positions);
+  if (r.flipped_before == 0) return r;
+  long budget = options_.max_vertex_updates;
+  // All folds as one patch first (neighbouring folds relaxed together do not push into each other); where
+  // that leaves a fold (a forced one, say), each flipped face's own patch, so the others are still undone.
+  auto relax_with_areas = [&](int seed) {
+    ++r.patches;
+    for (const double area : {options_.min_area, options_.squeezed_min_area}) {
+      if (relax_patch(positions, seed, area, budget)) {
+        ++r.resolved;
+        r.relaxed_vertices += static_cast<int>(region_.size());
+        return true;
+      }
+    }
+    return false;
+  };
+  if (!relax_with_areas(-1)) {
+    for (int f : watched_) {
+      if (budget <= 0) break;
+      if (flipped(positions, f)) relax_with_areas(f);
+    }
+  }
+  r.flipped_after = count_flipped(positions);
   return r;
 }
 
