@@ -240,7 +240,7 @@ void BM_UpdateRelaxed(benchmark::State& state) {
   for (auto _ : state) {
     p.morph->apply(motions, out);
     if (relax) {
-      r = p.relaxer->relax(out);
+      r = p.relaxer->relax(motions, out);
       f = p.feasibility->check(motions);
     }
     benchmark::ClobberMemory();
@@ -251,6 +251,7 @@ void BM_UpdateRelaxed(benchmark::State& state) {
   state.counters["flipped_before"] = r.flipped_before;
   state.counters["flipped_after"] = r.flipped_after;
   state.counters["relaxed_vertices"] = r.relaxed_vertices;
+  state.counters["checked_faces"] = r.checked_faces;
   state.counters["patches"] = r.patches;
   state.counters["resolved"] = r.resolved;
   state.counters["border_pairs"] = static_cast<double>(p.feasibility->num_pairs());

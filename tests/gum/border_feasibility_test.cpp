@@ -47,7 +47,7 @@ TEST(BorderFeasibility, AMarginThatPassesTheFixedBorderIsInfeasible) {
     EXPECT_NEAR(f.worst.toward / f.worst.band, f.worst.pass, 1e-9);
     EXPECT_LE(f.worst.band, e.norm() + 1e-9);
     ASSERT_TRUE(morph.apply(motions, out));
-    relaxer.relax(out);
+    relaxer.relax(motions, out);
     const int flips = morph_quality(a.mesh, parts, out).flipped_faces;
     if (f.feasible) {
       EXPECT_EQ(flips, 0);

@@ -1,7 +1,8 @@
-// FoldRelaxer: folded gum faces near a fixed border are unfolded locally; teeth and border never move.
+// FoldRelaxer: folded gum faces are unfolded locally; teeth and border never move.
 #include "orthoset/gum/fold_relax.hpp"
 
 #include "gum/morph_properties.hpp"
+#include "orthoset/gum/border_feasibility.hpp"
 #include "orthoset/gum/rbf_morph.hpp"
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/mesh/topology.hpp"
@@ -10,48 +11,74 @@
 namespace orthoset {
 namespace {
 
-// A gum vertex 2 mm from the border pushed 1.5 mm (about three grid steps) through its neighbours folds its
-// faces; the relaxer unfolds them, moves only free gum vertices near it, and leaves every tooth and border
-// vertex bit-exactly where it was. A surface without a fold is left bit-exactly as it is.
-TEST(FoldRelaxer, UnfoldsAPushedVertexAndKeepsTheTeethAndTheBorder) {
+// The synthetic arch's tooth 23 moved toward the border beside it (x = 32 mm) by 0.8 of the gum band between
+// them (the RBF on the cut as is): the morph folds a few gum faces by the border, the relaxer unfolds them
+// with no gum self-intersection, moves only free gum vertices off the border near the fold, and leaves every
+// tooth and border vertex bit-exactly where the morph put it. At 0.5 of the band nothing folds and the
+// relaxer changes nothing. With no motion it checks no face.
+TEST(FoldRelaxer, UnfoldsTheGumByTheBorderAndKeepsTheTeethAndTheBorder) {
+  const test::SyntheticArch a = test::synthetic_arch();
+  const ArchParts parts = extract_parts(a.mesh, a.labels);
+  size_t t = 0;
+  while (parts.teeth[t].fdi != 23) ++t;
+  const GumMorph morph(a.mesh, parts, rbf_gum_weights(a.mesh, parts));
+  FoldRelaxer relaxer(a.mesh, parts, morph.weights());
+  EXPECT_GT(relaxer.num_watched_faces(), 0);
+  Eigen::Isometry3d toward = Eigen::Isometry3d::Identity();
+  toward.translation() = Vec3(1, 0, 0);
+  const BorderPass worst =
+      BorderFeasibility(a.mesh, parts, morph.weights()).tooth_pass(static_cast<int>(t), toward);
+  const Vec3 e = a.mesh.positions[static_cast<size_t>(worst.border_vertex)] -
+                 a.mesh.positions[static_cast<size_t>(worst.margin_vertex)];
+  std::vector<char> is_free(a.mesh.positions.size(), 0), border(a.mesh.positions.size(), 0);
+  for (int v : morph.weights().vertex) is_free[static_cast<size_t>(v)] = 1;
+  for (const auto& loop : boundary_loops(a.mesh, MeshTopology(a.mesh)))
+    for (int v : loop) border[static_cast<size_t>(v)] = 1;
+  std::vector<Vec3> out(a.mesh.positions.size());
+  for (const double share : {0.5, 0.8}) {
+    SCOPED_TRACE(share);
+    std::vector<Eigen::Isometry3d> motions(parts.teeth.size(), Eigen::Isometry3d::Identity());
+    motions[t].translation() = share * e;
+    ASSERT_TRUE(morph.apply(motions, out));
+    const std::vector<Vec3> morphed = out;
+    const int flips = morph_quality(a.mesh, parts, out).flipped_faces;
+    const FoldRelaxResult r = relaxer.relax(motions, out);
+    EXPECT_GT(r.checked_faces, 0);
+    EXPECT_EQ(r.flipped_before, flips);  // every flipped face was checked
+    EXPECT_EQ(r.flipped_after, 0);
+    EXPECT_EQ(morph_quality(a.mesh, parts, out).flipped_faces, 0);
+    EXPECT_EQ(test::gum_self_intersections(a.mesh, parts, out), 0);
+    if (share < 0.6) {
+      EXPECT_EQ(flips, 0);
+      EXPECT_EQ(out, morphed);
+      continue;
+    }
+    EXPECT_GT(flips, 0);
+    EXPECT_GT(r.relaxed_vertices, 0);
+    int changed = 0;
+    for (size_t v = 0; v < out.size(); ++v) {
+      if (out[v] == morphed[v]) continue;
+      ++changed;
+      EXPECT_TRUE(is_free[v] && !border[v] && parts.vertex_tooth[v] < 0) << v;
+      EXPECT_LT((a.mesh.positions[v] - a.mesh.positions[static_cast<size_t>(worst.border_vertex)]).norm(),
+                8.0)
+          << v;
+    }
+    EXPECT_GT(changed, 0);
+    EXPECT_LE(changed, r.relaxed_vertices);
+    EXPECT_LT(test::seam_error(a.mesh, parts, motions, out), 1e-12);
+  }
+  const std::vector<Eigen::Isometry3d> still(parts.teeth.size(), Eigen::Isometry3d::Identity());
+  EXPECT_EQ(relaxer.faces_to_check(still), 0u);
+}
+
+TEST(FoldRelaxer, RejectsBadOptions) {
   const test::SyntheticArch a = test::synthetic_arch();
   const ArchParts parts = extract_parts(a.mesh, a.labels);
   const GumWeights w = rbf_gum_weights(a.mesh, parts);
-  FoldRelaxer relaxer(a.mesh, parts, w);
-  EXPECT_GT(relaxer.num_watched_faces(), 0);
-  std::vector<Vec3> moved = a.mesh.positions;
-  EXPECT_EQ(relaxer.relax(moved).flipped_before, 0);
-  EXPECT_EQ(moved, a.mesh.positions);
-  // The free gum vertex nearest (29.6, -13, z): beside tooth 23, 2.4 mm inside the border x = 32.
-  std::vector<char> is_free(moved.size(), 0);
-  for (int v : w.vertex) is_free[static_cast<size_t>(v)] = 1;
-  size_t pushed = 0;
-  double best = 1e9;
-  for (size_t v = 0; v < moved.size(); ++v) {
-    const double d = (moved[v].head<2>() - Eigen::Vector2d(29.6, -13.0)).norm();
-    if (is_free[v] && d < best) best = d, pushed = v;
-  }
-  ASSERT_LT(best, 0.3);
-  moved[pushed].x() += 1.5;
-  ASSERT_GT(morph_quality(a.mesh, parts, moved).flipped_faces, 0);
-  const std::vector<Vec3> folded = moved;
-  const FoldRelaxResult r = relaxer.relax(moved);
-  EXPECT_GT(r.flipped_before, 0);
-  EXPECT_EQ(r.flipped_after, 0);
-  EXPECT_GT(r.relaxed_vertices, 0);
-  EXPECT_EQ(morph_quality(a.mesh, parts, moved).flipped_faces, 0);
-  EXPECT_EQ(test::gum_self_intersections(a.mesh, parts, moved), 0);
-  std::vector<char> border(moved.size(), 0);
-  for (const auto& loop : boundary_loops(a.mesh, MeshTopology(a.mesh)))
-    for (int v : loop) border[static_cast<size_t>(v)] = 1;
-  int changed = 0;
-  for (size_t v = 0; v < moved.size(); ++v) {
-    if (moved[v] == folded[v]) continue;
-    ++changed;
-    EXPECT_TRUE(is_free[v] && !border[v] && parts.vertex_tooth[v] < 0) << v;
-    EXPECT_LT((folded[v] - folded[pushed]).norm(), 5.0) << v;  // local
-  }
-  EXPECT_EQ(changed, r.relaxed_vertices);
+  FoldRelaxOptions o;
+  o.iterations = 0;
+  EXPECT_THROW(FoldRelaxer(a.mesh, parts, w, o), InvalidInput);
 }
 
 }  // namespace

@@ -330,7 +330,7 @@ TEST(MorphQuality, CloseCutScansWithTheBorderFixedKeepTheGumValidInEveryFeasible
         motions[t] = test::to_motion(frames.teeth[t], m);
         if (moved_crown_collides(p.crowns, t, motions[t])) continue;
         ASSERT_TRUE(morph.apply(motions, out));
-        const FoldRelaxResult r = relaxer.relax(out);
+        const FoldRelaxResult r = relaxer.relax(motions, out);
         relaxed += r.resolved;
         const MoveFeasibility f = feasibility.check(motions);
         const int flips = morph_quality(p.mesh, p.parts, out).flipped_faces;
@@ -445,6 +445,13 @@ TEST(MorphQuality, DISABLED_SampleScansFlipsBySetup) {
       const ArchFrames frames = tooth_frames(p.mesh, p.parts);
       const GumMorph morph(p.mesh, p.parts, setup_weights(p, setup));
       std::vector<Vec3> out(p.mesh.positions.size());
+      // The default set-up also as `orthoset deform` runs it: the FoldRelaxer after the morph, the moves
+      // split by BorderFeasibility.
+      const bool relaxed_too = setup.name == kDefaultSetup.name;
+      FoldRelaxer relaxer(p.mesh, p.parts, morph.weights());
+      const BorderFeasibility feasibility(p.mesh, p.parts, morph.weights());
+      int feasible = 0, feasible_flips = 0, feasible_pairs = 0, infeasible = 0, infeasible_flips = 0,
+          infeasible_pairs = 0;
       int flips = 0, pairs = 0;
       double deviation = 0, handed = 0, crown_faces = 0;
       for (size_t f = 0; f < p.cut.face_label.size(); ++f) {
@@ -460,7 +467,23 @@ TEST(MorphQuality, DISABLED_SampleScansFlipsBySetup) {
           flips += morph_quality(p.mesh, p.parts, out).flipped_faces;
           pairs += test::gum_self_intersections(p.mesh, p.parts, out);
           deviation = std::max(deviation, crown_deviation(p, motions, out));
+          if (!relaxed_too) continue;
+          relaxer.relax(motions, out);
+          const int f = morph_quality(p.mesh, p.parts, out).flipped_faces;
+          const int x = test::gum_self_intersections(p.mesh, p.parts, out);
+          if (feasibility.check(motions).feasible) {
+            ++feasible, feasible_flips += f, feasible_pairs += x;
+          } else {
+            ++infeasible, infeasible_flips += f, infeasible_pairs += x;
+          }
         }
+      }
+      if (relaxed_too) {
+        std::printf(
+            "%s default + fold relaxer: feasible moves %d: flips %d, gum self-intersections %d; infeasible "
+            "moves %d: flips %d, gum self-intersections %d\n",
+            id.c_str(), feasible, feasible_flips, feasible_pairs, infeasible, infeasible_flips,
+            infeasible_pairs);
       }
       std::printf(
           "%s %s: collision-free flips %d, gum self-intersections %d; crown faces handed %.1f %%, crown "

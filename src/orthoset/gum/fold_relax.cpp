@@ -4,7 +4,10 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
+#include <tuple>
+#include <utility>
 
 #include "orthoset/gum/point_grid.hpp"
 #include "orthoset/mesh/error.hpp"
@@ -17,10 +20,12 @@ Vec3 raw_normal(std::span<const Vec3> p, const Face& f) {
       .cross(p[static_cast<size_t>(f[2])] - p[static_cast<size_t>(f[0])]);
 }
 
-// Largest gradient (1/mm) over the face of any tooth's translation weight w_T = g_T[3] (tooth vertices: 1 for
-// their own tooth, fixed vertices 0), interpolated linearly across the face.
-double weight_gradient(const Mesh& arch, const ArchParts& parts, const GumWeights& w,
-                       const std::vector<int>& row, const Face& f) {
+// Sum over the teeth of the gradient (1/mm) over the face of each tooth's translation weight w_T = g_T[3]
+// (tooth vertices: 1 for their own tooth, fixed vertices 0), interpolated linearly across the face.
+// `far` gets the largest distance (mm) from the face's centroid to the margin centre of such a tooth.
+double weight_gradient_sum(const Mesh& arch, const ArchParts& parts, const GumWeights& w,
+                           const std::vector<int>& row, const std::vector<Vec3>& centre, const Face& f,
+                           double& far) {
   std::array<int, 12> teeth{};
   int nt = 0;
   auto weight = [&](int v, int t) {
@@ -51,15 +56,18 @@ double weight_gradient(const Mesh& arch, const ArchParts& parts, const GumWeight
   const Vec3 n = (p1 - p0).cross(p2 - p0);
   const double a2 = n.squaredNorm();
   if (!(a2 > 1e-24)) return 0.0;
-  double worst = 0.0;
+  double sum = 0.0;
+  far = 0.0;
+  const Vec3 c = (p0 + p1 + p2) / 3.0;
   for (int i = 0; i < nt; ++i) {
     const int t = teeth[static_cast<size_t>(i)];
+    far = std::max(far, (c - centre[static_cast<size_t>(t)]).norm());
     const Vec3 g = (weight(f[0], t) * n.cross(p2 - p1) + weight(f[1], t) * n.cross(p0 - p2) +
                     weight(f[2], t) * n.cross(p1 - p0)) /
                    a2;
-    worst = std::max(worst, g.norm());
+    sum += g.norm();
   }
-  return worst;
+  return sum;
 }
 
 }  // namespace
@@ -85,22 +93,41 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
   }
   movable_.assign(n, 0);
   for (size_t v = 0; v < n; ++v) movable_[v] = row[v] >= 0 && flags[v] == 0 && parts.vertex_tooth[v] < 0;
+  // Per tooth: its margin's centre.
+  const size_t nt = parts.teeth.size();
+  centre_.assign(nt, Vec3::Zero());
+  for (size_t t = 0; t < nt; ++t) {
+    for (int v : parts.teeth[t].margin) centre_[t] += arch.positions[static_cast<size_t>(v)];
+    if (!parts.teeth[t].margin.empty()) centre_[t] /= static_cast<double>(parts.teeth[t].margin.size());
+  }
+  std::vector<Vec3> fixed_border;
+  for (size_t v = 0; v < n; ++v) {
+    if (flags[v] == 1 && row[v] < 0) fixed_border.push_back(arch.positions[v]);
+  }
+  const double watch = options.watch_distance;
+  const detail::PointGrid border_grid(std::move(fixed_border), watch > 0.0 ? watch : 1.0);
   rest_normal_.assign(faces_.size(), Vec3::Zero());
   vf_offset_.assign(n + 1, 0);
   vv_offset_.assign(n + 1, 0);
   for (size_t f = 0; f < faces_.size(); ++f) {
     const Face& fc = faces_[f];
-    bool any = false;
+    bool near = false, any = false;
     for (int v : fc) {
       if (!movable_[static_cast<size_t>(v)]) continue;
       any = true;
       ++vf_offset_[static_cast<size_t>(v) + 1];
       vv_offset_[static_cast<size_t>(v) + 1] += 2;
+      near = near || !(watch > 0.0) || border_grid.any_within(arch.positions[static_cast<size_t>(v)]);
     }
     if (parts.face_label[f] != 0) continue;
     rest_normal_[f] = raw_normal(arch.positions, fc);
-    if (any && weight_gradient(arch, parts, weights, row, fc) >= options.watch_gradient)
-      watched_.push_back(static_cast<int>(f));
+    if (!any || !near) continue;
+    double far = 0.0;
+    const double g = weight_gradient_sum(arch, parts, weights, row, centre_, fc, far);
+    if (!(g >= options.watch_gradient)) continue;
+    watched_.push_back(static_cast<int>(f));
+    watched_risk_.push_back(static_cast<float>(g));
+    watched_far_.push_back(static_cast<float>(far));
   }
   for (size_t v = 0; v < n; ++v) {
     vf_offset_[v + 1] += vf_offset_[v];
@@ -139,6 +166,7 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
     vv_.resize(out);
   }
   // Scratch at its largest: every movable vertex, every face.
+  folded_.assign(watched_.size(), 0);
   region_.reserve(n);
   saved_.reserve(n);
   in_region_.assign(n, 0);
@@ -197,9 +225,10 @@ bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_ar
   };
   if (seed >= 0) {
     for (int v : faces_[static_cast<size_t>(seed)]) add(v);
-  } else {  // every flipped watched face at once
-    for (int f : watched_) {
-      if (!flipped(p, f)) continue;
+  } else {  // every flipped checked face at once (as count_flipped found them)
+    for (size_t i = 0; i < watched_.size(); ++i) {
+      const int f = watched_[i];
+      if (!folded_[i]) continue;
       for (int v : faces_[static_cast<size_t>(f)]) add(v);
     }
   }
@@ -212,10 +241,10 @@ bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_ar
         for (int k = vv_offset_[v]; k < vv_offset_[v + 1]; ++k) add(vv_[static_cast<size_t>(k)]);
       }
     }
-    for (int it = 0; it < options_.iterations; ++it) {
+    for (int it = 0; it < options_.iterations && budget > 0; ++it) {
       for (int v : region_) fix_vertex(positions, v, min_area);
+      budget -= static_cast<long>(region_.size());
     }
-    budget -= static_cast<long>(region_.size()) * options_.iterations;
     // Faces of the patch still flipped.
     int left = 0;
     for (int v : region_) {
@@ -244,21 +273,63 @@ bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_ar
   return resolved;
 }
 
-int FoldRelaxer::count_flipped(std::span<const Vec3> p) const noexcept {
-  return tbb::parallel_reduce(
-      tbb::blocked_range<size_t>(0, watched_.size(), 4096), 0,
-      [&](const tbb::blocked_range<size_t>& range, int count) {
-        for (size_t i = range.begin(); i != range.end(); ++i) count += flipped(p, watched_[i]);
-        return count;
-      },
-      std::plus<int>());
+bool FoldRelaxer::risky(size_t i) const noexcept {
+  return static_cast<double>(watched_risk_[i]) * (shift_ + turn_ * static_cast<double>(watched_far_[i])) >=
+         limit_;
 }
 
-FoldRelaxResult FoldRelaxer::relax(std::span<Vec3> positions) noexcept {
+bool FoldRelaxer::set_motions(std::span<const Eigen::Isometry3d> motions) noexcept {
+  // A face folds only where the displacement's gradient reaches 1: |grad u| <= sum_T |d_T| |grad w_T| +
+  // max_T |R_T - I|, and at a point x, |d_T(x)| <= |d_T(c_T)| + |R_T - I| |x - c_T| (c_T the margin centre).
+  // With a the largest |d_T(c_T)| and b the largest |R_T - I| (2 sin(angle / 2)) over the moved teeth, a face
+  // with gradient sum G and distance r to its teeth's centres can fold only if G (a + b r) >= 1 - b (checked
+  // against (1 - b) / watch_safety: the weights are only nearly a blend of w_T d_T).
+  shift_ = 0.0;
+  turn_ = 0.0;
+  for (size_t t = 0; t < motions.size(); ++t) {
+    const Eigen::Isometry3d& m = motions[t];
+    const double cos_angle = std::clamp((m.linear().trace() - 1.0) / 2.0, -1.0, 1.0);
+    shift_ = std::max(shift_, (m * centre_[t] - centre_[t]).norm());
+    turn_ = std::max(turn_, 2.0 * std::sin(std::acos(cos_angle) / 2.0));
+  }
+  limit_ = std::max(1.0 - turn_, 0.0) / options_.watch_safety;
+  return shift_ > 0.0 || turn_ > 0.0;
+}
+
+size_t FoldRelaxer::faces_to_check(std::span<const Eigen::Isometry3d> motions) noexcept {
+  if (motions.size() != centre_.size() || !set_motions(motions)) return 0;
+  size_t count = 0;
+  for (size_t i = 0; i < watched_.size(); ++i) count += risky(i);
+  return count;
+}
+
+std::pair<int, int> FoldRelaxer::count_flipped(std::span<const Vec3> p) noexcept {
+  using Counts = std::pair<int, int>;  // checked, flipped
+  return tbb::parallel_reduce(
+      tbb::blocked_range<size_t>(0, watched_.size(), 8192), Counts{0, 0},
+      [&](const tbb::blocked_range<size_t>& range, Counts c) {
+        for (size_t i = range.begin(); i != range.end(); ++i) {
+          const bool folded = risky(i) && flipped(p, watched_[i]);
+          c.first += risky(i);
+          c.second += folded;
+          folded_[i] = folded;  // each i written by one task
+        }
+        return c;
+      },
+      [](Counts x, Counts y) {
+        return Counts{x.first + y.first, x.second + y.second};
+      });
+}
+
+FoldRelaxResult FoldRelaxer::relax(std::span<const Eigen::Isometry3d> motions,
+                                   std::span<Vec3> positions) noexcept {
   FoldRelaxResult r;
-  if (positions.size() != movable_.size()) return r;
-  r.flipped_before = count_flipped(positions);
+  if (positions.size() != movable_.size() || motions.size() != centre_.size() || !set_motions(motions))
+    return r;
+  std::tie(r.checked_faces, r.flipped_before) = count_flipped(positions);
   if (r.flipped_before == 0) return r;
+  r.flipped_after = r.flipped_before;
+  if (r.flipped_before > options_.max_flipped_faces) return r;  // a fold this large is not local: reported
   long budget = options_.max_vertex_updates;
   // All folds as one patch first (neighbouring folds relaxed together do not push into each other); where
   // that leaves a fold (a forced one, say), each flipped face's own patch, so the others are still undone.
@@ -273,13 +344,14 @@ FoldRelaxResult FoldRelaxer::relax(std::span<Vec3> positions) noexcept {
     }
     return false;
   };
-  if (!relax_with_areas(-1)) {
-    for (int f : watched_) {
-      if (budget <= 0) break;
-      if (flipped(positions, f)) relax_with_areas(f);
-    }
+  if (relax_with_areas(-1)) {
+    r.flipped_after = 0;  // the patch held every flipped face and left none; nothing else moved
+    return r;
   }
-  r.flipped_after = count_flipped(positions);
+  for (size_t i = 0; i < watched_.size() && budget > 0; ++i) {
+    if (folded_[i] && flipped(positions, watched_[i])) relax_with_areas(watched_[i]);
+  }
+  r.flipped_after = count_flipped(positions).second;
   return r;
 }
 

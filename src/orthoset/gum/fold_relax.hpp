@@ -15,13 +15,15 @@
 // umbrella (Tutte) sweeps of positions, tangential umbrella sweeps and displacement averaging: on these
 // coarse meshes they fold the first ring next to the moved margin (docs/gum.md).
 //
-// Cost: every update counts the flipped watched faces (the faces across which a tooth's weight falls steeply
-// enough to fold under a clinical move; in parallel, O(W)) and relaxes only where one flipped (bounded by
-// max_vertex_updates). Preallocated scratch: relax() never allocates or throws; it is not reentrant (one
-// FoldRelaxer per thread).
+// Cost: every update counts the flipped faces among the watched ones (near a fixed border, where the weights
+// fall steeply) that its motions could fold (faces_to_check: the update's largest displacement and rotation
+// give the cut-off; in parallel) and relaxes only where one flipped
+// (bounded by max_vertex_updates). Preallocated scratch: relax() never allocates or throws; it is not
+// reentrant (one FoldRelaxer per thread).
 #pragma once
 
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "orthoset/gum/gum_morph.hpp"
@@ -31,21 +33,25 @@
 namespace orthoset {
 
 struct FoldRelaxOptions {
-  /// 1/mm; a gum face is checked after every update when some tooth's translation weight changes across it by
-  /// at least this much per mm (a face flips under a translation t only when t . grad w < -1; with the
-  /// rotation part of a 20° turn, 0.1 /mm leaves faces that a move of up to 6.5 mm cannot fold unchecked)
-  double watch_gradient = 0.1;
-  int iterations = 8;      ///< sweeps over the patch per round
-  int max_rounds = 6;      ///< the patch grows by one ring per round while a face in it is flipped
-  double min_area = 0.05;  ///< a relaxed vertex's faces keep at least this share of their rest area ...
+  /// mm; gum faces with a free corner this close to a fixed scan border may be checked (<= 0: everywhere)
+  double watch_distance = 6.5;
+  /// 1/mm; ... and across which the teeth's translation weights change by at least this much per mm (summed
+  /// over the teeth); an update checks those its motions could fold (faces_to_check)
+  double watch_gradient = 0.05;
+  double watch_safety = 1.5;  ///< the fold bound of faces_to_check is divided by this
+  int iterations = 8;         ///< sweeps over the patch per round
+  int max_rounds = 6;         ///< the patch grows by one ring per round while a face in it is flipped
+  double min_area = 0.05;     ///< a relaxed vertex's faces keep at least this share of their rest area ...
   double squeezed_min_area = 0.01;  ///< ... or, where that fails (a band squeezed to a tenth), this share
-  long max_vertex_updates =
-      200000;  ///< work bound per update (vertex relaxations), so a forced fold stays cheap
+  int max_flipped_faces = 200;      ///< more flipped faces than this are not relaxed (a fold that large is
+                                    ///< forced, border_feasibility.hpp), only reported
+  long max_vertex_updates = 20000;  ///< work bound per update (vertex relaxations): a forced fold stays cheap
 };
 
 struct FoldRelaxResult {
-  int flipped_before = 0;  ///< watched gum faces flipped by the morph (normal turned > 90°)
-  int flipped_after = 0;   ///< watched gum faces flipped after the relaxation
+  int checked_faces = 0;   ///< watched faces that this update's motions could fold (the ones checked)
+  int flipped_before = 0;  ///< checked gum faces flipped by the morph (normal turned > 90°)
+  int flipped_after = 0;   ///< checked gum faces flipped after the relaxation
   int patches = 0;         ///< patches tried (one per flipped face not undone by an earlier patch)
   int resolved = 0;  ///< patches left without a flipped face (the others got the morph's positions back)
   int relaxed_vertices = 0;  ///< free gum vertices moved
@@ -59,24 +65,37 @@ class FoldRelaxer {
   FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeights& weights,
               const FoldRelaxOptions& options = {});
 
-  /// Relaxes the folded faces of `positions` (a morph of the arch, one entry per vertex) in place. A size
-  /// mismatch leaves them untouched and returns an empty result. Never throws or allocates.
-  FoldRelaxResult relax(std::span<Vec3> positions) noexcept;
+  /// Relaxes the folded faces of `positions` (the morph of the arch for `motions`, one per tooth in ArchParts
+  /// order; one position per vertex) in place. A size mismatch leaves them untouched and returns an empty
+  /// result. Never throws or allocates.
+  FoldRelaxResult relax(std::span<const Eigen::Isometry3d> motions, std::span<Vec3> positions) noexcept;
+  /// How many of the watched faces `motions` could fold (and so are checked): those with weight gradient sum
+  /// G and distance r to the centres of their teeth with G (a + b r) >= (1 - b) / watch_safety, a the largest
+  /// displacement of a moved tooth's margin centre and b the largest |R - I| (a face folds only where the
+  /// displacement gradient reaches 1). O(W).
+  size_t faces_to_check(std::span<const Eigen::Isometry3d> motions) noexcept;
 
   int num_watched_faces() const noexcept { return static_cast<int>(watched_.size()); }
 
  private:
   bool flipped(std::span<const Vec3> p, int f) const noexcept;
-  int count_flipped(std::span<const Vec3> p) const noexcept;
+  bool set_motions(std::span<const Eigen::Isometry3d> motions) noexcept;
+  bool risky(size_t i) const noexcept;
+  std::pair<int, int> count_flipped(std::span<const Vec3> p) noexcept;  ///< checked, flipped
   void fix_vertex(std::span<Vec3> p, int v, double min_area) const noexcept;
   bool relax_patch(std::span<Vec3> positions, int seed, double min_area, long& budget) noexcept;
   FoldRelaxOptions options_;
-  std::vector<Face> faces_;          ///< the arch's faces
-  std::vector<Vec3> rest_normal_;    ///< per face (gum faces only; zero otherwise)
-  std::vector<int> watched_;         ///< gum faces checked after every update
-  std::vector<char> movable_;        ///< per vertex: a free gum vertex off the scan border
-  std::vector<int> vf_offset_, vf_;  ///< per movable vertex: its gum faces
-  std::vector<int> vv_offset_, vv_;  ///< per movable vertex: its neighbours
+  std::vector<Face> faces_;                  ///< the arch's faces
+  std::vector<Vec3> rest_normal_;            ///< per face (gum faces only; zero otherwise)
+  std::vector<int> watched_;                 ///< gum faces that a motion could fold (index order)
+  std::vector<float> watched_risk_;          ///< their weight gradient sums (1/mm)
+  std::vector<float> watched_far_;           ///< their distances to the margin centres of their teeth (mm)
+  std::vector<char> folded_;                 ///< per watched face: flipped at the last count
+  std::vector<Vec3> centre_;                 ///< per tooth: its margin's centre (mm)
+  double shift_ = 0, turn_ = 0, limit_ = 1;  ///< the current update's a, b and (1 - b) / watch_safety
+  std::vector<char> movable_;                ///< per vertex: a free gum vertex off the scan border
+  std::vector<int> vf_offset_, vf_;          ///< per movable vertex: its gum faces
+  std::vector<int> vv_offset_, vv_;          ///< per movable vertex: its neighbours
   // scratch
   std::vector<int> region_;
   std::vector<Vec3> saved_;  ///< the morph's positions of region_
