@@ -14,6 +14,8 @@
 #include "commands.hpp"
 #include "orthoset/caseio/case.hpp"
 #include "orthoset/gum/blend_anchors.hpp"
+#include "orthoset/gum/border_feasibility.hpp"
+#include "orthoset/gum/fold_relax.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
 #include "orthoset/gum/morph_quality.hpp"
 #include "orthoset/gum/papilla.hpp"
@@ -144,11 +146,19 @@ void run_deform(const DeformArgs& args) {
     weights = harmonic_gum_weights(arch, parts, o);
   }
   const GumMorph morph(arch, parts, std::move(weights));
+  // Folds the morph leaves are relaxed locally (teeth and border fixed); a move whose margin passes the fixed
+  // border is reported: no gum with that border can take it (docs/gum.md, gum6).
+  FoldRelaxer relaxer(arch, parts, morph.weights());
+  const BorderFeasibility feasibility(arch, parts, morph.weights());
   const double precompute_s = seconds_since(t0);
   std::vector<Vec3> moved(arch.positions.size());
   const auto t1 = std::chrono::steady_clock::now();
   morph.apply(motions, moved);
+  const FoldRelaxResult relaxed = relaxer.relax(motions, moved);
+  const MoveFeasibility feasible = feasibility.check(motions);
   const double update_s = seconds_since(t1);
+  const int infeasible_fdi =
+      feasible.feasible ? 0 : parts.teeth[static_cast<size_t>(feasible.worst.tooth)].fdi;
 
   // The stage model; with a base, its trim figures too (add_flat_base is what assemble_stage_model runs).
   std::optional<FlatBase> based;
@@ -184,6 +194,18 @@ void run_deform(const DeformArgs& args) {
                                         {"max_snap_mm", based->max_snap},
                                         {"min_crown_clearance_mm", plane->min_crown_clearance}}
                        : nlohmann::json(nullptr)},
+        {"fold_relax",
+         {{"flipped_before", relaxed.flipped_before},
+          {"flipped_after", relaxed.flipped_after},
+          {"relaxed_vertices", relaxed.relaxed_vertices}}},
+        {"border_feasibility",
+         {{"feasible", feasible.feasible},
+          {"tooth", feasible.worst.tooth >= 0
+                        ? nlohmann::json(parts.teeth[static_cast<size_t>(feasible.worst.tooth)].fdi)
+                        : nlohmann::json(nullptr)},
+          {"pass", feasible.worst.pass},
+          {"band_mm", feasible.worst.band},
+          {"advance_mm", feasible.worst.toward}}},
         {"quality",
          {{"flipped_faces", quality.flipped_faces},
           {"flipped_bridge_faces", quality.flipped_bridge_faces},
@@ -217,6 +239,17 @@ void run_deform(const DeformArgs& args) {
                  plane->min_crown_clearance < 0
                      ? ", the cut follows a crown margin where the scan ends under it"
                      : "");
+    }
+    if (relaxed.flipped_before > 0) {
+      fmt::print("gum folds relaxed: {} flipped faces to {} ({} vertices moved)\n", relaxed.flipped_before,
+                 relaxed.flipped_after, relaxed.relaxed_vertices);
+    }
+    if (!feasible.feasible) {
+      fmt::print(
+          "tooth {}: this move is not feasible with the scan border fixed: its margin advances {:.2f} mm "
+          "toward the cut edge {:.2f} mm away, more than 90 % of the gum between them, which folds there "
+          "(or folds over itself); --border-follow 6 lets the border follow\n",
+          infeasible_fdi, feasible.worst.toward, feasible.worst.band);
     }
     fmt::print("gum: {} flipped faces, worst dihedral change {:.1f} deg, max stretch {:.2f}\n",
                quality.flipped_faces, quality.max_dihedral_change_deg, quality.max_stretch);
