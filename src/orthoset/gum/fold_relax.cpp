@@ -106,6 +106,10 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
   }
   const double watch = options.watch_distance;
   const detail::PointGrid border_grid(std::move(fixed_border), watch > 0.0 ? watch : 1.0);
+  std::vector<char> near_border(n, 0);
+  for (size_t v = 0; v < n; ++v) {
+    near_border[v] = movable_[v] && (!(watch > 0.0) || border_grid.any_within(arch.positions[v]));
+  }
   rest_normal_.assign(faces_.size(), Vec3::Zero());
   vf_offset_.assign(n + 1, 0);
   vv_offset_.assign(n + 1, 0);
@@ -117,7 +121,7 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
       any = true;
       ++vf_offset_[static_cast<size_t>(v) + 1];
       vv_offset_[static_cast<size_t>(v) + 1] += 2;
-      near = near || !(watch > 0.0) || border_grid.any_within(arch.positions[static_cast<size_t>(v)]);
+      near = near || near_border[static_cast<size_t>(v)];
     }
     if (parts.face_label[f] != 0) continue;
     rest_normal_[f] = raw_normal(arch.positions, fc);
@@ -128,6 +132,12 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
     watched_.push_back(static_cast<int>(f));
     watched_risk_.push_back(static_cast<float>(g));
     watched_far_.push_back(static_cast<float>(far));
+    const Vec3 nr = rest_normal_[f].normalized();
+    watched_data_.push_back(
+        {fc,
+         {static_cast<float>(nr.x()), static_cast<float>(nr.y()), static_cast<float>(nr.z())},
+         static_cast<float>(g),
+         static_cast<float>(far)});
   }
   for (size_t v = 0; v < n; ++v) {
     vf_offset_[v + 1] += vf_offset_[v];
@@ -274,8 +284,8 @@ bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_ar
 }
 
 bool FoldRelaxer::risky(size_t i) const noexcept {
-  return static_cast<double>(watched_risk_[i]) * (shift_ + turn_ * static_cast<double>(watched_far_[i])) >=
-         limit_;
+  const WatchedFace& w = watched_data_[i];
+  return static_cast<double>(w.risk) * (shift_ + turn_ * static_cast<double>(w.far)) >= limit_;
 }
 
 bool FoldRelaxer::set_motions(std::span<const Eigen::Isometry3d> motions) noexcept {
@@ -309,8 +319,15 @@ std::pair<int, int> FoldRelaxer::count_flipped(std::span<const Vec3> p) noexcept
       tbb::blocked_range<size_t>(0, watched_.size(), 8192), Counts{0, 0},
       [&](const tbb::blocked_range<size_t>& range, Counts c) {
         for (size_t i = range.begin(); i != range.end(); ++i) {
-          const bool folded = risky(i) && flipped(p, watched_[i]);
-          c.first += risky(i);
+          if (!risky(i)) {
+            folded_[i] = 0;
+            continue;
+          }
+          const WatchedFace& w = watched_data_[i];
+          const Vec3& a = p[static_cast<size_t>(w.face[0])];
+          const Vec3 n = (p[static_cast<size_t>(w.face[1])] - a).cross(p[static_cast<size_t>(w.face[2])] - a);
+          const bool folded = n.x() * w.normal[0] + n.y() * w.normal[1] + n.z() * w.normal[2] < 0.0;
+          ++c.first;
           c.second += folded;
           folded_[i] = folded;  // each i written by one task
         }

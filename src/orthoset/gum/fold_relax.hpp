@@ -22,6 +22,7 @@
 // reentrant (one FoldRelaxer per thread).
 #pragma once
 
+#include <array>
 #include <span>
 #include <utility>
 #include <vector>
@@ -85,11 +86,17 @@ class FoldRelaxer {
   void fix_vertex(std::span<Vec3> p, int v, double min_area) const noexcept;
   bool relax_patch(std::span<Vec3> positions, int seed, double min_area, long& budget) noexcept;
   FoldRelaxOptions options_;
-  std::vector<Face> faces_;                  ///< the arch's faces
-  std::vector<Vec3> rest_normal_;            ///< per face (gum faces only; zero otherwise)
-  std::vector<int> watched_;                 ///< gum faces that a motion could fold (index order)
-  std::vector<float> watched_risk_;          ///< their weight gradient sums (1/mm)
-  std::vector<float> watched_far_;           ///< their distances to the margin centres of their teeth (mm)
+  std::vector<Face> faces_;          ///< the arch's faces
+  std::vector<Vec3> rest_normal_;    ///< per face (gum faces only; zero otherwise)
+  std::vector<int> watched_;         ///< gum faces that a motion could fold (index order)
+  std::vector<float> watched_risk_;  ///< their weight gradient sums (1/mm)
+  std::vector<float> watched_far_;   ///< their distances to the margin centres of their teeth (mm)
+  struct WatchedFace {
+    Face face;
+    std::array<float, 3> normal;  ///< rest unit normal
+    float risk, far;              ///< as watched_risk_, watched_far_
+  };
+  std::vector<WatchedFace> watched_data_;    ///< the watched faces' data in one stream (the per-update pass)
   std::vector<char> folded_;                 ///< per watched face: flipped at the last count
   std::vector<Vec3> centre_;                 ///< per tooth: its margin's centre (mm)
   double shift_ = 0, turn_ = 0, limit_ = 1;  ///< the current update's a, b and (1 - b) / watch_safety
