@@ -146,16 +146,17 @@ void run_deform(const DeformArgs& args) {
     weights = harmonic_gum_weights(arch, parts, o);
   }
   const GumMorph morph(arch, parts, std::move(weights));
-  // Folds the morph leaves are relaxed locally (teeth and border fixed); a move whose margin passes the fixed
-  // border is reported: no gum with that border can take it (docs/gum.md, gum6).
+  // Folds the morph leaves are relaxed locally (teeth and border fixed); a move whose margin passes (nearly)
+  // the fixed border is reported: no gum with that border can take it (docs/gum.md, gum6).
   FoldRelaxer relaxer(arch, parts, morph.weights());
   const BorderFeasibility feasibility(arch, parts, morph.weights());
   const double precompute_s = seconds_since(t0);
   std::vector<Vec3> moved(arch.positions.size());
   const auto t1 = std::chrono::steady_clock::now();
   morph.apply(motions, moved);
-  const FoldRelaxResult relaxed = relaxer.relax(motions, moved);
   const MoveFeasibility feasible = feasibility.check(motions);
+  // Not in an infeasible move: there the relaxer trades the forced flips for gum self-intersections.
+  const FoldRelaxResult relaxed = feasible.feasible ? relaxer.relax(motions, moved) : FoldRelaxResult{};
   const double update_s = seconds_since(t1);
   const int infeasible_fdi =
       feasible.feasible ? 0 : parts.teeth[static_cast<size_t>(feasible.worst.tooth)].fdi;
