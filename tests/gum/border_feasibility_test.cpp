@@ -19,19 +19,15 @@ namespace {
 // avoids a fold).
 TEST(BorderFeasibility, AMarginThatPassesTheFixedBorderIsInfeasible) {
   const test::SyntheticArch a = test::synthetic_arch();
-  const ArchParts parts = extract_parts(a.mesh, a.labels);
-  size_t t = 0;
-  while (parts.teeth[t].fdi != 23) ++t;
-  const GumMorph morph(a.mesh, parts, rbf_gum_weights(a.mesh, parts));
+  const test::BorderBandCase c = test::border_band_case(a.mesh, a.labels);
+  const ArchParts& parts = c.parts;
+  const size_t t = c.tooth;
+  const GumMorph morph(a.mesh, parts, c.weights);
   const BorderFeasibility feasibility(a.mesh, parts, morph.weights());
   FoldRelaxer relaxer(a.mesh, parts, morph.weights());
-  Eigen::Isometry3d toward = Eigen::Isometry3d::Identity();
-  toward.translation() = Vec3(1, 0, 0);
-  const BorderPass worst = feasibility.tooth_pass(static_cast<int>(t), toward);
-  ASSERT_GE(worst.border_vertex, 0);
-  const Vec3 e = a.mesh.positions[static_cast<size_t>(worst.border_vertex)] -
-                 a.mesh.positions[static_cast<size_t>(worst.margin_vertex)];
-  EXPECT_NEAR(a.mesh.positions[static_cast<size_t>(worst.border_vertex)].x(), 32.0, 1e-9);
+  ASSERT_GE(c.pair.border_vertex, 0);
+  const Vec3 e = c.band;
+  EXPECT_NEAR(a.mesh.positions[static_cast<size_t>(c.pair.border_vertex)].x(), 32.0, 1e-9);
   EXPECT_GT(e.norm(), 2.5);
   EXPECT_LT(e.norm(), 4.0);
   std::vector<Vec3> out(a.mesh.positions.size());

@@ -18,18 +18,14 @@ namespace {
 // relaxer changes nothing. With no motion it checks no face.
 TEST(FoldRelaxer, UnfoldsTheGumByTheBorderAndKeepsTheTeethAndTheBorder) {
   const test::SyntheticArch a = test::synthetic_arch();
-  const ArchParts parts = extract_parts(a.mesh, a.labels);
-  size_t t = 0;
-  while (parts.teeth[t].fdi != 23) ++t;
-  const GumMorph morph(a.mesh, parts, rbf_gum_weights(a.mesh, parts));
+  const test::BorderBandCase c = test::border_band_case(a.mesh, a.labels);
+  const ArchParts& parts = c.parts;
+  const size_t t = c.tooth;
+  const BorderPass& worst = c.pair;
+  const Vec3 e = c.band;
+  const GumMorph morph(a.mesh, parts, c.weights);
   FoldRelaxer relaxer(a.mesh, parts, morph.weights());
   EXPECT_GT(relaxer.num_watched_faces(), 0);
-  Eigen::Isometry3d toward = Eigen::Isometry3d::Identity();
-  toward.translation() = Vec3(1, 0, 0);
-  const BorderPass worst =
-      BorderFeasibility(a.mesh, parts, morph.weights()).tooth_pass(static_cast<int>(t), toward);
-  const Vec3 e = a.mesh.positions[static_cast<size_t>(worst.border_vertex)] -
-                 a.mesh.positions[static_cast<size_t>(worst.margin_vertex)];
   std::vector<char> is_free(a.mesh.positions.size(), 0), border(a.mesh.positions.size(), 0);
   for (int v : morph.weights().vertex) is_free[static_cast<size_t>(v)] = 1;
   for (const auto& loop : boundary_loops(a.mesh, MeshTopology(a.mesh)))

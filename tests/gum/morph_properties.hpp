@@ -6,8 +6,10 @@
 #include <utility>
 #include <vector>
 
+#include "orthoset/gum/border_feasibility.hpp"
 #include "orthoset/gum/gum_morph.hpp"
 #include "orthoset/gum/morph_quality.hpp"
+#include "orthoset/gum/rbf_morph.hpp"
 #include "orthoset/teeth/poses.hpp"
 #include "orthoset/teeth/solid_check.hpp"
 #include "orthoset/teeth/tooth_frame.hpp"
@@ -75,6 +77,33 @@ inline double seam_error(const Mesh& arch, const ArchParts& parts,
     worst = std::max(worst, (moved[v] - motions[static_cast<size_t>(t)] * arch.positions[v]).norm());
   }
   return worst;
+}
+
+/// The synthetic arch cut as is, its RBF morph, tooth 23 (beside the border x = 32 mm) and the band e = b - m
+/// of the (margin point m, fixed border point b) pair that a move of 23 toward that border presses hardest:
+/// moving 23 by s e passes that pair by exactly s (border_feasibility.hpp).
+struct BorderBandCase {
+  Mesh mesh;
+  ArchParts parts;
+  GumWeights weights;
+  size_t tooth = 0;
+  BorderPass pair;  ///< the pair under a unit move along +x
+  Vec3 band = Vec3::Zero();
+};
+inline BorderBandCase border_band_case(const Mesh& mesh, const std::vector<int>& labels) {
+  BorderBandCase c;
+  c.mesh = mesh;
+  c.parts = extract_parts(mesh, labels);
+  while (c.parts.teeth[c.tooth].fdi != 23) ++c.tooth;
+  c.weights = rbf_gum_weights(mesh, c.parts);
+  Eigen::Isometry3d toward = Eigen::Isometry3d::Identity();
+  toward.translation() = Vec3(1, 0, 0);
+  c.pair = BorderFeasibility(mesh, c.parts, c.weights).tooth_pass(static_cast<int>(c.tooth), toward);
+  if (c.pair.border_vertex >= 0) {
+    c.band = mesh.positions[static_cast<size_t>(c.pair.border_vertex)] -
+             mesh.positions[static_cast<size_t>(c.pair.margin_vertex)];
+  }
+  return c;
 }
 
 }  // namespace orthoset::test
