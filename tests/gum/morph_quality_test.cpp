@@ -422,7 +422,9 @@ TEST(MorphQuality, RealScansWholeArchCombinationsKeepTheGumValidInTheDefaultSetu
 // (2 mm papillae), the previous flip-free set-up (3.5 mm, border following within 6 mm), the default (3.5 mm
 // with blend anchors, border fixed) and the default with the border following. Prints collision-free flips
 // and gum self-intersections, the share of crown faces handed to the gum and the largest deviation of a
-// handed-over crown vertex from its tooth's rigid motion. DISABLED: a measurement, not a property (about 10
+// handed-over crown vertex from its tooth's rigid motion; for the default set-up also the flips and
+// self-intersections after the FoldRelaxer, split into feasible and infeasible moves (border_feasibility.hpp;
+// docs/gum.md, gum6). DISABLED: a measurement, not a property (about 10
 // minutes of CPU); run with --gtest_also_run_disabled_tests
 // --gtest_filter='MorphQuality.DISABLED_SampleScans*'.
 TEST(MorphQuality, DISABLED_SampleScansFlipsBySetup) {
