@@ -3,6 +3,8 @@
 // (SpacedSet), the scan border (border_flags) and the margin points shared by the gum morphs.
 #pragma once
 
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -121,7 +123,7 @@ inline std::vector<char> border_flags(const Mesh& arch) {
       edges.push_back(a < b ? (std::uint64_t{a} << 32 | b) : (std::uint64_t{b} << 32 | a));
     }
   }
-  std::sort(edges.begin(), edges.end());
+  tbb::parallel_sort(edges.begin(), edges.end());  // the largest cost of the precompute's set-up steps
   for (size_t i = 0; i < edges.size();) {
     size_t j = i + 1;
     while (j < edges.size() && edges[j] == edges[i]) ++j;
