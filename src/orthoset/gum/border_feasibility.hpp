@@ -12,8 +12,8 @@
 // width).
 //
 // Measured (docs/gum.md, gum6): on the close-cut scans every collision-free 3 mm / 20° move with pass <= 0.9
-// is flip-free and self-intersection-free once the FoldRelaxer has run; the moves with pass >= 1 keep the
-// folds.
+// is flip-free and self-intersection-free once the FoldRelaxer has run; the moves with pass >= 1 keep their
+// folds (flipped faces, or self-intersections where the relaxer slid the gum over itself).
 #pragma once
 
 #include <span>

@@ -17,9 +17,8 @@
 //
 // Cost: every update counts the flipped faces among the watched ones (near a fixed border, where the weights
 // fall steeply) that its motions could fold (faces_to_check: the update's largest displacement and rotation
-// give the cut-off; in parallel) and relaxes only where one flipped
-// (bounded by max_vertex_updates). Preallocated scratch: relax() never allocates or throws; it is not
-// reentrant (one FoldRelaxer per thread).
+// give the cut-off; in parallel) and relaxes only where one flipped (bounded by max_vertex_updates).
+// Preallocated scratch: relax() never allocates or throws; it is not reentrant (one FoldRelaxer per thread).
 #pragma once
 
 #include <array>
@@ -53,7 +52,7 @@ struct FoldRelaxResult {
   int checked_faces = 0;   ///< watched faces that this update's motions could fold (the ones checked)
   int flipped_before = 0;  ///< checked gum faces flipped by the morph (normal turned > 90°)
   int flipped_after = 0;   ///< checked gum faces flipped after the relaxation
-  int patches = 0;         ///< patches tried (one per flipped face not undone by an earlier patch)
+  int patches = 0;   ///< patches tried: all folds at once, then (where that left a fold) one per flipped face
   int resolved = 0;  ///< patches left without a flipped face (the others got the morph's positions back)
   int relaxed_vertices = 0;  ///< free gum vertices moved
 };
