@@ -324,12 +324,15 @@ TEST(MorphQuality, CloseCutScansWithTheBorderFixedKeepTheGumValidInEveryFeasible
       for (int v : loop) border[static_cast<size_t>(v)] = 1;
     std::vector<Vec3> out(p.mesh.positions.size());
     int flips_left = 0, pairs_left = 0, relaxed = 0;
+    // Crown deviation over the feasible moves, with and without the relaxer.
+    double deviation = 0, deviation_morph = 0;
     for (size_t t = 0; t < p.parts.teeth.size(); ++t) {
       for (const test::LocalMove& m : test::clinical_moves()) {
         std::vector<Eigen::Isometry3d> motions(p.parts.teeth.size(), Eigen::Isometry3d::Identity());
         motions[t] = test::to_motion(frames.teeth[t], m);
         if (moved_crown_collides(p.crowns, t, motions[t])) continue;
         ASSERT_TRUE(morph.apply(motions, out));
+        const double morph_only = crown_deviation(p, motions, out);
         const FoldRelaxResult r = relaxer.relax(motions, out);
         relaxed += r.resolved;
         const MoveFeasibility f = feasibility.check(motions);
@@ -348,6 +351,8 @@ TEST(MorphQuality, CloseCutScansWithTheBorderFixedKeepTheGumValidInEveryFeasible
           continue;
         }
         ++feasible_moves;
+        deviation = std::max(deviation, crown_deviation(p, motions, out));
+        deviation_morph = std::max(deviation_morph, morph_only);
         EXPECT_EQ(flips, 0) << p.parts.teeth[t].fdi << " " << m.name;
         EXPECT_EQ(pairs, 0) << p.parts.teeth[t].fdi << " " << m.name;
         EXPECT_LT(test::seam_error(p.mesh, p.parts, motions, out), 1e-9);
@@ -356,6 +361,11 @@ TEST(MorphQuality, CloseCutScansWithTheBorderFixedKeepTheGumValidInEveryFeasible
         EXPECT_EQ(border_moved, 0);
       }
     }
+    std::printf("%s: crown deviation over the feasible moves %.2f mm (the morph alone %.2f mm)\n", id.c_str(),
+                deviation, deviation_morph);
+    // The relaxer may move handed-over crown vertices (they are free gum): measured +0.33 mm on
+    // iosseg-093-lower (3.24 against 2.91 mm, its 48 lingual moves), 0 on the other four.
+    EXPECT_LE(deviation, deviation_morph + 0.4);
     std::printf(
         "%s: %d folded patches relaxed away; infeasible moves keep %d flips, %d gum self-intersections\n",
         id.c_str(), relaxed, flips_left, pairs_left);
