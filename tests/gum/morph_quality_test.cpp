@@ -10,10 +10,13 @@
 #include "gum/morph_properties.hpp"
 #include "orthoset/collision/overlap.hpp"
 #include "orthoset/gum/blend_anchors.hpp"
+#include "orthoset/gum/border_feasibility.hpp"
+#include "orthoset/gum/fold_relax.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
 #include "orthoset/gum/papilla.hpp"
 #include "orthoset/gum/rbf_morph.hpp"
 #include "orthoset/gum/untangle.hpp"
+#include "orthoset/mesh/topology.hpp"
 #include "teeth/arch_fixture.hpp"
 
 namespace orthoset {
@@ -296,6 +299,83 @@ TEST(MorphQuality, CloseCutScansKeepTheGumValidWhenTheBorderFollows) {
   }
 }
 
+// Real scans cut 1-4 mm behind or below a molar's margin (the five close-cut scans of the sample in
+// docs/gum.md), default set-up with the border FIXED, the FoldRelaxer run after every update
+// (fold_relax.hpp): every collision-free 3 mm / 20° single-tooth move that BorderFeasibility calls feasible
+// (no margin point advances toward a fixed border point by more than 0.9 of the band between them) keeps
+// every gum face unflipped and free of self-intersections, the seam and the border exact. The infeasible
+// moves are printed (tooth, move, pass, band, advance, flips and self-intersections left) for docs/gum.md,
+// and they are few: each is a move that the criterion says no surface can take (pass >= 1) or nearly (pass >
+// 0.9).
+TEST(MorphQuality, CloseCutScansWithTheBorderFixedKeepTheGumValidInEveryFeasibleMove) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  int feasible_moves = 0, infeasible_moves = 0;
+  for (const std::string& id :
+       {std::string("iosseg-048-lower"), std::string("iosseg-068-lower"), std::string("iosseg-081-lower"),
+        std::string("iosseg-093-lower"), std::string("iosseg-011-upper")}) {
+    SCOPED_TRACE(id);
+    const PreparedScan p = prepare(test::load_scan(id), kDefaultSetup);
+    const ArchFrames frames = tooth_frames(p.mesh, p.parts);
+    const GumMorph morph(p.mesh, p.parts, setup_weights(p, kDefaultSetup));
+    FoldRelaxer relaxer(p.mesh, p.parts, morph.weights());
+    const BorderFeasibility feasibility(p.mesh, p.parts, morph.weights());
+    std::vector<char> border(p.mesh.positions.size(), 0);
+    for (const auto& loop : boundary_loops(p.mesh, MeshTopology(p.mesh)))
+      for (int v : loop) border[static_cast<size_t>(v)] = 1;
+    std::vector<Vec3> out(p.mesh.positions.size());
+    int flips_left = 0, pairs_left = 0, relaxed = 0;
+    // Crown deviation over the feasible moves, with and without the relaxer.
+    double deviation = 0, deviation_morph = 0;
+    for (size_t t = 0; t < p.parts.teeth.size(); ++t) {
+      for (const test::LocalMove& m : test::clinical_moves()) {
+        std::vector<Eigen::Isometry3d> motions(p.parts.teeth.size(), Eigen::Isometry3d::Identity());
+        motions[t] = test::to_motion(frames.teeth[t], m);
+        if (moved_crown_collides(p.crowns, t, motions[t])) continue;
+        ASSERT_TRUE(morph.apply(motions, out));
+        const double morph_only = crown_deviation(p, motions, out);
+        const FoldRelaxResult r = relaxer.relax(motions, out);
+        relaxed += r.resolved;
+        const MoveFeasibility f = feasibility.check(motions);
+        const int flips = morph_quality(p.mesh, p.parts, out).flipped_faces;
+        const int pairs = test::gum_self_intersections(p.mesh, p.parts, out);
+        if (!f.feasible) {
+          ++infeasible_moves;
+          flips_left += flips;
+          pairs_left += pairs;
+          EXPECT_EQ(f.worst.tooth, static_cast<int>(t));
+          std::printf(
+              "%s %d %s: infeasible with the border fixed, pass %.2f (margin advances %.2f mm toward a "
+              "border point %.2f mm away); flips %d, gum self-intersections %d\n",
+              id.c_str(), p.parts.teeth[t].fdi, m.name.c_str(), f.worst.pass, f.worst.toward, f.worst.band,
+              flips, pairs);
+          continue;
+        }
+        ++feasible_moves;
+        deviation = std::max(deviation, crown_deviation(p, motions, out));
+        deviation_morph = std::max(deviation_morph, morph_only);
+        EXPECT_EQ(flips, 0) << p.parts.teeth[t].fdi << " " << m.name;
+        EXPECT_EQ(pairs, 0) << p.parts.teeth[t].fdi << " " << m.name;
+        EXPECT_LT(test::seam_error(p.mesh, p.parts, motions, out), 1e-9);
+        int border_moved = 0;
+        for (size_t v = 0; v < out.size(); ++v) border_moved += border[v] && out[v] != p.mesh.positions[v];
+        EXPECT_EQ(border_moved, 0);
+      }
+    }
+    std::printf("%s: crown deviation over the feasible moves %.2f mm (the morph alone %.2f mm)\n", id.c_str(),
+                deviation, deviation_morph);
+    // The relaxer may move handed-over crown vertices (they are free gum): measured +0.33 mm on
+    // iosseg-093-lower (3.24 against 2.91 mm, its 48 lingual moves), 0 on the other four.
+    EXPECT_LE(deviation, deviation_morph + 0.4);
+    std::printf(
+        "%s: %d folded patches relaxed away; infeasible moves keep %d flips, %d gum self-intersections\n",
+        id.c_str(), relaxed, flips_left, pairs_left);
+  }
+  std::printf("close-cut scans: %d feasible collision-free moves, %d infeasible\n", feasible_moves,
+              infeasible_moves);
+  EXPECT_GE(feasible_moves, 350);  // measured 357 of 384
+  EXPECT_LE(infeasible_moves, 30);
+}
+
 // Real scans, several teeth at once in the default set-up: every tooth the same clinical move (full size:
 // 3 mm / 20°), or every second tooth (both parities) with its neighbours still. In every such arrangement
 // where no two crowns (as cut, moved) cross, no gum face flips and no gum face intersects another. Neighbours
@@ -352,7 +432,9 @@ TEST(MorphQuality, RealScansWholeArchCombinationsKeepTheGumValidInTheDefaultSetu
 // (2 mm papillae), the previous flip-free set-up (3.5 mm, border following within 6 mm), the default (3.5 mm
 // with blend anchors, border fixed) and the default with the border following. Prints collision-free flips
 // and gum self-intersections, the share of crown faces handed to the gum and the largest deviation of a
-// handed-over crown vertex from its tooth's rigid motion. DISABLED: a measurement, not a property (about 10
+// handed-over crown vertex from its tooth's rigid motion; for the default set-up also the flips and
+// self-intersections after the FoldRelaxer, split into feasible and infeasible moves (border_feasibility.hpp;
+// docs/gum.md, gum6). DISABLED: a measurement, not a property (about 10
 // minutes of CPU); run with --gtest_also_run_disabled_tests
 // --gtest_filter='MorphQuality.DISABLED_SampleScans*'.
 TEST(MorphQuality, DISABLED_SampleScansFlipsBySetup) {
@@ -375,6 +457,13 @@ TEST(MorphQuality, DISABLED_SampleScansFlipsBySetup) {
       const ArchFrames frames = tooth_frames(p.mesh, p.parts);
       const GumMorph morph(p.mesh, p.parts, setup_weights(p, setup));
       std::vector<Vec3> out(p.mesh.positions.size());
+      // The default set-up also as `orthoset deform` runs it: the FoldRelaxer after the morph, the moves
+      // split by BorderFeasibility.
+      const bool relaxed_too = setup.name == kDefaultSetup.name;
+      FoldRelaxer relaxer(p.mesh, p.parts, morph.weights());
+      const BorderFeasibility feasibility(p.mesh, p.parts, morph.weights());
+      int feasible = 0, feasible_flips = 0, feasible_pairs = 0, infeasible = 0, infeasible_flips = 0,
+          infeasible_pairs = 0;
       int flips = 0, pairs = 0;
       double deviation = 0, handed = 0, crown_faces = 0;
       for (size_t f = 0; f < p.cut.face_label.size(); ++f) {
@@ -390,7 +479,23 @@ TEST(MorphQuality, DISABLED_SampleScansFlipsBySetup) {
           flips += morph_quality(p.mesh, p.parts, out).flipped_faces;
           pairs += test::gum_self_intersections(p.mesh, p.parts, out);
           deviation = std::max(deviation, crown_deviation(p, motions, out));
+          if (!relaxed_too) continue;
+          relaxer.relax(motions, out);
+          const int f = morph_quality(p.mesh, p.parts, out).flipped_faces;
+          const int x = test::gum_self_intersections(p.mesh, p.parts, out);
+          if (feasibility.check(motions).feasible) {
+            ++feasible, feasible_flips += f, feasible_pairs += x;
+          } else {
+            ++infeasible, infeasible_flips += f, infeasible_pairs += x;
+          }
         }
+      }
+      if (relaxed_too) {
+        std::printf(
+            "%s default + fold relaxer: feasible moves %d: flips %d, gum self-intersections %d; infeasible "
+            "moves %d: flips %d, gum self-intersections %d\n",
+            id.c_str(), feasible, feasible_flips, feasible_pairs, infeasible, infeasible_flips,
+            infeasible_pairs);
       }
       std::printf(
           "%s %s: collision-free flips %d, gum self-intersections %d; crown faces handed %.1f %%, crown "

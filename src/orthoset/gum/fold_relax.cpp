@@ -1,0 +1,375 @@
+#include "orthoset/gum/fold_relax.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <tuple>
+#include <utility>
+
+#include "orthoset/gum/point_grid.hpp"
+#include "orthoset/mesh/error.hpp"
+
+namespace orthoset {
+namespace {
+
+Vec3 raw_normal(std::span<const Vec3> p, const Face& f) {
+  return (p[static_cast<size_t>(f[1])] - p[static_cast<size_t>(f[0])])
+      .cross(p[static_cast<size_t>(f[2])] - p[static_cast<size_t>(f[0])]);
+}
+
+// Sum over the teeth of the gradient (1/mm) over the face of each tooth's translation weight w_T = g_T[3]
+// (tooth vertices: 1 for their own tooth, fixed vertices 0), interpolated linearly across the face.
+// `far` gets the largest distance (mm) from the face's centroid to the margin centre of such a tooth.
+double weight_gradient_sum(const Mesh& arch, const ArchParts& parts, const GumWeights& w,
+                           const std::vector<int>& row, const std::vector<Vec3>& centre, const Face& f,
+                           double& far) {
+  std::array<int, 12> teeth{};
+  int nt = 0;
+  auto weight = [&](int v, int t) {
+    const auto vi = static_cast<size_t>(v);
+    if (parts.vertex_tooth[vi] >= 0) return parts.vertex_tooth[vi] == t ? 1.0 : 0.0;
+    if (const int i = row[vi]; i >= 0) {
+      for (int k = w.offsets[static_cast<size_t>(i)]; k < w.offsets[static_cast<size_t>(i) + 1]; ++k)
+        if (w.tooth[static_cast<size_t>(k)] == t) return double{w.g[static_cast<size_t>(k)][3]};
+    }
+    return 0.0;
+  };
+  auto note = [&](int t) {
+    for (int i = 0; i < nt; ++i)
+      if (teeth[static_cast<size_t>(i)] == t) return;
+    if (nt < static_cast<int>(teeth.size())) teeth[static_cast<size_t>(nt++)] = t;
+  };
+  for (int v : f) {
+    const auto vi = static_cast<size_t>(v);
+    if (parts.vertex_tooth[vi] >= 0) note(parts.vertex_tooth[vi]);
+    if (const int i = row[vi]; i >= 0) {
+      for (int k = w.offsets[static_cast<size_t>(i)]; k < w.offsets[static_cast<size_t>(i) + 1]; ++k)
+        note(w.tooth[static_cast<size_t>(k)]);
+    }
+  }
+  const Vec3& p0 = arch.positions[static_cast<size_t>(f[0])];
+  const Vec3& p1 = arch.positions[static_cast<size_t>(f[1])];
+  const Vec3& p2 = arch.positions[static_cast<size_t>(f[2])];
+  const Vec3 n = (p1 - p0).cross(p2 - p0);
+  const double a2 = n.squaredNorm();
+  if (!(a2 > 1e-24)) return 0.0;
+  double sum = 0.0;
+  far = 0.0;
+  const Vec3 c = (p0 + p1 + p2) / 3.0;
+  for (int i = 0; i < nt; ++i) {
+    const int t = teeth[static_cast<size_t>(i)];
+    far = std::max(far, (c - centre[static_cast<size_t>(t)]).norm());
+    const Vec3 g = (weight(f[0], t) * n.cross(p2 - p1) + weight(f[1], t) * n.cross(p0 - p2) +
+                    weight(f[2], t) * n.cross(p1 - p0)) /
+                   a2;
+    sum += g.norm();
+  }
+  return sum;
+}
+
+}  // namespace
+
+FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeights& weights,
+                         const FoldRelaxOptions& options)
+    : options_(options), faces_(arch.faces) {
+  if (parts.vertex_tooth.size() != arch.positions.size() || parts.face_label.size() != arch.faces.size()) {
+    throw InvalidInput("fold relaxation: the segmentation does not belong to this arch");
+  }
+  if (!(options.min_area >= 0.0) || !(options.squeezed_min_area >= 0.0) || options.iterations < 1 ||
+      options.max_rounds < 1) {
+    throw InvalidInput("fold relaxation: areas must be >= 0, iterations and rounds >= 1");
+  }
+  const size_t n = arch.positions.size();
+  const std::vector<char> flags = detail::border_flags(arch);
+  std::vector<int> row(n, -1);
+  for (size_t i = 0; i < weights.vertex.size(); ++i) {
+    const int v = weights.vertex[i];
+    if (v < 0 || static_cast<size_t>(v) >= n)
+      throw InvalidInput("fold relaxation: weights name a vertex out of range");
+    row[static_cast<size_t>(v)] = static_cast<int>(i);
+  }
+  movable_.assign(n, 0);
+  for (size_t v = 0; v < n; ++v) movable_[v] = row[v] >= 0 && flags[v] == 0 && parts.vertex_tooth[v] < 0;
+  // Per tooth: its margin's centre.
+  const size_t nt = parts.teeth.size();
+  centre_.assign(nt, Vec3::Zero());
+  for (size_t t = 0; t < nt; ++t) {
+    for (int v : parts.teeth[t].margin) centre_[t] += arch.positions[static_cast<size_t>(v)];
+    if (!parts.teeth[t].margin.empty()) centre_[t] /= static_cast<double>(parts.teeth[t].margin.size());
+  }
+  std::vector<Vec3> fixed_border;
+  for (size_t v = 0; v < n; ++v) {
+    if (flags[v] == 1 && row[v] < 0) fixed_border.push_back(arch.positions[v]);
+  }
+  const double watch = options.watch_distance;
+  const detail::PointGrid border_grid(std::move(fixed_border), watch > 0.0 ? watch : 1.0);
+  std::vector<char> near_border(n, 0);
+  for (size_t v = 0; v < n; ++v) {
+    near_border[v] = movable_[v] && (!(watch > 0.0) || border_grid.any_within(arch.positions[v]));
+  }
+  rest_normal_.assign(faces_.size(), Vec3::Zero());
+  vf_offset_.assign(n + 1, 0);
+  vv_offset_.assign(n + 1, 0);
+  for (size_t f = 0; f < faces_.size(); ++f) {
+    const Face& fc = faces_[f];
+    bool near = false, any = false;
+    for (int v : fc) {
+      if (!movable_[static_cast<size_t>(v)]) continue;
+      any = true;
+      ++vf_offset_[static_cast<size_t>(v) + 1];
+      vv_offset_[static_cast<size_t>(v) + 1] += 2;
+      near = near || near_border[static_cast<size_t>(v)];
+    }
+    if (parts.face_label[f] != 0) continue;
+    rest_normal_[f] = raw_normal(arch.positions, fc);
+    if (!any || !near) continue;
+    double far = 0.0;
+    const double g = weight_gradient_sum(arch, parts, weights, row, centre_, fc, far);
+    if (!(g >= options.watch_gradient)) continue;
+    watched_.push_back(static_cast<int>(f));
+    watched_risk_.push_back(static_cast<float>(g));
+    watched_far_.push_back(static_cast<float>(far));
+    const Vec3 nr = rest_normal_[f].normalized();
+    watched_data_.push_back(
+        {fc,
+         {static_cast<float>(nr.x()), static_cast<float>(nr.y()), static_cast<float>(nr.z())},
+         static_cast<float>(g),
+         static_cast<float>(far)});
+  }
+  for (size_t v = 0; v < n; ++v) {
+    vf_offset_[v + 1] += vf_offset_[v];
+    vv_offset_[v + 1] += vv_offset_[v];
+  }
+  // Faces and neighbours (with repeats, then made unique per vertex) of the movable vertices. A movable
+  // vertex is a gum vertex, so all its faces are gum faces.
+  vf_.assign(static_cast<size_t>(vf_offset_[n]), -1);
+  vv_.assign(static_cast<size_t>(vv_offset_[n]), -1);
+  {
+    std::vector<int> nf(vf_offset_.begin(), vf_offset_.end() - 1),
+        nv(vv_offset_.begin(), vv_offset_.end() - 1);
+    for (size_t f = 0; f < faces_.size(); ++f) {
+      const Face& fc = faces_[f];
+      for (size_t k = 0; k < 3; ++k) {
+        const auto v = static_cast<size_t>(fc[k]);
+        if (!movable_[v]) continue;
+        vf_[static_cast<size_t>(nf[v]++)] = static_cast<int>(f);
+        vv_[static_cast<size_t>(nv[v]++)] = fc[(k + 1) % 3];
+        vv_[static_cast<size_t>(nv[v]++)] = fc[(k + 2) % 3];
+      }
+    }
+  }
+  {
+    size_t out = 0;
+    int begin = 0;
+    for (size_t v = 0; v < n; ++v) {
+      const auto b = vv_.begin() + begin, e = vv_.begin() + vv_offset_[v + 1];
+      std::sort(b, e);
+      const auto last = std::unique(b, e);
+      begin = vv_offset_[v + 1];
+      vv_offset_[v] = static_cast<int>(out);
+      for (auto it = b; it != last; ++it) vv_[out++] = *it;
+    }
+    vv_offset_[n] = static_cast<int>(out);
+    vv_.resize(out);
+  }
+  // Scratch at its largest: every movable vertex, every face.
+  folded_.assign(watched_.size(), 0);
+  region_.reserve(n);
+  saved_.reserve(n);
+  in_region_.assign(n, 0);
+  face_mark_.assign(faces_.size(), 0);
+  marked_faces_.reserve(faces_.size());
+}
+
+bool FoldRelaxer::flipped(std::span<const Vec3> p, int f) const noexcept {
+  const auto fi = static_cast<size_t>(f);
+  return rest_normal_[fi].dot(raw_normal(p, faces_[fi])) < 0.0;
+}
+
+// Moves free vertex v into the kernel of its faces: the positions where every face of v keeps its rest
+// orientation with at least `min_area` of its rest area (a linear constraint per face: for the face (v, a, b)
+// with rest unit normal n, n . ((a - v) x (b - v)) >= m  <=>  v . (n x (a - b)) <= n . (a x b) - m). Each
+// step projects v onto the most violated constraint; the steps are orthogonal to the faces' normals, so the
+// vertex slides along the surface.
+void FoldRelaxer::fix_vertex(std::span<Vec3> p, int v, double min_area) const noexcept {
+  const auto vi = static_cast<size_t>(v);
+  for (int step = 0; step < 8; ++step) {
+    double worst = 0.0;
+    Vec3 move = Vec3::Zero();
+    for (int k = vf_offset_[vi]; k < vf_offset_[vi + 1]; ++k) {
+      const auto f = static_cast<size_t>(vf_[static_cast<size_t>(k)]);
+      const Face& fc = faces_[f];
+      size_t c = 0;
+      while (fc[c] != v) ++c;
+      const Vec3& a = p[static_cast<size_t>(fc[(c + 1) % 3])];
+      const Vec3& b = p[static_cast<size_t>(fc[(c + 2) % 3])];
+      const double area0 = rest_normal_[f].norm();
+      if (!(area0 > 0.0)) continue;
+      const Vec3 n = rest_normal_[f] / area0;
+      const Vec3 g = n.cross(a - b);
+      const double g2 = g.squaredNorm();
+      if (!(g2 > 1e-20)) continue;
+      const double violation = p[vi].dot(g) - (n.dot(a.cross(b)) - min_area * area0);
+      if (violation <= 0.0) continue;
+      const double distance = violation / std::sqrt(g2);
+      if (distance > worst) worst = distance, move = -(violation / g2) * g;
+    }
+    if (worst == 0.0) return;
+    p[vi] += 1.01 * move;
+  }
+}
+
+bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_area, long& budget) noexcept {
+  const std::span<const Vec3> p(positions);
+  region_.clear();
+  saved_.clear();
+  auto add = [&](int v) {
+    const auto vi = static_cast<size_t>(v);
+    if (!movable_[vi] || in_region_[vi]) return;
+    in_region_[vi] = 1;
+    region_.push_back(v);
+    saved_.push_back(positions[vi]);
+  };
+  if (seed >= 0) {
+    for (int v : faces_[static_cast<size_t>(seed)]) add(v);
+  } else {  // every flipped checked face at once (as count_flipped found them)
+    for (size_t i = 0; i < watched_.size(); ++i) {
+      const int f = watched_[i];
+      if (!folded_[i]) continue;
+      for (int v : faces_[static_cast<size_t>(f)]) add(v);
+    }
+  }
+  bool resolved = false;
+  for (int round = 0; round < options_.max_rounds && !region_.empty() && budget > 0; ++round) {
+    if (round > 0) {  // grow by one ring
+      const size_t size = region_.size();
+      for (size_t i = 0; i < size; ++i) {
+        const auto v = static_cast<size_t>(region_[i]);
+        for (int k = vv_offset_[v]; k < vv_offset_[v + 1]; ++k) add(vv_[static_cast<size_t>(k)]);
+      }
+    }
+    for (int it = 0; it < options_.iterations && budget > 0; ++it) {
+      for (int v : region_) fix_vertex(positions, v, min_area);
+      budget -= static_cast<long>(region_.size());
+    }
+    // Faces of the patch still flipped.
+    int left = 0;
+    for (int v : region_) {
+      const auto vi = static_cast<size_t>(v);
+      for (int k = vf_offset_[vi]; k < vf_offset_[vi + 1]; ++k) {
+        const int f = vf_[static_cast<size_t>(k)];
+        if (face_mark_[static_cast<size_t>(f)]) continue;
+        face_mark_[static_cast<size_t>(f)] = 1;
+        marked_faces_.push_back(f);
+        left += flipped(p, f);
+      }
+    }
+    for (int f : marked_faces_) face_mark_[static_cast<size_t>(f)] = 0;
+    marked_faces_.clear();
+    if (left == 0) {
+      resolved = true;
+      break;
+    }
+  }
+  // A fold the relaxation could not undo (the margin passes the border: no surface avoids it) is left as the
+  // morph made it: pushing its vertices further only tangles the gum more.
+  if (!resolved) {
+    for (size_t i = 0; i < region_.size(); ++i) positions[static_cast<size_t>(region_[i])] = saved_[i];
+  }
+  for (int v : region_) in_region_[static_cast<size_t>(v)] = 0;
+  return resolved;
+}
+
+bool FoldRelaxer::risky(size_t i) const noexcept {
+  const WatchedFace& w = watched_data_[i];
+  return static_cast<double>(w.risk) * (shift_ + turn_ * static_cast<double>(w.far)) >= limit_;
+}
+
+bool FoldRelaxer::set_motions(std::span<const Eigen::Isometry3d> motions) noexcept {
+  // A face folds only where the displacement's gradient reaches 1: |grad u| <= sum_T |d_T| |grad w_T| +
+  // max_T |R_T - I|, and at a point x, |d_T(x)| <= |d_T(c_T)| + |R_T - I| |x - c_T| (c_T the margin centre).
+  // With a the largest |d_T(c_T)| and b the largest |R_T - I| (2 sin(angle / 2)) over the moved teeth, a face
+  // with gradient sum G and distance r to its teeth's centres can fold only if G (a + b r) >= 1 - b (checked
+  // against (1 - b) / watch_safety: the weights are only nearly a blend of w_T d_T).
+  shift_ = 0.0;
+  turn_ = 0.0;
+  for (size_t t = 0; t < motions.size(); ++t) {
+    const Eigen::Isometry3d& m = motions[t];
+    const double cos_angle = std::clamp((m.linear().trace() - 1.0) / 2.0, -1.0, 1.0);
+    shift_ = std::max(shift_, (m * centre_[t] - centre_[t]).norm());
+    turn_ = std::max(turn_, 2.0 * std::sin(std::acos(cos_angle) / 2.0));
+  }
+  limit_ = std::max(1.0 - turn_, 0.0) / options_.watch_safety;
+  return shift_ > 0.0 || turn_ > 0.0;
+}
+
+size_t FoldRelaxer::faces_to_check(std::span<const Eigen::Isometry3d> motions) noexcept {
+  if (motions.size() != centre_.size() || !set_motions(motions)) return 0;
+  size_t count = 0;
+  for (size_t i = 0; i < watched_.size(); ++i) count += risky(i);
+  return count;
+}
+
+std::pair<int, int> FoldRelaxer::count_flipped(std::span<const Vec3> p) noexcept {
+  using Counts = std::pair<int, int>;  // checked, flipped
+  return tbb::parallel_reduce(
+      tbb::blocked_range<size_t>(0, watched_.size(), 8192), Counts{0, 0},
+      [&](const tbb::blocked_range<size_t>& range, Counts c) {
+        for (size_t i = range.begin(); i != range.end(); ++i) {
+          if (!risky(i)) {
+            folded_[i] = 0;
+            continue;
+          }
+          const WatchedFace& w = watched_data_[i];
+          const Vec3& a = p[static_cast<size_t>(w.face[0])];
+          const Vec3 n = (p[static_cast<size_t>(w.face[1])] - a).cross(p[static_cast<size_t>(w.face[2])] - a);
+          const bool folded = n.x() * w.normal[0] + n.y() * w.normal[1] + n.z() * w.normal[2] < 0.0;
+          ++c.first;
+          c.second += folded;
+          folded_[i] = folded;  // each i written by one task
+        }
+        return c;
+      },
+      [](Counts x, Counts y) {
+        return Counts{x.first + y.first, x.second + y.second};
+      });
+}
+
+FoldRelaxResult FoldRelaxer::relax(std::span<const Eigen::Isometry3d> motions,
+                                   std::span<Vec3> positions) noexcept {
+  FoldRelaxResult r;
+  if (positions.size() != movable_.size() || motions.size() != centre_.size() || !set_motions(motions))
+    return r;
+  std::tie(r.checked_faces, r.flipped_before) = count_flipped(positions);
+  if (r.flipped_before == 0) return r;
+  r.flipped_after = r.flipped_before;
+  if (r.flipped_before > options_.max_flipped_faces) return r;  // a fold this large is not local: reported
+  long budget = options_.max_vertex_updates;
+  // All folds as one patch first (neighbouring folds relaxed together do not push into each other); where
+  // that leaves a fold (a forced one, say), each flipped face's own patch, so the others are still undone.
+  auto relax_with_areas = [&](int seed) {
+    ++r.patches;
+    for (const double area : {options_.min_area, options_.squeezed_min_area}) {
+      if (relax_patch(positions, seed, area, budget)) {
+        ++r.resolved;
+        r.relaxed_vertices += static_cast<int>(region_.size());
+        return true;
+      }
+    }
+    return false;
+  };
+  if (relax_with_areas(-1)) {
+    r.flipped_after = 0;  // the patch held every flipped face and left none; nothing else moved
+    return r;
+  }
+  for (size_t i = 0; i < watched_.size() && budget > 0; ++i) {
+    if (folded_[i] && flipped(positions, watched_[i])) relax_with_areas(watched_[i]);
+  }
+  r.flipped_after = count_flipped(positions).second;
+  return r;
+}
+
+}  // namespace orthoset
