@@ -127,6 +127,11 @@ ArchField::Parts ArchField::parts(const Vec3& p) const {
   return {e.tooth, e.best_tooth, e.gum};
 }
 
+double ArchField::crown(const Vec3& p, int tooth) const {
+  const ToothPlacement& t = layout_.teeth[static_cast<size_t>(tooth)];
+  return crown_distance(t.shape, to_local_[static_cast<size_t>(tooth)] * (p - t.origin));
+}
+
 BoundingBox ArchField::bounds() const {
   BoundingBox b;
   for (size_t i = 0; i < sphere_centre_.size(); ++i) {

@@ -20,7 +20,7 @@ namespace orthoset {
 struct ArchFieldOptions {
   double base_depth = 10;    ///< base plane below the lowest gum-band top (mm)
   double noise = 0.02;       ///< amplitude of the surface noise (mm); 0 = none
-  double gum_blend = 0.5;    ///< fillet radius between crowns and gum (mm)
+  double gum_blend = 0.8;    ///< fillet radius between crowns and gum (mm)
   double tooth_blend = 0.3;  ///< smooth-union width between neighbouring crowns (mm)
   double palate_depth = 8;   ///< upper jaw: palate vault depth below the gum band (mm)
   std::uint64_t seed = 1;    ///< noise phase
@@ -41,6 +41,8 @@ class ArchField {
     double gum_distance = 1e9;
   };
   Parts parts(const Vec3& p) const;
+  /// The noise-free field of crown `tooth` alone (index into layout.teeth), mm.
+  double crown(const Vec3& p, int tooth) const;
 
   /// Box holding the whole surface (mm).
   BoundingBox bounds() const;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <tuple>
@@ -12,6 +13,7 @@
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/mesh/topology.hpp"
 #include "orthoset/synth/arch_field.hpp"
+#include "orthoset/synth/class_lines.hpp"
 #include "orthoset/synth/implicit_mesher.hpp"
 
 namespace orthoset {
@@ -211,19 +213,138 @@ Meshed mesh_arch(const ArchField& field, const SynthOptions& o, double progress_
   return m;
 }
 
-// The labels' crown-gum line lies this share of a voxel on the crown's side of the groove's deepest line
-// (where the crown and gum fields are equal), so that the vertices on the deepest line are gingiva, as in
-// the labels of 146 of the 157 real scans (docs/segmentation.md, "Synthetic arches (seg5a)").
-constexpr double kLabelMarginVoxels = 0.4;
+// The labels are exact at mesh resolution (docs/synth.md, "Labels"): the marching-cubes mesh is split
+// along the groove's deepest line (crown field = gum field; those vertices are gingiva, as in the labels of
+// 146 of the 157 real scans), its vertices put on the surface there, the mesh around the lines relaxed,
+// and the vertices near a contact line between two crowns (their fields equal) moved off it, so that every
+// vertex lies clearly on one side of it.
+constexpr int kRelaxRings = 3;             // vertex rings around the lines that are relaxed
+constexpr int kRelaxSweeps = 3;            // Gauss-Seidel sweeps of the relaxation
+constexpr double kContactClearance = 0.3;  // share of an edge a vertex keeps from a contact line
 
-std::vector<int> label_vertices(const Mesh& mesh, const ArchField& field, double voxel) {
-  std::vector<int> labels(mesh.positions.size(), 0);
-  const double margin = kLabelMarginVoxels * voxel;
+Vec3 numeric_gradient(const std::function<double(const Vec3&)>& f, const Vec3& p) {
+  constexpr double h = 1e-4;  // mm
+  Vec3 g;
+  for (int i = 0; i < 3; ++i) {
+    Vec3 e = Vec3::Zero();
+    e[i] = h;
+    g[i] = (f(p + e) - f(p - e)) / (2 * h);
+  }
+  return g;
+}
+
+// The point near x on the surface where side(., a, b) = value: alternately along the field's gradient and
+// the side function's gradient in the tangent plane (Newton steps).
+Vec3 surface_point_at(const ArchField& field, const ClassSide& side, Vec3 p, int a, int b, double value) {
+  const std::function<double(const Vec3&)> surface = [&field](const Vec3& x) { return field(x); };
+  const std::function<double(const Vec3&)> line = [&side, a, b](const Vec3& x) { return side(x, a, b); };
+  for (int it = 0; it < 4; ++it) {
+    const Vec3 gf = numeric_gradient(surface, p);
+    if (gf.squaredNorm() < 1e-12) break;
+    p -= surface(p) * gf / gf.squaredNorm();
+    const Vec3 n = gf.normalized();
+    Vec3 gl = numeric_gradient(line, p);
+    gl -= gl.dot(n) * n;
+    if (gl.squaredNorm() < 1e-12) break;
+    p -= (line(p) - value) * gl / gl.squaredNorm();
+  }
+  const Vec3 gf = numeric_gradient(surface, p);
+  if (gf.squaredNorm() > 1e-12) p -= surface(p) * gf / gf.squaredNorm();
+  return p;
+}
+
+// Moves the line vertices a pass made (on the mesh's straight edges) onto the surface itself and onto the
+// line there.
+void place_on_lines(Mesh& mesh, const ArchField& field, const ClassLines& lines, const ClassSide& side,
+                    double max_move) {
+  tbb::parallel_for(size_t{0}, lines.vertices.size(), [&](size_t k) {
+    Vec3& x = mesh.positions[static_cast<size_t>(lines.vertices[k])];
+    const Vec3 p = surface_point_at(field, side, x, lines.classes[k][0], lines.classes[k][1], 0.0);
+    if ((p - x).norm() < max_move) x = p;
+  });
+}
+
+// Relaxes the vertices within kRelaxRings of the gum line and of the contacts between crowns (a smoother
+// mesh where the labels change: the marching-cubes mesh has slivers in those creases). Line vertices slide
+// along their line; the others keep their side of it.
+void relax_around_lines(Mesh& mesh, const ArchField& field, const std::vector<int>& cls,
+                        const ClassLines& gum_line, const ClassSide& gum_side) {
+  const MeshTopology topo(mesh);
+  const size_t n = mesh.positions.size();
+  std::vector<int> tooth(n, -1), front = gum_line.vertices, line_of(n, -1);
+  tbb::parallel_for(size_t{0}, n, [&](size_t v) {
+    if (cls[v] == 1) tooth[v] = field.parts(mesh.positions[v]).tooth;
+  });
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    const int t = tooth[static_cast<size_t>(v)];
+    for (int w : topo.vertex_neighbors(v)) {
+      const int tw = tooth[static_cast<size_t>(w)];
+      if (t >= 0 && tw >= 0 && t != tw) {
+        front.push_back(v);
+        break;
+      }
+    }
+  }
+  std::vector<char> movable(n, 0);
+  for (int v : front) movable[static_cast<size_t>(v)] = 1;
+  for (int r = 0; r < kRelaxRings; ++r) {
+    std::vector<int> next;
+    for (int v : front)
+      for (int w : topo.vertex_neighbors(v))
+        if (!movable[static_cast<size_t>(w)]) movable[static_cast<size_t>(w)] = 1, next.push_back(w);
+    front.swap(next);
+  }
+  for (size_t k = 0; k < gum_line.vertices.size(); ++k)
+    line_of[static_cast<size_t>(gum_line.vertices[k])] = static_cast<int>(k);
+  const auto to_surface = [&](int v, const Vec3& x) {
+    const int k = line_of[static_cast<size_t>(v)];
+    if (k < 0) return surface_point_at(field, gum_side, x, 0, 1, gum_side(x, 0, 1));
+    const auto [a, b] = gum_line.classes[static_cast<size_t>(k)];
+    return surface_point_at(field, gum_side, x, a, b, 0.0);
+  };
+  const auto keeps = [&](int v, const Vec3& x) {
+    const int c = cls[static_cast<size_t>(v)];
+    return c < 0 || (gum_side(x, 0, 1) > 0) == (c == 1);
+  };
+  relax_vertices(mesh, movable, to_surface, keeps, kRelaxSweeps);
+}
+
+std::vector<int> align_and_label(Mesh& mesh, const ArchField& field, double voxel) {
+  const auto& teeth = field.layout().teeth;
+  // Pass 1: gum (class 0) against the crowns (class 1), split along the deepest line.
+  std::vector<int> cls(mesh.positions.size());
   tbb::parallel_for(size_t{0}, mesh.positions.size(), [&](size_t v) {
     const ArchField::Parts p = field.parts(mesh.positions[v]);
-    if (p.tooth >= 0 && p.tooth_distance < p.gum_distance - margin) {
-      labels[v] = field.layout().teeth[static_cast<size_t>(p.tooth)].fdi;
-    }
+    cls[v] = p.tooth >= 0 && p.tooth_distance < p.gum_distance ? 1 : 0;
+  });
+  const ClassSide gum_side = [&field](const Vec3& x, int a, int) {
+    const ArchField::Parts p = field.parts(x);
+    const double d = p.tooth >= 0 ? p.gum_distance - p.tooth_distance : p.gum_distance - 1e9;
+    return a == 0 ? d : -d;
+  };
+  const ClassLines gum_line = split_along_class_lines(mesh, cls, gum_side);
+  place_on_lines(mesh, field, gum_line, gum_side, 0.5 * voxel);
+  relax_around_lines(mesh, field, cls, gum_line, gum_side);
+  // Pass 2: between the crowns (class = the nearest crown), vertices moved off the contact lines.
+  std::vector<int> tooth(mesh.positions.size(), -1);
+  tbb::parallel_for(size_t{0}, mesh.positions.size(), [&](size_t v) {
+    if (cls[v] == 1) tooth[v] = field.parts(mesh.positions[v]).tooth;
+  });
+  const ClassSide contact_side = [&field](const Vec3& x, int a, int b) {
+    return field.crown(x, a) - field.crown(x, b);
+  };
+  const ClassRelocate relocate = [&field, &contact_side](const Vec3& x, int a, int b, double value) {
+    return surface_point_at(field, contact_side, x, a, b, value);
+  };
+  ClassLineOptions clearance;
+  clearance.snap = kContactClearance;
+  move_off_class_lines(mesh, tooth, contact_side, relocate, 0.5 * voxel, clearance);
+  std::vector<int> labels(mesh.positions.size(), 0);
+  tbb::parallel_for(size_t{0}, labels.size(), [&](size_t v) {
+    if (cls[v] != 1) return;                                    // gum, or on the gum line
+    const ArchField::Parts p = field.parts(mesh.positions[v]);  // moved vertices
+    if (p.tooth >= 0 && p.tooth_distance < p.gum_distance)
+      labels[v] = teeth[static_cast<size_t>(p.tooth)].fdi;
   });
   make_labels_connected(mesh, labels);
   return labels;
@@ -233,7 +354,7 @@ SynthArch finish(Jaw jaw, const SynthOptions& o, ArchLayout layout, const ArchFi
   SynthArch a;
   a.labels.id_patient = fmt::format("synth-{}", o.seed);
   a.labels.jaw = jaw;
-  a.labels.labels = label_vertices(meshed.mesh, field, meshed.voxel);
+  a.labels.labels = align_and_label(meshed.mesh, field, meshed.voxel);
   for (const ToothPlacement& t : layout.teeth) {
     if (std::find(a.labels.labels.begin(), a.labels.labels.end(), t.fdi) == a.labels.labels.end()) {
       throw InvalidInput(
@@ -334,18 +455,12 @@ SynthOcclusion synthesize_occlusion(const SynthOptions& o) {
   trans.z() = hi;
   report(o.progress, 0.45, "meshing");
   Meshed upper = mesh_arch(upper_field, o, 0.45, 0.9);
-  for (Vec3& p : upper.mesh.positions) p = rot * p + trans;
-  // The rotation has det +1, so orientation is kept.
   report(o.progress, 0.9, "labels");
-  // Labels come from the upper field in its own frame.
+  // Labels (and the lines they are aligned to) come from the upper field in its own frame; then the mesh
+  // is moved into the common frame (the rotation has det +1, so orientation is kept).
   SynthOcclusion r;
-  {
-    Mesh local = upper.mesh;
-    for (Vec3& p : local.positions) p = rot.transpose() * (p - trans);
-    Meshed tmp{std::move(local), upper.voxel};
-    r.upper = finish(Jaw::kUpper, o, upper_layout, upper_field, std::move(tmp));
-    r.upper.mesh = std::move(upper.mesh);
-  }
+  r.upper = finish(Jaw::kUpper, o, upper_layout, upper_field, std::move(upper));
+  for (Vec3& p : r.upper.mesh.positions) p = rot * p + trans;
   r.upper.rotation = rot;
   r.upper.translation = trans;
   r.lower = finish(Jaw::kLower, o, lower_layout, lower_field, std::move(lower));
