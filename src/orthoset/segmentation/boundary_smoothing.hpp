@@ -36,7 +36,11 @@ struct SmoothingOptions {
   double cut_beta = 4.0;           ///< mm
   double cut_floor = 0.02;         ///< the cost of an edge on the deepest groove, relative to a flat one
   double cut_max_concavity = 2.0;  ///< 1/mm
-  double cut_outer_share = 0.5;
+  /// 0.55: on the synthetic arches, whose groove's deepest line is a vertex line labelled gingiva, seeded
+  /// 0.940 -> 0.951 (20k); on the real-scan sample seeded 0.9282 -> 0.9295, automatic 0.9077 -> 0.9074;
+  /// 0.6 / 0.7 / 1.0 lose 0.0003 / 0.006 / 0.012 seeded there (docs/segmentation.md, "Outline precision
+  /// (seg6a)").
+  double cut_outer_share = 0.55;
   /// A tooth the cut would shrink below this share of its vertices keeps its outline (in that pass).
   double cut_min_kept = 0.7;
   bool tidy = true;  ///< tidy_outlines after the cut (spurs and pinches removed)
