@@ -1,11 +1,12 @@
 // Segmentation of synthetic arches (orthoset synth: exact ground truth).
 // The issue's goal is mean tooth IoU >= 0.98 here in automatic mode; it is not reached (see
-// DISABLED_ReachesTheIssueGoal below and docs/segmentation.md, "Synthetic arches (seg5a)"). Measured at
-// 20k vertices since the synthetic groove was made as deep as on real scans (crown-gum blend 0.5 mm,
-// labels' deepest groove line = gingiva): with the ground-truth seeds (the outlines alone) 0.924 (open
-// upper, seed 1), 0.922 (closed lower, seed 2), 0.923 (open lower, seed 3); automatic 0.861 (13/14
-// matched) and 0.891 (14/14). Before (1 mm blend, labels at the deepest line): seeded 0.892 / 0.907,
-// automatic 0.874 / 0.892. The bounds below guard those measurements; they do not claim the goal.
+// DISABLED_ReachesTheIssueGoal below and docs/segmentation.md, "Outline precision (seg6a)"). Measured at
+// 20k vertices since the synthetic labels were made exact at mesh resolution (seg6a: the mesh split along
+// the groove's deepest line, a 0.8 mm crown-gum blend) and the outline cut's outer share went 0.5 -> 0.55:
+// with the ground-truth seeds 0.954 (open upper, seed 1), 0.950 (closed lower, seed 2), 0.951 (open lower,
+// seed 3); automatic 0.954, 0.920, 0.922 (14/14 matched each). Before (seg5a): seeded 0.924 / 0.922 /
+// 0.923, automatic 0.861 / 0.891 / 0.923. The bounds below guard those measurements (with a margin for
+// the cut's outer share 0.5: seeded 0.936 / 0.937 / 0.947); they do not claim the goal.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -35,20 +36,19 @@ SegmentationScore segment_synthetic(Jaw jaw, std::uint64_t seed, bool closed, Ja
   return score_segmentation(gt, pred);
 }
 
-// Measured 2026-12-15 (seg5a): 13/14 matched, tooth IoU 0.861, id 0.93: the automatic seeds give 24's
-// buccal cusp to 25 (24 falls under the 0.5 IoU match threshold) and part of 17 to 16; with the
-// ground-truth seeds the same arch measures 0.924 with 14/14 (SeededOutlines).
+// Measured 2026-12-15 (seg6a): 14/14 matched, tooth IoU 0.954, id 1.0 (seg5a, before the exact labels:
+// 13/14, 0.861, id 0.93).
 TEST(SyntheticSegmentation, AutomaticModeOnAnOpenUpperArch) {
   const auto r = segment_synthetic(Jaw::kUpper, 1, false, Jaw::kUnknown);
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
   EXPECT_LE(r.missed, 1);
-  EXPECT_GE(r.tooth_iou, 0.80);
+  EXPECT_GE(r.tooth_iou, 0.85);
   EXPECT_GE(r.id_rate, 0.9);
 }
 
 // Seeded mode (one seed per tooth at its crown's most central vertex): measures where the outlines lie,
-// independently of the automatic seeds. Measured 0.924 (open upper, seed 1), 0.922 (closed lower, seed 2),
-// 0.923 (open lower, seed 3).
+// independently of the automatic seeds. Measured 0.954 (open upper, seed 1), 0.950 (closed lower, seed 2),
+// 0.951 (open lower, seed 3); with the cut's outer share 0.5, 0.936 / 0.937 / 0.947.
 TEST(SyntheticSegmentation, SeededOutlines) {
   for (const auto& [jaw, seed, closed] : {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true},
                                           std::tuple{Jaw::kLower, 3, false}}) {
@@ -64,25 +64,26 @@ TEST(SyntheticSegmentation, SeededOutlines) {
     pred.labels = unweld(seg.labels(), w.to_welded);
     const auto r = score_segmentation(gt, pred);
     EXPECT_EQ(r.missed, 0) << seed;
-    EXPECT_GE(r.tooth_iou, 0.91) << seed;
+    EXPECT_GE(r.tooth_iou, 0.93) << seed;
   }
 }
 
-// Measured 2026-12-15 (seg5a): 14/14 matched, id 1.0, tooth IoU 0.891 (36's buccal cusp goes to 37).
+// Measured 2026-12-15 (seg6a): 14/14 matched, id 1.0, tooth IoU 0.920 (seg5a: 0.891).
 TEST(SyntheticSegmentation, AutomaticModeOnAClosedLowerArch) {
   const auto r = segment_synthetic(Jaw::kLower, 2, true, Jaw::kUnknown);
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
   EXPECT_LE(r.missed, 1);
-  EXPECT_GE(r.tooth_iou, 0.80);
+  EXPECT_GE(r.tooth_iou, 0.85);
   EXPECT_GE(r.id_rate, 0.9);
 }
 
 // The issue's goal: mean tooth IoU >= 0.98 in automatic mode on the synthetic arches. Disabled because it
-// is not reached (measured 0.861 and 0.891 automatic; 0.924 and 0.922 even with the ground-truth seeds).
-// What is missing (docs/segmentation.md, "Synthetic arches (seg5a)"): at 20k vertices a crown has 260-690
-// vertices and about 50 of them on its outline, so 0.98 allows 5-14 wrong vertices per tooth, a quarter of
-// one ring; the outlines are right to about one vertex ring (ring-1 vertices are 80-99 % of the wrong
-// ones with ground-truth seeds), and the automatic seeds split or merge a premolar or molar cusp.
+// is not reached (measured 0.954 and 0.920 automatic; 0.954 and 0.950 even with the ground-truth seeds).
+// What is missing (docs/segmentation.md, "Outline precision (seg6a)"): the labels are now exact at mesh
+// resolution, and the outlines still miss 220-280 vertices per 20k arch, nearly all within one ring of
+// the true outline (about 60 % deepest-line vertices given to a crown, the rest crown vertices given to
+// the gum, often at the papilla tips, and contact vertices given to the neighbour); a crown has 150-690
+// vertices and 0.98 allows 3-14 wrong per tooth.
 TEST(SyntheticSegmentation, DISABLED_ReachesTheIssueGoal) {
   for (const auto& [jaw, seed, closed] :
        {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {

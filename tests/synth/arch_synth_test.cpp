@@ -12,6 +12,7 @@
 #include "orthoset/io/mesh_io.hpp"
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/mesh/topology.hpp"
+#include "orthoset/synth/arch_field.hpp"
 #include "test_support.hpp"
 
 namespace orthoset {
@@ -234,6 +235,9 @@ double median(std::vector<double> v) {
 // labels' outline rings, T = tooth vertices next to the gum, G = gum vertices next to a tooth; on real
 // scans (every 4th of the corpus, crown edges ~0.78 mm) iosseg T -0.56 / G -0.69, t3ds -0.52 / -0.80. With
 // the old 1 mm crown-gum blend and labels at the deepest line the synthetic arches had T -0.61 / G -0.31.
+// Measured 2026-12-15 (seg6a, the mesh split along the deepest line, 0.8 mm blend): T -0.58 / -0.52,
+// G -1.36 / -1.35 (real scans: T -0.56 iosseg, -0.52 t3ds; G -0.69, -0.80). The G ring now lies on the
+// deepest line itself, where real scans' G vertices scatter around it, so it is deeper than theirs.
 TEST(ArchSynth, GingivalGrooveIsAsDeepAsOnRealScansAndItsDeepestLineIsGum) {
   for (const auto& [jaw, seed, closed] :
        {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
@@ -255,9 +259,59 @@ TEST(ArchSynth, GingivalGrooveIsAsDeepAsOnRealScansAndItsDeepestLineIsGum) {
     RecordProperty("k_min_T_" + std::to_string(seed), std::to_string(t));
     RecordProperty("k_min_G_" + std::to_string(seed), std::to_string(g));
     EXPECT_LT(g, t) << "the deepest line of the groove is gingiva";
-    EXPECT_LT(g, -0.6) << seed;  // measured -0.85 (upper, seed 1), -0.75 (lower, seed 2)
-    EXPECT_LT(t, -0.4) << seed;  // measured -0.55, -0.55
+    EXPECT_LT(g, -0.6) << seed;
+    EXPECT_GT(g, -1.6) << seed;
+    EXPECT_LT(t, -0.4) << seed;
     EXPECT_GT(t, -0.7) << seed;
+  }
+}
+
+// The labels are exact at mesh resolution: the gum vertices next to a crown lie on the groove's deepest
+// line (crown field = gum field, within 0.01 mm), and two crowns' vertices that share an edge lie clearly
+// on either side of their contact line (crown fields differ). The mesh stays as requested. Measured
+// (seg6a): on the line 869 of 870 (seed 1) and 723 of 723 (seed 2); contact edges with both ends at least
+// 0.1 of the edge off the line 320 of 338 and 340 of 387 (a move that would turn a face over is skipped).
+TEST(ArchSynth, LabelBoundaryIsAVertexLineOnTheDeepestLine) {
+  for (const auto& [jaw, seed, closed] :
+       {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
+    const SynthArch a = test::synthetic_arch(jaw, static_cast<int>(seed), closed);
+    ArchFieldOptions fo;
+    fo.base_depth = closed ? 10 : 7;
+    fo.seed = static_cast<std::uint64_t>(seed);
+    const ArchField field(a.layout, fo);
+    const MeshTopology topo(a.mesh);
+    const auto& l = a.labels.labels;
+    int ring = 0, on_line = 0, contacts = 0, clear = 0;
+    for (int v = 0; v < a.mesh.num_vertices(); ++v) {
+      const int lv = l[static_cast<size_t>(v)];
+      for (int w : topo.vertex_neighbors(v)) {
+        const int lw = l[static_cast<size_t>(w)];
+        if (lv == 0 && lw > 0) {
+          const ArchField::Parts p = field.parts(a.mesh.positions[static_cast<size_t>(v)]);
+          ++ring;
+          on_line += std::abs(p.gum_distance - p.tooth_distance) < 0.01 ? 1 : 0;
+          break;
+        }
+        if (lv > 0 && lw > 0 && lv != lw && v < w) {
+          auto index = [&](int fdi) {
+            for (size_t i = 0; i < a.layout.teeth.size(); ++i)
+              if (a.layout.teeth[i].fdi == fdi) return static_cast<int>(i);
+            return -1;
+          };
+          const Vec3& x = a.mesh.positions[static_cast<size_t>(v)];
+          const Vec3& y = a.mesh.positions[static_cast<size_t>(w)];
+          const double dv = field.crown(x, index(lv)) - field.crown(x, index(lw));
+          const double dw = field.crown(y, index(lv)) - field.crown(y, index(lw));
+          ++contacts;
+          clear += dv < 0 && dw > 0 && -dv / (dw - dv) > 0.1 && dw / (dw - dv) > 0.1 ? 1 : 0;
+        }
+      }
+    }
+    EXPECT_GT(ring, 500) << seed;
+    EXPECT_GT(on_line, 0.98 * ring) << seed << ": " << on_line << " of " << ring;
+    EXPECT_GT(contacts, 100) << seed;
+    EXPECT_GT(clear, 0.8 * contacts) << seed << ": " << clear << " of " << contacts;
+    EXPECT_NEAR(a.mesh.num_vertices(), 20000, 1500) << seed;
   }
 }
 
