@@ -4,9 +4,12 @@
 // types sized from standard tables, emerging from a gum band with a concave gingival groove, interdental
 // papillae and tight contacts, closed at the base like a plaster model or open like an intra-oral scan.
 // It meshes the implicit surface (arch_field.hpp) with OpenVDB at the voxel size that gives about
-// `target_vertices`, then labels every vertex with the FDI number of the crown whose field is below the
-// gum's there (gingiva 0) and makes each label one connected region (stray islands join their
-// surroundings). The output is a deterministic function of the options (same seed, same bytes).
+// `target_vertices`, makes the labels exact at mesh resolution (the mesh split along the groove's deepest
+// line, where the crown and gum fields are equal: those vertices are gingiva; relaxed around it; its
+// vertices kept off the contact lines between crowns; docs/synth.md, Labels), then labels every vertex
+// with the FDI number of the crown whose field is below the gum's there (gingiva 0) and makes each label
+// one connected region (stray islands join their surroundings). The output is a deterministic function of
+// the options (same seed, same bytes).
 //
 // Frames: a single arch is in its own arch frame (arch_layout.hpp: crowns point +z, anterior +y,
 // occlusal plane z = 0). synthesize_occlusion() puts both arches in the lower arch's frame (superior +z):
