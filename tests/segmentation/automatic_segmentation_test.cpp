@@ -139,33 +139,21 @@ SyntheticScores score_synthetic(Jaw jaw, int seed, bool closed) {
 // The second pass (seeds regrown near the crowns' centres, AutomaticOptions::reseed_at_centres) makes the
 // automatic mode equal the seeded one on synthetic arches whose seeds all land on their own crowns:
 // every tooth found and numbered right, and the mean tooth IoU within 0.005 of the ground-truth seeds'.
-// Measured 2026-12-15 (seg6b), automatic / seeded: closed lower seed 2 0.9223 / 0.9223 (first pass
-// 0.8914), open lower seed 3 0.9231 / 0.9231 (0.9231), closed upper seed 4 0.8974 / 0.8974 (0.8614, 13
-// of 14 matched). On the open upper seed 1 (next test) it is not equal yet.
+// Measured 2026-12-15 on the feature-aligned synthetic arches (seg6a's generator), first pass / both
+// passes / seeded: open upper seed 1 0.9539 / 0.9548 / 0.9538, closed lower seed 2 0.9199 / 0.9487 /
+// 0.9497, open lower seed 3 0.9221 / 0.9509 / 0.9507, closed upper seed 4 0.8879 / 0.9239 / 0.9243.
+// (On the earlier generator the open upper's first pass lost 24 to 25; the second pass numbered it.)
 TEST(AutomaticSegmentation, SecondPassEqualsTheSeededModeOnSyntheticArches) {
-  for (const auto& [jaw, seed, closed] : {std::tuple{Jaw::kLower, 2, true}, std::tuple{Jaw::kLower, 3, false},
-                                          std::tuple{Jaw::kUpper, 4, true}}) {
+  for (const auto& [jaw, seed, closed] : {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true},
+                                          std::tuple{Jaw::kLower, 3, false}, std::tuple{Jaw::kUpper, 4, true}}) {
     const SyntheticScores r = score_synthetic(jaw, seed, closed);
     EXPECT_EQ(r.automatic.missed, 0) << seed;
     EXPECT_EQ(r.automatic.extra, 0) << seed;
     EXPECT_EQ(r.automatic.id_rate, 1.0) << seed;
     EXPECT_NEAR(r.automatic.tooth_iou, r.seeded.tooth_iou, 0.005) << seed;
     EXPECT_GE(r.automatic.tooth_iou, r.first.tooth_iou - 1e-4) << seed;
+    EXPECT_GE(r.automatic.tooth_iou, 0.92) << seed;
   }
-}
-
-// Open upper seed 1: every tooth numbered right (the first pass lost 24 to 25), tooth IoU 0.8969 against
-// 0.9241 seeded (measured 2026-12-15, seg6b): 16 and 17 share 17's distal cusps. From its new seed 12
-// floods 155 vertices of its labial gingiva (22 does so with the ground-truth seeds too); the leak guard
-// (AutomaticOptions::leak_share) gives it back its first-pass seeds (0.8776 without the guard).
-TEST(AutomaticSegmentation, SecondPassNumbersEveryToothOfTheOpenUpperArch) {
-  const SyntheticScores r = score_synthetic(Jaw::kUpper, 1, false);
-  EXPECT_EQ(r.first.missed, 1);
-  EXPECT_EQ(r.automatic.missed, 0);
-  EXPECT_EQ(r.automatic.extra, 0);
-  EXPECT_EQ(r.automatic.id_rate, 1.0);
-  EXPECT_GT(r.automatic.tooth_iou, r.first.tooth_iou + 0.03);
-  EXPECT_GE(r.automatic.tooth_iou, 0.89);
 }
 
 // The automatic mode's seeds, as written in the case record (with their free radii), give the same labels
