@@ -4,9 +4,10 @@
 // 20k vertices since the synthetic labels were made exact at mesh resolution (seg6a: the mesh split along
 // the groove's deepest line, a 0.8 mm crown-gum blend) and the outline cut's outer share went 0.5 -> 0.55:
 // with the ground-truth seeds 0.954 (open upper, seed 1), 0.950 (closed lower, seed 2), 0.951 (open lower,
-// seed 3); automatic 0.954, 0.920, 0.922 (14/14 matched each). Before (seg5a): seeded 0.924 / 0.922 /
-// 0.923, automatic 0.861 / 0.891 / 0.923. The bounds below guard those measurements (with a margin for
-// the cut's outer share 0.5: seeded 0.936 / 0.937 / 0.947); they do not claim the goal.
+// seed 3); automatic, with its second pass from the crowns' centres (seg6b), 0.955, 0.949, 0.951 (14/14
+// matched and numbered each). Before (seg5a): seeded 0.924 / 0.922 / 0.923, automatic 0.861 / 0.891 /
+// 0.923. The bounds below guard those measurements (with a margin for the cut's outer share 0.5: seeded
+// 0.936 / 0.937 / 0.947); they do not claim the goal.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -36,14 +37,15 @@ SegmentationScore segment_synthetic(Jaw jaw, std::uint64_t seed, bool closed, Ja
   return score_segmentation(gt, pred);
 }
 
-// Measured 2026-12-15 (seg6a): 14/14 matched, tooth IoU 0.954, id 1.0 (seg5a, before the exact labels:
-// 13/14, 0.861, id 0.93).
+// Measured 2026-12-15 (seg6a + seg6b): 14/14 matched, tooth IoU 0.955, id 1.0 (seg5a, before the exact
+// labels and the second pass: 13/14, 0.861, id 0.93).
 TEST(SyntheticSegmentation, AutomaticModeOnAnOpenUpperArch) {
   const auto r = segment_synthetic(Jaw::kUpper, 1, false, Jaw::kUnknown);
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
-  EXPECT_LE(r.missed, 1);
-  EXPECT_GE(r.tooth_iou, 0.85);
-  EXPECT_GE(r.id_rate, 0.9);
+  EXPECT_EQ(r.missed, 0);
+  EXPECT_EQ(r.extra, 0);
+  EXPECT_GE(r.tooth_iou, 0.94);
+  EXPECT_EQ(r.id_rate, 1.0);
 }
 
 // Seeded mode (one seed per tooth at its crown's most central vertex): measures where the outlines lie,
@@ -68,17 +70,19 @@ TEST(SyntheticSegmentation, SeededOutlines) {
   }
 }
 
-// Measured 2026-12-15 (seg6a): 14/14 matched, id 1.0, tooth IoU 0.920 (seg5a: 0.891).
+// Measured 2026-12-15 (seg6a + seg6b): 14/14 matched, id 1.0, tooth IoU 0.949 (first pass alone 0.920;
+// seg5a: 0.891).
 TEST(SyntheticSegmentation, AutomaticModeOnAClosedLowerArch) {
   const auto r = segment_synthetic(Jaw::kLower, 2, true, Jaw::kUnknown);
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
-  EXPECT_LE(r.missed, 1);
-  EXPECT_GE(r.tooth_iou, 0.85);
-  EXPECT_GE(r.id_rate, 0.9);
+  EXPECT_EQ(r.missed, 0);
+  EXPECT_EQ(r.extra, 0);
+  EXPECT_GE(r.tooth_iou, 0.94);
+  EXPECT_EQ(r.id_rate, 1.0);
 }
 
 // The goal: mean tooth IoU >= 0.98 in automatic mode on the synthetic arches. Disabled because it
-// is not reached (measured 0.954 and 0.920 automatic; 0.954 and 0.950 even with the ground-truth seeds).
+// is not reached (measured 0.955 and 0.949 automatic; 0.954 and 0.950 with the ground-truth seeds).
 // What is missing (docs/segmentation.md, "Outline precision (seg6a)"): the labels are now exact at mesh
 // resolution, and the outlines still miss 220-280 vertices per 20k arch, nearly all within one ring of
 // the true outline (about 60 % deepest-line vertices given to a crown, the rest crown vertices given to
