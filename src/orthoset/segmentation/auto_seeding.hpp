@@ -57,7 +57,10 @@ struct AutoSeedOptions {
   double subdivide_min_area = 6.0;  ///< mm²: smaller parts of a cut piece are left out
   bool mirror_midline = true;       ///< search the midline near the arch's mirror axis too
   bool low_pieces = true;           ///< pieces with their top deeper than this are low (arch_partition.hpp)
-  double low_piece_depth = 3.5;     ///< mm below the crown level
+  /// mm below the crown level; crown_top_depth's value: a piece that is not a crown is measured as
+  /// gingiva (3.5 left a 40 mm gingival strip 3.3-3.5 mm deep behind the demo's 47 untrimmed, so no group
+  /// over it was narrow enough and 47 was never seeded; whole corpus unchanged: IoU 0.9207 -> 0.9206).
+  double low_piece_depth = 3.0;
   double pass_max_depth = 8.0;  ///< mm below the crown level: deeper passes between pieces are not searched
   double pass_radius = 15.0;    ///< mm from a piece's centroid: the search for passes stays within
   PartitionOptions partition = {};
