@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <tuple>
+#include <utility>
 
 #include "orthoset/segmentation/automatic_segmentation.hpp"
 #include "orthoset/segmentation/seeds_from_labels.hpp"
@@ -79,6 +80,34 @@ TEST(SyntheticSegmentation, AutomaticModeOnAClosedLowerArch) {
   EXPECT_EQ(r.extra, 0);
   EXPECT_GE(r.tooth_iou, 0.94);
   EXPECT_EQ(r.id_rate, 1.0);
+}
+
+// The demo case (scripts/demo.sh: `orthoset synth --jaw both --seed 1 --crowding 2 --vertices 100000`,
+// then `orthoset segment --jaw`): every tooth of both arches found and numbered. Measured 2026-12-15:
+// upper IoU 0.920, lower 0.953, 14/14 each, id 1.0 (the lower's 47 was never seeded while a gingival
+// strip behind it, 3.3-3.5 mm below the crowns, was not treated as low: AutoSeedOptions::low_piece_depth).
+TEST(SyntheticSegmentation, AutomaticModeNumbersEveryToothOfTheDemoCase) {
+  SynthOptions o;
+  o.seed = 1;
+  o.malocclusion.crowding = 2;
+  o.target_vertices = 100000;
+  const SynthOcclusion demo = synthesize_occlusion(o);
+  for (const auto& [jaw, arch] : {std::pair{Jaw::kUpper, &demo.upper}, std::pair{Jaw::kLower, &demo.lower}}) {
+    const WeldedMesh w = weld_duplicate_vertices(arch->mesh);
+    ToothSegmenter seg(w.mesh);
+    AutomaticOptions ao;
+    ao.jaw = jaw;
+    segment_automatically(seg, ao);
+    LabelSet gt, pred;
+    gt.labels = arch->labels.labels;
+    pred.labels = unweld(seg.labels(), w.to_welded);
+    const auto r = score_segmentation(gt, pred);
+    const char* name = jaw == Jaw::kUpper ? "upper" : "lower";
+    EXPECT_EQ(r.missed, 0) << name;
+    EXPECT_EQ(r.extra, 0) << name;
+    EXPECT_EQ(r.id_rate, 1.0) << name;
+    EXPECT_GE(r.tooth_iou, 0.9) << name;
+  }
 }
 
 // The goal: mean tooth IoU >= 0.98 in automatic mode on the synthetic arches. Disabled because it
