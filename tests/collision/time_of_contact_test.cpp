@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-
 #include "collision_fixtures.hpp"
 #include "orthoset/collision/box_pair.hpp"
 

@@ -144,8 +144,9 @@ SyntheticScores score_synthetic(Jaw jaw, int seed, bool closed) {
 // 0.9497, open lower seed 3 0.9221 / 0.9509 / 0.9507, closed upper seed 4 0.8879 / 0.9239 / 0.9243.
 // (On the earlier generator the open upper's first pass lost 24 to 25; the second pass numbered it.)
 TEST(AutomaticSegmentation, SecondPassEqualsTheSeededModeOnSyntheticArches) {
-  for (const auto& [jaw, seed, closed] : {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true},
-                                          std::tuple{Jaw::kLower, 3, false}, std::tuple{Jaw::kUpper, 4, true}}) {
+  for (const auto& [jaw, seed, closed] :
+       {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true},
+        std::tuple{Jaw::kLower, 3, false}, std::tuple{Jaw::kUpper, 4, true}}) {
     const SyntheticScores r = score_synthetic(jaw, seed, closed);
     EXPECT_EQ(r.automatic.missed, 0) << seed;
     EXPECT_EQ(r.automatic.extra, 0) << seed;
