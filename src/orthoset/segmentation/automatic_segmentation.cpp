@@ -1,36 +1,12 @@
 #include "orthoset/segmentation/automatic_segmentation.hpp"
 
 #include <map>
-#include <queue>
 
+#include "orthoset/segmentation/edge_distance.hpp"
 #include "orthoset/segmentation/feature_region.hpp"
 
 namespace orthoset {
 namespace {
-
-// Multi-source Dijkstra along the edges (mm): from the vertices where `source` holds, over the edges where
-// `joins` holds.
-template <class Source, class Joins>
-std::vector<double> edge_distance(const Mesh& mesh, const MeshTopology& topo, Source source, Joins joins) {
-  const auto n = static_cast<size_t>(topo.num_vertices());
-  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
-  for (size_t v = 0; v < n; ++v)
-    if (source(static_cast<int>(v))) dist[v] = 0, heap.emplace(0.0, static_cast<int>(v));
-  while (!heap.empty()) {
-    const auto [d, v] = heap.top();
-    heap.pop();
-    if (d > dist[static_cast<size_t>(v)]) continue;
-    for (int w : topo.vertex_neighbors(v)) {
-      if (!joins(v, w)) continue;
-      const double nd =
-          d + (mesh.positions[static_cast<size_t>(w)] - mesh.positions[static_cast<size_t>(v)]).norm();
-      if (nd < dist[static_cast<size_t>(w)]) dist[static_cast<size_t>(w)] = nd, heap.emplace(nd, w);
-    }
-  }
-  return dist;
-}
 
 // mm from every vertex to the nearest gingiva vertex (label 0).
 std::vector<double> distance_to_gingiva(const Mesh& mesh, const MeshTopology& topo,

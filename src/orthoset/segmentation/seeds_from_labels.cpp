@@ -1,8 +1,8 @@
 #include "orthoset/segmentation/seeds_from_labels.hpp"
 
-#include <limits>
 #include <map>
-#include <queue>
+
+#include "orthoset/segmentation/edge_distance.hpp"
 
 namespace orthoset {
 
@@ -36,34 +36,18 @@ std::vector<LabelledSeed> central_vertices(const Mesh& mesh, const MeshTopology&
   }
   std::vector<char> chosen(static_cast<size_t>(ncomp), 0);
   for (const auto& [lab, sc] : best) chosen[static_cast<size_t>(sc.second)] = 1;
-  // Multi-source Dijkstra from every outline vertex of the chosen pieces, staying inside the piece.
-  std::vector<double> dist(static_cast<size_t>(n), std::numeric_limits<double>::infinity());
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
-  for (int v = 0; v < n; ++v) {
-    const int c = comp[static_cast<size_t>(v)];
-    if (c < 0 || !chosen[static_cast<size_t>(c)]) continue;
-    bool outline = topo.is_boundary_vertex(v);
-    for (int w : topo.vertex_neighbors(v)) outline = outline || comp[static_cast<size_t>(w)] != c;
-    if (outline) {
-      dist[static_cast<size_t>(v)] = 0;
-      heap.emplace(0.0, v);
-    }
-  }
-  while (!heap.empty()) {
-    auto [d, v] = heap.top();
-    heap.pop();
-    if (d > dist[static_cast<size_t>(v)]) continue;
-    for (int w : topo.vertex_neighbors(v)) {
-      if (comp[static_cast<size_t>(w)] != comp[static_cast<size_t>(v)]) continue;
-      const double nd =
-          d + (mesh.positions[static_cast<size_t>(w)] - mesh.positions[static_cast<size_t>(v)]).norm();
-      if (nd < dist[static_cast<size_t>(w)]) {
-        dist[static_cast<size_t>(w)] = nd;
-        heap.emplace(nd, w);
-      }
-    }
-  }
+  // Distance from every outline vertex of the chosen pieces, staying inside the piece.
+  auto piece = [&](int v) { return comp[static_cast<size_t>(v)]; };
+  const std::vector<double> dist = edge_distance(
+      mesh, topo,
+      [&](int v) {
+        const int c = piece(v);
+        if (c < 0 || !chosen[static_cast<size_t>(c)]) return false;
+        bool outline = topo.is_boundary_vertex(v);
+        for (int w : topo.vertex_neighbors(v)) outline = outline || piece(w) != c;
+        return outline;
+      },
+      [&](int v, int w) { return piece(w) == piece(v); });
   std::vector<LabelledSeed> out;
   for (const auto& [lab, sc] : best) {
     LabelledSeed s{-1, lab};
