@@ -397,31 +397,28 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
     part = partition_arch(arch_pieces, jaw, popt, grooves);
     out.jaw = jaw;
   } else {
-    // The jaw's cost cue is that of partitions without closed spaces, groove costs and trimmed low pieces
-    // (the weights below were fitted so); the teeth are then partitioned again for the chosen jaw.
-    PartitionOptions jopt = popt;
-    jopt.closed_positions.clear();
-    jopt.groove_weight = jopt.groove_cut_weight = 0;
-    jopt.low_extent_trim = 0;
-    const bool again = !popt.closed_positions.empty() || popt.groove_weight > 0 ||
-                       popt.groove_cut_weight > 0 || popt.low_extent_trim > 0;
-    ArchPartition up = partition_arch(arch_pieces, Jaw::kUpper, jopt, grooves);
-    ArchPartition lo = partition_arch(arch_pieces, Jaw::kLower, jopt, grooves);
-    out.upper_cost = up.cost, out.lower_cost = lo.cost;
-    // Three cues weighed together (none decides alone): the palate (trimmed away on some scans, and a
+    // Five cues weighed together (none decides alone): the palate (trimmed away on some scans, and a
     // filled floor of the mouth or a plaster base looks like one), the widths (lower incisors are narrow,
-    // lower molars wide: the partition with the jaw's widths is the cheaper one) and the bend of the
-    // occlusal outline (curve of Spee: in the jaw's own frame a lower arch rises to its ends, an upper
-    // one falls away).
+    // lower molars wide: the partition with the jaw's widths is the cheaper one), the bend of the occlusal
+    // outline (curve of Spee: in the jaw's own frame a lower arch rises to its ends, an upper one falls
+    // away), the narrow front crowns and the incisal profile (jaw_cues.hpp).
+    ArchPartition up = partition_arch(arch_pieces, Jaw::kUpper, popt, grooves);
+    ArchPartition lo = partition_arch(arch_pieces, Jaw::kLower, popt, grooves);
+    out.upper_cost = up.cost, out.lower_cost = lo.cost;
+    std::vector<FrontPiece> front(cand.size());
+    for (size_t i = 0; i < cand.size(); ++i)
+      front[i] = {cand[i].arch_position, quantile_extent(arch_pieces[i].s, arch_pieces[i].area, 0.05, 0.95),
+                  cand_top[i], cand_off[i]};
+    out.front_narrow = front_narrow_pieces(front, out.mirror_axis, options.front);
+    out.incisal_profile = incisal_profile(mesh, curve, out.mirror_axis, options.profile);
     out.jaw_score = options.jaw_bias + options.jaw_palate_weight * out.palate_fraction +
                     options.jaw_cost_weight * (lo.cost - up.cost) -
-                    options.jaw_bend_weight * 1e3 * out.occlusal_bend;
+                    options.jaw_bend_weight * 1e3 * out.occlusal_bend +
+                    options.jaw_front_weight * out.front_narrow;
+    for (size_t k = 0; k < 3; ++k) out.jaw_score += options.jaw_profile_weights[k] * out.incisal_profile[k];
     const bool upper = out.jaw_score > 0;
     out.jaw = upper ? Jaw::kUpper : Jaw::kLower;
-    if (!again)
-      part = upper ? std::move(up) : std::move(lo);
-    else
-      part = partition_arch(arch_pieces, out.jaw, popt, grooves);
+    part = upper ? std::move(up) : std::move(lo);
   }
   out.midline = part.midline;
   // Each part of a piece in a tooth gets a seed at its most central vertex (several seeds with one number

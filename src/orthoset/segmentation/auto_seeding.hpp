@@ -14,6 +14,7 @@
 //    FDI number, so a tooth grows from all of its cusps.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "orthoset/geometry/curvature.hpp"
@@ -22,6 +23,7 @@
 #include "orthoset/mesh/topology.hpp"
 #include "orthoset/segmentation/arch_frame.hpp"
 #include "orthoset/segmentation/arch_partition.hpp"
+#include "orthoset/segmentation/jaw_cues.hpp"
 
 namespace orthoset {
 
@@ -43,11 +45,16 @@ struct AutoSeedOptions {
   double max_curve_offset = 10.0;   ///< mm: ...and farther, gingiva
   double palate_offset = 12.0;      ///< mm lingual of the arch curve: the palate (upper jaw)
   /// Jaw (when not given): upper when bias + palate_weight * palate_fraction + cost_weight * (lower cost -
-  /// upper cost) - bend_weight * occlusal_bend (in 1/m) > 0 (logistic fit on the corpus: docs).
-  double jaw_bias = -1.6;
-  double jaw_palate_weight = 9.7;  ///< per unit of palate_fraction
-  double jaw_cost_weight = 0.21;   ///< per mm-equivalent of partition cost
-  double jaw_bend_weight = 0.50;   ///< per 1/m of occlusal bend
+  /// upper cost) - bend_weight * occlusal_bend (in 1/m) + front_weight * front_narrow + the profile
+  /// weights . incisal_profile > 0 (logistic fit on the corpus: docs; jaw_cues.hpp).
+  double jaw_bias = -2.44;
+  double jaw_palate_weight = 13.55;  ///< per unit of palate_fraction
+  double jaw_cost_weight = 0.270;    ///< per mm-equivalent of partition cost
+  double jaw_bend_weight = 0.734;    ///< per 1/m of occlusal bend
+  double jaw_front_weight = -1.528;  ///< per narrow front piece
+  std::array<double, 3> jaw_profile_weights = {0.105, -2.325, 0.698};  ///< per mm of each span's height
+  FrontPieceOptions front = {};
+  IncisalProfileOptions profile = {};
   double bend_band = 6.0;  ///< mm either side of the crown curve: the surface whose tops give the bend
   double discard_per_area = 0.12;   ///< cost of leaving a piece out, per mm² of it (arch_partition.hpp)...
   double discard_area_cap = 100.0;  ///< mm²: ...counting at most this much of its area
@@ -93,13 +100,15 @@ struct AutoSeeds {
   double upper_cost = 0, lower_cost = 0;  ///< partition costs of both jaws when the jaw was not given
   double palate_fraction = 0;  ///< share of the surface area lying inside the arch, palate_offset lingual
   double occlusal_bend = 0;    ///< 1/mm: d of the crown tops' fit h = a + b s + c |s| + d s² along the arch
-  double jaw_score = 0;        ///< > 0: upper (when the jaw was not given)
-  double midline = 0;          ///< mm: arch position of the midline chosen by the partition
-  double mirror_axis = 0;      ///< mm: arch position of the arch's mirror axis (arch_frame.hpp)
-  std::vector<ToothCandidate> teeth;     ///< ordered along the arch (ascending arch_position)
-  std::vector<std::vector<int>> pieces;  ///< the crown pieces given to the partition (their vertices)
-  std::vector<double> piece_tops;        ///< mm: each piece's highest vertex relative to the crown level
-  std::vector<PiecePass> passes;         ///< between pieces within reach of each other
+  int front_narrow = 0;        ///< narrow crown pieces near the mirror axis (jaw_cues.hpp)
+  std::array<double, 3> incisal_profile{};  ///< mm, around the mirror axis (jaw_cues.hpp)
+  double jaw_score = 0;                     ///< > 0: upper (when the jaw was not given)
+  double midline = 0;                       ///< mm: arch position of the midline chosen by the partition
+  double mirror_axis = 0;                   ///< mm: arch position of the arch's mirror axis (arch_frame.hpp)
+  std::vector<ToothCandidate> teeth;        ///< ordered along the arch (ascending arch_position)
+  std::vector<std::vector<int>> pieces;     ///< the crown pieces given to the partition (their vertices)
+  std::vector<double> piece_tops;           ///< mm: each piece's highest vertex relative to the crown level
+  std::vector<PiecePass> passes;            ///< between pieces within reach of each other
 };
 
 AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Curvature& curvature,
