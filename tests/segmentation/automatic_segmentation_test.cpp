@@ -201,5 +201,35 @@ TEST(AutomaticSegmentation, ALeftOutCrownBetweenTwoTeethGetsTheFreeNumber) {
   EXPECT_GT(iou_of_21(true), 0.8);
 }
 
+// The molar behind the last tooth of a side that the partition left out (its cusp pieces lie no higher
+// than that tooth's top): found with add_end_molars, missed without. On a lower arch whose retromolar pads
+// rise above the molars nothing is added.
+TEST(AutomaticSegmentation, AnEndMolarLeftOutByThePartitionIsAdded) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  auto run = [](const std::string& id, bool add) {
+    ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
+    AutomaticOptions o;
+    o.add_end_molars = add;
+    segment_automatically(seg, o);
+    return seg.labels();
+  };
+  for (const auto& [id, fdi] :
+       {std::pair{std::string("t3ds-51MXL2ZA-upper"), 17}, std::pair{std::string("iosseg-090-lower"), 48}}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto iou = [&](const std::vector<int>& labels) {
+      int both = 0, either = 0;
+      for (size_t v = 0; v < gt.labels.size(); ++v) {
+        both += gt.labels[v] == fdi && labels[v] == fdi;
+        either += gt.labels[v] == fdi || labels[v] == fdi;
+      }
+      return either > 0 ? static_cast<double>(both) / either : 0.0;
+    };
+    EXPECT_LT(iou(run(id, false)), 0.5) << id;
+    EXPECT_GT(iou(run(id, true)), 0.7) << id;
+  }
+  const std::vector<int> off = run("iosseg-033-lower", false), on = run("iosseg-033-lower", true);
+  EXPECT_EQ(std::set<int>(on.begin(), on.end()), std::set<int>(off.begin(), off.end()));
+}
+
 }  // namespace
 }  // namespace orthoset

@@ -134,6 +134,59 @@ std::vector<ToothSeed> unclaimed_teeth(const ToothSegmenter& seg, const AutoSeed
   return out;
 }
 
+// Molars the partition left out behind the last tooth of a side (AutomaticOptions::add_end_molars): the
+// pieces there that look like cusps and lie no higher than that tooth form one tooth with the next number.
+std::vector<ToothSeed> end_molars(const ToothSegmenter& seg, const AutoSeeds& found,
+                                  const AutomaticOptions& o) {
+  const Mesh& mesh = seg.mesh();
+  const std::vector<int>& labels = seg.labels();
+  const Curvature& curv = seg.curvature();
+  std::vector<ToothSeed> out;
+  if (found.teeth.size() < 2) return out;
+  const std::vector<double> area = vertex_areas(mesh);
+  auto height = [&](int v) { return found.frame.local(mesh.positions[static_cast<size_t>(v)]).z(); };
+  // found.teeth is ordered along the arch: its ends are the last teeth of the two sides.
+  for (const ToothCandidate* last : {&found.teeth.front(), &found.teeth.back()}) {
+    const int p = last->fdi % 10, q = last->fdi / 10;
+    if (p < 6 || p >= 8) continue;  // only molars behind a molar
+    const double dir = last == &found.teeth.front() ? -1.0 : 1.0;
+    const double end = dir < 0 ? last->arch_min : last->arch_max;
+    double last_top = -std::numeric_limits<double>::infinity();
+    for (int v : last->vertices) last_top = std::max(last_top, height(v));
+    std::vector<int> seeds;
+    for (size_t i = 0; i < found.pieces.size(); ++i) {
+      if (found.piece_tops[i] < -o.end_molar_top_depth) continue;
+      const std::vector<int>& piece = found.pieces[i];
+      double a = 0, gum = 0, kmax = 0, kmin = 0, top = -std::numeric_limits<double>::infinity();
+      Vec3 c = Vec3::Zero();
+      for (int v : piece) {
+        const auto u = static_cast<size_t>(v);
+        a += area[u];
+        c += area[u] * mesh.positions[u];
+        kmax += area[u] * curv.k_max[u], kmin += area[u] * curv.k_min[u];
+        top = std::max(top, height(v));
+        if (labels[u] == 0) gum += area[u];
+      }
+      if (a < o.unclaimed_min_area || gum < 0.8 * a || kmax < o.end_molar_min_kmax * a || kmin <= 0 ||
+          top > last_top + o.end_molar_rise)
+        continue;
+      c /= a;
+      const auto [s, off] = found.curve.locate(c);
+      const double beyond = dir * (s - end);
+      if (std::abs(off) > o.seeding.crown_curve_offset || beyond <= 0 || beyond > o.end_molar_reach) continue;
+      int seed = piece.front();
+      double best = std::numeric_limits<double>::infinity();
+      for (int v : piece) {
+        const double d = (mesh.positions[static_cast<size_t>(v)] - c).squaredNorm();
+        if (d < best) best = d, seed = v;
+      }
+      seeds.push_back(seed);
+    }
+    for (int v : seeds) out.push_back({v, q * 10 + p + 1});
+  }
+  return out;
+}
+
 }  // namespace
 
 Jaw renumber_teeth(ToothSegmenter& seg, const ArchFrame& frame, Jaw jaw, const NumberingOptions& options) {
@@ -186,6 +239,8 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
     std::vector<ToothSeed> centred = centred_seeds(seg, found, options);
     if (options.add_unclaimed_pieces)
       for (const ToothSeed& t : unclaimed_teeth(seg, found, options)) centred.push_back(t);
+    if (options.add_end_molars)
+      for (const ToothSeed& t : end_molars(seg, found, options)) centred.push_back(t);
     const std::vector<int> first = seg.labels();
     const double first_free = seg.options().growing.tooth_free_radius;  // the first pass's free radius
     if (!centred.empty()) seg.set_centred_seeds(centred);

@@ -36,6 +36,18 @@ struct AutomaticOptions {
   double unclaimed_top_depth = 1.0;  ///< mm
   double unclaimed_min_area = 8.0;   ///< mm²
   double unclaimed_clearance = 4.0;  ///< mm
+  /// The second pass also seeds the molar that the partition left out behind the last tooth of a side:
+  /// the crown pieces there that the first pass gave to the gingiva, within end_molar_reach along the arch
+  /// of that tooth, whose top lies within end_molar_top_depth of the crown level and at most
+  /// end_molar_rise above the last tooth's top (a retromolar pad or the ramus rises higher), with
+  /// unclaimed_min_area, within crown_curve_offset of the arch curve and convex like cusps (mean k_max
+  /// above end_molar_min_kmax, mean k_min above 0; the gingiva there is flat or concave). They form one
+  /// tooth with the next number (up to 8).
+  bool add_end_molars = true;
+  double end_molar_reach = 8.0;      ///< mm
+  double end_molar_top_depth = 2.5;  ///< mm
+  double end_molar_rise = 0.2;       ///< mm
+  double end_molar_min_kmax = 0.45;  ///< 1/mm
 };
 
 struct AutomaticResult {
