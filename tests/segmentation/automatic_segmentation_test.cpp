@@ -231,5 +231,36 @@ TEST(AutomaticSegmentation, AnEndMolarLeftOutByThePartitionIsAdded) {
   EXPECT_EQ(std::set<int>(on.begin(), on.end()), std::set<int>(off.begin(), off.end()));
 }
 
+// Lower incisors joined by weak interproximal grooves: on iosseg-093-lower one region spans 32 and 33,
+// another 31 and 41. Cut in two at their median and regrown, the four crowns are found far better.
+TEST(AutomaticSegmentation, ALowerIncisorRegionTwiceTheirWidthIsCutIntoTwoTeeth) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  const std::string id = "iosseg-093-lower";
+  const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+  auto ious = [&](bool split) {
+    ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
+    AutomaticOptions o;
+    o.split_wide_incisors = split;
+    segment_automatically(seg, o);
+    std::map<int, double> out;
+    for (int fdi : {31, 32, 33, 41}) {
+      int both = 0, either = 0;
+      for (size_t v = 0; v < gt.labels.size(); ++v) {
+        both += gt.labels[v] == fdi && seg.labels()[v] == fdi;
+        either += gt.labels[v] == fdi || seg.labels()[v] == fdi;
+      }
+      out[fdi] = either > 0 ? static_cast<double>(both) / either : 0.0;
+    }
+    return out;
+  };
+  const std::map<int, double> off = ious(false), on = ious(true);
+  double sum_off = 0, sum_on = 0;
+  for (const auto& [fdi, v] : off) sum_off += v, sum_on += on.at(fdi);
+  EXPECT_LT(off.at(32), 0.5);        // measured 0.0: 32's crown was 33's
+  EXPECT_GT(on.at(32), 0.5);         // 0.55
+  EXPECT_GT(on.at(33), 0.9);         // 0.51 -> 0.95
+  EXPECT_GT(sum_on, sum_off + 0.5);  // 1.54 -> 2.38
+}
+
 }  // namespace
 }  // namespace orthoset

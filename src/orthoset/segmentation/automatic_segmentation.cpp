@@ -1,9 +1,13 @@
 #include "orthoset/segmentation/automatic_segmentation.hpp"
 
+#include <array>
 #include <map>
+#include <set>
 
 #include "orthoset/segmentation/edge_distance.hpp"
 #include "orthoset/segmentation/feature_region.hpp"
+#include "orthoset/segmentation/jaw_cues.hpp"
+#include "orthoset/segmentation/seeds_from_labels.hpp"
 
 namespace orthoset {
 namespace {
@@ -187,6 +191,104 @@ std::vector<ToothSeed> end_molars(const ToothSegmenter& seg, const AutoSeeds& fo
   return out;
 }
 
+// Lower incisors and canines whose region spans two crowns (AutomaticOptions::split_wide_incisors): the
+// seeds with each such tooth cut in two, or empty when none is.
+std::vector<ToothSeed> split_wide_incisors(const ToothSegmenter& seg, const AutoSeeds& found,
+                                           const AutomaticOptions& o) {
+  static constexpr std::array<double, 3> kWidth{5.4, 5.9, 6.9};  // mm: lower teeth 1..3 (arch_partition)
+  const Mesh& mesh = seg.mesh();
+  const std::vector<int>& labels = seg.labels();
+  const std::vector<double> area = vertex_areas(mesh);
+  std::map<int, std::vector<int>> region;
+  for (size_t v = 0; v < labels.size(); ++v)
+    if (labels[v] > 0) region[labels[v]].push_back(static_cast<int>(v));
+  std::vector<ToothSeed> seeds = seg.seeds();
+  struct Split {
+    double cut;               // mm of arch
+    int fdi, lo_fdi, hi_fdi;  // the tooth, and the numbers of its halves below and above the cut
+  };
+  std::vector<Split> halves;
+  std::set<int> taken;
+  std::map<int, double> side;  // quadrant -> mean arch position of its other teeth minus the midline
+  {
+    std::map<int, std::pair<double, int>> sum;
+    for (const ToothCandidate& t : found.teeth) {
+      auto& e = sum[t.fdi / 10];
+      e.first += t.arch_position - found.midline, ++e.second;
+    }
+    for (const auto& [quadrant, e] : sum) side[quadrant] = e.first / e.second;
+  }
+  for (const auto& [fdi, vs] : region) taken.insert(fdi);
+  for (const auto& [fdi, vs] : region) {
+    const int q = fdi / 10, p = fdi % 10;
+    if ((q != 3 && q != 4) || p < 1 || p > 3) continue;
+    std::vector<double> s(vs.size()), a(vs.size());
+    std::vector<std::pair<double, int>> order(vs.size());
+    for (size_t i = 0; i < vs.size(); ++i) {
+      s[i] = found.curve.locate(mesh.positions[static_cast<size_t>(vs[i])]).first;
+      a[i] = area[static_cast<size_t>(vs[i])];
+      order[i] = {s[i], vs[i]};
+    }
+    if (quantile_extent(s, a, 0.05, 0.95) <= o.wide_incisor_share * kWidth[static_cast<size_t>(p - 1)])
+      continue;
+    std::sort(order.begin(), order.end());
+    double total = 0, acc = 0, cut = order.front().first;
+    for (double x : a) total += x;
+    for (const auto& [sv, v] : order) {
+      acc += area[static_cast<size_t>(v)];
+      if (acc >= 0.5 * total) {
+        cut = sv;
+        break;
+      }
+    }
+    // The other number: the other central incisor across the midline, else the free neighbour.
+    const int other_q = q == 3 ? 4 : 3;
+    int other = 0;
+    if (p == 1 && std::abs(cut - found.midline) < o.wide_incisor_midline && !taken.count(other_q * 10 + 1))
+      other = other_q * 10 + 1;
+    else {
+      const bool mesial = p > 1 && !taken.count(q * 10 + p - 1), distal = !taken.count(q * 10 + p + 1);
+      if (mesial == distal) continue;  // none free, or which one is not clear
+      other = q * 10 + (mesial ? p - 1 : p + 1);
+    }
+    double s_lo = 0, s_hi = 0, a_lo = 0, a_hi = 0;
+    for (const auto& [sv, v] : order) {
+      const double w = area[static_cast<size_t>(v)];
+      (sv < cut ? s_lo : s_hi) += w * sv;
+      (sv < cut ? a_lo : a_hi) += w;
+    }
+    if (a_lo <= 0 || a_hi <= 0) continue;
+    // Which half is which: across the midline, the half on the other quadrant's side takes its number;
+    // on one side, the half nearer the midline takes the number nearer the midline.
+    bool lo_other = false;
+    if (other / 10 != q) {
+      const auto it = side.find(q);
+      if (it == side.end()) continue;
+      lo_other = it->second > 0;  // this quadrant lies above the midline: the low half is the other's
+    } else {
+      const bool lo_mesial = std::abs(s_lo / a_lo - found.midline) < std::abs(s_hi / a_hi - found.midline);
+      lo_other = lo_mesial == (other % 10 < p);
+    }
+    const int lo_fdi = lo_other ? other : fdi;
+    halves.push_back({cut, fdi, lo_fdi, lo_fdi == other ? fdi : other});
+    taken.insert(other);
+  }
+  if (halves.empty()) return {};
+  // Each half is seeded at its most central vertex (seeds_from_labels.hpp).
+  std::vector<int> part(labels.size(), 0);
+  for (size_t k = 0; k < halves.size(); ++k)
+    for (int v : region.at(halves[k].fdi)) {
+      const double sv = found.curve.locate(mesh.positions[static_cast<size_t>(v)]).first;
+      part[static_cast<size_t>(v)] = static_cast<int>(2 * k + (sv < halves[k].cut ? 1 : 2));
+    }
+  for (const Split& h : halves) std::erase_if(seeds, [&](const ToothSeed& t) { return t.fdi == h.fdi; });
+  for (const auto& c : central_vertices(mesh, seg.topology(), part)) {
+    const Split& h = halves[static_cast<size_t>((c.label - 1) / 2)];
+    seeds.push_back({c.vertex, c.label % 2 == 1 ? h.lo_fdi : h.hi_fdi});
+  }
+  return seeds;
+}
+
 }  // namespace
 
 Jaw renumber_teeth(ToothSegmenter& seg, const ArchFrame& frame, Jaw jaw, const NumberingOptions& options) {
@@ -267,6 +369,10 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
       }
       if (reverted) seg.set_centred_seeds(std::move(next));
     }
+  }
+  if (options.reseed_at_centres && options.split_wide_incisors && found.jaw == Jaw::kLower) {
+    std::vector<ToothSeed> split = split_wide_incisors(seg, found, options);
+    if (!split.empty()) seg.set_centred_seeds(std::move(split));
   }
   out.teeth = static_cast<int>(found.teeth.size());
   return out;

@@ -48,6 +48,16 @@ struct AutomaticOptions {
   double end_molar_top_depth = 2.5;  ///< mm
   double end_molar_rise = 0.2;       ///< mm
   double end_molar_min_kmax = 0.45;  ///< 1/mm
+  /// After the second pass, a lower incisor or canine whose region is wider along the arch than
+  /// wide_incisor_share of its type's mean width (5.4, 5.9, 6.9 mm) holds two crowns joined by a weak
+  /// interproximal groove: it is cut at its area's median arch position and both halves are seeded, with
+  /// its number and the free number next to it (the other central incisor when the cut lies within
+  /// wide_incisor_midline of the midline, else the free neighbour on its side), and grown again. No upper
+  /// tooth is cut: a wide upper region is far more often one crown that flooded its gingiva (on samples A
+  /// and B every lower one above 1.45 held two crowns, 8 of 14 upper ones one).
+  bool split_wide_incisors = true;
+  double wide_incisor_share = 1.45;
+  double wide_incisor_midline = 2.5;  ///< mm
 };
 
 struct AutomaticResult {
