@@ -69,6 +69,17 @@ std::vector<ToothSeed> centred_seeds(const ToothSegmenter& seg, const AutoSeeds&
   return out;
 }
 
+// The vertex of `piece` (not empty) nearest to `c`.
+int nearest_vertex(const Mesh& mesh, const std::vector<int>& piece, const Vec3& c) {
+  int seed = piece.front();
+  double best = std::numeric_limits<double>::infinity();
+  for (int v : piece) {
+    const double d = (mesh.positions[static_cast<size_t>(v)] - c).squaredNorm();
+    if (d < best) best = d, seed = v;
+  }
+  return seed;
+}
+
 // Crown pieces the partition left out that the first pass gave to the gingiva, in a gap of the numbering
 // (AutomaticOptions::add_unclaimed_pieces): one seed each, numbered with the free number there.
 std::vector<ToothSeed> unclaimed_teeth(const ToothSegmenter& seg, const AutoSeeds& found,
@@ -126,14 +137,8 @@ std::vector<ToothSeed> unclaimed_teeth(const ToothSegmenter& seg, const AutoSeed
     for (int sl = lo + dir; sl != hi; sl += dir)
       if (sl != 0 && std::find(used.begin(), used.end(), sl) == used.end() && count++ == 0) chosen = sl;
     if (count != 1) continue;  // the gap's number is ambiguous
-    int seed = piece.front();
-    double best = std::numeric_limits<double>::infinity();
-    for (int v : piece) {
-      const double d = (mesh.positions[static_cast<size_t>(v)] - c).squaredNorm();
-      if (d < best) best = d, seed = v;
-    }
     used.push_back(chosen);
-    out.push_back({seed, fdi_of(chosen)});
+    out.push_back({nearest_vertex(mesh, piece, c), fdi_of(chosen)});
   }
   return out;
 }
@@ -178,13 +183,7 @@ std::vector<ToothSeed> end_molars(const ToothSegmenter& seg, const AutoSeeds& fo
       const auto [s, off] = found.curve.locate(c);
       const double beyond = dir * (s - end);
       if (std::abs(off) > o.seeding.crown_curve_offset || beyond <= 0 || beyond > o.end_molar_reach) continue;
-      int seed = piece.front();
-      double best = std::numeric_limits<double>::infinity();
-      for (int v : piece) {
-        const double d = (mesh.positions[static_cast<size_t>(v)] - c).squaredNorm();
-        if (d < best) best = d, seed = v;
-      }
-      seeds.push_back(seed);
+      seeds.push_back(nearest_vertex(mesh, piece, c));
     }
     for (int v : seeds) out.push_back({v, q * 10 + p + 1});
   }
