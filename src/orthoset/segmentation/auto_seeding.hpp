@@ -100,8 +100,8 @@ struct AutoSeeds {
   double upper_cost = 0, lower_cost = 0;  ///< partition costs of both jaws when the jaw was not given
   double palate_fraction = 0;  ///< share of the surface area lying inside the arch, palate_offset lingual
   double occlusal_bend = 0;    ///< 1/mm: d of the crown tops' fit h = a + b s + c |s| + d s² along the arch
-  int front_narrow = 0;        ///< narrow crown pieces near the mirror axis (jaw_cues.hpp)
-  std::array<double, 3> incisal_profile{};  ///< mm, around the mirror axis (jaw_cues.hpp)
+  int front_narrow = 0;        ///< narrow crown pieces near the mirror axis (jaw_cues.hpp; jaw not given)
+  std::array<double, 3> incisal_profile{};  ///< mm, around the mirror axis (jaw_cues.hpp; jaw not given)
   double jaw_score = 0;                     ///< > 0: upper (when the jaw was not given)
   double midline = 0;                       ///< mm: arch position of the midline chosen by the partition
   double mirror_axis = 0;                   ///< mm: arch position of the arch's mirror axis (arch_frame.hpp)
