@@ -36,6 +36,28 @@ struct AutomaticOptions {
   double unclaimed_top_depth = 1.0;  ///< mm
   double unclaimed_min_area = 8.0;   ///< mm²
   double unclaimed_clearance = 4.0;  ///< mm
+  /// The second pass also seeds the molar that the partition left out behind the last tooth of a side:
+  /// the crown pieces there that the first pass gave to the gingiva, within end_molar_reach along the arch
+  /// of that tooth, whose top lies within end_molar_top_depth of the crown level and at most
+  /// end_molar_rise above the last tooth's top (a retromolar pad or the ramus rises higher), with
+  /// unclaimed_min_area, within crown_curve_offset of the arch curve and convex like cusps (mean k_max
+  /// above end_molar_min_kmax, mean k_min above 0; the gingiva there is flat or concave). They form one
+  /// tooth with the next number (up to 8).
+  bool add_end_molars = true;
+  double end_molar_reach = 8.0;      ///< mm
+  double end_molar_top_depth = 2.5;  ///< mm
+  double end_molar_rise = 0.2;       ///< mm
+  double end_molar_min_kmax = 0.45;  ///< 1/mm
+  /// After the second pass, a lower incisor or canine whose region is wider along the arch than
+  /// wide_incisor_share of its type's mean width (5.4, 5.9, 6.9 mm) holds two crowns joined by a weak
+  /// interproximal groove: it is cut at its area's median arch position and both halves are seeded, with
+  /// its number and the free number next to it (the other central incisor when the cut lies within
+  /// wide_incisor_midline of the midline, else the free neighbour on its side), and grown again. No upper
+  /// tooth is cut: a wide upper region is far more often one crown that flooded its gingiva (on samples A
+  /// and B every lower one above 1.45 held two crowns, 8 of 14 upper ones one).
+  bool split_wide_incisors = true;
+  double wide_incisor_share = 1.45;
+  double wide_incisor_midline = 2.5;  ///< mm
 };
 
 struct AutomaticResult {
