@@ -293,6 +293,23 @@ void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
     cut_outlines(mesh, topo, barrier, seeds, labels, options, region);
 }
 
+int cut_band_rings(const Mesh& mesh, std::span<const int> outline, const MeshTopology& topo,
+                   const SmoothingOptions& options) {
+  if (options.cut_rings <= 0 || options.cut_band <= 0) return std::max(0, options.cut_rings);
+  double length = 0;
+  int edges = 0;
+  for (int v : outline)
+    for (int w : topo.vertex_neighbors(v)) {
+      length += (mesh.positions[static_cast<size_t>(v)] - mesh.positions[static_cast<size_t>(w)]).norm();
+      ++edges;
+    }
+  if (edges == 0 || !(length > 0)) return options.cut_rings;
+  const double rings = std::ceil(options.cut_band * edges / length);
+  return rings < options.cut_rings
+             ? options.cut_rings
+             : static_cast<int>(std::min(rings, static_cast<double>(options.cut_max_rings)));
+}
+
 void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                   std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,
                   std::span<const int> region) {
@@ -356,7 +373,8 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
             band.push_back(u);
           }
     ring = band;
-    for (int r = 1; r < options.cut_rings; ++r) {
+    const int rings = cut_band_rings(mesh, starts, topo, options);
+    for (int r = 1; r < rings; ++r) {
       next.clear();
       for (int v : ring)
         for (int w : topo.vertex_neighbors(v))

@@ -29,12 +29,25 @@ struct SmoothingOptions {
   /// outline may move per pass (0 = off), and the passes.
   int cut_rings = 4;
   int cut_passes = 2;
+  /// mm: the band is also at least this wide, in rings of the outline's mean edge length (at most
+  /// cut_max_rings), so that it spans the same groove width on a fine mesh as on the real scans' 0.7-1.2 mm
+  /// edges, where cut_rings already covers 2.8 mm and more (0 = cut_rings only). seg7a: a 100k-vertex
+  /// synthetic arch (0.27 mm edges) got 8 rings instead of 4, which trims a molar's 1.3 mm flood of its
+  /// gum (docs/segmentation.md, "Outline precision, round 7 (seg7a)").
+  double cut_band = 2.0;
+  int cut_max_rings = 16;
   /// An outline edge costs its length x (cut_floor + exp(-cut_beta x c)), c = concavity (1/mm), capped
   /// at cut_max_concavity (the thinned boundary's wall counts as that), mixed from the edge's two
   /// vertices: cut_outer_share from the one outside the tooth where that is gingiva (0.5 = symmetric;
   /// 1 = the outline runs just inside the groove's deepest line; between two teeth always 0.5).
-  double cut_beta = 4.0;           ///< mm
-  double cut_floor = 0.02;         ///< the cost of an edge on the deepest groove, relative to a flat one
+  double cut_beta = 4.0;  ///< mm
+  /// The cost of an edge on the deepest groove, relative to a flat one. 0.02 -> 0.01 (seg7a): exp(-4 c)
+  /// falls under 0.02 from c = 1 /mm on, so with 0.02 every edge of a groove of 1.2-2 /mm cost nearly the
+  /// same and the cut took the shortest loop in it, not the deepest. Real-scan samples (every 4th scan from
+  /// the 1st / 3rd): tooth IoU with missed = 0 +0.001 / +0.001 seeded, +0.002 / +0.001 automatic, one
+  /// tooth fewer missed in three of the four; synthetic arches +0.003 to +0.006. 0.002 gains more on the
+  /// synthetic arches but lets two real teeth collapse onto a loop around their seed's fissure pit.
+  double cut_floor = 0.01;
   double cut_max_concavity = 2.0;  ///< 1/mm
   /// 0.55: on the synthetic arches, whose groove's deepest line is a vertex line labelled gingiva, seeded
   /// 0.940 -> 0.951 (20k); on the real-scan sample seeded 0.9282 -> 0.9295, automatic 0.9077 -> 0.9074;
@@ -66,6 +79,10 @@ void refine_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
 void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                      std::span<const Seed> seeds, std::vector<int>& labels,
                      const SmoothingOptions& options = {}, std::span<const int> region = {});
+/// The rings the cut's band spans on each side of an outline whose vertices are `outline`:
+/// max(cut_rings, ceil(cut_band / their edges' mean length)), at most cut_max_rings. O(outline).
+int cut_band_rings(const Mesh& mesh, std::span<const int> outline, const MeshTopology& topo,
+                   const SmoothingOptions& options);
 /// One pass of smooth_outlines.
 void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                   std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,
