@@ -91,6 +91,71 @@ TEST(SmoothOutlines, MovesAJaggedOutlineOntoTheGroove) {
   EXPECT_TRUE(r.clean()) << r.pieces << " " << r.loops << " " << r.pinches << " " << r.spurs;
 }
 
+// The cut's band spans at least cut_band mm on a fine mesh and cut_rings rings on a coarse one.
+TEST(SmoothOutlines, BandSpansTheSameWidthInMillimetresOnAFineMesh) {
+  const SmoothingOptions o;
+  for (const int subdivisions : {4, 6}) {
+    const Mesh m = test::icosphere(subdivisions, 10.0);  // ~0.65 mm and ~0.16 mm edges
+    const MeshTopology topo(m);
+    std::vector<int> outline;
+    for (int v = 0; v < m.num_vertices(); ++v)
+      if (std::abs(m.positions[static_cast<size_t>(v)].z() - 5.0) < 0.3) outline.push_back(v);
+    double length = 0;
+    int edges = 0;
+    for (int v : outline)
+      for (int w : topo.vertex_neighbors(v)) {
+        length += (m.positions[static_cast<size_t>(v)] - m.positions[static_cast<size_t>(w)]).norm();
+        ++edges;
+      }
+    const double edge = length / edges;
+    const int rings = cut_band_rings(m, outline, topo, o);
+    EXPECT_GE(rings, o.cut_rings);
+    EXPECT_GE(rings * edge, o.cut_band) << subdivisions;
+    if (rings > o.cut_rings) {
+      EXPECT_LT((rings - 1) * edge, o.cut_band) << subdivisions;  // no wider than needed
+    }
+    if (subdivisions == 4) {
+      EXPECT_EQ(rings, o.cut_rings);  // coarse: 4 rings already span 2.6 mm
+    } else {
+      EXPECT_GT(rings, o.cut_rings);
+    }
+    SmoothingOptions rings_only = o;
+    rings_only.cut_band = 0;
+    EXPECT_EQ(cut_band_rings(m, outline, topo, rings_only), o.cut_rings);
+  }
+}
+
+// On a fine mesh (0.16 mm edges) an outline 1.6 mm off its groove (a flood of ten rings) reaches the groove
+// with the band in millimetres; with cut_rings alone (4 rings, 0.65 mm a pass) it stays short of it.
+TEST(SmoothOutlines, TrimsAFloodOfManyRingsOnAFineMesh) {
+  const Mesh m = test::icosphere(6, 10.0);
+  const MeshTopology topo(m);
+  const double groove_z = 5.0;
+  std::vector<double> barrier(m.positions.size(), 0.0);
+  for (size_t v = 0; v < barrier.size(); ++v)
+    barrier[v] = std::abs(m.positions[v].z() - groove_z) < 0.2 ? 1.5 : 0.0;
+  std::vector<int> flooded(m.positions.size(), 0);
+  for (size_t v = 0; v < flooded.size(); ++v) flooded[v] = m.positions[v].z() > groove_z - 1.6 ? 1 : 0;
+  const std::vector<Seed> seeds{{top_vertex(m), 1}};
+  auto far_wrong = [&](const std::vector<int>& labels) {
+    int n = 0;
+    for (size_t v = 0; v < labels.size(); ++v) {
+      const double z = m.positions[v].z();
+      n += (labels[v] == 1) != (z > groove_z) && std::abs(z - groove_z) > 0.3;
+    }
+    return n;
+  };
+  std::vector<int> labels = flooded;
+  smooth_outlines(m, topo, barrier, seeds, labels);
+  EXPECT_EQ(far_wrong(labels), 0);
+  EXPECT_TRUE(outline_report(m, topo, labels, 1).clean());
+  SmoothingOptions rings_only;
+  rings_only.cut_band = 0;
+  labels = flooded;
+  smooth_outlines(m, topo, barrier, seeds, labels, rings_only);
+  EXPECT_GT(far_wrong(labels), 100);
+}
+
 // Tidying removes spurs and pinches and leaves a clean cap alone.
 TEST(TidyOutlines, RemovesSpursAndKeepsCleanOutlines) {
   const Mesh m = test::icosphere(4, 10.0);

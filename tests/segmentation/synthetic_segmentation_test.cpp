@@ -6,8 +6,9 @@
 // with the ground-truth seeds 0.954 (open upper, seed 1), 0.950 (closed lower, seed 2), 0.951 (open lower,
 // seed 3); automatic, with its second pass from the crowns' centres (seg6b), 0.955, 0.949, 0.951 (14/14
 // matched and numbered each). Before (seg5a): seeded 0.924 / 0.922 / 0.923, automatic 0.861 / 0.891 /
-// 0.923. The bounds below guard those measurements (with a margin for the cut's outer share 0.5: seeded
-// 0.936 / 0.937 / 0.947); they do not claim the goal.
+// 0.923. The bounds below guard those measurements (raised 0.93 / 0.94 -> 0.945 in round 7, when the 20k
+// figures were re-measured unchanged); they do not claim the goal. At the synth default of 100k vertices
+// (seg7a): automatic 0.9736 / 0.9672 (AutomaticModeAtTheDefaultResolution).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -25,8 +26,9 @@
 namespace orthoset {
 namespace {
 
-SegmentationScore segment_synthetic(Jaw jaw, std::uint64_t seed, bool closed, Jaw jaw_flag) {
-  const SynthArch arch = test::synthetic_arch(jaw, static_cast<int>(seed), closed);
+SegmentationScore segment_synthetic(Jaw jaw, std::uint64_t seed, bool closed, Jaw jaw_flag,
+                                    int vertices = 20000) {
+  const SynthArch arch = test::synthetic_arch(jaw, static_cast<int>(seed), closed, vertices);
   const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
   ToothSegmenter seg(w.mesh);
   AutomaticOptions ao;
@@ -45,13 +47,14 @@ TEST(SyntheticSegmentation, AutomaticModeOnAnOpenUpperArch) {
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
   EXPECT_EQ(r.missed, 0);
   EXPECT_EQ(r.extra, 0);
-  EXPECT_GE(r.tooth_iou, 0.94);
+  EXPECT_GE(r.tooth_iou, 0.945);
   EXPECT_EQ(r.id_rate, 1.0);
 }
 
 // Seeded mode (one seed per tooth at its crown's most central vertex): measures where the outlines lie,
 // independently of the automatic seeds. Measured 0.954 (open upper, seed 1), 0.950 (closed lower, seed 2),
-// 0.951 (open lower, seed 3); with the cut's outer share 0.5, 0.936 / 0.937 / 0.947.
+// 0.951 (open lower, seed 3); with the cut's outer share 0.5, 0.936 / 0.937 / 0.947. Re-measured
+// 2026-12-15 (seg7a): 0.9538 / 0.9497 / 0.9507.
 TEST(SyntheticSegmentation, SeededOutlines) {
   for (const auto& [jaw, seed, closed] : {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true},
                                           std::tuple{Jaw::kLower, 3, false}}) {
@@ -67,7 +70,7 @@ TEST(SyntheticSegmentation, SeededOutlines) {
     pred.labels = unweld(seg.labels(), w.to_welded);
     const auto r = score_segmentation(gt, pred);
     EXPECT_EQ(r.missed, 0) << seed;
-    EXPECT_GE(r.tooth_iou, 0.93) << seed;
+    EXPECT_GE(r.tooth_iou, 0.945) << seed;
   }
 }
 
@@ -78,7 +81,7 @@ TEST(SyntheticSegmentation, AutomaticModeOnAClosedLowerArch) {
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
   EXPECT_EQ(r.missed, 0);
   EXPECT_EQ(r.extra, 0);
-  EXPECT_GE(r.tooth_iou, 0.94);
+  EXPECT_GE(r.tooth_iou, 0.945);
   EXPECT_EQ(r.id_rate, 1.0);
 }
 
@@ -110,20 +113,43 @@ TEST(SyntheticSegmentation, AutomaticModeNumbersEveryToothOfTheDemoCase) {
   }
 }
 
-// The issue's goal: mean tooth IoU >= 0.98 in automatic mode on the synthetic arches. Disabled because it
-// is not reached (measured 0.955 and 0.949 automatic; 0.954 and 0.950 with the ground-truth seeds).
-// What is missing (docs/segmentation.md, "Outline precision (seg6a)"): the labels are now exact at mesh
-// resolution, and the outlines still miss 220-280 vertices per 20k arch, nearly all within one ring of
-// the true outline (about 60 % deepest-line vertices given to a crown, the rest crown vertices given to
-// the gum, often at the papilla tips, and contact vertices given to the neighbour); a crown has 150-690
-// vertices and 0.98 allows 3-14 wrong per tooth.
-TEST(SyntheticSegmentation, DISABLED_ReachesTheIssueGoal) {
+// At `orthoset synth`'s default resolution (100k vertices, 0.27 mm edges), automatic mode. Measured
+// 2026-12-15 (seg7a): open upper seed 1 0.9736, closed lower seed 2 0.9672, 14/14 each. Before (main
+// 07665ae) 0.9731 / 0.9548: 46 of seed 2 flooded 630 gum vertices 1.3 mm beyond its groove, farther than the
+// outline cut's 4 rings (1.1 mm here) could trim; the cut's band is now at least 2 mm wide
+// (SmoothingOptions::cut_band). Runs in about 25 s (two 100k arches are synthesised).
+TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolution) {
   for (const auto& [jaw, seed, closed] :
        {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
-    const auto r = segment_synthetic(jaw, static_cast<std::uint64_t>(seed), closed, Jaw::kUnknown);
+    const auto r = segment_synthetic(jaw, static_cast<std::uint64_t>(seed), closed, Jaw::kUnknown,
+                                     SynthOptions{}.target_vertices);
+    RecordProperty("tooth_iou_" + std::to_string(seed), std::to_string(r.tooth_iou));
     EXPECT_EQ(r.missed, 0) << seed;
-    EXPECT_GE(r.tooth_iou, 0.98) << seed;
+    EXPECT_EQ(r.extra, 0) << seed;
+    EXPECT_EQ(r.id_rate, 1.0) << seed;
+    EXPECT_GE(r.tooth_iou, 0.965) << seed;
   }
+}
+
+// The issue's goal: mean tooth IoU >= 0.98 in automatic mode on the synthetic arches, at 20k vertices and
+// at `orthoset synth`'s default 100k. Disabled because it is not reached: measured 2026-12-15 (seg7a)
+// 0.9548 / 0.9487 at 20k and 0.9736 / 0.9672 at 100k (open upper seed 1 / closed lower seed 2); with the
+// ground-truth seeds 0.9538 / 0.9497 and 0.9737 / 0.9675, so what is missing is outline precision, not
+// seeding (docs/segmentation.md, "Outline precision, round 7 (seg7a)"). Nearly every wrong vertex lies
+// within one ring of the true outline: at 100k 430-530 per arch are deepest-line vertices (gingiva in
+// the labels) given to a crown, because there the 0.5 mm curvature fit rates the crown-side ring as
+// concave as the line itself (median ratio 1.00); a local rule that hands such vertices to the gum
+// (the fitted concavity peak, a valley test, a k_min ratio) gains 0.005-0.01 on the synthetic arches and
+// costs the real scans' seeded IoU 0.002-0.02, whose labels do not follow the fitted line.
+TEST(SyntheticSegmentation, DISABLED_ReachesTheIssueGoal) {
+  for (const int vertices : {20000, SynthOptions{}.target_vertices})
+    for (const auto& [jaw, seed, closed] :
+         {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
+      const auto r =
+          segment_synthetic(jaw, static_cast<std::uint64_t>(seed), closed, Jaw::kUnknown, vertices);
+      EXPECT_EQ(r.missed, 0) << seed << " " << vertices;
+      EXPECT_GE(r.tooth_iou, 0.98) << seed << " " << vertices;
+    }
 }
 
 // The jaw is detected from the scan alone (palate, partition costs, occlusal bend), for open and closed

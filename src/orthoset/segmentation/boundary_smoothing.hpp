@@ -41,13 +41,11 @@ struct SmoothingOptions {
   /// vertices: cut_outer_share from the one outside the tooth where that is gingiva (0.5 = symmetric;
   /// 1 = the outline runs just inside the groove's deepest line; between two teeth always 0.5).
   double cut_beta = 4.0;  ///< mm
-  /// The cost of an edge on the deepest groove, relative to a flat one. 0.02 -> 0.01 (seg7a): exp(-4 c)
-  /// falls under 0.02 from c = 1 /mm on, so with 0.02 every edge of a groove of 1.2-2 /mm cost nearly the
-  /// same and the cut took the shortest loop in it, not the deepest. Real-scan samples (every 4th scan from
-  /// the 1st / 3rd): tooth IoU with missed = 0 +0.001 / +0.001 seeded, +0.002 / +0.001 automatic, one
-  /// tooth fewer missed in three of the four; synthetic arches +0.003 to +0.006. 0.002 gains more on the
-  /// synthetic arches but lets two real teeth collapse onto a loop around their seed's fissure pit.
-  double cut_floor = 0.01;
+  /// The cost of an edge on the deepest groove, relative to a flat one. seg7a measured 0.01 (exp(-4 c) is
+  /// under 0.02 from c = 1 /mm on, so with 0.02 a groove of 1.2-2 /mm costs nearly the same everywhere):
+  /// real samples' tooth IoU with missed = 0 +0.001..+0.002, synthetic 100k +0.003 / +0.004, but seeded 36
+  /// of the closed lower 20k arch takes 70 gum vertices more (docs/segmentation.md, round 7): not kept.
+  double cut_floor = 0.02;
   double cut_max_concavity = 2.0;  ///< 1/mm
   /// 0.55: on the synthetic arches, whose groove's deepest line is a vertex line labelled gingiva, seeded
   /// 0.940 -> 0.951 (20k); on the real-scan sample seeded 0.9282 -> 0.9295, automatic 0.9077 -> 0.9074;
