@@ -291,7 +291,6 @@ void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
                      std::span<const int> region) {
   for (int pass = 0; pass < options.cut_passes; ++pass)
     cut_outlines(mesh, topo, barrier, seeds, labels, options, region);
-  refine_contacts(mesh, topo, seeds, labels, options.contacts, region);
 }
 
 int cut_band_rings(const Mesh& mesh, std::span<const int> outline, const MeshTopology& topo,

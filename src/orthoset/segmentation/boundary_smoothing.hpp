@@ -9,8 +9,6 @@
 //    (`iterations` sweeps; seeds never change).
 // 4. Cut along the groove (smooth_outlines): each tooth's outline becomes the cheapest closed cut near it
 //    (a minimum s-t cut weighted by concavity: a discrete geodesic active contour).
-//    Then each contact vertex between two crowns goes to the crown whose surface it continues
-//    (refine_contacts, contact_refinement.hpp).
 // 5. Tidy (tidy_outlines): spurs and pinches left are removed. outline_report checks the result.
 #pragma once
 
@@ -18,7 +16,6 @@
 #include <vector>
 
 #include "orthoset/mesh/topology.hpp"
-#include "orthoset/segmentation/contact_refinement.hpp"
 #include "orthoset/segmentation/region_growing.hpp"
 
 namespace orthoset {
@@ -57,10 +54,6 @@ struct SmoothingOptions {
   double cut_outer_share = 0.55;
   /// A tooth the cut would shrink below this share of its vertices keeps its outline (in that pass).
   double cut_min_kept = 0.7;
-  /// After the cut, each contact vertex between two crowns goes to the crown whose surface it continues
-  /// (refine_contacts; margin < 0 = off). seg7a: synthetic seeded 20k +0.002..+0.004, 100k +0.001..+0.002;
-  /// real samples' tooth IoU with missed = 0 +0.0004..+0.0012 (docs/segmentation.md, round 7).
-  ContactOptions contacts = {};
   bool tidy = true;  ///< tidy_outlines after the cut (spurs and pinches removed)
 };
 
