@@ -19,6 +19,7 @@
 #include "orthoset/gum/blend_anchors.hpp"
 #include "orthoset/gum/border_feasibility.hpp"
 #include "orthoset/gum/fold_relax.hpp"
+#include "orthoset/gum/gum_deformer.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
 #include "orthoset/gum/papilla.hpp"
 #include "orthoset/gum/rbf_morph.hpp"
@@ -198,30 +199,21 @@ void BM_Update(benchmark::State& state) {
 }
 BENCHMARK(BM_Update)->ArgsProduct({{0, 1, 2, 3, 4}, {1, 2}})->Unit(benchmark::kMillisecond);
 
-// The default set-up's update as `orthoset deform` runs it: the morph, then the FoldRelaxer's check of the
-// watched faces (and a relaxation where one folded), then the BorderFeasibility check. First argument: 0 the
-// bench arch with its motions (every tooth 1 mm buccal + 5° torque); 1 the close-cut arch, same motions; 2
-// the close-cut arch, every tooth 3 mm intrusion + 20° tip (folds by the border, some forced). Second:
-// threads (the morph; the relaxer and the check are serial). Third: 1 with relaxer and check, 0 the morph
-// alone (baseline).
+// The default set-up's update as `orthoset deform` runs it (GumDeformer): the morph, the BorderFeasibility
+// check, the border release of a tooth whose move the fixed border cannot take, then the FoldRelaxer's check
+// of the watched faces (and a relaxation where one folded). First argument: 0 the bench arch with its motions
+// (every tooth 1 mm buccal + 5° torque); 1 the close-cut arch, same motions; 2 the close-cut arch, every
+// tooth 3 mm intrusion + 20° tip (infeasible by the border: released). Second: threads (the morph and the
+// relaxer's count; the rest is serial). Third: 1 the whole update, 0 the morph alone (baseline).
 void BM_UpdateRelaxed(benchmark::State& state) {
   const int scenario = static_cast<int>(state.range(0));
   const Case* c = scenario == 0 ? bench_case() : close_cut_case();
   if (!c) return state.SkipWithError("../shared/data absent");
   const tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
                                     static_cast<size_t>(state.range(1)));
-  struct Prepared {
-    std::unique_ptr<GumMorph> morph;
-    std::unique_ptr<FoldRelaxer> relaxer;
-    std::unique_ptr<BorderFeasibility> feasibility;
-  };
-  static std::map<const Case*, Prepared> prepared;
-  Prepared& p = prepared[c];
-  if (!p.morph) {
-    p.morph = std::make_unique<GumMorph>(c->arch, c->wide_parts, weights(*c, 4));
-    p.relaxer = std::make_unique<FoldRelaxer>(c->arch, c->wide_parts, p.morph->weights());
-    p.feasibility = std::make_unique<BorderFeasibility>(c->arch, c->wide_parts, p.morph->weights());
-  }
+  static std::map<const Case*, std::unique_ptr<GumDeformer>> prepared;
+  auto& p = prepared[c];
+  if (!p) p = std::make_unique<GumDeformer>(c->arch, c->wide_parts, weights(*c, 4));
   std::vector<Eigen::Isometry3d> motions = c->motions;
   if (scenario == 2) {
     const ArchFrames frames = tooth_frames(c->arch, c->wide_parts);
@@ -233,34 +225,32 @@ void BM_UpdateRelaxed(benchmark::State& state) {
       motions[t] = m.to_isometry(frames.teeth[t].origin);
     }
   }
-  const bool relax = state.range(2) != 0;
+  const bool whole = state.range(2) != 0;
   std::vector<Vec3> out(c->arch.positions.size());
-  FoldRelaxResult r;
-  MoveFeasibility f;
+  GumUpdateResult r;
   for (auto _ : state) {
-    p.morph->apply(motions, out);
-    if (relax) {
-      r = p.relaxer->relax(motions, out);
-      f = p.feasibility->check(motions);
+    if (whole) {
+      r = p->update(motions, out);
+    } else {
+      p->morph().apply(motions, out);
     }
     benchmark::ClobberMemory();
   }
   state.counters["arch_vertices"] = static_cast<double>(c->arch.num_vertices());
-  state.counters["free_gum_vertices"] = static_cast<double>(p.morph->num_free_gum_vertices());
-  state.counters["watched_faces"] = static_cast<double>(p.relaxer->num_watched_faces());
-  state.counters["flipped_before"] = r.flipped_before;
-  state.counters["flipped_after"] = r.flipped_after;
-  state.counters["relaxed_vertices"] = r.relaxed_vertices;
-  state.counters["checked_faces"] = r.checked_faces;
-  state.counters["patches"] = r.patches;
-  state.counters["resolved"] = r.resolved;
-  state.counters["border_pairs"] = static_cast<double>(p.feasibility->num_pairs());
-  state.counters["worst_pass"] = f.worst.pass;
+  state.counters["free_gum_vertices"] = static_cast<double>(p->morph().num_free_gum_vertices());
+  state.counters["watched_faces"] = static_cast<double>(p->relaxer().num_watched_faces());
+  state.counters["release_entries"] = static_cast<double>(p->morph().weights().release_vertex.size());
+  state.counters["released_teeth"] = static_cast<double>(r.released.size());
+  state.counters["flipped_before"] = r.relax.flipped_before;
+  state.counters["flipped_after"] = r.relax.flipped_after;
+  state.counters["checked_faces"] = r.relax.checked_faces;
+  state.counters["border_pairs"] = static_cast<double>(p->feasibility().num_pairs());
+  state.counters["worst_pass"] = r.fixed_border.worst.pass;
   state.counters["threads"] = static_cast<double>(state.range(1));
 }
 BENCHMARK(BM_UpdateRelaxed)->ArgsProduct({{0, 1, 2}, {1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 
-// The precompute that the FoldRelaxer and BorderFeasibility add to the default set-up's.
+// The precompute that the GumDeformer (BorderFeasibility, FoldRelaxer) adds to the default set-up's weights.
 void BM_RelaxerAndFeasibilitySetup(benchmark::State& state) {
   const Case* c = state.range(0) == 0 ? bench_case() : close_cut_case();
   if (!c) return state.SkipWithError("../shared/data absent");
@@ -277,6 +267,36 @@ BENCHMARK(BM_RelaxerAndFeasibilitySetup)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->Repetitions(3);
+
+// The default set-up's whole precompute as `orthoset deform` runs it, once per segmentation: the blend
+// anchors, the RBF weights (with each tooth's border release) and the GumDeformer (BorderFeasibility,
+// FoldRelaxer). First argument: 0 the bench arch, 1 the close-cut arch; second: 1 the scan border's flags
+// computed once and passed to every step, 0 each step computing its own (as before gum7).
+void BM_DefaultSetup(benchmark::State& state) {
+  const Case* c = state.range(0) == 0 ? bench_case() : close_cut_case();
+  if (!c) return state.SkipWithError("../shared/data absent");
+  const bool shared = state.range(1) != 0;
+  size_t entries = 0;
+  for (auto _ : state) {
+    const std::vector<char> flags = shared ? scan_border_flags(c->arch) : std::vector<char>{};
+    BlendAnchorOptions bo;
+    bo.border_flags = flags;
+    RbfMorphOptions o;
+    o.blend_anchors = gum_blend_anchors(c->arch, c->parts, c->wide_parts, bo);
+    o.border_flags = flags;
+    GumDeformerOptions go;
+    go.border_flags = flags;
+    const GumDeformer d(c->arch, c->wide_parts, rbf_gum_weights(c->arch, c->wide_parts, o), go);
+    entries = d.morph().weights().num_entries();
+    benchmark::DoNotOptimize(entries);
+  }
+  state.counters["weight_entries"] = static_cast<double>(entries);
+}
+BENCHMARK(BM_DefaultSetup)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(5);
 
 void BM_Extraction(benchmark::State& state) {
   const Case* c = bench_case();

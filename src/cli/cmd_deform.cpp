@@ -14,8 +14,7 @@
 #include "commands.hpp"
 #include "orthoset/caseio/case.hpp"
 #include "orthoset/gum/blend_anchors.hpp"
-#include "orthoset/gum/border_feasibility.hpp"
-#include "orthoset/gum/fold_relax.hpp"
+#include "orthoset/gum/gum_deformer.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
 #include "orthoset/gum/morph_quality.hpp"
 #include "orthoset/gum/papilla.hpp"
@@ -126,12 +125,15 @@ void run_deform(const DeformArgs& args) {
   }
   GumWeights weights;
   size_t num_blend_anchors = 0;
+  const std::vector<char> border_flags = scan_border_flags(arch);  // shared by the set-up steps
   if (args.method == "rbf") {
     RbfMorphOptions ro;
     ro.border_follow_distance = args.border_follow;
+    ro.border_flags = border_flags;
     // The handed-over crown parts follow their own tooth in part, the gum by a close border falls straight.
     // (A border that follows its tooth has no straight fall to it: no border anchors then.)
     BlendAnchorOptions bo;
+    bo.border_flags = border_flags;
     if (args.border_follow > 0) bo.border_gap = 0;
     if (!args.no_blend_anchors) ro.blend_anchors = gum_blend_anchors(arch, cut, parts, bo);
     num_blend_anchors = ro.blend_anchors.size();
@@ -145,21 +147,39 @@ void run_deform(const DeformArgs& args) {
     o.order = args.method == "harmonic" ? 1 : 2;
     weights = harmonic_gum_weights(arch, parts, o);
   }
-  const GumMorph morph(arch, parts, std::move(weights));
-  // Folds the morph leaves are relaxed locally (teeth and border fixed); a move whose margin passes (nearly)
-  // the fixed border is reported: no gum with that border can take it (docs/gum.md, gum6).
-  FoldRelaxer relaxer(arch, parts, morph.weights());
-  const BorderFeasibility feasibility(arch, parts, morph.weights());
+  // The morph, then per update: a move whose margin passes (nearly) the fixed border releases the border near
+  // that tooth (the RBF's border release; docs/gum.md, gum7), and the folds left are relaxed locally.
+  GumDeformerOptions go;
+  go.border_flags = border_flags;
+  GumDeformer deformer(arch, parts, std::move(weights), go);
+  const GumMorph& morph = deformer.morph();
   const double precompute_s = seconds_since(t0);
   std::vector<Vec3> moved(arch.positions.size());
   const auto t1 = std::chrono::steady_clock::now();
-  morph.apply(motions, moved);
-  const MoveFeasibility feasible = feasibility.check(motions);
-  // Not in an infeasible move: there the relaxer trades the forced flips for gum self-intersections.
-  const FoldRelaxResult relaxed = feasible.feasible ? relaxer.relax(motions, moved) : FoldRelaxResult{};
+  const GumUpdateResult updated = deformer.update(motions, moved);
   const double update_s = seconds_since(t1);
+  const MoveFeasibility& feasible = updated.fixed_border;
+  const FoldRelaxResult& relaxed = updated.relax;
   const int infeasible_fdi =
       feasible.feasible ? 0 : parts.teeth[static_cast<size_t>(feasible.worst.tooth)].fdi;
+  // The cut edge that a release moved: per released tooth, its border vertices and how far each moved (mm).
+  nlohmann::json releases = nlohmann::json::array();
+  for (const ReleasedBorder& b : updated.released) {
+    nlohmann::json vertices = nlohmann::json::array();
+    for (int v : deformer.released_border(b.tooth)) {
+      const double shift = (moved[static_cast<size_t>(v)] - arch.positions[static_cast<size_t>(v)]).norm();
+      if (shift > 0.0) vertices.push_back({{"vertex", v}, {"shift_mm", shift}});
+    }
+    releases.push_back({{"tooth", parts.teeth[static_cast<size_t>(b.tooth)].fdi},
+                        {"pass_fixed", b.fixed.pass},
+                        {"band_mm", b.fixed.band},
+                        {"advance_mm", b.fixed.toward},
+                        {"share", b.share},
+                        {"pass_released", b.released.pass},
+                        {"border_vertices_moved", b.border_vertices},
+                        {"max_shift_mm", b.max_shift},
+                        {"vertices", std::move(vertices)}});
+  }
 
   // The stage model; with a base, its trim figures too (add_flat_base is what assemble_stage_model runs).
   std::optional<FlatBase> based;
@@ -206,7 +226,9 @@ void run_deform(const DeformArgs& args) {
                         : nlohmann::json(nullptr)},
           {"pass", feasible.worst.pass},
           {"band_mm", feasible.worst.band},
-          {"advance_mm", feasible.worst.toward}}},
+          {"advance_mm", feasible.worst.toward},
+          {"feasible_after_release", updated.feasible}}},
+        {"border_release", releases},
         {"quality",
          {{"flipped_faces", quality.flipped_faces},
           {"flipped_bridge_faces", quality.flipped_bridge_faces},
@@ -245,7 +267,16 @@ void run_deform(const DeformArgs& args) {
       fmt::print("gum folds relaxed: {} flipped faces to {} ({} vertices moved)\n", relaxed.flipped_before,
                  relaxed.flipped_after, relaxed.relaxed_vertices);
     }
-    if (!feasible.feasible) {
+    for (const ReleasedBorder& b : updated.released) {
+      fmt::print(
+          "tooth {}: the scan border fixed cannot take this move (its margin advances {:.2f} mm toward the "
+          "cut "
+          "edge {:.2f} mm away, more than 90 % of the gum between them): the cut edge near it follows the "
+          "tooth, {} border vertices moved by up to {:.2f} mm (--json lists them)\n",
+          parts.teeth[static_cast<size_t>(b.tooth)].fdi, b.fixed.toward, b.fixed.band, b.border_vertices,
+          b.max_shift);
+    }
+    if (!updated.feasible) {
       fmt::print(
           "tooth {}: this move is not feasible with the scan border fixed: its margin advances {:.2f} mm "
           "toward the cut edge {:.2f} mm away, more than 90 % of the gum between them, which folds there "

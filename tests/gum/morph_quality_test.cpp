@@ -12,6 +12,7 @@
 #include "orthoset/gum/blend_anchors.hpp"
 #include "orthoset/gum/border_feasibility.hpp"
 #include "orthoset/gum/fold_relax.hpp"
+#include "orthoset/gum/gum_deformer.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
 #include "orthoset/gum/papilla.hpp"
 #include "orthoset/gum/rbf_morph.hpp"
@@ -300,14 +301,15 @@ TEST(MorphQuality, CloseCutScansKeepTheGumValidWhenTheBorderFollows) {
 }
 
 // Real scans cut 1-4 mm behind or below a molar's margin (the five close-cut scans of the sample in
-// docs/gum.md), default set-up with the border FIXED, the FoldRelaxer run after every update
-// (fold_relax.hpp): every collision-free 3 mm / 20° single-tooth move that BorderFeasibility calls feasible
-// (no margin point advances toward a fixed border point by more than 0.9 of the band between them) keeps
-// every gum face unflipped and free of self-intersections, the seam and the border exact. The infeasible
-// moves are printed (tooth, move, pass, band, advance, flips and self-intersections left) for docs/gum.md,
-// and they are few: each is a move that the criterion says no surface can take (pass >= 1) or nearly (pass >
-// 0.9).
-TEST(MorphQuality, CloseCutScansWithTheBorderFixedKeepTheGumValidInEveryFeasibleMove) {
+// docs/gum.md), default set-up with the border fixed, run as `orthoset deform` does (GumDeformer: the morph,
+// the border release where BorderFeasibility calls the move infeasible, the FoldRelaxer): EVERY
+// collision-free 3 mm / 20° single-tooth move keeps every gum face unflipped and free of self-intersections,
+// the seam exact. In a feasible move the whole scan border is bit-exact; in an infeasible one (a margin
+// advances toward a fixed border point by more than 0.9 of the band between them) only the border vertices of
+// the offending tooth's release move (within 6 mm of its margin), its pass with the released border is within
+// the limit, and the rest of the border is bit-exact. The infeasible moves are printed (tooth, move, pass,
+// band, advance, the release's share, border vertices moved and how far, the pass left) for docs/gum.md.
+TEST(MorphQuality, CloseCutScansWithTheBorderFixedKeepTheGumValidInEveryMove) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   int feasible_moves = 0, infeasible_moves = 0;
   for (const std::string& id :
@@ -316,64 +318,83 @@ TEST(MorphQuality, CloseCutScansWithTheBorderFixedKeepTheGumValidInEveryFeasible
     SCOPED_TRACE(id);
     const PreparedScan p = prepare(test::load_scan(id), kDefaultSetup);
     const ArchFrames frames = tooth_frames(p.mesh, p.parts);
-    const GumMorph morph(p.mesh, p.parts, setup_weights(p, kDefaultSetup));
-    FoldRelaxer relaxer(p.mesh, p.parts, morph.weights());
-    const BorderFeasibility feasibility(p.mesh, p.parts, morph.weights());
+    GumDeformer deformer(p.mesh, p.parts, setup_weights(p, kDefaultSetup));
     std::vector<char> border(p.mesh.positions.size(), 0);
     for (const auto& loop : boundary_loops(p.mesh, MeshTopology(p.mesh)))
       for (int v : loop) border[static_cast<size_t>(v)] = 1;
     std::vector<Vec3> out(p.mesh.positions.size());
-    int flips_left = 0, pairs_left = 0, relaxed = 0;
-    // Crown deviation over the feasible moves, with and without the relaxer.
+    int relaxed = 0, released_vertices = 0;
+    double max_shift = 0;
+    // Crown deviation over the moves, with and without the relaxer and the release.
     double deviation = 0, deviation_morph = 0;
     for (size_t t = 0; t < p.parts.teeth.size(); ++t) {
       for (const test::LocalMove& m : test::clinical_moves()) {
         std::vector<Eigen::Isometry3d> motions(p.parts.teeth.size(), Eigen::Isometry3d::Identity());
         motions[t] = test::to_motion(frames.teeth[t], m);
         if (moved_crown_collides(p.crowns, t, motions[t])) continue;
-        ASSERT_TRUE(morph.apply(motions, out));
-        const double morph_only = crown_deviation(p, motions, out);
-        const FoldRelaxResult r = relaxer.relax(motions, out);
-        relaxed += r.resolved;
-        const MoveFeasibility f = feasibility.check(motions);
+        ASSERT_TRUE(deformer.morph().apply(motions, out));
+        deviation_morph = std::max(deviation_morph, crown_deviation(p, motions, out));
+        const GumUpdateResult r = deformer.update(motions, out);
+        ASSERT_TRUE(r.ok);
+        deviation = std::max(deviation, crown_deviation(p, motions, out));
+        relaxed += r.relax.resolved;
         const int flips = morph_quality(p.mesh, p.parts, out).flipped_faces;
         const int pairs = test::gum_self_intersections(p.mesh, p.parts, out);
-        if (!f.feasible) {
-          ++infeasible_moves;
-          flips_left += flips;
-          pairs_left += pairs;
-          EXPECT_EQ(f.worst.tooth, static_cast<int>(t));
-          std::printf(
-              "%s %d %s: infeasible with the border fixed, pass %.2f (margin advances %.2f mm toward a "
-              "border point %.2f mm away); flips %d, gum self-intersections %d\n",
-              id.c_str(), p.parts.teeth[t].fdi, m.name.c_str(), f.worst.pass, f.worst.toward, f.worst.band,
-              flips, pairs);
-          continue;
-        }
-        ++feasible_moves;
-        deviation = std::max(deviation, crown_deviation(p, motions, out));
-        deviation_morph = std::max(deviation_morph, morph_only);
         EXPECT_EQ(flips, 0) << p.parts.teeth[t].fdi << " " << m.name;
         EXPECT_EQ(pairs, 0) << p.parts.teeth[t].fdi << " " << m.name;
         EXPECT_LT(test::seam_error(p.mesh, p.parts, motions, out), 1e-9);
+        EXPECT_TRUE(r.feasible);
+        std::vector<char> may_move(out.size(), 0);
+        if (!r.fixed_border.feasible) {
+          ++infeasible_moves;
+          EXPECT_EQ(r.fixed_border.worst.tooth, static_cast<int>(t));
+          ASSERT_EQ(r.released.size(), 1u) << p.parts.teeth[t].fdi << " " << m.name;
+          const ReleasedBorder& b = r.released[0];
+          EXPECT_EQ(b.tooth, static_cast<int>(t));
+          EXPECT_LE(b.released.pass, deformer.feasibility().limit());
+          EXPECT_GT(b.border_vertices, 0);
+          for (int v : deformer.released_border(b.tooth)) {
+            may_move[static_cast<size_t>(v)] = 1;
+            // within the release distance of the tooth's margin
+            double d = 1e9;
+            for (int q : p.parts.teeth[t].margin)
+              d = std::min(
+                  d, (p.mesh.positions[static_cast<size_t>(v)] - p.mesh.positions[static_cast<size_t>(q)])
+                         .norm());
+            EXPECT_LT(d, 6.0 + 1e-9);
+          }
+          released_vertices += b.border_vertices;
+          max_shift = std::max(max_shift, b.max_shift);
+          std::printf(
+              "%s %d %s: infeasible with the border fixed, pass %.2f (margin advances %.2f mm toward a "
+              "border "
+              "point %.2f mm away); released %.2f: %d border vertices moved, at most %.2f mm, pass left "
+              "%.2f; "
+              "flips %d, gum self-intersections %d\n",
+              id.c_str(), p.parts.teeth[t].fdi, m.name.c_str(), b.fixed.pass, b.fixed.toward, b.fixed.band,
+              b.share, b.border_vertices, b.max_shift, b.released.pass, flips, pairs);
+        } else {
+          ++feasible_moves;
+          EXPECT_TRUE(r.released.empty());
+        }
         int border_moved = 0;
-        for (size_t v = 0; v < out.size(); ++v) border_moved += border[v] && out[v] != p.mesh.positions[v];
-        EXPECT_EQ(border_moved, 0);
+        for (size_t v = 0; v < out.size(); ++v)
+          border_moved += border[v] && !may_move[v] && out[v] != p.mesh.positions[v];
+        EXPECT_EQ(border_moved, 0) << p.parts.teeth[t].fdi << " " << m.name;
       }
     }
-    std::printf("%s: crown deviation over the feasible moves %.2f mm (the morph alone %.2f mm)\n", id.c_str(),
-                deviation, deviation_morph);
+    std::printf("%s: crown deviation %.2f mm (the morph alone %.2f mm)\n", id.c_str(), deviation,
+                deviation_morph);
     // The relaxer may move handed-over crown vertices (they are free gum): measured +0.33 mm on
     // iosseg-093-lower (3.24 against 2.91 mm, its 48 lingual moves), 0 on the other four.
     EXPECT_LE(deviation, deviation_morph + 0.4);
-    std::printf(
-        "%s: %d folded patches relaxed away; infeasible moves keep %d flips, %d gum self-intersections\n",
-        id.c_str(), relaxed, flips_left, pairs_left);
+    std::printf("%s: %d folded patches relaxed away; released border: %d vertex moves, at most %.2f mm\n",
+                id.c_str(), relaxed, released_vertices, max_shift);
   }
   std::printf("close-cut scans: %d feasible collision-free moves, %d infeasible\n", feasible_moves,
               infeasible_moves);
-  EXPECT_GE(feasible_moves, 350);  // measured 357 of 384
-  EXPECT_LE(infeasible_moves, 30);
+  EXPECT_GE(feasible_moves + infeasible_moves, 380);  // measured 384
+  EXPECT_GE(infeasible_moves, 20);                    // measured 27: the release is exercised
 }
 
 // Real scans, several teeth at once in the default set-up: every tooth the same clinical move (full size:
@@ -433,9 +454,9 @@ TEST(MorphQuality, RealScansWholeArchCombinationsKeepTheGumValidInTheDefaultSetu
 // with blend anchors, border fixed) and the default with the border following. Prints collision-free flips
 // and gum self-intersections, the share of crown faces handed to the gum and the largest deviation of a
 // handed-over crown vertex from its tooth's rigid motion; for the default set-up also the flips and
-// self-intersections after the FoldRelaxer, split into feasible and infeasible moves (border_feasibility.hpp;
-// docs/gum.md, gum6). DISABLED: a measurement, not a property (about 10
-// minutes of CPU); run with --gtest_also_run_disabled_tests
+// self-intersections as GumDeformer leaves them (the border release of an infeasible move, the FoldRelaxer),
+// split into feasible and infeasible moves (border_feasibility.hpp; docs/gum.md, gum6 and gum7). DISABLED: a
+// measurement, not a property (about 10 minutes of CPU); run with --gtest_also_run_disabled_tests
 // --gtest_filter='MorphQuality.DISABLED_SampleScans*'.
 TEST(MorphQuality, DISABLED_SampleScansFlipsBySetup) {
   ORTHOSET_REQUIRE_SHARED_DATA();
@@ -457,11 +478,10 @@ TEST(MorphQuality, DISABLED_SampleScansFlipsBySetup) {
       const ArchFrames frames = tooth_frames(p.mesh, p.parts);
       const GumMorph morph(p.mesh, p.parts, setup_weights(p, setup));
       std::vector<Vec3> out(p.mesh.positions.size());
-      // The default set-up also as `orthoset deform` runs it: the FoldRelaxer after the morph, the moves
-      // split by BorderFeasibility.
+      // The default set-up also as `orthoset deform` runs it: GumDeformer (the morph, the border release of
+      // an infeasible move, the FoldRelaxer), the moves split by BorderFeasibility.
       const bool relaxed_too = setup.name == kDefaultSetup.name;
-      FoldRelaxer relaxer(p.mesh, p.parts, morph.weights());
-      const BorderFeasibility feasibility(p.mesh, p.parts, morph.weights());
+      GumDeformer deformer(p.mesh, p.parts, morph.weights());
       int feasible = 0, feasible_flips = 0, feasible_pairs = 0, infeasible = 0, infeasible_flips = 0,
           infeasible_pairs = 0;
       int flips = 0, pairs = 0;
@@ -480,10 +500,10 @@ TEST(MorphQuality, DISABLED_SampleScansFlipsBySetup) {
           pairs += test::gum_self_intersections(p.mesh, p.parts, out);
           deviation = std::max(deviation, crown_deviation(p, motions, out));
           if (!relaxed_too) continue;
-          relaxer.relax(motions, out);
+          const GumUpdateResult r = deformer.update(motions, out);
           const int f = morph_quality(p.mesh, p.parts, out).flipped_faces;
           const int x = test::gum_self_intersections(p.mesh, p.parts, out);
-          if (feasibility.check(motions).feasible) {
+          if (r.fixed_border.feasible) {
             ++feasible, feasible_flips += f, feasible_pairs += x;
           } else {
             ++infeasible, infeasible_flips += f, infeasible_pairs += x;
@@ -492,8 +512,9 @@ TEST(MorphQuality, DISABLED_SampleScansFlipsBySetup) {
       }
       if (relaxed_too) {
         std::printf(
-            "%s default + fold relaxer: feasible moves %d: flips %d, gum self-intersections %d; infeasible "
-            "moves %d: flips %d, gum self-intersections %d\n",
+            "%s default as deformed (release + fold relaxer): feasible moves %d: flips %d, gum "
+            "self-intersections %d; infeasible moves (border released) %d: flips %d, gum self-intersections "
+            "%d\n",
             id.c_str(), feasible, feasible_flips, feasible_pairs, infeasible, infeasible_flips,
             infeasible_pairs);
       }

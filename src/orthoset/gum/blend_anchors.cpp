@@ -53,9 +53,10 @@ void papilla_anchors(const Mesh& arch, const ArchParts& cut, const ArchParts& wi
 }
 
 void border_anchors(const Mesh& arch, const ArchParts& parts, double gap, double spacing,
-                    std::vector<BlendAnchor>& out) {
+                    std::span<const char> given_flags, std::vector<BlendAnchor>& out) {
   if (!(gap > 1.0)) return;
-  const std::vector<char> flags = detail::border_flags(arch);
+  std::vector<char> storage;
+  const std::span<const char> flags = detail::border_flags_or_computed(arch, given_flags, storage);
   std::vector<Vec3> border;
   detail::SpacedSet thin(0.2);
   for (size_t v = 0; v < flags.size(); ++v) {
@@ -81,7 +82,7 @@ void border_anchors(const Mesh& arch, const ArchParts& parts, double gap, double
     });
     if (t < 0 || db + dt > gap) continue;
     kept.insert(p);
-    out.push_back({static_cast<int>(v), {t, -1}, {db / (db + dt), 0.0}, spacing});
+    out.push_back({static_cast<int>(v), {t, -1}, {db / (db + dt), 0.0}, spacing, db});
   }
 }
 
@@ -98,7 +99,7 @@ std::vector<BlendAnchor> gum_blend_anchors(const Mesh& arch, const ArchParts& cu
   }
   std::vector<BlendAnchor> out;
   papilla_anchors(arch, cut, widened, options.papilla_spacing, out);
-  border_anchors(arch, widened, options.border_gap, options.border_spacing, out);
+  border_anchors(arch, widened, options.border_gap, options.border_spacing, options.border_flags, out);
   return out;
 }
 

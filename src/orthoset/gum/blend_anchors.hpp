@@ -19,6 +19,7 @@
 //   tooth by d_B / (d_B + d_T), the straight fall. The border itself stays fixed.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "orthoset/gum/rbf_morph.hpp"
@@ -31,6 +32,8 @@ struct BlendAnchorOptions {
   double papilla_spacing = 2.5;  ///< mm between papilla anchors (denser anchors make the interpolant wavier)
   double border_gap = 6.0;       ///< mm; border anchors where a margin and the border are closer than this
   double border_spacing = 1.0;   ///< mm between border anchors
+  /// the arch's scan_border_flags when already computed (gum_morph.hpp); empty = computed here
+  std::span<const char> border_flags = {};
 };
 
 /// Papilla anchors on the crown parts that widen_papillae handed to the gum (`cut`: the arch as cut,

@@ -9,7 +9,7 @@ namespace orthoset {
 
 BorderFeasibility::BorderFeasibility(const Mesh& arch, const ArchParts& parts, const GumWeights& weights,
                                      const BorderFeasibilityOptions& options)
-    : options_(options) {
+    : options_(options), num_vertices_(arch.positions.size()) {
   if (parts.vertex_tooth.size() != arch.positions.size()) {
     throw InvalidInput("border feasibility: the segmentation does not belong to this arch");
   }
@@ -22,7 +22,8 @@ BorderFeasibility::BorderFeasibility(const Mesh& arch, const ArchParts& parts, c
   for (int v : weights.vertex) {
     if (v >= 0 && static_cast<size_t>(v) < n) moves[static_cast<size_t>(v)] = 1;
   }
-  const std::vector<char> flags = detail::border_flags(arch);
+  std::vector<char> storage;
+  const std::span<const char> flags = detail::border_flags_or_computed(arch, options.border_flags, storage);
   std::vector<Vec3> border;
   std::vector<int> border_vertex;
   detail::SpacedSet thin(options.spacing);
@@ -33,6 +34,7 @@ BorderFeasibility::BorderFeasibility(const Mesh& arch, const ArchParts& parts, c
     border.push_back(arch.positions[v]);
     border_vertex.push_back(static_cast<int>(v));
   }
+  options_.border_flags = {};  // not kept: only valid during the construction
   const detail::PointGrid grid(border, options.reach);
   offset_.push_back(0);
   for (const ToothPart& tooth : parts.teeth) {
@@ -59,6 +61,25 @@ BorderPass BorderFeasibility::tooth_pass(int t, const Eigen::Isometry3d& m) cons
   for (int k = offset_[static_cast<size_t>(t)]; k < offset_[static_cast<size_t>(t) + 1]; ++k) {
     const auto i = static_cast<size_t>(k);
     const Vec3 d = m * margin_pos_[i] - margin_pos_[i];
+    const double e2 = e_[i].squaredNorm();
+    const double pass = d.dot(e_[i]) / e2;
+    if (pass > worst.pass) {
+      const double band = std::sqrt(e2);
+      worst = {t, pass, band, pass * band, margin_[i], border_[i]};
+    }
+  }
+  return worst;
+}
+
+BorderPass BorderFeasibility::tooth_pass(int t, std::span<const Vec3> positions) const noexcept {
+  BorderPass worst;
+  worst.tooth = t;
+  if (t < 0 || static_cast<size_t>(t) + 1 >= offset_.size() || positions.size() != num_vertices_)
+    return worst;
+  for (int k = offset_[static_cast<size_t>(t)]; k < offset_[static_cast<size_t>(t) + 1]; ++k) {
+    const auto i = static_cast<size_t>(k);
+    const Vec3 d = (positions[static_cast<size_t>(margin_[i])] - margin_pos_[i]) -
+                   (positions[static_cast<size_t>(border_[i])] - (margin_pos_[i] + e_[i]));
     const double e2 = e_[i].squaredNorm();
     const double pass = d.dot(e_[i]) / e2;
     if (pass > worst.pass) {

@@ -29,6 +29,8 @@ struct BorderFeasibilityOptions {
   double reach = 8.0;           ///< mm; border points farther than this from a margin point are not paired
   double spacing = 0.3;         ///< mm; margin and border points are thinned to this spacing
   double min_band_share = 0.1;  ///< a feasible move leaves at least this share of every band (pass <= 1 - it)
+  /// the arch's scan_border_flags when already computed (gum_morph.hpp); empty = computed here
+  std::span<const char> border_flags = {};
 };
 
 /// The worst band of one tooth under a motion.
@@ -55,6 +57,11 @@ class BorderFeasibility {
 
   /// The worst band of tooth t under motion m.
   BorderPass tooth_pass(int t, const Eigen::Isometry3d& m) const noexcept;
+  /// The worst band of tooth t in `positions` (the arch as morphed, one position per vertex), where the
+  /// border points may have moved too (a border release, gum_deformer.hpp): the pass of a pair is then the
+  /// margin's advance relative to its border point, ((m' - m) - (b' - b)) . e / |e|^2. A size mismatch gives
+  /// pass 0.
+  BorderPass tooth_pass(int t, std::span<const Vec3> positions) const noexcept;
   /// Every tooth under its motion (ArchParts order); an empty result for a size mismatch. Never throws,
   /// allocates nothing; O(pairs of the moved teeth).
   MoveFeasibility check(std::span<const Eigen::Isometry3d> motions) const noexcept;
@@ -63,6 +70,7 @@ class BorderFeasibility {
 
  private:
   BorderFeasibilityOptions options_;
+  size_t num_vertices_ = 0;
   std::vector<int> offset_;  ///< per tooth: its pairs offset_[t] .. offset_[t+1]-1
   std::vector<int> margin_, border_;
   std::vector<Vec3> margin_pos_, e_;  ///< rest margin point and e = b - m per pair

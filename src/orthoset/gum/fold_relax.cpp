@@ -83,7 +83,9 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
     throw InvalidInput("fold relaxation: areas must be >= 0, iterations and rounds >= 1");
   }
   const size_t n = arch.positions.size();
-  const std::vector<char> flags = detail::border_flags(arch);
+  std::vector<char> storage;
+  const std::span<const char> flags = detail::border_flags_or_computed(arch, options.border_flags, storage);
+  options_.border_flags = {};  // not kept: only valid during the construction
   std::vector<int> row(n, -1);
   for (size_t i = 0; i < weights.vertex.size(); ++i) {
     const int v = weights.vertex[i];

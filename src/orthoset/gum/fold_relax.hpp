@@ -46,6 +46,8 @@ struct FoldRelaxOptions {
   int max_flipped_faces = 200;      ///< more flipped faces than this are not relaxed (a fold that large is
                                     ///< forced, border_feasibility.hpp), only reported
   long max_vertex_updates = 20000;  ///< work bound per update (vertex relaxations): a forced fold stays cheap
+  /// the arch's scan_border_flags when already computed (gum_morph.hpp); empty = computed here
+  std::span<const char> border_flags = {};
 };
 
 struct FoldRelaxResult {

@@ -6,9 +6,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "orthoset/gum/point_grid.hpp"
 #include "orthoset/mesh/error.hpp"
 
 namespace orthoset {
+
+std::vector<char> scan_border_flags(const Mesh& arch) {
+  return detail::border_flags(arch);
+}
 
 GumWeights gather_weights(const Vec3& origin, std::vector<int> free_vertices, int num_teeth, double tolerance,
                           const ResponseFn& response) {
@@ -86,6 +91,45 @@ GumMorph::GumMorph(const Mesh& arch, const ArchParts& parts, GumWeights weights)
     if (t < 0 || t >= num_teeth_)
       throw InvalidInput("gum morph: blend weights name a tooth that does not exist");
   }
+  if (weights_.has_release()) {
+    const auto& o = weights_.release_offsets;
+    bool ok = o.size() == static_cast<size_t>(num_teeth_) + 1 && o.front() == 0 &&
+              static_cast<size_t>(o.back()) == weights_.release_vertex.size() &&
+              weights_.release_g.size() == weights_.release_vertex.size() &&
+              weights_.release_border_count.size() == static_cast<size_t>(num_teeth_);
+    for (size_t t = 0; ok && t < static_cast<size_t>(num_teeth_); ++t)
+      ok = o[t] <= o[t + 1] && weights_.release_border_count[t] >= 0 &&
+           weights_.release_border_count[t] <= o[t + 1] - o[t];
+    for (int v : weights_.release_vertex)
+      ok = ok && v >= 0 && static_cast<size_t>(v) < rest_.size() && vertex_tooth_[static_cast<size_t>(v)] < 0;
+    if (!ok) throw InvalidInput("gum morph: the border release weights are inconsistent");
+  }
+}
+
+void GumMorph::add_border_release(int t, const Eigen::Isometry3d& m, double share,
+                                  std::span<Vec3> positions) const noexcept {
+  if (!weights_.has_release() || t < 0 || t >= num_teeth_ || positions.size() != rest_.size() ||
+      !(share > 0.0))
+    return;
+  Eigen::Matrix<double, 3, 4> d;
+  d.leftCols<3>() = m.linear() - Eigen::Matrix3d::Identity();
+  d.col(3) = m.linear() * origin_ + m.translation() - origin_;
+  d *= std::min(share, 1.0);
+  const auto ti = static_cast<size_t>(t);
+  for (auto k = static_cast<size_t>(weights_.release_offsets[ti]);
+       k < static_cast<size_t>(weights_.release_offsets[ti + 1]); ++k) {
+    const auto& g = weights_.release_g[k];
+    positions[static_cast<size_t>(weights_.release_vertex[k])] +=
+        d.col(0) * double{g[0]} + d.col(1) * double{g[1]} + d.col(2) * double{g[2]} + d.col(3) * double{g[3]};
+  }
+}
+
+std::span<const int> GumMorph::release_border(int t) const noexcept {
+  if (!weights_.has_release() || t < 0 || t >= num_teeth_) return {};
+  const auto ti = static_cast<size_t>(t);
+  return std::span<const int>(weights_.release_vertex)
+      .subspan(static_cast<size_t>(weights_.release_offsets[ti]),
+               static_cast<size_t>(weights_.release_border_count[ti]));
 }
 
 bool GumMorph::apply(std::span<const Eigen::Isometry3d> motions, std::span<Vec3> positions) const noexcept {

@@ -33,7 +33,22 @@ struct GumWeights {
   std::vector<int> tooth;               ///< per entry: index into ArchParts::teeth
   std::vector<std::array<float, 4>> g;  ///< per entry: g_{v,T} (mm, mm, mm, 1), relative to origin
   size_t num_entries() const noexcept { return tooth.size(); }
+
+  /// Local border release (rbf_morph.hpp, RbfMorphOptions::border_release_distance; empty = none): per tooth
+  /// T, the change of T's g at each vertex when the fixed scan border near T's margin follows T. Tooth T's
+  /// entries are release_offsets[T] .. release_offsets[T+1]-1; the first release_border_count[T] of them are
+  /// scan border vertices (the cut edge that the release moves), the others gum vertices.
+  std::vector<int> release_offsets;
+  std::vector<int> release_border_count;
+  std::vector<int> release_vertex;
+  std::vector<std::array<float, 4>> release_g;  ///< per entry: delta g (mm, mm, mm, 1), relative to origin
+  bool has_release() const noexcept { return !release_vertex.empty(); }
 };
+
+/// Per vertex: 1 on the scan border (an edge with one face), 2 when no face uses it, else 0. O(F log F)
+/// (a parallel sort of the edges); the set-up steps of the gum take it computed once (their options'
+/// border_flags) or compute it themselves.
+std::vector<char> scan_border_flags(const Mesh& arch);
 
 /// Gathers per-tooth responses into GumWeights, dropping entries whose displacement under any motion
 /// of at most 3 mm and 20° is below `tolerance` (mm). `response(i, g)` writes g_{v,T} for free vertex i
@@ -59,6 +74,14 @@ class GumMorph {
   /// into `positions` (num_vertices() entries). Runs in parallel (TBB), never throws, allocates nothing
   /// of its own; a size mismatch leaves `positions` untouched and returns false.
   bool apply(std::span<const Eigen::Isometry3d> motions, std::span<Vec3> positions) const noexcept;
+
+  /// Adds `share` (0..1) of tooth t's border release under motion m (GumWeights::release_*) to `positions`
+  /// (after apply()): the fixed border near t's margin and the gum between follow t. Serial; never throws or
+  /// allocates; O(release entries of t). A bad tooth or size does nothing.
+  void add_border_release(int t, const Eigen::Isometry3d& m, double share,
+                          std::span<Vec3> positions) const noexcept;
+  /// The scan border vertices that tooth t's release moves (empty without a release).
+  std::span<const int> release_border(int t) const noexcept;
 
  private:
   int num_teeth_ = 0;

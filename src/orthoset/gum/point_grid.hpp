@@ -8,9 +8,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <unordered_map>
 #include <vector>
 
+#include "orthoset/mesh/error.hpp"
 #include "orthoset/mesh/mesh.hpp"
 #include "orthoset/teeth/tooth_extraction.hpp"
 
@@ -134,6 +136,16 @@ inline std::vector<char> border_flags(const Mesh& arch) {
     i = j;
   }
   return flag;
+}
+
+/// `given` when it has one flag per vertex of `arch`, else border_flags(arch) kept in `storage`. Throws
+/// InvalidInput for flags of another size.
+inline std::span<const char> border_flags_or_computed(const Mesh& arch, std::span<const char> given,
+                                                      std::vector<char>& storage) {
+  if (given.size() == arch.positions.size()) return given;
+  if (!given.empty()) throw InvalidInput("gum: the border flags given do not belong to this arch");
+  storage = border_flags(arch);
+  return storage;
 }
 
 /// The margin vertices of every tooth: rest positions (mm) and the index of their tooth in

@@ -30,6 +30,185 @@ void thin_loop(const Mesh& arch, const std::vector<int>& loop, double spacing, s
   }
 }
 
+// Sparse rows of anchor coefficients (na x 4 nt, column block 4T..4T+3 for tooth T): per anchor only the
+// teeth it carries noticeably (0.35 |c_xyz| + 3 |c_1| >= keep).
+struct SparseRows {
+  std::vector<int> offsets, tooth;
+  std::vector<Eigen::Vector4d> w;
+};
+SparseRows sparse_rows(const Eigen::MatrixXd& w, int nt, double keep) {
+  SparseRows r;
+  r.offsets.assign(static_cast<size_t>(w.rows()) + 1, 0);
+  for (Eigen::Index i = 0; i < w.rows(); ++i) {
+    for (int t = 0; t < nt; ++t) {
+      const Eigen::Vector4d c = w.block<1, 4>(i, 4 * t).transpose();
+      if (0.35 * c.head<3>().norm() + 3.0 * std::abs(c[3]) >= keep) {
+        r.tooth.push_back(t);
+        r.w.push_back(c);
+      }
+    }
+    r.offsets[static_cast<size_t>(i) + 1] = static_cast<int>(r.tooth.size());
+  }
+  return r;
+}
+
+// Adds phi(|p - a_j|) c_{j,T} of every anchor j within the support to g[4T..4T+3], and with `more` (rows of a
+// second right-hand side, same anchors) its sum to g[4 (nt + T) ..] in the same pass.
+void evaluate_rows(const detail::PointGrid& grid, const SparseRows& rows, const SparseRows* more, int nt,
+                   const RbfMorphOptions& options, const Vec3& p, double* g) {
+  auto add = [](const SparseRows& r, int j, double phi, double* out) {
+    const auto b = static_cast<size_t>(r.offsets[static_cast<size_t>(j)]);
+    const auto e = static_cast<size_t>(r.offsets[static_cast<size_t>(j) + 1]);
+    for (size_t k = b; k < e; ++k) {
+      double* gt = out + 4 * r.tooth[k];
+      for (int c = 0; c < 4; ++c) gt[c] += phi * r.w[k][c];
+    }
+  };
+  grid.for_each_within(p, [&](int j, double r) {
+    const double phi = rbf_kernel(options.kernel, r, options.support_radius);
+    add(rows, j, phi, g);
+    if (more) add(*more, j, phi, g + 4 * nt);
+  });
+}
+
+// mm; border_release_distance, at most the support (distances beyond it are not looked up).
+double release_distance(const RbfMorphOptions& o) {
+  return std::min(o.border_release_distance, o.support_radius);
+}
+
+double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3.0 - 2.0 * x);
+}
+
+// The anchors of rbf_gum_weights and what the border release needs of them.
+struct Anchors {
+  const std::vector<int>& tooth;  // tooth of a margin anchor; -2 blend, -1 fixed border
+  const std::vector<Vec3>& pos;   // relative to the morph's origin
+  size_t num_tooth, num_moving;   // margin anchors first, then blend anchors, then the fixed border
+  const std::vector<size_t>& blend_kept;
+  const detail::PointGrid& margins;  // the margin anchors, radius support_radius
+};
+
+// Distance (mm) from p to tooth t's margin anchors, `cap` where farther.
+double margin_distance(const Anchors& a, const Vec3& p, int t, double cap) {
+  double d = cap;
+  a.margins.for_each_within(p, [&](int i, double r) {
+    if (a.tooth[static_cast<size_t>(i)] == t) d = std::min(d, r);
+  });
+  return d;
+}
+
+// The coefficients of every tooth's border release (none: empty rows): per tooth T, the fixed border anchors
+// within D = border_release_distance of T's margin follow T by b_T = 1 - smoothstep(d_T / D), and T's border
+// blend anchors (weight w, a straight fall over d_B + d_T = d_B / w to the border) fall to the followed
+// border instead, w + (1 - w) b_T(d_B / w); every other anchor keeps its data. The same factorisation, one
+// more solve. Coefficients are kept down to `keep` (mm of effect for a 3 mm / 20° motion): dropping one
+// changes the release by one smooth kernel bump of at most that height, so the field stays smooth.
+SparseRows release_rows(const Anchors& a, const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& solver,
+                        const RbfMorphOptions& options, int nt, double keep) {
+  const double d_release = release_distance(options);
+  const auto na = static_cast<Eigen::Index>(a.pos.size());
+  Eigen::MatrixXd q = Eigen::MatrixXd::Zero(na, 4 * nt);
+  bool any = false;
+  for (auto i = static_cast<Eigen::Index>(a.num_moving); i < na; ++i) {
+    const Vec3& p = a.pos[static_cast<size_t>(i)];
+    for (int t = 0; t < nt; ++t) {
+      const double b = 1.0 - smoothstep(margin_distance(a, p, t, d_release) / d_release);
+      if (!(b > 0.0)) continue;
+      q.block<1, 3>(i, 4 * t) = b * p.transpose();
+      q(i, 4 * t + 3) = b;
+      any = true;
+    }
+  }
+  if (!any) return {};  // no fixed border near a margin: nothing to release
+  for (size_t k = 0; k < a.blend_kept.size(); ++k) {
+    const BlendAnchor& b = options.blend_anchors[a.blend_kept[k]];
+    const double w = b.weight[0];
+    if (!(b.border_distance > 0.0) || b.tooth[0] < 0 || !(w > 0.0) || !(w < 1.0)) continue;
+    const double dw = (1.0 - w) * (1.0 - smoothstep(b.border_distance / w / d_release));
+    const auto i = static_cast<Eigen::Index>(a.num_tooth + k);
+    q.block<1, 3>(i, 4 * b.tooth[0]) = dw * a.pos[static_cast<size_t>(i)].transpose();
+    q(i, 4 * b.tooth[0] + 3) = dw;
+  }
+  const Eigen::MatrixXd c = solver.solve(q);
+  if (solver.info() != Eigen::Success || !c.allFinite()) {
+    throw Error("RBF gum morph: solving for the border release coefficients failed");
+  }
+  return sparse_rows(c, nt, keep);
+}
+
+// `w` holds the weights of teeth 0..nt-1 and, as teeth nt..2nt-1, their border release on the free gum: moves
+// the release into w.release_* (per tooth: its border entries first, then the free gum's) and adds the border
+// within D of each tooth's margin. A border vertex is fixed by the morph (its interpolant there is not used:
+// between two border anchors it need not be 0); released, it takes the whole interpolant, the morph's part
+// faded in by b_T = 1 - smoothstep(d_T / D) like its anchors' release, for the teeth within D only (the rest
+// of the border stays fixed).
+void split_release(const Mesh& arch, const ArchParts& parts, std::span<const char> flags,
+                   const RbfMorphOptions& options, const Vec3& origin, const Anchors& anchors,
+                   const detail::PointGrid& grid, const SparseRows& rows, const SparseRows& release,
+                   GumWeights& w) {
+  const int nt = static_cast<int>(parts.teeth.size());
+  const double d_release = release_distance(options);
+  std::vector<int> border;
+  for (size_t v = 0; v < flags.size(); ++v) {
+    if (flags[v] == 1 && parts.vertex_tooth[v] < 0 &&
+        anchors.margins.any_within(arch.positions[v] - origin, d_release))
+      border.push_back(static_cast<int>(v));
+  }
+  const std::vector<int> bv = border;
+  const GumWeights on_border =
+      gather_weights(origin, std::move(border), nt, options.weight_tolerance, [&](size_t i, double* g) {
+        const Vec3 p = arch.positions[static_cast<size_t>(bv[i])] - origin;
+        std::vector<double> both(8 * static_cast<size_t>(nt), 0.0);
+        evaluate_rows(grid, rows, &release, nt, options, p, both.data());
+        for (int t = 0; t < nt; ++t) {
+          const double b = 1.0 - smoothstep(margin_distance(anchors, p, t, d_release) / d_release);
+          if (!(b > 0.0)) continue;
+          for (int k = 4 * t; k < 4 * t + 4; ++k)
+            g[k] = both[static_cast<size_t>(4 * nt + k)] + b * both[static_cast<size_t>(k)];
+        }
+      });
+  // Count per tooth, then fill: border entries first.
+  std::vector<int> count(static_cast<size_t>(nt), 0);
+  w.release_border_count.assign(static_cast<size_t>(nt), 0);
+  for (int t : on_border.tooth) ++w.release_border_count[static_cast<size_t>(t)];
+  for (int t : w.tooth)
+    if (t >= nt) ++count[static_cast<size_t>(t - nt)];
+  w.release_offsets.assign(static_cast<size_t>(nt) + 1, 0);
+  for (size_t t = 0; t < static_cast<size_t>(nt); ++t)
+    w.release_offsets[t + 1] = w.release_offsets[t] + w.release_border_count[t] + count[t];
+  w.release_vertex.assign(static_cast<size_t>(w.release_offsets.back()), -1);
+  w.release_g.assign(w.release_vertex.size(), {});
+  std::vector<int> next(w.release_offsets.begin(), w.release_offsets.end() - 1);
+  auto put = [&](int t, int v, const std::array<float, 4>& g) {
+    const auto slot = static_cast<size_t>(next[static_cast<size_t>(t)]++);
+    w.release_vertex[slot] = v;
+    w.release_g[slot] = g;
+  };
+  for (size_t i = 0; i < on_border.vertex.size(); ++i) {
+    for (int k = on_border.offsets[i]; k < on_border.offsets[i + 1]; ++k)
+      put(on_border.tooth[static_cast<size_t>(k)], on_border.vertex[i], on_border.g[static_cast<size_t>(k)]);
+  }
+  // The free gum's release out of w, in place.
+  size_t kept = 0;
+  for (size_t i = 0; i < w.vertex.size(); ++i) {
+    const auto b = static_cast<size_t>(w.offsets[i]), e = static_cast<size_t>(w.offsets[i + 1]);
+    w.offsets[i] = static_cast<int>(kept);
+    for (size_t k = b; k < e; ++k) {
+      if (w.tooth[k] >= nt) {
+        put(w.tooth[k] - nt, w.vertex[i], w.g[k]);
+        continue;
+      }
+      w.tooth[kept] = w.tooth[k];
+      w.g[kept++] = w.g[k];
+    }
+  }
+  w.offsets.back() = static_cast<int>(kept);
+  w.tooth.resize(kept);
+  w.g.resize(kept);
+}
+
 }  // namespace
 
 double rbf_kernel(RbfKernel kernel, double r, double h) noexcept {
@@ -54,9 +233,10 @@ GumWeights rbf_gum_weights(const Mesh& arch, const ArchParts& parts, const RbfMo
     throw InvalidInput("RBF gum morph: the segmentation does not belong to this arch (vertex counts differ)");
   }
   if (!(options.support_radius > 0.0) || !(options.anchor_spacing >= 0.0) ||
-      !(options.border_follow_distance >= 0.0)) {
+      !(options.border_follow_distance >= 0.0) || !(options.border_release_distance >= 0.0)) {
     throw InvalidInput(
-        "RBF gum morph: support_radius must be > 0 mm, anchor_spacing and border_follow_distance >= 0 mm");
+        "RBF gum morph: support_radius must be > 0 mm, anchor_spacing, border_follow_distance and "
+        "border_release_distance >= 0 mm");
   }
   const double h = options.support_radius;
   const Vec3 origin = bounding_box(arch).center();
@@ -108,7 +288,9 @@ GumWeights rbf_gum_weights(const Mesh& arch, const ArchParts& parts, const RbfMo
   const detail::PointGrid moving_grid(std::move(moving_pos), h);
   // Fixed anchors: scan border vertices within the support of a tooth anchor, thinned in space (a
   // border vertex is kept when no kept one lies within the spacing).
-  const std::vector<char> flags = detail::border_flags(arch);
+  std::vector<char> flag_storage;
+  const std::span<const char> flags =
+      detail::border_flags_or_computed(arch, options.border_flags, flag_storage);
   {
     detail::SpacedSet kept(options.anchor_spacing);
     for (int v = 0; v < arch.num_vertices(); ++v) {
@@ -197,19 +379,7 @@ GumWeights rbf_gum_weights(const Mesh& arch, const ArchParts& parts, const RbfMo
   }
   // Sparse rows of the coefficients: per anchor only the teeth it carries noticeably.
   report(options.progress, 0.4, "RBF weights");
-  std::vector<int> row_offsets(static_cast<size_t>(na) + 1, 0), row_tooth;
-  std::vector<Eigen::Vector4d> row_w;
-  const double keep = options.weight_tolerance * 1e-3;
-  for (int i = 0; i < na; ++i) {
-    for (int t = 0; t < nt; ++t) {
-      const Eigen::Vector4d c = w.block<1, 4>(i, 4 * t).transpose();
-      if (0.35 * c.head<3>().norm() + 3.0 * std::abs(c[3]) >= keep) {
-        row_tooth.push_back(t);
-        row_w.push_back(c);
-      }
-    }
-    row_offsets[static_cast<size_t>(i) + 1] = static_cast<int>(row_tooth.size());
-  }
+  const SparseRows rows = sparse_rows(w, nt, options.weight_tolerance * 1e-3);
 
   // Free gum vertices: not on a tooth, not on the scan border (unless it follows a tooth), within the
   // support of a tooth anchor.
@@ -226,20 +396,26 @@ GumWeights rbf_gum_weights(const Mesh& arch, const ArchParts& parts, const RbfMo
     }
     if (moving_grid.any_within(p)) free_vertices.push_back(v);
   }
+  // Each tooth's border release (only with the border fixed), evaluated in the same pass as the weights.
+  const Anchors anchors{anchor_tooth,       anchor_pos, num_tooth_anchors,
+                        num_moving_anchors, blend_kept, tooth_grid};
+  // Release coefficients kept down to 10x the weights' tolerance (measured on iosseg-048 / -068: positions
+  // within 7e-5 mm of keeping them all, half the work).
+  const double release_keep = 10.0 * options.weight_tolerance;
+  const SparseRows release = follow == 0.0 && options.border_release_distance > 0.0
+                                 ? release_rows(anchors, solver, options, nt, release_keep)
+                                 : SparseRows{};
+  const SparseRows* more = release.offsets.empty() ? nullptr : &release;
   const std::vector<int> fv = free_vertices;
-  GumWeights out = gather_weights(
-      origin, std::move(free_vertices), nt, options.weight_tolerance, [&](size_t i, double* g) {
-        const Vec3 p = arch.positions[static_cast<size_t>(fv[i])] - origin;
-        grid.for_each_within(p, [&](int j, double r) {
-          const double phi = rbf_kernel(options.kernel, r, h);
-          const auto b = static_cast<size_t>(row_offsets[static_cast<size_t>(j)]);
-          const auto e = static_cast<size_t>(row_offsets[static_cast<size_t>(j) + 1]);
-          for (size_t k = b; k < e; ++k) {
-            double* gt = g + 4 * row_tooth[k];
-            for (int c = 0; c < 4; ++c) gt[c] += phi * row_w[k][c];
-          }
-        });
-      });
+  GumWeights out = gather_weights(origin, std::move(free_vertices), more ? 2 * nt : nt,
+                                  options.weight_tolerance, [&](size_t i, double* g) {
+                                    const Vec3 p = arch.positions[static_cast<size_t>(fv[i])] - origin;
+                                    evaluate_rows(grid, rows, more, nt, options, p, g);
+                                  });
+  if (more) {
+    report(options.progress, 0.9, "RBF border release");
+    split_release(arch, parts, flags, options, origin, anchors, grid, rows, release, out);
+  }
   report(options.progress, 1.0, "RBF weights");
   return out;
 }

@@ -11,6 +11,11 @@
 // leaves too little gum to take a 3 mm move and it folds (docs/gum.md): with `border_follow_distance`
 // the border anchors within that distance of a margin follow the tooth in part instead (1 at the margin,
 // smoothstep to 0 at the distance), and those border vertices move; the rest of the border stays fixed.
+// With the border fixed, each tooth's *border release* is precomputed as well (border_release_distance): the
+// change of that tooth's weights when the border near its margin follows it in the same way, for that tooth
+// alone. It is applied only to a move that the fixed border cannot take (gum_deformer.hpp), so every other
+// move keeps the border bit-exact. Same factorisation, one more solve, evaluated in the same pass as the
+// weights.
 //
 // Kernel: compactly supported Wendland functions (positive definite in R^3, so no polynomial part;
 // the interpolation matrix is sparse and the effect of a tooth ends at `support_radius`). C2 is the
@@ -21,6 +26,7 @@
 #pragma once
 
 #include <array>
+#include <span>
 #include <vector>
 
 #include "orthoset/gum/gum_morph.hpp"
@@ -42,6 +48,9 @@ struct BlendAnchor {
   std::array<double, 2> weight = {0.0, 0.0};
   double spacing =
       0.0;  ///< mm; kept only this far from other anchors (0 = RbfMorphOptions::blend_anchor_spacing)
+  /// mm; a border anchor's distance to the scan border (its weight is the straight fall d_B / (d_B + d_T)
+  /// from the margin to the border); 0 for the others
+  double border_distance = 0.0;
 };
 
 struct RbfMorphOptions {
@@ -59,6 +68,14 @@ struct RbfMorphOptions {
   /// within support_radius of a kept one moves too.
   std::vector<BlendAnchor> blend_anchors = {};
   double blend_anchor_spacing = 1.0;
+  /// mm; with the border fixed, each tooth's border release is precomputed too (GumWeights::release_*,
+  /// applied only to a move the fixed border cannot take: gum_deformer.hpp): the change of the tooth's
+  /// weights when the fixed border anchors within this distance of its margin follow it by 1 - smoothstep(d /
+  /// D) (as border following, for that tooth alone) and its border blend anchors fall straight from the
+  /// margin to the followed border. 0 = no release; a distance above support_radius counts as support_radius
+  double border_release_distance = 6.0;
+  /// the arch's scan_border_flags when already computed (they are shared by the set-up steps); empty = here
+  std::span<const char> border_flags = {};
   ProgressCallback progress = {};
 };
 
