@@ -207,14 +207,25 @@ BENCHMARK(BM_Update)->ArgsProduct({{0, 1, 2, 3, 4}, {1, 2}})->Unit(benchmark::kM
 // relaxer's count; the rest is serial). Third: 1 the whole update, 0 the morph alone (baseline).
 void BM_UpdateRelaxed(benchmark::State& state) {
   const int scenario = static_cast<int>(state.range(0));
-  const Case* c = scenario == 0 ? bench_case() : close_cut_case();
+  const Case* c = scenario == 0 || scenario == 3 ? bench_case() : close_cut_case();
   if (!c) return state.SkipWithError("../shared/data absent");
   const tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
                                     static_cast<size_t>(state.range(1)));
-  static std::map<const Case*, std::unique_ptr<GumDeformer>> prepared;
-  auto& p = prepared[c];
-  if (!p) p = std::make_unique<GumDeformer>(c->arch, c->wide_parts, weights(*c, 4));
+  static std::map<std::pair<const Case*, int64_t>, std::unique_ptr<GumDeformer>> prepared;
+  auto& p = prepared[{c, state.range(3)}];
+  if (!p) {
+    GumDeformerOptions o;
+    // 0: every face with the near-border safety; 1: the default; 2: gum6's (faces away from a border
+    // unwatched)
+    if (state.range(3) == 0) o.relax.watch_distance = 0.0;
+    if (state.range(3) == 2) o.relax.far_watch_safety = 0.0;
+    p = std::make_unique<GumDeformer>(c->arch, c->wide_parts, weights(*c, 4), o);
+  }
   std::vector<Eigen::Isometry3d> motions = c->motions;
+  if (scenario == 3) {  // one tooth moved
+    for (size_t t = 0; t < motions.size(); ++t)
+      if (t != 3) motions[t] = Eigen::Isometry3d::Identity();
+  }
   if (scenario == 2) {
     const ArchFrames frames = tooth_frames(c->arch, c->wide_parts);
     for (size_t t = 0; t < motions.size(); ++t) {
@@ -248,7 +259,9 @@ void BM_UpdateRelaxed(benchmark::State& state) {
   state.counters["worst_pass"] = r.fixed_border.worst.pass;
   state.counters["threads"] = static_cast<double>(state.range(1));
 }
-BENCHMARK(BM_UpdateRelaxed)->ArgsProduct({{0, 1, 2}, {1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_UpdateRelaxed)
+    ->ArgsProduct({{0, 1, 2, 3}, {1, 2}, {0, 1}, {0, 1, 2}})
+    ->Unit(benchmark::kMillisecond);
 
 // The precompute that the GumDeformer (BorderFeasibility, FoldRelaxer) adds to the default set-up's weights.
 void BM_RelaxerAndFeasibilitySetup(benchmark::State& state) {
@@ -268,15 +281,16 @@ BENCHMARK(BM_RelaxerAndFeasibilitySetup)
     ->Iterations(1)
     ->Repetitions(3);
 
-// The default set-up's whole precompute as `orthoset deform` runs it, once per segmentation: the blend
-// anchors, the RBF weights (with each tooth's border release) and the GumDeformer (BorderFeasibility,
-// FoldRelaxer). First argument: 0 the bench arch, 1 the close-cut arch; second: 1 the scan border's flags
-// computed once and passed to every step, 0 each step computing its own (as before gum7).
+// The default set-up's whole precompute as `orthoset deform` runs it, once per segmentation: the blend anchors,
+// the RBF weights (with each tooth's border release) and the GumDeformer (BorderFeasibility, FoldRelaxer).
+// First argument: 0 the bench arch, 1 the close-cut arch; second: 0 as in gum6 (every step computing the scan
+// border's flags itself, no border release), 1 the flags computed once and passed to every step, 2 that and
+// the border release (the default since gum7). CPU = the whole process's (every thread).
 void BM_DefaultSetup(benchmark::State& state) {
   const Case* c = state.range(0) == 0 ? bench_case() : close_cut_case();
   if (!c) return state.SkipWithError("../shared/data absent");
-  const bool shared = state.range(1) != 0;
-  size_t entries = 0;
+  const bool shared = state.range(1) >= 1;
+  size_t entries = 0, release = 0;
   for (auto _ : state) {
     const std::vector<char> flags = shared ? scan_border_flags(c->arch) : std::vector<char>{};
     BlendAnchorOptions bo;
@@ -284,19 +298,24 @@ void BM_DefaultSetup(benchmark::State& state) {
     RbfMorphOptions o;
     o.blend_anchors = gum_blend_anchors(c->arch, c->parts, c->wide_parts, bo);
     o.border_flags = flags;
+    if (state.range(1) < 2) o.border_release_distance = 0.0;
     GumDeformerOptions go;
     go.border_flags = flags;
     const GumDeformer d(c->arch, c->wide_parts, rbf_gum_weights(c->arch, c->wide_parts, o), go);
     entries = d.morph().weights().num_entries();
+    release = d.morph().weights().release_vertex.size();
     benchmark::DoNotOptimize(entries);
   }
   state.counters["weight_entries"] = static_cast<double>(entries);
+  state.counters["release_entries"] = static_cast<double>(release);
 }
 BENCHMARK(BM_DefaultSetup)
-    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->ArgsProduct({{0, 1}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
-    ->Repetitions(5);
+    ->Repetitions(5)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_Extraction(benchmark::State& state) {
   const Case* c = bench_case();

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <tuple>
 #include <utility>
@@ -14,6 +15,11 @@
 
 namespace orthoset {
 namespace {
+
+// The bit of tooth t in a 64-bit tooth mask (every bit beyond 64 teeth, which GumMorph refuses anyway).
+std::uint64_t tooth_bit(size_t t) {
+  return t < 64 ? std::uint64_t{1} << t : ~std::uint64_t{0};
+}
 
 Vec3 raw_normal(std::span<const Vec3> p, const Face& f) {
   return (p[static_cast<size_t>(f[1])] - p[static_cast<size_t>(f[0])])
@@ -25,7 +31,7 @@ Vec3 raw_normal(std::span<const Vec3> p, const Face& f) {
 // `far` gets the largest distance (mm) from the face's centroid to the margin centre of such a tooth.
 double weight_gradient_sum(const Mesh& arch, const ArchParts& parts, const GumWeights& w,
                            const std::vector<int>& row, const std::vector<Vec3>& centre, const Face& f,
-                           double& far) {
+                           double& far, std::uint64_t& mask) {
   std::array<int, 12> teeth{};
   int nt = 0;
   auto weight = [&](int v, int t) {
@@ -61,6 +67,7 @@ double weight_gradient_sum(const Mesh& arch, const ArchParts& parts, const GumWe
   const Vec3 c = (p0 + p1 + p2) / 3.0;
   for (int i = 0; i < nt; ++i) {
     const int t = teeth[static_cast<size_t>(i)];
+    mask |= tooth_bit(static_cast<size_t>(t));
     far = std::max(far, (c - centre[static_cast<size_t>(t)]).norm());
     const Vec3 g = (weight(f[0], t) * n.cross(p2 - p1) + weight(f[1], t) * n.cross(p0 - p2) +
                     weight(f[2], t) * n.cross(p1 - p0)) /
@@ -79,8 +86,10 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
     throw InvalidInput("fold relaxation: the segmentation does not belong to this arch");
   }
   if (!(options.min_area >= 0.0) || !(options.squeezed_min_area >= 0.0) || options.iterations < 1 ||
-      options.max_rounds < 1) {
-    throw InvalidInput("fold relaxation: areas must be >= 0, iterations and rounds >= 1");
+      options.max_rounds < 1 || !(options.watch_safety > 0.0) || !(options.far_watch_safety >= 0.0)) {
+    throw InvalidInput(
+        "fold relaxation: areas must be >= 0, iterations and rounds >= 1, watch_safety > 0, far_watch_safety "
+        ">= 0");
   }
   const size_t n = arch.positions.size();
   std::vector<char> storage;
@@ -111,6 +120,14 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
   std::vector<char> near_border(n, 0);
   for (size_t v = 0; v < n; ++v) {
     near_border[v] = movable_[v] && (!(watch > 0.0) || border_grid.any_within(arch.positions[v]));
+    // (watch_distance <= 0: every movable vertex counts as near)
+  }
+  std::vector<std::uint64_t> release_mask(n, 0);  // per vertex: the teeth whose border release moves it
+  if (weights.has_release()) {
+    for (size_t t = 0; t + 1 < weights.release_offsets.size(); ++t) {
+      for (int k = weights.release_offsets[t]; k < weights.release_offsets[t + 1]; ++k)
+        release_mask[static_cast<size_t>(weights.release_vertex[static_cast<size_t>(k)])] |= tooth_bit(t);
+    }
   }
   rest_normal_.assign(faces_.size(), Vec3::Zero());
   vf_offset_.assign(n + 1, 0);
@@ -127,18 +144,22 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
     }
     if (parts.face_label[f] != 0) continue;
     rest_normal_[f] = raw_normal(arch.positions, fc);
-    if (!any || !near) continue;
+    // Near a fixed border the fold bound is divided by watch_safety, elsewhere by far_watch_safety (0: not
+    // watched there): stored in the face's risk, so the per-update test is G' (a + b r) >= 1 - b.
+    const double safety = near ? options.watch_safety : options.far_watch_safety;
+    if (!any || !(safety > 0.0)) continue;
     double far = 0.0;
-    const double g = weight_gradient_sum(arch, parts, weights, row, centre_, fc, far);
+    std::uint64_t mask = 0;  // the teeth whose motion moves the face: its weights' and its release's
+    const double g = weight_gradient_sum(arch, parts, weights, row, centre_, fc, far, mask);
+    for (int v : fc) mask |= release_mask[static_cast<size_t>(v)];
     if (!(g >= options.watch_gradient)) continue;
     watched_.push_back(static_cast<int>(f));
-    watched_risk_.push_back(static_cast<float>(g));
-    watched_far_.push_back(static_cast<float>(far));
     const Vec3 nr = rest_normal_[f].normalized();
+    watched_teeth_.push_back(mask);
     watched_data_.push_back(
         {fc,
          {static_cast<float>(nr.x()), static_cast<float>(nr.y()), static_cast<float>(nr.z())},
-         static_cast<float>(g),
+         static_cast<float>(g * safety),
          static_cast<float>(far)});
   }
   for (size_t v = 0; v < n; ++v) {
@@ -178,6 +199,17 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
     vv_.resize(out);
   }
   // Scratch at its largest: every movable vertex, every face.
+  // Blocks of watched faces (index order, so neighbours in space stay near in memory) with their largest G
+  // and far: an update skips a block none of whose faces it could fold.
+  for (size_t i = 0; i < watched_data_.size(); i += kBlock) {
+    Block blk;
+    for (size_t k = i; k < std::min(i + kBlock, watched_data_.size()); ++k) {
+      blk.risk = std::max(blk.risk, watched_data_[k].risk);
+      blk.far = std::max(blk.far, watched_data_[k].far);
+      blk.teeth |= watched_teeth_[k];
+    }
+    blocks_.push_back(blk);
+  }
   folded_.assign(watched_.size(), 0);
   region_.reserve(n);
   saved_.reserve(n);
@@ -298,13 +330,15 @@ bool FoldRelaxer::set_motions(std::span<const Eigen::Isometry3d> motions) noexce
   // against (1 - b) / watch_safety: the weights are only nearly a blend of w_T d_T).
   shift_ = 0.0;
   turn_ = 0.0;
+  moved_ = 0;
   for (size_t t = 0; t < motions.size(); ++t) {
     const Eigen::Isometry3d& m = motions[t];
+    if (!m.isApprox(Eigen::Isometry3d::Identity(), 1e-12)) moved_ |= tooth_bit(t);
     const double cos_angle = std::clamp((m.linear().trace() - 1.0) / 2.0, -1.0, 1.0);
     shift_ = std::max(shift_, (m * centre_[t] - centre_[t]).norm());
     turn_ = std::max(turn_, 2.0 * std::sin(std::acos(cos_angle) / 2.0));
   }
-  limit_ = std::max(1.0 - turn_, 0.0) / options_.watch_safety;
+  limit_ = std::max(1.0 - turn_, 0.0);  // the faces' safety is in their risk
   return shift_ > 0.0 || turn_ > 0.0;
 }
 
@@ -318,20 +352,31 @@ size_t FoldRelaxer::faces_to_check(std::span<const Eigen::Isometry3d> motions) n
 std::pair<int, int> FoldRelaxer::count_flipped(std::span<const Vec3> p) noexcept {
   using Counts = std::pair<int, int>;  // checked, flipped
   return tbb::parallel_reduce(
-      tbb::blocked_range<size_t>(0, watched_.size(), 8192), Counts{0, 0},
+      tbb::blocked_range<size_t>(0, blocks_.size(), 16), Counts{0, 0},
       [&](const tbb::blocked_range<size_t>& range, Counts c) {
-        for (size_t i = range.begin(); i != range.end(); ++i) {
-          if (!risky(i)) {
-            folded_[i] = 0;
+        for (size_t b = range.begin(); b != range.end(); ++b) {
+          const size_t begin = b * kBlock, end = std::min(begin + kBlock, watched_data_.size());
+          const Block& blk = blocks_[b];
+          if ((blk.teeth & moved_) == 0 ||
+              static_cast<double>(blk.risk) * (shift_ + turn_ * static_cast<double>(blk.far)) < limit_) {
+            std::fill(folded_.begin() + static_cast<std::ptrdiff_t>(begin),
+                      folded_.begin() + static_cast<std::ptrdiff_t>(end), 0);
             continue;
           }
-          const WatchedFace& w = watched_data_[i];
-          const Vec3& a = p[static_cast<size_t>(w.face[0])];
-          const Vec3 n = (p[static_cast<size_t>(w.face[1])] - a).cross(p[static_cast<size_t>(w.face[2])] - a);
-          const bool folded = n.x() * w.normal[0] + n.y() * w.normal[1] + n.z() * w.normal[2] < 0.0;
-          ++c.first;
-          c.second += folded;
-          folded_[i] = folded;  // each i written by one task
+          for (size_t i = begin; i != end; ++i) {
+            if (!risky(i)) {
+              folded_[i] = 0;
+              continue;
+            }
+            const WatchedFace& w = watched_data_[i];
+            const Vec3& a = p[static_cast<size_t>(w.face[0])];
+            const Vec3 n =
+                (p[static_cast<size_t>(w.face[1])] - a).cross(p[static_cast<size_t>(w.face[2])] - a);
+            const bool folded = n.x() * w.normal[0] + n.y() * w.normal[1] + n.z() * w.normal[2] < 0.0;
+            ++c.first;
+            c.second += folded;
+            folded_[i] = folded;  // each i written by one task
+          }
         }
         return c;
       },

@@ -22,6 +22,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <span>
 #include <utility>
 #include <vector>
@@ -33,15 +34,18 @@
 namespace orthoset {
 
 struct FoldRelaxOptions {
-  /// mm; gum faces with a free corner this close to a fixed scan border may be checked (<= 0: everywhere)
+  /// mm; gum faces with a free corner this close to a fixed scan border (<= 0: every face) are "near" it
   double watch_distance = 6.5;
-  /// 1/mm; ... and across which the teeth's translation weights change by at least this much per mm (summed
-  /// over the teeth); an update checks those its motions could fold (faces_to_check)
+  /// 1/mm; faces across which the teeth's translation weights change by at least this much per mm (summed
+  /// over the teeth) are watched; an update checks those its motions could fold (faces_to_check)
   double watch_gradient = 0.05;
-  double watch_safety = 1.5;  ///< the fold bound of faces_to_check is divided by this
-  int iterations = 8;         ///< sweeps over the patch per round
-  int max_rounds = 6;         ///< the patch grows by one ring per round while a face in it is flipped
-  double min_area = 0.05;     ///< a relaxed vertex's faces keep at least this share of their rest area ...
+  double watch_safety = 1.5;  ///< the fold bound of faces_to_check is divided by this near a fixed border ...
+  /// ... and by this elsewhere (0: faces away from a fixed border are not watched, gum6's default). 1 since
+  /// gum7: t3ds-01A6HAN6-upper folds single faces 1 mm from a moved margin, far from any border (docs/gum.md)
+  double far_watch_safety = 1.0;
+  int iterations = 8;      ///< sweeps over the patch per round
+  int max_rounds = 6;      ///< the patch grows by one ring per round while a face in it is flipped
+  double min_area = 0.05;  ///< a relaxed vertex's faces keep at least this share of their rest area ...
   double squeezed_min_area = 0.01;  ///< ... or, where that fails (a band squeezed to a tenth), this share
   int max_flipped_faces = 200;      ///< more flipped faces than this are not relaxed (a fold that large is
                                     ///< forced, border_feasibility.hpp), only reported
@@ -71,10 +75,11 @@ class FoldRelaxer {
   /// order; one position per vertex) in place. A size mismatch leaves them untouched and returns an empty
   /// result. Never throws or allocates.
   FoldRelaxResult relax(std::span<const Eigen::Isometry3d> motions, std::span<Vec3> positions) noexcept;
-  /// How many of the watched faces `motions` could fold (and so are checked): those with weight gradient sum
-  /// G and distance r to the centres of their teeth with G (a + b r) >= (1 - b) / watch_safety, a the largest
-  /// displacement of a moved tooth's margin centre and b the largest |R - I| (a face folds only where the
-  /// displacement gradient reaches 1). O(W).
+  /// How many of the watched faces `motions` could fold (and so are checked): those moved by a moved tooth,
+  /// with weight gradient sum G and distance r to the centres of their teeth with G (a + b r) >= (1 - b) / s,
+  /// a the largest displacement of a moved tooth's margin centre, b the largest |R - I| (a face folds only
+  /// where the displacement gradient reaches 1) and s the face's safety (watch_safety near a fixed border,
+  /// far_watch_safety elsewhere). O(W), blocks of faces that no moved tooth moves skipped.
   size_t faces_to_check(std::span<const Eigen::Isometry3d> motions) noexcept;
 
   int num_watched_faces() const noexcept { return static_cast<int>(watched_.size()); }
@@ -87,23 +92,29 @@ class FoldRelaxer {
   void fix_vertex(std::span<Vec3> p, int v, double min_area) const noexcept;
   bool relax_patch(std::span<Vec3> positions, int seed, double min_area, long& budget) noexcept;
   FoldRelaxOptions options_;
-  std::vector<Face> faces_;          ///< the arch's faces
-  std::vector<Vec3> rest_normal_;    ///< per face (gum faces only; zero otherwise)
-  std::vector<int> watched_;         ///< gum faces that a motion could fold (index order)
-  std::vector<float> watched_risk_;  ///< their weight gradient sums (1/mm)
-  std::vector<float> watched_far_;   ///< their distances to the margin centres of their teeth (mm)
+  std::vector<Face> faces_;        ///< the arch's faces
+  std::vector<Vec3> rest_normal_;  ///< per face (gum faces only; zero otherwise)
+  std::vector<int> watched_;       ///< gum faces that a motion could fold (index order)
   struct WatchedFace {
     Face face;
     std::array<float, 3> normal;  ///< rest unit normal
     float risk, far;              ///< as watched_risk_, watched_far_
   };
-  std::vector<WatchedFace> watched_data_;    ///< the watched faces' data in one stream (the per-update pass)
-  std::vector<char> folded_;                 ///< per watched face: flipped at the last count
-  std::vector<Vec3> centre_;                 ///< per tooth: its margin's centre (mm)
-  double shift_ = 0, turn_ = 0, limit_ = 1;  ///< the current update's a, b and (1 - b) / watch_safety
-  std::vector<char> movable_;                ///< per vertex: a free gum vertex off the scan border
-  std::vector<int> vf_offset_, vf_;          ///< per movable vertex: its gum faces
-  std::vector<int> vv_offset_, vv_;          ///< per movable vertex: its neighbours
+  std::vector<WatchedFace> watched_data_;  ///< the watched faces' data in one stream (the per-update pass)
+  static constexpr size_t kBlock = 256;
+  struct Block {
+    float risk = 0, far = 0;  ///< the largest of its faces'
+    std::uint64_t teeth = 0;  ///< the teeth whose motion moves one of its faces (bit per tooth)
+  };
+  std::vector<Block> blocks_;                 ///< watched faces kBlock at a time (index order)
+  std::vector<std::uint64_t> watched_teeth_;  ///< per watched face: the teeth whose motion moves it
+  std::uint64_t moved_ = 0;                   ///< the current update's moved teeth
+  std::vector<char> folded_;                  ///< per watched face: flipped at the last count
+  std::vector<Vec3> centre_;                  ///< per tooth: its margin's centre (mm)
+  double shift_ = 0, turn_ = 0, limit_ = 1;   ///< the current update's a, b and (1 - b) / watch_safety
+  std::vector<char> movable_;                 ///< per vertex: a free gum vertex off the scan border
+  std::vector<int> vf_offset_, vf_;           ///< per movable vertex: its gum faces
+  std::vector<int> vv_offset_, vv_;           ///< per movable vertex: its neighbours
   // scratch
   std::vector<int> region_;
   std::vector<Vec3> saved_;  ///< the morph's positions of region_

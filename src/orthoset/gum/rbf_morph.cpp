@@ -138,6 +138,10 @@ SparseRows release_rows(const Anchors& a, const Eigen::SimplicialLDLT<Eigen::Spa
   return sparse_rows(c, nt, keep);
 }
 
+// mm; the release on the free gum is dropped where its effect on a 3 mm / 20° motion is below this (a step of
+// at most this much where it ends: far below a face; measured on the close-cut scans: ...).
+constexpr double kReleaseTolerance = 1e-3;
+
 // `w` holds the weights of teeth 0..nt-1 and, as teeth nt..2nt-1, their border release on the free gum: moves
 // the release into w.release_* (per tooth: its border entries first, then the free gum's) and adds the border
 // within D of each tooth's margin. A border vertex is fixed by the morph (its interpolant there is not used:
@@ -169,12 +173,20 @@ void split_release(const Mesh& arch, const ArchParts& parts, std::span<const cha
             g[k] = both[static_cast<size_t>(4 * nt + k)] + b * both[static_cast<size_t>(k)];
         }
       });
+  // The release on the free gum is kept where its effect on a 3 mm / 20° motion reaches release_tolerance: it
+  // spreads over the gum within the support, and an update that releases a tooth pays per entry.
+  const double release_tolerance = std::max(options.weight_tolerance, kReleaseTolerance);
+  auto effect = [](const std::array<float, 4>& g) {
+    return 0.35 * std::sqrt(double{g[0]} * g[0] + double{g[1]} * g[1] + double{g[2]} * g[2]) +
+           3.0 * std::abs(double{g[3]});
+  };
   // Count per tooth, then fill: border entries first.
   std::vector<int> count(static_cast<size_t>(nt), 0);
   w.release_border_count.assign(static_cast<size_t>(nt), 0);
   for (int t : on_border.tooth) ++w.release_border_count[static_cast<size_t>(t)];
-  for (int t : w.tooth)
-    if (t >= nt) ++count[static_cast<size_t>(t - nt)];
+  for (size_t k = 0; k < w.tooth.size(); ++k)
+    if (w.tooth[k] >= nt && effect(w.g[k]) >= release_tolerance)
+      ++count[static_cast<size_t>(w.tooth[k] - nt)];
   w.release_offsets.assign(static_cast<size_t>(nt) + 1, 0);
   for (size_t t = 0; t < static_cast<size_t>(nt); ++t)
     w.release_offsets[t + 1] = w.release_offsets[t] + w.release_border_count[t] + count[t];
@@ -197,7 +209,7 @@ void split_release(const Mesh& arch, const ArchParts& parts, std::span<const cha
     w.offsets[i] = static_cast<int>(kept);
     for (size_t k = b; k < e; ++k) {
       if (w.tooth[k] >= nt) {
-        put(w.tooth[k] - nt, w.vertex[i], w.g[k]);
+        if (effect(w.g[k]) >= release_tolerance) put(w.tooth[k] - nt, w.vertex[i], w.g[k]);
         continue;
       }
       w.tooth[kept] = w.tooth[k];
