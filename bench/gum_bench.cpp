@@ -281,11 +281,11 @@ BENCHMARK(BM_RelaxerAndFeasibilitySetup)
     ->Iterations(1)
     ->Repetitions(3);
 
-// The default set-up's whole precompute as `orthoset deform` runs it, once per segmentation: the blend anchors,
-// the RBF weights (with each tooth's border release) and the GumDeformer (BorderFeasibility, FoldRelaxer).
-// First argument: 0 the bench arch, 1 the close-cut arch; second: 0 as in gum6 (every step computing the scan
-// border's flags itself, no border release), 1 the flags computed once and passed to every step, 2 that and
-// the border release (the default since gum7). CPU = the whole process's (every thread).
+// The default set-up's whole precompute as `orthoset deform` runs it, once per segmentation: the blend
+// anchors, the RBF weights (with each tooth's border release) and the GumDeformer (BorderFeasibility,
+// FoldRelaxer). First argument: 0 the bench arch, 1 the close-cut arch; second: 0 as in gum6 (every step
+// computing the scan border's flags itself, no border release), 1 the flags computed once and passed to every
+// step, 2 that and the border release (the default since gum7). CPU = the whole process's (every thread).
 void BM_DefaultSetup(benchmark::State& state) {
   const Case* c = state.range(0) == 0 ? bench_case() : close_cut_case();
   if (!c) return state.SkipWithError("../shared/data absent");

@@ -300,8 +300,9 @@ TEST(MorphQuality, CloseCutScansKeepTheGumValidWhenTheBorderFollows) {
   }
 }
 
-// Real scans cut 1-4 mm behind or below a molar's margin (the five close-cut scans of the sample in
-// docs/gum.md), default set-up with the border fixed, run as `orthoset deform` does (GumDeformer: the morph,
+// The sample of docs/gum.md (every 20th non-alsh scan: the five cut 1-4 mm behind or below a molar's margin,
+// iosseg-033-upper and t3ds-01A6HAN6-upper, whose folds lie away from any border), default set-up with the
+// border fixed, run as `orthoset deform` does (GumDeformer: the morph,
 // the border release where BorderFeasibility calls the move infeasible, the FoldRelaxer): EVERY
 // collision-free 3 mm / 20° single-tooth move keeps every gum face unflipped and free of self-intersections,
 // the seam exact. In a feasible move the whole scan border is bit-exact; in an infeasible one (a margin
@@ -309,12 +310,13 @@ TEST(MorphQuality, CloseCutScansKeepTheGumValidWhenTheBorderFollows) {
 // the offending tooth's release move (within 6 mm of its margin), its pass with the released border is within
 // the limit, and the rest of the border is bit-exact. The infeasible moves are printed (tooth, move, pass,
 // band, advance, the release's share, border vertices moved and how far, the pass left) for docs/gum.md.
-TEST(MorphQuality, CloseCutScansWithTheBorderFixedKeepTheGumValidInEveryMove) {
+TEST(MorphQuality, SampleScansWithTheBorderFixedKeepTheGumValidInEveryMove) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   int feasible_moves = 0, infeasible_moves = 0;
   for (const std::string& id :
        {std::string("iosseg-048-lower"), std::string("iosseg-068-lower"), std::string("iosseg-081-lower"),
-        std::string("iosseg-093-lower"), std::string("iosseg-011-upper")}) {
+        std::string("iosseg-093-lower"), std::string("iosseg-011-upper"), std::string("iosseg-033-upper"),
+        std::string("t3ds-01A6HAN6-upper")}) {
     SCOPED_TRACE(id);
     const PreparedScan p = prepare(test::load_scan(id), kDefaultSetup);
     const ArchFrames frames = tooth_frames(p.mesh, p.parts);
@@ -391,9 +393,9 @@ TEST(MorphQuality, CloseCutScansWithTheBorderFixedKeepTheGumValidInEveryMove) {
     std::printf("%s: %d folded patches relaxed away; released border: %d vertex moves, at most %.2f mm\n",
                 id.c_str(), relaxed, released_vertices, max_shift);
   }
-  std::printf("close-cut scans: %d feasible collision-free moves, %d infeasible\n", feasible_moves,
+  std::printf("sample scans: %d feasible collision-free moves, %d infeasible\n", feasible_moves,
               infeasible_moves);
-  EXPECT_GE(feasible_moves + infeasible_moves, 380);  // measured 384
+  EXPECT_GE(feasible_moves + infeasible_moves, 550);  // measured 554 (384 on the five close-cut scans)
   EXPECT_GE(infeasible_moves, 20);                    // measured 27: the release is exercised
 }
 
