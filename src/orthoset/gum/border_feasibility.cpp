@@ -54,15 +54,14 @@ BorderFeasibility::BorderFeasibility(const Mesh& arch, const ArchParts& parts, c
   }
 }
 
-BorderPass BorderFeasibility::tooth_pass(int t, const Eigen::Isometry3d& m) const noexcept {
+template <class Advance>
+BorderPass BorderFeasibility::worst_pair(int t, Advance&& advance) const noexcept {
   BorderPass worst;
   worst.tooth = t;
-  if (t < 0 || static_cast<size_t>(t) + 1 >= offset_.size()) return worst;
   for (int k = offset_[static_cast<size_t>(t)]; k < offset_[static_cast<size_t>(t) + 1]; ++k) {
     const auto i = static_cast<size_t>(k);
-    const Vec3 d = m * margin_pos_[i] - margin_pos_[i];
     const double e2 = e_[i].squaredNorm();
-    const double pass = d.dot(e_[i]) / e2;
+    const double pass = advance(i).dot(e_[i]) / e2;
     if (pass > worst.pass) {
       const double band = std::sqrt(e2);
       worst = {t, pass, band, pass * band, margin_[i], border_[i]};
@@ -71,23 +70,18 @@ BorderPass BorderFeasibility::tooth_pass(int t, const Eigen::Isometry3d& m) cons
   return worst;
 }
 
+BorderPass BorderFeasibility::tooth_pass(int t, const Eigen::Isometry3d& m) const noexcept {
+  if (t < 0 || static_cast<size_t>(t) + 1 >= offset_.size()) return BorderPass{t};
+  return worst_pair(t, [&](size_t i) -> Vec3 { return m * margin_pos_[i] - margin_pos_[i]; });
+}
+
 BorderPass BorderFeasibility::tooth_pass(int t, std::span<const Vec3> positions) const noexcept {
-  BorderPass worst;
-  worst.tooth = t;
   if (t < 0 || static_cast<size_t>(t) + 1 >= offset_.size() || positions.size() != num_vertices_)
-    return worst;
-  for (int k = offset_[static_cast<size_t>(t)]; k < offset_[static_cast<size_t>(t) + 1]; ++k) {
-    const auto i = static_cast<size_t>(k);
-    const Vec3 d = (positions[static_cast<size_t>(margin_[i])] - margin_pos_[i]) -
-                   (positions[static_cast<size_t>(border_[i])] - (margin_pos_[i] + e_[i]));
-    const double e2 = e_[i].squaredNorm();
-    const double pass = d.dot(e_[i]) / e2;
-    if (pass > worst.pass) {
-      const double band = std::sqrt(e2);
-      worst = {t, pass, band, pass * band, margin_[i], border_[i]};
-    }
-  }
-  return worst;
+    return BorderPass{t};
+  return worst_pair(t, [&](size_t i) -> Vec3 {
+    return (positions[static_cast<size_t>(margin_[i])] - margin_pos_[i]) -
+           (positions[static_cast<size_t>(border_[i])] - (margin_pos_[i] + e_[i]));
+  });
 }
 
 MoveFeasibility BorderFeasibility::check(std::span<const Eigen::Isometry3d> motions) const noexcept {

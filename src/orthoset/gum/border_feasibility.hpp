@@ -69,6 +69,9 @@ class BorderFeasibility {
   size_t num_pairs() const noexcept { return margin_.size(); }
 
  private:
+  /// The pair of tooth t with the largest advance(pair) . e / |e|^2 (t valid).
+  template <class Advance>
+  BorderPass worst_pair(int t, Advance&& advance) const noexcept;
   BorderFeasibilityOptions options_;
   size_t num_vertices_ = 0;
   std::vector<int> offset_;  ///< per tooth: its pairs offset_[t] .. offset_[t+1]-1
