@@ -327,7 +327,8 @@ bool FoldRelaxer::set_motions(std::span<const Eigen::Isometry3d> motions) noexce
   // max_T |R_T - I|, and at a point x, |d_T(x)| <= |d_T(c_T)| + |R_T - I| |x - c_T| (c_T the margin centre).
   // With a the largest |d_T(c_T)| and b the largest |R_T - I| (2 sin(angle / 2)) over the moved teeth, a face
   // with gradient sum G and distance r to its teeth's centres can fold only if G (a + b r) >= 1 - b (checked
-  // against (1 - b) / watch_safety: the weights are only nearly a blend of w_T d_T).
+  // against (1 - b) / s, s the face's safety, watch_safety or far_watch_safety, stored in its risk: the
+  // weights are only nearly a blend of w_T d_T).
   shift_ = 0.0;
   turn_ = 0.0;
   moved_ = 0;

@@ -15,9 +15,11 @@
 // umbrella (Tutte) sweeps of positions, tangential umbrella sweeps and displacement averaging: on these
 // coarse meshes they fold the first ring next to the moved margin (docs/gum.md).
 //
-// Cost: every update counts the flipped faces among the watched ones (near a fixed border, where the weights
-// fall steeply) that its motions could fold (faces_to_check: the update's largest displacement and rotation
-// give the cut-off; in parallel) and relaxes only where one flipped (bounded by max_vertex_updates).
+// Cost: every update counts the flipped faces among the watched ones (where the weights fall: near a fixed
+// border, and since gum7 elsewhere too, with a smaller safety factor) that its motions could fold
+// (faces_to_check: the update's largest displacement and rotation give the cut-off; blocks of faces that no
+// moved tooth moves are skipped; in parallel) and relaxes only where one flipped (bounded by
+// max_vertex_updates). Measured: 1.2-1.5 ms at 2 threads on the 392k-vertex bench arch (docs/gum.md, gum7).
 // Preallocated scratch: relax() never allocates or throws; it is not reentrant (one FoldRelaxer per thread).
 #pragma once
 

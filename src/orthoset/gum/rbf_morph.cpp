@@ -139,7 +139,8 @@ SparseRows release_rows(const Anchors& a, const Eigen::SimplicialLDLT<Eigen::Spa
 }
 
 // mm; the release on the free gum is dropped where its effect on a 3 mm / 20° motion is below this (a step of
-// at most this much where it ends: far below a face; measured on the close-cut scans: ...).
+// at most this much where it ends, far below a face; on the split close-cut bench arch 0.47 M entries instead
+// of 1.53 M at the weights' 1e-5 mm, and the 384 close-cut moves stay 0 / 0: docs/gum.md, gum7).
 constexpr double kReleaseTolerance = 1e-3;
 
 // `w` holds the weights of teeth 0..nt-1 and, as teeth nt..2nt-1, their border release on the free gum: moves
