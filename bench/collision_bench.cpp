@@ -107,9 +107,10 @@ struct Case {
   std::string name;  // "molars-full"
   Mesh a, b;
   std::unique_ptr<Bvh> bvh_a, bvh_b;
-  std::unique_ptr<Bvh> aabb_a, aabb_b;  // the other bounding volume, for the choice of volume
-  std::vector<Pose> separated;          // distance queries (B 0.05-1 mm away)
-  std::vector<Pose> overlapping;        // overlap queries (B pushed 0.2 mm into A)
+  std::unique_ptr<Bvh> aabb_a, aabb_b;      // the other bounding volume, for the choice of volume
+  std::unique_ptr<Bvh> median_a, median_b;  // OBB trees split at the median (the rule before round 7)
+  std::vector<Pose> separated;              // distance queries (B 0.05-1 mm away)
+  std::vector<Pose> overlapping;            // overlap queries (B pushed 0.2 mm into A)
   std::vector<std::pair<MovingBody, MovingBody>> motions;  // contact somewhere in (0, 1)
   double motion_speed = 0.0;  // largest point speed of the motions (mm per unit t), for CA and naive
   std::vector<Pose> servo;    // B's poses (A fixed) along the motions before contact, in small steps
@@ -182,8 +183,10 @@ void add_case(const std::string& name, const Mesh& a, const Mesh& b, const Pose&
   c->b = b;
   c->bvh_a = std::make_unique<Bvh>(c->a);
   c->bvh_b = std::make_unique<Bvh>(c->b);
-  c->aabb_a = std::make_unique<Bvh>(c->a, BvhOptions{BoundingVolume::kAabb, 2});
-  c->aabb_b = std::make_unique<Bvh>(c->b, BvhOptions{BoundingVolume::kAabb, 2});
+  c->aabb_a = std::make_unique<Bvh>(c->a, BvhOptions{.volume = BoundingVolume::kAabb, .leaf_size = 2});
+  c->aabb_b = std::make_unique<Bvh>(c->b, BvhOptions{.volume = BoundingVolume::kAabb, .leaf_size = 2});
+  c->median_a = std::make_unique<Bvh>(c->a, BvhOptions{.split = BvhSplit::kMedian});
+  c->median_b = std::make_unique<Bvh>(c->b, BvhOptions{.split = BvhSplit::kMedian});
   make_poses(*c, base);
 #ifdef ORTHOSET_HAVE_FCL
   c->fcl_a = fcl_model(c->a);
@@ -289,6 +292,45 @@ void BM_TimeOfContactAdvancement(benchmark::State& state, const Case* c) {
     const auto& [a, b] = c->motions[k++ % c->motions.size()];
     benchmark::DoNotOptimize(
         time_of_contact(a, b, {.tolerance = kTolerance, .method = ContactMethod::kAdvancement}).toi);
+  }
+}
+
+// The OBB trees split at the median (BvhSplit::kMedian), for the comparison in the same run.
+void BM_DistanceMedian(benchmark::State& state, const Case* c) {
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        distance(*c->median_a, Pose{}, *c->median_b, c->separated[k++ % c->separated.size()]).distance);
+  }
+  double tests = 0.0;
+  for (const Pose& p : c->separated) tests += distance(*c->median_a, Pose{}, *c->median_b, p).node_tests;
+  state.counters["node_tests"] = tests / static_cast<double>(c->separated.size());
+}
+
+void BM_TimeOfContactMedian(benchmark::State& state, const Case* c) {
+  const auto on_median = [&](std::pair<MovingBody, MovingBody> m) {
+    m.first.bvh = c->median_a.get();
+    m.second.bvh = c->median_b.get();
+    return m;
+  };
+  size_t k = 0;
+  for (auto _ : state) {
+    const auto [a, b] = on_median(c->motions[k++ % c->motions.size()]);
+    benchmark::DoNotOptimize(time_of_contact(a, b, {.tolerance = kTolerance}).toi);
+  }
+  double events = 0.0;
+  for (const auto& m : c->motions) {
+    const auto [a, b] = on_median(m);
+    events += time_of_contact(a, b, {.tolerance = kTolerance}).iterations;
+  }
+  state.counters["events"] = events / static_cast<double>(c->motions.size());
+}
+
+// Building tooth A's hierarchy (once per segmentation), with either split rule.
+void BM_Build(benchmark::State& state, const Case* c, BvhSplit split) {
+  for (auto _ : state) {
+    const Bvh bvh(c->a, {.split = split});
+    benchmark::DoNotOptimize(bvh.root().radius);
   }
 }
 
@@ -547,6 +589,14 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("toi/ours-advancement/" + c->name).c_str(), BM_TimeOfContactAdvancement, p)
         ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("distance/ours-median/" + c->name).c_str(), BM_DistanceMedian, p)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("toi/ours-median/" + c->name).c_str(), BM_TimeOfContactMedian, p)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("build/ours/" + c->name).c_str(), BM_Build, p, BvhSplit::kSurfaceArea)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("build/ours-median/" + c->name).c_str(), BM_Build, p, BvhSplit::kMedian)
+        ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("distance/ours-aabb/" + c->name).c_str(), BM_DistanceAabb, p)
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("toi/ours-aabb/" + c->name).c_str(), BM_TimeOfContactAabb, p)
@@ -628,6 +678,18 @@ int main(int argc, char** argv) {
          {"speed-up", "toi/ours-advancement/", "toi/ours/"},
          {"TOI CA on FCL", "toi/fcl-ca/"},
          {"ratio events", "toi/fcl-ca/", "toi/ours/"}});
+  table({{"distance SAH split", "distance/ours/"},
+         {"distance median split (previous)", "distance/ours-median/"},
+         {"speed-up", "distance/ours-median/", "distance/ours/", 2},
+         {"node tests SAH", "distance/ours/#node_tests/", {}, 0, true},
+         {"node tests median", "distance/ours-median/#node_tests/", {}, 0, true},
+         {"TOI SAH split", "toi/ours/"},
+         {"TOI median split", "toi/ours-median/"},
+         {"speed-up", "toi/ours-median/", "toi/ours/", 2},
+         {"events SAH", "toi/ours/#events/", {}, 0, true},
+         {"events median", "toi/ours-median/#events/", {}, 0, true},
+         {"build SAH", "build/ours/", {}, 0},
+         {"build median", "build/ours-median/", {}, 0}});
   table({{"distance OBB", "distance/ours/"},
          {"distance AABB", "distance/ours-aabb/"},
          {"TOI OBB", "toi/ours/"},

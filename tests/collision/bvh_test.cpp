@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 #include "collision_fixtures.hpp"
+#include "orthoset/collision/distance.hpp"
 #include "orthoset/mesh/error.hpp"
 
 namespace orthoset {
@@ -42,12 +46,61 @@ void expect_bounds_hold(const Bvh& bvh) {
 
 TEST(Bvh, EveryTriangleLiesInItsLeafAndParentBoxesAndIsCoveredOnce) {
   const Mesh m = test::synthetic_tooth(3, Vec3(4, 5, 6));
-  for (BoundingVolume v : {BoundingVolume::kObb, BoundingVolume::kAabb}) {
-    const Bvh bvh(m, {v, 2});
-    expect_bounds_hold(bvh);
-    EXPECT_EQ(static_cast<int>(bvh.triangles().size()), m.num_faces());
-    EXPECT_LE(bvh.depth(), 12);
+  for (BvhSplit split : {BvhSplit::kSurfaceArea, BvhSplit::kMedian})
+    for (BoundingVolume v : {BoundingVolume::kObb, BoundingVolume::kAabb})
+      for (int leaf : {1, 2}) {
+        const Bvh bvh(m, {v, leaf, split});
+        expect_bounds_hold(bvh);
+        EXPECT_EQ(static_cast<int>(bvh.triangles().size()), m.num_faces());
+        // median: balanced (log2 of the faces, plus one); the surface-area cuts may be uneven
+        EXPECT_LE(bvh.depth(), split == BvhSplit::kMedian ? 12 : 24) << m.num_faces();
+      }
+}
+
+// Triangles growing by 1.5x each (1e-10 to ~200 mm): the cheapest surface-area cuts peel off the
+// largest triangles, so the tree is much deeper than the median's; the median fallback below depth
+// 64 bounds it in any case (not reached here: the binned cuts run out first).
+TEST(Bvh, UnevenSurfaceAreaCutsStayWithinTheDepthLimit) {
+  Mesh m;
+  double size = 1e-10;
+  for (int k = 0; k < 72; ++k, size *= 1.5) {
+    const int i = static_cast<int>(m.positions.size());
+    const Vec3 p(size, 0.1 * size, 0.0);
+    m.positions.push_back(p);
+    m.positions.push_back(p + Vec3(size, 0.0, 0.0));
+    m.positions.push_back(p + Vec3(0.0, size, 0.5 * size));
+    m.faces.push_back({i, i + 1, i + 2});
   }
+  const Bvh bvh(m);
+  expect_bounds_hold(bvh);
+  const Bvh median(m, {.split = BvhSplit::kMedian});
+  EXPECT_LE(median.depth(), 7);
+  EXPECT_GT(bvh.depth(), 2 * median.depth());  // uneven cuts
+  EXPECT_LE(bvh.depth(), 64 + 7);              // 64 levels of cuts at most, then medians
+}
+
+// The surface-area split does what it is for: tighter boxes, so that a distance query bounds fewer
+// node pairs than on the median-split tree (same answer).
+TEST(Bvh, SurfaceAreaSplitBoundsFewerNodePairsThanTheMedian) {
+  const Mesh a = test::synthetic_tooth(4, Vec3(4, 5, 6));
+  const Mesh b = test::synthetic_tooth(4, Vec3(4.5, 5, 5.5), 0.2);
+  const Bvh sah_a(a), sah_b(b);
+  const Bvh med_a(a, {.split = BvhSplit::kMedian}), med_b(b, {.split = BvhSplit::kMedian});
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  long tests_sah = 0, tests_median = 0;
+  for (int k = 0; k < 64; ++k) {
+    Pose pb;
+    pb.rotation =
+        Eigen::AngleAxisd(0.3 * u(rng), Vec3(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
+    pb.translation = Vec3(10.5 + 0.5 * u(rng), u(rng), u(rng));
+    const DistanceResult s = distance(sah_a, Pose{}, sah_b, pb);
+    const DistanceResult m = distance(med_a, Pose{}, med_b, pb);
+    EXPECT_NEAR(s.distance, m.distance, 1e-9);
+    tests_sah += s.node_tests;
+    tests_median += m.node_tests;
+  }
+  EXPECT_LT(tests_sah, tests_median);
 }
 
 TEST(Bvh, ClosedMeshesGetPseudoNormalsOpenOnesDoNot) {

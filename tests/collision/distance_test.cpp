@@ -86,8 +86,10 @@ double subtree_distance(const Bvh& a, int x, const Bvh& b, int y, const Pose& re
 }
 
 // Two synthetic teeth 50 mm from their body origins (the float rounding of large coordinates), and a
-// random node of either hierarchy within 6 levels of the leaves.
+// random node of either hierarchy, reached by a random walk of depth() - kLevels to depth() steps
+// (shorter where it meets a leaf; the surface-area split's leaves lie at uneven depths, hence 8).
 struct FarTeeth {
+  static constexpr int kLevels = 8;
   Vec3 ca{50, -40, 30}, cb{-45, 35, 20};
   Bvh a{test::synthetic_tooth(3, Vec3(4, 5, 6), 0.12, ca)};
   Bvh b{test::synthetic_tooth(3, Vec3(5, 4, 6), 0.2, cb)};
@@ -95,7 +97,7 @@ struct FarTeeth {
   explicit FarTeeth(unsigned seed) : rng(seed) {}
   int random_node(const Bvh& h) {
     int k = 0;
-    std::uniform_int_distribution<int> depth(std::max(2, h.depth() - 6), h.depth()), side(0, 1);
+    std::uniform_int_distribution<int> depth(std::max(2, h.depth() - kLevels), h.depth()), side(0, 1);
     for (int d = depth(rng); d > 0 && !h.nodes()[static_cast<size_t>(k)].leaf(); --d)
       k = h.nodes()[static_cast<size_t>(k)].first + side(rng);
     return k;

@@ -16,6 +16,7 @@ namespace {
 struct Builder {
   const Mesh& mesh;
   BoundingVolume volume;
+  BvhSplit split_rule;
   int leaf_size;
   std::vector<int> order;      // face indices, permuted as the tree is built
   std::vector<Vec3> centroid;  // per face
@@ -61,6 +62,132 @@ struct Builder {
     node.radius = std::sqrt(r2);
   }
 
+  // A way to split order[begin, end): at the median along a box axis, or at a cut of the centroids'
+  // projection on it.
+  struct Cut {
+    int axis = 0;
+    bool median = true;
+    double at = 0.0;  // mm, along the axis (not median)
+  };
+
+  double centroid_along(int f, const Vec3& dir) const { return centroid[static_cast<size_t>(f)].dot(dir); }
+
+  // Partitions order[begin, end) by `cut` and returns the first index of the second part.
+  int apply(const BvhNode& node, const Cut& cut, int begin, int end) {
+    const Vec3 dir = node.axes.col(cut.axis);
+    const auto first = order.begin() + begin, last = order.begin() + end;
+    if (cut.median) {
+      const int mid = begin + (end - begin) / 2;
+      std::nth_element(first, order.begin() + mid, last,
+                       [&](int x, int y) { return centroid_along(x, dir) < centroid_along(y, dir); });
+      return mid;
+    }
+    return static_cast<int>(
+        std::partition(first, last, [&](int f) { return centroid_along(f, dir) < cut.at; }) - order.begin());
+  }
+
+  // Surface-area cost of a part: the area of its fitted box (without the factor 8) times its size.
+  double area_cost(int begin, int end) const {
+    BvhNode c;
+    fit(c, begin, end);
+    const Vec3& h = c.half;
+    return (h[0] * h[1] + h[1] * h[2] + h[2] * h[0]) * (end - begin);
+  }
+
+  // The K cheapest cuts of a binned sweep (32 bins of the centroids along each box axis; each bin's
+  // vertices boxed in the node's frame, the cost of a cut the areas of the two sides' boxes times
+  // their sizes), cheapest first.
+  template <int K>
+  std::array<std::pair<double, Cut>, K> binned_cuts(const BvhNode& node, int begin, int end) const {
+    constexpr int kBins = 32;
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    struct Bin {
+      int n = 0;
+      Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+      Vec3 hi = Vec3::Constant(-std::numeric_limits<double>::infinity());
+    };
+    const auto area = [](const Vec3& lo, const Vec3& hi) {
+      const Vec3 e = (hi - lo).cwiseMax(0.0);
+      return e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
+    };
+    std::array<std::pair<double, Cut>, K> best;
+    best.fill({kInf, Cut{}});
+    const Eigen::Matrix3d to_box = node.axes.transpose();
+    for (int ax = 0; ax < 3; ++ax) {
+      const Vec3 dir = node.axes.col(ax);
+      double lo_c = kInf, hi_c = -kInf;
+      for (int i = begin; i < end; ++i) {
+        const double p = centroid_along(order[static_cast<size_t>(i)], dir);
+        lo_c = std::min(lo_c, p);
+        hi_c = std::max(hi_c, p);
+      }
+      if (!(hi_c > lo_c)) continue;
+      const double scale = kBins / (hi_c - lo_c);
+      std::array<Bin, kBins> bins;
+      for (int i = begin; i < end; ++i) {
+        const int f = order[static_cast<size_t>(i)];
+        Bin& bin = bins[static_cast<size_t>(
+            std::clamp(static_cast<int>((centroid_along(f, dir) - lo_c) * scale), 0, kBins - 1))];
+        ++bin.n;
+        for (int k : mesh.faces[static_cast<size_t>(f)]) {
+          const Vec3 q = to_box * mesh.positions[static_cast<size_t>(k)];
+          bin.lo = bin.lo.cwiseMin(q);
+          bin.hi = bin.hi.cwiseMax(q);
+        }
+      }
+      std::array<double, kBins> right{};  // cost of bins [i, kBins)
+      Bin acc;
+      for (int i = kBins - 1; i > 0; --i) {
+        const Bin& bin = bins[static_cast<size_t>(i)];
+        acc = {acc.n + bin.n, acc.lo.cwiseMin(bin.lo), acc.hi.cwiseMax(bin.hi)};
+        right[static_cast<size_t>(i)] = acc.n > 0 ? area(acc.lo, acc.hi) * acc.n : 0.0;
+      }
+      acc = Bin{};
+      for (int i = 0; i + 1 < kBins; ++i) {
+        const Bin& bin = bins[static_cast<size_t>(i)];
+        acc = {acc.n + bin.n, acc.lo.cwiseMin(bin.lo), acc.hi.cwiseMax(bin.hi)};
+        if (acc.n == 0 || acc.n == end - begin) continue;
+        const double cost = area(acc.lo, acc.hi) * acc.n + right[static_cast<size_t>(i + 1)];
+        if (cost >= best[K - 1].first) continue;
+        best[K - 1] = {cost, Cut{ax, false, lo_c + (i + 1) / scale}};
+        for (int k = K - 1;
+             k > 0 && best[static_cast<size_t>(k)].first < best[static_cast<size_t>(k - 1)].first; --k)
+          std::swap(best[static_cast<size_t>(k)], best[static_cast<size_t>(k - 1)]);
+      }
+    }
+    return best;
+  }
+
+  // Splits order[begin, end) and returns the first index of the second part. kMedian, and nodes of
+  // 2-3 triangles: at the median along the longest box axis. kSurfaceArea: of the median cut along
+  // each box axis and the kBinnedCuts cheapest cuts of a binned sweep, the one whose two fitted boxes
+  // have the smallest areas times sizes, down to depth kMaxAreaDepth (then kMedian, so that the
+  // depth stays below the traversal stacks' limit: at most log2(n) more levels).
+  int split(const BvhNode& node, int begin, int end, int depth) {
+    constexpr int kBinnedCuts = 8;
+    constexpr int kMaxAreaDepth = 64;
+    Cut chosen;
+    node.half.maxCoeff(&chosen.axis);
+    if (split_rule == BvhSplit::kSurfaceArea && end - begin >= 4 && depth < kMaxAreaDepth) {
+      std::array<Cut, 3 + kBinnedCuts> cuts;
+      size_t n = 0;
+      for (int ax = 0; ax < 3; ++ax) cuts[n++] = Cut{ax, true, 0.0};
+      for (const auto& [cost, cut] : binned_cuts<kBinnedCuts>(node, begin, end))
+        if (cost < std::numeric_limits<double>::infinity()) cuts[n++] = cut;
+      double best = std::numeric_limits<double>::infinity();
+      for (size_t k = 0; k < n; ++k) {
+        const int mid = apply(node, cuts[k], begin, end);
+        if (mid <= begin || mid >= end) continue;
+        const double cost = area_cost(begin, mid) + area_cost(mid, end);
+        if (cost < best) {
+          best = cost;
+          chosen = cuts[k];
+        }
+      }
+    }
+    return apply(node, chosen, begin, end);
+  }
+
   void build(int index, int begin, int end, int depth) {
     max_depth = std::max(max_depth, depth);
     BvhNode& node = nodes[static_cast<size_t>(index)];
@@ -70,13 +197,7 @@ struct Builder {
       node.count = end - begin;
       return;
     }
-    int axis = 0;
-    node.half.maxCoeff(&axis);
-    const Vec3 dir = node.axes.col(axis);
-    const int mid = begin + (end - begin) / 2;
-    std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end, [&](int x, int y) {
-      return centroid[static_cast<size_t>(x)].dot(dir) < centroid[static_cast<size_t>(y)].dot(dir);
-    });
+    const int mid = split(node, begin, end, depth);
     const int child = static_cast<int>(nodes.size());
     nodes.emplace_back();
     nodes.emplace_back();
@@ -158,7 +279,7 @@ Bvh::Bvh(const Mesh& mesh, const BvhOptions& options) : volume_(options.volume) 
   const int n = mesh.num_faces();
   nodes_.reserve(static_cast<size_t>(2 * n));
   nodes_.emplace_back();
-  Builder b{mesh, options.volume, options.leaf_size, {}, {}, nodes_, 0};
+  Builder b{mesh, options.volume, options.split, options.leaf_size, {}, {}, nodes_, 0};
   b.order.resize(static_cast<size_t>(n));
   b.centroid.resize(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {

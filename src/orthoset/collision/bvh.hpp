@@ -1,10 +1,10 @@
 // Bounding-volume hierarchy of one rigid solid (a tooth), built once and reused under any pose.
 //
 // Each node holds an oriented box (OBB) in the body frame and the bounding sphere around the box
-// centre. The box orientation is a build choice (BoundingVolume): kObb fits it to the principal axes
-// of the node's triangles, kAabb keeps the body axes (an AABB tree in the body frame). Both are tested
-// as oriented boxes against the other body, so no refit is needed under rigid motion. Measured in
-// bench/collision_bench.cpp (docs/collision.md); kObb is the default.
+// centre. Nodes are split by the surface-area heuristic (BvhSplit). The box orientation is a build choice
+// (BoundingVolume): kObb fits it to the principal axes of the node's triangles, kAabb keeps the body axes (an
+// AABB tree in the body frame). Both are tested as oriented boxes against the other body, so no refit is
+// needed under rigid motion. Measured in bench/collision_bench.cpp (docs/collision.md); kObb is the default.
 //
 // Triangles are copied in node order (leaf triangles contiguous) with their mesh face index. When
 // the mesh is closed and manifold (every edge shared by exactly two faces, consistently oriented),
@@ -23,9 +23,21 @@ namespace orthoset {
 
 enum class BoundingVolume { kObb, kAabb };
 
+/// How a node's triangles are divided between its two children.
+enum class BvhSplit {
+  /// Surface-area heuristic: of the median cut along each of the node's box axes and the 8 cheapest
+  /// cuts of a binned sweep (32 bins of the triangle centroids per axis), the cut whose two children's
+  /// fitted boxes have the smallest sum of area times triangle count. Tighter boxes: 20-59% fewer
+  /// node-pair bounds per distance query and 20-55% fewer time-of-contact events on the benchmark
+  /// teeth than kMedian (docs/collision.md, round 7); builds ~4x slower.
+  kSurfaceArea,
+  kMedian,  ///< at the median of the centroids along the longest box axis (the rule before round 7)
+};
+
 struct BvhOptions {
   BoundingVolume volume = BoundingVolume::kObb;
   int leaf_size = 1;  ///< triangles per leaf (at most)
+  BvhSplit split = BvhSplit::kSurfaceArea;
 };
 
 struct BvhNode {
