@@ -43,6 +43,36 @@ TEST(TrianglePair, DistanceIsNeverAboveDenseSamplingAndItsPointsLieOnTheTriangle
   }
 }
 
+// With a limit: the same distance and points when it is below the limit, at least the limit otherwise
+// (the distance query passes its best so far, skipping the sub-tests that cannot beat it).
+TEST(TrianglePair, DistanceBelowALimitIsExactAndAtLeastTheLimitOtherwise) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> shift(0.0, 3.0), factor(0.5, 1.5);
+  int below = 0, above = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Triangle a = random_triangle(rng, 1.0);
+    Triangle b = random_triangle(rng, 1.0);
+    const Vec3 offset(shift(rng), shift(rng), 0.0);
+    for (Vec3& v : b) v += offset;
+    Vec3 pa, pb;
+    const double exact = triangle_distance(a, b, &pa, &pb);
+    const double limit = exact * factor(rng);
+    Vec3 qa, qb;
+    const double d = triangle_distance(a, b, &qa, &qb, limit);
+    if (exact < limit) {
+      ++below;
+      EXPECT_EQ(d, exact);
+      EXPECT_EQ(qa, pa);
+      EXPECT_EQ(qb, pb);
+    } else {
+      ++above;
+      EXPECT_GE(d, limit);
+    }
+  }
+  EXPECT_GT(below, 500);
+  EXPECT_GT(above, 500);
+}
+
 TEST(TrianglePair, CrossingTrianglesIntersectAndHaveDistanceZero) {
   const Triangle a = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 2, 0)};
   const Triangle b = {Vec3(0.5, 0.5, -1), Vec3(0.5, 0.5, 1), Vec3(3, 3, 0.2)};

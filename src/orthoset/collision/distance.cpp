@@ -51,7 +51,7 @@ struct Search {
       for (int i = x.first; i < x.first + x.count; ++i) {
         Vec3 p, q, n;
         if (triangle_plane_bound(ta[static_cast<size_t>(i)], tj, &n) >= best - tol) continue;
-        keep(triangle_distance(ta[static_cast<size_t>(i)], tj, &p, &q), i, j, p, q);
+        keep(triangle_distance(ta[static_cast<size_t>(i)], tj, &p, &q, best), i, j, p, q);
       }
     }
   }

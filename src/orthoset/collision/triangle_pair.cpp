@@ -198,17 +198,40 @@ double triangle_plane_bound(const Triangle& a, const Triangle& b, Vec3* normal) 
   return best;
 }
 
-double triangle_distance(const Triangle& a, const Triangle& b, Vec3* pa, Vec3* pb) {
+namespace {
+// Squared distance of two axis-aligned boxes [lo, hi]: a lower bound of the squared distance of
+// anything inside them.
+double box_gap2(const Vec3& lo1, const Vec3& hi1, const Vec3& lo2, const Vec3& hi2) {
+  const Vec3 gap = (lo1 - hi2).cwiseMax(lo2 - hi1).cwiseMax(0.0);
+  return gap.squaredNorm();
+}
+}  // namespace
+
+double triangle_distance(const Triangle& a, const Triangle& b, Vec3* pa, Vec3* pb, double limit) {
   Vec3 x;
   if (triangles_intersect(a, b, &x)) {
     *pa = *pb = x;
     return 0.0;
   }
-  double best = std::numeric_limits<double>::infinity();
+  // best: the smallest squared distance so far, starting at limit²; a test whose boxes are at least
+  // that far apart cannot give less (without a limit every test runs).
+  double best = limit * limit;
   Vec3 c1, c2;
+  Vec3 lo_a[3], hi_a[3], lo_b[3], hi_b[3];  // edge k (vertex k -> k + 1) boxes
+  for (int i = 0; i < 3; ++i) {
+    lo_a[i] = a[static_cast<size_t>(i)].cwiseMin(a[static_cast<size_t>((i + 1) % 3)]);
+    hi_a[i] = a[static_cast<size_t>(i)].cwiseMax(a[static_cast<size_t>((i + 1) % 3)]);
+    lo_b[i] = b[static_cast<size_t>(i)].cwiseMin(b[static_cast<size_t>((i + 1) % 3)]);
+    hi_b[i] = b[static_cast<size_t>(i)].cwiseMax(b[static_cast<size_t>((i + 1) % 3)]);
+  }
+  const Vec3 box_lo_a = lo_a[0].cwiseMin(lo_a[1]), box_hi_a = hi_a[0].cwiseMax(hi_a[1]);
+  const Vec3 box_lo_b = lo_b[0].cwiseMin(lo_b[1]), box_hi_b = hi_b[0].cwiseMax(hi_b[1]);
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
-      const double d = segment_segment_sq(a[i], a[(i + 1) % 3], b[j], b[(j + 1) % 3], &c1, &c2);
+      if (box_gap2(lo_a[i], hi_a[i], lo_b[j], hi_b[j]) >= best) continue;
+      const double d =
+          segment_segment_sq(a[static_cast<size_t>(i)], a[static_cast<size_t>((i + 1) % 3)],
+                             b[static_cast<size_t>(j)], b[static_cast<size_t>((j + 1) % 3)], &c1, &c2);
       if (d < best) {
         best = d;
         *pa = c1;
@@ -216,23 +239,27 @@ double triangle_distance(const Triangle& a, const Triangle& b, Vec3* pa, Vec3* p
       }
     }
   }
-  for (int i = 0; i < 3; ++i) {
-    const Vec3 qb = closest_point_on_triangle(a[i], b);
-    const double d = (qb - a[i]).squaredNorm();
-    if (d < best) {
-      best = d;
-      *pa = a[i];
-      *pb = qb;
+  for (size_t i = 0; i < 3; ++i) {
+    if (box_gap2(a[i], a[i], box_lo_b, box_hi_b) < best) {
+      const Vec3 qb = closest_point_on_triangle(a[i], b);
+      const double d = (qb - a[i]).squaredNorm();
+      if (d < best) {
+        best = d;
+        *pa = a[i];
+        *pb = qb;
+      }
     }
-    const Vec3 qa = closest_point_on_triangle(b[i], a);
-    const double e = (qa - b[i]).squaredNorm();
-    if (e < best) {
-      best = e;
-      *pa = qa;
-      *pb = b[i];
+    if (box_gap2(b[i], b[i], box_lo_a, box_hi_a) < best) {
+      const Vec3 qa = closest_point_on_triangle(b[i], a);
+      const double e = (qa - b[i]).squaredNorm();
+      if (e < best) {
+        best = e;
+        *pa = qa;
+        *pb = b[i];
+      }
     }
   }
-  return std::sqrt(best);
+  return best < limit * limit ? std::sqrt(best) : limit;
 }
 
 }  // namespace orthoset

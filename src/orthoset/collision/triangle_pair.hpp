@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 
 #include "orthoset/mesh/mesh.hpp"
 
@@ -31,7 +32,10 @@ bool triangles_intersect(const Triangle& a, const Triangle& b, Vec3* point = nul
 double triangle_plane_bound(const Triangle& a, const Triangle& b, Vec3* normal);
 
 /// Euclidean distance (mm) between two closed triangles, 0 when they intersect; *pa, *pb the closest
-/// points (equal when they intersect).
-double triangle_distance(const Triangle& a, const Triangle& b, Vec3* pa, Vec3* pb);
+/// points (equal when they intersect). With a `limit` (mm): exact, with its points, when the distance
+/// is below it; otherwise some value ≥ `limit` (*pa, *pb unspecified): the edge-edge and vertex-face
+/// tests whose axis-aligned boxes are not closer than the limit (or than the best so far) are skipped.
+double triangle_distance(const Triangle& a, const Triangle& b, Vec3* pa, Vec3* pb,
+                         double limit = std::numeric_limits<double>::infinity());
 
 }  // namespace orthoset
