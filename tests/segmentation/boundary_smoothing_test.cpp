@@ -91,9 +91,12 @@ TEST(SmoothOutlines, MovesAJaggedOutlineOntoTheGroove) {
   EXPECT_TRUE(r.clean()) << r.pieces << " " << r.loops << " " << r.pinches << " " << r.spurs;
 }
 
-// The cut's band spans at least cut_band mm on a fine mesh and cut_rings rings on a coarse one.
+// The cut's band spans at least cut_band mm on a fine mesh and cut_rings rings on a coarse one (cut_band is
+// off by default: see its comment).
 TEST(SmoothOutlines, BandSpansTheSameWidthInMillimetresOnAFineMesh) {
-  const SmoothingOptions o;
+  SmoothingOptions o;
+  o.cut_band = 2.0;
+  EXPECT_EQ(SmoothingOptions{}.cut_band, 0.0);
   for (const int subdivisions : {4, 6}) {
     const Mesh m = test::icosphere(subdivisions, 10.0);  // ~0.65 mm and ~0.16 mm edges
     const MeshTopology topo(m);
@@ -126,7 +129,8 @@ TEST(SmoothOutlines, BandSpansTheSameWidthInMillimetresOnAFineMesh) {
 }
 
 // On a fine mesh (0.16 mm edges) an outline 1.6 mm off its groove (a flood of ten rings) reaches the groove
-// with the band in millimetres; with cut_rings alone (4 rings, 0.65 mm a pass) it stays short of it.
+// with the band in millimetres (cut_band = 2); with cut_rings alone (4 rings, 0.65 mm a pass) it stays short
+// of it.
 TEST(SmoothOutlines, TrimsAFloodOfManyRingsOnAFineMesh) {
   const Mesh m = test::icosphere(6, 10.0);
   const MeshTopology topo(m);
@@ -146,7 +150,9 @@ TEST(SmoothOutlines, TrimsAFloodOfManyRingsOnAFineMesh) {
     return n;
   };
   std::vector<int> labels = flooded;
-  smooth_outlines(m, topo, barrier, seeds, labels);
+  SmoothingOptions band;
+  band.cut_band = 2.0;
+  smooth_outlines(m, topo, barrier, seeds, labels, band);
   EXPECT_EQ(far_wrong(labels), 0);
   EXPECT_TRUE(outline_report(m, topo, labels, 1).clean());
   SmoothingOptions rings_only;

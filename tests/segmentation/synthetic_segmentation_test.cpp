@@ -8,7 +8,9 @@
 // matched and numbered each). Before (seg5a): seeded 0.924 / 0.922 / 0.923, automatic 0.861 / 0.891 /
 // 0.923. The bounds below guard those measurements (raised 0.93 / 0.94 -> 0.945 in round 7, when the 20k
 // figures were re-measured unchanged); they do not claim the goal. At the synth default of 100k vertices
-// (seg7a): automatic 0.9736 / 0.9672 (AutomaticModeAtTheDefaultResolution).
+// (seg7a): automatic 0.9731 / 0.9548 by default (AutomaticModeAtTheDefaultResolution); 0.9736 / 0.9672
+// with the outline cut's band at least 2 mm wide (SmoothingOptions::cut_band = 2), which is off by default
+// because it makes a paint stroke on a 213k-face scan 2.3x slower (57 ms against the 30 ms limit).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -114,10 +116,11 @@ TEST(SyntheticSegmentation, AutomaticModeNumbersEveryToothOfTheDemoCase) {
 }
 
 // At `orthoset synth`'s default resolution (100k vertices, 0.27 mm edges), automatic mode. Measured
-// 2026-12-15 (seg7a): open upper seed 1 0.9736, closed lower seed 2 0.9672, 14/14 each. Before (main
-// 07665ae) 0.9731 / 0.9548: 46 of seed 2 flooded 630 gum vertices 1.3 mm beyond its groove, farther than the
-// outline cut's 4 rings (1.1 mm here) could trim; the cut's band is now at least 2 mm wide
-// (SmoothingOptions::cut_band). Runs in about 25 s (two 100k arches are synthesised).
+// 2026-12-15: open upper seed 1 0.9731, closed lower seed 2 0.9548, 14/14 each: 46 of seed 2 floods 630
+// gum vertices 1.3 mm beyond its groove, farther than the outline cut's 4 rings (1.1 mm here) can trim. A
+// band at least 2 mm wide (SmoothingOptions::cut_band = 2, seg7a) trims it (0.9736 / 0.9672) but is off
+// by default: it makes a paint stroke on a 213k-face scan 2.3x slower (57 ms, limit 30 ms). Runs in about
+// 25 s (two 100k arches are synthesised).
 TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolution) {
   for (const auto& [jaw, seed, closed] :
        {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
@@ -127,7 +130,7 @@ TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolution) {
     EXPECT_EQ(r.missed, 0) << seed;
     EXPECT_EQ(r.extra, 0) << seed;
     EXPECT_EQ(r.id_rate, 1.0) << seed;
-    EXPECT_GE(r.tooth_iou, 0.965) << seed;
+    EXPECT_GE(r.tooth_iou, 0.95) << seed;
   }
 }
 

@@ -33,8 +33,10 @@ struct SmoothingOptions {
   /// cut_max_rings), so that it spans the same groove width on a fine mesh as on the real scans' 0.7-1.2 mm
   /// edges, where cut_rings already covers 2.8 mm and more (0 = cut_rings only). seg7a: a 100k-vertex
   /// synthetic arch (0.27 mm edges) got 8 rings instead of 4, which trims a molar's 1.3 mm flood of its
-  /// gum (docs/segmentation.md, "Outline precision, round 7 (seg7a)").
-  double cut_band = 2.0;
+  /// gum (docs/segmentation.md, "Outline precision, round 7 (seg7a)"). Off by default (0): on a 213k-face
+  /// scan (0.3 mm edges) the wider band makes a paint stroke 2.3x slower, 57 ms against the 30 ms limit
+  /// (bench_segmentation BM_PaintStroke/scan200k, session 6).
+  double cut_band = 0.0;
   int cut_max_rings = 16;
   /// An outline edge costs its length x (cut_floor + exp(-cut_beta x c)), c = concavity (1/mm), capped
   /// at cut_max_concavity (the thinned boundary's wall counts as that), mixed from the edge's two
