@@ -90,13 +90,15 @@ struct Anchors {
   const detail::PointGrid& margins;  // the margin anchors, radius support_radius
 };
 
-// Distance (mm) from p to tooth t's margin anchors, `cap` where farther.
-double margin_distance(const Anchors& a, const Vec3& p, int t, double cap) {
-  double d = cap;
+// Distance (mm) from p to each tooth's margin anchors, `cap` where farther: d[t] for tooth t, in one pass
+// over the grid.
+void margin_distances(const Anchors& a, const Vec3& p, double cap, std::vector<double>& d) {
+  std::fill(d.begin(), d.end(), cap);
   a.margins.for_each_within(p, [&](int i, double r) {
-    if (a.tooth[static_cast<size_t>(i)] == t) d = std::min(d, r);
+    const int t = a.tooth[static_cast<size_t>(i)];
+    if (t >= 0 && static_cast<size_t>(t) < d.size())
+      d[static_cast<size_t>(t)] = std::min(d[static_cast<size_t>(t)], r);
   });
-  return d;
 }
 
 // The coefficients of every tooth's border release (none: empty rows): per tooth T, the fixed border anchors
@@ -111,10 +113,12 @@ SparseRows release_rows(const Anchors& a, const Eigen::SimplicialLDLT<Eigen::Spa
   const auto na = static_cast<Eigen::Index>(a.pos.size());
   Eigen::MatrixXd q = Eigen::MatrixXd::Zero(na, 4 * nt);
   bool any = false;
+  std::vector<double> dist(static_cast<size_t>(nt));
   for (auto i = static_cast<Eigen::Index>(a.num_moving); i < na; ++i) {
     const Vec3& p = a.pos[static_cast<size_t>(i)];
+    margin_distances(a, p, d_release, dist);
     for (int t = 0; t < nt; ++t) {
-      const double b = 1.0 - smoothstep(margin_distance(a, p, t, d_release) / d_release);
+      const double b = 1.0 - smoothstep(dist[static_cast<size_t>(t)] / d_release);
       if (!(b > 0.0)) continue;
       q.block<1, 3>(i, 4 * t) = b * p.transpose();
       q(i, 4 * t + 3) = b;
@@ -165,10 +169,11 @@ void split_release(const Mesh& arch, const ArchParts& parts, std::span<const cha
   const GumWeights on_border =
       gather_weights(origin, std::move(border), nt, options.weight_tolerance, [&](size_t i, double* g) {
         const Vec3 p = arch.positions[static_cast<size_t>(bv[i])] - origin;
-        std::vector<double> both(8 * static_cast<size_t>(nt), 0.0);
+        std::vector<double> both(8 * static_cast<size_t>(nt), 0.0), dist(static_cast<size_t>(nt));
         evaluate_rows(grid, rows, &release, nt, options, p, both.data());
+        margin_distances(anchors, p, d_release, dist);
         for (int t = 0; t < nt; ++t) {
-          const double b = 1.0 - smoothstep(margin_distance(anchors, p, t, d_release) / d_release);
+          const double b = 1.0 - smoothstep(dist[static_cast<size_t>(t)] / d_release);
           if (!(b > 0.0)) continue;
           for (int k = 4 * t; k < 4 * t + 4; ++k)
             g[k] = both[static_cast<size_t>(4 * nt + k)] + b * both[static_cast<size_t>(k)];
