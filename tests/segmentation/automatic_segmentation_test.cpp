@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <map>
 #include <set>
 #include <tuple>
@@ -260,6 +261,49 @@ TEST(AutomaticSegmentation, ALowerIncisorRegionTwiceTheirWidthIsCutIntoTwoTeeth)
   EXPECT_GT(on.at(32), 0.5);         // 0.55
   EXPECT_GT(on.at(33), 0.9);         // 0.51 -> 0.95
   EXPECT_GT(sum_on, sum_off + 0.5);  // 1.54 -> 2.38
+}
+
+// A third molar region that is flat (the retromolar pad or the gingiva behind the last molar, numbered 8
+// by the partition) goes to the gingiva; real third molars are kept. iosseg-018-lower's 38 and 48 lie on
+// the gingiva; the 8s of iosseg-080-lower (38, 48) and t3ds-3SVY023X-upper (18, 28) are real crowns.
+TEST(AutomaticSegmentation, AFlatThirdMolarRegionGoesToTheGingiva) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  // Per predicted 8: the share of its region on the GT gingiva, and its IoU with the GT tooth of its number.
+  auto eights = [](const std::string& id, bool drop) {
+    const Mesh mesh = read_mesh(test::scans_dir() / (id + ".ply"));
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    ToothSegmenter seg(mesh);
+    AutomaticOptions o;
+    o.drop_flat_third_molars = drop;
+    segment_automatically(seg, o);
+    std::map<int, std::array<int, 3>>
+        region;  // predicted 8 -> (vertices, on the GT gingiva, on its GT tooth)
+    std::map<int, int> gt_size;
+    for (size_t v = 0; v < gt.labels.size(); ++v) {
+      const int p = seg.labels()[v], g = gt.labels[v];
+      if (g > 0) ++gt_size[g];
+      if (p % 10 != 8) continue;
+      auto& r = region[p];
+      ++r[0], r[1] += g == 0, r[2] += g == p;
+    }
+    std::map<int, std::pair<double, double>> out;  // -> (share on the gingiva, IoU with its GT tooth)
+    for (const auto& [fdi, r] : region)
+      out[fdi] = {static_cast<double>(r[1]) / r[0], static_cast<double>(r[2]) / (r[0] + gt_size[fdi] - r[2])};
+    return out;
+  };
+  const auto off = eights("iosseg-018-lower", false), on = eights("iosseg-018-lower", true);
+  ASSERT_TRUE(off.count(38) && off.count(48));
+  EXPECT_GT(off.at(38).first, 0.9);
+  EXPECT_GT(off.at(48).first, 0.9);
+  EXPECT_TRUE(on.empty());
+  for (const auto& [id, fdis] : {std::pair{std::string("iosseg-080-lower"), std::vector<int>{38, 48}},
+                                 std::pair{std::string("t3ds-3SVY023X-upper"), std::vector<int>{18, 28}}}) {
+    const auto kept = eights(id, true);
+    for (int fdi : fdis) {
+      ASSERT_TRUE(kept.count(fdi)) << id << " " << fdi;
+      EXPECT_GT(kept.at(fdi).second, 0.5) << id << " " << fdi;
+    }
+  }
 }
 
 }  // namespace

@@ -288,6 +288,28 @@ std::vector<ToothSeed> split_wide_incisors(const ToothSegmenter& seg, const Auto
   return seeds;
 }
 
+// The seeds without the third molars whose region is flat (AutomaticOptions::drop_flat_third_molars), or
+// empty when none is.
+std::vector<ToothSeed> without_flat_third_molars(const ToothSegmenter& seg, const AutomaticOptions& o) {
+  const std::vector<int>& labels = seg.labels();
+  const Curvature& curv = seg.curvature();
+  const std::vector<double> area = vertex_areas(seg.mesh());
+  std::map<int, std::array<double, 3>> sum;  // FDI -> (area, area x k_max, area x k_min)
+  for (size_t v = 0; v < labels.size(); ++v)
+    if (labels[v] > 0 && labels[v] % 10 == 8) {
+      auto& t = sum[labels[v]];
+      t[0] += area[v], t[1] += area[v] * curv.k_max[v], t[2] += area[v] * curv.k_min[v];
+    }
+  std::set<int> flat;
+  for (const auto& [fdi, t] : sum)
+    if (t[0] > 0 && (t[1] < o.flat_molar_max_kmax * t[0] || t[2] > o.flat_molar_max_kmin * t[0]))
+      flat.insert(fdi);
+  if (flat.empty()) return {};
+  std::vector<ToothSeed> seeds = seg.seeds();
+  std::erase_if(seeds, [&](const ToothSeed& t) { return flat.count(t.fdi) > 0; });
+  return seeds;
+}
+
 }  // namespace
 
 Jaw renumber_teeth(ToothSegmenter& seg, const ArchFrame& frame, Jaw jaw, const NumberingOptions& options) {
@@ -372,6 +394,10 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
   if (options.reseed_at_centres && options.split_wide_incisors && found.jaw == Jaw::kLower) {
     std::vector<ToothSeed> split = split_wide_incisors(seg, found, options);
     if (!split.empty()) seg.set_centred_seeds(std::move(split));
+  }
+  if (options.reseed_at_centres && options.drop_flat_third_molars) {
+    std::vector<ToothSeed> kept = without_flat_third_molars(seg, options);
+    if (!kept.empty()) seg.set_centred_seeds(std::move(kept));
   }
   out.teeth = static_cast<int>(found.teeth.size());
   return out;

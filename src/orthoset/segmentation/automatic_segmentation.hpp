@@ -58,6 +58,15 @@ struct AutomaticOptions {
   bool split_wide_incisors = true;
   double wide_incisor_share = 1.45;
   double wide_incisor_midline = 2.5;  ///< mm
+  /// At the end, a third molar (position 8) whose region is flat goes to the gingiva: area-weighted mean
+  /// k_max below flat_molar_max_kmax or mean k_min above flat_molar_max_kmin. A crown is convex across
+  /// its cusps and its outline runs along a concave groove; the retromolar pad, the tuberosity and the
+  /// gingiva behind the last molar are flatter (on the corpus 28 of the 36 predicted 8s on the gingiva,
+  /// and 1 of the 29 on a crown, have such a region). Other positions are never dropped: a real second
+  /// molar is often as flat (18 of 210 would go).
+  bool drop_flat_third_molars = true;
+  double flat_molar_max_kmax = 0.30;    ///< 1/mm
+  double flat_molar_max_kmin = -0.115;  ///< 1/mm
 };
 
 struct AutomaticResult {
