@@ -306,5 +306,31 @@ TEST(AutomaticSegmentation, AFlatThirdMolarRegionGoesToTheGingiva) {
   }
 }
 
+// One crown grown from two numbers (its pieces partitioned into two narrow teeth) pushed the numbers of
+// its side one tooth on: iosseg-070-upper (21), iosseg-013-lower (41) and iosseg-068-lower (31). Merged and
+// the side numbered again from its spacing, every tooth behind it gets its number back.
+TEST(AutomaticSegmentation, ACrownGrownFromTwoNumbersBecomesOneTooth) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  auto score = [](const std::string& id, bool merge) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
+    AutomaticOptions o;
+    o.merge_split_crowns = merge;
+    segment_automatically(seg, o);
+    LabelSet pred;
+    pred.labels = seg.labels();
+    return score_segmentation(gt, pred);
+  };
+  double off_sum = 0, on_sum = 0;
+  for (const std::string id : {"iosseg-070-upper", "iosseg-013-lower", "iosseg-068-lower"}) {
+    const SegmentationScore off = score(id, false), on = score(id, true);
+    EXPECT_LE(off.id_rate, 0.5) << id;  // measured 0.43, 0.50, 0.33
+    EXPECT_GE(on.id_rate, 0.75) << id;  // 0.86, 0.93, 0.75
+    EXPECT_LT(on.extra, off.extra) << id;
+    off_sum += off.id_rate, on_sum += on.id_rate;
+  }
+  EXPECT_GT(on_sum, off_sum + 1.0);
+}
+
 }  // namespace
 }  // namespace orthoset

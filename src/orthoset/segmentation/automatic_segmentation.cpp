@@ -288,6 +288,149 @@ std::vector<ToothSeed> split_wide_incisors(const ToothSegmenter& seg, const Auto
   return seeds;
 }
 
+struct GrownTooth {
+  int fdi;
+  Vec3 centroid;  ///< mm
+  double area;    ///< mm²
+  double s;       ///< mm along the crown curve
+};
+
+// Positions 1..8 (one per tooth, increasing) for the teeth of quadrant q, ordered from the midline, by
+// their spacing: the first tooth's distance from the midline's point on the crown curve and the distance
+// between each tooth and the next, in the occlusal plane, against the jaw's mean crown widths at a scale
+// of 0.85-1.15, each position left free costing renumber_skip_cost. Distances between the centroids, not
+// along the curve: near the front the curve runs labial of the crowns' centroids and its arc lengths
+// are stretched (upper centrals 11-15 mm apart instead of 8.6). Empty when there are more than 8 teeth.
+std::vector<int> positions_by_spacing(const std::vector<const GrownTooth*>& side, const AutoSeeds& found,
+                                      int q, const AutomaticOptions& o) {
+  const size_t n = side.size();
+  if (n == 0 || n > 8) return {};
+  std::array<double, 9> centre{};  // mm from the midline, positions 1..8
+  double acc = 0;
+  for (int p = 1; p <= 8; ++p) {
+    const double w = mean_crown_width(q * 10 + p);
+    centre[static_cast<size_t>(p)] = acc + w / 2, acc += w;
+  }
+  const CrownCurve& curve = found.curve;
+  auto plane = [&](const Vec3& c) {
+    const Vec3 l = curve.frame.local(c);
+    return Eigen::Vector2d(l.x(), l.y());
+  };
+  // The midline's point on the curve: the table's x whose arc length is nearest.
+  size_t im = 0;
+  for (size_t i = 0; i < curve.arc.size(); ++i)
+    if (std::abs(curve.arc[i] - found.midline) < std::abs(curve.arc[im] - found.midline)) im = i;
+  const double xm = curve.x_min + static_cast<double>(im) * curve.step;
+  std::vector<double> gap(n);  // mm: from the midline (i = 0) or from the previous tooth
+  for (size_t i = 0; i < n; ++i)
+    gap[i] = ((i == 0 ? Eigen::Vector2d(xm, curve.y(xm)) : plane(side[i - 1]->centroid)) -
+              plane(side[i]->centroid))
+                 .norm();
+  const double inf = std::numeric_limits<double>::infinity();
+  double best = inf;
+  std::vector<int> out;
+  for (double k = 0.85; k <= 1.15 + 1e-9; k += 0.01) {
+    std::vector<std::array<double, 9>> dp(n);
+    std::vector<std::array<int, 9>> from(n);
+    for (auto& row : dp) row.fill(inf);
+    for (int p = 1; p <= 8; ++p)
+      dp[0][static_cast<size_t>(p)] =
+          std::abs(gap[0] - k * centre[static_cast<size_t>(p)]) + o.renumber_skip_cost * (p - 1);
+    for (size_t i = 1; i < n; ++i)
+      for (int p = 2; p <= 8; ++p)
+        for (int r = 1; r < p; ++r) {
+          const double c =
+              dp[i - 1][static_cast<size_t>(r)] +
+              std::abs(gap[i] - k * (centre[static_cast<size_t>(p)] - centre[static_cast<size_t>(r)])) +
+              o.renumber_skip_cost * (p - r - 1);
+          if (c < dp[i][static_cast<size_t>(p)])
+            dp[i][static_cast<size_t>(p)] = c, from[i][static_cast<size_t>(p)] = r;
+        }
+    int bp = 1;
+    for (int p = 1; p <= 8; ++p)
+      if (dp[n - 1][static_cast<size_t>(p)] < dp[n - 1][static_cast<size_t>(bp)]) bp = p;
+    if (dp[n - 1][static_cast<size_t>(bp)] < best) {
+      best = dp[n - 1][static_cast<size_t>(bp)];
+      out.assign(n, 0);
+      for (size_t i = n; i-- > 0;) {
+        out[i] = bp;
+        bp = i > 0 ? from[i][static_cast<size_t>(bp)] : bp;
+      }
+    }
+  }
+  return std::isfinite(best) ? out : std::vector<int>{};
+}
+
+// The seeds with the crowns grown from two numbers merged (AutomaticOptions::merge_split_crowns), or empty
+// when there is none.
+std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const AutoSeeds& found,
+                                           const AutomaticOptions& o) {
+  const Mesh& mesh = seg.mesh();
+  const std::vector<int>& labels = seg.labels();
+  const std::vector<double> area = vertex_areas(mesh);
+  std::map<int, std::pair<Vec3, double>> region;  // FDI -> (area-weighted sum of positions, area)
+  for (size_t v = 0; v < labels.size(); ++v)
+    if (labels[v] > 0) {
+      auto [r, fresh] = region.try_emplace(labels[v], Vec3::Zero(), 0.0);
+      r->second.first += area[v] * mesh.positions[v], r->second.second += area[v];
+    }
+  using Tooth = GrownTooth;
+  std::vector<Tooth> teeth;
+  for (const auto& [fdi, r] : region)
+    if (r.second > 0 && mean_crown_width(fdi) > 0) {
+      const Vec3 c = r.first / r.second;
+      teeth.push_back({fdi, c, r.second, found.curve.locate(c).first});
+    }
+  std::sort(teeth.begin(), teeth.end(), [](const Tooth& a, const Tooth& b) { return a.s < b.s; });
+  // Neighbouring pairs closer than split_crown_share of their spacing, nearest first; a tooth in one merge.
+  std::vector<std::pair<double, size_t>> close;
+  for (size_t i = 0; i + 1 < teeth.size(); ++i) {
+    const double spacing = 0.5 * (mean_crown_width(teeth[i].fdi) + mean_crown_width(teeth[i + 1].fdi));
+    const double share = (teeth[i].centroid - teeth[i + 1].centroid).norm() / spacing;
+    if (share < o.split_crown_share) close.emplace_back(share, i);
+  }
+  if (close.empty()) return {};
+  std::sort(close.begin(), close.end());
+  std::vector<ToothSeed> seeds = seg.seeds();
+  std::vector<char> used(teeth.size(), 0);
+  std::set<int> renumber;  // quadrants
+  for (const auto& [share, i] : close) {
+    if (used[i] || used[i + 1]) continue;
+    used[i] = used[i + 1] = 1;
+    Tooth &a = teeth[i], &b = teeth[i + 1];
+    // The number kept and the one given up.
+    const bool speck = std::min(a.area, b.area) < o.split_crown_speck * std::max(a.area, b.area);
+    const bool ordered = !speck && a.fdi / 10 == b.fdi / 10;
+    const int kept = ordered ? std::min(a.fdi, b.fdi) : (a.area >= b.area ? a.fdi : b.fdi);
+    const int gone = kept == a.fdi ? b.fdi : a.fdi;
+    Tooth& k = kept == a.fdi ? a : b;
+    Tooth& g = kept == a.fdi ? b : a;
+    k.centroid = (k.area * k.centroid + g.area * g.centroid) / (k.area + g.area), k.area += g.area;
+    k.s = found.curve.locate(k.centroid).first;
+    g.fdi = 0;
+    if (ordered) renumber.insert(gone / 10);
+    for (ToothSeed& sd : seeds)
+      if (sd.fdi == gone) sd.fdi = kept;
+  }
+  // The sides where a crown lost a number are numbered again from the spacing of their teeth: the
+  // split had used one number too many, and the side may have skipped one behind it to make up for it.
+  for (const int q : renumber) {
+    std::vector<const Tooth*> side;
+    for (const Tooth& t : teeth)
+      if (t.fdi / 10 == q) side.push_back(&t);
+    std::sort(side.begin(), side.end(), [&](const Tooth* x, const Tooth* y) {
+      return std::abs(x->s - found.midline) < std::abs(y->s - found.midline);
+    });
+    const std::vector<int> pos = positions_by_spacing(side, found, q, o);
+    if (pos.empty()) continue;
+    std::map<int, int> to;
+    for (size_t i = 0; i < side.size(); ++i) to[side[i]->fdi] = q * 10 + pos[i];
+    for (ToothSeed& sd : seeds)
+      if (const auto it = to.find(sd.fdi); it != to.end()) sd.fdi = it->second;
+  }
+  return seeds;
+}
+
 // The seeds without the third molars whose region is flat (AutomaticOptions::drop_flat_third_molars), or
 // empty when none is.
 std::vector<ToothSeed> without_flat_third_molars(const ToothSegmenter& seg, const AutomaticOptions& o) {
@@ -390,6 +533,10 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
       }
       if (reverted) seg.set_centred_seeds(std::move(next));
     }
+  }
+  if (options.reseed_at_centres && options.merge_split_crowns) {
+    std::vector<ToothSeed> merged = merged_split_crowns(seg, found, options);
+    if (!merged.empty()) seg.set_centred_seeds(std::move(merged));
   }
   if (options.reseed_at_centres && options.split_wide_incisors && found.jaw == Jaw::kLower) {
     std::vector<ToothSeed> split = split_wide_incisors(seg, found, options);

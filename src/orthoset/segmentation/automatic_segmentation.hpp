@@ -58,6 +58,22 @@ struct AutomaticOptions {
   bool split_wide_incisors = true;
   double wide_incisor_share = 1.45;
   double wide_incisor_midline = 2.5;  ///< mm
+  /// After the second pass, two neighbouring teeth along the arch whose regions' centroids lie closer than
+  /// split_crown_share of the mean of their types' crown widths (fdi_numbering.hpp) are one crown grown
+  /// from two seeds (its pieces were partitioned into two narrow teeth): they become one tooth with the
+  /// number nearer the midline, and that side is numbered again from the spacing of its teeth (the split
+  /// had used one number too many; the side may or may not have skipped one behind it to make up for
+  /// it): positions 1..8 by dynamic programming on the distances, in the occlusal plane, from the
+  /// midline's point on the crown curve to the first tooth and from each tooth to the next, against the
+  /// jaw's mean crown widths (scale 0.85-1.15), renumber_skip_cost per position left free. When one part
+  /// has less than split_crown_speck of the other's area (a speck), or the two lie across the midline,
+  /// the larger part's number is kept and nothing is renumbered. On the corpus every pair of teeth
+  /// closer than 0.6 lay on one crown (12) or was a crown and the gingiva behind it (2); the nearest
+  /// pair of two crowns 0.63.
+  bool merge_split_crowns = true;
+  double split_crown_share = 0.6;
+  double split_crown_speck = 0.25;
+  double renumber_skip_cost = 2.0;  ///< mm-equivalent: per position left free when a side is renumbered
   /// At the end, a third molar (position 8) whose region is flat goes to the gingiva: area-weighted mean
   /// k_max below flat_molar_max_kmax or mean k_min above flat_molar_max_kmin. A crown is convex across
   /// its cusps and its outline runs along a concave groove; the retromolar pad, the tuberosity and the

@@ -59,6 +59,12 @@ std::vector<int> number_side(const std::vector<double>& d, const std::vector<dou
 
 }  // namespace
 
+double mean_crown_width(int fdi) {
+  const int q = fdi / 10, p = fdi % 10;
+  if (q < 1 || q > 4 || p < 1 || p > 8) return 0;
+  return (q <= 2 ? kUpperWidth : kLowerWidth)[static_cast<size_t>(p - 1)];
+}
+
 Jaw detect_jaw(const std::vector<ToothPlace>& teeth) {
   const ToothPlace *pos = nullptr, *neg = nullptr;
   for (const auto& t : teeth) {

@@ -36,6 +36,10 @@ struct Numbering {
 /// `teeth` in any order. Throws nothing; an empty input gives an empty result.
 Numbering number_teeth(const std::vector<ToothPlace>& teeth, Jaw jaw, const NumberingOptions& options = {});
 
+/// mm: the mean mesio-distal crown width of tooth `fdi`'s type (permanent teeth, 11..48; textbook means, the
+/// widths the numbering uses); 0 for a number that is not a permanent tooth's.
+double mean_crown_width(int fdi);
+
 /// Detects the jaw from the spacing of the two teeth nearest the midline (kUnknown with < 2 teeth).
 Jaw detect_jaw(const std::vector<ToothPlace>& teeth);
 
