@@ -6,11 +6,13 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <map>
 #include <set>
 #include <tuple>
 
 #include "orthoset/io/mesh_io.hpp"
+#include "orthoset/segmentation/feature_region.hpp"
 #include "orthoset/segmentation/seeds_from_labels.hpp"
 #include "orthoset/segmentation/segmentation_io.hpp"
 #include "orthoset/segmentation/segmentation_metrics.hpp"
@@ -330,6 +332,34 @@ TEST(AutomaticSegmentation, ACrownGrownFromTwoNumbersBecomesOneTooth) {
     off_sum += off.id_rate, on_sum += on.id_rate;
   }
   EXPECT_GT(on_sum, off_sum + 1.0);
+}
+
+// A seed whose flood was cut off at once leaves a tooth of one vertex or two on another crown
+// (iosseg-015-lower 41, iosseg-088-lower 31): such a speck is no tooth.
+TEST(AutomaticSegmentation, NoToothIsASpeck) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const std::string id : {"iosseg-015-lower", "iosseg-088-lower"}) {
+    auto regions = [&](double min_area) {
+      ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
+      AutomaticOptions o;
+      o.min_tooth_area = min_area;
+      segment_automatically(seg, o);
+      const std::vector<double> area = vertex_areas(seg.mesh());
+      std::map<int, double> out;
+      for (size_t v = 0; v < area.size(); ++v)
+        if (seg.labels()[v] > 0) out[seg.labels()[v]] += area[v];
+      return out;
+    };
+    auto smallest = [](const std::map<int, double>& r) {
+      double m = std::numeric_limits<double>::infinity();
+      for (const auto& [fdi, a] : r) m = std::min(m, a);
+      return m;
+    };
+    const auto off = regions(0.0), on = regions(5.0);
+    EXPECT_LT(smallest(off), 2.0) << id;  // measured 0.5 mm²
+    EXPECT_GE(smallest(on), 5.0) << id;
+    EXPECT_EQ(on.size() + 1, off.size()) << id;
+  }
 }
 
 }  // namespace

@@ -431,21 +431,23 @@ std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const Auto
   return seeds;
 }
 
-// The seeds without the third molars whose region is flat (AutomaticOptions::drop_flat_third_molars), or
-// empty when none is.
-std::vector<ToothSeed> without_flat_third_molars(const ToothSegmenter& seg, const AutomaticOptions& o) {
+// The seeds without the teeth whose region is a speck (AutomaticOptions::min_tooth_area) and, with
+// drop_flat_third_molars, the third molars whose region is flat; empty when there is none.
+std::vector<ToothSeed> without_non_crowns(const ToothSegmenter& seg, const AutomaticOptions& o) {
   const std::vector<int>& labels = seg.labels();
   const Curvature& curv = seg.curvature();
   const std::vector<double> area = vertex_areas(seg.mesh());
   std::map<int, std::array<double, 3>> sum;  // FDI -> (area, area x k_max, area x k_min)
   for (size_t v = 0; v < labels.size(); ++v)
-    if (labels[v] > 0 && labels[v] % 10 == 8) {
+    if (labels[v] > 0) {
       auto& t = sum[labels[v]];
       t[0] += area[v], t[1] += area[v] * curv.k_max[v], t[2] += area[v] * curv.k_min[v];
     }
   std::set<int> flat;
   for (const auto& [fdi, t] : sum)
-    if (t[0] > 0 && (t[1] < o.flat_molar_max_kmax * t[0] || t[2] > o.flat_molar_max_kmin * t[0]))
+    if (t[0] < o.min_tooth_area ||
+        (o.drop_flat_third_molars && fdi % 10 == 8 &&
+         (t[1] < o.flat_molar_max_kmax * t[0] || t[2] > o.flat_molar_max_kmin * t[0])))
       flat.insert(fdi);
   if (flat.empty()) return {};
   std::vector<ToothSeed> seeds = seg.seeds();
@@ -542,8 +544,8 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
     std::vector<ToothSeed> split = split_wide_incisors(seg, found, options);
     if (!split.empty()) seg.set_centred_seeds(std::move(split));
   }
-  if (options.reseed_at_centres && options.drop_flat_third_molars) {
-    std::vector<ToothSeed> kept = without_flat_third_molars(seg, options);
+  if (options.reseed_at_centres) {
+    std::vector<ToothSeed> kept = without_non_crowns(seg, options);
     if (!kept.empty()) seg.set_centred_seeds(std::move(kept));
   }
   out.teeth = static_cast<int>(found.teeth.size());

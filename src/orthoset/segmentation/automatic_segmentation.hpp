@@ -81,6 +81,9 @@ struct AutomaticOptions {
   /// and 1 of the 29 on a crown, have such a region). Other positions are never dropped: a real second
   /// molar is often as flat (18 of 210 would go).
   bool drop_flat_third_molars = true;
+  /// mm²: at the end, a tooth whose region is smaller than this goes to its surroundings (a seed whose
+  /// flood was cut off at once; crowns have 30 mm² and more; on the corpus 5 regions of one vertex).
+  double min_tooth_area = 5.0;
   double flat_molar_max_kmax = 0.30;    ///< 1/mm
   double flat_molar_max_kmin = -0.115;  ///< 1/mm
 };
