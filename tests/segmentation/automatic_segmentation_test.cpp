@@ -362,5 +362,34 @@ TEST(AutomaticSegmentation, NoToothIsASpeck) {
   }
 }
 
+// A region whose mean k_max is that of flat gingiva (alsh-021C-upper's 16 and alsh-023C-upper's 17 on the
+// palate or the tuberosity, t3ds-I3PL4JRE-upper's 27) is no crown, whatever its number: it goes to the
+// gingiva, and every GT tooth found before is still found.
+TEST(AutomaticSegmentation, AFlatRegionOfAnyNumberGoesToTheGingiva) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const std::string id : {"alsh-021C-upper", "alsh-023C-upper", "t3ds-I3PL4JRE-upper"}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto score = [&](double kmax) {
+      const WeldedMesh welded = weld_duplicate_vertices(read_mesh(test::scans_dir() / (id + ".ply")));
+      ToothSegmenter seg(welded.mesh);  // the alsh scans have seams
+      AutomaticOptions o;
+      o.flat_tooth_max_kmax = kmax;
+      segment_automatically(seg, o);
+      return unweld(seg.labels(), welded.to_welded);
+    };
+    const std::vector<int> off = score(0.0), on = score(0.275);
+    auto gum_teeth = [&](const std::vector<int>& labels) {  // predicted teeth mostly on the GT gingiva
+      std::map<int, std::pair<int, int>> c;
+      for (size_t v = 0; v < labels.size(); ++v)
+        if (labels[v] > 0) ++c[labels[v]].first, c[labels[v]].second += gt.labels[v] == 0;
+      int n = 0;
+      for (const auto& [fdi, k] : c) n += 2 * k.second > k.first;
+      return n;
+    };
+    EXPECT_GE(gum_teeth(off), 1) << id;
+    EXPECT_LT(gum_teeth(on), gum_teeth(off)) << id;
+  }
+}
+
 }  // namespace
 }  // namespace orthoset

@@ -431,8 +431,9 @@ std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const Auto
   return seeds;
 }
 
-// The seeds without the teeth whose region is a speck (AutomaticOptions::min_tooth_area) and, with
-// drop_flat_third_molars, the third molars whose region is flat; empty when there is none.
+// The seeds without the teeth whose region is a speck (AutomaticOptions::min_tooth_area) or flat
+// (flat_tooth_max_kmax) and, with drop_flat_third_molars, the third molars whose region is flat; empty
+// when there is none.
 std::vector<ToothSeed> without_non_crowns(const ToothSegmenter& seg, const AutomaticOptions& o) {
   const std::vector<int>& labels = seg.labels();
   const Curvature& curv = seg.curvature();
@@ -445,7 +446,7 @@ std::vector<ToothSeed> without_non_crowns(const ToothSegmenter& seg, const Autom
     }
   std::set<int> flat;
   for (const auto& [fdi, t] : sum)
-    if (t[0] < o.min_tooth_area ||
+    if (t[0] < o.min_tooth_area || t[1] < o.flat_tooth_max_kmax * t[0] ||
         (o.drop_flat_third_molars && fdi % 10 == 8 &&
          (t[1] < o.flat_molar_max_kmax * t[0] || t[2] > o.flat_molar_max_kmin * t[0])))
       flat.insert(fdi);
