@@ -391,5 +391,27 @@ TEST(AutomaticSegmentation, AFlatRegionOfAnyNumberGoesToTheGingiva) {
   }
 }
 
+// A left-out crown between a 12 and a 22, both central incisors' numbers free: it takes the one on its
+// side of the midline (iosseg-035-upper's 21, missed when the gap's number is left undecided).
+TEST(AutomaticSegmentation, ALeftOutCentralIncisorTakesTheNumberOnItsSideOfTheMidline) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  const std::string id = "iosseg-035-upper";
+  const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+  auto iou_of_21 = [&](double clearance) {
+    ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
+    AutomaticOptions o;
+    o.unclaimed_midline_clearance = clearance;
+    segment_automatically(seg, o);
+    int both = 0, either = 0;
+    for (size_t v = 0; v < gt.labels.size(); ++v) {
+      both += gt.labels[v] == 21 && seg.labels()[v] == 21;
+      either += gt.labels[v] == 21 || seg.labels()[v] == 21;
+    }
+    return either > 0 ? static_cast<double>(both) / either : 0.0;
+  };
+  EXPECT_LT(iou_of_21(1e9), 0.5);
+  EXPECT_GT(iou_of_21(1.0), 0.7);
+}
+
 }  // namespace
 }  // namespace orthoset

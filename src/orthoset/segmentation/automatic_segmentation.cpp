@@ -134,8 +134,15 @@ std::vector<ToothSeed> unclaimed_teeth(const ToothSegmenter& seg, const AutoSeed
     const int lo = std::prev(next)->second, hi = next->second;
     if ((hi - lo) * dir <= 1) continue;  // no number between them (or the teeth are out of order)
     int chosen = 0, count = 0;
+    bool centrals = true;  // the free numbers are the two central incisors
     for (int sl = lo + dir; sl != hi; sl += dir)
-      if (sl != 0 && std::find(used.begin(), used.end(), sl) == used.end() && count++ == 0) chosen = sl;
+      if (sl != 0 && std::find(used.begin(), used.end(), sl) == used.end()) {
+        if (count++ == 0) chosen = sl;
+        centrals = centrals && (sl == 1 || sl == -1);
+      }
+    // Both central incisors free: the piece takes the one on its side of the midline.
+    if (count == 2 && centrals && std::abs(s - found.midline) > o.unclaimed_midline_clearance)
+      chosen = (s - found.midline) * dir > 0 ? 1 : -1, count = 1;
     if (count != 1) continue;  // the gap's number is ambiguous
     used.push_back(chosen);
     out.push_back({nearest_vertex(mesh, piece, c), fdi_of(chosen)});

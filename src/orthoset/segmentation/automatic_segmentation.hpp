@@ -27,8 +27,9 @@ struct AutomaticOptions {
   /// The second pass also seeds each crown piece that the partition left out and the first pass gave to
   /// the gingiva, when its top lies within unclaimed_top_depth of the crown level, it has
   /// unclaimed_min_area, lies within crown_curve_offset of the arch curve, at least unclaimed_clearance
-  /// along the arch from the teeth on either side, and exactly one number is free between them (behind
-  /// the last teeth such pieces are mostly gingiva: never there). It gets that number.
+  /// along the arch from the teeth on either side, and exactly one number is free between them, or the two
+  /// central incisors' (behind the last teeth such pieces are mostly gingiva: never there). It gets that
+  /// number (of the two centrals, the one on its side of the midline).
   /// A tooth whose second-pass region holds more than this share of first-pass gingiva grows from its
   /// first-pass seeds (with the first pass's free radius) in a third flood (<= 0: never).
   double leak_share = 0.15;
@@ -36,6 +37,9 @@ struct AutomaticOptions {
   double unclaimed_top_depth = 1.0;  ///< mm
   double unclaimed_min_area = 8.0;   ///< mm²
   double unclaimed_clearance = 4.0;  ///< mm
+  /// mm: when the free numbers are the two central incisors, a piece farther than this from the midline
+  /// takes the one on its side of it.
+  double unclaimed_midline_clearance = 1.0;
   /// The second pass also seeds the molar that the partition left out behind the last tooth of a side:
   /// the crown pieces there that the first pass gave to the gingiva, within end_molar_reach along the arch
   /// of that tooth, whose top lies within end_molar_top_depth of the crown level and at most
