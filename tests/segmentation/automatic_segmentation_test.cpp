@@ -33,6 +33,16 @@ std::vector<int> numbers_of(const Mesh& mesh, Jaw* jaw = nullptr) {
   return fdi;
 }
 
+// IoU of tooth `fdi` between two per-vertex labellings (0 when neither has it).
+double iou_of(const std::vector<int>& gt, const std::vector<int>& pred, int fdi) {
+  int both = 0, either = 0;
+  for (size_t v = 0; v < gt.size(); ++v) {
+    both += gt[v] == fdi && pred[v] == fdi;
+    either += gt[v] == fdi || pred[v] == fdi;
+  }
+  return either > 0 ? static_cast<double>(both) / either : 0.0;
+}
+
 // A rotated and moved scan gets the same jaw and the same numbers; a mirrored one (x -> -x: the other
 // side's anatomy) the same jaw with every quadrant swapped (1 <-> 2, 3 <-> 4).
 TEST(AutomaticSegmentation, NumbersFollowRigidMotionsAndMirrorsOfARealScan) {
@@ -277,6 +287,7 @@ TEST(AutomaticSegmentation, AFlatThirdMolarRegionGoesToTheGingiva) {
     ToothSegmenter seg(mesh);
     AutomaticOptions o;
     o.drop_flat_third_molars = drop;
+    o.flat_tooth_max_kmax = 0;  // the rule for any number would take these 8s too
     segment_automatically(seg, o);
     std::map<int, std::array<int, 3>>
         region;  // predicted 8 -> (vertices, on the GT gingiva, on its GT tooth)
@@ -343,6 +354,7 @@ TEST(AutomaticSegmentation, NoToothIsASpeck) {
       ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
       AutomaticOptions o;
       o.min_tooth_area = min_area;
+      o.flat_tooth_max_kmax = 0;  // a speck's k_max may be that of a flat region
       segment_automatically(seg, o);
       const std::vector<double> area = vertex_areas(seg.mesh());
       std::map<int, double> out;
@@ -402,12 +414,7 @@ TEST(AutomaticSegmentation, ALeftOutCentralIncisorTakesTheNumberOnItsSideOfTheMi
     AutomaticOptions o;
     o.unclaimed_midline_clearance = clearance;
     segment_automatically(seg, o);
-    int both = 0, either = 0;
-    for (size_t v = 0; v < gt.labels.size(); ++v) {
-      both += gt.labels[v] == 21 && seg.labels()[v] == 21;
-      either += gt.labels[v] == 21 || seg.labels()[v] == 21;
-    }
-    return either > 0 ? static_cast<double>(both) / either : 0.0;
+    return iou_of(gt.labels, seg.labels(), 21);
   };
   EXPECT_LT(iou_of_21(1e9), 0.5);
   EXPECT_GT(iou_of_21(1.0), 0.7);

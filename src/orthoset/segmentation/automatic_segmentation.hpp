@@ -89,7 +89,7 @@ struct AutomaticOptions {
   /// flood was cut off at once; crowns have 30 mm² and more; on the corpus 5 regions of one vertex).
   double min_tooth_area = 5.0;
   /// 1/mm: at the end, a tooth of any position whose region's area-weighted mean k_max is below this goes
-  /// to the gingiva (on the corpus 8 regions on the gingiva, none of the 2070 on a crown: their lowest
+  /// to the gingiva (on the corpus 8 regions on the gingiva, none of the 2119 on a crown: their lowest
   /// is 0.288).
   double flat_tooth_max_kmax = 0.275;
   double flat_molar_max_kmax = 0.30;    ///< 1/mm
