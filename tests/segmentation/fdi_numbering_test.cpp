@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <random>
+
 namespace orthoset {
 namespace {
 
@@ -48,6 +53,46 @@ TEST(FdiNumbering, DetectsTheJawFromIncisorSpacing) {
   std::vector<ToothPlace> upper{{4.3, 8.6, Vec3(4.3, 0, 0)}, {-4.3, 8.6, Vec3(-4.3, 0, 0)}};
   EXPECT_EQ(detect_jaw(upper), Jaw::kUpper);
   EXPECT_EQ(detect_jaw({}), Jaw::kUnknown);
+}
+
+// One side of a synthetic arch: crowns at the jaw's mean centres (scaled) along a parabola, with some
+// teeth removed (spaces open) and random heights, moved by a rigid motion: numbered from its spacing, every
+// tooth gets its position back, in any frame.
+TEST(FdiNumbering, NumbersASideFromItsSpacingInAnyFrameWithTeethRemoved) {
+  const double upper[8] = {8.6, 6.6, 7.6, 7.0, 6.6, 10.2, 9.2, 8.6};
+  const double lower[8] = {5.4, 5.9, 6.9, 7.0, 7.1, 11.0, 10.5, 10.0};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const std::vector<std::vector<int>> removed = {{}, {2}, {4}, {5, 7}, {1}, {3, 8}};
+  for (const Jaw jaw : {Jaw::kUpper, Jaw::kLower})
+    for (const auto& gone : removed)
+      for (const double scale : {0.9, 1.1}) {
+        const double* w = jaw == Jaw::kUpper ? upper : lower;
+        // Arc length s along y = -0.02 x², x >= 0, from the apex.
+        auto at = [](double s) {
+          double x = 0;
+          for (double t = 0; t < s; t += 0.01) x += 0.01 / std::sqrt(1 + 0.0016 * x * x);
+          return Vec3(x, -0.02 * x * x, 0);
+        };
+        const Eigen::Matrix3d R =
+            Eigen::AngleAxisd(3 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized())
+                .toRotationMatrix();
+        const Vec3 t(40 * u(rng), 40 * u(rng), 40 * u(rng));
+        std::vector<Vec3> centroids;
+        std::vector<int> expected;
+        double acc = 0;
+        for (int p = 1; p <= 8; ++p) {
+          const double c = acc + w[p - 1] / 2;
+          acc += w[p - 1];
+          if (std::find(gone.begin(), gone.end(), p) != gone.end()) continue;
+          centroids.push_back(R * (at(scale * c) + Vec3(0, 0, 2 * u(rng))) + t);
+          expected.push_back(p);
+        }
+        const std::vector<int> got =
+            number_side_by_spacing(centroids, R * Vec3::Zero() + t, R * Vec3::UnitZ(), jaw);
+        EXPECT_EQ(got, expected) << (jaw == Jaw::kUpper ? "upper" : "lower") << " scale " << scale;
+      }
+  EXPECT_TRUE(number_side_by_spacing({}, Vec3::Zero(), Vec3::UnitZ(), Jaw::kUpper).empty());
 }
 
 }  // namespace

@@ -302,72 +302,6 @@ struct GrownTooth {
   double s;       ///< mm along the crown curve
 };
 
-// Positions 1..8 (one per tooth, increasing) for the teeth of quadrant q, ordered from the midline, by
-// their spacing: the first tooth's distance from the midline's point on the crown curve and the distance
-// between each tooth and the next, in the occlusal plane, against the jaw's mean crown widths at a scale
-// of 0.85-1.15, each position left free costing renumber_skip_cost. Distances between the centroids, not
-// along the curve: near the front the curve runs labial of the crowns' centroids and its arc lengths
-// are stretched (upper centrals 11-15 mm apart instead of 8.6). Empty when there are more than 8 teeth.
-std::vector<int> positions_by_spacing(const std::vector<const GrownTooth*>& side, const AutoSeeds& found,
-                                      int q, const AutomaticOptions& o) {
-  const size_t n = side.size();
-  if (n == 0 || n > 8) return {};
-  std::array<double, 9> centre{};  // mm from the midline, positions 1..8
-  double acc = 0;
-  for (int p = 1; p <= 8; ++p) {
-    const double w = mean_crown_width(q * 10 + p);
-    centre[static_cast<size_t>(p)] = acc + w / 2, acc += w;
-  }
-  const CrownCurve& curve = found.curve;
-  auto plane = [&](const Vec3& c) {
-    const Vec3 l = curve.frame.local(c);
-    return Eigen::Vector2d(l.x(), l.y());
-  };
-  // The midline's point on the curve: the table's x whose arc length is nearest.
-  size_t im = 0;
-  for (size_t i = 0; i < curve.arc.size(); ++i)
-    if (std::abs(curve.arc[i] - found.midline) < std::abs(curve.arc[im] - found.midline)) im = i;
-  const double xm = curve.x_min + static_cast<double>(im) * curve.step;
-  std::vector<double> gap(n);  // mm: from the midline (i = 0) or from the previous tooth
-  for (size_t i = 0; i < n; ++i)
-    gap[i] = ((i == 0 ? Eigen::Vector2d(xm, curve.y(xm)) : plane(side[i - 1]->centroid)) -
-              plane(side[i]->centroid))
-                 .norm();
-  const double inf = std::numeric_limits<double>::infinity();
-  double best = inf;
-  std::vector<int> out;
-  for (double k = 0.85; k <= 1.15 + 1e-9; k += 0.01) {
-    std::vector<std::array<double, 9>> dp(n);
-    std::vector<std::array<int, 9>> from(n);
-    for (auto& row : dp) row.fill(inf);
-    for (int p = 1; p <= 8; ++p)
-      dp[0][static_cast<size_t>(p)] =
-          std::abs(gap[0] - k * centre[static_cast<size_t>(p)]) + o.renumber_skip_cost * (p - 1);
-    for (size_t i = 1; i < n; ++i)
-      for (int p = 2; p <= 8; ++p)
-        for (int r = 1; r < p; ++r) {
-          const double c =
-              dp[i - 1][static_cast<size_t>(r)] +
-              std::abs(gap[i] - k * (centre[static_cast<size_t>(p)] - centre[static_cast<size_t>(r)])) +
-              o.renumber_skip_cost * (p - r - 1);
-          if (c < dp[i][static_cast<size_t>(p)])
-            dp[i][static_cast<size_t>(p)] = c, from[i][static_cast<size_t>(p)] = r;
-        }
-    int bp = 1;
-    for (int p = 1; p <= 8; ++p)
-      if (dp[n - 1][static_cast<size_t>(p)] < dp[n - 1][static_cast<size_t>(bp)]) bp = p;
-    if (dp[n - 1][static_cast<size_t>(bp)] < best) {
-      best = dp[n - 1][static_cast<size_t>(bp)];
-      out.assign(n, 0);
-      for (size_t i = n; i-- > 0;) {
-        out[i] = bp;
-        bp = i > 0 ? from[i][static_cast<size_t>(bp)] : bp;
-      }
-    }
-  }
-  return std::isfinite(best) ? out : std::vector<int>{};
-}
-
 // The seeds with the crowns grown from two numbers merged (AutomaticOptions::merge_split_crowns), or empty
 // when there is none.
 std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const AutoSeeds& found,
@@ -428,7 +362,18 @@ std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const Auto
     std::sort(side.begin(), side.end(), [&](const Tooth* x, const Tooth* y) {
       return std::abs(x->s - found.midline) < std::abs(y->s - found.midline);
     });
-    const std::vector<int> pos = positions_by_spacing(side, found, q, o);
+    // The midline's point on the crown curve: the arc-length table's x whose arc length is nearest.
+    const CrownCurve& curve = found.curve;
+    size_t im = 0;
+    for (size_t j = 0; j < curve.arc.size(); ++j)
+      if (std::abs(curve.arc[j] - found.midline) < std::abs(curve.arc[im] - found.midline)) im = j;
+    const double xm = curve.x_min + static_cast<double>(im) * curve.step;
+    const Vec3 mid = curve.frame.origin + xm * curve.frame.lateral + curve.y(xm) * curve.frame.anterior;
+    std::vector<Vec3> centroids;
+    for (const Tooth* t : side) centroids.push_back(t->centroid);
+    const std::vector<int> pos =
+        number_side_by_spacing(centroids, mid, curve.frame.occlusal, q <= 2 ? Jaw::kUpper : Jaw::kLower,
+                               {.skip_cost = o.renumber_skip_cost});
     if (pos.empty()) continue;
     std::map<int, int> to;
     for (size_t i = 0; i < side.size(); ++i) to[side[i]->fdi] = q * 10 + pos[i];

@@ -65,6 +65,49 @@ double mean_crown_width(int fdi) {
   return (q <= 2 ? kUpperWidth : kLowerWidth)[static_cast<size_t>(p - 1)];
 }
 
+std::vector<int> number_side_by_spacing(const std::vector<Vec3>& centroids, const Vec3& midline,
+                                        const Vec3& occlusal, Jaw jaw, const SpacingNumberingOptions& o) {
+  const size_t n = centroids.size();
+  if (n == 0 || n > 8) return {};
+  const auto& W = jaw == Jaw::kLower ? kLowerWidth : kUpperWidth;
+  std::array<double, 9> centre{};  // mm from the midline, positions 1..8
+  double acc = 0;
+  for (size_t p = 1; p <= 8; ++p) centre[p] = acc + W[p - 1] / 2, acc += W[p - 1];
+  const Vec3 up = occlusal.normalized();
+  auto planar = [&](const Vec3& d) { return (d - d.dot(up) * up).norm(); };
+  std::vector<double> gap(n);  // mm: from the midline (i = 0) or from the previous tooth
+  for (size_t i = 0; i < n; ++i) gap[i] = planar(centroids[i] - (i == 0 ? midline : centroids[i - 1]));
+  const double inf = std::numeric_limits<double>::infinity();
+  double best = inf;
+  std::vector<int> out;
+  std::vector<std::array<double, 9>> dp(n);
+  std::vector<std::array<size_t, 9>> from(n);
+  for (double k = o.min_scale; k <= o.max_scale + 1e-9; k += std::max(o.scale_step, 1e-3)) {
+    for (auto& row : dp) row.fill(inf);
+    for (size_t p = 1; p <= 8; ++p)
+      dp[0][p] = std::abs(gap[0] - k * centre[p]) + o.skip_cost * static_cast<double>(p - 1);
+    for (size_t i = 1; i < n; ++i)
+      for (size_t p = 2; p <= 8; ++p)
+        for (size_t r = 1; r < p; ++r) {
+          const double c = dp[i - 1][r] + std::abs(gap[i] - k * (centre[p] - centre[r])) +
+                           o.skip_cost * static_cast<double>(p - r - 1);
+          if (c < dp[i][p]) dp[i][p] = c, from[i][p] = r;
+        }
+    size_t bp = 1;
+    for (size_t p = 1; p <= 8; ++p)
+      if (dp[n - 1][p] < dp[n - 1][bp]) bp = p;
+    if (dp[n - 1][bp] < best) {
+      best = dp[n - 1][bp];
+      out.assign(n, 0);
+      for (size_t i = n; i-- > 0;) {
+        out[i] = static_cast<int>(bp);
+        if (i > 0) bp = from[i][bp];
+      }
+    }
+  }
+  return std::isfinite(best) ? out : std::vector<int>{};
+}
+
 Jaw detect_jaw(const std::vector<ToothPlace>& teeth) {
   const ToothPlace *pos = nullptr, *neg = nullptr;
   for (const auto& t : teeth) {

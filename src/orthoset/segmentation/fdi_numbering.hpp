@@ -40,6 +40,24 @@ Numbering number_teeth(const std::vector<ToothPlace>& teeth, Jaw jaw, const Numb
 /// widths the numbering uses); 0 for a number that is not a permanent tooth's.
 double mean_crown_width(int fdi);
 
+struct SpacingNumberingOptions {
+  double skip_cost = 2.0;  ///< mm-equivalent, per position left free (before the first tooth too)
+  double min_scale = 0.85, max_scale = 1.15, scale_step = 0.01;  ///< of the mean crown widths
+};
+
+/// Positions 1..8 (strictly increasing) for the teeth of one side of an arch from their spacing alone:
+/// `centroids` (mm) ordered from the midline outwards, `midline` a point on the midline (mm), distances
+/// measured in the plane perpendicular to `occlusal` (unit). By dynamic programming it minimises
+///   |d_1 - k c_p1| + sum_i |d_i - k (c_pi - c_p(i-1))| + skip_cost * (positions left free)
+/// with d_1 the first centroid's distance from the midline point, d_i the distance between neighbouring
+/// centroids, c_p the mean centres of `jaw`'s widths (kUnknown: upper) and k the side's scale. Distances
+/// between centroids, not along an arch curve: a curve fitted through the crowns runs labial of the front
+/// teeth's centroids and stretches arc lengths there. Invariant under rigid motions (of the points and the
+/// direction together). Empty for no teeth or more than 8.
+std::vector<int> number_side_by_spacing(const std::vector<Vec3>& centroids, const Vec3& midline,
+                                        const Vec3& occlusal, Jaw jaw,
+                                        const SpacingNumberingOptions& options = {});
+
 /// Detects the jaw from the spacing of the two teeth nearest the midline (kUnknown with < 2 teeth).
 Jaw detect_jaw(const std::vector<ToothPlace>& teeth);
 
