@@ -5,11 +5,14 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <map>
 #include <set>
 #include <tuple>
 
 #include "orthoset/io/mesh_io.hpp"
+#include "orthoset/segmentation/feature_region.hpp"
 #include "orthoset/segmentation/seeds_from_labels.hpp"
 #include "orthoset/segmentation/segmentation_io.hpp"
 #include "orthoset/segmentation/segmentation_metrics.hpp"
@@ -28,6 +31,16 @@ std::vector<int> numbers_of(const Mesh& mesh, Jaw* jaw = nullptr) {
   for (const auto& t : found.teeth) fdi.push_back(t.fdi);
   std::sort(fdi.begin(), fdi.end());
   return fdi;
+}
+
+// IoU of tooth `fdi` between two per-vertex labellings (0 when neither has it).
+double iou_of(const std::vector<int>& gt, const std::vector<int>& pred, int fdi) {
+  int both = 0, either = 0;
+  for (size_t v = 0; v < gt.size(); ++v) {
+    both += gt[v] == fdi && pred[v] == fdi;
+    either += gt[v] == fdi || pred[v] == fdi;
+  }
+  return either > 0 ? static_cast<double>(both) / either : 0.0;
 }
 
 // A rotated and moved scan gets the same jaw and the same numbers; a mirrored one (x -> -x: the other
@@ -260,6 +273,151 @@ TEST(AutomaticSegmentation, ALowerIncisorRegionTwiceTheirWidthIsCutIntoTwoTeeth)
   EXPECT_GT(on.at(32), 0.5);         // 0.55
   EXPECT_GT(on.at(33), 0.9);         // 0.51 -> 0.95
   EXPECT_GT(sum_on, sum_off + 0.5);  // 1.54 -> 2.38
+}
+
+// A third molar region that is flat (the retromolar pad or the gingiva behind the last molar, numbered 8
+// by the partition) goes to the gingiva; real third molars are kept. iosseg-018-lower's 38 and 48 lie on
+// the gingiva; the 8s of iosseg-080-lower (38, 48) and t3ds-3SVY023X-upper (18, 28) are real crowns.
+TEST(AutomaticSegmentation, AFlatThirdMolarRegionGoesToTheGingiva) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  // Per predicted 8: the share of its region on the GT gingiva, and its IoU with the GT tooth of its number.
+  auto eights = [](const std::string& id, bool drop) {
+    const Mesh mesh = read_mesh(test::scans_dir() / (id + ".ply"));
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    ToothSegmenter seg(mesh);
+    AutomaticOptions o;
+    o.drop_flat_third_molars = drop;
+    o.flat_tooth_max_kmax = 0;  // the rule for any number would take these 8s too
+    segment_automatically(seg, o);
+    std::map<int, std::array<int, 3>>
+        region;  // predicted 8 -> (vertices, on the GT gingiva, on its GT tooth)
+    std::map<int, int> gt_size;
+    for (size_t v = 0; v < gt.labels.size(); ++v) {
+      const int p = seg.labels()[v], g = gt.labels[v];
+      if (g > 0) ++gt_size[g];
+      if (p % 10 != 8) continue;
+      auto& r = region[p];
+      ++r[0], r[1] += g == 0, r[2] += g == p;
+    }
+    std::map<int, std::pair<double, double>> out;  // -> (share on the gingiva, IoU with its GT tooth)
+    for (const auto& [fdi, r] : region)
+      out[fdi] = {static_cast<double>(r[1]) / r[0], static_cast<double>(r[2]) / (r[0] + gt_size[fdi] - r[2])};
+    return out;
+  };
+  const auto off = eights("iosseg-018-lower", false), on = eights("iosseg-018-lower", true);
+  ASSERT_TRUE(off.count(38) && off.count(48));
+  EXPECT_GT(off.at(38).first, 0.9);
+  EXPECT_GT(off.at(48).first, 0.9);
+  EXPECT_TRUE(on.empty());
+  for (const auto& [id, fdis] : {std::pair{std::string("iosseg-080-lower"), std::vector<int>{38, 48}},
+                                 std::pair{std::string("t3ds-3SVY023X-upper"), std::vector<int>{18, 28}}}) {
+    const auto kept = eights(id, true);
+    for (int fdi : fdis) {
+      ASSERT_TRUE(kept.count(fdi)) << id << " " << fdi;
+      EXPECT_GT(kept.at(fdi).second, 0.5) << id << " " << fdi;
+    }
+  }
+}
+
+// One crown grown from two numbers (its pieces partitioned into two narrow teeth) pushed the numbers of
+// its side one tooth on: iosseg-070-upper (21), iosseg-013-lower (41) and iosseg-068-lower (31). Merged and
+// the side numbered again from its spacing, every tooth behind it gets its number back.
+TEST(AutomaticSegmentation, ACrownGrownFromTwoNumbersBecomesOneTooth) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  auto score = [](const std::string& id, bool merge) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
+    AutomaticOptions o;
+    o.merge_split_crowns = merge;
+    segment_automatically(seg, o);
+    LabelSet pred;
+    pred.labels = seg.labels();
+    return score_segmentation(gt, pred);
+  };
+  double off_sum = 0, on_sum = 0;
+  for (const std::string id : {"iosseg-070-upper", "iosseg-013-lower", "iosseg-068-lower"}) {
+    const SegmentationScore off = score(id, false), on = score(id, true);
+    EXPECT_LE(off.id_rate, 0.5) << id;  // measured 0.43, 0.50, 0.33
+    EXPECT_GE(on.id_rate, 0.75) << id;  // 0.86, 0.93, 0.75
+    EXPECT_LT(on.extra, off.extra) << id;
+    off_sum += off.id_rate, on_sum += on.id_rate;
+  }
+  EXPECT_GT(on_sum, off_sum + 1.0);
+}
+
+// A seed whose flood was cut off at once leaves a tooth of one vertex or two on another crown
+// (iosseg-015-lower 41, iosseg-088-lower 31): such a speck is no tooth.
+TEST(AutomaticSegmentation, NoToothIsASpeck) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const std::string id : {"iosseg-015-lower", "iosseg-088-lower"}) {
+    auto regions = [&](double min_area) {
+      ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
+      AutomaticOptions o;
+      o.min_tooth_area = min_area;
+      o.flat_tooth_max_kmax = 0;  // a speck's k_max may be that of a flat region
+      segment_automatically(seg, o);
+      const std::vector<double> area = vertex_areas(seg.mesh());
+      std::map<int, double> out;
+      for (size_t v = 0; v < area.size(); ++v)
+        if (seg.labels()[v] > 0) out[seg.labels()[v]] += area[v];
+      return out;
+    };
+    auto smallest = [](const std::map<int, double>& r) {
+      double m = std::numeric_limits<double>::infinity();
+      for (const auto& [fdi, a] : r) m = std::min(m, a);
+      return m;
+    };
+    const auto off = regions(0.0), on = regions(5.0);
+    EXPECT_LT(smallest(off), 2.0) << id;  // measured 0.5 mm²
+    EXPECT_GE(smallest(on), 5.0) << id;
+    EXPECT_EQ(on.size() + 1, off.size()) << id;
+  }
+}
+
+// A region whose mean k_max is that of flat gingiva (alsh-021C-upper's 16 and alsh-023C-upper's 17 on the
+// palate or the tuberosity, t3ds-I3PL4JRE-upper's 27) is no crown, whatever its number: it goes to the
+// gingiva, and every GT tooth found before is still found.
+TEST(AutomaticSegmentation, AFlatRegionOfAnyNumberGoesToTheGingiva) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const std::string id : {"alsh-021C-upper", "alsh-023C-upper", "t3ds-I3PL4JRE-upper"}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto score = [&](double kmax) {
+      const WeldedMesh welded = weld_duplicate_vertices(read_mesh(test::scans_dir() / (id + ".ply")));
+      ToothSegmenter seg(welded.mesh);  // the alsh scans have seams
+      AutomaticOptions o;
+      o.flat_tooth_max_kmax = kmax;
+      segment_automatically(seg, o);
+      return unweld(seg.labels(), welded.to_welded);
+    };
+    const std::vector<int> off = score(0.0), on = score(0.275);
+    auto gum_teeth = [&](const std::vector<int>& labels) {  // predicted teeth mostly on the GT gingiva
+      std::map<int, std::pair<int, int>> c;
+      for (size_t v = 0; v < labels.size(); ++v)
+        if (labels[v] > 0) ++c[labels[v]].first, c[labels[v]].second += gt.labels[v] == 0;
+      int n = 0;
+      for (const auto& [fdi, k] : c) n += 2 * k.second > k.first;
+      return n;
+    };
+    EXPECT_GE(gum_teeth(off), 1) << id;
+    EXPECT_LT(gum_teeth(on), gum_teeth(off)) << id;
+  }
+}
+
+// A left-out crown between a 12 and a 22, both central incisors' numbers free: it takes the one on its
+// side of the midline (iosseg-035-upper's 21, missed when the gap's number is left undecided).
+TEST(AutomaticSegmentation, ALeftOutCentralIncisorTakesTheNumberOnItsSideOfTheMidline) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  const std::string id = "iosseg-035-upper";
+  const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+  auto iou_of_21 = [&](double clearance) {
+    ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
+    AutomaticOptions o;
+    o.unclaimed_midline_clearance = clearance;
+    segment_automatically(seg, o);
+    return iou_of(gt.labels, seg.labels(), 21);
+  };
+  EXPECT_LT(iou_of_21(1e9), 0.5);
+  EXPECT_GT(iou_of_21(1.0), 0.7);
 }
 
 }  // namespace

@@ -134,8 +134,15 @@ std::vector<ToothSeed> unclaimed_teeth(const ToothSegmenter& seg, const AutoSeed
     const int lo = std::prev(next)->second, hi = next->second;
     if ((hi - lo) * dir <= 1) continue;  // no number between them (or the teeth are out of order)
     int chosen = 0, count = 0;
+    bool centrals = true;  // the free numbers are the two central incisors
     for (int sl = lo + dir; sl != hi; sl += dir)
-      if (sl != 0 && std::find(used.begin(), used.end(), sl) == used.end() && count++ == 0) chosen = sl;
+      if (sl != 0 && std::find(used.begin(), used.end(), sl) == used.end()) {
+        if (count++ == 0) chosen = sl;
+        centrals = centrals && (sl == 1 || sl == -1);
+      }
+    // Both central incisors free: the piece takes the one on its side of the midline.
+    if (count == 2 && centrals && std::abs(s - found.midline) > o.unclaimed_midline_clearance)
+      chosen = (s - found.midline) * dir > 0 ? 1 : -1, count = 1;
     if (count != 1) continue;  // the gap's number is ambiguous
     used.push_back(chosen);
     out.push_back({nearest_vertex(mesh, piece, c), fdi_of(chosen)});
@@ -288,6 +295,119 @@ std::vector<ToothSeed> split_wide_incisors(const ToothSegmenter& seg, const Auto
   return seeds;
 }
 
+struct GrownTooth {
+  int fdi;
+  Vec3 centroid;  ///< mm
+  double area;    ///< mm²
+  double s;       ///< mm along the crown curve
+};
+
+// The seeds with the crowns grown from two numbers merged (AutomaticOptions::merge_split_crowns), or empty
+// when there is none.
+std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const AutoSeeds& found,
+                                           const AutomaticOptions& o) {
+  const Mesh& mesh = seg.mesh();
+  const std::vector<int>& labels = seg.labels();
+  const std::vector<double> area = vertex_areas(mesh);
+  std::map<int, std::pair<Vec3, double>> region;  // FDI -> (area-weighted sum of positions, area)
+  for (size_t v = 0; v < labels.size(); ++v)
+    if (labels[v] > 0) {
+      auto [r, fresh] = region.try_emplace(labels[v], Vec3::Zero(), 0.0);
+      r->second.first += area[v] * mesh.positions[v], r->second.second += area[v];
+    }
+  using Tooth = GrownTooth;
+  std::vector<Tooth> teeth;
+  for (const auto& [fdi, r] : region)
+    if (r.second > 0 && mean_crown_width(fdi) > 0) {
+      const Vec3 c = r.first / r.second;
+      teeth.push_back({fdi, c, r.second, found.curve.locate(c).first});
+    }
+  std::sort(teeth.begin(), teeth.end(), [](const Tooth& a, const Tooth& b) { return a.s < b.s; });
+  // Neighbouring pairs closer than split_crown_share of their spacing, nearest first; a tooth in one merge.
+  std::vector<std::pair<double, size_t>> close;
+  for (size_t i = 0; i + 1 < teeth.size(); ++i) {
+    const double spacing = 0.5 * (mean_crown_width(teeth[i].fdi) + mean_crown_width(teeth[i + 1].fdi));
+    const double share = (teeth[i].centroid - teeth[i + 1].centroid).norm() / spacing;
+    if (share < o.split_crown_share) close.emplace_back(share, i);
+  }
+  if (close.empty()) return {};
+  std::sort(close.begin(), close.end());
+  std::vector<ToothSeed> seeds = seg.seeds();
+  std::vector<char> used(teeth.size(), 0);
+  std::set<int> renumber;  // quadrants
+  for (const auto& [share, i] : close) {
+    if (used[i] || used[i + 1]) continue;
+    used[i] = used[i + 1] = 1;
+    Tooth &a = teeth[i], &b = teeth[i + 1];
+    // The number kept and the one given up.
+    const bool speck = std::min(a.area, b.area) < o.split_crown_speck * std::max(a.area, b.area);
+    const bool ordered = !speck && a.fdi / 10 == b.fdi / 10;
+    const int kept = ordered ? std::min(a.fdi, b.fdi) : (a.area >= b.area ? a.fdi : b.fdi);
+    const int gone = kept == a.fdi ? b.fdi : a.fdi;
+    Tooth& k = kept == a.fdi ? a : b;
+    Tooth& g = kept == a.fdi ? b : a;
+    k.centroid = (k.area * k.centroid + g.area * g.centroid) / (k.area + g.area), k.area += g.area;
+    k.s = found.curve.locate(k.centroid).first;
+    g.fdi = 0;
+    if (ordered) renumber.insert(gone / 10);
+    for (ToothSeed& sd : seeds)
+      if (sd.fdi == gone) sd.fdi = kept;
+  }
+  // The sides where a crown lost a number are numbered again from the spacing of their teeth: the
+  // split had used one number too many, and the side may have skipped one behind it to make up for it.
+  for (const int q : renumber) {
+    std::vector<const Tooth*> side;
+    for (const Tooth& t : teeth)
+      if (t.fdi / 10 == q) side.push_back(&t);
+    std::sort(side.begin(), side.end(), [&](const Tooth* x, const Tooth* y) {
+      return std::abs(x->s - found.midline) < std::abs(y->s - found.midline);
+    });
+    // The midline's point on the crown curve: the arc-length table's x whose arc length is nearest.
+    const CrownCurve& curve = found.curve;
+    size_t im = 0;
+    for (size_t j = 0; j < curve.arc.size(); ++j)
+      if (std::abs(curve.arc[j] - found.midline) < std::abs(curve.arc[im] - found.midline)) im = j;
+    const double xm = curve.x_min + static_cast<double>(im) * curve.step;
+    const Vec3 mid = curve.frame.origin + xm * curve.frame.lateral + curve.y(xm) * curve.frame.anterior;
+    std::vector<Vec3> centroids;
+    for (const Tooth* t : side) centroids.push_back(t->centroid);
+    const std::vector<int> pos =
+        number_side_by_spacing(centroids, mid, curve.frame.occlusal, q <= 2 ? Jaw::kUpper : Jaw::kLower,
+                               {.skip_cost = o.renumber_skip_cost});
+    if (pos.empty()) continue;
+    std::map<int, int> to;
+    for (size_t i = 0; i < side.size(); ++i) to[side[i]->fdi] = q * 10 + pos[i];
+    for (ToothSeed& sd : seeds)
+      if (const auto it = to.find(sd.fdi); it != to.end()) sd.fdi = it->second;
+  }
+  return seeds;
+}
+
+// The seeds without the teeth whose region is a speck (AutomaticOptions::min_tooth_area) or flat
+// (flat_tooth_max_kmax) and, with drop_flat_third_molars, the third molars whose region is flat; empty
+// when there is none.
+std::vector<ToothSeed> without_non_crowns(const ToothSegmenter& seg, const AutomaticOptions& o) {
+  const std::vector<int>& labels = seg.labels();
+  const Curvature& curv = seg.curvature();
+  const std::vector<double> area = vertex_areas(seg.mesh());
+  std::map<int, std::array<double, 3>> sum;  // FDI -> (area, area x k_max, area x k_min)
+  for (size_t v = 0; v < labels.size(); ++v)
+    if (labels[v] > 0) {
+      auto& t = sum[labels[v]];
+      t[0] += area[v], t[1] += area[v] * curv.k_max[v], t[2] += area[v] * curv.k_min[v];
+    }
+  std::set<int> flat;
+  for (const auto& [fdi, t] : sum)
+    if (t[0] < o.min_tooth_area || t[1] < o.flat_tooth_max_kmax * t[0] ||
+        (o.drop_flat_third_molars && fdi % 10 == 8 &&
+         (t[1] < o.flat_molar_max_kmax * t[0] || t[2] > o.flat_molar_max_kmin * t[0])))
+      flat.insert(fdi);
+  if (flat.empty()) return {};
+  std::vector<ToothSeed> seeds = seg.seeds();
+  std::erase_if(seeds, [&](const ToothSeed& t) { return flat.count(t.fdi) > 0; });
+  return seeds;
+}
+
 }  // namespace
 
 Jaw renumber_teeth(ToothSegmenter& seg, const ArchFrame& frame, Jaw jaw, const NumberingOptions& options) {
@@ -369,9 +489,17 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
       if (reverted) seg.set_centred_seeds(std::move(next));
     }
   }
+  if (options.reseed_at_centres && options.merge_split_crowns) {
+    std::vector<ToothSeed> merged = merged_split_crowns(seg, found, options);
+    if (!merged.empty()) seg.set_centred_seeds(std::move(merged));
+  }
   if (options.reseed_at_centres && options.split_wide_incisors && found.jaw == Jaw::kLower) {
     std::vector<ToothSeed> split = split_wide_incisors(seg, found, options);
     if (!split.empty()) seg.set_centred_seeds(std::move(split));
+  }
+  if (options.reseed_at_centres) {
+    std::vector<ToothSeed> kept = without_non_crowns(seg, options);
+    if (!kept.empty()) seg.set_centred_seeds(std::move(kept));
   }
   out.teeth = static_cast<int>(found.teeth.size());
   return out;

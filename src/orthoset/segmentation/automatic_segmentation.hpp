@@ -27,8 +27,9 @@ struct AutomaticOptions {
   /// The second pass also seeds each crown piece that the partition left out and the first pass gave to
   /// the gingiva, when its top lies within unclaimed_top_depth of the crown level, it has
   /// unclaimed_min_area, lies within crown_curve_offset of the arch curve, at least unclaimed_clearance
-  /// along the arch from the teeth on either side, and exactly one number is free between them (behind
-  /// the last teeth such pieces are mostly gingiva: never there). It gets that number.
+  /// along the arch from the teeth on either side, and exactly one number is free between them, or the two
+  /// central incisors' (behind the last teeth such pieces are mostly gingiva: never there). It gets that
+  /// number (of the two centrals, the one on its side of the midline).
   /// A tooth whose second-pass region holds more than this share of first-pass gingiva grows from its
   /// first-pass seeds (with the first pass's free radius) in a third flood (<= 0: never).
   double leak_share = 0.15;
@@ -36,6 +37,9 @@ struct AutomaticOptions {
   double unclaimed_top_depth = 1.0;  ///< mm
   double unclaimed_min_area = 8.0;   ///< mm²
   double unclaimed_clearance = 4.0;  ///< mm
+  /// mm: when the free numbers are the two central incisors, a piece farther than this from the midline
+  /// takes the one on its side of it.
+  double unclaimed_midline_clearance = 1.0;
   /// The second pass also seeds the molar that the partition left out behind the last tooth of a side:
   /// the crown pieces there that the first pass gave to the gingiva, within end_molar_reach along the arch
   /// of that tooth, whose top lies within end_molar_top_depth of the crown level and at most
@@ -58,6 +62,38 @@ struct AutomaticOptions {
   bool split_wide_incisors = true;
   double wide_incisor_share = 1.45;
   double wide_incisor_midline = 2.5;  ///< mm
+  /// After the second pass, two neighbouring teeth along the arch whose regions' centroids lie closer than
+  /// split_crown_share of the mean of their types' crown widths (fdi_numbering.hpp) are one crown grown
+  /// from two seeds (its pieces were partitioned into two narrow teeth): they become one tooth with the
+  /// number nearer the midline, and that side is numbered again from the spacing of its teeth (the split
+  /// had used one number too many; the side may or may not have skipped one behind it to make up for
+  /// it): positions 1..8 by dynamic programming on the distances, in the occlusal plane, from the
+  /// midline's point on the crown curve to the first tooth and from each tooth to the next, against the
+  /// jaw's mean crown widths (scale 0.85-1.15), renumber_skip_cost per position left free. When one part
+  /// has less than split_crown_speck of the other's area (a speck), or the two lie across the midline,
+  /// the larger part's number is kept and nothing is renumbered. On the corpus every pair of teeth
+  /// closer than 0.6 lay on one crown (12) or was a crown and the gingiva behind it (2); the nearest
+  /// pair of two crowns 0.63.
+  bool merge_split_crowns = true;
+  double split_crown_share = 0.6;
+  double split_crown_speck = 0.25;
+  double renumber_skip_cost = 2.0;  ///< mm-equivalent: per position left free when a side is renumbered
+  /// At the end, a third molar (position 8) whose region is flat goes to the gingiva: area-weighted mean
+  /// k_max below flat_molar_max_kmax or mean k_min above flat_molar_max_kmin. A crown is convex across
+  /// its cusps and its outline runs along a concave groove; the retromolar pad, the tuberosity and the
+  /// gingiva behind the last molar are flatter (on the corpus 28 of the 36 predicted 8s on the gingiva,
+  /// and 1 of the 29 on a crown, have such a region). Other positions are never dropped: a real second
+  /// molar is often as flat (18 of 210 would go).
+  bool drop_flat_third_molars = true;
+  /// mm²: at the end, a tooth whose region is smaller than this goes to its surroundings (a seed whose
+  /// flood was cut off at once; crowns have 30 mm² and more; on the corpus 5 regions of one vertex).
+  double min_tooth_area = 5.0;
+  /// 1/mm: at the end, a tooth of any position whose region's area-weighted mean k_max is below this goes
+  /// to the gingiva (on the corpus 8 regions on the gingiva, none of the 2119 on a crown: their lowest
+  /// is 0.288).
+  double flat_tooth_max_kmax = 0.275;
+  double flat_molar_max_kmax = 0.30;    ///< 1/mm
+  double flat_molar_max_kmin = -0.115;  ///< 1/mm
 };
 
 struct AutomaticResult {
