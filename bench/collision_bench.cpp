@@ -272,6 +272,14 @@ void BM_Overlap(benchmark::State& state, const Case* c) {
     benchmark::DoNotOptimize(
         overlap(*c->bvh_a, Pose{}, *c->bvh_b, c->overlapping[k++ % c->overlapping.size()]).overlapping);
   }
+  double nodes = 0.0, tris = 0.0;  // node-pair bounds and triangle-pair tests per query, over the poses
+  for (const Pose& p : c->overlapping) {
+    const OverlapResult r = overlap(*c->bvh_a, Pose{}, *c->bvh_b, p);
+    nodes += r.node_tests;
+    tris += r.triangle_tests;
+  }
+  state.counters["node_tests"] = nodes / static_cast<double>(c->overlapping.size());
+  state.counters["tri_tests"] = tris / static_cast<double>(c->overlapping.size());
 }
 
 void BM_TimeOfContact(benchmark::State& state, const Case* c) {

@@ -292,6 +292,47 @@ TEST(Distance, EightLaneNodeBoundsMatchTheFourLaneOnes) {
   EXPECT_GT(pairs, 1000);
 }
 
+// The overlap search's keys (node_overlaps2, 8 lanes, and node_overlaps_f, 4): a pair called
+// separated is (its subtrees' triangles are apart), the decision is the double box test's wherever
+// that one is clear of the float margin, and the key is the sphere bound.
+TEST(Distance, OverlapKeysSeparateOnlySeparatedNodes) {
+  FarTeeth teeth(17);
+  const Bvh &a = teeth.a, &b = teeth.b;
+  int previous_x = 0, previous_y = 0, separated = 0, overlapping = 0;
+  teeth.for_node_pairs([&](const Pose& rel, const detail::NodeBoundFrame& frame, int x, int y,
+                           const BvhNode& nx, const BvhNode& ny, int pose, int k) {
+    const int x1 = k % 3 == 0 ? x : previous_x, y1 = k % 3 == 1 ? y : previous_y;
+    const BvhNode& mx = a.nodes()[static_cast<size_t>(x1)];
+    const BvhNode& my = b.nodes()[static_cast<size_t>(y1)];
+    const BvhNode* const na[2] = {&nx, &mx};
+    const BvhNode* const nb[2] = {&ny, &my};
+    const int ia[2] = {x, x1}, ib[2] = {y, y1};
+    const detail::OverlapKeys four = detail::node_overlaps_f(nx, ny, mx, my, frame);
+    const detail::OverlapKeys keys[2] = {
+        four, detail::wide_node_bound() ? detail::node_overlaps2(nx, ny, mx, my, frame) : four};
+    for (const detail::OverlapKeys& w : keys) {
+      for (size_t i = 0; i < 2; ++i) {
+        const double box = std::max(detail::node_lower_bound(*na[i], *nb[i], rel, 0.0),
+                                    detail::box_separation(*na[i], *nb[i], rel, 0.0));
+        if (w.separated[i]) {
+          EXPECT_GT(subtree_distance(a, ia[i], b, ib[i], rel), 0.0) << "pose " << pose;
+          ++separated;
+        } else {
+          ++overlapping;
+        }
+        if (std::abs(box) > 1e-3) {
+          EXPECT_EQ(w.separated[i], box > 0.0) << "pose " << pose << " bound " << box;
+        }
+        EXPECT_NEAR(w.sphere[i], detail::sphere_separation(*na[i], *nb[i], rel), 1e-9);
+      }
+    }
+    previous_x = x;
+    previous_y = y;
+  });
+  EXPECT_GT(separated, 1000);
+  EXPECT_GT(overlapping, 100);  // 174: the poses keep the teeth near, not in each other
+}
+
 TEST(Distance, FarApartAndTouchingBoxes) {
   const Bvh a(test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)));
   const Bvh b(test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)));

@@ -26,6 +26,10 @@ void compare_with_fcl(const test::MeshPair& c, int n, double deg, double shift, 
     const OverlapResult all = overlap(a, Pose{}, b, pb, buffer);
     const bool fcl_hit = test::fcl_collide(*fa, Pose{}, *fb, pb, &ref);
     EXPECT_EQ(yes_no.overlapping, all.overlapping);
+    // The 4-lane bounds give the same answers (the 8-lane ones run above where the CPU has AVX2).
+    const OverlapResult narrow = overlap(a, Pose{}, b, pb, buffer, {.lanes = NodeBoundLanes::kFour});
+    EXPECT_EQ(narrow.overlapping, all.overlapping);
+    EXPECT_EQ(narrow.num_pairs, all.num_pairs);
     EXPECT_FALSE(all.truncated);
     if (all.overlapping != fcl_hit) {
       const double d = distance(a, Pose{}, b, pb).distance;

@@ -83,6 +83,22 @@ TEST(TrianglePair, CrossingTrianglesIntersectAndHaveDistanceZero) {
   EXPECT_EQ(triangle_distance(a, b, &pa, &pb), 0.0);
 }
 
+// Touching only where a vertex lies on the other's plane (here b's edge lies in a's plane and meets
+// a's edge at one point): still an intersection, in both orders; moved 1e-3 mm off, none. (Without a
+// vertex on the other plane, triangles_intersect skips its edge-edge tests.)
+TEST(TrianglePair, TouchingWithAnEdgeInTheOtherPlaneIntersects) {
+  const Triangle a = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 2, 0)};
+  const Triangle b = {Vec3(1, 1, 0), Vec3(2, 2, 0), Vec3(1.5, 1.5, 1)};
+  EXPECT_TRUE(triangles_intersect(a, b));
+  EXPECT_TRUE(triangles_intersect(b, a));
+  const Vec3 off(1e-3, 1e-3, 0);
+  const Triangle apart = {b[0] + off, b[1] + off, b[2] + off};
+  EXPECT_FALSE(triangles_intersect(a, apart));
+  EXPECT_FALSE(triangles_intersect(apart, a));
+  Vec3 pa, pb;
+  EXPECT_NEAR(triangle_distance(a, apart, &pa, &pb), off.norm(), 1e-12);
+}
+
 TEST(TrianglePair, CoplanarOverlapAndContainmentIntersect) {
   const Triangle a = {Vec3(0, 0, 0), Vec3(4, 0, 0), Vec3(0, 4, 0)};
   const Triangle inside = {Vec3(0.5, 0.5, 0), Vec3(1, 0.5, 0), Vec3(0.5, 1, 0)};

@@ -484,6 +484,28 @@ std::array<double, 2> node_lower_bounds2(const BvhNode& a0, const BvhNode& b0, c
 std::array<NodeSeparations, 2> node_separations2(const BvhNode& a0, const BvhNode& b0, const BvhNode& a1,
                                                  const BvhNode& b1, const NodeBoundFrame& f, double floor);
 
+/// What the overlap search needs of the two children of a split: whether each node pair is separated
+/// (the float node bound of node_lower_bound_f is > 0) and its sphere bound (mm), the order in
+/// which the search visits them.
+struct OverlapKeys {
+  std::array<bool, 2> separated{};
+  std::array<double, 2> sphere{};
+};
+
+/// OverlapKeys with the 8-lane code (as node_lower_bounds2, with `enough` just above 0; the 9 edge axes
+/// by the sign of their margin-lowered numerators, no square root or division: the value's sign is
+/// all that is needed). Needs wide_node_bound() (else node_overlaps_f).
+OverlapKeys node_overlaps2(const BvhNode& a0, const BvhNode& b0, const BvhNode& a1, const BvhNode& b1,
+                           const NodeBoundFrame& f);
+
+/// OverlapKeys with two calls of the 4-lane node_lower_bound_f.
+inline OverlapKeys node_overlaps_f(const BvhNode& a0, const BvhNode& b0, const BvhNode& a1, const BvhNode& b1,
+                                   const NodeBoundFrame& f) {
+  constexpr double kAbove = std::numeric_limits<double>::min();
+  return {{node_lower_bound_f(a0, b0, f, kAbove) > 0.0, node_lower_bound_f(a1, b1, f, kAbove) > 0.0},
+          {sphere_separation(a0, b0, f.rel), sphere_separation(a1, b1, f.rel)}};
+}
+
 /// True when the CPU has AVX2 and FMA (checked once), so the 8-lane bounds can run.
 bool wide_node_bound();
 

@@ -143,14 +143,29 @@ struct BoxPair8 {
     e[1] = edge(c1, ac2, ac0, hb2, hb0);
     e[2] = edge(c2, ac0, ac1, hb0, hb1);
   }
+  // The edge axes' numerators (unnormalised, margin subtracted; lanes 3, 7 are −margin): a lane
+  // separates its boxes when its numerator is > 0.
+  ORTHOSET_AVX2_FMA void edge_numerators(__m256 e[3]) const {
+    __m256 c0, c1, c2;
+    columns(r0, r1, r2, &c0, &c1, &c2);
+    const __m256 ac0 = abs(c0), ac1 = abs(c1), ac2 = abs(c2);
+    const __m256 hb0 = lane<0>(hb), hb1 = lane<1>(hb), hb2 = lane<2>(hb);
+    e[0] = edge_num(c0, ac1, ac2, hb1, hb2);
+    e[1] = edge_num(c1, ac2, ac0, hb2, hb0);
+    e[2] = edge_num(c2, ac0, ac1, hb0, hb1);
+  }
+  ORTHOSET_AVX2_FMA __m256 edge_num(__m256 c, __m256 acj1, __m256 acj2, __m256 hbj1, __m256 hbj2) const {
+    const __m256 x1 = next1(c), x2 = next2(c);  // r(i1, j), r(i2, j)
+    const __m256 tl = abs(_mm256_fmsub_ps(next2(t), x1, _mm256_mul_ps(next1(t), x2)));
+    const __m256 ra = _mm256_fmadd_ps(next2(ha), abs(x1), _mm256_mul_ps(next1(ha), abs(x2)));
+    const __m256 rb = _mm256_fmadd_ps(hbj2, acj1, _mm256_mul_ps(hbj1, acj2));
+    return _mm256_sub_ps(_mm256_sub_ps(_mm256_sub_ps(tl, ra), rb), margin);
+  }
   ORTHOSET_AVX2_FMA __m256 edge(__m256 c, __m256 acj1, __m256 acj2, __m256 hbj1, __m256 hbj2) const {
     const __m256 tiny = _mm256_set1_ps(1e-12f);
     const __m256 x1 = next1(c), x2 = next2(c);  // r(i1, j), r(i2, j)
     const __m256 len2 = _mm256_fmadd_ps(x2, x2, _mm256_mul_ps(x1, x1));
-    const __m256 tl = abs(_mm256_fmsub_ps(next2(t), x1, _mm256_mul_ps(next1(t), x2)));
-    const __m256 ra = _mm256_fmadd_ps(next2(ha), abs(x1), _mm256_mul_ps(next1(ha), abs(x2)));
-    const __m256 rb = _mm256_fmadd_ps(hbj2, acj1, _mm256_mul_ps(hbj1, acj2));
-    const __m256 num = _mm256_sub_ps(_mm256_sub_ps(_mm256_sub_ps(tl, ra), rb), margin);
+    const __m256 num = edge_num(c, acj1, acj2, hbj1, hbj2);
     const __m256 ok = _mm256_cmp_ps(len2, tiny, _CMP_GT_OQ);
     const __m256 v = _mm256_div_ps(num, _mm256_sqrt_ps(_mm256_max_ps(len2, tiny)));
     return _mm256_blendv_ps(_mm256_set1_ps(kNegInf), v, ok);  // lanes 3, 7: len2 = 0
@@ -209,6 +224,32 @@ ORTHOSET_AVX2_FMA std::array<double, 2> node_lower_bounds2(const BvhNode& a0, co
   return s;
 }
 
+ORTHOSET_AVX2_FMA OverlapKeys node_overlaps2(const BvhNode& a0, const BvhNode& b0, const BvhNode& a1,
+                                             const BvhNode& b1, const NodeBoundFrame& f) {
+  const BvhNode* const a[2] = {&a0, &a1};
+  const BvhNode* const b[2] = {&b0, &b1};
+  avx::Centres c(a, b, f.rel);
+  c.roots();
+  OverlapKeys out;
+  out.sphere = {c.dn[0] - a0.radius - b0.radius, c.dn[1] - a1.radius - b1.radius};
+  out.separated = {out.sphere[0] > 0.0, out.sphere[1] > 0.0};
+  const auto done = [&] { return out.separated[0] && out.separated[1]; };
+  if (done()) return out;
+  const avx::BoxPair8 box(a, b, f, c.dc, c.dn);
+  const __m256 ap = box.abs_p();
+  const std::array<double, 2> line = box.lines(ap);
+  __m256 face_a, face_b;
+  box.face_lanes(ap, &face_a, &face_b);
+  const std::array<double, 2> faces = avx::hmax(_mm256_max_ps(face_a, face_b));
+  for (size_t k = 0; k < 2; ++k) out.separated[k] = out.separated[k] || line[k] > 0.0 || faces[k] > 0.0;
+  if (done()) return out;
+  __m256 e[3];
+  box.edge_numerators(e);
+  const std::array<double, 2> edges = avx::hmax(_mm256_max_ps(_mm256_max_ps(e[0], e[1]), e[2]));
+  for (size_t k = 0; k < 2; ++k) out.separated[k] = out.separated[k] || edges[k] > 0.0;
+  return out;
+}
+
 ORTHOSET_AVX2_FMA std::array<NodeSeparations, 2> node_separations2(const BvhNode& a0, const BvhNode& b0,
                                                                    const BvhNode& a1, const BvhNode& b1,
                                                                    const NodeBoundFrame& f, double floor) {
@@ -255,6 +296,11 @@ std::array<double, 2> node_lower_bounds2(const BvhNode& a0, const BvhNode& b0, c
 std::array<NodeSeparations, 2> node_separations2(const BvhNode& a0, const BvhNode& b0, const BvhNode& a1,
                                                  const BvhNode& b1, const NodeBoundFrame& f, double floor) {
   return {node_separations_f(a0, b0, f, floor), node_separations_f(a1, b1, f, floor)};
+}
+
+OverlapKeys node_overlaps2(const BvhNode& a0, const BvhNode& b0, const BvhNode& a1, const BvhNode& b1,
+                           const NodeBoundFrame& f) {
+  return node_overlaps_f(a0, b0, a1, b1, f);
 }
 
 #endif

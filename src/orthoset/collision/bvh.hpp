@@ -54,6 +54,13 @@ struct BvhNode {
   bool leaf() const noexcept { return count > 0; }
 };
 
+/// Which node-pair bound code the queries run (distance, overlap). Both give the same answers; kWidest is the
+/// fastest the CPU has.
+enum class NodeBoundLanes {
+  kWidest,  ///< 8-lane AVX2/FMA where the CPU has them (checked once), else 4-lane SSE
+  kFour,    ///< 4-lane SSE always (tests compare the two paths)
+};
+
 /// Pseudo-normals of one triangle (unit, outward): the face, its edges k (vertex k -> k+1) and vertices.
 struct TriangleNormals {
   Vec3 face;

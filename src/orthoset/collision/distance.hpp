@@ -15,12 +15,6 @@ struct DistanceCache {
   int tri_b = -1;
 };
 
-/// Which node-pair bound code runs. Both give the same answers; kWidest is the fastest the CPU has.
-enum class NodeBoundLanes {
-  kWidest,  ///< 8-lane AVX2/FMA where the CPU has them (checked once), else 4-lane SSE
-  kFour,    ///< 4-lane SSE always (tests compare the two paths)
-};
-
 struct DistanceQuery {
   double tolerance = 0.0;          ///< mm: the reported distance exceeds the true one by at most this
   DistanceCache* cache = nullptr;  ///< optional coherence cache, read and updated

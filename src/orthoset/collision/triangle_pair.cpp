@@ -147,6 +147,12 @@ bool triangles_intersect(const Triangle& a, const Triangle& b, Vec3* point) {
       if (segment_crosses_triangle(a[i], a[(i + 1) % 3], b, nb, &out)) return true;
       if (segment_crosses_triangle(b[i], b[(i + 1) % 3], a, na, &out)) return true;
     }
+    // With no vertex on the other's plane, each triangle meets the other's plane in a segment whose
+    // ends lie strictly inside two of its edges; the triangles share a point only if an end of one
+    // segment lies in the other triangle, i.e. an edge crosses it: the loop above has seen it. Only a
+    // vertex on the other plane (an edge in it, or touching at a vertex) needs the edge tests below.
+    const auto on_plane = [](const double* d) { return d[0] == 0.0 || d[1] == 0.0 || d[2] == 0.0; };
+    if (!on_plane(da) && !on_plane(db)) return false;
   }
   // Coplanar (or touching along a line in the plane): edges meeting, or one containing the other.
   Vec3 c1, c2;
