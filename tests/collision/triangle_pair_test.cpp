@@ -83,6 +83,35 @@ TEST(TrianglePair, CrossingTrianglesIntersectAndHaveDistanceZero) {
   EXPECT_EQ(triangle_distance(a, b, &pa, &pb), 0.0);
 }
 
+// The plane bound from stored unit normals (as the distance search's leaves use it) is the one from
+// the triangles themselves, and below their distance; where it is > 0 the triangles are apart and
+// separated_triangle_distance is triangle_distance.
+TEST(TrianglePair, PlaneBoundFromUnitNormalsMatchesAndSeparatedDistanceAgrees) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> shift(0.0, 2.0);
+  const auto unit_normal = [](const Triangle& t) {
+    return Vec3((t[1] - t[0]).cross(t[2] - t[0]).normalized());
+  };
+  int apart = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Triangle a = random_triangle(rng, 1.0);
+    Triangle b = random_triangle(rng, 1.0);
+    const Vec3 offset(shift(rng), 0.0, shift(rng));
+    for (Vec3& v : b) v += offset;
+    Vec3 n, pa, pb, qa, qb;
+    const double plane = triangle_plane_bound(a, unit_normal(a), b, unit_normal(b));
+    EXPECT_NEAR(plane, triangle_plane_bound(a, b, &n), 1e-12);
+    const double d = triangle_distance(a, b, &pa, &pb);
+    EXPECT_LE(plane, d + 1e-12);
+    if (!(plane > 0.0)) continue;
+    ++apart;
+    EXPECT_EQ(separated_triangle_distance(a, b, &qa, &qb), d);
+    EXPECT_EQ(qa, pa);
+    EXPECT_EQ(qb, pb);
+  }
+  EXPECT_GT(apart, 500);
+}
+
 // Touching only where a vertex lies on the other's plane (here b's edge lies in a's plane and meets
 // a's edge at one point): still an intersection, in both orders; moved 1e-3 mm off, none. (Without a
 // vertex on the other plane, triangles_intersect skips its edge-edge tests.)

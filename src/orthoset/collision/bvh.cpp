@@ -310,6 +310,13 @@ Bvh::Bvh(const Mesh& mesh, const BvhOptions& options) : volume_(options.volume) 
                                           mesh.positions[static_cast<size_t>(f[1])],
                                           mesh.positions[static_cast<size_t>(f[2])]};
   }
+  face_normals_.resize(static_cast<size_t>(n));
+  for (size_t i = 0; i < triangles_.size(); ++i) {
+    const Triangle& t = triangles_[i];
+    const Vec3 normal = (t[1] - t[0]).cross(t[2] - t[0]);
+    const double len = normal.norm();
+    face_normals_[i] = len > 0.0 ? Vec3(normal / len) : Vec3::Zero();
+  }
   vertices_ = mesh.positions;
   normals_ = pseudo_normals(mesh, b.order);
 }

@@ -78,6 +78,9 @@ class Bvh {
   const BvhNode& root() const noexcept { return nodes_[0]; }
   /// Triangles in node order (body frame, mm).
   std::span<const Triangle> triangles() const noexcept { return triangles_; }
+  /// Unit normal of triangles()[i] in the body frame ((v1 − v0) × (v2 − v0) normalised; zero for a
+  /// degenerate triangle).
+  std::span<const Vec3> face_normals() const noexcept { return face_normals_; }
   /// Mesh face index of triangles()[i].
   int face_id(int i) const noexcept { return face_ids_[static_cast<size_t>(i)]; }
   /// The mesh's vertices (body frame, mm).
@@ -93,6 +96,7 @@ class Bvh {
  private:
   std::vector<BvhNode> nodes_;
   std::vector<Triangle> triangles_;
+  std::vector<Vec3> face_normals_;
   std::vector<int> face_ids_;
   std::vector<Vec3> vertices_;
   std::vector<TriangleNormals> normals_;

@@ -20,6 +20,7 @@ struct Search {
   const Pose& rel;
   std::span<const BvhNode> na, nb;
   std::span<const Triangle> ta, tb;
+  std::span<const Vec3> na_tri, nb_tri;  // the triangles' unit normals (body frames)
   double tol;
   detail::NodeBoundFrame frame{rel};  // the relative pose's rotation in float, once per query
   bool wide = false;                  // both children's bounds in one 8-lane pass (AVX2; set from the query)
@@ -45,13 +46,19 @@ struct Search {
     keep(d, i, j, p, q);
   }
 
+  // The plane bound from the stored unit normals; a pair it shows apart (> 0) skips the intersection test.
   void leaves(const BvhNode& x, const BvhNode& y) {
     for (int j = y.first; j < y.first + y.count; ++j) {
       const Triangle tj = detail::map_triangle(rel, tb[static_cast<size_t>(j)]);
+      const Vec3 nj = rel.rotation * nb_tri[static_cast<size_t>(j)];
       for (int i = x.first; i < x.first + x.count; ++i) {
-        Vec3 p, q, n;
-        if (triangle_plane_bound(ta[static_cast<size_t>(i)], tj, &n) >= best - tol) continue;
-        keep(triangle_distance(ta[static_cast<size_t>(i)], tj, &p, &q, best), i, j, p, q);
+        const Triangle& ti = ta[static_cast<size_t>(i)];
+        const double plane = triangle_plane_bound(ti, na_tri[static_cast<size_t>(i)], tj, nj);
+        if (plane >= best - tol) continue;
+        Vec3 p, q;
+        keep(plane > 0.0 ? separated_triangle_distance(ti, tj, &p, &q, best)
+                         : triangle_distance(ti, tj, &p, &q, best),
+             i, j, p, q);
       }
     }
   }
@@ -138,7 +145,8 @@ struct Search {
 DistanceResult distance(const Bvh& a, const Pose& pose_a, const Bvh& b, const Pose& pose_b,
                         const DistanceQuery& query) {
   const Pose rel = pose_a.inverse() * pose_b;
-  Search s{rel, a.nodes(), b.nodes(), a.triangles(), b.triangles(), query.tolerance};
+  Search s{rel,           a.nodes(),        b.nodes(),        a.triangles(),
+           b.triangles(), a.face_normals(), b.face_normals(), query.tolerance};
   s.wide = query.lanes == NodeBoundLanes::kWidest && detail::wide_node_bound();
   DistanceCache* cache = query.cache;
   if (cache && cache->tri_a >= 0 && cache->tri_b >= 0 && cache->tri_a < static_cast<int>(s.ta.size()) &&

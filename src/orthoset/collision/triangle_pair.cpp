@@ -219,6 +219,10 @@ double triangle_distance(const Triangle& a, const Triangle& b, Vec3* pa, Vec3* p
     *pa = *pb = x;
     return 0.0;
   }
+  return separated_triangle_distance(a, b, pa, pb, limit);
+}
+
+double separated_triangle_distance(const Triangle& a, const Triangle& b, Vec3* pa, Vec3* pb, double limit) {
   // best: the smallest squared distance so far, starting at limit²; a test whose boxes are at least
   // that far apart cannot give less (without a limit every test runs).
   double best = limit * limit;

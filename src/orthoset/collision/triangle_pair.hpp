@@ -2,6 +2,7 @@
 // The building blocks of every collision query; no allocation, no exceptions.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <limits>
 
@@ -31,11 +32,31 @@ bool triangles_intersect(const Triangle& a, const Triangle& b, Vec3* point = nul
 /// plane normal that gave it, oriented from a towards b (untouched when the bound is 0).
 double triangle_plane_bound(const Triangle& a, const Triangle& b, Vec3* normal);
 
+/// triangle_plane_bound from the triangles' unit normals (each (v1 − v0) × (v2 − v0) normalised, zero
+/// for a degenerate triangle: then that side gives 0): no cross product, square root or division.
+/// The bound only (mm).
+inline double triangle_plane_bound(const Triangle& a, const Vec3& normal_a, const Triangle& b,
+                                   const Vec3& normal_b) {
+  const auto side = [](const Triangle& x, const Vec3& n, const Triangle& y) {
+    const double o = n.dot(x[0]);
+    const double d0 = n.dot(y[0]) - o, d1 = n.dot(y[1]) - o, d2 = n.dot(y[2]) - o;
+    if (d0 > 0.0 && d1 > 0.0 && d2 > 0.0) return std::min(d0, std::min(d1, d2));
+    if (d0 < 0.0 && d1 < 0.0 && d2 < 0.0) return -std::max(d0, std::max(d1, d2));
+    return 0.0;
+  };
+  return std::max(side(a, normal_a, b), side(b, normal_b, a));
+}
+
 /// Euclidean distance (mm) between two closed triangles, 0 when they intersect; *pa, *pb the closest
 /// points (equal when they intersect). With a `limit` (mm): exact, with its points, when the distance
 /// is below it; otherwise some value ≥ `limit` (*pa, *pb unspecified): the edge-edge and vertex-face
 /// tests whose axis-aligned boxes are not closer than the limit (or than the best so far) are skipped.
 double triangle_distance(const Triangle& a, const Triangle& b, Vec3* pa, Vec3* pb,
                          double limit = std::numeric_limits<double>::infinity());
+
+/// triangle_distance of two triangles known not to intersect (e.g. triangle_plane_bound > 0: one lies
+/// strictly on one side of the other's plane): the same without the intersection test.
+double separated_triangle_distance(const Triangle& a, const Triangle& b, Vec3* pa, Vec3* pb,
+                                   double limit = std::numeric_limits<double>::infinity());
 
 }  // namespace orthoset
