@@ -134,25 +134,24 @@ struct BoxPair8 {
     *out_a = _mm256_add_ps(_mm256_sub_ps(_mm256_sub_ps(_mm256_sub_ps(abs(t), ha), rb_a), margin), pad_off());
   }
   // e[j]: the edge axes e_i × r.col(j) by lanes i (lanes 3 and 7 −inf); see sse::BoxPairF::edge.
-  ORTHOSET_AVX2_FMA void edge_lanes(__m256 e[3]) const {
-    __m256 c0, c1, c2;
-    columns(r0, r1, r2, &c0, &c1, &c2);
-    const __m256 ac0 = abs(c0), ac1 = abs(c1), ac2 = abs(c2);
-    const __m256 hb0 = lane<0>(hb), hb1 = lane<1>(hb), hb2 = lane<2>(hb);
-    e[0] = edge(c0, ac1, ac2, hb1, hb2);
-    e[1] = edge(c1, ac2, ac0, hb2, hb0);
-    e[2] = edge(c2, ac0, ac1, hb0, hb1);
-  }
+  ORTHOSET_AVX2_FMA void edge_lanes(__m256 e[3]) const { edge_values<true>(e); }
   // The edge axes' numerators (unnormalised, margin subtracted; lanes 3, 7 are −margin): a lane
   // separates its boxes when its numerator is > 0.
-  ORTHOSET_AVX2_FMA void edge_numerators(__m256 e[3]) const {
+  ORTHOSET_AVX2_FMA void edge_numerators(__m256 e[3]) const { edge_values<false>(e); }
+  template <bool kNormalised>
+  ORTHOSET_AVX2_FMA void edge_values(__m256 e[3]) const {
     __m256 c0, c1, c2;
     columns(r0, r1, r2, &c0, &c1, &c2);
     const __m256 ac0 = abs(c0), ac1 = abs(c1), ac2 = abs(c2);
     const __m256 hb0 = lane<0>(hb), hb1 = lane<1>(hb), hb2 = lane<2>(hb);
-    e[0] = edge_num(c0, ac1, ac2, hb1, hb2);
-    e[1] = edge_num(c1, ac2, ac0, hb2, hb0);
-    e[2] = edge_num(c2, ac0, ac1, hb0, hb1);
+    e[0] = edge_value<kNormalised>(c0, ac1, ac2, hb1, hb2);
+    e[1] = edge_value<kNormalised>(c1, ac2, ac0, hb2, hb0);
+    e[2] = edge_value<kNormalised>(c2, ac0, ac1, hb0, hb1);
+  }
+  template <bool kNormalised>
+  ORTHOSET_AVX2_FMA __m256 edge_value(__m256 c, __m256 acj1, __m256 acj2, __m256 hbj1, __m256 hbj2) const {
+    if constexpr (kNormalised) return edge(c, acj1, acj2, hbj1, hbj2);
+    return edge_num(c, acj1, acj2, hbj1, hbj2);
   }
   ORTHOSET_AVX2_FMA __m256 edge_num(__m256 c, __m256 acj1, __m256 acj2, __m256 hbj1, __m256 hbj2) const {
     const __m256 x1 = next1(c), x2 = next2(c);  // r(i1, j), r(i2, j)
