@@ -360,60 +360,76 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
   };
   for (const int t : teeth) {
     std::vector<int>& starts = outline[static_cast<size_t>(t)];
-    // The band: `cut_rings` rings on each side of the outline (both sides of every outline edge).
-    band.clear();
     std::sort(starts.begin(), starts.end());
     starts.erase(std::unique(starts.begin(), starts.end()), starts.end());
-    for (int v : starts)
-      for (int w : topo.vertex_neighbors(v))
-        for (int u : {v, w})
-          if (local[static_cast<size_t>(u)] < 0 && may(u) &&
-              (labels[static_cast<size_t>(u)] == t) != (labels[static_cast<size_t>(v == u ? w : v)] == t)) {
-            local[static_cast<size_t>(u)] = static_cast<int>(band.size());
-            band.push_back(u);
-          }
-    ring = band;
-    const int rings = cut_band_rings(mesh, starts, topo, options);
-    for (int r = 1; r < rings; ++r) {
-      next.clear();
-      for (int v : ring)
+    // The band: `rings` rings on each side of the outline (both sides of every outline edge). Returns
+    // true when the cut reached the band's outermost ring (the outline wants to move farther).
+    int last_ring = 0;  // band[last_ring..] is the outermost ring
+    auto build_and_cut = [&](int rings) {
+      band.clear();
+      for (int v : starts)
         for (int w : topo.vertex_neighbors(v))
-          if (local[static_cast<size_t>(w)] < 0 && may(w)) {
-            local[static_cast<size_t>(w)] = static_cast<int>(band.size());
-            band.push_back(w);
-            next.push_back(w);
+          for (int u : {v, w})
+            if (local[static_cast<size_t>(u)] < 0 && may(u) &&
+                (labels[static_cast<size_t>(u)] == t) != (labels[static_cast<size_t>(v == u ? w : v)] == t)) {
+              local[static_cast<size_t>(u)] = static_cast<int>(band.size());
+              band.push_back(u);
+            }
+      ring = band;
+      last_ring = 0;
+      for (int r = 1; r < rings; ++r) {
+        next.clear();
+        last_ring = static_cast<int>(band.size());
+        for (int v : ring)
+          for (int w : topo.vertex_neighbors(v))
+            if (local[static_cast<size_t>(w)] < 0 && may(w)) {
+              local[static_cast<size_t>(w)] = static_cast<int>(band.size());
+              band.push_back(w);
+              next.push_back(w);
+            }
+        ring.swap(next);
+      }
+      const int src = static_cast<int>(band.size()), snk = src + 1;
+      flow.reset(snk + 1);
+      constexpr double kInf = 1e30;
+      auto cost = [&](int tail, int head) {  // tail on the tooth's side, head outside it
+        const double share = labels[static_cast<size_t>(head)] == 0 ? options.cut_outer_share : 0.5;
+        const double c = share * concavity(head) + (1 - share) * concavity(tail);
+        const double len =
+            (mesh.positions[static_cast<size_t>(tail)] - mesh.positions[static_cast<size_t>(head)]).norm();
+        return len * (options.cut_floor + std::exp(-options.cut_beta * c));
+      };
+      for (size_t i = 0; i < band.size(); ++i) {
+        const int u = band[i];
+        const int sl = seed_label[static_cast<size_t>(u)];
+        if (sl == t) flow.add(src, static_cast<int>(i), kInf, 0);
+        if (sl >= 0 && sl != t) flow.add(static_cast<int>(i), snk, kInf, 0);
+        for (int w : topo.vertex_neighbors(u)) {
+          const int j = local[static_cast<size_t>(w)];
+          if (j >= 0) {
+            if (w > u) flow.add(static_cast<int>(i), j, cost(u, w), cost(w, u));
+          } else if (labels[static_cast<size_t>(w)] == t) {
+            flow.add(src, static_cast<int>(i), cost(w, u), 0);
+          } else {
+            flow.add(static_cast<int>(i), snk, cost(u, w), 0);
           }
-      ring.swap(next);
-    }
-    const int src = static_cast<int>(band.size()), snk = src + 1;
-    flow.reset(snk + 1);
-    constexpr double kInf = 1e30;
-    auto cost = [&](int tail, int head) {  // tail on the tooth's side, head outside it
-      const double share = labels[static_cast<size_t>(head)] == 0 ? options.cut_outer_share : 0.5;
-      const double c = share * concavity(head) + (1 - share) * concavity(tail);
-      const double len =
-          (mesh.positions[static_cast<size_t>(tail)] - mesh.positions[static_cast<size_t>(head)]).norm();
-      return len * (options.cut_floor + std::exp(-options.cut_beta * c));
-    };
-    for (size_t i = 0; i < band.size(); ++i) {
-      const int u = band[i];
-      const int sl = seed_label[static_cast<size_t>(u)];
-      if (sl == t) flow.add(src, static_cast<int>(i), kInf, 0);
-      if (sl >= 0 && sl != t) flow.add(static_cast<int>(i), snk, kInf, 0);
-      for (int w : topo.vertex_neighbors(u)) {
-        const int j = local[static_cast<size_t>(w)];
-        if (j >= 0) {
-          if (w > u) flow.add(static_cast<int>(i), j, cost(u, w), cost(w, u));
-        } else if (labels[static_cast<size_t>(w)] == t) {
-          flow.add(src, static_cast<int>(i), cost(w, u), 0);
-        } else {
-          flow.add(static_cast<int>(i), snk, cost(u, w), 0);
         }
       }
+      flow.run(src, snk);
+      flow.source_side(src, side);
+      if (rings <= 1) return false;
+      for (size_t i = static_cast<size_t>(last_ring); i < band.size(); ++i)
+        if (static_cast<bool>(side[i]) != (labels[static_cast<size_t>(band[i])] == t)) return true;
+      return false;
+    };
+    // The band spans cut_rings rings, and in a full run cut_band_rings where the cut on cut_rings reaches
+    // its edge (a tooth whose outline wants to move farther, e.g. a flood of many rings on a fine mesh).
+    const int wide = region.empty() ? cut_band_rings(mesh, starts, topo, options) : options.cut_rings;
+    if (build_and_cut(std::min(wide, options.cut_rings)) && wide > options.cut_rings) {
+      for (int u : band) local[static_cast<size_t>(u)] = -1;
+      build_and_cut(wide);
     }
-    flow.run(src, snk);
     starts.clear();
-    flow.source_side(src, side);
     // The tooth's size before and after (its vertices outside the band stay).
     int before = 0, lost = 0;
     {

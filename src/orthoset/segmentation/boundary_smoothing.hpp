@@ -29,14 +29,17 @@ struct SmoothingOptions {
   /// outline may move per pass (0 = off), and the passes.
   int cut_rings = 4;
   int cut_passes = 2;
-  /// mm: the band is also at least this wide, in rings of the outline's mean edge length (at most
-  /// cut_max_rings), so that it spans the same groove width on a fine mesh as on the real scans' 0.7-1.2 mm
-  /// edges, where cut_rings already covers 2.8 mm and more (0 = cut_rings only). seg7a: a 100k-vertex
-  /// synthetic arch (0.27 mm edges) got 8 rings instead of 4, which trims a molar's 1.3 mm flood of its
-  /// gum (docs/segmentation.md, "Outline precision, round 7 (seg7a)"). Off by default (0): on a 213k-face
-  /// scan (0.3 mm edges) the wider band makes a paint stroke 2.3x slower, 57 ms against the 30 ms limit
-  /// (bench_segmentation BM_PaintStroke/scan200k, session 6).
-  double cut_band = 0.0;
+  /// mm: in a full run (no `region`), a tooth whose cut on cut_rings rings reaches the band's outermost
+  /// ring (its outline wants to move farther) is cut again on a band at least this wide, in rings of the
+  /// outline's mean edge length (at most cut_max_rings), so that it spans the same groove width on a fine
+  /// mesh as on the real scans' 0.7-1.2 mm edges, where cut_rings already covers 2.8 mm and more (0 =
+  /// cut_rings only). seg7a: a 100k-vertex synthetic arch (0.27 mm edges) gets 8 rings instead of 4, which
+  /// trims a molar's 1.3 mm flood of its gum (docs/segmentation.md, "Outline precision, round 7 (seg7a)").
+  /// seg8a: only where the narrow cut reaches its edge, and not in incremental updates (a paint stroke,
+  /// a moved seed: they cut on cut_rings), so a paint stroke on a 213k-face scan costs what it did without
+  /// the band (22 ms CPU against 20-24 ms; always wide: 57 ms), with the same synthetic figures as always
+  /// wide ("Outline precision, round 8 (seg8a)").
+  double cut_band = 2.0;
   int cut_max_rings = 16;
   /// An outline edge costs its length x (cut_floor + exp(-cut_beta x c)), c = concavity (1/mm), capped
   /// at cut_max_concavity (the thinned boundary's wall counts as that), mixed from the edge's two

@@ -309,9 +309,7 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
   if (!recut.empty()) {
     if (mark_.size() != precut_.size()) mark_.assign(precut_.size(), 0);
     for (int v : recut) mark_[static_cast<size_t>(v)] = 1;
-    add_rings(topo_,
-              cut_band_rings(mesh_, recut, topo_, options_.smoothing) * options_.smoothing.cut_passes + 2,
-              recut, mark_);
+    add_rings(topo_, options_.smoothing.cut_rings * options_.smoothing.cut_passes + 2, recut, mark_);
     for (int v : recut) {
       mark_[static_cast<size_t>(v)] = 0;
       labels_[static_cast<size_t>(v)] = precut_[static_cast<size_t>(v)];
