@@ -151,7 +151,9 @@ TEST(AutomaticSegmentation, SecondPassEqualsTheSeededModeOnSyntheticArches) {
     EXPECT_EQ(r.automatic.missed, 0) << seed;
     EXPECT_EQ(r.automatic.extra, 0) << seed;
     EXPECT_EQ(r.automatic.id_rate, 1.0) << seed;
-    EXPECT_NEAR(r.automatic.tooth_iou, r.seeded.tooth_iou, 0.005) << seed;
+    // One-sided (seg8a, with cut_floor 0.01): the automatic mode may do better than the ground-truth
+    // seeds (closed lower seed 2: seeded 36 floods 70 gum vertices, automatic 0.9532 vs seeded 0.9467).
+    EXPECT_LE(r.seeded.tooth_iou - r.automatic.tooth_iou, 0.005) << seed;
     EXPECT_GE(r.automatic.tooth_iou, r.first.tooth_iou - 1e-4) << seed;
     EXPECT_GE(r.automatic.tooth_iou, 0.92) << seed;
   }

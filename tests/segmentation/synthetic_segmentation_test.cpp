@@ -7,10 +7,11 @@
 // seed 3); automatic, with its second pass from the crowns' centres (seg6b), 0.955, 0.949, 0.951 (14/14
 // matched and numbered each). Before (seg5a): seeded 0.924 / 0.922 / 0.923, automatic 0.861 / 0.891 /
 // 0.923. The bounds below guard those measurements (raised 0.93 / 0.94 -> 0.945 in round 7, when the 20k
-// figures were re-measured unchanged); they do not claim the goal. At the synth default of 100k vertices
-// (seg7a): automatic 0.9731 / 0.9548 by default (AutomaticModeAtTheDefaultResolution); 0.9736 / 0.9672
-// with the outline cut's band at least 2 mm wide (SmoothingOptions::cut_band = 2), which is off by default
-// because it makes a paint stroke on a 213k-face scan 2.3x slower (57 ms against the 30 ms limit).
+// figures were re-measured unchanged; the automatic ones to 0.95 in round 8); they do not claim the goal. At
+// the synth default of 100k vertices (seg7a): automatic 0.9731 / 0.9548
+// (AutomaticModeAtTheDefaultResolution); 0.9736 / 0.9672 with the outline cut's band at least 2 mm wide
+// (SmoothingOptions::cut_band = 2); round 8 (seg8a): the band on by default where the narrow cut reaches its
+// edge, and cut_floor 0.01: 0.9760 / 0.9709 at 100k and 0.9578 / 0.9532 at 20k.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -43,20 +44,21 @@ SegmentationScore segment_synthetic(Jaw jaw, std::uint64_t seed, bool closed, Ja
 }
 
 // Measured 2026-12-15 (seg6a + seg6b): 14/14 matched, tooth IoU 0.955, id 1.0 (seg5a, before the exact
-// labels and the second pass: 13/14, 0.861, id 0.93).
+// labels and the second pass: 13/14, 0.861, id 0.93); with cut_floor 0.01 (seg8a) 0.9578 (floor 0.95).
 TEST(SyntheticSegmentation, AutomaticModeOnAnOpenUpperArch) {
   const auto r = segment_synthetic(Jaw::kUpper, 1, false, Jaw::kUnknown);
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
   EXPECT_EQ(r.missed, 0);
   EXPECT_EQ(r.extra, 0);
-  EXPECT_GE(r.tooth_iou, 0.945);
+  EXPECT_GE(r.tooth_iou, 0.95);
   EXPECT_EQ(r.id_rate, 1.0);
 }
 
 // Seeded mode (one seed per tooth at its crown's most central vertex): measures where the outlines lie,
 // independently of the automatic seeds. Measured 0.954 (open upper, seed 1), 0.950 (closed lower, seed 2),
 // 0.951 (open lower, seed 3); with the cut's outer share 0.5, 0.936 / 0.937 / 0.947. Re-measured
-// 2026-12-15 (seg7a): 0.9538 / 0.9497 / 0.9507.
+// 2026-12-15 (seg7a): 0.9538 / 0.9497 / 0.9507; with cut_floor 0.01 (seg8a) 0.9571 / 0.9467 / 0.9541
+// (the closed lower's 36 takes 70 gum vertices more with the ground-truth seed).
 TEST(SyntheticSegmentation, SeededOutlines) {
   for (const auto& [jaw, seed, closed] : {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true},
                                           std::tuple{Jaw::kLower, 3, false}}) {
@@ -77,13 +79,13 @@ TEST(SyntheticSegmentation, SeededOutlines) {
 }
 
 // Measured 2026-12-15 (seg6a + seg6b): 14/14 matched, id 1.0, tooth IoU 0.949 (first pass alone 0.920;
-// seg5a: 0.891).
+// seg5a: 0.891); with cut_floor 0.01 (seg8a) 0.9532 (floor 0.95).
 TEST(SyntheticSegmentation, AutomaticModeOnAClosedLowerArch) {
   const auto r = segment_synthetic(Jaw::kLower, 2, true, Jaw::kUnknown);
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
   EXPECT_EQ(r.missed, 0);
   EXPECT_EQ(r.extra, 0);
-  EXPECT_GE(r.tooth_iou, 0.945);
+  EXPECT_GE(r.tooth_iou, 0.95);
   EXPECT_EQ(r.id_rate, 1.0);
 }
 
@@ -118,9 +120,9 @@ TEST(SyntheticSegmentation, AutomaticModeNumbersEveryToothOfTheDemoCase) {
 // At `orthoset synth`'s default resolution (100k vertices, 0.27 mm edges), automatic mode. Measured
 // 2026-12-15: open upper seed 1 0.9731, closed lower seed 2 0.9548, 14/14 each: 46 of seed 2 floods 630
 // gum vertices 1.3 mm beyond its groove, farther than the outline cut's 4 rings (1.1 mm here) can trim. A
-// band at least 2 mm wide (SmoothingOptions::cut_band = 2, seg7a) trims it (0.9736 / 0.9672) but is off
-// by default: it makes a paint stroke on a 213k-face scan 2.3x slower (57 ms, limit 30 ms). Runs in about
-// 25 s (two 100k arches are synthesised).
+// band at least 2 mm wide (SmoothingOptions::cut_band = 2, seg7a) trims it: 0.9736 / 0.9672; on by default
+// since round 8 (seg8a: only where the narrow cut reaches its edge, in full runs), with cut_floor 0.01
+// 0.9760 / 0.9709 (floor 0.965 -> 0.97). Runs in about 25 s (two 100k arches are synthesised).
 TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolution) {
   for (const auto& [jaw, seed, closed] :
        {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
@@ -130,20 +132,23 @@ TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolution) {
     EXPECT_EQ(r.missed, 0) << seed;
     EXPECT_EQ(r.extra, 0) << seed;
     EXPECT_EQ(r.id_rate, 1.0) << seed;
-    EXPECT_GE(r.tooth_iou, 0.95) << seed;
+    EXPECT_GE(r.tooth_iou, 0.97) << seed;
   }
 }
 
 // The issue's goal: mean tooth IoU >= 0.98 in automatic mode on the synthetic arches, at 20k vertices and
-// at `orthoset synth`'s default 100k. Disabled because it is not reached: measured 2026-12-15 (seg7a)
-// 0.9548 / 0.9487 at 20k and 0.9736 / 0.9672 at 100k (open upper seed 1 / closed lower seed 2); with the
-// ground-truth seeds 0.9538 / 0.9497 and 0.9737 / 0.9675, so what is missing is outline precision, not
-// seeding (docs/segmentation.md, "Outline precision, round 7 (seg7a)"). Nearly every wrong vertex lies
-// within one ring of the true outline: at 100k 430-530 per arch are deepest-line vertices (gingiva in
-// the labels) given to a crown, because there the 0.5 mm curvature fit rates the crown-side ring as
-// concave as the line itself (median ratio 1.00); a local rule that hands such vertices to the gum
-// (the fitted concavity peak, a valley test, a k_min ratio) gains 0.005-0.01 on the synthetic arches and
-// costs the real scans' seeded IoU 0.002-0.02, whose labels do not follow the fitted line.
+// at `orthoset synth`'s default 100k. Disabled because it is not reached: measured 2026-12-15 (seg8a, the
+// cut's 2 mm band and cut_floor 0.01) 0.9578 / 0.9532 at 20k and 0.9760 / 0.9709 at 100k (open upper seed
+// 1 / closed lower seed 2; seg7a: 0.9548 / 0.9487 and 0.9736 / 0.9672); with the ground-truth seeds
+// 0.9571 / 0.9467 and 0.9761 / 0.9711, so what is missing is outline precision, not seeding
+// (docs/segmentation.md, "Outline precision, round 8 (seg8a)"). Nearly every wrong vertex lies within one
+// ring of the true outline: at 100k 524 / 430 per arch are deepest-line vertices (gingiva in the labels)
+// given to a crown, because there the 0.5 mm curvature fit rates the crown-side ring and the next gum ring
+// about as concave as the line itself (all near the cut's 2 /mm cap); a local rule that hands such
+// vertices to the gum (the fitted concavity peak, a valley test, a k_min ratio) gains 0.005-0.01 on the
+// synthetic arches and costs the real scans' seeded IoU 0.002-0.02. The synthetic labels follow the real
+// annotators' convention across the groove (the label boundary lies 0.01-0.06 mm on the crown side of the
+// fitted concavity peak, real 0.05 mm: docs/synth.md, Labels), so the generator is not the cause.
 TEST(SyntheticSegmentation, DISABLED_ReachesTheIssueGoal) {
   for (const int vertices : {20000, SynthOptions{}.target_vertices})
     for (const auto& [jaw, seed, closed] :

@@ -46,11 +46,14 @@ struct SmoothingOptions {
   /// vertices: cut_outer_share from the one outside the tooth where that is gingiva (0.5 = symmetric;
   /// 1 = the outline runs just inside the groove's deepest line; between two teeth always 0.5).
   double cut_beta = 4.0;  ///< mm
-  /// The cost of an edge on the deepest groove, relative to a flat one. seg7a measured 0.01 (exp(-4 c) is
-  /// under 0.02 from c = 1 /mm on, so with 0.02 a groove of 1.2-2 /mm costs nearly the same everywhere):
-  /// real samples' tooth IoU with missed = 0 +0.001..+0.002, synthetic 100k +0.003 / +0.004, but seeded 36
-  /// of the closed lower 20k arch takes 70 gum vertices more (docs/segmentation.md, round 7): not kept.
-  double cut_floor = 0.02;
+  /// The cost of an edge on the deepest groove, relative to a flat one. 0.01 (seg8a; seg7a measured it):
+  /// exp(-4 c) is under 0.02 from c = 1 /mm on, so with 0.02 a groove of 1.2-2 /mm costs nearly the same
+  /// everywhere. Against 0.02 on the 157 real scans: seeded 0.9258 -> 0.9259 (missed = 0: 0.9061 ->
+  /// 0.9065, missed 47 -> 46), automatic 0.9205 -> 0.9208 (0.8780 -> 0.8795, id 0.8807 -> 0.8820, missed
+  /// 102 -> 99); synthetic 100k automatic +0.0024 / +0.0037; with the ground-truth seeds 36 of the closed
+  /// lower 20k arch takes 70 gum vertices more (0.9497 -> 0.9467; automatic 0.9532) (docs/segmentation.md,
+  /// rounds 7 and 8).
+  double cut_floor = 0.01;
   double cut_max_concavity = 2.0;  ///< 1/mm
   /// 0.55: on the synthetic arches, whose groove's deepest line is a vertex line labelled gingiva, seeded
   /// 0.940 -> 0.951 (20k); on the real-scan sample seeded 0.9282 -> 0.9295, automatic 0.9077 -> 0.9074;
