@@ -1,6 +1,10 @@
 #include "orthoset/synth/arch_synth.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -11,7 +15,9 @@
 #include "orthoset/io/labels.hpp"
 #include "orthoset/io/mesh_io.hpp"
 #include "orthoset/mesh/error.hpp"
+#include "orthoset/mesh/measures.hpp"
 #include "orthoset/mesh/topology.hpp"
+#include "orthoset/segmentation/welding.hpp"
 #include "orthoset/synth/arch_field.hpp"
 #include "test_support.hpp"
 
@@ -264,6 +270,108 @@ TEST(ArchSynth, GingivalGrooveIsAsDeepAsOnRealScansAndItsDeepestLineIsGum) {
     EXPECT_LT(t, -0.4) << seed;
     EXPECT_GT(t, -0.7) << seed;
   }
+}
+
+// Where a labelled tooth-gum outline lies across the groove relative to the fitted concavity peak (seg8a):
+// for every labelled edge (tooth vertex T, gum vertex G) whose gum end's k_min direction (0.5 mm fit) runs
+// within 60 degrees of the edge, c = max(0, -k_min) is fitted by a quadric in the tangent frame (across,
+// along) over the vertices within 1.2 mm (at least 10, normals within 73 degrees); the signed distance
+// from the peak across the groove to the edge's midpoint, positive toward the crown, is the offset. The
+// median over the edges kept, mm (NaN when none).
+double outline_offset_from_concavity_peak(const Mesh& mesh, const std::vector<int>& labels) {
+  CurvatureOptions co;
+  co.radius = 0.5;
+  const Curvature cu = principal_curvature(mesh, co);
+  const std::vector<Vec3> normals = vertex_normals(mesh);
+  const MeshTopology topo(mesh);
+  const auto at = [](const auto& v, int i) { return v[static_cast<size_t>(i)]; };
+  const double radius = 1.2;
+  std::vector<double> offsets;
+  std::vector<char> seen(mesh.positions.size(), 0);
+  std::vector<int> stack, touched;
+  for (int t = 0; t < mesh.num_vertices(); ++t) {
+    if (at(labels, t) <= 0) continue;
+    for (int g : topo.vertex_neighbors(t)) {
+      if (at(labels, g) != 0) continue;
+      const Vec3 pt = at(mesh.positions, t), pg = at(mesh.positions, g), mid = 0.5 * (pt + pg);
+      const Vec3 n = (at(normals, t) + at(normals, g)).normalized();
+      Vec3 across = at(cu.dir_min, g) - at(cu.dir_min, g).dot(n) * n;
+      if (across.norm() < 1e-9) continue;
+      across.normalize();
+      if (across.dot(pt - pg) < 0) across = -across;
+      if (across.dot(pt - pg) < 0.5 * (pt - pg).norm()) continue;
+      const Vec3 along = n.cross(across);
+      std::vector<std::array<double, 3>> samples;  // (across, along, c)
+      stack.assign({t, g});
+      touched = stack;
+      seen[static_cast<size_t>(t)] = seen[static_cast<size_t>(g)] = 1;
+      while (!stack.empty()) {
+        const int v = stack.back();
+        stack.pop_back();
+        const Vec3 q = at(mesh.positions, v) - mid;
+        samples.push_back({q.dot(across), q.dot(along), std::max(0.0, -at(cu.k_min, v))});
+        for (int u : topo.vertex_neighbors(v))
+          if (!seen[static_cast<size_t>(u)] && (at(mesh.positions, u) - mid).norm() < radius &&
+              at(normals, u).dot(n) > 0.3) {
+            seen[static_cast<size_t>(u)] = 1;
+            touched.push_back(u);
+            stack.push_back(u);
+          }
+      }
+      for (int v : touched) seen[static_cast<size_t>(v)] = 0;
+      if (samples.size() < 10) continue;
+      Eigen::MatrixXd a(static_cast<Eigen::Index>(samples.size()), 6);
+      Eigen::VectorXd b(static_cast<Eigen::Index>(samples.size()));
+      for (size_t i = 0; i < samples.size(); ++i) {
+        const double x = samples[i][0], y = samples[i][1];
+        a.row(static_cast<Eigen::Index>(i)) << 1, x, x * x, y, y * y, x * y;
+        b(static_cast<Eigen::Index>(i)) = samples[i][2];
+      }
+      const Eigen::VectorXd f = a.colPivHouseholderQr().solve(b);
+      if (!(f(2) < 0)) continue;  // no maximum across the groove
+      const double peak = -f(1) / (2 * f(2));
+      if (std::abs(peak) < radius) offsets.push_back(-peak);
+    }
+  }
+  return offsets.empty() ? std::nan("") : median(offsets);
+}
+
+// The synthetic labels follow the real annotators' convention across the groove: their outline lies on the
+// crown side of the fitted concavity peak by about as much as the real labels' (seg8a, measured 2026-12-15
+// on every 4th scan from the 1st and from the 3rd, medians of the scans' medians: iosseg 0.051 mm (59
+// scans), t3ds 0.056 (14), alsh 0.018 (6); synthetic 20k 0.061 / 0.065, 100k 0.010 / 0.017). Here the 20k
+// arches, and up to 8 real scans (iosseg and t3ds) when ../shared/data is there.
+TEST(ArchSynth, LabelOutlineLiesAcrossTheGrooveWhereTheRealLabelsPutIt) {
+  std::vector<double> synthetic;
+  for (const auto& [jaw, seed, closed] :
+       {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
+    const SynthArch a = test::synthetic_arch(jaw, static_cast<int>(seed), closed);
+    const double off = outline_offset_from_concavity_peak(a.mesh, a.labels.labels);
+    RecordProperty("offset_mm_" + std::to_string(seed), std::to_string(off));
+    EXPECT_GT(off, 0.0) << "the outline lies on the crown's side of the peak";
+    EXPECT_LT(off, 0.12) << "within a fifth of an edge of the peak";
+    synthetic.push_back(off);
+  }
+  if (test::scans_dir().empty()) return;
+  std::vector<std::filesystem::path> scans;
+  for (const auto& entry : std::filesystem::directory_iterator(test::scans_dir()))
+    if (entry.path().extension() == ".ply" && entry.path().filename().string().rfind("alsh", 0) != 0)
+      scans.push_back(entry.path());
+  std::sort(scans.begin(), scans.end());
+  std::vector<double> real;
+  for (size_t i = 0; i < scans.size() && real.size() < 8; i += 18) {  // a spread-out handful
+    const WeldedMesh w = weld_duplicate_vertices(read_mesh(scans[i]));
+    const ToothLabels gt = read_labels(std::filesystem::path(scans[i]).replace_extension(".json"));
+    std::vector<int> labels(w.mesh.positions.size(), 0);
+    for (size_t k = 0; k < gt.labels.size(); ++k) labels[static_cast<size_t>(w.to_welded[k])] = gt.labels[k];
+    real.push_back(outline_offset_from_concavity_peak(w.mesh, labels));
+  }
+  if (real.empty()) return;
+  const double r = median(real);
+  RecordProperty("offset_mm_real", std::to_string(r));
+  RecordProperty("real_scans", std::to_string(real.size()));
+  EXPECT_GT(r, 0.0);
+  for (double s : synthetic) EXPECT_NEAR(s, r, 0.04) << "synthetic against " << real.size() << " real scans";
 }
 
 // The labels are exact at mesh resolution: the gum vertices next to a crown lie on the groove's deepest
