@@ -131,6 +131,7 @@ TEST(SmoothOutlines, BandSpansTheSameWidthInMillimetresOnAFineMesh) {
 // On a fine mesh (0.16 mm edges) an outline 1.6 mm off its groove (a flood of ten rings) reaches the groove
 // with the band in millimetres (cut_band = 2, the default); with cut_rings alone (4 rings, 0.65 mm a pass)
 // it stays short of it, and so does an incremental cut (with a region), which cuts on cut_rings (seg8a).
+// An outline near its groove is cut the same with the band as without it (seg8a).
 TEST(SmoothOutlines, TrimsAFloodOfManyRingsOnAFineMesh) {
   const Mesh m = test::icosphere(6, 10.0);
   const MeshTopology topo(m);
@@ -163,24 +164,12 @@ TEST(SmoothOutlines, TrimsAFloodOfManyRingsOnAFineMesh) {
   labels = flooded;
   smooth_outlines(m, topo, barrier, seeds, labels, {}, everywhere);
   EXPECT_GT(far_wrong(labels), 100);
-}
-
-// The wide band is only used where the cut on cut_rings reaches its edge: an outline two rings off its
-// groove on a fine mesh is cut to the same labels with the band as without it (seg8a).
-TEST(SmoothOutlines, AnOutlineNearItsGrooveIsCutTheSameWithAndWithoutTheBand) {
-  const Mesh m = test::icosphere(6, 10.0);  // ~0.16 mm edges: cut_band_rings gives 13 rings
-  const MeshTopology topo(m);
-  const double groove_z = 5.0;
-  std::vector<double> barrier(m.positions.size(), 0.0);
-  for (size_t v = 0; v < barrier.size(); ++v)
-    barrier[v] = std::abs(m.positions[v].z() - groove_z) < 0.2 ? 1.5 : 0.0;
+  // The wide band is only used where the cut on cut_rings reaches its edge: an outline two rings off its
+  // groove is cut to the same labels with the band as without it.
   std::vector<int> near(m.positions.size(), 0);
   for (size_t v = 0; v < near.size(); ++v) near[v] = m.positions[v].z() > groove_z - 0.3 ? 1 : 0;
-  const std::vector<Seed> seeds{{top_vertex(m), 1}};
   std::vector<int> with_band = near, without = near;
   smooth_outlines(m, topo, barrier, seeds, with_band);
-  SmoothingOptions rings_only;
-  rings_only.cut_band = 0;
   smooth_outlines(m, topo, barrier, seeds, without, rings_only);
   EXPECT_NE(with_band, near);     // the cut moved the outline...
   EXPECT_EQ(with_band, without);  // ...to the same place with the band
