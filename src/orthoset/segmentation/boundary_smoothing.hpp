@@ -80,7 +80,8 @@ void refine_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
 /// exp(-cut_beta x concavity)), so the outline runs along the groove's most concave line and is as short as
 /// the groove allows: a discrete geodesic active contour). Vertices the tooth gives up go to the label
 /// next to them. `barrier` = concavity (1/mm) per vertex (the thinned boundary's wall is the deepest line).
-/// Seeds keep their label. With a `region`, only teeth holding a vertex of it are cut, within it.
+/// Seeds keep their label. With a `region`, only teeth holding a vertex of it are cut, within it. In a
+/// full run a tooth whose cut reaches the band's outermost ring is cut again on `cut_band_rings` rings.
 /// Cost O(band x flow augmentations) per tooth.
 void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                      std::span<const Seed> seeds, std::vector<int>& labels,
