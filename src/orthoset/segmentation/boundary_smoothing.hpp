@@ -29,25 +29,31 @@ struct SmoothingOptions {
   /// outline may move per pass (0 = off), and the passes.
   int cut_rings = 4;
   int cut_passes = 2;
-  /// mm: the band is also at least this wide, in rings of the outline's mean edge length (at most
-  /// cut_max_rings), so that it spans the same groove width on a fine mesh as on the real scans' 0.7-1.2 mm
-  /// edges, where cut_rings already covers 2.8 mm and more (0 = cut_rings only). seg7a: a 100k-vertex
-  /// synthetic arch (0.27 mm edges) got 8 rings instead of 4, which trims a molar's 1.3 mm flood of its
-  /// gum (docs/segmentation.md, "Outline precision, round 7 (seg7a)"). Off by default (0): on a 213k-face
-  /// scan (0.3 mm edges) the wider band makes a paint stroke 2.3x slower, 57 ms against the 30 ms limit
-  /// (bench_segmentation BM_PaintStroke/scan200k, session 6).
-  double cut_band = 0.0;
+  /// mm: in a full run (no `region`), a tooth whose cut on cut_rings rings reaches the band's outermost
+  /// ring (its outline wants to move farther) is cut again on a band at least this wide, in rings of the
+  /// outline's mean edge length (at most cut_max_rings), so that it spans the same groove width on a fine
+  /// mesh as on the real scans' 0.7-1.2 mm edges, where cut_rings already covers 2.8 mm and more (0 =
+  /// cut_rings only). seg7a: a 100k-vertex synthetic arch (0.27 mm edges) gets 8 rings instead of 4, which
+  /// trims a molar's 1.3 mm flood of its gum (docs/segmentation.md, "Outline precision, round 7 (seg7a)").
+  /// seg8a: only where the narrow cut reaches its edge, and not in incremental updates (a paint stroke,
+  /// a moved seed: they cut on cut_rings), so a paint stroke on a 213k-face scan costs what it did without
+  /// the band (22 ms CPU against 20-24 ms; always wide: 57 ms), with the same synthetic figures as always
+  /// wide ("Outline precision, round 8 (seg8a)").
+  double cut_band = 2.0;
   int cut_max_rings = 16;
   /// An outline edge costs its length x (cut_floor + exp(-cut_beta x c)), c = concavity (1/mm), capped
   /// at cut_max_concavity (the thinned boundary's wall counts as that), mixed from the edge's two
   /// vertices: cut_outer_share from the one outside the tooth where that is gingiva (0.5 = symmetric;
   /// 1 = the outline runs just inside the groove's deepest line; between two teeth always 0.5).
   double cut_beta = 4.0;  ///< mm
-  /// The cost of an edge on the deepest groove, relative to a flat one. seg7a measured 0.01 (exp(-4 c) is
-  /// under 0.02 from c = 1 /mm on, so with 0.02 a groove of 1.2-2 /mm costs nearly the same everywhere):
-  /// real samples' tooth IoU with missed = 0 +0.001..+0.002, synthetic 100k +0.003 / +0.004, but seeded 36
-  /// of the closed lower 20k arch takes 70 gum vertices more (docs/segmentation.md, round 7): not kept.
-  double cut_floor = 0.02;
+  /// The cost of an edge on the deepest groove, relative to a flat one. 0.01 (seg8a; seg7a measured it):
+  /// exp(-4 c) is under 0.02 from c = 1 /mm on, so with 0.02 a groove of 1.2-2 /mm costs nearly the same
+  /// everywhere. Against 0.02 on the 157 real scans: seeded 0.9258 -> 0.9259 (missed = 0: 0.9061 ->
+  /// 0.9065, missed 47 -> 46), automatic 0.9205 -> 0.9208 (0.8780 -> 0.8795, id 0.8807 -> 0.8820, missed
+  /// 102 -> 99); synthetic 100k automatic +0.0024 / +0.0037; with the ground-truth seeds 36 of the closed
+  /// lower 20k arch takes 70 gum vertices more (0.9497 -> 0.9467; automatic 0.9532) (docs/segmentation.md,
+  /// rounds 7 and 8).
+  double cut_floor = 0.01;
   double cut_max_concavity = 2.0;  ///< 1/mm
   /// 0.55: on the synthetic arches, whose groove's deepest line is a vertex line labelled gingiva, seeded
   /// 0.940 -> 0.951 (20k); on the real-scan sample seeded 0.9282 -> 0.9295, automatic 0.9077 -> 0.9074;
@@ -74,7 +80,8 @@ void refine_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
 /// exp(-cut_beta x concavity)), so the outline runs along the groove's most concave line and is as short as
 /// the groove allows: a discrete geodesic active contour). Vertices the tooth gives up go to the label
 /// next to them. `barrier` = concavity (1/mm) per vertex (the thinned boundary's wall is the deepest line).
-/// Seeds keep their label. With a `region`, only teeth holding a vertex of it are cut, within it.
+/// Seeds keep their label. With a `region`, only teeth holding a vertex of it are cut, within it. In a
+/// full run a tooth whose cut reaches the band's outermost ring is cut again on `cut_band_rings` rings.
 /// Cost O(band x flow augmentations) per tooth.
 void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                      std::span<const Seed> seeds, std::vector<int>& labels,
