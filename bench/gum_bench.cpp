@@ -11,6 +11,7 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -21,6 +22,7 @@
 #include "orthoset/gum/fold_relax.hpp"
 #include "orthoset/gum/gum_deformer.hpp"
 #include "orthoset/gum/harmonic_morph.hpp"
+#include "orthoset/gum/morph_quality.hpp"
 #include "orthoset/gum/papilla.hpp"
 #include "orthoset/gum/rbf_morph.hpp"
 #include "orthoset/io/labels.hpp"
@@ -101,7 +103,7 @@ struct Case {
   std::vector<Eigen::Isometry3d> motions;
 };
 
-std::unique_ptr<Case> make_case(const char* id) {
+std::unique_ptr<Case> make_case(const char* id, int split = 7) {
   const std::filesystem::path dir = std::filesystem::path(ORTHOSET_SHARED_DIR) / "data" / "scans";
   if (!std::filesystem::exists(dir / (std::string(id) + ".ply"))) return std::unique_ptr<Case>();
   const Mesh coarse = read_mesh(dir / (std::string(id) + ".ply"));
@@ -109,11 +111,11 @@ std::unique_ptr<Case> make_case(const char* id) {
   const ArchParts coarse_parts = extract_parts(coarse, labels.labels);
   auto out = std::make_unique<Case>();
   std::vector<int> fine_labels;
-  subdivide(coarse, coarse_parts.face_label, 7, out->arch, fine_labels);
+  subdivide(coarse, coarse_parts.face_label, split, out->arch, fine_labels);
   out->parts = extract_parts_from_face_labels(out->arch, fine_labels);
   std::vector<int> wide_labels;
   Mesh unused;
-  subdivide(coarse, widen_papillae(coarse, coarse_parts, 3.5).face_label, 7, unused, wide_labels);
+  subdivide(coarse, widen_papillae(coarse, coarse_parts, 3.5).face_label, split, unused, wide_labels);
   out->wide_parts = extract_parts_from_face_labels(out->arch, wide_labels);
   out->frames = tooth_frames(out->arch, out->parts);
   for (const auto& fr : out->frames.teeth) {
@@ -254,6 +256,7 @@ void BM_UpdateRelaxed(benchmark::State& state) {
   state.counters["released_teeth"] = static_cast<double>(r.released.size());
   state.counters["flipped_before"] = r.relax.flipped_before;
   state.counters["flipped_after"] = r.relax.flipped_after;
+  state.counters["crossings_left"] = r.relax.crossings_after + r.crossings_left;
   state.counters["checked_faces"] = r.relax.checked_faces;
   state.counters["border_pairs"] = static_cast<double>(p->feasibility().num_pairs());
   state.counters["worst_pass"] = r.fixed_border.worst.pass;
@@ -316,6 +319,101 @@ BENCHMARK(BM_DefaultSetup)
     ->Repetitions(5)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
+
+// The issue's speed goal as stated: "update of a 150k-vertex gum for all teeth moved in under 5 ms on 2
+// cores; precompute in under 1 s; both methods side by side". The goal's arch: t3ds-013H18FF-upper split
+// 1-to-25 (n = 5: ~200k vertices, ~144k free gum vertices in the default set-up; the 1-to-49 bench arch
+// above, 283k free gum, is the stress case). Both methods as `orthoset deform` runs them on the widened cut
+// (papillae 3.5 mm): 0 the default (RBF with blend anchors and the border release), 1 harmonic, 2 biharmonic
+// (`--method harmonic|biharmonic`: the same GumDeformer without a release).
+const Case* goal_case() {
+  static std::unique_ptr<Case> c = make_case("t3ds-013H18FF-upper", 5);
+  return c.get();
+}
+const char* kDeformNames[] = {"rbf_default", "harmonic", "biharmonic"};
+
+// The whole set-up as `orthoset deform` runs it once per segmentation: the scan border's flags, then (RBF)
+// the blend anchors and the weights with each tooth's border release, or (harmonic, biharmonic) the weights,
+// then the GumDeformer (BorderFeasibility, FoldRelaxer). Argument: the method. CPU = the whole process's.
+std::unique_ptr<GumDeformer> deform_setup(const Case& c, int method) {
+  const std::vector<char> flags = scan_border_flags(c.arch);
+  GumWeights w;
+  if (method == 0) {
+    BlendAnchorOptions bo;
+    bo.border_flags = flags;
+    RbfMorphOptions o;
+    o.blend_anchors = gum_blend_anchors(c.arch, c.parts, c.wide_parts, bo);
+    o.border_flags = flags;
+    w = rbf_gum_weights(c.arch, c.wide_parts, o);
+  } else {
+    HarmonicMorphOptions o;
+    o.order = method;
+    w = harmonic_gum_weights(c.arch, c.wide_parts, o);
+  }
+  GumDeformerOptions go;
+  go.border_flags = flags;
+  return std::make_unique<GumDeformer>(c.arch, c.wide_parts, std::move(w), go);
+}
+void BM_GoalSetup(benchmark::State& state) {
+  const Case* c = goal_case();
+  if (!c) return state.SkipWithError("../shared/data absent");
+  const int method = static_cast<int>(state.range(0));
+  state.SetLabel(kDeformNames[method]);
+  size_t entries = 0, free_gum = 0;
+  for (auto _ : state) {
+    const std::unique_ptr<GumDeformer> d = deform_setup(*c, method);
+    entries = d->morph().weights().num_entries();
+    free_gum = static_cast<size_t>(d->morph().num_free_gum_vertices());
+    benchmark::DoNotOptimize(entries);
+  }
+  state.counters["arch_vertices"] = static_cast<double>(c->arch.num_vertices());
+  state.counters["free_gum_vertices"] = static_cast<double>(free_gum);
+  state.counters["weight_entries"] = static_cast<double>(entries);
+}
+BENCHMARK(BM_GoalSetup)
+    ->DenseRange(0, 2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(5)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+// One update as `orthoset deform` runs it (GumDeformer::update: the morph, the border check, a release where
+// needed, the fold relaxer's watch), every tooth moved 1 mm buccal + 5° torque. Arguments: the method (as
+// BM_GoalSetup), threads, and 1 the whole update / 0 the morph alone. Counters: the flips and the worst and
+// 99th-percentile dihedral change of that update (morph_quality, outside the timed loop).
+void BM_GoalUpdate(benchmark::State& state) {
+  const Case* c = goal_case();
+  if (!c) return state.SkipWithError("../shared/data absent");
+  const int method = static_cast<int>(state.range(0));
+  state.SetLabel(kDeformNames[method]);
+  static std::map<int, std::unique_ptr<GumDeformer>> prepared;
+  auto& d = prepared[method];
+  if (!d) d = deform_setup(*c, method);
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                                    static_cast<size_t>(state.range(1)));
+  const bool whole = state.range(2) != 0;
+  std::vector<Vec3> out(c->arch.positions.size());
+  GumUpdateResult r;
+  for (auto _ : state) {
+    if (whole) {
+      r = d->update(c->motions, out);
+    } else {
+      d->morph().apply(c->motions, out);
+    }
+    benchmark::ClobberMemory();
+  }
+  const MorphQuality q = morph_quality(c->arch, c->wide_parts, out);
+  state.counters["free_gum_vertices"] = static_cast<double>(d->morph().num_free_gum_vertices());
+  state.counters["gum_vertices"] = static_cast<double>(
+      std::count(c->wide_parts.vertex_tooth.begin(), c->wide_parts.vertex_tooth.end(), -1));
+  state.counters["checked_faces"] = r.relax.checked_faces;
+  state.counters["flips"] = q.flipped_faces;
+  state.counters["worst_dihedral_deg"] = q.max_dihedral_change_deg;
+  state.counters["p99_dihedral_deg"] = q.p99_dihedral_change_deg;
+  state.counters["threads"] = static_cast<double>(state.range(1));
+}
+BENCHMARK(BM_GoalUpdate)->ArgsProduct({{0, 1, 2}, {1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 void BM_Extraction(benchmark::State& state) {
   const Case* c = bench_case();

@@ -218,7 +218,8 @@ void run_deform(const DeformArgs& args) {
         {"fold_relax",
          {{"flipped_before", relaxed.flipped_before},
           {"flipped_after", relaxed.flipped_after},
-          {"relaxed_vertices", relaxed.relaxed_vertices}}},
+          {"relaxed_vertices", relaxed.relaxed_vertices},
+          {"crossings_after", relaxed.crossings_after + updated.crossings_left}}},
         {"border_feasibility",
          {{"feasible", feasible.feasible},
           {"tooth", feasible.worst.tooth >= 0
@@ -266,6 +267,9 @@ void run_deform(const DeformArgs& args) {
     if (relaxed.flipped_before > 0) {
       fmt::print("gum folds relaxed: {} flipped faces to {} ({} vertices moved)\n", relaxed.flipped_before,
                  relaxed.flipped_after, relaxed.relaxed_vertices);
+    }
+    if (const int crossings = relaxed.crossings_after + updated.crossings_left; crossings > 0) {
+      fmt::print("gum left crossing itself near the relaxed folds: {} face pairs\n", crossings);
     }
     for (const ReleasedBorder& b : updated.released) {
       fmt::print(

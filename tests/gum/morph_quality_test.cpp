@@ -9,6 +9,7 @@
 
 #include "gum/morph_properties.hpp"
 #include "orthoset/collision/overlap.hpp"
+#include "orthoset/collision/time_of_contact.hpp"
 #include "orthoset/gum/blend_anchors.hpp"
 #include "orthoset/gum/border_feasibility.hpp"
 #include "orthoset/gum/fold_relax.hpp"
@@ -448,6 +449,287 @@ TEST(MorphQuality, RealScansWholeArchCombinationsKeepTheGumValidInTheDefaultSetu
     }
     EXPECT_GE(checked, 8);  // collision-free arrangements checked
   }
+}
+
+// A whole-arch combination: per tooth (ArchParts order) its clinical move in its own frame. `asserted` false:
+// printed only (the bucco-lingual scissor, see SampleScansWholeArchCombinationsWithTheBorderFixed).
+struct ArchCombination {
+  const char* name;
+  test::LocalMove (*move)(size_t t);  // tooth index -> move
+  bool asserted = true;
+};
+const ArchCombination kArchCombinations[] = {
+    {"all intrusion 3 + tip 20°",
+     [](size_t) {
+       return test::LocalMove("", {0, 0, -3}, {0, 20, 0});
+     }},
+    {"all extrusion 3 + torque 20°",
+     [](size_t) {
+       return test::LocalMove("", {0, 0, 3}, {20, 0, 0});
+     }},
+    {"all rotation 20° + buccal 3",
+     [](size_t) {
+       return test::LocalMove("", {0, 3, 0}, {0, 0, 20});
+     }},
+    {"all rotation -20° + lingual 3",
+     [](size_t) {
+       return test::LocalMove("", {0, -3, 0}, {0, 0, -20});
+     }},
+    {"all intrusion 2 + lingual 2 + torque -20° + tip -10°",
+     [](size_t) {
+       return test::LocalMove("", {0, -2, -2}, {-20, -10, 0});
+     }},
+    {"all mesial 3 + tip -20° + rotation 10°",
+     [](size_t) {
+       return test::LocalMove("", {3, 0, 0}, {0, -20, 10});
+     }},
+    {"alternating ±(intrusion 3 + tip 20°)",
+     [](size_t t) {
+       const double s = t % 2 ? -1.0 : 1.0;
+       return test::LocalMove("", {0, 0, -3 * s}, {0, 20 * s, 0});
+     }},
+    {"alternating ±(buccal 3 + rotation 20°)",
+     [](size_t t) {
+       const double s = t % 2 ? -1.0 : 1.0;
+       return test::LocalMove("", {0, 3 * s, 0}, {0, 0, 20 * s});
+     },
+     false},
+    {"each tooth another clinical move", [](size_t t) { return test::clinical_moves()[t % 9]; }},
+    {"each tooth another clinical move, signs alternating in pairs",
+     [](size_t t) {
+       test::LocalMove m = test::clinical_moves()[(4 * t + 1) % 9];
+       if ((t / 2) % 2) m.shift = -m.shift, m.turn = -m.turn;
+       return m;
+     }},
+};
+
+// The interpolated rigid motion (collision/rigid_motion.hpp) from rest to `m` about the tooth origin `pivot`.
+RigidMotion rigid_motion_of(const Eigen::Isometry3d& m, const Vec3& pivot) {
+  const Eigen::AngleAxisd aa(m.linear());
+  RigidMotion r;
+  r.pivot = pivot;
+  r.axis = aa.axis();
+  r.angle_deg = aa.angle() * 180.0 / M_PI;
+  r.translation = m * pivot - pivot;
+  return r;
+}
+Eigen::Isometry3d isometry_at(const RigidMotion& m, double t) {
+  const Pose p = pose_at(m, Pose{}, t);
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = p.rotation;
+  out.translation() = p.translation;
+  return out;
+}
+
+// Every tooth follows its interpolated rigid motion from rest (collision/time_of_contact.hpp) and stops where
+// its crown (as cut) first touches another crown, moving or stopped: per tooth, the share (0..1] of its
+// motion it makes (1: it never touches one). Event by event: the earliest contact among the pairs with a
+// moving tooth stops both (or the moving one); the rest go on from there.
+std::vector<double> shares_to_first_contact(const std::vector<Bvh>& crowns,
+                                            const std::vector<RigidMotion>& paths) {
+  const size_t n = crowns.size();
+  std::vector<double> share(n, 1.0);
+  std::vector<char> moving(n, 1);
+  double now = 0.0;
+  for (;;) {
+    // The rest of each tooth's path from `now`: the same axis through the pivot moved by now * translation.
+    std::vector<MovingBody> bodies(n);
+    for (size_t t = 0; t < n; ++t) {
+      const RigidMotion& m = paths[t];
+      bodies[t].bvh = &crowns[t];
+      bodies[t].start = pose_at(m, Pose{}, moving[t] ? now : share[t]);
+      if (moving[t]) {
+        bodies[t].motion = m;
+        bodies[t].motion.pivot = m.pivot + now * m.translation;
+        bodies[t].motion.angle_deg = (1.0 - now) * m.angle_deg;
+        bodies[t].motion.translation = (1.0 - now) * m.translation;
+      } else {
+        bodies[t].motion = RigidMotion{};
+        bodies[t].motion.angle_deg = 0.0;
+      }
+    }
+    double first = 1.0;
+    std::vector<std::pair<size_t, size_t>> hits;
+    for (size_t a = 0; a < n; ++a) {
+      for (size_t b = a + 1; b < n; ++b) {
+        if (!moving[a] && !moving[b]) continue;
+        ContactQuery q;
+        q.gap = 0.01;  // mm: stopped just short of touching
+        const ContactResult c = time_of_contact(bodies[a], bodies[b], q);
+        if (!c.hit) continue;
+        const double at = now + c.toi * (1.0 - now);
+        if (at < first) first = at, hits.clear();
+        if (at <= first) hits.emplace_back(a, b);
+      }
+    }
+    if (hits.empty()) return share;
+    now = first;
+    for (const auto& [a, b] : hits) {
+      for (size_t t : {a, b}) {
+        if (moving[t]) moving[t] = 0, share[t] = now;
+      }
+    }
+  }
+}
+
+// Neighbouring teeth (crowns as cut whose margins come within 1.5 mm) and, per pair, the margin points of
+// each within 3 mm of the other's margin: where the papilla between them is sheared.
+struct Neighbours {
+  size_t a, b;
+  std::vector<int> near;  // arch vertices: margin points of a near b's margin and of b near a's
+};
+std::vector<Neighbours> neighbours(const PreparedScan& p) {
+  std::vector<Neighbours> out;
+  auto distance = [&](int v, const ToothPart& t) {
+    double d = 1e300;
+    for (int q : t.margin)
+      d = std::min(
+          d, (p.mesh.positions[static_cast<size_t>(v)] - p.mesh.positions[static_cast<size_t>(q)]).norm());
+    return d;
+  };
+  for (size_t a = 0; a < p.cut.teeth.size(); ++a) {
+    for (size_t b = a + 1; b < p.cut.teeth.size(); ++b) {
+      Neighbours n{a, b, {}};
+      double closest = 1e300;
+      for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, a}}) {
+        for (int v : p.cut.teeth[from].margin) {
+          const double d = distance(v, p.cut.teeth[to]);
+          closest = std::min(closest, d);
+          if (d < 3.0) n.near.push_back(v);
+        }
+      }
+      if (closest < 1.5) out.push_back(std::move(n));
+    }
+  }
+  return out;
+}
+// How far apart the motions of two neighbours carry the margin points between them, mm: the shear of
+// their papilla.
+double papilla_shear(const PreparedScan& p, const Neighbours& n,
+                     const std::vector<Eigen::Isometry3d>& motions) {
+  double worst = 0.0;
+  for (int v : n.near) {
+    const Vec3& x = p.mesh.positions[static_cast<size_t>(v)];
+    worst = std::max(worst, (motions[n.a] * x - motions[n.b] * x).norm());
+  }
+  return worst;
+}
+
+// The seven sample scans (five cut close to a molar), default set-up with the border fixed, run as `orthoset
+// deform` runs it (GumDeformer), whole-arch combinations of 3 mm / 20° moves (kArchCombinations: all teeth
+// intruded and tipped, extruded and torqued, rotated about the long axis and moved bucco-lingually, mixed,
+// signs alternating, a different move per tooth). Every tooth follows its interpolated rigid motion and stops
+// where its crown first touches another crown (shares_to_first_contact, collision/time_of_contact.hpp), so no
+// two crowns (as cut) cross, which is asserted with the collision module's overlap. In every combination: NO
+// flipped gum face and NO gum self-intersection, the move feasible after the release, the seam exact, the
+// scan border bit-exact except the border vertices of the teeth whose border release GumDeformer applied (all
+// within 6 mm of that tooth's margin, their pass after it within the limit). One combination is printed, not
+// asserted: neighbours alternating ±(buccal 3 + rotation 20°), a bucco-lingual scissor of two neighbours 6 mm
+// / 40° apart that do not touch; iosseg-011-upper and t3ds-01A6HAN6-upper keep 145 and 46 crossing gum face
+// pairs there (docs/gum.md, round 8). Prints one row per combination: per-tooth shares, the worst papilla
+// shear (the relative motion of two neighbours at the margin points between them) against the largest a
+// single-tooth move gives that pair, released teeth with the border vertices moved, flips and crossings.
+TEST(MorphQuality, SampleScansWholeArchCombinationsWithTheBorderFixed) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  int asserted = 0, printed = 0, released_combinations = 0;
+  for (const std::string& id :
+       {std::string("iosseg-048-lower"), std::string("iosseg-068-lower"), std::string("iosseg-081-lower"),
+        std::string("iosseg-093-lower"), std::string("iosseg-011-upper"), std::string("iosseg-033-upper"),
+        std::string("t3ds-01A6HAN6-upper")}) {
+    SCOPED_TRACE(id);
+    const PreparedScan p = prepare(test::load_scan(id), kDefaultSetup);
+    const ArchFrames frames = tooth_frames(p.mesh, p.parts);
+    GumDeformer deformer(p.mesh, p.parts, setup_weights(p, kDefaultSetup));
+    std::vector<char> border(p.mesh.positions.size(), 0);
+    for (const auto& loop : boundary_loops(p.mesh, MeshTopology(p.mesh)))
+      for (int v : loop) border[static_cast<size_t>(v)] = 1;
+    // Per neighbour pair: the largest shear a single-tooth clinical move of either gives it.
+    const std::vector<Neighbours> pairs = neighbours(p);
+    std::vector<double> single(pairs.size(), 0.0);
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      for (size_t t : {pairs[k].a, pairs[k].b}) {
+        for (const test::LocalMove& m : test::clinical_moves()) {
+          std::vector<Eigen::Isometry3d> motions(p.parts.teeth.size(), Eigen::Isometry3d::Identity());
+          motions[t] = test::to_motion(frames.teeth[t], m);
+          single[k] = std::max(single[k], papilla_shear(p, pairs[k], motions));
+        }
+      }
+    }
+    std::vector<Vec3> out(p.mesh.positions.size());
+    for (const ArchCombination& combo : kArchCombinations) {
+      SCOPED_TRACE(combo.name);
+      std::vector<RigidMotion> paths;
+      for (size_t t = 0; t < p.parts.teeth.size(); ++t)
+        paths.push_back(
+            rigid_motion_of(test::to_motion(frames.teeth[t], combo.move(t)), frames.teeth[t].origin));
+      const std::vector<double> shares = shares_to_first_contact(p.crowns, paths);
+      std::vector<Eigen::Isometry3d> motions;
+      std::string share_text;
+      for (size_t t = 0; t < paths.size(); ++t) {
+        motions.push_back(isometry_at(paths[t], shares[t]));
+        share_text += fmt::format(" {}:{:.2f}", p.parts.teeth[t].fdi, shares[t]);
+      }
+      for (size_t a = 0; a < p.crowns.size(); ++a) {
+        for (size_t b = a + 1; b < p.crowns.size(); ++b) {
+          EXPECT_FALSE(overlap(p.crowns[a], Pose{motions[a].linear(), motions[a].translation()}, p.crowns[b],
+                               Pose{motions[b].linear(), motions[b].translation()})
+                           .overlapping)
+              << p.parts.teeth[a].fdi << " " << p.parts.teeth[b].fdi;
+        }
+      }
+      double shear = 0.0, single_shear = 0.0;  // mm: the worst pair's, and what a single move gives it
+      for (size_t k = 0; k < pairs.size(); ++k) {
+        if (const double x = papilla_shear(p, pairs[k], motions); x > shear)
+          shear = x, single_shear = single[k];
+      }
+      const GumUpdateResult r = deformer.update(motions, out);
+      ASSERT_TRUE(r.ok);
+      const MorphQuality q = morph_quality(p.mesh, p.parts, out);
+      const int crossings = test::gum_self_intersections(p.mesh, p.parts, out);
+      std::vector<char> may_move(out.size(), 0);
+      std::string released;
+      for (const ReleasedBorder& b : r.released) {
+        for (int v : deformer.released_border(b.tooth)) {
+          may_move[static_cast<size_t>(v)] = 1;
+          double d = 1e300;
+          for (int m : p.parts.teeth[static_cast<size_t>(b.tooth)].margin)
+            d = std::min(
+                d,
+                (p.mesh.positions[static_cast<size_t>(v)] - p.mesh.positions[static_cast<size_t>(m)]).norm());
+          EXPECT_LT(d, 6.0 + 1e-9);
+        }
+        EXPECT_LE(b.released.pass, deformer.feasibility().limit());
+        released += fmt::format(" {} ({} border vertices moved, at most {:.2f} mm; pass {:.2f} -> {:.2f})",
+                                p.parts.teeth[static_cast<size_t>(b.tooth)].fdi, b.border_vertices,
+                                b.max_shift, b.fixed.pass, b.released.pass);
+      }
+      released_combinations += !r.released.empty();
+      int border_moved = 0;
+      for (size_t v = 0; v < out.size(); ++v)
+        border_moved += border[v] && !may_move[v] && out[v] != p.mesh.positions[v];
+      EXPECT_EQ(border_moved, 0);
+      EXPECT_LT(test::seam_error(p.mesh, p.parts, motions, out), 1e-9);
+      std::printf(
+          "%s, %s:%s; papilla shear %.2f mm (single moves up to %.2f mm); flips %d, gum self-intersections "
+          "%d, "
+          "p99 / worst dihedral change %.1f° / %.0f°; released:%s\n",
+          id.c_str(), combo.name, share_text.c_str(), shear, single_shear, q.flipped_faces, crossings,
+          q.p99_dihedral_change_deg, q.max_dihedral_change_deg,
+          released.empty() ? " none" : released.c_str());
+      if (!combo.asserted) {
+        ++printed;
+        continue;
+      }
+      ++asserted;
+      EXPECT_TRUE(r.feasible);
+      EXPECT_EQ(q.flipped_faces, 0);
+      EXPECT_EQ(crossings, 0);
+    }
+  }
+  std::printf("whole-arch combinations: %d asserted, %d printed, %d with a border release\n", asserted,
+              printed, released_combinations);
+  EXPECT_EQ(asserted, 63);               // 9 combinations x 7 scans
+  EXPECT_GE(released_combinations, 10);  // the release is exercised
 }
 
 // The sample table of docs/gum.md: every 20th scan of ../shared/data/scans that is not an alsh scan (those

@@ -10,6 +10,7 @@
 #include <tuple>
 #include <utility>
 
+#include "orthoset/collision/triangle_pair.hpp"
 #include "orthoset/gum/point_grid.hpp"
 #include "orthoset/mesh/error.hpp"
 
@@ -216,6 +217,10 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
   in_region_.assign(n, 0);
   face_mark_.assign(faces_.size(), 0);
   marked_faces_.reserve(faces_.size());
+  near_faces_.reserve(faces_.size());
+  crossing_.reserve(6 * faces_.size());
+  relaxed_.reserve(static_cast<size_t>(std::max<long>(options.max_vertex_updates, 0)) + n);
+  seeds_.reserve(6 * faces_.size());
 }
 
 bool FoldRelaxer::flipped(std::span<const Vec3> p, int f) const noexcept {
@@ -256,7 +261,62 @@ void FoldRelaxer::fix_vertex(std::span<Vec3> p, int v, double min_area) const no
   }
 }
 
-bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_area, long& budget) noexcept {
+// Gum face pairs of the patch (the faces of region_) that cross another face of the arch near it (within the
+// patch's box grown by `margin` mm): faces sharing a corner are not tested. Uses near_faces_ and face_mark_
+// (cleared on return).
+int FoldRelaxer::patch_intersections(std::span<const Vec3> p) noexcept {
+  constexpr double margin = 0.5;  // mm
+  Eigen::AlignedBox3d box;
+  for (int v : region_) box.extend(p[static_cast<size_t>(v)]);
+  box.min().array() -= margin;
+  box.max().array() += margin;
+  auto face_box = [&](const Face& f) {
+    Eigen::AlignedBox3d b;
+    for (int v : f) b.extend(p[static_cast<size_t>(v)]);
+    return b;
+  };
+  near_faces_.clear();
+  crossing_.clear();
+  for (size_t f = 0; f < faces_.size(); ++f) {
+    if (face_box(faces_[f]).intersects(box)) near_faces_.push_back(static_cast<int>(f));
+  }
+  marked_faces_.clear();
+  for (int v : region_) {
+    const auto vi = static_cast<size_t>(v);
+    for (int k = vf_offset_[vi]; k < vf_offset_[vi + 1]; ++k) {
+      const int f = vf_[static_cast<size_t>(k)];
+      if (face_mark_[static_cast<size_t>(f)]) continue;
+      face_mark_[static_cast<size_t>(f)] = 1;
+      marked_faces_.push_back(f);
+    }
+  }
+  int count = 0;
+  for (int a : marked_faces_) {
+    const Face& fa = faces_[static_cast<size_t>(a)];
+    const Eigen::AlignedBox3d ba = face_box(fa);
+    const Triangle ta{p[static_cast<size_t>(fa[0])], p[static_cast<size_t>(fa[1])],
+                      p[static_cast<size_t>(fa[2])]};
+    for (int b : near_faces_) {
+      if (b == a || (face_mark_[static_cast<size_t>(b)] && b < a)) continue;  // a patch pair once
+      const Face& fb = faces_[static_cast<size_t>(b)];
+      if (std::find_first_of(fa.begin(), fa.end(), fb.begin(), fb.end()) != fa.end()) continue;
+      if (!face_box(fb).intersects(ba)) continue;
+      const Triangle tb{p[static_cast<size_t>(fb[0])], p[static_cast<size_t>(fb[1])],
+                        p[static_cast<size_t>(fb[2])]};
+      if (!triangles_intersect(ta, tb)) continue;
+      ++count;
+      if (crossing_.size() + 6 > crossing_.capacity()) continue;  // enough seeds; never allocates
+      for (int v : fa) crossing_.push_back(v);
+      for (int v : fb) crossing_.push_back(v);
+    }
+  }
+  for (int f : marked_faces_) face_mark_[static_cast<size_t>(f)] = 0;
+  marked_faces_.clear();
+  return count;
+}
+
+bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_area, long& budget,
+                              std::span<const int> seed_vertices, bool smooth) noexcept {
   const std::span<const Vec3> p(positions);
   region_.clear();
   saved_.clear();
@@ -267,7 +327,9 @@ bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_ar
     region_.push_back(v);
     saved_.push_back(positions[vi]);
   };
-  if (seed >= 0) {
+  if (!seed_vertices.empty()) {
+    for (int v : seed_vertices) add(v);
+  } else if (seed >= 0) {
     for (int v : faces_[static_cast<size_t>(seed)]) add(v);
   } else {  // every flipped checked face at once (as count_flipped found them)
     for (size_t i = 0; i < watched_.size(); ++i) {
@@ -277,6 +339,9 @@ bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_ar
     }
   }
   bool resolved = false;
+  // `smooth` (untangle(): the sheets of a fold pushed over each other): each sweep first moves every patch
+  // vertex halfway to its neighbours' mean, which irons the overlap out, the projection keeps the faces'
+  // orientation, and the patch is resolved only once it crosses no face near it either.
   for (int round = 0; round < options_.max_rounds && !region_.empty() && budget > 0; ++round) {
     if (round > 0) {  // grow by one ring
       const size_t size = region_.size();
@@ -286,6 +351,16 @@ bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_ar
       }
     }
     for (int it = 0; it < options_.iterations && budget > 0; ++it) {
+      if (smooth) {
+        for (int v : region_) {
+          const auto vi = static_cast<size_t>(v);
+          Vec3 mean = Vec3::Zero();
+          for (int k = vv_offset_[vi]; k < vv_offset_[vi + 1]; ++k)
+            mean += positions[static_cast<size_t>(vv_[static_cast<size_t>(k)])];
+          const int count = vv_offset_[vi + 1] - vv_offset_[vi];
+          if (count > 0) positions[vi] = 0.5 * (positions[vi] + mean / count);
+        }
+      }
       for (int v : region_) fix_vertex(positions, v, min_area);
       budget -= static_cast<long>(region_.size());
     }
@@ -303,6 +378,7 @@ bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_ar
     }
     for (int f : marked_faces_) face_mark_[static_cast<size_t>(f)] = 0;
     marked_faces_.clear();
+    if (left == 0 && smooth && patch_intersections(p) > 0) left = 1;
     if (left == 0) {
       resolved = true;
       break;
@@ -315,6 +391,31 @@ bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_ar
   }
   for (int v : region_) in_region_[static_cast<size_t>(v)] = 0;
   return resolved;
+}
+
+// region_ = the free gum vertices of `vertices`, each once (within its capacity: one per vertex).
+void FoldRelaxer::set_region(std::span<const int> vertices) noexcept {
+  region_.clear();
+  for (int v : vertices) {
+    const auto vi = static_cast<size_t>(v);
+    if (vi >= movable_.size() || !movable_[vi] || in_region_[vi]) continue;
+    in_region_[vi] = 1;
+    region_.push_back(v);
+  }
+  for (int v : region_) in_region_[static_cast<size_t>(v)] = 0;
+}
+
+int FoldRelaxer::untangle(std::span<const int> vertices, std::span<Vec3> positions) noexcept {
+  if (positions.size() != movable_.size()) return 0;
+  set_region(vertices);
+  if (region_.empty() || patch_intersections(positions) == 0) return 0;
+  seeds_.assign(crossing_.begin(), crossing_.end());  // within the capacity reserved: 6 per face pair
+  long budget = options_.max_vertex_updates;
+  for (const double area : {options_.min_area, options_.squeezed_min_area}) {
+    if (relax_patch(positions, -1, area, budget, seeds_, true)) return 0;
+  }
+  set_region(vertices);
+  return patch_intersections(positions);
 }
 
 bool FoldRelaxer::risky(size_t i) const noexcept {
@@ -404,19 +505,29 @@ FoldRelaxResult FoldRelaxer::relax(std::span<const Eigen::Isometry3d> motions,
       if (relax_patch(positions, seed, area, budget)) {
         ++r.resolved;
         r.relaxed_vertices += static_cast<int>(region_.size());
+        relaxed_.insert(relaxed_.end(), region_.begin(), region_.end());  // within capacity (see below)
         return true;
       }
     }
     return false;
   };
+  relaxed_.clear();
   if (relax_with_areas(-1)) {
     r.flipped_after = 0;  // the patch held every flipped face and left none; nothing else moved
-    return r;
+  } else {
+    for (size_t i = 0; i < watched_.size() && budget > 0; ++i) {
+      if (folded_[i] && flipped(positions, watched_[i])) relax_with_areas(watched_[i]);
+    }
+    r.flipped_after = count_flipped(positions).second;
   }
-  for (size_t i = 0; i < watched_.size() && budget > 0; ++i) {
-    if (folded_[i] && flipped(positions, watched_[i])) relax_with_areas(watched_[i]);
+  // An unfolded patch can still cross the gum next to it (a fold's sheets pushed over each other, the middle
+  // one turned back): untangled, once every patch is done (a patch can cross a fold that a later one undoes).
+  // relaxed_ holds each vertex at most once per resolved patch: at most max_vertex_updates / iterations.
+  if (!relaxed_.empty()) {
+    const int flipped_now = r.flipped_after;
+    r.crossings_after = untangle(relaxed_, positions);
+    if (r.crossings_after == 0 && flipped_now > 0) r.flipped_after = count_flipped(positions).second;
   }
-  r.flipped_after = count_flipped(positions).second;
   return r;
 }
 

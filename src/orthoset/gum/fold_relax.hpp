@@ -63,6 +63,7 @@ struct FoldRelaxResult {
   int patches = 0;   ///< patches tried: all folds at once, then (where that left a fold) one per flipped face
   int resolved = 0;  ///< patches left without a flipped face (the others got the morph's positions back)
   int relaxed_vertices = 0;  ///< free gum vertices moved
+  int crossings_after = 0;   ///< gum face pairs near the relaxed patches still crossing (untangle)
 };
 
 class FoldRelaxer {
@@ -83,6 +84,13 @@ class FoldRelaxer {
   /// where the displacement gradient reaches 1) and s the face's safety (watch_safety near a fixed border,
   /// far_watch_safety elsewhere). O(W), blocks of faces that no moved tooth moves skipped.
   size_t faces_to_check(std::span<const Eigen::Isometry3d> motions) noexcept;
+  /// Where the gum faces of `vertices` (arch vertex indices; only free gum vertices off the border count)
+  /// cross another face near them, relaxes them as a fold is relaxed (the crossing faces' corners, grown by a
+  /// ring per round, every sweep halfway to the neighbours' mean, then projected so no face flips); a patch
+  /// left crossing or flipped gets its positions back. Returns the crossing face pairs left. GumDeformer runs
+  /// it over a released tooth's gum, where the border release can press the gum over itself without flipping
+  /// a face. Never throws or allocates; O(F + patch faces x faces near them).
+  int untangle(std::span<const int> vertices, std::span<Vec3> positions) noexcept;
 
   int num_watched_faces() const noexcept { return static_cast<int>(watched_.size()); }
 
@@ -92,7 +100,10 @@ class FoldRelaxer {
   bool risky(size_t i) const noexcept;
   std::pair<int, int> count_flipped(std::span<const Vec3> p) noexcept;  ///< checked, flipped
   void fix_vertex(std::span<Vec3> p, int v, double min_area) const noexcept;
-  bool relax_patch(std::span<Vec3> positions, int seed, double min_area, long& budget) noexcept;
+  bool relax_patch(std::span<Vec3> positions, int seed, double min_area, long& budget,
+                   std::span<const int> seed_vertices = {}, bool smooth = false) noexcept;
+  int patch_intersections(std::span<const Vec3> p) noexcept;
+  void set_region(std::span<const int> vertices) noexcept;
   FoldRelaxOptions options_;
   std::vector<Face> faces_;        ///< the arch's faces
   std::vector<Vec3> rest_normal_;  ///< per face (gum faces only; zero otherwise)
@@ -122,6 +133,10 @@ class FoldRelaxer {
   std::vector<Vec3> saved_;  ///< the morph's positions of region_
   std::vector<char> in_region_, face_mark_;
   std::vector<int> marked_faces_;
+  std::vector<int> near_faces_;  ///< faces near the patch (patch_intersections)
+  std::vector<int> crossing_;    ///< corners of the crossing face pairs that patch_intersections found
+  std::vector<int> seeds_;
+  std::vector<int> relaxed_;  ///< the vertices of this update's resolved patches
 };
 
 }  // namespace orthoset

@@ -69,7 +69,12 @@ GumUpdateResult GumDeformer::update(std::span<const Eigen::Isometry3d> motions,
   }
   r.released = released_;
   // In a move still infeasible the relaxer would trade the forced flips for self-intersections: not run.
-  if (r.feasible) r.relax = relaxer_.relax(motions, positions);
+  if (r.feasible) {
+    r.relax = relaxer_.relax(motions, positions);
+    // The release can press the gum between the margin and the cut edge over itself without flipping a face.
+    for (const ReleasedBorder& b : released_)
+      r.crossings_left += relaxer_.untangle(morph_.release_vertices(b.tooth), positions);
+  }
   return r;
 }
 

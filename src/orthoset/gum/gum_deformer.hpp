@@ -52,7 +52,8 @@ struct GumUpdateResult {
   bool feasible = true;          ///< every tooth's pass within the limit after the release (the relaxer ran)
   /// the released teeth, in ArchParts order; valid until the next update()
   std::span<const ReleasedBorder> released;
-  FoldRelaxResult relax;  ///< the relaxer's work (none when !feasible)
+  FoldRelaxResult relax;   ///< the relaxer's work (none when !feasible)
+  int crossings_left = 0;  ///< gum face pairs still crossing near a released tooth (FoldRelaxer::untangle)
 };
 
 class GumDeformer {

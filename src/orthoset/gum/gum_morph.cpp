@@ -132,6 +132,14 @@ std::span<const int> GumMorph::release_border(int t) const noexcept {
                static_cast<size_t>(weights_.release_border_count[ti]));
 }
 
+std::span<const int> GumMorph::release_vertices(int t) const noexcept {
+  if (!weights_.has_release() || t < 0 || t >= num_teeth_) return {};
+  const auto ti = static_cast<size_t>(t);
+  return std::span<const int>(weights_.release_vertex)
+      .subspan(static_cast<size_t>(weights_.release_offsets[ti]),
+               static_cast<size_t>(weights_.release_offsets[ti + 1] - weights_.release_offsets[ti]));
+}
+
 bool GumMorph::apply(std::span<const Eigen::Isometry3d> motions, std::span<Vec3> positions) const noexcept {
   if (motions.size() != static_cast<size_t>(num_teeth_) || positions.size() != rest_.size()) return false;
   // Tooth vertices: the motion itself (so a margin lands exactly where its crown's motion puts it).

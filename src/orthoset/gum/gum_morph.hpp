@@ -82,6 +82,8 @@ class GumMorph {
                           std::span<Vec3> positions) const noexcept;
   /// The scan border vertices that tooth t's release moves (empty without a release).
   std::span<const int> release_border(int t) const noexcept;
+  /// Every vertex that tooth t's release moves: its scan border vertices first, then the gum between.
+  std::span<const int> release_vertices(int t) const noexcept;
 
  private:
   int num_teeth_ = 0;
