@@ -257,6 +257,7 @@ void BM_UpdateRelaxed(benchmark::State& state) {
   state.counters["flipped_before"] = r.relax.flipped_before;
   state.counters["flipped_after"] = r.relax.flipped_after;
   state.counters["crossings_left"] = r.relax.crossings_after + r.crossings_left;
+  state.counters["crossings_unchecked"] = r.crossings_unchecked;
   state.counters["checked_faces"] = r.relax.checked_faces;
   state.counters["border_pairs"] = static_cast<double>(p->feasibility().num_pairs());
   state.counters["worst_pass"] = r.fixed_border.worst.pass;

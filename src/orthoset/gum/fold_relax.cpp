@@ -90,7 +90,7 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
       options.max_rounds < 1 || !(options.watch_safety > 0.0) || !(options.far_watch_safety >= 0.0)) {
     throw InvalidInput(
         "fold relaxation: areas must be >= 0, iterations and rounds >= 1, watch_safety > 0, far_watch_safety "
-        ">= 0");
+        ">= 0, max_untangle_vertices >= 0");
   }
   const size_t n = arch.positions.size();
   std::vector<char> storage;
@@ -217,7 +217,7 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
   in_region_.assign(n, 0);
   face_mark_.assign(faces_.size(), 0);
   marked_faces_.reserve(faces_.size());
-  near_faces_.reserve(faces_.size());
+  near_cells_.reserve(faces_.size());
   crossing_.reserve(6 * faces_.size());
   relaxed_.reserve(static_cast<size_t>(std::max<long>(options.max_vertex_updates, 0)) + n);
   seeds_.reserve(6 * faces_.size());
@@ -262,12 +262,15 @@ void FoldRelaxer::fix_vertex(std::span<Vec3> p, int v, double min_area) const no
 }
 
 // Gum face pairs of the patch (the faces of region_) that cross another face of the arch near it (within the
-// patch's box grown by `margin` mm): faces sharing a corner are not tested. Uses near_faces_ and face_mark_
-// (cleared on return).
+// patch's box grown by `margin` mm): faces sharing a corner are not tested. The faces near the patch are
+// sorted into a grid of cells as large as the largest of their boxes (near_cells_), so each patch face only
+// meets the faces of the 27 cells around its own. Uses near_cells_, crossing_ and face_mark_ (cleared on
+// return). O(F + P log N) for P patch faces and N faces near them.
 int FoldRelaxer::patch_intersections(std::span<const Vec3> p) noexcept {
   constexpr double margin = 0.5;  // mm
   Eigen::AlignedBox3d box;
   for (int v : region_) box.extend(p[static_cast<size_t>(v)]);
+  if (box.isEmpty()) return 0;
   box.min().array() -= margin;
   box.max().array() += margin;
   auto face_box = [&](const Face& f) {
@@ -275,11 +278,32 @@ int FoldRelaxer::patch_intersections(std::span<const Vec3> p) noexcept {
     for (int v : f) b.extend(p[static_cast<size_t>(v)]);
     return b;
   };
-  near_faces_.clear();
+  near_cells_.clear();
   crossing_.clear();
+  double cell = 1e-6;  // mm
   for (size_t f = 0; f < faces_.size(); ++f) {
-    if (face_box(faces_[f]).intersects(box)) near_faces_.push_back(static_cast<int>(f));
+    const Eigen::AlignedBox3d fb = face_box(faces_[f]);
+    if (!fb.intersects(box)) continue;
+    cell = std::max(cell, fb.sizes().maxCoeff());
+    near_cells_.emplace_back(0, static_cast<int>(f));  // within capacity: one per face
   }
+  constexpr std::int64_t kCells = 1 << 20;  // per axis
+  cell = std::max(cell, box.sizes().maxCoeff() / static_cast<double>(kCells - 2));
+  auto cell_of = [&](const Vec3& x) {
+    const Eigen::Array3d c = ((x - box.min()).array() / cell).floor();
+    return Eigen::Array3i(std::clamp(static_cast<int>(c.x()), 0, static_cast<int>(kCells - 1)),
+                          std::clamp(static_cast<int>(c.y()), 0, static_cast<int>(kCells - 1)),
+                          std::clamp(static_cast<int>(c.z()), 0, static_cast<int>(kCells - 1)));
+  };
+  auto key = [&](int x, int y, int z) {
+    return (static_cast<std::uint64_t>(x) << 40) | (static_cast<std::uint64_t>(y) << 20) |
+           static_cast<std::uint64_t>(z);
+  };
+  for (auto& [k, f] : near_cells_) {
+    const Eigen::Array3i c = cell_of(face_box(faces_[static_cast<size_t>(f)]).min());
+    k = key(c.x(), c.y(), c.z());
+  }
+  std::sort(near_cells_.begin(), near_cells_.end());
   marked_faces_.clear();
   for (int v : region_) {
     const auto vi = static_cast<size_t>(v);
@@ -296,18 +320,31 @@ int FoldRelaxer::patch_intersections(std::span<const Vec3> p) noexcept {
     const Eigen::AlignedBox3d ba = face_box(fa);
     const Triangle ta{p[static_cast<size_t>(fa[0])], p[static_cast<size_t>(fa[1])],
                       p[static_cast<size_t>(fa[2])]};
-    for (int b : near_faces_) {
-      if (b == a || (face_mark_[static_cast<size_t>(b)] && b < a)) continue;  // a patch pair once
-      const Face& fb = faces_[static_cast<size_t>(b)];
-      if (std::find_first_of(fa.begin(), fa.end(), fb.begin(), fb.end()) != fa.end()) continue;
-      if (!face_box(fb).intersects(ba)) continue;
-      const Triangle tb{p[static_cast<size_t>(fb[0])], p[static_cast<size_t>(fb[1])],
-                        p[static_cast<size_t>(fb[2])]};
-      if (!triangles_intersect(ta, tb)) continue;
-      ++count;
-      if (crossing_.size() + 6 > crossing_.capacity()) continue;  // enough seeds; never allocates
-      for (int v : fa) crossing_.push_back(v);
-      for (int v : fb) crossing_.push_back(v);
+    // A face whose box meets ba has its box's lowest corner in a cell from one below ba's lowest to ba's
+    // highest.
+    const Eigen::Array3i lo = cell_of(ba.min()) - 1, hi = cell_of(ba.max());
+    for (int x = std::max(lo.x(), 0); x <= hi.x(); ++x) {
+      for (int y = std::max(lo.y(), 0); y <= hi.y(); ++y) {
+        for (int z = std::max(lo.z(), 0); z <= hi.z(); ++z) {
+          const std::uint64_t k = key(x, y, z);
+          auto it =
+              std::lower_bound(near_cells_.begin(), near_cells_.end(), std::pair<std::uint64_t, int>(k, -1));
+          for (; it != near_cells_.end() && it->first == k; ++it) {
+            const int b = it->second;
+            if (b == a || (face_mark_[static_cast<size_t>(b)] && b < a)) continue;  // a patch pair once
+            const Face& fb = faces_[static_cast<size_t>(b)];
+            if (std::find_first_of(fa.begin(), fa.end(), fb.begin(), fb.end()) != fa.end()) continue;
+            if (!face_box(fb).intersects(ba)) continue;
+            const Triangle tb{p[static_cast<size_t>(fb[0])], p[static_cast<size_t>(fb[1])],
+                              p[static_cast<size_t>(fb[2])]};
+            if (!triangles_intersect(ta, tb)) continue;
+            ++count;
+            if (crossing_.size() + 6 > crossing_.capacity()) continue;  // enough seeds; never allocates
+            for (int v : fa) crossing_.push_back(v);
+            for (int v : fb) crossing_.push_back(v);
+          }
+        }
+      }
     }
   }
   for (int f : marked_faces_) face_mark_[static_cast<size_t>(f)] = 0;
@@ -408,6 +445,7 @@ void FoldRelaxer::set_region(std::span<const int> vertices) noexcept {
 int FoldRelaxer::untangle(std::span<const int> vertices, std::span<Vec3> positions) noexcept {
   if (positions.size() != movable_.size()) return 0;
   set_region(vertices);
+  if (static_cast<long>(region_.size()) > options_.max_untangle_vertices) return -1;  // work bound: unchecked
   if (region_.empty() || patch_intersections(positions) == 0) return 0;
   seeds_.assign(crossing_.begin(), crossing_.end());  // within the capacity reserved: 6 per face pair
   long budget = options_.max_vertex_updates;
@@ -525,8 +563,10 @@ FoldRelaxResult FoldRelaxer::relax(std::span<const Eigen::Isometry3d> motions,
   // relaxed_ holds each vertex at most once per resolved patch: at most max_vertex_updates / iterations.
   if (!relaxed_.empty()) {
     const int flipped_now = r.flipped_after;
-    r.crossings_after = untangle(relaxed_, positions);
-    if (r.crossings_after == 0 && flipped_now > 0) r.flipped_after = count_flipped(positions).second;
+    const int left = untangle(relaxed_, positions);
+    r.crossings_after = std::max(left, 0);
+    r.crossings_unchecked = left < 0;
+    if (left == 0 && flipped_now > 0) r.flipped_after = count_flipped(positions).second;
   }
   return r;
 }

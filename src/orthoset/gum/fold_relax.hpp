@@ -14,6 +14,9 @@
 // each flipped face gets its own patch, so a forced fold does not keep the others. Tried first and dropped:
 // umbrella (Tutte) sweeps of positions, tangential umbrella sweeps and displacement averaging: on these
 // coarse meshes they fold the first ring next to the moved margin (docs/gum.md).
+// Since gum8 the relaxed patches are checked for gum faces crossing the gum next to them (a fold's sheets
+// pushed over each other: whole-arch combinations, 306 crossing pairs in 9 of 70 on the sample scans); those
+// are untangled (untangle()): umbrella half-steps each followed by the same projection, so no face flips.
 //
 // Cost: every update counts the flipped faces among the watched ones (where the weights fall: near a fixed
 // border, and since gum7 elsewhere too, with a smaller safety factor) that its motions could fold
@@ -52,6 +55,9 @@ struct FoldRelaxOptions {
   int max_flipped_faces = 200;      ///< more flipped faces than this are not relaxed (a fold that large is
                                     ///< forced, border_feasibility.hpp), only reported
   long max_vertex_updates = 20000;  ///< work bound per update (vertex relaxations): a forced fold stays cheap
+  /// work bound of untangle(): a region of more free gum vertices is not checked for crossings (-1; a border
+  /// release on a densely split arch: tens of thousands)
+  long max_untangle_vertices = 5000;
   /// the arch's scan_border_flags when already computed (gum_morph.hpp); empty = computed here
   std::span<const char> border_flags = {};
 };
@@ -62,8 +68,9 @@ struct FoldRelaxResult {
   int flipped_after = 0;   ///< checked gum faces flipped after the relaxation
   int patches = 0;   ///< patches tried: all folds at once, then (where that left a fold) one per flipped face
   int resolved = 0;  ///< patches left without a flipped face (the others got the morph's positions back)
-  int relaxed_vertices = 0;  ///< free gum vertices moved
-  int crossings_after = 0;   ///< gum face pairs near the relaxed patches still crossing (untangle)
+  int relaxed_vertices = 0;          ///< free gum vertices moved
+  int crossings_after = 0;           ///< gum face pairs near the relaxed patches still crossing (untangle)
+  bool crossings_unchecked = false;  ///< the relaxed patches exceeded max_untangle_vertices: not checked
 };
 
 class FoldRelaxer {
@@ -133,8 +140,8 @@ class FoldRelaxer {
   std::vector<Vec3> saved_;  ///< the morph's positions of region_
   std::vector<char> in_region_, face_mark_;
   std::vector<int> marked_faces_;
-  std::vector<int> near_faces_;  ///< faces near the patch (patch_intersections)
-  std::vector<int> crossing_;    ///< corners of the crossing face pairs that patch_intersections found
+  std::vector<std::pair<std::uint64_t, int>> near_cells_;  ///< (grid cell, face) near the patch, sorted
+  std::vector<int> crossing_;  ///< corners of the crossing face pairs that patch_intersections found
   std::vector<int> seeds_;
   std::vector<int> relaxed_;  ///< the vertices of this update's resolved patches
 };

@@ -72,8 +72,12 @@ GumUpdateResult GumDeformer::update(std::span<const Eigen::Isometry3d> motions,
   if (r.feasible) {
     r.relax = relaxer_.relax(motions, positions);
     // The release can press the gum between the margin and the cut edge over itself without flipping a face.
-    for (const ReleasedBorder& b : released_)
-      r.crossings_left += relaxer_.untangle(morph_.release_vertices(b.tooth), positions);
+    r.crossings_unchecked = r.relax.crossings_unchecked;
+    for (const ReleasedBorder& b : released_) {
+      const int left = relaxer_.untangle(morph_.release_vertices(b.tooth), positions);
+      r.crossings_left += std::max(left, 0);
+      r.crossings_unchecked = r.crossings_unchecked || left < 0;
+    }
   }
   return r;
 }

@@ -54,6 +54,9 @@ struct GumUpdateResult {
   std::span<const ReleasedBorder> released;
   FoldRelaxResult relax;   ///< the relaxer's work (none when !feasible)
   int crossings_left = 0;  ///< gum face pairs still crossing near a released tooth (FoldRelaxer::untangle)
+  /// a released tooth's gum (or the relaxed patches) exceeded FoldRelaxOptions::max_untangle_vertices:
+  /// crossings there were not checked
+  bool crossings_unchecked = false;
 };
 
 class GumDeformer {
