@@ -301,6 +301,18 @@ TEST(MorphQuality, CloseCutScansKeepTheGumValidWhenTheBorderFollows) {
   }
 }
 
+// The sample scans of docs/gum.md (every 20th non-alsh scan).
+const std::string kSampleScans[] = {"iosseg-048-lower",   "iosseg-068-lower", "iosseg-081-lower",
+                                    "iosseg-093-lower",   "iosseg-011-upper", "iosseg-033-upper",
+                                    "t3ds-01A6HAN6-upper"};
+// Per vertex: 1 on the scan border (a boundary loop).
+std::vector<char> scan_border(const Mesh& mesh) {
+  std::vector<char> border(mesh.positions.size(), 0);
+  for (const auto& loop : boundary_loops(mesh, MeshTopology(mesh)))
+    for (int v : loop) border[static_cast<size_t>(v)] = 1;
+  return border;
+}
+
 // The sample of docs/gum.md (every 20th non-alsh scan: the five cut 1-4 mm behind or below a molar's margin,
 // iosseg-033-upper and t3ds-01A6HAN6-upper, whose folds lie away from any border), default set-up with the
 // border fixed, run as `orthoset deform` does (GumDeformer: the morph,
@@ -314,17 +326,12 @@ TEST(MorphQuality, CloseCutScansKeepTheGumValidWhenTheBorderFollows) {
 TEST(MorphQuality, SampleScansWithTheBorderFixedKeepTheGumValidInEveryMove) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   int feasible_moves = 0, infeasible_moves = 0;
-  for (const std::string& id :
-       {std::string("iosseg-048-lower"), std::string("iosseg-068-lower"), std::string("iosseg-081-lower"),
-        std::string("iosseg-093-lower"), std::string("iosseg-011-upper"), std::string("iosseg-033-upper"),
-        std::string("t3ds-01A6HAN6-upper")}) {
+  for (const std::string& id : kSampleScans) {
     SCOPED_TRACE(id);
     const PreparedScan p = prepare(test::load_scan(id), kDefaultSetup);
     const ArchFrames frames = tooth_frames(p.mesh, p.parts);
     GumDeformer deformer(p.mesh, p.parts, setup_weights(p, kDefaultSetup));
-    std::vector<char> border(p.mesh.positions.size(), 0);
-    for (const auto& loop : boundary_loops(p.mesh, MeshTopology(p.mesh)))
-      for (int v : loop) border[static_cast<size_t>(v)] = 1;
+    const std::vector<char> border = scan_border(p.mesh);
     std::vector<Vec3> out(p.mesh.positions.size());
     int relaxed = 0, released_vertices = 0;
     double max_shift = 0;
@@ -632,17 +639,12 @@ double papilla_shear(const PreparedScan& p, const Neighbours& n,
 TEST(MorphQuality, SampleScansWholeArchCombinationsWithTheBorderFixed) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   int asserted = 0, printed = 0, released_combinations = 0;
-  for (const std::string& id :
-       {std::string("iosseg-048-lower"), std::string("iosseg-068-lower"), std::string("iosseg-081-lower"),
-        std::string("iosseg-093-lower"), std::string("iosseg-011-upper"), std::string("iosseg-033-upper"),
-        std::string("t3ds-01A6HAN6-upper")}) {
+  for (const std::string& id : kSampleScans) {
     SCOPED_TRACE(id);
     const PreparedScan p = prepare(test::load_scan(id), kDefaultSetup);
     const ArchFrames frames = tooth_frames(p.mesh, p.parts);
     GumDeformer deformer(p.mesh, p.parts, setup_weights(p, kDefaultSetup));
-    std::vector<char> border(p.mesh.positions.size(), 0);
-    for (const auto& loop : boundary_loops(p.mesh, MeshTopology(p.mesh)))
-      for (int v : loop) border[static_cast<size_t>(v)] = 1;
+    const std::vector<char> border = scan_border(p.mesh);
     // Per neighbour pair: the largest shear a single-tooth clinical move of either gives it.
     const std::vector<Neighbours> pairs = neighbours(p);
     std::vector<double> single(pairs.size(), 0.0);

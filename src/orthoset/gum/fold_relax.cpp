@@ -261,6 +261,20 @@ void FoldRelaxer::fix_vertex(std::span<Vec3> p, int v, double min_area) const no
   }
 }
 
+// marked_faces_ = the faces of region_'s vertices, each once, with face_mark_ set (the caller clears both).
+void FoldRelaxer::mark_patch_faces() noexcept {
+  marked_faces_.clear();
+  for (int v : region_) {
+    const auto vi = static_cast<size_t>(v);
+    for (int k = vf_offset_[vi]; k < vf_offset_[vi + 1]; ++k) {
+      const int f = vf_[static_cast<size_t>(k)];
+      if (face_mark_[static_cast<size_t>(f)]) continue;
+      face_mark_[static_cast<size_t>(f)] = 1;
+      marked_faces_.push_back(f);
+    }
+  }
+}
+
 // Gum face pairs of the patch (the faces of region_) that cross another face of the arch near it (within the
 // patch's box grown by `margin` mm): faces sharing a corner are not tested. The faces near the patch are
 // sorted into a grid of cells as large as the largest of their boxes (near_cells_), so each patch face only
@@ -304,16 +318,7 @@ int FoldRelaxer::patch_intersections(std::span<const Vec3> p) noexcept {
     k = key(c.x(), c.y(), c.z());
   }
   std::sort(near_cells_.begin(), near_cells_.end());
-  marked_faces_.clear();
-  for (int v : region_) {
-    const auto vi = static_cast<size_t>(v);
-    for (int k = vf_offset_[vi]; k < vf_offset_[vi + 1]; ++k) {
-      const int f = vf_[static_cast<size_t>(k)];
-      if (face_mark_[static_cast<size_t>(f)]) continue;
-      face_mark_[static_cast<size_t>(f)] = 1;
-      marked_faces_.push_back(f);
-    }
-  }
+  mark_patch_faces();
   int count = 0;
   for (int a : marked_faces_) {
     const Face& fa = faces_[static_cast<size_t>(a)];
@@ -402,17 +407,9 @@ bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_ar
       budget -= static_cast<long>(region_.size());
     }
     // Faces of the patch still flipped.
+    mark_patch_faces();
     int left = 0;
-    for (int v : region_) {
-      const auto vi = static_cast<size_t>(v);
-      for (int k = vf_offset_[vi]; k < vf_offset_[vi + 1]; ++k) {
-        const int f = vf_[static_cast<size_t>(k)];
-        if (face_mark_[static_cast<size_t>(f)]) continue;
-        face_mark_[static_cast<size_t>(f)] = 1;
-        marked_faces_.push_back(f);
-        left += flipped(p, f);
-      }
-    }
+    for (int f : marked_faces_) left += flipped(p, f);
     for (int f : marked_faces_) face_mark_[static_cast<size_t>(f)] = 0;
     marked_faces_.clear();
     if (left == 0 && smooth && patch_intersections(p) > 0) left = 1;

@@ -111,6 +111,7 @@ class FoldRelaxer {
                    std::span<const int> seed_vertices = {}, bool smooth = false) noexcept;
   int patch_intersections(std::span<const Vec3> p) noexcept;
   void set_region(std::span<const int> vertices) noexcept;
+  void mark_patch_faces() noexcept;
   FoldRelaxOptions options_;
   std::vector<Face> faces_;        ///< the arch's faces
   std::vector<Vec3> rest_normal_;  ///< per face (gum faces only; zero otherwise)
