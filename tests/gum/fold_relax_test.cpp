@@ -75,6 +75,9 @@ TEST(FoldRelaxer, RejectsBadOptions) {
   FoldRelaxOptions o;
   o.iterations = 0;
   EXPECT_THROW(FoldRelaxer(a.mesh, parts, w, o), InvalidInput);
+  FoldRelaxOptions bound;
+  bound.max_untangle_vertices = -1;
+  EXPECT_THROW(FoldRelaxer(a.mesh, parts, w, bound), InvalidInput);
 }
 
 }  // namespace

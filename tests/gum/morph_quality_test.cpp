@@ -724,6 +724,7 @@ TEST(MorphQuality, SampleScansWholeArchCombinationsWithTheBorderFixed) {
       }
       ++asserted;
       EXPECT_TRUE(r.feasible);
+      EXPECT_FALSE(r.crossings_unchecked);  // every relaxed patch and released tooth's gum was checked
       EXPECT_EQ(q.flipped_faces, 0);
       EXPECT_EQ(crossings, 0);
     }
