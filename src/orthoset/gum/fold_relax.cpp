@@ -87,7 +87,8 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
     throw InvalidInput("fold relaxation: the segmentation does not belong to this arch");
   }
   if (!(options.min_area >= 0.0) || !(options.squeezed_min_area >= 0.0) || options.iterations < 1 ||
-      options.max_rounds < 1 || !(options.watch_safety > 0.0) || !(options.far_watch_safety >= 0.0)) {
+      options.max_rounds < 1 || !(options.watch_safety > 0.0) || !(options.far_watch_safety >= 0.0) ||
+      options.max_untangle_vertices < 0) {
     throw InvalidInput(
         "fold relaxation: areas must be >= 0, iterations and rounds >= 1, watch_safety > 0, far_watch_safety "
         ">= 0, max_untangle_vertices >= 0");
