@@ -14,6 +14,9 @@
 // each flipped face gets its own patch, so a forced fold does not keep the others. Tried first and dropped:
 // umbrella (Tutte) sweeps of positions, tangential umbrella sweeps and displacement averaging: on these
 // coarse meshes they fold the first ring next to the moved margin (docs/gum.md).
+// Since gum8 the relaxed patches are checked for gum faces crossing the gum next to them (a fold's sheets
+// pushed over each other: whole-arch combinations, 306 crossing pairs in 9 of 70 on the sample scans); those
+// are untangled (untangle()): umbrella half-steps each followed by the same projection, so no face flips.
 //
 // Cost: every update counts the flipped faces among the watched ones (where the weights fall: near a fixed
 // border, and since gum7 elsewhere too, with a smaller safety factor) that its motions could fold
@@ -52,6 +55,9 @@ struct FoldRelaxOptions {
   int max_flipped_faces = 200;      ///< more flipped faces than this are not relaxed (a fold that large is
                                     ///< forced, border_feasibility.hpp), only reported
   long max_vertex_updates = 20000;  ///< work bound per update (vertex relaxations): a forced fold stays cheap
+  /// work bound of untangle(): a region of more free gum vertices is not checked for crossings (-1; a border
+  /// release on a densely split arch: tens of thousands)
+  long max_untangle_vertices = 5000;
   /// the arch's scan_border_flags when already computed (gum_morph.hpp); empty = computed here
   std::span<const char> border_flags = {};
 };
@@ -62,7 +68,9 @@ struct FoldRelaxResult {
   int flipped_after = 0;   ///< checked gum faces flipped after the relaxation
   int patches = 0;   ///< patches tried: all folds at once, then (where that left a fold) one per flipped face
   int resolved = 0;  ///< patches left without a flipped face (the others got the morph's positions back)
-  int relaxed_vertices = 0;  ///< free gum vertices moved
+  int relaxed_vertices = 0;          ///< free gum vertices moved
+  int crossings_after = 0;           ///< gum face pairs near the relaxed patches still crossing (untangle)
+  bool crossings_unchecked = false;  ///< the relaxed patches exceeded max_untangle_vertices: not checked
 };
 
 class FoldRelaxer {
@@ -83,6 +91,13 @@ class FoldRelaxer {
   /// where the displacement gradient reaches 1) and s the face's safety (watch_safety near a fixed border,
   /// far_watch_safety elsewhere). O(W), blocks of faces that no moved tooth moves skipped.
   size_t faces_to_check(std::span<const Eigen::Isometry3d> motions) noexcept;
+  /// Where the gum faces of `vertices` (arch vertex indices; only free gum vertices off the border count)
+  /// cross another face near them, relaxes them as a fold is relaxed (the crossing faces' corners, grown by a
+  /// ring per round, every sweep halfway to the neighbours' mean, then projected so no face flips); a patch
+  /// left crossing or flipped gets its positions back. Returns the crossing face pairs left. GumDeformer runs
+  /// it over a released tooth's gum, where the border release can press the gum over itself without flipping
+  /// a face. Never throws or allocates; O(F + patch faces x faces near them).
+  int untangle(std::span<const int> vertices, std::span<Vec3> positions) noexcept;
 
   int num_watched_faces() const noexcept { return static_cast<int>(watched_.size()); }
 
@@ -92,7 +107,11 @@ class FoldRelaxer {
   bool risky(size_t i) const noexcept;
   std::pair<int, int> count_flipped(std::span<const Vec3> p) noexcept;  ///< checked, flipped
   void fix_vertex(std::span<Vec3> p, int v, double min_area) const noexcept;
-  bool relax_patch(std::span<Vec3> positions, int seed, double min_area, long& budget) noexcept;
+  bool relax_patch(std::span<Vec3> positions, int seed, double min_area, long& budget,
+                   std::span<const int> seed_vertices = {}, bool smooth = false) noexcept;
+  int patch_intersections(std::span<const Vec3> p) noexcept;
+  void set_region(std::span<const int> vertices) noexcept;
+  void mark_patch_faces() noexcept;
   FoldRelaxOptions options_;
   std::vector<Face> faces_;        ///< the arch's faces
   std::vector<Vec3> rest_normal_;  ///< per face (gum faces only; zero otherwise)
@@ -122,6 +141,10 @@ class FoldRelaxer {
   std::vector<Vec3> saved_;  ///< the morph's positions of region_
   std::vector<char> in_region_, face_mark_;
   std::vector<int> marked_faces_;
+  std::vector<std::pair<std::uint64_t, int>> near_cells_;  ///< (grid cell, face) near the patch, sorted
+  std::vector<int> crossing_;  ///< corners of the crossing face pairs that patch_intersections found
+  std::vector<int> seeds_;
+  std::vector<int> relaxed_;  ///< the vertices of this update's resolved patches
 };
 
 }  // namespace orthoset

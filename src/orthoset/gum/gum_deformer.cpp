@@ -69,7 +69,16 @@ GumUpdateResult GumDeformer::update(std::span<const Eigen::Isometry3d> motions,
   }
   r.released = released_;
   // In a move still infeasible the relaxer would trade the forced flips for self-intersections: not run.
-  if (r.feasible) r.relax = relaxer_.relax(motions, positions);
+  if (r.feasible) {
+    r.relax = relaxer_.relax(motions, positions);
+    // The release can press the gum between the margin and the cut edge over itself without flipping a face.
+    r.crossings_unchecked = r.relax.crossings_unchecked;
+    for (const ReleasedBorder& b : released_) {
+      const int left = relaxer_.untangle(morph_.release_vertices(b.tooth), positions);
+      r.crossings_left += std::max(left, 0);
+      r.crossings_unchecked = r.crossings_unchecked || left < 0;
+    }
+  }
   return r;
 }
 
