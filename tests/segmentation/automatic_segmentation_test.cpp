@@ -348,10 +348,11 @@ TEST(AutomaticSegmentation, ACrownGrownFromTwoNumbersBecomesOneTooth) {
 }
 
 // A seed whose flood was cut off at once leaves a tooth of one vertex or two on another crown
-// (iosseg-015-lower 41, iosseg-088-lower 31): such a speck is no tooth.
+// (iosseg-088-lower 31): such a speck is no tooth. (iosseg-015-lower's 41 was the second case until the
+// outline cut's floor became 0.01; its flood is no longer cut off, so it has no speck to remove.)
 TEST(AutomaticSegmentation, NoToothIsASpeck) {
   ORTHOSET_REQUIRE_SHARED_DATA();
-  for (const std::string id : {"iosseg-015-lower", "iosseg-088-lower"}) {
+  for (const std::string id : {"iosseg-088-lower"}) {
     auto regions = [&](double min_area) {
       ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
       AutomaticOptions o;
