@@ -86,6 +86,38 @@ void border_anchors(const Mesh& arch, const ArchParts& parts, double gap, double
   }
 }
 
+// Gum between the margins of two neighbours (widened) closer than `gap` along a straight path: a vertex at
+// distance d_T from the nearest margin (tooth T) and d_S from the nearest margin of another tooth S follows
+// T by d_S / (d_T + d_S) and S by the rest, the straight fall from one margin to the other.
+void interdental_anchors(const Mesh& arch, const ArchParts& parts, double gap, double spacing,
+                         std::span<const char> given_flags, std::vector<BlendAnchor>& out) {
+  if (!(gap > 0.0)) return;
+  std::vector<char> storage;
+  const std::span<const char> flags = detail::border_flags_or_computed(arch, given_flags, storage);
+  const detail::MarginPoints m = thinned_margins(arch, parts);
+  const detail::PointGrid margin_grid(m.position, gap);
+  const detail::PointGrid near_margin(m.position, spacing);
+  detail::SpacedSet kept(spacing);
+  for (const BlendAnchor& a : out) kept.insert(arch.positions[static_cast<size_t>(a.vertex)]);
+  for (size_t v = 0; v < arch.positions.size(); ++v) {
+    if (parts.vertex_tooth[v] >= 0 || flags[v] != 0) continue;
+    const Vec3& p = arch.positions[v];
+    if (kept.near(p) || near_margin.any_within(p)) continue;
+    double dt = gap, ds = gap;
+    int t = -1, s = -1;
+    margin_grid.for_each_within(p, [&](int i, double d) {
+      if (d < dt) dt = d, t = m.tooth[static_cast<size_t>(i)];
+    });
+    if (t < 0) continue;
+    margin_grid.for_each_within(p, [&](int i, double d) {
+      const int u = m.tooth[static_cast<size_t>(i)];
+      if (u != t && d < ds) ds = d, s = u;
+    });
+    if (s < 0 || dt + ds > gap) continue;
+    kept.insert(p);
+    out.push_back({static_cast<int>(v), {t, s}, {ds / (dt + ds), dt / (dt + ds)}, spacing});
+  }
+}
 }  // namespace
 
 std::vector<BlendAnchor> gum_blend_anchors(const Mesh& arch, const ArchParts& cut, const ArchParts& widened,
@@ -94,12 +126,15 @@ std::vector<BlendAnchor> gum_blend_anchors(const Mesh& arch, const ArchParts& cu
       widened.vertex_tooth.size() != arch.positions.size() || cut.teeth.size() != widened.teeth.size()) {
     throw InvalidInput("gum blend anchors: the segmentations do not belong to this arch");
   }
-  if (!(options.papilla_spacing > 0.0) || !(options.border_spacing > 0.0)) {
+  if (!(options.papilla_spacing > 0.0) || !(options.border_spacing > 0.0) ||
+      !(options.interdental_spacing > 0.0)) {
     throw InvalidInput("gum blend anchors: the spacings must be > 0 mm");
   }
   std::vector<BlendAnchor> out;
   papilla_anchors(arch, cut, widened, options.papilla_spacing, out);
   border_anchors(arch, widened, options.border_gap, options.border_spacing, options.border_flags, out);
+  interdental_anchors(arch, widened, options.interdental_gap, options.interdental_spacing,
+                      options.border_flags, out);
   return out;
 }
 
