@@ -91,6 +91,51 @@ TEST(SmoothOutlines, MovesAJaggedOutlineOntoTheGroove) {
   EXPECT_TRUE(r.clean()) << r.pieces << " " << r.loops << " " << r.pinches << " " << r.spurs;
 }
 
+// A sharp groove (its deepest line at 2.6 /mm, falling off more slowly on the gum side, like a 100k-vertex
+// synthetic arch's 1.7-2 /mm rings): with the plain cost the whole groove sits at the cap (2 /mm) and costs
+// cut_floor, so the cut is the shortest loop and gives the tooth its gum side; shifted by the groove's
+// excess over cut_sharp_groove, the cut runs on the crown side of the deepest line (seg9a). A groove under
+// cut_sharp_groove (the real scans': 0.7-1 /mm) is cut exactly as without the rule.
+TEST(SmoothOutlines, CutsASharpGrooveOnTheCrownSideOfItsDeepestLine) {
+  const Mesh m = test::icosphere(6, 10.0);  // ~0.16 mm edges
+  const MeshTopology topo(m);
+  const double groove_z = 5.0;
+  auto groove = [&](double scale) {
+    std::vector<double> barrier(m.positions.size(), 0.0);
+    for (size_t v = 0; v < barrier.size(); ++v) {
+      const double d = m.positions[v].z() - groove_z;  // + toward the crown
+      barrier[v] = scale * std::max(0.0, 2.6 - (d > 0 ? 3.0 : 2.0) * std::abs(d));
+    }
+    return barrier;
+  };
+  std::vector<int> start(m.positions.size(), 0);
+  for (size_t v = 0; v < start.size(); ++v) start[v] = m.positions[v].z() > groove_z - 0.3 ? 1 : 0;
+  const std::vector<Seed> seeds{{top_vertex(m), 1}};
+  SmoothingOptions plain;
+  plain.cut_sharp_groove = 0;
+  auto gum_side_given_to_tooth = [&](const std::vector<int>& labels) {
+    int n = 0;
+    for (size_t v = 0; v < labels.size(); ++v) n += m.positions[v].z() < groove_z && labels[v] == 1;
+    return n;
+  };
+  std::vector<int> sharp = start, sharp_plain = start;
+  const std::vector<double> barrier = groove(1.0);
+  smooth_outlines(m, topo, barrier, seeds, sharp);
+  smooth_outlines(m, topo, barrier, seeds, sharp_plain, plain);
+  EXPECT_GT(gum_side_given_to_tooth(sharp_plain), 100);
+  EXPECT_EQ(gum_side_given_to_tooth(sharp), 0);
+  int crown_lost = 0;  // the crown side stays
+  for (size_t v = 0; v < sharp.size(); ++v)
+    crown_lost += m.positions[v].z() > groove_z + 0.15 && sharp[v] != 1;
+  EXPECT_EQ(crown_lost, 0);
+  EXPECT_TRUE(outline_report(m, topo, sharp, 1).clean());
+  std::vector<int> mild = start, mild_plain = start;
+  const std::vector<double> mild_barrier = groove(0.38);  // at most 0.99 /mm
+  smooth_outlines(m, topo, mild_barrier, seeds, mild);
+  smooth_outlines(m, topo, mild_barrier, seeds, mild_plain, plain);
+  EXPECT_EQ(mild, mild_plain);
+}
+
 // The cut's band spans at least cut_band mm on a fine mesh and cut_rings rings on a coarse one (cut_band is
 // 2 mm by default, used where the narrow cut reaches its edge: see its comment).
 TEST(SmoothOutlines, BandSpansTheSameWidthInMillimetresOnAFineMesh) {

@@ -122,7 +122,8 @@ TEST(SyntheticSegmentation, AutomaticModeNumbersEveryToothOfTheDemoCase) {
 // gum vertices 1.3 mm beyond its groove, farther than the outline cut's 4 rings (1.1 mm here) can trim. A
 // band at least 2 mm wide (SmoothingOptions::cut_band = 2, seg7a) trims it: 0.9736 / 0.9672; on by default
 // since round 8 (seg8a: only where the narrow cut reaches its edge, in full runs), with cut_floor 0.01
-// 0.9760 / 0.9709 (floor 0.965 -> 0.97). Runs in about 25 s (two 100k arches are synthesised).
+// 0.9760 / 0.9709 (floor 0.965 -> 0.97); with the sharp-groove cost (SmoothingOptions::cut_sharp_groove,
+// seg9a) 0.9796 / 0.9746 (floor 0.97 -> 0.972). Runs in about 25 s (two 100k arches are synthesised).
 TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolution) {
   for (const auto& [jaw, seed, closed] :
        {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
@@ -132,7 +133,7 @@ TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolution) {
     EXPECT_EQ(r.missed, 0) << seed;
     EXPECT_EQ(r.extra, 0) << seed;
     EXPECT_EQ(r.id_rate, 1.0) << seed;
-    EXPECT_GE(r.tooth_iou, 0.97) << seed;
+    EXPECT_GE(r.tooth_iou, 0.972) << seed;
   }
 }
 
@@ -149,6 +150,10 @@ TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolution) {
 // synthetic arches and costs the real scans' seeded IoU 0.002-0.02. The synthetic labels follow the real
 // annotators' convention across the groove (the label boundary lies 0.01-0.06 mm on the crown side of the
 // fitted concavity peak, real 0.05 mm: docs/synth.md, Labels), so the generator is not the cause.
+// seg9a: the cut's concavities shifted by the groove's excess over 1 /mm where a tooth's outline is that
+// sharp, with outer share 0.8 there (SmoothingOptions::cut_sharp_groove): 100k 0.9796 / 0.9746 (gingiva
+// vertices given to a crown 372 / 285); 20k unchanged (its grooves are under 1 /mm), still short by 0.022 /
+// 0.027 (docs/segmentation.md, "Outline precision, round 9 (seg9a)").
 TEST(SyntheticSegmentation, DISABLED_ReachesTheIssueGoal) {
   for (const int vertices : {20000, SynthOptions{}.target_vertices})
     for (const auto& [jaw, seed, closed] :

@@ -355,13 +355,34 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
   thread_local std::vector<int> band, ring, next, seen;
   thread_local std::vector<char> side;
   thread_local MaxFlow flow;
+  // A tooth's concavities are shifted down by `shift` (its groove's excess over cut_sharp_groove), and
+  // its outer share is `outer_share` (see SmoothingOptions).
+  double shift = 0, outer_share = options.cut_outer_share;
   auto concavity = [&](int v) {
-    return std::min(barrier[static_cast<size_t>(v)], options.cut_max_concavity);
+    return std::min(barrier[static_cast<size_t>(v)], options.cut_max_concavity + shift) - shift;
   };
+  thread_local std::vector<double> groove;
   for (const int t : teeth) {
     std::vector<int>& starts = outline[static_cast<size_t>(t)];
     std::sort(starts.begin(), starts.end());
     starts.erase(std::unique(starts.begin(), starts.end()), starts.end());
+    // The groove's concavity: the median over the outline's vertices that are no wall.
+    shift = 0;
+    outer_share = options.cut_outer_share;
+    if (options.cut_sharp_groove > 0) {
+      groove.clear();
+      for (int v : starts)
+        if (barrier[static_cast<size_t>(v)] < options.cut_wall_from)
+          groove.push_back(barrier[static_cast<size_t>(v)]);
+      if (!groove.empty()) {
+        const auto mid = groove.begin() + static_cast<std::ptrdiff_t>((groove.size() - 1) / 2);
+        std::nth_element(groove.begin(), mid, groove.end());
+        if (*mid > options.cut_sharp_groove) {
+          shift = *mid - options.cut_sharp_groove;
+          outer_share = options.cut_sharp_outer_share;
+        }
+      }
+    }
     // The band: `rings` rings on each side of the outline (both sides of every outline edge). Returns
     // true when the cut reached the band's outermost ring (the outline wants to move farther).
     int last_ring = 0;  // band[last_ring..] is the outermost ring
@@ -393,7 +414,7 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
       flow.reset(snk + 1);
       constexpr double kInf = 1e30;
       auto cost = [&](int tail, int head) {  // tail on the tooth's side, head outside it
-        const double share = labels[static_cast<size_t>(head)] == 0 ? options.cut_outer_share : 0.5;
+        const double share = labels[static_cast<size_t>(head)] == 0 ? outer_share : 0.5;
         const double c = share * concavity(head) + (1 - share) * concavity(tail);
         const double len =
             (mesh.positions[static_cast<size_t>(tail)] - mesh.positions[static_cast<size_t>(head)]).norm();

@@ -60,6 +60,19 @@ struct SmoothingOptions {
   /// 0.6 / 0.7 / 1.0 lose 0.0003 / 0.006 / 0.012 seeded there (docs/segmentation.md, "Outline precision
   /// (seg6a)").
   double cut_outer_share = 0.55;
+  /// 1/mm: a sharp groove. Where the median concavity of a tooth's outline vertices (before the cut; walls
+  /// left out) exceeds this by e, every concavity of that tooth's cut is taken as min(c, cut_max_concavity
+  /// + e) - e, and its outer share is cut_sharp_outer_share (0 = off). Without it, on a groove of 1.7-2
+  /// /mm (a 100k-vertex synthetic arch) the deepest line and both rings beside it cost cut_floor alike
+  /// (exp(-4 c) << 0.01), and the cut is a shortest loop among equals that gives the line to the crown.
+  /// The real scans' grooves are 0.7-1 /mm: their teeth keep the plain cost. seg9a: automatic at 100k
+  /// 0.9760 -> 0.980 (open upper, seed 1), 0.9709 -> 0.975 (closed lower, seed 2); 20k unchanged
+  /// (docs/segmentation.md, "Outline precision, round 9 (seg9a)").
+  double cut_sharp_groove = 1.0;
+  double cut_sharp_outer_share = 0.8;
+  /// 1/mm: a barrier value at or above this is a wall (the thinned boundary: GrowingOptions::wall, paint),
+  /// not a measured concavity.
+  double cut_wall_from = 100.0;
   /// A tooth the cut would shrink below this share of its vertices keeps its outline (in that pass).
   double cut_min_kept = 0.7;
   bool tidy = true;  ///< tidy_outlines after the cut (spurs and pinches removed)
