@@ -359,7 +359,7 @@ int FoldRelaxer::patch_intersections(std::span<const Vec3> p) noexcept {
 }
 
 bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_area, long& budget,
-                              std::span<const int> seed_vertices, bool smooth) noexcept {
+                              std::span<const int> seed_vertices, PatchMode mode) noexcept {
   const std::span<const Vec3> p(positions);
   region_.clear();
   saved_.clear();
@@ -382,7 +382,7 @@ bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_ar
     }
   }
   bool resolved = false;
-  // `smooth` (untangle(): the sheets of a fold pushed over each other): each sweep first moves every patch
+  // kUntangle (untangle(): the sheets of a fold pushed over each other): each sweep first moves every patch
   // vertex halfway to its neighbours' mean, which irons the overlap out, the projection keeps the faces'
   // orientation, and the patch is resolved only once it crosses no face near it either.
   for (int round = 0; round < options_.max_rounds && !region_.empty() && budget > 0; ++round) {
@@ -394,7 +394,7 @@ bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_ar
       }
     }
     for (int it = 0; it < options_.iterations && budget > 0; ++it) {
-      if (smooth) {
+      if (mode == PatchMode::kUntangle) {
         for (int v : region_) {
           const auto vi = static_cast<size_t>(v);
           Vec3 mean = Vec3::Zero();
@@ -413,7 +413,7 @@ bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_ar
     for (int f : marked_faces_) left += flipped(p, f);
     for (int f : marked_faces_) face_mark_[static_cast<size_t>(f)] = 0;
     marked_faces_.clear();
-    if (left == 0 && smooth && patch_intersections(p) > 0) left = 1;
+    if (left == 0 && mode == PatchMode::kUntangle && patch_intersections(p) > 0) left = 1;
     if (left == 0) {
       resolved = true;
       break;
@@ -448,7 +448,7 @@ int FoldRelaxer::untangle(std::span<const int> vertices, std::span<Vec3> positio
   seeds_.assign(crossing_.begin(), crossing_.end());  // within the capacity reserved: 6 per face pair
   long budget = options_.max_vertex_updates;
   for (const double area : {options_.min_area, options_.squeezed_min_area}) {
-    if (relax_patch(positions, -1, area, budget, seeds_, true)) return 0;
+    if (relax_patch(positions, -1, area, budget, seeds_, PatchMode::kUntangle)) return 0;
   }
   set_region(vertices);
   return patch_intersections(positions);

@@ -107,8 +107,11 @@ class FoldRelaxer {
   bool risky(size_t i) const noexcept;
   std::pair<int, int> count_flipped(std::span<const Vec3> p) noexcept;  ///< checked, flipped
   void fix_vertex(std::span<Vec3> p, int v, double min_area) const noexcept;
+  /// How a patch is relaxed: kUnflip projects its vertices until no face is flipped; kUntangle (untangle())
+  /// also smooths each sweep and counts the patch resolved only once it crosses no face near it.
+  enum class PatchMode { kUnflip, kUntangle };
   bool relax_patch(std::span<Vec3> positions, int seed, double min_area, long& budget,
-                   std::span<const int> seed_vertices = {}, bool smooth = false) noexcept;
+                   std::span<const int> seed_vertices = {}, PatchMode mode = PatchMode::kUnflip) noexcept;
   int patch_intersections(std::span<const Vec3> p) noexcept;
   void set_region(std::span<const int> vertices) noexcept;
   void mark_patch_faces() noexcept;
