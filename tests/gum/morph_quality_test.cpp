@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <span>
 #include <string_view>
 
 #include "gum/morph_properties.hpp"
@@ -635,10 +636,23 @@ double papilla_shear(const PreparedScan& p, const Neighbours& n,
 // per combination: per-tooth shares, the worst papilla shear (the relative motion of two neighbours at the
 // margin points between them) against the largest a single-tooth move gives that pair, released teeth with
 // the border vertices moved, flips and crossings.
-TEST(MorphQuality, SampleScansWholeArchCombinationsWithTheBorderFixed) {
-  ORTHOSET_REQUIRE_SHARED_DATA();
-  int asserted = 0, released_combinations = 0;
-  for (const std::string& id : kSampleScans) {
+struct CombinationCounts {
+  int asserted = 0, released = 0;  // combinations checked, and those with a border release
+  int open = 0;                    // known open combinations (KnownOpenCombination) met
+};
+// A combination still open on a scan (docs/gum.md, round 10): its flips are asserted 0 and its crossing gum
+// face pairs at most `max_crossings` (a ceiling above the measured count: a regression guard, not the goal).
+struct KnownOpenCombination {
+  const char* scan;
+  const char* combination;  // ArchCombination::name
+  int max_crossings;
+};
+CombinationCounts check_whole_arch_combinations(std::span<const std::string> scans,
+                                                std::span<const KnownOpenCombination> open = {}) {
+  CombinationCounts counts;
+  int& asserted = counts.asserted;
+  int& released_combinations = counts.released;
+  for (const std::string& id : scans) {
     SCOPED_TRACE(id);
     const PreparedScan p = prepare(test::load_scan(id), kDefaultSetup);
     const ArchFrames frames = tooth_frames(p.mesh, p.parts);
@@ -684,7 +698,8 @@ TEST(MorphQuality, SampleScansWholeArchCombinationsWithTheBorderFixed) {
           shear = x, single_shear = single[k];
       }
       const GumUpdateResult r = deformer.update(motions, out);
-      ASSERT_TRUE(r.ok);
+      EXPECT_TRUE(r.ok);
+      if (!r.ok) continue;
       const MorphQuality q = morph_quality(p.mesh, p.parts, out);
       const int crossings = test::gum_self_intersections(p.mesh, p.parts, out);
       std::vector<char> may_move(out.size(), 0);
@@ -717,17 +732,48 @@ TEST(MorphQuality, SampleScansWholeArchCombinationsWithTheBorderFixed) {
           id.c_str(), combo.name, share_text.c_str(), shear, single_shear, q.flipped_faces, crossings,
           q.p99_dihedral_change_deg, q.max_dihedral_change_deg,
           released.empty() ? " none" : released.c_str());
-      ++asserted;
       EXPECT_TRUE(r.feasible);
       EXPECT_FALSE(r.crossings_unchecked);  // every relaxed patch and released tooth's gum was checked
       EXPECT_EQ(q.flipped_faces, 0);
+      const auto known = std::find_if(open.begin(), open.end(), [&](const KnownOpenCombination& k) {
+        return id == k.scan && std::string_view(combo.name) == k.combination;
+      });
+      if (known != open.end()) {
+        ++counts.open;
+        EXPECT_LE(crossings, known->max_crossings);
+        continue;
+      }
+      ++asserted;
       EXPECT_EQ(crossings, 0);
     }
   }
   std::printf("whole-arch combinations: %d asserted, %d with a border release\n", asserted,
               released_combinations);
-  EXPECT_EQ(asserted, 70);               // 10 combinations x 7 scans
-  EXPECT_GE(released_combinations, 10);  // the release is exercised
+  return counts;
+}
+
+TEST(MorphQuality, SampleScansWholeArchCombinationsWithTheBorderFixed) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  const CombinationCounts c = check_whole_arch_combinations(kSampleScans);
+  EXPECT_EQ(c.asserted, 70);  // 10 combinations x 7 scans
+  EXPECT_GE(c.released, 10);  // the release is exercised
+}
+
+// Six scans that no parameter of the default set-up was tuned on (held out, round 10; ~8 s): the same check
+// of the same 10 combinations. 59 of the 60 are clean. Still open: the bucco-lingual scissor on
+// t3ds-01EDMPPZ-upper (no tooth touches, so every tooth makes its whole 3 mm / 20° move; the morph folds 40
+// gum faces and crosses 71 pairs between 22, 23 and 24, the FoldRelaxer unfolds every flip into overlapping
+// sheets, 217 crossing pairs, 0 flips). It fails at every parameter setting measured in round 10 (92-490
+// pairs; docs/gum.md), so it is bounded here, not asserted clean.
+const std::string kHeldOutScans[] = {"iosseg-035-lower", "iosseg-048-upper", "iosseg-068-upper",
+                                     "iosseg-081-upper", "iosseg-093-upper", "t3ds-01EDMPPZ-upper"};
+const KnownOpenCombination kHeldOutOpen[] = {
+    {"t3ds-01EDMPPZ-upper", "alternating ±(buccal 3 + rotation 20°)", 250}};  // measured 217
+TEST(MorphQuality, HeldOutScansWholeArchCombinationsWithTheBorderFixed) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  const CombinationCounts c = check_whole_arch_combinations(kHeldOutScans, kHeldOutOpen);
+  EXPECT_EQ(c.asserted, 59);  // 10 combinations x 6 scans, less the open one
+  EXPECT_EQ(c.open, 1);       // the open combination was met (a fix makes it clean: move it to asserted)
 }
 
 // The sample table of docs/gum.md: every 20th scan of ../shared/data/scans that is not an alsh scan (those
