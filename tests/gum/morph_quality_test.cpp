@@ -763,8 +763,9 @@ TEST(MorphQuality, SampleScansWholeArchCombinationsWithTheBorderFixed) {
 // of the same 10 combinations. 59 of the 60 are clean. Still open: the bucco-lingual scissor on
 // t3ds-01EDMPPZ-upper (no tooth touches, so every tooth makes its whole 3 mm / 20° move; the morph folds 40
 // gum faces and crosses 71 pairs between 22, 23 and 24, the FoldRelaxer unfolds every flip into overlapping
-// sheets, 217 crossing pairs, 0 flips). It fails at every parameter setting measured in round 10 (92-490
-// pairs; docs/gum.md), so it is bounded here, not asserted clean.
+// sheets, 217 crossing pairs, 0 flips). The settings measured in round 10 that clear it (interdental gap 6
+// mm, papilla widening 4.5 mm) break 4-5 other rows of the 130 (docs/gum.md), so it is bounded here, not
+// asserted clean.
 const std::string kHeldOutScans[] = {"iosseg-035-lower", "iosseg-048-upper", "iosseg-068-upper",
                                      "iosseg-081-upper", "iosseg-093-upper", "t3ds-01EDMPPZ-upper"};
 const KnownOpenCombination kHeldOutOpen[] = {
