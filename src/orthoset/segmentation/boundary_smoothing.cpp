@@ -14,6 +14,8 @@
 #include <map>
 #include <set>
 
+#include "orthoset/geometry/curvature.hpp"
+
 namespace orthoset {
 namespace {
 
@@ -288,9 +290,26 @@ class MaxFlow {
 
 void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                      std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,
-                     std::span<const int> region) {
+                     std::span<const int> region, std::span<const double> concavity) {
   for (int pass = 0; pass < options.cut_passes; ++pass)
-    cut_outlines(mesh, topo, barrier, seeds, labels, options, region);
+    cut_outlines(mesh, topo, barrier, seeds, labels, options, region, concavity);
+}
+
+std::vector<double> cut_concavity(const Mesh& mesh, const SmoothingOptions& options) {
+  if (options.cut_fine_below <= 0 || mesh.faces.empty()) return {};
+  std::vector<double> edges;
+  edges.reserve(mesh.faces.size());
+  for (const auto& f : mesh.faces)  // one edge per face: about a third of the edges, evenly spread
+    edges.push_back((mesh.positions[static_cast<size_t>(f[0])] - mesh.positions[static_cast<size_t>(f[1])]).norm());
+  const auto mid = edges.begin() + static_cast<std::ptrdiff_t>(edges.size() / 2);
+  std::nth_element(edges.begin(), mid, edges.end());
+  if (*mid >= options.cut_fine_below) return {};
+  CurvatureOptions co;
+  co.radius = options.cut_curvature_radius;
+  const Curvature k = principal_curvature(mesh, co);
+  std::vector<double> out(k.k_min.size());
+  for (size_t v = 0; v < out.size(); ++v) out[v] = std::max(0.0, -k.k_min[v]);
+  return out;
 }
 
 int cut_band_rings(const Mesh& mesh, std::span<const int> outline, const MeshTopology& topo,
@@ -312,7 +331,7 @@ int cut_band_rings(const Mesh& mesh, std::span<const int> outline, const MeshTop
 
 void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                   std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,
-                  std::span<const int> region) {
+                  std::span<const int> region, std::span<const double> concavity_in) {
   if (options.cut_rings <= 0) return;
   const int n = topo.num_vertices();
   // Per-thread work arrays, neutral between calls (a local update costs what it touches).
@@ -358,9 +377,13 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
   // A tooth's concavities are shifted down by `shift` (its groove's excess over cut_sharp_groove), and
   // its outer share is `outer_share` (see SmoothingOptions).
   double shift = 0, outer_share = options.cut_outer_share;
-  auto concavity = [&](int v) {
-    return std::min(barrier[static_cast<size_t>(v)], options.cut_max_concavity + shift) - shift;
+  // What the cut weighs at a vertex: the barrier, or where the cut has a concavity of its own, that one
+  // (the thinned boundary then no wall; paint still is).
+  auto measured = [&](int v) {
+    const double b = barrier[static_cast<size_t>(v)];
+    return concavity_in.empty() || b >= options.cut_paint_from ? b : concavity_in[static_cast<size_t>(v)];
   };
+  auto concavity = [&](int v) { return std::min(measured(v), options.cut_max_concavity + shift) - shift; };
   thread_local std::vector<double> groove;
   for (const int t : teeth) {
     std::vector<int>& starts = outline[static_cast<size_t>(t)];
@@ -373,7 +396,7 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
       groove.clear();
       for (int v : starts)
         if (barrier[static_cast<size_t>(v)] < options.cut_wall_from)
-          groove.push_back(barrier[static_cast<size_t>(v)]);
+          groove.push_back(measured(v));
       if (!groove.empty()) {
         const auto mid = groove.begin() + static_cast<std::ptrdiff_t>((groove.size() - 1) / 2);
         std::nth_element(groove.begin(), mid, groove.end());

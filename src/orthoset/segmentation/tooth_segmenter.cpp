@@ -65,6 +65,7 @@ ToothSegmenter::ToothSegmenter(Mesh mesh, SegmentationOptions options)
       curvature_(compute_curvature(mesh_, options_)),
       detected_(concave_feature_region(mesh_, topo_, curvature_, options_.feature)),
       painter_(mesh_, topo_, detected_) {
+  cut_concavity_ = cut_concavity(mesh_, options_.smoothing);
   report(options_.progress, 0.6, "thinning");
   rethin_and_barrier(nullptr);
   // The gingiva is seeded on the scan's border, not on the rims of holes (a hole in a crown would
@@ -288,7 +289,7 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
     refine_outlines(mesh_, topo_, barrier_, seeds, precut_, options_.growing, options_.smoothing);
     clean_labels(topo_, seeds, precut_, options_.smoothing);
     labels_ = precut_;
-    smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing);
+    smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, {}, cut_concavity_);
     if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_);
     report(options_.progress, 1.0, "done");
     return;
@@ -314,7 +315,7 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
       mark_[static_cast<size_t>(v)] = 0;
       labels_[static_cast<size_t>(v)] = precut_[static_cast<size_t>(v)];
     }
-    smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, recut);
+    smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, recut, cut_concavity_);
     if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_, recut);
   }
   report(options_.progress, 1.0, "done");
