@@ -136,6 +136,68 @@ TEST(SmoothOutlines, CutsASharpGrooveOnTheCrownSideOfItsDeepestLine) {
   EXPECT_EQ(mild, mild_plain);
 }
 
+// On a fine mesh the cut weighs the concavity it is given (cut_concavity's one-ring fit) instead of the
+// barrier, whose 0.5 mm fit blurs the groove over several rings and whose thinned-boundary wall may lie on
+// the gum side of the deepest line (on the 100k-vertex synthetic arches it does at 79 % of the line
+// vertices given to a crown; seg10a): with its own concavity the outline moves onto the deepest line's
+// crown side, with the barrier alone it stays on the wall. Paint stays a wall either way.
+TEST(SmoothOutlines, FollowsItsOwnConcavityNotTheThinnedBoundaryOnAFineMesh) {
+  const Mesh m = test::icosphere(6, 10.0);  // ~0.16 mm edges
+  const MeshTopology topo(m);
+  const double groove_z = 5.0, wall_z = groove_z - 0.3;
+  std::vector<double> fine(m.positions.size()), barrier(m.positions.size()), painted(m.positions.size());
+  for (size_t v = 0; v < fine.size(); ++v) {
+    const double d = m.positions[v].z() - groove_z;  // + toward the crown
+    fine[v] = std::max(0.0, 2.6 - (d > 0 ? 3.0 : 2.0) * std::abs(d));
+    const double dw = m.positions[v].z() - wall_z;
+    barrier[v] = std::max(0.0, 2.0 - 1.2 * std::abs(dw));  // blurred, its peak on the gum side
+    painted[v] = barrier[v];
+    if (std::abs(dw) < 0.08) {
+      barrier[v] += GrowingOptions{}.wall;
+      painted[v] = GrowingOptions{}.painted_wall;
+    }
+  }
+  std::vector<int> start(m.positions.size(), 0);
+  for (size_t v = 0; v < start.size(); ++v) start[v] = m.positions[v].z() > wall_z ? 1 : 0;
+  const std::vector<Seed> seeds{{top_vertex(m), 1}};
+  auto gum_side_given_to_tooth = [&](const std::vector<int>& labels) {
+    int n = 0;
+    for (size_t v = 0; v < labels.size(); ++v) n += m.positions[v].z() < groove_z && labels[v] == 1;
+    return n;
+  };
+  std::vector<int> own = start, plain = start, paint = start;
+  smooth_outlines(m, topo, barrier, seeds, own, {}, {}, fine);
+  smooth_outlines(m, topo, barrier, seeds, plain);
+  smooth_outlines(m, topo, painted, seeds, paint, {}, {}, fine);
+  EXPECT_EQ(gum_side_given_to_tooth(own), 0);
+  int crown_lost = 0;
+  for (size_t v = 0; v < own.size(); ++v) crown_lost += m.positions[v].z() > groove_z + 0.15 && own[v] != 1;
+  EXPECT_EQ(crown_lost, 0);
+  EXPECT_TRUE(outline_report(m, topo, own, 1).clean());
+  EXPECT_GT(gum_side_given_to_tooth(plain), 100);
+  EXPECT_GT(gum_side_given_to_tooth(paint), 100);
+}
+
+// cut_concavity: the one-ring concavity (1/mm) on a mesh whose median edge is under cut_fine_below, none on
+// a coarser one (the labelled real scans' median edges are 0.61-0.93 mm: they keep the barrier). Inside a
+// sphere of radius 10 mm (faces turned inward) the concavity is 1/10 mm everywhere.
+TEST(SmoothOutlines, HasAConcavityOfItsOwnOnlyOnAFineMesh) {
+  for (const int subdivisions : {4, 6}) {  // ~0.65 mm and ~0.16 mm edges
+    Mesh m = test::icosphere(subdivisions, 10.0);
+    for (auto& f : m.faces) std::swap(f[1], f[2]);
+    const std::vector<double> c = cut_concavity(m);
+    if (subdivisions == 4) {
+      EXPECT_TRUE(c.empty());
+      continue;
+    }
+    ASSERT_EQ(c.size(), m.positions.size());
+    for (const double x : c) EXPECT_NEAR(x, 0.1, 0.01);
+    SmoothingOptions never;
+    never.cut_fine_below = 0;
+    EXPECT_TRUE(cut_concavity(m, never).empty());
+  }
+}
+
 // The cut's band spans at least cut_band mm on a fine mesh and cut_rings rings on a coarse one (cut_band is
 // 2 mm by default, used where the narrow cut reaches its edge: see its comment).
 TEST(SmoothOutlines, BandSpansTheSameWidthInMillimetresOnAFineMesh) {

@@ -1,6 +1,8 @@
 // Segmentation of synthetic arches (orthoset synth: exact ground truth).
-// The issue's goal is mean tooth IoU >= 0.98 here in automatic mode; it is not reached (see
-// DISABLED_ReachesTheIssueGoal below and docs/segmentation.md, "Outline precision (seg6a)"). Measured at
+// The issue's goal is mean tooth IoU >= 0.98 here in automatic mode. Since round 10 (seg10a) it is reached
+// at the synth default of 100k vertices on seeds 1 and 2 (ReachesTheIssueGoalAtTheDefaultResolution), not
+// yet at 20k nor on every held-out 100k arch (DISABLED_ReachesTheIssueGoal below; docs/segmentation.md,
+// "Outline precision (seg6a)" to "Outline precision, round 10 (seg10a)"). Measured at
 // 20k vertices since the synthetic labels were made exact at mesh resolution (seg6a: the mesh split along
 // the groove's deepest line, a 0.8 mm crown-gum blend) and the outline cut's outer share went 0.5 -> 0.55:
 // with the ground-truth seeds 0.954 (open upper, seed 1), 0.950 (closed lower, seed 2), 0.951 (open lower,
@@ -117,52 +119,65 @@ TEST(SyntheticSegmentation, AutomaticModeNumbersEveryToothOfTheDemoCase) {
   }
 }
 
-// At `orthoset synth`'s default resolution (100k vertices, 0.27 mm edges), automatic mode. Measured
-// 2026-12-15: open upper seed 1 0.9731, closed lower seed 2 0.9548, 14/14 each: 46 of seed 2 floods 630
-// gum vertices 1.3 mm beyond its groove, farther than the outline cut's 4 rings (1.1 mm here) can trim. A
-// band at least 2 mm wide (SmoothingOptions::cut_band = 2, seg7a) trims it: 0.9736 / 0.9672; on by default
-// since round 8 (seg8a: only where the narrow cut reaches its edge, in full runs), with cut_floor 0.01
-// 0.9760 / 0.9709 (floor 0.965 -> 0.97); with the sharp-groove cost (SmoothingOptions::cut_sharp_groove,
-// seg9a) 0.9796 / 0.9746 (floor 0.97 -> 0.972). Runs in about 25 s (two 100k arches are synthesised).
-TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolution) {
+SegmentationScore segment_at_the_default_resolution(Jaw jaw, int seed, bool closed) {
+  return segment_synthetic(jaw, static_cast<std::uint64_t>(seed), closed, Jaw::kUnknown,
+                           SynthOptions{}.target_vertices);
+}
+
+// The issue's goal at `orthoset synth`'s default resolution (100k vertices, 0.29 mm median edge), automatic
+// mode: mean tooth IoU >= 0.98 on the open upper arch (seed 1) and the closed lower one (seed 2), 14/14
+// matched and numbered. History (2026-12-15): 0.9731 / 0.9548 (46 of seed 2 flooded 630 gum vertices
+// beyond the cut's 4 rings); the cut's 2 mm band (seg7a, on where needed since seg8a) and cut_floor 0.01
+// 0.9760 / 0.9709; the sharp-groove cost (seg9a) 0.9796 / 0.9746; round 10 (seg10a): on a mesh this fine
+// the cut weighs a one-ring concavity of its own and the thinned boundary is no wall for it
+// (SmoothingOptions::cut_fine_below) 0.9823 / 0.9814. Runs in about 30 s (two 100k arches are
+// synthesised).
+TEST(SyntheticSegmentation, ReachesTheIssueGoalAtTheDefaultResolution) {
   for (const auto& [jaw, seed, closed] :
        {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
-    const auto r = segment_synthetic(jaw, static_cast<std::uint64_t>(seed), closed, Jaw::kUnknown,
-                                     SynthOptions{}.target_vertices);
+    const auto r = segment_at_the_default_resolution(jaw, seed, closed);
     RecordProperty("tooth_iou_" + std::to_string(seed), std::to_string(r.tooth_iou));
     EXPECT_EQ(r.missed, 0) << seed;
     EXPECT_EQ(r.extra, 0) << seed;
     EXPECT_EQ(r.id_rate, 1.0) << seed;
-    EXPECT_GE(r.tooth_iou, 0.972) << seed;
+    EXPECT_GE(r.tooth_iou, 0.98) << seed;
   }
 }
 
-// The issue's goal: mean tooth IoU >= 0.98 in automatic mode on the synthetic arches, at 20k vertices and
-// at `orthoset synth`'s default 100k. Disabled because it is not reached: measured 2026-12-15 (seg8a, the
-// cut's 2 mm band and cut_floor 0.01) 0.9578 / 0.9532 at 20k and 0.9760 / 0.9709 at 100k (open upper seed
-// 1 / closed lower seed 2; seg7a: 0.9548 / 0.9487 and 0.9736 / 0.9672); with the ground-truth seeds
-// 0.9571 / 0.9467 and 0.9761 / 0.9711, so what is missing is outline precision, not seeding
-// (docs/segmentation.md, "Outline precision, round 8 (seg8a)"). Nearly every wrong vertex lies within one
-// ring of the true outline: at 100k 524 / 430 per arch are deepest-line vertices (gingiva in the labels)
-// given to a crown, because there the 0.5 mm curvature fit rates the crown-side ring and the next gum ring
-// about as concave as the line itself (all near the cut's 2 /mm cap); a local rule that hands such
-// vertices to the gum (the fitted concavity peak, a valley test, a k_min ratio) gains 0.005-0.01 on the
-// synthetic arches and costs the real scans' seeded IoU 0.002-0.02. The synthetic labels follow the real
-// annotators' convention across the groove (the label boundary lies 0.01-0.06 mm on the crown side of the
-// fitted concavity peak, real 0.05 mm: docs/synth.md, Labels), so the generator is not the cause.
-// seg9a: the cut's concavities shifted by the groove's excess over 1 /mm where a tooth's outline is that
-// sharp, with outer share 0.8 there (SmoothingOptions::cut_sharp_groove): 100k 0.9796 / 0.9746 (gingiva
-// vertices given to a crown 372 / 285); 20k unchanged (its grooves are under 1 /mm), still short by 0.022 /
-// 0.027 (docs/segmentation.md, "Outline precision, round 9 (seg9a)").
+// Held out (never used to choose a rule or a value): the open lower arch (seed 3) and the closed upper one
+// (seed 4) at 100k. Measured 2026-12-15 (seg10a): 0.9787 / 0.9771 (main before: 0.9747 / 0.9720); the
+// floor guards them, the goal itself is DISABLED_ReachesTheIssueGoal's. About 30 s.
+TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolutionOnHeldOutArches) {
+  for (const auto& [jaw, seed, closed] :
+       {std::tuple{Jaw::kLower, 3, false}, std::tuple{Jaw::kUpper, 4, true}}) {
+    const auto r = segment_at_the_default_resolution(jaw, seed, closed);
+    RecordProperty("tooth_iou_" + std::to_string(seed), std::to_string(r.tooth_iou));
+    EXPECT_EQ(r.missed, 0) << seed;
+    EXPECT_EQ(r.extra, 0) << seed;
+    EXPECT_EQ(r.id_rate, 1.0) << seed;
+    EXPECT_GE(r.tooth_iou, 0.975) << seed;
+  }
+}
+
+// The issue's goal (mean tooth IoU >= 0.98, automatic) where it is still missed. Disabled because it is not
+// reached (measured 2026-12-15, seg10a, docs/segmentation.md "Outline precision, round 10 (seg10a)"):
+// - 20k (seeds 1 / 2): 0.9578 / 0.9532, short by 0.022 / 0.027. There the cut keeps the barrier (median edge
+//   0.63 mm, over cut_fine_below) and no tooth crosses seg9a's sharp-groove threshold.
+// - 100k, held-out seeds 3 (open lower), 4 (closed upper), 6 (closed lower): 0.9787 / 0.9771 / 0.9780,
+//   short by 0.0013-0.0029 (seed 5, open upper: 0.9803). What is left at 100k is mostly deepest-line
+//   vertices given to a crown next to a contact: on seed 2, 230 of the 262 such vertices lie within 9 rings
+//   (2.5 mm) of a crown-to-crown contact, where the gingival papilla between two crowns is narrower than the
+//   two grooves' concave bands and its middle is the most concave ring (1-ring fit: 2.57 /mm against the
+//   labelled line's 2.08), so the cut gives the papilla's flanks to the crowns.
 TEST(SyntheticSegmentation, DISABLED_ReachesTheIssueGoal) {
-  for (const int vertices : {20000, SynthOptions{}.target_vertices})
-    for (const auto& [jaw, seed, closed] :
-         {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
-      const auto r =
-          segment_synthetic(jaw, static_cast<std::uint64_t>(seed), closed, Jaw::kUnknown, vertices);
-      EXPECT_EQ(r.missed, 0) << seed << " " << vertices;
-      EXPECT_GE(r.tooth_iou, 0.98) << seed << " " << vertices;
-    }
+  for (const auto& [jaw, seed, closed, vertices] :
+       {std::tuple{Jaw::kUpper, 1, false, 20000}, std::tuple{Jaw::kLower, 2, true, 20000},
+        std::tuple{Jaw::kLower, 3, false, 100000}, std::tuple{Jaw::kUpper, 4, true, 100000},
+        std::tuple{Jaw::kUpper, 5, false, 100000}, std::tuple{Jaw::kLower, 6, true, 100000}}) {
+    const auto r = segment_synthetic(jaw, static_cast<std::uint64_t>(seed), closed, Jaw::kUnknown, vertices);
+    EXPECT_EQ(r.missed, 0) << seed << " " << vertices;
+    EXPECT_GE(r.tooth_iou, 0.98) << seed << " " << vertices;
+  }
 }
 
 // The jaw is detected from the scan alone (palate, partition costs, occlusal bend), for open and closed

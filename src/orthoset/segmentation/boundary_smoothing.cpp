@@ -300,7 +300,8 @@ std::vector<double> cut_concavity(const Mesh& mesh, const SmoothingOptions& opti
   std::vector<double> edges;
   edges.reserve(mesh.faces.size());
   for (const auto& f : mesh.faces)  // one edge per face: about a third of the edges, evenly spread
-    edges.push_back((mesh.positions[static_cast<size_t>(f[0])] - mesh.positions[static_cast<size_t>(f[1])]).norm());
+    edges.push_back(
+        (mesh.positions[static_cast<size_t>(f[0])] - mesh.positions[static_cast<size_t>(f[1])]).norm());
   const auto mid = edges.begin() + static_cast<std::ptrdiff_t>(edges.size() / 2);
   std::nth_element(edges.begin(), mid, edges.end());
   if (*mid >= options.cut_fine_below) return {};
@@ -395,8 +396,7 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
     if (options.cut_sharp_groove > 0) {
       groove.clear();
       for (int v : starts)
-        if (barrier[static_cast<size_t>(v)] < options.cut_wall_from)
-          groove.push_back(measured(v));
+        if (barrier[static_cast<size_t>(v)] < options.cut_wall_from) groove.push_back(measured(v));
       if (!groove.empty()) {
         const auto mid = groove.begin() + static_cast<std::ptrdiff_t>((groove.size() - 1) / 2);
         std::nth_element(groove.begin(), mid, groove.end());

@@ -86,8 +86,8 @@ struct SmoothingOptions {
   /// 10 (seg10a)").
   double cut_fine_below = 0.4;
   double cut_curvature_radius = 0.0;  ///< mm
-  double cut_paint_from = 1e6;        ///< 1/mm: a barrier at or above this is paint (GrowingOptions::painted_wall)
-  bool tidy = true;  ///< tidy_outlines after the cut (spurs and pinches removed)
+  double cut_paint_from = 1e6;  ///< 1/mm: a barrier at or above this is paint (GrowingOptions::painted_wall)
+  bool tidy = true;             ///< tidy_outlines after the cut (spurs and pinches removed)
 };
 
 /// Outline refinement: the vertices within `band_rings` rings of an outline between two labels are

@@ -156,8 +156,8 @@ class ToothSegmenter {
   std::vector<char> boundary_;
   std::vector<double> thin_priority_;  ///< thinning order: k_min, painted-in vertices last
   std::vector<double> barrier_;
-  std::vector<double> cut_concavity_;  ///< the outline cut's concavity (SmoothingOptions::cut_curvature_radius)
-  std::vector<int> border_;  ///< vertices on the scan's open border
+  std::vector<double> cut_concavity_;  ///< the cut's own (cut_concavity; empty on a coarse mesh)
+  std::vector<int> border_;            ///< vertices on the scan's open border
   std::vector<ToothSeed> seeds_;
   GrowthState growth_;
   std::vector<int> labels_;
