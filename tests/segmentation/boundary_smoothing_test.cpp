@@ -138,7 +138,7 @@ TEST(SmoothOutlines, CutsASharpGrooveOnTheCrownSideOfItsDeepestLine) {
 
 // On a fine mesh the cut weighs the concavity it is given (cut_concavity's one-ring fit) instead of the
 // barrier, whose 0.5 mm fit blurs the groove over several rings and whose thinned-boundary wall may lie on
-// the gum side of the deepest line (on the 100k-vertex synthetic arches it does at 79 % of the line
+// the gum side of the deepest line (on the 100k-vertex synthetic arches it does at 74 % of the line
 // vertices given to a crown; seg10a): with its own concavity the outline moves onto the deepest line's
 // crown side, with the barrier alone it stays on the wall. Paint stays a wall either way.
 TEST(SmoothOutlines, FollowsItsOwnConcavityNotTheThinnedBoundaryOnAFineMesh) {
