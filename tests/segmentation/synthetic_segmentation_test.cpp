@@ -18,6 +18,8 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <initializer_list>
+#include <string>
 #include <tuple>
 #include <utility>
 
@@ -119,9 +121,19 @@ TEST(SyntheticSegmentation, AutomaticModeNumbersEveryToothOfTheDemoCase) {
   }
 }
 
-SegmentationScore segment_at_the_default_resolution(Jaw jaw, int seed, bool closed) {
-  return segment_synthetic(jaw, static_cast<std::uint64_t>(seed), closed, Jaw::kUnknown,
-                           SynthOptions{}.target_vertices);
+// Automatic mode on each arch (jaw, seed, closed) at `orthoset synth`'s default resolution: every tooth
+// matched and numbered, mean tooth IoU at least `floor` (recorded as tooth_iou_<seed>).
+void expect_at_the_default_resolution(std::initializer_list<std::tuple<Jaw, int, bool>> arches,
+                                      double floor) {
+  for (const auto& [jaw, seed, closed] : arches) {
+    const auto r = segment_synthetic(jaw, static_cast<std::uint64_t>(seed), closed, Jaw::kUnknown,
+                                     SynthOptions{}.target_vertices);
+    ::testing::Test::RecordProperty("tooth_iou_" + std::to_string(seed), std::to_string(r.tooth_iou));
+    EXPECT_EQ(r.missed, 0) << seed;
+    EXPECT_EQ(r.extra, 0) << seed;
+    EXPECT_EQ(r.id_rate, 1.0) << seed;
+    EXPECT_GE(r.tooth_iou, floor) << seed;
+  }
 }
 
 // The issue's goal at `orthoset synth`'s default resolution (100k vertices, 0.29 mm median edge), automatic
@@ -133,30 +145,14 @@ SegmentationScore segment_at_the_default_resolution(Jaw jaw, int seed, bool clos
 // (SmoothingOptions::cut_fine_below) 0.9823 / 0.9814. Runs in about 30 s (two 100k arches are
 // synthesised).
 TEST(SyntheticSegmentation, ReachesTheIssueGoalAtTheDefaultResolution) {
-  for (const auto& [jaw, seed, closed] :
-       {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
-    const auto r = segment_at_the_default_resolution(jaw, seed, closed);
-    RecordProperty("tooth_iou_" + std::to_string(seed), std::to_string(r.tooth_iou));
-    EXPECT_EQ(r.missed, 0) << seed;
-    EXPECT_EQ(r.extra, 0) << seed;
-    EXPECT_EQ(r.id_rate, 1.0) << seed;
-    EXPECT_GE(r.tooth_iou, 0.98) << seed;
-  }
+  expect_at_the_default_resolution({{Jaw::kUpper, 1, false}, {Jaw::kLower, 2, true}}, 0.98);
 }
 
 // Held out (never used to choose a rule or a value): the open lower arch (seed 3) and the closed upper one
 // (seed 4) at 100k. Measured 2026-12-15 (seg10a): 0.9787 / 0.9771 (main before: 0.9747 / 0.9720); the
 // floor guards them, the goal itself is DISABLED_ReachesTheIssueGoal's. About 30 s.
 TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolutionOnHeldOutArches) {
-  for (const auto& [jaw, seed, closed] :
-       {std::tuple{Jaw::kLower, 3, false}, std::tuple{Jaw::kUpper, 4, true}}) {
-    const auto r = segment_at_the_default_resolution(jaw, seed, closed);
-    RecordProperty("tooth_iou_" + std::to_string(seed), std::to_string(r.tooth_iou));
-    EXPECT_EQ(r.missed, 0) << seed;
-    EXPECT_EQ(r.extra, 0) << seed;
-    EXPECT_EQ(r.id_rate, 1.0) << seed;
-    EXPECT_GE(r.tooth_iou, 0.975) << seed;
-  }
+  expect_at_the_default_resolution({{Jaw::kLower, 3, false}, {Jaw::kUpper, 4, true}}, 0.975);
 }
 
 // The issue's goal (mean tooth IoU >= 0.98, automatic) where it is still missed. Disabled because it is not
