@@ -142,14 +142,14 @@ void expect_at_the_default_resolution(std::initializer_list<std::tuple<Jaw, int,
 // beyond the cut's 4 rings); the cut's 2 mm band (seg7a, on where needed since seg8a) and cut_floor 0.01
 // 0.9760 / 0.9709; the sharp-groove cost (seg9a) 0.9796 / 0.9746; round 10 (seg10a): on a mesh this fine
 // the cut weighs a one-ring concavity of its own and the thinned boundary is no wall for it
-// (SmoothingOptions::cut_fine_below) 0.9823 / 0.9814. Runs in about 30 s (two 100k arches are
-// synthesised).
+// (SmoothingOptions::cut_fine_below) 0.9823 / 0.9814, and seg7a's contact rule there
+// (SmoothingOptions::contacts) 0.9825 / 0.9818. Runs in about 30 s (two 100k arches are synthesised).
 TEST(SyntheticSegmentation, ReachesTheIssueGoalAtTheDefaultResolution) {
   expect_at_the_default_resolution({{Jaw::kUpper, 1, false}, {Jaw::kLower, 2, true}}, 0.98);
 }
 
 // Held out (never used to choose a rule or a value): the open lower arch (seed 3) and the closed upper one
-// (seed 4) at 100k. Measured 2026-12-15 (seg10a): 0.9787 / 0.9771 (main before: 0.9747 / 0.9720); the
+// (seed 4) at 100k. Measured 2026-12-15 (seg10a): 0.9803 / 0.9779 (main before: 0.9747 / 0.9720); the
 // floor guards them, the goal itself is DISABLED_ReachesTheIssueGoal's. About 30 s.
 TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolutionOnHeldOutArches) {
   expect_at_the_default_resolution({{Jaw::kLower, 3, false}, {Jaw::kUpper, 4, true}}, 0.975);
@@ -159,8 +159,8 @@ TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolutionOnHeldOutArches) 
 // reached (measured 2026-12-15, seg10a, docs/segmentation.md "Outline precision, round 10 (seg10a)"):
 // - 20k (seeds 1 / 2): 0.9578 / 0.9532, short by 0.022 / 0.027. There the cut keeps the barrier (median edge
 //   0.63 mm, over cut_fine_below) and no tooth crosses seg9a's sharp-groove threshold.
-// - 100k, held-out seeds 3 (open lower), 4 (closed upper), 6 (closed lower): 0.9787 / 0.9771 / 0.9780,
-//   short by 0.0013-0.0029 (seed 5, open upper: 0.9803). What is left at 100k is mostly deepest-line
+// - 100k, held-out seed 4 (closed upper): 0.9779, short by 0.0021; seeds 3 (open lower), 5 (open upper)
+//   and 6 (closed lower) reach it (0.9803 / 0.9804 / 0.9801). What is left at 100k is mostly deepest-line
 //   vertices given to a crown next to a contact: on seed 2, 230 of the 262 such vertices lie within 9 rings
 //   (2.5 mm) of a crown-to-crown contact, where the gingival papilla between two crowns is narrower than the
 //   two grooves' concave bands and its middle is the most concave ring (1-ring fit: 2.57 /mm against the

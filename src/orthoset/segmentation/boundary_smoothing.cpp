@@ -15,6 +15,7 @@
 #include <set>
 
 #include "orthoset/geometry/curvature.hpp"
+#include "orthoset/segmentation/contact_refinement.hpp"
 
 namespace orthoset {
 namespace {
@@ -293,6 +294,7 @@ void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
                      std::span<const int> region, std::span<const double> concavity) {
   for (int pass = 0; pass < options.cut_passes; ++pass)
     cut_outlines(mesh, topo, barrier, seeds, labels, options, region, concavity);
+  if (!concavity.empty() && region.empty()) refine_contacts(mesh, topo, seeds, labels, options.contacts);
 }
 
 std::vector<double> cut_concavity(const Mesh& mesh, const SmoothingOptions& options) {

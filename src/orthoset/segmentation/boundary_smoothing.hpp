@@ -8,7 +8,9 @@
 // 3. Smoothing: a vertex whose neighbours are in strict majority of another label takes that label
 //    (`iterations` sweeps; seeds never change).
 // 4. Cut along the groove (smooth_outlines): each tooth's outline becomes the cheapest closed cut near it
-//    (a minimum s-t cut weighted by concavity: a discrete geodesic active contour).
+//    (a minimum s-t cut weighted by concavity: a discrete geodesic active contour). In a full run on a fine
+//    mesh (see SmoothingOptions::cut_fine_below) each contact vertex between two crowns then goes to the
+//    crown whose surface it continues (refine_contacts, contact_refinement.hpp).
 // 5. Tidy (tidy_outlines): spurs and pinches left are removed. outline_report checks the result.
 #pragma once
 
@@ -16,6 +18,7 @@
 #include <vector>
 
 #include "orthoset/mesh/topology.hpp"
+#include "orthoset/segmentation/contact_refinement.hpp"
 #include "orthoset/segmentation/region_growing.hpp"
 
 namespace orthoset {
@@ -87,7 +90,14 @@ struct SmoothingOptions {
   double cut_fine_below = 0.4;
   double cut_curvature_radius = 0.0;  ///< mm
   double cut_paint_from = 1e6;  ///< 1/mm: a barrier at or above this is paint (GrowingOptions::painted_wall)
-  bool tidy = true;             ///< tidy_outlines after the cut (spurs and pinches removed)
+  /// In a full run (no `region`) where the cut has its own concavity (a fine mesh), refine_contacts follows
+  /// it (seg7a's rule, d8ce084). 100k automatic, seeds 1-6: 0.9823 / 0.9814 / 0.9787 / 0.9771 / 0.9803 /
+  /// 0.9780 -> 0.9825 / 0.9818 / 0.9803 / 0.9779 / 0.9804 / 0.9801 (seg10a). Not on coarse meshes: on the
+  /// 157 real scans it cost automatic mode 3 missed teeth (115 -> 118) by moving the second pass's seeds
+  /// (seg7a, round 7). Not in incremental updates: there it put a paint stroke on the 213k-face scan at
+  /// 26-31 ms CPU (full runs only: 22-23 ms, main 27-30 ms in the same run).
+  ContactOptions contacts = {};
+  bool tidy = true;  ///< tidy_outlines after the cut (spurs and pinches removed)
 };
 
 /// Outline refinement: the vertices within `band_rings` rings of an outline between two labels are

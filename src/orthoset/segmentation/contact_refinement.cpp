@@ -1,0 +1,83 @@
+#include "orthoset/segmentation/contact_refinement.hpp"
+
+#include <algorithm>
+
+namespace orthoset {
+namespace {
+
+// Area-weighted normal of v (unnormalised: the sum of its faces' cross products).
+Vec3 area_normal(const Mesh& mesh, const MeshTopology& topo, int v) {
+  Vec3 n = Vec3::Zero();
+  for (int f : topo.vertex_faces(v)) {
+    const auto& fv = mesh.faces[static_cast<size_t>(f)];
+    const Vec3& a = mesh.positions[static_cast<size_t>(fv[0])];
+    n += (mesh.positions[static_cast<size_t>(fv[1])] - a)
+             .cross(mesh.positions[static_cast<size_t>(fv[2])] - a);
+  }
+  return n;
+}
+
+}  // namespace
+
+int refine_contacts(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
+                    std::vector<int>& labels, const ContactOptions& options, std::span<const int> region) {
+  if (options.margin < 0 || options.rings <= 0) return 0;
+  const int n = topo.num_vertices();
+  thread_local std::vector<char> is_seed, seen;  // per thread, all zero between calls
+  if (is_seed.size() != static_cast<size_t>(n)) {
+    is_seed.assign(static_cast<size_t>(n), 0);
+    seen.assign(static_cast<size_t>(n), 0);
+  }
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 1;
+  thread_local std::vector<std::pair<int, int>> changes;
+  thread_local std::vector<int> near, ring, next;
+  changes.clear();
+  auto decide = [&](int v) {
+    const int a = labels[static_cast<size_t>(v)];
+    if (a <= 0 || is_seed[static_cast<size_t>(v)]) return;
+    int b = -1;
+    for (int w : topo.vertex_neighbors(v)) {
+      const int lw = labels[static_cast<size_t>(w)];
+      if (lw > 0 && lw != a) b = b < 0 ? lw : std::min(b, lw);
+    }
+    if (b < 0) return;
+    // The vertices within `rings` rings of v.
+    near.assign(1, v);
+    ring.assign(1, v);
+    seen[static_cast<size_t>(v)] = 1;
+    for (int r = 0; r < options.rings; ++r) {
+      next.clear();
+      for (int x : ring)
+        for (int w : topo.vertex_neighbors(x))
+          if (!seen[static_cast<size_t>(w)]) {
+            seen[static_cast<size_t>(w)] = 1;
+            next.push_back(w);
+            near.push_back(w);
+          }
+      ring.swap(next);
+    }
+    Vec3 na = Vec3::Zero(), nb = Vec3::Zero();
+    for (int w : near) {
+      seen[static_cast<size_t>(w)] = 0;
+      if (w == v) continue;
+      const int lw = labels[static_cast<size_t>(w)];
+      if (lw == a) na += area_normal(mesh, topo, w).normalized();
+      if (lw == b) nb += area_normal(mesh, topo, w).normalized();
+    }
+    const Vec3 nv = area_normal(mesh, topo, v);
+    if (na.norm() == 0 || nb.norm() == 0 || nv.norm() == 0) return;
+    const Vec3 u = nv.normalized();
+    if (u.dot(nb.normalized()) > u.dot(na.normalized()) + options.margin) changes.emplace_back(v, b);
+  };
+  if (region.empty())
+    for (int v = 0; v < n; ++v) decide(v);
+  else
+    for (int v : region) decide(v);
+  for (const auto& [v, l] : changes) labels[static_cast<size_t>(v)] = l;
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 0;
+  return static_cast<int>(changes.size());
+}
+
+}  // namespace orthoset

@@ -1,0 +1,90 @@
+#include "orthoset/segmentation/contact_refinement.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace orthoset {
+namespace {
+
+// Two crowns' surfaces meeting in a V-shaped crease along x = 0 (z = slope |x|), as a grid whose columns
+// lie half an edge off the crease (no vertex on it), like the synthetic contacts.
+struct Fold {
+  Mesh mesh;
+  int columns = 0, rows = 0;
+  int at(int i, int j) const { return j * columns + i; }
+  double x(int i) const { return mesh.positions[static_cast<size_t>(at(i, 0))].x(); }
+};
+
+Fold folded_grid(int columns, int rows, double edge, double slope) {
+  Fold g;
+  g.columns = columns;
+  g.rows = rows;
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < columns; ++i) {
+      const double x = (i + 0.5 - columns / 2.0) * edge;
+      g.mesh.positions.emplace_back(x, j * edge, slope * std::abs(x));
+    }
+  for (int j = 0; j + 1 < rows; ++j)
+    for (int i = 0; i + 1 < columns; ++i) {
+      g.mesh.faces.push_back({g.at(i, j), g.at(i + 1, j), g.at(i + 1, j + 1)});
+      g.mesh.faces.push_back({g.at(i, j), g.at(i + 1, j + 1), g.at(i, j + 1)});
+    }
+  return g;
+}
+
+// The crowns' labels by side of the crease: 1 where x < 0, 2 where x > 0.
+std::vector<int> true_labels(const Fold& g) {
+  std::vector<int> labels(g.mesh.positions.size());
+  for (size_t v = 0; v < labels.size(); ++v) labels[v] = g.mesh.positions[v].x() < 0 ? 1 : 2;
+  return labels;
+}
+
+TEST(RefineContacts, AContactRowGivenToTheNeighbourGoesBackToItsOwnCrown) {
+  for (const double slope : {1.0, 2.0}) {  // crease angles of 90 and about 53 degrees
+    const Fold g = folded_grid(12, 12, 0.5, slope);
+    const MeshTopology topo(g.mesh);
+    const std::vector<int> truth = true_labels(g);
+    // The row just on crown 2's side of the crease given to crown 1 (as the cut does at random).
+    std::vector<int> labels = truth;
+    for (int j = 0; j < g.rows; ++j) labels[static_cast<size_t>(g.at(g.columns / 2, j))] = 1;
+    const std::vector<Seed> seeds{{g.at(0, g.rows / 2), 1}, {g.at(g.columns - 1, g.rows / 2), 2}};
+    const int changed = refine_contacts(g.mesh, topo, seeds, labels);
+    EXPECT_EQ(changed, g.rows) << slope;
+    EXPECT_EQ(labels, truth) << slope;
+    // Right labels stay right: the rule does not walk on into the other crown.
+    EXPECT_EQ(refine_contacts(g.mesh, topo, seeds, labels), 0) << slope;
+    EXPECT_EQ(labels, truth) << slope;
+  }
+}
+
+TEST(RefineContacts, KeepsSeedsTheGumAndFlatContacts) {
+  const Fold g = folded_grid(12, 12, 0.5, 1.0);
+  const MeshTopology topo(g.mesh);
+  std::vector<int> labels = true_labels(g);
+  for (int j = 0; j < g.rows; ++j) labels[static_cast<size_t>(g.at(g.columns / 2, j))] = 1;
+  // A seed of crown 1 on the wrong row keeps its label; so does every gum vertex (label 0) there.
+  const int seeded = g.at(g.columns / 2, 3), gum = g.at(g.columns / 2, 8);
+  labels[static_cast<size_t>(gum)] = 0;
+  const std::vector<Seed> seeds{{seeded, 1}, {g.at(g.columns - 1, 0), 2}};
+  refine_contacts(g.mesh, topo, seeds, labels);
+  EXPECT_EQ(labels[static_cast<size_t>(seeded)], 1);
+  EXPECT_EQ(labels[static_cast<size_t>(gum)], 0);
+  // On a flat contact (no crease) the normals tell nothing, and on a shallow one (127 degrees) they differ
+  // by less than the margin: no vertex changes.
+  for (const double slope : {0.0, 0.5}) {
+    const Fold flat = folded_grid(12, 12, 0.5, slope);
+    std::vector<int> flat_labels = true_labels(flat);
+    for (int j = 0; j < flat.rows; ++j) flat_labels[static_cast<size_t>(flat.at(flat.columns / 2, j))] = 1;
+    EXPECT_EQ(refine_contacts(flat.mesh, MeshTopology(flat.mesh), {}, flat_labels), 0) << slope;
+  }
+  // margin < 0 turns it off.
+  ContactOptions off;
+  off.margin = -1;
+  std::vector<int> again = true_labels(g);
+  for (int j = 0; j < g.rows; ++j) again[static_cast<size_t>(g.at(g.columns / 2, j))] = 1;
+  EXPECT_EQ(refine_contacts(g.mesh, topo, {}, again, off), 0);
+}
+
+}  // namespace
+}  // namespace orthoset
