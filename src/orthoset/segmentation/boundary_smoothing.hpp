@@ -8,7 +8,9 @@
 // 3. Smoothing: a vertex whose neighbours are in strict majority of another label takes that label
 //    (`iterations` sweeps; seeds never change).
 // 4. Cut along the groove (smooth_outlines): each tooth's outline becomes the cheapest closed cut near it
-//    (a minimum s-t cut weighted by concavity: a discrete geodesic active contour).
+//    (a minimum s-t cut weighted by concavity: a discrete geodesic active contour). In a full run on a fine
+//    mesh (see SmoothingOptions::cut_fine_below) each contact vertex between two crowns then goes to the
+//    crown whose surface it continues (refine_contacts, contact_refinement.hpp).
 // 5. Tidy (tidy_outlines): spurs and pinches left are removed. outline_report checks the result.
 #pragma once
 
@@ -16,6 +18,7 @@
 #include <vector>
 
 #include "orthoset/mesh/topology.hpp"
+#include "orthoset/segmentation/contact_refinement.hpp"
 #include "orthoset/segmentation/region_growing.hpp"
 
 namespace orthoset {
@@ -75,6 +78,25 @@ struct SmoothingOptions {
   double cut_wall_from = 100.0;
   /// A tooth the cut would shrink below this share of its vertices keeps its outline (in that pass).
   double cut_min_kept = 0.7;
+  /// mm: on a mesh whose median edge is shorter than this (0 = never), ToothSegmenter gives the cut a
+  /// concavity of its own (cut_concavity), fitted over cut_curvature_radius (0 = the one-ring only),
+  /// instead of the flood's 0.5 mm fit (FeatureOptions::curvature_radius), which there spans two rings
+  /// and more and blurs the groove's deepest line over them. With it, the thinned boundary is no wall for
+  /// the cut (its place across the groove is the 0.5 mm fit's; only paint, barrier >= cut_paint_from, still
+  /// is). The labelled real scans (median edges 0.7-1.2 mm) and 20k-vertex synthetic arches (0.63 mm) keep
+  /// the barrier; a 100k-vertex arch (0.29 mm) takes its own: automatic 0.9796 / 0.9746 -> 0.9823 /
+  /// 0.9814 (open upper seed 1 / closed lower seed 2) (docs/segmentation.md, "Outline precision, round
+  /// 10 (seg10a)").
+  double cut_fine_below = 0.4;
+  double cut_curvature_radius = 0.0;  ///< mm
+  double cut_paint_from = 1e6;  ///< 1/mm: a barrier at or above this is paint (GrowingOptions::painted_wall)
+  /// In a full run (no `region`) where the cut has its own concavity (a fine mesh), refine_contacts follows
+  /// it (seg7a's rule, d8ce084). 100k automatic, seeds 1-6: 0.9823 / 0.9814 / 0.9787 / 0.9771 / 0.9803 /
+  /// 0.9780 -> 0.9825 / 0.9818 / 0.9803 / 0.9779 / 0.9804 / 0.9801 (seg10a). Not on coarse meshes: on the
+  /// 157 real scans it cost automatic mode 3 missed teeth (115 -> 118) by moving the second pass's seeds
+  /// (seg7a, round 7). Not in incremental updates: there it put a paint stroke on the 213k-face scan at
+  /// 26-31 ms CPU (full runs only: 22-23 ms, main 27-30 ms in the same run).
+  ContactOptions contacts = {};
   bool tidy = true;  ///< tidy_outlines after the cut (spurs and pinches removed)
 };
 
@@ -95,18 +117,24 @@ void refine_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
 /// next to them. `barrier` = concavity (1/mm) per vertex (the thinned boundary's wall is the deepest line).
 /// Seeds keep their label. With a `region`, only teeth holding a vertex of it are cut, within it. In a
 /// full run a tooth whose cut reaches the band's outermost ring is cut again on `cut_band_rings` rings.
-/// Cost O(band x flow augmentations) per tooth.
+/// A non-empty `concavity` (1/mm per vertex, cut_concavity's) replaces the barrier's in the cost at every
+/// vertex that is not paint (see SmoothingOptions::cut_fine_below). Cost O(band x flow augmentations)
+/// per tooth.
 void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                      std::span<const Seed> seeds, std::vector<int>& labels,
-                     const SmoothingOptions& options = {}, std::span<const int> region = {});
+                     const SmoothingOptions& options = {}, std::span<const int> region = {},
+                     std::span<const double> concavity = {});
 /// The rings the cut's band spans on each side of an outline whose vertices are `outline`:
 /// max(cut_rings, ceil(cut_band / their edges' mean length)), at most cut_max_rings. O(outline).
 int cut_band_rings(const Mesh& mesh, std::span<const int> outline, const MeshTopology& topo,
                    const SmoothingOptions& options);
+/// The cut's own concavity (1/mm per vertex: max(0, -k_min) of a fit over cut_curvature_radius) where
+/// the mesh's median edge is under cut_fine_below; else empty (the cut then weighs the barrier). O(V).
+std::vector<double> cut_concavity(const Mesh& mesh, const SmoothingOptions& options = {});
 /// One pass of smooth_outlines.
 void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                   std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,
-                  std::span<const int> region = {});
+                  std::span<const int> region = {}, std::span<const double> concavity = {});
 
 /// Cleans `labels` in place (one label per vertex, -1 = unreached, which is treated as gingiva 0).
 /// With a `region` (the vertices an incremental update changed, plus a margin), only the pieces touching
