@@ -349,7 +349,8 @@ TEST(AutomaticSegmentation, ACrownGrownFromTwoNumbersBecomesOneTooth) {
 
 // A seed whose flood was cut off at once leaves a tooth of one vertex or two on another crown
 // (iosseg-088-lower 31): such a speck is no tooth. (iosseg-015-lower's 41 was the second case until the
-// outline cut's floor became 0.01; its flood is no longer cut off, so it has no speck to remove.)
+// outline cut's floor became 0.01; its flood is no longer cut off, so it has no speck to remove. Since
+// seg10b's regain_seeded_parts 31's flood is not cut off either: the test keeps that rule off.)
 TEST(AutomaticSegmentation, NoToothIsASpeck) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   for (const std::string id : {"iosseg-088-lower"}) {
@@ -358,6 +359,7 @@ TEST(AutomaticSegmentation, NoToothIsASpeck) {
       AutomaticOptions o;
       o.min_tooth_area = min_area;
       o.flat_tooth_max_kmax = 0;  // a speck's k_max may be that of a flat region
+      o.regain_seeded_parts = false;
       segment_automatically(seg, o);
       const std::vector<double> area = vertex_areas(seg.mesh());
       std::map<int, double> out;
@@ -421,6 +423,31 @@ TEST(AutomaticSegmentation, ALeftOutCentralIncisorTakesTheNumberOnItsSideOfTheMi
   };
   EXPECT_LT(iou_of_21(1e9), 0.5);
   EXPECT_GT(iou_of_21(1.0), 0.7);
+}
+
+// A molar whose centred seed's flood stopped at a fissure: the second pass left its other cusps to the
+// gingiva, which the first pass (a seed on every cusp) had given to the tooth. With the lost cusps' seeds
+// added back, each of these molars is found again (IoU < 0.5 without the rule, measured 0.41-0.49; > 0.9
+// with it, measured 0.92-0.96), and no scan gets a tooth more or fewer. The synthetic arches are
+// unchanged by the rule (SecondPassEqualsTheSeededModeOnSyntheticArches, synthetic_segmentation_test).
+TEST(AutomaticSegmentation, AMolarsCuspsLostToTheGingivaAreRegained) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, fdi] :
+       {std::pair{std::string("t3ds-014ZTUSK-upper"), 27}, std::pair{std::string("t3ds-013H18FF-upper"), 17},
+        std::pair{std::string("iosseg-080-upper"), 27}, std::pair{std::string("iosseg-085-upper"), 17}}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto run = [&](bool regain) {
+      ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
+      AutomaticOptions o;
+      o.regain_seeded_parts = regain;
+      segment_automatically(seg, o);
+      return seg.labels();
+    };
+    const std::vector<int> off = run(false), on = run(true);
+    EXPECT_LT(iou_of(gt.labels, off, fdi), 0.5) << id;
+    EXPECT_GT(iou_of(gt.labels, on, fdi), 0.9) << id;
+    EXPECT_EQ(std::set<int>(on.begin(), on.end()), std::set<int>(off.begin(), off.end())) << id;
+  }
 }
 
 }  // namespace

@@ -295,6 +295,45 @@ std::vector<ToothSeed> split_wide_incisors(const ToothSegmenter& seg, const Auto
   return seeds;
 }
 
+// The seeds with every first-pass seed of a tooth that the later pass gave to the gingiva added back to
+// that tooth, with the first pass's free radius, when its piece is high and convex like cusps and the
+// tooth stays one crown wide (AutomaticOptions::regain_seeded_parts); empty when none is.
+std::vector<ToothSeed> with_regained_parts(const ToothSegmenter& seg, const AutoSeeds& found,
+                                           const std::vector<ToothSeed>& first, double first_free,
+                                           const AutomaticOptions& o) {
+  const std::vector<int>& labels = seg.labels();
+  const Curvature& curv = seg.curvature();
+  const std::vector<double> area = vertex_areas(seg.mesh());
+  std::vector<int> piece_of(labels.size(), -1);
+  for (size_t k = 0; k < found.pieces.size(); ++k)
+    for (int v : found.pieces[k]) piece_of[static_cast<size_t>(v)] = static_cast<int>(k);
+  std::vector<ToothSeed> seeds = seg.seeds();
+  std::set<int> numbers;
+  for (const ToothSeed& t : seeds) numbers.insert(t.fdi);
+  bool regained = false;
+  for (const ToothSeed& f : first) {
+    const int k = piece_of[static_cast<size_t>(f.vertex)];
+    if (labels[static_cast<size_t>(f.vertex)] != 0 || !numbers.count(f.fdi) || k < 0 ||
+        found.piece_tops[static_cast<size_t>(k)] < -o.seeding.crown_top_depth)
+      continue;
+    double a = 0, kmax = 0;
+    for (int v : found.pieces[static_cast<size_t>(k)]) {
+      const auto u = static_cast<size_t>(v);
+      a += area[u], kmax += area[u] * curv.k_max[u];
+    }
+    if (a <= 0 || kmax < o.regain_min_kmax * a) continue;
+    // The tooth's region with the part must still be one crown wide along the arch.
+    std::vector<double> s, w;
+    for (size_t v = 0; v < labels.size(); ++v)
+      if (labels[v] == f.fdi || piece_of[v] == k)
+        s.push_back(found.curve.locate(seg.mesh().positions[v]).first), w.push_back(area[v]);
+    if (quantile_extent(s, w, 0.05, 0.95) > o.regain_max_share * mean_crown_width(f.fdi)) continue;
+    seeds.push_back({f.vertex, f.fdi, first_free});
+    regained = true;
+  }
+  return regained ? seeds : std::vector<ToothSeed>{};
+}
+
 struct GrownTooth {
   int fdi;
   Vec3 centroid;  ///< mm
@@ -487,6 +526,10 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
         reverted = reverted || back;
       }
       if (reverted) seg.set_centred_seeds(std::move(next));
+    }
+    if (options.regain_seeded_parts && !centred.empty()) {
+      std::vector<ToothSeed> regained = with_regained_parts(seg, found, seeds, first_free, options);
+      if (!regained.empty()) seg.set_centred_seeds(std::move(regained));
     }
   }
   if (options.reseed_at_centres && options.merge_split_crowns) {
