@@ -295,9 +295,10 @@ std::vector<ToothSeed> split_wide_incisors(const ToothSegmenter& seg, const Auto
   return seeds;
 }
 
-// The seeds with every first-pass seed of a tooth that the later pass gave to the gingiva added back to
-// that tooth, with the first pass's free radius, when its piece is high and convex like cusps and the
-// tooth stays one crown wide (AutomaticOptions::regain_seeded_parts); empty when none is.
+// The seeds with every first-pass seed of a tooth that the later pass gave to the gingiva (or whose piece
+// it gave there in part) added back to that tooth, with the first pass's free radius, when its piece is high
+// and convex like cusps and the tooth stays one crown wide (AutomaticOptions::regain_seeded_parts); empty
+// when none is.
 std::vector<ToothSeed> with_regained_parts(const ToothSegmenter& seg, const AutoSeeds& found,
                                            const std::vector<ToothSeed>& first, double first_free,
                                            const AutomaticOptions& o) {
@@ -313,14 +314,17 @@ std::vector<ToothSeed> with_regained_parts(const ToothSegmenter& seg, const Auto
   bool regained = false;
   for (const ToothSeed& f : first) {
     const int k = piece_of[static_cast<size_t>(f.vertex)];
-    if (labels[static_cast<size_t>(f.vertex)] != 0 || !numbers.count(f.fdi) || k < 0 ||
+    if (!numbers.count(f.fdi) || k < 0 ||
         found.piece_tops[static_cast<size_t>(k)] < -o.seeding.crown_top_depth)
       continue;
-    double a = 0, kmax = 0;
+    double a = 0, kmax = 0, gum = 0;
     for (int v : found.pieces[static_cast<size_t>(k)]) {
       const auto u = static_cast<size_t>(v);
       a += area[u], kmax += area[u] * curv.k_max[u];
+      if (labels[u] == 0) gum += area[u];
     }
+    const int at = labels[static_cast<size_t>(f.vertex)];
+    if (at != 0 && (at != f.fdi || gum < o.regain_piece_share * a)) continue;
     if (a <= 0 || kmax < o.regain_min_kmax * a) continue;
     // The tooth's region with the part must still be one crown wide along the arch.
     std::vector<double> s, w;

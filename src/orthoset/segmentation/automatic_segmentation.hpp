@@ -34,7 +34,9 @@ struct AutomaticOptions {
   /// first-pass seeds (with the first pass's free radius) in a third flood (<= 0: never).
   double leak_share = 0.15;
   /// Then each first-pass seed of a tooth (one per crown part: auto_seeding.hpp) that this pass gave to the
-  /// gingiva is added back to its tooth, with the first pass's free radius, and the arch grown once more,
+  /// gingiva, or whose piece it gave there for at least regain_piece_share of its area (the seed itself
+  /// still in the tooth), is added back to its tooth, with the first pass's free radius, and the arch
+  /// grown once more,
   /// when its piece is a crown's part: its top within seeding.crown_top_depth of the crown level, convex
   /// like cusps (area-weighted mean k_max at least regain_min_kmax), and the tooth's region with it spans
   /// at most regain_max_share of its type's mean width along the arch (5-95 % area quantiles; wider, it
@@ -42,13 +44,15 @@ struct AutomaticOptions {
   /// leave a molar's other cusps to the gingiva, which the first pass, seeded on every cusp, had given to
   /// the tooth. On the corpus (the seeds lost to the gingiva in the final labels without this rule) 47 of
   /// the 50 on a GT crown have k_max >= 0.45, 9 of the 43 on the gingiva (pieces the partition had grouped
-  /// with a tooth, which the second pass rightly gave up); whole corpus 94 -> 83 missed teeth, 73 -> 63
-  /// extra. The top limit keeps the synthetic arches' cervical bulges out (pieces 3.35-3.6 mm under the
-  /// crown level with k_max 0.9-1.0: regained, 47 of the closed lower arch at 100k flooded 2254 gingiva
-  /// vertices).
+  /// with a tooth, which the second pass rightly gave up); of the seeds still in their tooth whose piece
+  /// lies >= 30 % on the gingiva, 22 are on a GT crown and 5 on the gingiva. Whole corpus 94 -> 82 missed
+  /// teeth, 73 -> 62 extra. The top limit keeps the synthetic arches' cervical bulges out (pieces 3.35-3.6 mm
+  /// under the crown level with k_max 0.9-1.0: regained, 47 of the closed lower arch at 100k flooded 2254
+  /// gingiva vertices).
   bool regain_seeded_parts = true;
   double regain_min_kmax = 0.45;  ///< 1/mm
   double regain_max_share = 1.45;
+  double regain_piece_share = 0.3;
   bool add_unclaimed_pieces = true;
   double unclaimed_top_depth = 1.0;  ///< mm
   double unclaimed_min_area = 8.0;   ///< mm²
