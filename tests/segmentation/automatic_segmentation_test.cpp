@@ -450,5 +450,24 @@ TEST(AutomaticSegmentation, AMolarsCuspsLostToTheGingivaAreRegained) {
   }
 }
 
+// A molar whose first-pass seed stayed in the tooth while the second pass gave most of its piece to the
+// gingiva (iosseg-094-upper 27: 136 vertices, half of them lost): the seed is added back too
+// (regain_piece_share), and the molar is found (IoU < 0.5 without that part of the rule, measured 0.39;
+// > 0.9 with it, measured 0.95).
+TEST(AutomaticSegmentation, AMolarWhosePieceWentHalfToTheGingivaIsRegained) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  const std::string id = "iosseg-094-upper";
+  const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+  auto iou_of_27 = [&](double share) {
+    ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
+    AutomaticOptions o;
+    o.regain_piece_share = share;
+    segment_automatically(seg, o);
+    return iou_of(gt.labels, seg.labels(), 27);
+  };
+  EXPECT_LT(iou_of_27(2.0), 0.5);  // a share above 1: only seeds on the gingiva come back
+  EXPECT_GT(iou_of_27(0.3), 0.9);
+}
+
 }  // namespace
 }  // namespace orthoset
