@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "collision_fixtures.hpp"
 #include "orthoset/collision/distance.hpp"
@@ -55,6 +57,64 @@ TEST(Bvh, EveryTriangleLiesInItsLeafAndParentBoxesAndIsCoveredOnce) {
         // median: balanced (log2 of the faces, plus one); the surface-area cuts may be uneven
         EXPECT_LE(bvh.depth(), split == BvhSplit::kMedian ? 12 : 24) << m.num_faces();
       }
+}
+
+// Vertices of node i's subtree (body frame).
+void subtree_vertices(const Bvh& bvh, int i, std::vector<Vec3>* out) {
+  const BvhNode& n = bvh.nodes()[static_cast<size_t>(i)];
+  if (!n.leaf()) {
+    subtree_vertices(bvh, n.first, out);
+    subtree_vertices(bvh, n.first + 1, out);
+    return;
+  }
+  for (int t = n.first; t < n.first + n.count; ++t)
+    for (const Vec3& v : bvh.triangles()[static_cast<size_t>(t)]) out->push_back(v);
+}
+
+// The support points (BvhNode::hull_x, box frame) bound every node's support: along 64 random
+// directions, no vertex of the subtree lies beyond the points' support plus hull_eps; and they are
+// tight: small nodes' eps is a small part of their size (most are 0: all vertices kept), the
+// points' support reaches the true one within eps, and on a curved patch the points' support along
+// the diagonals is well inside the box's.
+TEST(Bvh, SupportPointsBoundEveryNodesSupportAndAreTight) {
+  const Mesh m = test::synthetic_tooth(3, Vec3(4, 5, 6));
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g;
+  for (BoundingVolume v : {BoundingVolume::kObb, BoundingVolume::kAabb})
+    for (int leaf : {1, 2}) {
+      const Bvh bvh(m, {v, leaf});
+      int small = 0, exact = 0, tighter = 0, directions = 0;
+      double worst_eps = 0.0;
+      for (int i = 0; i < static_cast<int>(bvh.nodes().size()); ++i) {
+        const BvhNode& n = bvh.nodes()[static_cast<size_t>(i)];
+        std::vector<Vec3> verts;
+        subtree_vertices(bvh, i, &verts);
+        const bool box = static_cast<int>(verts.size()) > 3 * kSupportTriangles;
+        if (!box) {
+          ++small;
+          exact += n.hull_eps < 1e-6;
+          worst_eps = std::max(worst_eps, static_cast<double>(n.hull_eps) / std::max(n.radius, 1e-9));
+        }
+        for (int k = 0; k < 64; ++k) {
+          const Vec3 u = Vec3(g(rng), g(rng), g(rng)).normalized();  // box frame
+          double points = -std::numeric_limits<double>::infinity();
+          for (size_t j = 0; j < 8; ++j)
+            points = std::max(points, u.dot(Vec3(n.hull_x[j], n.hull_y[j], n.hull_z[j])));
+          double truth = -std::numeric_limits<double>::infinity();
+          for (const Vec3& p : verts) truth = std::max(truth, u.dot(n.axes.transpose() * (p - n.center)));
+          EXPECT_LE(truth, points + n.hull_eps + 1e-9) << "node " << i;
+          if (!box) {
+            EXPECT_GE(truth, points - 1e-5) << "node " << i;  // the points are the node's vertices
+            ++directions;
+            tighter += points + n.hull_eps < n.half.dot(u.cwiseAbs()) - 0.05 * n.half.norm();
+          }
+        }
+      }
+      EXPECT_GT(small, static_cast<int>(bvh.nodes().size()) / 2);
+      EXPECT_GT(exact, small / 2);         // nodes of at most 8 vertices keep them all
+      EXPECT_LT(worst_eps, 0.5);           // measured 0.12-0.2 of the radius at worst
+      EXPECT_GT(tighter, directions / 4);  // the points cut the boxes' corners
+    }
 }
 
 // Triangles growing by 1.5x each (1e-10 to ~200 mm): the cheapest surface-area cuts peel off the

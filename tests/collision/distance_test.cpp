@@ -144,6 +144,29 @@ TEST(Distance, FloatNodeBoundIsALowerBoundNearTheDoubleOne) {
 // Where the node bound is exact (two boxes, B's nearest corner straight over A's face), the float
 // bound's margin is what keeps it from exceeding the distance by float rounding: without the margin
 // (kNodeBoundMargin = 0) this fails.
+// The support line (the nodes' support points along the centre line) stays below the nodes' true
+// distance, far from the body origins, and is the tighter bound on a good share of the near pairs
+// (where the boxes' corners stick out of curved patches).
+TEST(Distance, SupportLineIsALowerBoundAndOftenTighterThanTheBoxes) {
+  FarTeeth teeth(21);
+  const Bvh &a = teeth.a, &b = teeth.b;
+  int pairs = 0, near = 0, tighter = 0;
+  teeth.for_node_pairs([&](const Pose& rel, const detail::NodeBoundFrame& frame, int x, int y,
+                           const BvhNode& nx, const BvhNode& ny, int pose, int /*k*/) {
+    const double inf = std::numeric_limits<double>::infinity();
+    const Vec3 dc = rel.apply(ny.center) - nx.center;
+    const double line = detail::support_line(nx, ny, rel, dc, dc.norm());
+    const double exact = subtree_distance(a, x, b, y, rel);
+    EXPECT_LE(line, exact + 1e-9) << "pose " << pose << " nodes " << x << ", " << y;
+    EXPECT_LE(detail::distance_lower_bound_f(nx, ny, frame, inf), exact) << "pose " << pose;
+    ++pairs;
+    tighter += line > detail::node_lower_bound_f(nx, ny, frame, inf) + 1e-3;
+    near += exact < 1.0;
+  });
+  EXPECT_GT(near, 40);
+  EXPECT_GT(tighter, pairs / 10) << tighter << " of " << pairs;
+}
+
 TEST(Distance, FloatNodeBoundStaysBelowTheExactBoxDistance) {
   const Vec3 lo(50, -40, 30);
   const BvhOptions exact_box{BoundingVolume::kAabb, 64};  // root = leaf = the box itself
@@ -241,7 +264,8 @@ TEST(Distance, FloatNodeSeparationsHoldAlongTheirDirections) {
   EXPECT_GT(edges_or_close, 50);  // the separation along the axis is (nearly) the value: tight cases
 }
 
-// The 8-lane bounds (AVX2: two node pairs at once) against the 4-lane ones, pair by pair: the same
+// The 8-lane bounds (AVX2: two node pairs at once, with the support line) against the 4-lane ones
+// (distance_lower_bound_f), pair by pair: the same
 // lower bounds up to float rounding (and at least the 4-lane value where it stopped earlier), and
 // below the nodes' true distance.
 TEST(Distance, EightLaneNodeBoundsMatchTheFourLaneOnes) {
@@ -257,16 +281,22 @@ TEST(Distance, EightLaneNodeBoundsMatchTheFourLaneOnes) {
     const BvhNode& my = b.nodes()[static_cast<size_t>(y1)];
     for (const double enough : {std::numeric_limits<double>::infinity(), 0.5}) {
       const std::array<double, 2> w = detail::node_lower_bounds2(nx, ny, mx, my, frame, enough);
-      const double n0 = detail::node_lower_bound_f(nx, ny, frame, enough);
-      const double n1 = detail::node_lower_bound_f(mx, my, frame, enough);
+      const double n0 = detail::distance_lower_bound_f(nx, ny, frame, enough);
+      const double n1 = detail::distance_lower_bound_f(mx, my, frame, enough);
       EXPECT_LE(w[0], subtree_distance(a, x, b, y, rel)) << "pose " << pose;
       EXPECT_LE(w[1], subtree_distance(a, x1, b, y1, rel)) << "pose " << pose;
+      // up to rounding and the 8-lane support line's margin (the 4-lane one is in double)
+      const auto margin = [&rel](const BvhNode& p, const BvhNode& q) {
+        return 1e-4 + detail::kNodeBoundMargin *
+                          ((rel.apply(q.center) - p.center).norm() + p.half.sum() + q.half.sum());
+      };
+      const double m0 = margin(nx, ny), m1 = margin(mx, my);
       if (enough > 1.0) {  // all stages ran in both: equal up to rounding
-        EXPECT_NEAR(w[0], n0, 1e-4) << "pose " << pose;
-        EXPECT_NEAR(w[1], n1, 1e-4) << "pose " << pose;
+        EXPECT_NEAR(w[0], n0, m0) << "pose " << pose;
+        EXPECT_NEAR(w[1], n1, m1) << "pose " << pose;
       } else {  // a stage may run for one pair because the other needed it
-        EXPECT_GE(w[0], std::min(n0, enough) - 1e-4) << "pose " << pose;
-        EXPECT_GE(w[1], std::min(n1, enough) - 1e-4) << "pose " << pose;
+        EXPECT_GE(w[0], std::min(n0, enough) - m0) << "pose " << pose;
+        EXPECT_GE(w[1], std::min(n1, enough) - m1) << "pose " << pose;
       }
     }
     for (const double floor : {0.0, 0.3}) {

@@ -380,6 +380,32 @@ inline double node_lower_bound_f(const BvhNode& a, const BvhNode& b, const NodeB
 #endif
 }
 
+/// The support line (round 10): along the centre line u = dc / |dc| (dc = B's mapped centre minus A's),
+/// with the nodes' support points (BvhNode::hull_x, in their box frames) in place of their boxes:
+/// |dc| − max_k (Aᵀu)·p_k − max_k (−BᵀRᵀu)·q_k − eps_a − eps_b (mm), a lower bound of the distance of
+/// the nodes' triangles (−inf when the centres coincide). Double, from the float points. Where the
+/// boxes are loose (curved crown patches) it is the tighter bound (docs/collision.md, round 10).
+inline double support_line(const BvhNode& a, const BvhNode& b, const Pose& rel, const Vec3& dc, double dn) {
+  if (!(dn > 0.0)) return -std::numeric_limits<double>::infinity();
+  const Vec3 ua = a.axes.transpose() * dc / dn;
+  const Vec3 ub = -(b.axes.transpose() * (rel.rotation.transpose() * dc)) / dn;
+  double ha = -std::numeric_limits<double>::infinity(), hb = ha;
+  for (size_t k = 0; k < 8; ++k) {
+    ha = std::max(ha, ua[0] * a.hull_x[k] + ua[1] * a.hull_y[k] + ua[2] * a.hull_z[k]);
+    hb = std::max(hb, ub[0] * b.hull_x[k] + ub[1] * b.hull_y[k] + ub[2] * b.hull_z[k]);
+  }
+  return dn - ha - hb - static_cast<double>(a.hull_eps) - static_cast<double>(b.hull_eps);
+}
+
+/// The distance search's node bound in 4 lanes: node_lower_bound_f, then (below `enough`) the support line.
+inline double distance_lower_bound_f(const BvhNode& a, const BvhNode& b, const NodeBoundFrame& f,
+                                     double enough) {
+  const double s = node_lower_bound_f(a, b, f, enough);
+  if (s >= enough) return s;
+  const Vec3 dc = f.rel.apply(b.center) - a.center;
+  return std::max(s, support_line(a, b, f.rel, dc, dc.norm()));
+}
+
 /// Helpers of node_separations_f and node_separations2 (the float lanes to the result).
 /// The centre line: the sphere bound and the float centre-line value `box_line` (clamped at 0).
 inline void set_line(NodeSeparations* out, const BvhNode& a, const BvhNode& b, const Vec3& dc, double dn,
@@ -475,7 +501,10 @@ inline NodeSeparations node_separations_f(const BvhNode& a, const BvhNode& b, co
 /// (box_pair_avx2.cpp). Same candidates and margin: an FMA rounds once where the SSE code rounds
 /// twice, so NodeBoundFrame's derivation holds. A stage runs for both pairs while either is below
 /// `enough`, and every stage is a lower bound, so each value is a lower bound of its pair's distance.
-/// Needs wide_node_bound() (where it is false it computes the two node_lower_bound_f).
+/// The centre-line stage takes the support line too (support_line, in float with the same margin:
+/// the points' support sums against the boxes', one division): the value is distance_lower_bound_f's
+/// up to rounding.
+/// Needs wide_node_bound() (where it is false it computes the two distance_lower_bound_f).
 std::array<double, 2> node_lower_bounds2(const BvhNode& a0, const BvhNode& b0, const BvhNode& a1,
                                          const BvhNode& b1, const NodeBoundFrame& f, double enough);
 

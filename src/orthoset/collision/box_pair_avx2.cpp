@@ -115,7 +115,35 @@ struct BoxPair8 {
     t = dot3(a0, halves(dc[0][0], dc[1][0]), a1, halves(dc[0][1], dc[1][1]), a2, halves(dc[0][2], dc[1][2]));
   }
   // p_j = t·r.col(j), absolute.
-  ORTHOSET_AVX2_FMA __m256 abs_p() const { return abs(dot3(lane<0>(t), r0, lane<1>(t), r1, lane<2>(t), r2)); }
+  ORTHOSET_AVX2_FMA __m256 p() const { return dot3(lane<0>(t), r0, lane<1>(t), r1, lane<2>(t), r2); }
+  ORTHOSET_AVX2_FMA __m256 abs_p() const { return abs(p()); }
+  // d·(support points k..k+3) of n[0] in lanes 0-3 and of n[1] in lanes 4-7.
+  static ORTHOSET_AVX2_FMA __m256 dots(const BvhNode* const n[2], size_t k, __m256 d) {
+    const __m256 x =
+        _mm256_set_m128(_mm_loadu_ps(n[1]->hull_x.data() + k), _mm_loadu_ps(n[0]->hull_x.data() + k));
+    const __m256 y =
+        _mm256_set_m128(_mm_loadu_ps(n[1]->hull_y.data() + k), _mm_loadu_ps(n[0]->hull_y.data() + k));
+    const __m256 z =
+        _mm256_set_m128(_mm_loadu_ps(n[1]->hull_z.data() + k), _mm_loadu_ps(n[0]->hull_z.data() + k));
+    return dot3(x, lane<0>(d), y, lane<1>(d), z, lane<2>(d));
+  }
+  // The centre lines with the support points too (support_line: A's along t, B's along −p, both in
+  // their box frames, 4 points per half and register): the smaller of the boxes' and the points'
+  // (+ eps·dn) support sums along each line.
+  ORTHOSET_AVX2_FMA std::array<double, 2> support_lines(__m256 p, const BvhNode* const a[2],
+                                                        const BvhNode* const b[2]) const {
+    const std::array<double, 2> proj = hsum3(_mm256_fmadd_ps(hb, abs(p), _mm256_mul_ps(ha, abs(t))));
+    const __m256 np = _mm256_sub_ps(_mm256_setzero_ps(), p);
+    const std::array<double, 2> sa = hmax(_mm256_max_ps(dots(a, 0, t), dots(a, 4, t)));
+    const std::array<double, 2> sb = hmax(_mm256_max_ps(dots(b, 0, np), dots(b, 4, np)));
+    std::array<double, 2> out;
+    for (size_t k = 0; k < 2; ++k) {
+      const double eps = static_cast<double>(a[k]->hull_eps) + static_cast<double>(b[k]->hull_eps);
+      out[k] = dn[k] > 0.0 ? dn[k] - std::min(proj[k], sa[k] + sb[k] + eps * dn[k]) / dn[k] - margin_d[k]
+                           : -std::numeric_limits<double>::infinity();
+    }
+    return out;
+  }
   // The centre lines (−inf where the centres coincide).
   ORTHOSET_AVX2_FMA std::array<double, 2> lines(__m256 ap) const {
     const std::array<double, 2> proj = hsum3(_mm256_fmadd_ps(hb, ap, _mm256_mul_ps(ha, abs(t))));
@@ -207,8 +235,8 @@ ORTHOSET_AVX2_FMA std::array<double, 2> node_lower_bounds2(const BvhNode& a0, co
   const auto done = [&] { return s[0] >= enough && s[1] >= enough; };
   if (done()) return s;
   const avx::BoxPair8 box(a, b, f, c.dc, c.dn);
-  const __m256 ap = box.abs_p();
-  const std::array<double, 2> line = box.lines(ap);
+  const __m256 p = box.p(), ap = avx::abs(p);
+  const std::array<double, 2> line = box.support_lines(p, a, b);
   for (size_t k = 0; k < 2; ++k) s[k] = std::max(s[k], line[k]);
   if (done()) return s;
   __m256 face_a, face_b;
@@ -289,7 +317,7 @@ ORTHOSET_AVX2_FMA std::array<NodeSeparations, 2> node_separations2(const BvhNode
 
 std::array<double, 2> node_lower_bounds2(const BvhNode& a0, const BvhNode& b0, const BvhNode& a1,
                                          const BvhNode& b1, const NodeBoundFrame& f, double enough) {
-  return {node_lower_bound_f(a0, b0, f, enough), node_lower_bound_f(a1, b1, f, enough)};
+  return {distance_lower_bound_f(a0, b0, f, enough), distance_lower_bound_f(a1, b1, f, enough)};
 }
 
 std::array<NodeSeparations, 2> node_separations2(const BvhNode& a0, const BvhNode& b0, const BvhNode& a1,

@@ -265,6 +265,108 @@ std::vector<TriangleNormals> pseudo_normals(const Mesh& m, const std::vector<int
   return out;
 }
 
+// Upper bound on the distance from q to the convex hull of s (Gilbert's iteration: every iterate is
+// a point of the hull, so its distance from q bounds the true one from above at any step).
+double hull_distance_bound(const Vec3& q, const std::vector<Vec3>& s) {
+  Vec3 x = s[0] - q;
+  for (int it = 0; it < 32; ++it) {
+    const double x2 = x.squaredNorm();
+    if (x2 == 0.0) return 0.0;
+    Vec3 w = s[0] - q;
+    for (const Vec3& p : s)
+      if (x.dot(p - q) < x.dot(w)) w = p - q;
+    if (x2 - x.dot(w) <= 1e-3 * x2) break;  // |x| within 0.1% of the distance (duality gap)
+    const Vec3 d = w - x;
+    const double t = std::clamp(-x.dot(d) / d.squaredNorm(), 0.0, 1.0);
+    x += t * d;
+  }
+  return x.norm();
+}
+
+// Support points of a node (BvhNode::hull_x) from candidate points `c` (relative to the node centre;
+// every vertex of the node's triangles lies within c_eps of the candidates' hull). At most 8: all of
+// them when they fit, else the extremes along the box axes and then the farthest from the hull so
+// far; the eps grows by the farthest candidate left out.
+void set_support_points(BvhNode& node, std::vector<Vec3> c, double c_eps) {
+  std::vector<Vec3> s;
+  const auto add = [&s](const Vec3& p) {
+    if (std::find(s.begin(), s.end(), p) == s.end()) s.push_back(p);
+  };
+  double eps = c_eps;
+  if (c.size() <= 8) {
+    for (const Vec3& p : c) add(p);
+  } else {
+    for (int i = 0; i < 3; ++i)
+      for (double sign : {1.0, -1.0}) {
+        const Vec3 u = sign * node.axes.col(i);
+        add(*std::max_element(c.begin(), c.end(),
+                              [&u](const Vec3& p, const Vec3& q) { return u.dot(p) < u.dot(q); }));
+      }
+    double far = 0.0;
+    while (true) {
+      far = 0.0;
+      const Vec3* worst = nullptr;
+      for (const Vec3& p : c) {
+        const double d = hull_distance_bound(p, s);
+        if (d > far) {
+          far = d;
+          worst = &p;
+        }
+      }
+      if (s.size() >= 8 || !worst) break;
+      s.push_back(*worst);
+    }
+    eps += far;
+  }
+  for (size_t k = 0; k < 8; ++k) {
+    const Vec3 p = node.axes.transpose() * s[std::min(k, s.size() - 1)];  // box frame
+    node.hull_x[k] = static_cast<float>(p[0]);
+    node.hull_y[k] = static_cast<float>(p[1]);
+    node.hull_z[k] = static_cast<float>(p[2]);
+  }
+  // Rounded up, with room for the float rounding of the points (each coordinate within 2^-24 of its size).
+  const double slack = 1e-6 * node.half.norm() + 1e-9;
+  node.hull_eps = std::nextafter(static_cast<float>(eps + slack), std::numeric_limits<float>::infinity());
+}
+
+// Support points of every node, children before parents (they have larger indices): a leaf's
+// candidates are its vertices; an internal node's the union of its children's points, with the
+// larger of their eps added.
+void set_support_points(std::vector<BvhNode>& nodes, std::span<const Triangle> tris,
+                        std::vector<int>* count) {
+  count->assign(nodes.size(), 0);
+  for (size_t i = nodes.size(); i-- > 0;) {
+    BvhNode& node = nodes[i];
+    std::vector<Vec3> c;
+    double c_eps = 0.0;
+    if (node.leaf()) {
+      (*count)[i] = node.count;
+      for (int t = node.first; t < node.first + node.count; ++t)
+        for (const Vec3& v : tris[static_cast<size_t>(t)]) c.push_back(v - node.center);
+    } else {
+      const size_t c0 = static_cast<size_t>(node.first);
+      (*count)[i] = (*count)[c0] + (*count)[c0 + 1];
+      for (size_t k = c0; k < c0 + 2; ++k) {
+        const BvhNode& child = nodes[k];
+        for (size_t j = 0; j < 8; ++j)
+          c.push_back(child.axes * Vec3(child.hull_x[j], child.hull_y[j], child.hull_z[j]) + child.center -
+                      node.center);
+        c_eps = std::max(c_eps, static_cast<double>(child.hull_eps));
+      }
+    }
+    if ((*count)[i] > kSupportTriangles) {  // the box's corners
+      c.clear();
+      for (int k = 0; k < 8; ++k) {
+        Vec3 p = Vec3::Zero();
+        for (int d = 0; d < 3; ++d) p += ((k >> d) & 1 ? 1.0 : -1.0) * node.half[d] * node.axes.col(d);
+        c.push_back(p);
+      }
+      c_eps = 0.0;
+    }
+    set_support_points(node, std::move(c), c_eps);
+  }
+}
+
 double point_box_distance(const BvhNode& n, const Vec3& p) {
   const Vec3 q = n.axes.transpose() * (p - n.center);
   return (q.cwiseAbs() - n.half).cwiseMax(0.0).norm();
@@ -317,6 +419,8 @@ Bvh::Bvh(const Mesh& mesh, const BvhOptions& options) : volume_(options.volume) 
     const double len = normal.norm();
     face_normals_[i] = len > 0.0 ? Vec3(normal / len) : Vec3::Zero();
   }
+  std::vector<int> count;
+  set_support_points(nodes_, triangles_, &count);
   vertices_ = mesh.positions;
   normals_ = pseudo_normals(mesh, b.order);
 }

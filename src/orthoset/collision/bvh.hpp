@@ -51,8 +51,21 @@ struct BvhNode {
   /// rounded to nearest and padded with a 0 to 4 lanes. Set by Bvh.
   std::array<std::array<float, 4>, 3> axes_rows_f{};
   std::array<float, 4> half_f{};
+  /// Support points (round 10): 8 points (mm, body frame, relative to `center`, float) and `hull_eps`
+  /// (mm) such that every vertex of the node's triangles lies within hull_eps of the points' convex
+  /// hull, so the node's support along a unit direction u is at most max_k u·p_k + hull_eps (the
+  /// distance bound's support line, box_pair.hpp). Nodes of at most kSupportTriangles triangles hold
+  /// points of their triangles (chosen bottom-up, the farthest first); larger ones their box's corners
+  /// (eps 0). Set by Bvh.
+  std::array<float, 8> hull_x{}, hull_y{}, hull_z{};
+  float hull_eps = 0.0f;
   bool leaf() const noexcept { return count > 0; }
 };
+
+/// Nodes of at most this many triangles hold support points of their triangles (BvhNode::hull_x); larger
+/// ones hold their box corners. 32: at 8 and 128 the distance search bounds 9% more / as many node pairs
+/// as at 32 (molars at scan resolution, docs/collision.md round 10).
+inline constexpr int kSupportTriangles = 32;
 
 /// Which node-pair bound code the queries run (distance, overlap). Both give the same answers; kWidest is the
 /// fastest the CPU has.

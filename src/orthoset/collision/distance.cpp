@@ -83,8 +83,8 @@ struct Search {
       c0->lb = lb[0];
       c1->lb = lb[1];
     } else {
-      c0->lb = detail::node_lower_bound_f(a0, b0, frame, best - tol);
-      c1->lb = detail::node_lower_bound_f(a1, b1, frame, best - tol);
+      c0->lb = detail::distance_lower_bound_f(a0, b0, frame, best - tol);
+      c1->lb = detail::distance_lower_bound_f(a1, b1, frame, best - tol);
     }
     if (c0->lb > c1->lb) std::swap(*c0, *c1);
   }
@@ -153,7 +153,7 @@ DistanceResult distance(const Bvh& a, const Pose& pose_a, const Bvh& b, const Po
       cache->tri_b < static_cast<int>(s.tb.size()))
     s.test_pair(cache->tri_a, cache->tri_b);
   s.node_tests = 1;
-  const PairEntry root{0, 0, detail::node_lower_bound_f(s.na[0], s.nb[0], s.frame, s.best - s.tol)};
+  const PairEntry root{0, 0, detail::distance_lower_bound_f(s.na[0], s.nb[0], s.frame, s.best - s.tol)};
   s.best_first(root);
   DistanceResult r;
   r.distance = s.best;
