@@ -98,7 +98,7 @@ TEST(Bvh, SupportPointsBoundEveryNodesSupportAndAreTight) {
         for (int k = 0; k < 64; ++k) {
           const Vec3 u = Vec3(g(rng), g(rng), g(rng)).normalized();  // box frame
           double points = -std::numeric_limits<double>::infinity();
-          for (size_t j = 0; j < 8; ++j)
+          for (size_t j = 0; j < static_cast<size_t>(kSupportPoints); ++j)
             points = std::max(points, u.dot(Vec3(n.hull_x[j], n.hull_y[j], n.hull_z[j])));
           double truth = -std::numeric_limits<double>::infinity();
           for (const Vec3& p : verts) truth = std::max(truth, u.dot(n.axes.transpose() * (p - n.center)));

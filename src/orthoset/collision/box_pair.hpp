@@ -390,7 +390,7 @@ inline double support_line(const BvhNode& a, const BvhNode& b, const Pose& rel, 
   const Vec3 ua = a.axes.transpose() * dc / dn;
   const Vec3 ub = -(b.axes.transpose() * (rel.rotation.transpose() * dc)) / dn;
   double ha = -std::numeric_limits<double>::infinity(), hb = ha;
-  for (size_t k = 0; k < 8; ++k) {
+  for (size_t k = 0; k < static_cast<size_t>(kSupportPoints); ++k) {
     ha = std::max(ha, ua[0] * a.hull_x[k] + ua[1] * a.hull_y[k] + ua[2] * a.hull_z[k]);
     hb = std::max(hb, ub[0] * b.hull_x[k] + ub[1] * b.hull_y[k] + ub[2] * b.hull_z[k]);
   }

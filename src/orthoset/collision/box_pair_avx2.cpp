@@ -128,14 +128,19 @@ struct BoxPair8 {
     return dot3(x, lane<0>(d), y, lane<1>(d), z, lane<2>(d));
   }
   // The centre lines with the support points too (support_line: A's along t, B's along −p, both in
-  // their box frames, 4 points per half and register): the smaller of the boxes' and the points'
+  // their box frames, 4 points per half and register, kSupportPoints / 4 registers): the smaller of the
+  // boxes' and the points'
   // (+ eps·dn) support sums along each line.
   ORTHOSET_AVX2_FMA std::array<double, 2> support_lines(__m256 p, const BvhNode* const a[2],
                                                         const BvhNode* const b[2]) const {
     const std::array<double, 2> proj = hsum3(_mm256_fmadd_ps(hb, abs(p), _mm256_mul_ps(ha, abs(t))));
     const __m256 np = _mm256_sub_ps(_mm256_setzero_ps(), p);
-    const std::array<double, 2> sa = hmax(_mm256_max_ps(dots(a, 0, t), dots(a, 4, t)));
-    const std::array<double, 2> sb = hmax(_mm256_max_ps(dots(b, 0, np), dots(b, 4, np)));
+    __m256 ma = dots(a, 0, t), mb = dots(b, 0, np);
+    for (size_t k = 4; k < static_cast<size_t>(kSupportPoints); k += 4) {
+      ma = _mm256_max_ps(ma, dots(a, k, t));
+      mb = _mm256_max_ps(mb, dots(b, k, np));
+    }
+    const std::array<double, 2> sa = hmax(ma), sb = hmax(mb);
     std::array<double, 2> out;
     for (size_t k = 0; k < 2; ++k) {
       const double eps = static_cast<double>(a[k]->hull_eps) + static_cast<double>(b[k]->hull_eps);

@@ -284,16 +284,17 @@ double hull_distance_bound(const Vec3& q, const std::vector<Vec3>& s) {
 }
 
 // Support points of a node (BvhNode::hull_x) from candidate points `c` (relative to the node centre;
-// every vertex of the node's triangles lies within c_eps of the candidates' hull). At most 8: all of
-// them when they fit, else the extremes along the box axes and then the farthest from the hull so
-// far; the eps grows by the farthest candidate left out.
+// every vertex of the node's triangles lies within c_eps of the candidates' hull): all of
+// them when they fit (kSupportPoints), else the extremes along the box axes and then the farthest from the
+// hull so far; the eps grows by the farthest candidate left out.
 void set_support_points(BvhNode& node, std::vector<Vec3> c, double c_eps) {
   std::vector<Vec3> s;
   const auto add = [&s](const Vec3& p) {
     if (std::find(s.begin(), s.end(), p) == s.end()) s.push_back(p);
   };
   double eps = c_eps;
-  if (c.size() <= 8) {
+  constexpr size_t kPoints = kSupportPoints;
+  if (c.size() <= kPoints) {
     for (const Vec3& p : c) add(p);
   } else {
     for (int i = 0; i < 3; ++i)
@@ -313,12 +314,12 @@ void set_support_points(BvhNode& node, std::vector<Vec3> c, double c_eps) {
           worst = &p;
         }
       }
-      if (s.size() >= 8 || !worst) break;
+      if (s.size() >= kPoints || !worst) break;
       s.push_back(*worst);
     }
     eps += far;
   }
-  for (size_t k = 0; k < 8; ++k) {
+  for (size_t k = 0; k < kPoints; ++k) {
     const Vec3 p = node.axes.transpose() * s[std::min(k, s.size() - 1)];  // box frame
     node.hull_x[k] = static_cast<float>(p[0]);
     node.hull_y[k] = static_cast<float>(p[1]);
@@ -348,7 +349,7 @@ void set_support_points(std::vector<BvhNode>& nodes, std::span<const Triangle> t
       (*count)[i] = (*count)[c0] + (*count)[c0 + 1];
       for (size_t k = c0; k < c0 + 2; ++k) {
         const BvhNode& child = nodes[k];
-        for (size_t j = 0; j < 8; ++j)
+        for (size_t j = 0; j < static_cast<size_t>(kSupportPoints); ++j)
           c.push_back(child.axes * Vec3(child.hull_x[j], child.hull_y[j], child.hull_z[j]) + child.center -
                       node.center);
         c_eps = std::max(c_eps, static_cast<double>(child.hull_eps));

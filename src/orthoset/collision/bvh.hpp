@@ -40,6 +40,10 @@ struct BvhOptions {
   BvhSplit split = BvhSplit::kSurfaceArea;
 };
 
+/// Support points per node (BvhNode::hull_x; a multiple of 4: the 8-lane bound takes 4 per pair and
+/// register).
+inline constexpr int kSupportPoints = 8;
+
 struct BvhNode {
   Eigen::Matrix3d axes;  ///< box axes (columns, unit, right-handed) in the body frame
   Vec3 center;           ///< box centre (mm, body frame)
@@ -51,13 +55,13 @@ struct BvhNode {
   /// rounded to nearest and padded with a 0 to 4 lanes. Set by Bvh.
   std::array<std::array<float, 4>, 3> axes_rows_f{};
   std::array<float, 4> half_f{};
-  /// Support points (round 10): 8 points (mm, body frame, relative to `center`, float) and `hull_eps`
-  /// (mm) such that every vertex of the node's triangles lies within hull_eps of the points' convex
-  /// hull, so the node's support along a unit direction u is at most max_k u·p_k + hull_eps (the
-  /// distance bound's support line, box_pair.hpp). Nodes of at most kSupportTriangles triangles hold
-  /// points of their triangles (chosen bottom-up, the farthest first); larger ones their box's corners
-  /// (eps 0). Set by Bvh.
-  std::array<float, 8> hull_x{}, hull_y{}, hull_z{};
+  /// Support points (round 10): kSupportPoints points (mm, in the box frame: axesᵀ·(p − center),
+  /// float) and `hull_eps` (mm) such that every vertex of the node's triangles lies within hull_eps of
+  /// the points' convex hull, so the node's support along a unit direction u (box frame) is at most
+  /// max_k u·p_k + hull_eps (the distance bound's support line, box_pair.hpp). Nodes of at most
+  /// kSupportTriangles triangles hold points of their triangles (chosen bottom-up, the farthest
+  /// first); larger ones their box's corners (eps 0). Set by Bvh.
+  std::array<float, kSupportPoints> hull_x{}, hull_y{}, hull_z{};
   float hull_eps = 0.0f;
   bool leaf() const noexcept { return count > 0; }
 };
