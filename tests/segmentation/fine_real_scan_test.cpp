@@ -75,8 +75,11 @@ TEST(FineRealScan, TwoLoopLevelsPutARealScanOnTheFinePath) {
   const auto fine = subdivided_scan("iosseg-093-lower", 2, test::SplitLabel::kHalf);
   EXPECT_GT(median_edge(coarse.mesh), 0.6);
   EXPECT_LT(median_edge(fine.mesh), 0.25);
-  EXPECT_TRUE(cut_concavity(coarse.mesh).empty());
-  EXPECT_EQ(cut_concavity(fine.mesh).size(), fine.mesh.positions.size());
+  SmoothingOptions on;  // the fine cut is off by default; seg10a's gate
+  on.cut_fine_below = 0.4;
+  EXPECT_TRUE(cut_concavity(coarse.mesh, on).empty());
+  EXPECT_EQ(cut_concavity(fine.mesh, on).size(), fine.mesh.positions.size());
+  EXPECT_TRUE(cut_concavity(fine.mesh).empty());
 }
 
 // DISABLED: the fine-mesh cut is worse than the coarse one on real scans made fine, in automatic mode
@@ -84,7 +87,8 @@ TEST(FineRealScan, TwoLoopLevelsPutARealScanOnTheFinePath) {
 // with the rule, 0.9086 with cut_fine_below = 0; here iosseg-061-lower 0.8822 vs 0.9196 and
 // iosseg-093-lower 0.8829 vs 0.9058: a neighbour takes a fifth of a crown). Neither the contact rule
 // (off: no change), the thinned boundary kept as a wall between two teeth (0.9023) nor a 10 % bound on
-// what one cut may move (0.8916) fixes it. Enable once the fine path is no worse here.
+// what one cut may move (0.8916) fixes it. So the fine cut is off by default (cut_fine_below 0); this
+// compares it turned on (0.4 mm, seg10a's value) with off. Enable once the fine path is no worse here.
 TEST(FineRealScan, DISABLED_TheFineCutIsNoWorseInAutomaticMode) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   for (const std::string id : {"iosseg-061-lower", "iosseg-093-lower"}) {
@@ -98,7 +102,7 @@ TEST(FineRealScan, DISABLED_TheFineCutIsNoWorseInAutomaticMode) {
       LabelSet pred{unweld(seg.tooth_labels(jaw).labels, w.to_welded), {}, false};
       return score_segmentation(LabelSet{fine.labels, {}, false}, pred);
     };
-    const SegmentationScore on = automatic(SmoothingOptions{}.cut_fine_below), off = automatic(0);
+    const SegmentationScore on = automatic(0.4), off = automatic(0);
     EXPECT_GE(on.tooth_iou, off.tooth_iou - 0.002) << id;
     EXPECT_LE(on.missed, off.missed) << id;
   }

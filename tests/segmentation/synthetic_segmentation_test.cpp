@@ -34,10 +34,10 @@ namespace orthoset {
 namespace {
 
 SegmentationScore segment_synthetic(Jaw jaw, std::uint64_t seed, bool closed, Jaw jaw_flag,
-                                    int vertices = 20000) {
+                                    int vertices = 20000, const SegmentationOptions& options = {}) {
   const SynthArch arch = test::synthetic_arch(jaw, static_cast<int>(seed), closed, vertices);
   const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
-  ToothSegmenter seg(w.mesh);
+  ToothSegmenter seg(w.mesh, options);
   AutomaticOptions ao;
   ao.jaw = jaw_flag;
   segment_automatically(seg, ao);
@@ -123,11 +123,11 @@ TEST(SyntheticSegmentation, AutomaticModeNumbersEveryToothOfTheDemoCase) {
 
 // Automatic mode on each arch (jaw, seed, closed) at `orthoset synth`'s default resolution: every tooth
 // matched and numbered, mean tooth IoU at least `floor` (recorded as tooth_iou_<seed>).
-void expect_at_the_default_resolution(std::initializer_list<std::tuple<Jaw, int, bool>> arches,
-                                      double floor) {
+void expect_at_the_default_resolution(std::initializer_list<std::tuple<Jaw, int, bool>> arches, double floor,
+                                      const SegmentationOptions& options = {}) {
   for (const auto& [jaw, seed, closed] : arches) {
     const auto r = segment_synthetic(jaw, static_cast<std::uint64_t>(seed), closed, Jaw::kUnknown,
-                                     SynthOptions{}.target_vertices);
+                                     SynthOptions{}.target_vertices, options);
     ::testing::Test::RecordProperty("tooth_iou_" + std::to_string(seed), std::to_string(r.tooth_iou));
     EXPECT_EQ(r.missed, 0) << seed;
     EXPECT_EQ(r.extra, 0) << seed;
@@ -143,20 +143,38 @@ void expect_at_the_default_resolution(std::initializer_list<std::tuple<Jaw, int,
 // 0.9760 / 0.9709; the sharp-groove cost (seg9a) 0.9796 / 0.9746; round 10 (seg10a): on a mesh this fine
 // the cut weighs a one-ring concavity of its own and the thinned boundary is no wall for it
 // (SmoothingOptions::cut_fine_below) 0.9823 / 0.9814, and seg7a's contact rule there
-// (SmoothingOptions::contacts) 0.9825 / 0.9818. Runs in about 30 s (two 100k arches are synthesised).
-TEST(SyntheticSegmentation, ReachesTheIssueGoalAtTheDefaultResolution) {
-  expect_at_the_default_resolution({{Jaw::kUpper, 1, false}, {Jaw::kLower, 2, true}}, 0.98);
+// (SmoothingOptions::contacts) 0.9825 / 0.9818. That fine cut is OFF by default (it costs real scans made
+// fine 0.006 mean tooth IoU in automatic mode: FineRealScan, SmoothingOptions::cut_fine_below), so the goal
+// is asserted with it turned on (cut_fine_below 0.4 mm); the default's figures are guarded by
+// AutomaticModeAtTheDefaultResolution. Runs in about 30 s (two 100k arches are synthesised).
+SegmentationOptions with_the_fine_cut() {
+  SegmentationOptions o;
+  o.smoothing.cut_fine_below = 0.4;
+  return o;
+}
+
+TEST(SyntheticSegmentation, ReachesTheIssueGoalAtTheDefaultResolutionWithTheFineCut) {
+  expect_at_the_default_resolution({{Jaw::kUpper, 1, false}, {Jaw::kLower, 2, true}}, 0.98,
+                                   with_the_fine_cut());
+}
+
+// The default options (no fine cut) at 100k: 0.9796 / 0.9746 (seg9a), 14/14 matched and numbered.
+TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolution) {
+  expect_at_the_default_resolution({{Jaw::kUpper, 1, false}, {Jaw::kLower, 2, true}}, 0.972);
 }
 
 // Held out (never used to choose a rule or a value): the open lower arch (seed 3) and the closed upper one
-// (seed 4) at 100k. Measured 2026-12-15 (seg10a): 0.9803 / 0.9779 (main before: 0.9747 / 0.9720); the
-// floor guards them, the goal itself is DISABLED_ReachesTheIssueGoal's. About 30 s.
-TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolutionOnHeldOutArches) {
-  expect_at_the_default_resolution({{Jaw::kLower, 3, false}, {Jaw::kUpper, 4, true}}, 0.975);
+// (seed 4) at 100k, with the fine cut. Measured 2026-12-15 (seg10a): 0.9803 / 0.9779 (without it: 0.9747 /
+// 0.9720); the floor guards them, the goal itself is DISABLED_ReachesTheIssueGoal's. About 30 s.
+TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolutionOnHeldOutArchesWithTheFineCut) {
+  expect_at_the_default_resolution({{Jaw::kLower, 3, false}, {Jaw::kUpper, 4, true}}, 0.975,
+                                   with_the_fine_cut());
 }
 
-// The issue's goal (mean tooth IoU >= 0.98, automatic) where it is still missed. Disabled because it is not
-// reached (measured 2026-12-15, seg10a, docs/segmentation.md "Outline precision, round 10 (seg10a)"):
+// The issue's goal (mean tooth IoU >= 0.98, automatic, default options) where it is still missed. Disabled
+// because it is not reached. With the default options (no fine cut) 100k seeds 1 / 2 are at 0.9796 / 0.9746
+// and 3 / 4 at 0.9747 / 0.9720. With the fine cut (measured 2026-12-15, seg10a, docs/segmentation.md
+// "Outline precision, round 10 (seg10a)"):
 // - 20k (seeds 1 / 2): 0.9578 / 0.9532, short by 0.022 / 0.027. There the cut keeps the barrier (median edge
 //   0.63 mm, over cut_fine_below) and no tooth crosses seg9a's sharp-groove threshold.
 // - 100k, held-out seed 4 (closed upper): 0.9779, short by 0.0021; seeds 3 (open lower), 5 (open upper)
@@ -168,6 +186,7 @@ TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolutionOnHeldOutArches) 
 TEST(SyntheticSegmentation, DISABLED_ReachesTheIssueGoal) {
   for (const auto& [jaw, seed, closed, vertices] :
        {std::tuple{Jaw::kUpper, 1, false, 20000}, std::tuple{Jaw::kLower, 2, true, 20000},
+        std::tuple{Jaw::kUpper, 1, false, 100000}, std::tuple{Jaw::kLower, 2, true, 100000},
         std::tuple{Jaw::kLower, 3, false, 100000}, std::tuple{Jaw::kUpper, 4, true, 100000},
         std::tuple{Jaw::kUpper, 5, false, 100000}, std::tuple{Jaw::kLower, 6, true, 100000}}) {
     const auto r = segment_synthetic(jaw, static_cast<std::uint64_t>(seed), closed, Jaw::kUnknown, vertices);
