@@ -3,6 +3,7 @@
 #include <array>
 #include <map>
 #include <set>
+#include <span>
 
 #include "orthoset/segmentation/edge_distance.hpp"
 #include "orthoset/segmentation/feature_region.hpp"
@@ -83,12 +84,11 @@ int nearest_vertex(const Mesh& mesh, const std::vector<int>& piece, const Vec3& 
 // Crown pieces the partition left out that the first pass gave to the gingiva, in a gap of the numbering
 // (AutomaticOptions::add_unclaimed_pieces): one seed each, numbered with the free number there.
 std::vector<ToothSeed> unclaimed_teeth(const ToothSegmenter& seg, const AutoSeeds& found,
-                                       const AutomaticOptions& o) {
+                                       std::span<const double> area, const AutomaticOptions& o) {
   const Mesh& mesh = seg.mesh();
   const std::vector<int>& labels = seg.labels();
   std::vector<ToothSeed> out;
   if (found.teeth.size() < 2) return out;
-  const std::vector<double> area = vertex_areas(mesh);
   std::vector<char> in_tooth(labels.size(), 0);
   for (const auto& t : found.teeth)
     for (int v : t.vertices) in_tooth[static_cast<size_t>(v)] = 1;
@@ -153,13 +153,12 @@ std::vector<ToothSeed> unclaimed_teeth(const ToothSegmenter& seg, const AutoSeed
 // Molars the partition left out behind the last tooth of a side (AutomaticOptions::add_end_molars): the
 // pieces there that look like cusps and lie no higher than that tooth form one tooth with the next number.
 std::vector<ToothSeed> end_molars(const ToothSegmenter& seg, const AutoSeeds& found,
-                                  const AutomaticOptions& o) {
+                                  std::span<const double> area, const AutomaticOptions& o) {
   const Mesh& mesh = seg.mesh();
   const std::vector<int>& labels = seg.labels();
   const Curvature& curv = seg.curvature();
   std::vector<ToothSeed> out;
   if (found.teeth.size() < 2) return out;
-  const std::vector<double> area = vertex_areas(mesh);
   auto height = [&](int v) { return found.frame.local(mesh.positions[static_cast<size_t>(v)]).z(); };
   // found.teeth is ordered along the arch: its ends are the last teeth of the two sides.
   for (const ToothCandidate* last : {&found.teeth.front(), &found.teeth.back()}) {
@@ -200,11 +199,10 @@ std::vector<ToothSeed> end_molars(const ToothSegmenter& seg, const AutoSeeds& fo
 // Lower incisors and canines whose region spans two crowns (AutomaticOptions::split_wide_incisors): the
 // seeds with each such tooth cut in two, or empty when none is.
 std::vector<ToothSeed> split_wide_incisors(const ToothSegmenter& seg, const AutoSeeds& found,
-                                           const AutomaticOptions& o) {
+                                           std::span<const double> area, const AutomaticOptions& o) {
   static constexpr std::array<double, 3> kWidth{5.4, 5.9, 6.9};  // mm: lower teeth 1..3 (arch_partition)
   const Mesh& mesh = seg.mesh();
   const std::vector<int>& labels = seg.labels();
-  const std::vector<double> area = vertex_areas(mesh);
   std::map<int, std::vector<int>> region;
   for (size_t v = 0; v < labels.size(); ++v)
     if (labels[v] > 0) region[labels[v]].push_back(static_cast<int>(v));
@@ -300,11 +298,10 @@ std::vector<ToothSeed> split_wide_incisors(const ToothSegmenter& seg, const Auto
 // and convex like cusps and the tooth stays one crown wide (AutomaticOptions::regain_seeded_parts); empty
 // when none is.
 std::vector<ToothSeed> with_regained_parts(const ToothSegmenter& seg, const AutoSeeds& found,
-                                           const std::vector<ToothSeed>& first, double first_free,
-                                           const AutomaticOptions& o) {
+                                           std::span<const double> area, const std::vector<ToothSeed>& first,
+                                           double first_free, const AutomaticOptions& o) {
   const std::vector<int>& labels = seg.labels();
   const Curvature& curv = seg.curvature();
-  const std::vector<double> area = vertex_areas(seg.mesh());
   std::vector<int> piece_of(labels.size(), -1);
   for (size_t k = 0; k < found.pieces.size(); ++k)
     for (int v : found.pieces[k]) piece_of[static_cast<size_t>(v)] = static_cast<int>(k);
@@ -348,10 +345,9 @@ struct GrownTooth {
 // The seeds with the crowns grown from two numbers merged (AutomaticOptions::merge_split_crowns), or empty
 // when there is none.
 std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const AutoSeeds& found,
-                                           const AutomaticOptions& o) {
+                                           std::span<const double> area, const AutomaticOptions& o) {
   const Mesh& mesh = seg.mesh();
   const std::vector<int>& labels = seg.labels();
-  const std::vector<double> area = vertex_areas(mesh);
   std::map<int, std::pair<Vec3, double>> region;  // FDI -> (area-weighted sum of positions, area)
   for (size_t v = 0; v < labels.size(); ++v)
     if (labels[v] > 0) {
@@ -429,10 +425,10 @@ std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const Auto
 // The seeds without the teeth whose region is a speck (AutomaticOptions::min_tooth_area) or flat
 // (flat_tooth_max_kmax) and, with drop_flat_third_molars, the third molars whose region is flat; empty
 // when there is none.
-std::vector<ToothSeed> without_non_crowns(const ToothSegmenter& seg, const AutomaticOptions& o) {
+std::vector<ToothSeed> without_non_crowns(const ToothSegmenter& seg, std::span<const double> area,
+                                          const AutomaticOptions& o) {
   const std::vector<int>& labels = seg.labels();
   const Curvature& curv = seg.curvature();
-  const std::vector<double> area = vertex_areas(seg.mesh());
   std::map<int, std::array<double, 3>> sum;  // FDI -> (area, area x k_max, area x k_min)
   for (size_t v = 0; v < labels.size(); ++v)
     if (labels[v] > 0) {
@@ -495,6 +491,7 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
       find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(), options.seeding, options.jaw);
   out.frame = found.frame;
   out.jaw = found.jaw;
+  const std::vector<double> area = vertex_areas(seg.mesh());  // mm², shared by the rules below
   std::vector<ToothSeed> seeds;
   for (const auto& t : found.teeth)
     for (int v : t.seeds) seeds.push_back({v, t.fdi});
@@ -502,9 +499,9 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
   if (options.reseed_at_centres) {
     std::vector<ToothSeed> centred = centred_seeds(seg, found, options);
     if (options.add_unclaimed_pieces)
-      for (const ToothSeed& t : unclaimed_teeth(seg, found, options)) centred.push_back(t);
+      for (const ToothSeed& t : unclaimed_teeth(seg, found, area, options)) centred.push_back(t);
     if (options.add_end_molars)
-      for (const ToothSeed& t : end_molars(seg, found, options)) centred.push_back(t);
+      for (const ToothSeed& t : end_molars(seg, found, area, options)) centred.push_back(t);
     const std::vector<int> first = seg.labels();
     const double first_free = seg.options().growing.tooth_free_radius;  // the first pass's free radius
     if (!centred.empty()) seg.set_centred_seeds(centred);
@@ -532,20 +529,20 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
       if (reverted) seg.set_centred_seeds(std::move(next));
     }
     if (options.regain_seeded_parts && !centred.empty()) {
-      std::vector<ToothSeed> regained = with_regained_parts(seg, found, seeds, first_free, options);
+      std::vector<ToothSeed> regained = with_regained_parts(seg, found, area, seeds, first_free, options);
       if (!regained.empty()) seg.set_centred_seeds(std::move(regained));
     }
   }
   if (options.reseed_at_centres && options.merge_split_crowns) {
-    std::vector<ToothSeed> merged = merged_split_crowns(seg, found, options);
+    std::vector<ToothSeed> merged = merged_split_crowns(seg, found, area, options);
     if (!merged.empty()) seg.set_centred_seeds(std::move(merged));
   }
   if (options.reseed_at_centres && options.split_wide_incisors && found.jaw == Jaw::kLower) {
-    std::vector<ToothSeed> split = split_wide_incisors(seg, found, options);
+    std::vector<ToothSeed> split = split_wide_incisors(seg, found, area, options);
     if (!split.empty()) seg.set_centred_seeds(std::move(split));
   }
   if (options.reseed_at_centres) {
-    std::vector<ToothSeed> kept = without_non_crowns(seg, options);
+    std::vector<ToothSeed> kept = without_non_crowns(seg, area, options);
     if (!kept.empty()) seg.set_centred_seeds(std::move(kept));
   }
   out.teeth = static_cast<int>(found.teeth.size());
