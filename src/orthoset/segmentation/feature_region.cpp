@@ -50,7 +50,7 @@ std::vector<char> concave_feature_region(const Mesh& mesh, const MeshTopology& t
   std::vector<char> flags(mesh.positions.size(), 0);
   for (size_t v = 0; v < flags.size(); ++v) flags[v] = curvature.k_min[v] < -options.threshold;
   remove_small_components(mesh, topo, flags, 1, options.min_speck_area);
-  remove_small_components(mesh, topo, flags, 0, options.min_speck_area);
+  remove_small_components(mesh, topo, flags, 0, options.min_hole_area);
   return flags;
 }
 

@@ -2,8 +2,11 @@
 //
 // A vertex is a feature vertex when its smaller principal curvature k_min is below -threshold (1/mm),
 // i.e. the surface is strongly concave across some direction (see geometry/curvature.hpp). Specks —
-// connected feature components with less than `min_speck_area` of surface — are removed, and so are
-// holes of the same size inside the band (they would make the thinning keep useless little loops).
+// connected feature components with less than `min_speck_area` of surface — are removed, and holes in the
+// band smaller than `min_hole_area` are filled. Thinning keeps a closed wall around every hole, so a hole
+// is a tooth's crown only when it is at least a crown's size; the smaller ones are cusps ringed by fissures
+// (their wall cut the crown they lie on) and specks of the palate (docs/segmentation.md, "Whole crowns,
+// round 12").
 #pragma once
 
 #include <vector>
@@ -17,7 +20,11 @@ namespace orthoset {
 struct FeatureOptions {
   double threshold = 0.25;        ///< 1/mm: feature where k_min < -threshold
   double curvature_radius = 1.0;  ///< mm: neighbourhood of the curvature fit (CurvatureOptions::radius)
-  double min_speck_area = 1.5;    ///< mm²: smaller feature components and holes in the band are removed
+  double min_speck_area = 1.5;    ///< mm²: smaller feature components are removed
+  /// mm²: smaller holes in the band (components outside it) are filled. On the 157 real scans the holes
+  /// under 10 mm² lie 249 on the gingiva, 62 inside one crown and 3 across an outline; the smallest crown
+  /// labelled is 6.6 mm² (a tooth breaking through), most are 30-100 mm².
+  double min_hole_area = 10.0;
 };
 
 /// One flag per vertex (1 = feature). Cost O(V).
