@@ -22,7 +22,7 @@ struct FeatureOptions {
   double curvature_radius = 1.0;  ///< mm: neighbourhood of the curvature fit (CurvatureOptions::radius)
   double min_speck_area = 1.5;    ///< mm²: smaller feature components are removed
   /// mm²: smaller holes in the band (components outside it) are filled. On the 157 real scans the holes
-  /// under 10 mm² lie 249 on the gingiva, 62 inside one crown and 3 across an outline; the smallest crown
+  /// of 1.5-10 mm² lie 249 on the gingiva, 62 inside one crown and 3 across an outline; the smallest crown
   /// labelled is 6.6 mm² (a tooth breaking through), most are 30-100 mm².
   double min_hole_area = 10.0;
 };
