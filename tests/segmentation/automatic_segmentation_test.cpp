@@ -43,6 +43,25 @@ double iou_of(const std::vector<int>& gt, const std::vector<int>& pred, int fdi)
   return either > 0 ? static_cast<double>(both) / either : 0.0;
 }
 
+// The FDI identification rate of per-vertex labels `pred` against `gt` (segmentation_metrics.hpp).
+double id_rate_of(const LabelSet& gt, const std::vector<int>& pred) {
+  LabelSet p;
+  p.labels = pred;
+  return score_segmentation(gt, p).id_rate;
+}
+
+// The automatic labels of a corpus scan as `orthoset segment` writes them (duplicate vertices welded,
+// labels in the file's vertex order); `jaw` gets the jaw used.
+std::vector<int> automatic_labels(const std::string& id, const AutomaticOptions& o, Jaw* jaw = nullptr) {
+  const WeldedMesh welded = weld_duplicate_vertices(read_mesh(test::scans_dir() / (id + ".ply")));
+  ToothSegmenter seg(welded.mesh);
+  const AutomaticResult r = segment_automatically(seg, o);
+  if (jaw) *jaw = r.jaw;
+  std::vector<int> out(welded.to_welded.size());
+  for (size_t v = 0; v < out.size(); ++v) out[v] = seg.labels()[static_cast<size_t>(welded.to_welded[v])];
+  return out;
+}
+
 // A rotated and moved scan gets the same jaw and the same numbers; a mirrored one (x -> -x: the other
 // side's anatomy) the same jaw with every quadrant swapped (1 <-> 2, 3 <-> 4).
 TEST(AutomaticSegmentation, NumbersFollowRigidMotionsAndMirrorsOfARealScan) {
@@ -467,6 +486,66 @@ TEST(AutomaticSegmentation, AMolarWhosePieceWentHalfToTheGingivaIsRegained) {
   };
   EXPECT_LT(iou_of_27(2.0), 0.5);  // a share above 1: only seeds on the gingiva come back
   EXPECT_GT(iou_of_27(0.3), 0.9);
+}
+
+// Upper central incisors are the largest front crowns (number_centrals_by_area). On iosseg-011-upper the
+// midline was chosen a tooth away (its 11 numbered 21, its 12 numbered 11); on iosseg-035-upper the
+// partition left position 1 free on the right (its 11 numbered 12, and every tooth behind it one on); on
+// alsh-024C-upper, whose 11 is missing, the lateral next to the midline was numbered 13. With the rule
+// each of them numbers its centrals 11 and 21 (the lateral 12 where 11 is missing) and the id rate rises
+// from 0.46-0.64 to 0.91-1.0 (measured); the regions stay the same.
+TEST(AutomaticSegmentation, UpperCentralIncisorsAreNumberedByTheirSize) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, fdi] :
+       {std::pair{std::string("iosseg-011-upper"), 11}, std::pair{std::string("iosseg-035-upper"), 11},
+        std::pair{std::string("alsh-024C-upper"), 12}}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto run = [&](bool by_area) {
+      AutomaticOptions o;
+      o.number_centrals_by_area = by_area;
+      return automatic_labels(id, o);
+    };
+    const std::vector<int> off = run(false), on = run(true);
+    EXPECT_LT(iou_of(gt.labels, off, fdi), 0.5) << id;
+    EXPECT_GT(iou_of(gt.labels, on, fdi), 0.7) << id;
+    EXPECT_GT(iou_of(gt.labels, on, 21), 0.7) << id;
+    const double id_off = id_rate_of(gt, off);
+    const double id_on = id_rate_of(gt, on);
+    EXPECT_LT(id_off, 0.7) << id;
+    EXPECT_GT(id_on, 0.9) << id;
+    // Only numbers change: the same vertices are teeth.
+    for (size_t v = 0; v < on.size(); ++v) ASSERT_EQ(on[v] > 0, off[v] > 0) << id << " vertex " << v;
+  }
+}
+
+// The jaw checked again with the grown teeth (jaw_centrals_weight): iosseg-033-lower (jaw score +1.12)
+// and t3ds-01A6HAN6-upper (-0.88, a plaster model) were segmented in the wrong jaw; their central pairs
+// (0.71 and 1.46 of their neighbours' areas) overturn it, and the arch is segmented for the right jaw.
+// Scans of either jaw near the threshold keep theirs (alsh-012C-upper +0.17, iosseg-069-lower -0.33).
+TEST(AutomaticSegmentation, TheCentralIncisorsSizeOverturnsAWrongJaw) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, jaw] : {std::pair{std::string("iosseg-033-lower"), Jaw::kLower},
+                                std::pair{std::string("t3ds-01A6HAN6-upper"), Jaw::kUpper},
+                                std::pair{std::string("alsh-012C-upper"), Jaw::kUpper},
+                                std::pair{std::string("iosseg-069-lower"), Jaw::kLower}}) {
+    const bool fixed = id == "iosseg-033-lower" || id == "t3ds-01A6HAN6-upper";
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto run = [&](double weight, Jaw* got) {
+      AutomaticOptions o;
+      o.jaw_centrals_weight = weight;
+      return id_rate_of(gt, automatic_labels(id, o, got));
+    };
+    Jaw off = Jaw::kUnknown, on = Jaw::kUnknown;
+    const double id_off = run(0.0, &off), id_on = run(5.0, &on);
+    EXPECT_EQ(on, jaw) << id;
+    if (fixed) {
+      EXPECT_NE(off, jaw) << id;
+      EXPECT_EQ(id_off, 0.0) << id;
+      EXPECT_GE(id_on, 0.5) << id;
+    } else {
+      EXPECT_EQ(id_on, id_off) << id;
+    }
+  }
 }
 
 }  // namespace

@@ -95,5 +95,33 @@ TEST(FdiNumbering, NumbersASideFromItsSpacingInAnyFrameWithTeethRemoved) {
   EXPECT_TRUE(number_side_by_spacing({}, Vec3::Zero(), Vec3::UnitZ(), Jaw::kUpper).empty());
 }
 
+// The midline point a central incisor's width too far (the midline a tooth away, as the automatic mode
+// meets it): left free, the side is numbered from 2; with the first position fixed at 1 (the tooth next
+// to the midline known to be a central) every tooth gets its own number again, and with it fixed at 2 the
+// side is numbered from 2 on by its spacing.
+TEST(FdiNumbering, ASideWithItsFirstPositionFixedIsNumberedFromThere) {
+  const double upper[8] = {8.6, 6.6, 7.6, 7.0, 6.6, 10.2, 9.2, 8.6};
+  std::vector<Vec3> centroids;
+  double acc = 0;
+  for (int p = 1; p <= 7; ++p) {
+    const double c = acc + upper[p - 1] / 2;
+    acc += upper[p - 1];
+    centroids.push_back(Vec3(c, -0.01 * c * c, 0.3 * (p % 2)));
+  }
+  const Vec3 midline(-upper[0], 0, 0);  // one central's width beyond the true midline (x = 0)
+  const std::vector<int> free = number_side_by_spacing(centroids, midline, Vec3::UnitZ(), Jaw::kUpper);
+  ASSERT_FALSE(free.empty());
+  EXPECT_EQ(free[0], 2);
+  const std::vector<int> one =
+      number_side_by_spacing(centroids, midline, Vec3::UnitZ(), Jaw::kUpper, {.first_position = 1});
+  EXPECT_EQ(one, (std::vector<int>{1, 2, 3, 4, 5, 6, 7}));
+  const std::vector<int> two =
+      number_side_by_spacing(centroids, midline, Vec3::UnitZ(), Jaw::kUpper, {.first_position = 2});
+  ASSERT_EQ(two.size(), 7u);
+  EXPECT_EQ(two[0], 2);
+  EXPECT_TRUE(std::is_sorted(two.begin(), two.end()) &&
+              std::adjacent_find(two.begin(), two.end()) == two.end());
+}
+
 }  // namespace
 }  // namespace orthoset

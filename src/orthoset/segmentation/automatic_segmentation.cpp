@@ -1,6 +1,8 @@
 #include "orthoset/segmentation/automatic_segmentation.hpp"
 
 #include <array>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <span>
@@ -447,6 +449,107 @@ std::vector<ToothSeed> without_non_crowns(const ToothSegmenter& seg, std::span<c
   return seeds;
 }
 
+// Upper central incisors are the widest front teeth (AutomaticOptions::number_centrals_by_area): the
+// regions' areas decide which two neighbouring teeth are the centrals and whether the tooth next to the
+// midline is a central or a lateral (in a lower jaw it is a central when the other side has one); the
+// sides that change are numbered again from their spacing, from that tooth's position on. Returns whether
+// any number changed.
+bool renumbered_by_central_areas(ToothSegmenter& seg, std::span<const double> area, const AutoSeeds& found,
+                                 const AutomaticOptions& o) {
+  if (found.jaw != Jaw::kUpper && found.jaw != Jaw::kLower) return false;
+  const bool upper = found.jaw == Jaw::kUpper;
+  const Mesh& mesh = seg.mesh();
+  const std::vector<int>& labels = seg.labels();
+  std::map<int, std::pair<Vec3, double>> region;  // FDI -> (area-weighted sum of positions, area)
+  for (size_t v = 0; v < labels.size(); ++v)
+    if (labels[v] >= 11 && labels[v] <= 48) {
+      auto [r, fresh] = region.try_emplace(labels[v], Vec3::Zero(), 0.0);
+      r->second.first += area[v] * mesh.positions[v], r->second.second += area[v];
+    }
+  std::vector<GrownTooth> teeth;
+  for (const auto& [fdi, r] : region)
+    if (r.second > 0 && mean_crown_width(fdi) > 0) {
+      const Vec3 c = r.first / r.second;
+      teeth.push_back({fdi, c, r.second, found.curve.locate(c).first});
+    }
+  std::sort(teeth.begin(), teeth.end(), [](const GrownTooth& a, const GrownTooth& b) { return a.s < b.s; });
+  // The arch must run from one quadrant to the other: [0, m) in the first teeth's quadrant, [m, n) in the
+  // other's.
+  const size_t n = teeth.size();
+  if (n < 4) return false;
+  const int q_lo = teeth.front().fdi / 10;
+  size_t m = 0;
+  while (m < n && teeth[m].fdi / 10 == q_lo) ++m;
+  for (size_t i = m; i < n; ++i)
+    if (teeth[i].fdi / 10 == q_lo) return false;
+  if (m < 2 || m + 2 > n) return false;
+  auto a = [&](size_t i) { return teeth[i].area; };
+  // The centrals between k - 1 and k: the smaller of the two against the larger of their neighbours.
+  auto score = [&](size_t k) {
+    const double outer = std::max(k >= 2 ? a(k - 2) : 0.0, k + 1 < n ? a(k + 1) : 0.0);
+    return outer > 0 ? std::min(a(k - 1), a(k)) / outer : 0.0;
+  };
+  size_t k = m;
+  for (const size_t c : {m - 1, m + 1})
+    if (upper && c >= 1 && c < n && score(c) >= o.central_shift_ratio && score(c) > score(k)) k = c;
+  // First positions of the two sides ([0, k) and [k, n)); 0 = as they are.
+  std::array<int, 2> first{0, 0};
+  if (k != m) {
+    first = {1, 1};
+  } else {
+    // The midline stays; a side whose first tooth is not numbered 1 while the other's is: a central when it
+    // is about as large as the other central (much larger, it holds two crowns), a lateral when clearly
+    // smaller (a region over two crowns says nothing: the other central must not be much larger than the
+    // canines and premolars).
+    for (size_t side = 0; side < 2; ++side) {
+      const size_t t = side == 0 ? m - 1 : m, other = side == 0 ? m : m - 1;
+      const int pos = teeth[t].fdi % 10;
+      if (pos == 1 || teeth[other].fdi % 10 != 1) continue;
+      if (!upper) {  // lower centrals are as wide as the laterals: no size to go by
+        first[side] = 1;
+        continue;
+      }
+      double ref = 0;  // mean area of the 3s and 4s
+      int count = 0;
+      for (const GrownTooth& g : teeth)
+        if (g.fdi % 10 == 3 || g.fdi % 10 == 4) ref += g.area, ++count;
+      if (count == 0 || a(other) > o.central_oversize * ref / count) continue;
+      const double ratio = a(t) / a(other);
+      if (ratio >= o.central_ratio && ratio <= 1 / o.central_ratio)
+        first[side] = 1;
+      else if (ratio < o.lateral_ratio && pos > 2)
+        first[side] = 2;
+    }
+  }
+  if (first[0] == 0 && first[1] == 0) return false;
+  const Vec3 mid = 0.5 * (teeth[k - 1].centroid + teeth[k].centroid);
+  std::map<int, int> to;
+  for (size_t side = 0; side < 2; ++side) {
+    if (first[side] == 0) continue;
+    std::vector<size_t> idx;  // from the midline outwards
+    if (side == 0)
+      for (size_t i = k; i-- > 0;) idx.push_back(i);
+    else
+      for (size_t i = k; i < n; ++i) idx.push_back(i);
+    // The side's quadrant: the one its teeth (the most of them) have, or the other side's other one.
+    const int q = side == 0 ? q_lo : teeth[n - 1].fdi / 10;
+    std::vector<Vec3> centroids;
+    for (const size_t i : idx) centroids.push_back(teeth[i].centroid);
+    const std::vector<int> pos =
+        number_side_by_spacing(centroids, mid, found.curve.frame.occlusal, Jaw::kUpper,
+                               {.skip_cost = o.renumber_skip_cost, .first_position = first[side]});
+    if (pos.empty()) return false;
+    for (size_t j = 0; j < idx.size(); ++j) to[teeth[idx[j]].fdi] = q * 10 + pos[j];
+  }
+  bool changed = false;
+  for (const auto& [from, dest] : to) changed = changed || from != dest;
+  if (!changed) return false;
+  // Two steps so that a new number never collides with an old one.
+  for (const auto& [from, dest] : to) seg.renumber(from, 3000 + from);
+  for (const auto& [from, dest] : to) seg.renumber(3000 + from, dest);
+  return true;
+}
+
 }  // namespace
 
 Jaw renumber_teeth(ToothSegmenter& seg, const ArchFrame& frame, Jaw jaw, const NumberingOptions& options) {
@@ -485,17 +588,19 @@ Jaw renumber_teeth(ToothSegmenter& seg, const ArchFrame& frame, Jaw jaw, const N
   return num.jaw;
 }
 
-AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOptions& options) {
+namespace {
+
+// The automatic mode for options.jaw (kUnknown: detected); `found` gets the seeds it started from.
+AutomaticResult run_automatic(ToothSegmenter& seg, std::span<const double> area,
+                              const AutomaticOptions& options, AutoSeeds& found) {
   AutomaticResult out;
-  const AutoSeeds found =
-      find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(), options.seeding, options.jaw);
+  found = find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(), options.seeding, options.jaw);
   out.frame = found.frame;
   out.jaw = found.jaw;
-  const std::vector<double> area = vertex_areas(seg.mesh());  // mm², shared by the rules below
   std::vector<ToothSeed> seeds;
   for (const auto& t : found.teeth)
     for (int v : t.seeds) seeds.push_back({v, t.fdi});
-  seg.set_seeds(seeds);
+  seg.set_uncentred_seeds(seeds);
   if (options.reseed_at_centres) {
     std::vector<ToothSeed> centred = centred_seeds(seg, found, options);
     if (options.add_unclaimed_pieces)
@@ -545,8 +650,46 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
     std::vector<ToothSeed> kept = without_non_crowns(seg, area, options);
     if (!kept.empty()) seg.set_centred_seeds(std::move(kept));
   }
+  if (options.reseed_at_centres && options.number_centrals_by_area)
+    renumbered_by_central_areas(seg, area, found, options);
   out.teeth = static_cast<int>(found.teeth.size());
   return out;
+}
+
+// The central pair's share (AutomaticOptions::jaw_centrals_weight): the smaller area of the two teeth
+// next to the midline over the larger of their outer neighbours', the teeth ordered by their numbers
+// along the arch (quadrants 1 and 2, or 4 and 3). NaN with fewer than two teeth on a side.
+double central_pair_share(const ToothSegmenter& seg, std::span<const double> area, Jaw jaw) {
+  const std::vector<int>& labels = seg.labels();
+  std::map<int, double> region;  // FDI -> area
+  for (size_t v = 0; v < labels.size(); ++v)
+    if (labels[v] > 0) region[labels[v]] += area[v];
+  const int q_right = jaw == Jaw::kLower ? 4 : 1, q_left = jaw == Jaw::kLower ? 3 : 2;
+  std::vector<double> right, left;  // from the midline outwards
+  for (const auto& [fdi, a] : region) {
+    if (fdi / 10 == q_right) right.push_back(a);
+    if (fdi / 10 == q_left) left.push_back(a);
+  }
+  if (right.size() < 2 || left.size() < 2) return std::numeric_limits<double>::quiet_NaN();
+  return std::min(right[0], left[0]) / std::max(right[1], left[1]);
+}
+
+}  // namespace
+
+AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOptions& options) {
+  const std::vector<double> area = vertex_areas(seg.mesh());  // mm², shared by the rules
+  AutoSeeds found;
+  AutomaticResult out = run_automatic(seg, area, options, found);
+  if (options.jaw != Jaw::kUnknown || options.jaw_centrals_weight <= 0 || !options.reseed_at_centres)
+    return out;
+  // The jaw once more, with the grown teeth: upper centrals are the largest front crowns, lower ones the
+  // smallest. When the cue overturns the jaw, the arch is segmented again for the other jaw.
+  const double share = central_pair_share(seg, area, out.jaw);
+  const double score = found.jaw_score + options.jaw_centrals_weight * (share - options.jaw_centrals_share);
+  if (!std::isfinite(score) || (score > 0) == (out.jaw == Jaw::kUpper)) return out;
+  AutomaticOptions flipped = options;
+  flipped.jaw = out.jaw == Jaw::kUpper ? Jaw::kLower : Jaw::kUpper;
+  return run_automatic(seg, area, flipped, found);
 }
 
 }  // namespace orthoset

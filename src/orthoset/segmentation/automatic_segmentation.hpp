@@ -112,6 +112,32 @@ struct AutomaticOptions {
   /// to the gingiva (on the corpus 8 regions on the gingiva, none of the 2119 on a crown: their lowest
   /// is 0.288).
   double flat_tooth_max_kmax = 0.275;
+  /// At the end, the regions' areas check the numbers at the midline. In an upper jaw (central incisor
+  /// 8.6 mm wide, lateral 6.6: the centrals' crowns are the largest in front), two neighbouring teeth
+  /// across the midline are the centrals when the smaller of them has at least central_shift_ratio of the
+  /// larger of their two outer neighbours' areas and more than the pair across the chosen midline has:
+  /// then both sides are numbered again (fdi_numbering.hpp, number_side_by_spacing) from position 1. With
+  /// the midline kept, a side whose tooth next to it is numbered 2 or more while the other side's is a 1 is
+  /// numbered again from 1 when that tooth has central_ratio to 1 / central_ratio of the other central's
+  /// area (more: it holds two crowns), from 2 when it has less than lateral_ratio and is numbered 3 or
+  /// more (unless the other central is larger than central_oversize times the mean of the 3s and 4s: a
+  /// region over two crowns). In a lower jaw (centrals 5.4 mm, laterals 5.9: the areas tell nothing) only
+  /// that last check, and the side is numbered from 1 whatever the size: no lower scan of the corpus
+  /// misses one central and keeps the other, and the one lower side the partition numbered from 2
+  /// (iosseg-033-lower) was a tooth off.
+  bool number_centrals_by_area = true;
+  double central_shift_ratio = 1.15;
+  double central_ratio = 0.85;
+  double lateral_ratio = 0.75;
+  double central_oversize = 1.5;
+  /// When the jaw is detected (jaw kUnknown): the grown teeth's central pair share (the smaller area of
+  /// the two teeth next to the midline over the larger of their outer neighbours': upper centrals are the
+  /// largest front crowns, lower ones the smallest; on the corpus median 1.35 in upper jaws, 0.75 in
+  /// lower ones) is weighed with the jaw score: jaw_score + jaw_centrals_weight * (share -
+  /// jaw_centrals_share). When its sign overturns the jaw, the arch is segmented again for the other jaw
+  /// (on the corpus: the two scans in the wrong jaw, none of the others). 0: never.
+  double jaw_centrals_weight = 5.0;
+  double jaw_centrals_share = 1.05;
   double flat_molar_max_kmax = 0.30;    ///< 1/mm
   double flat_molar_max_kmin = -0.115;  ///< 1/mm
 };

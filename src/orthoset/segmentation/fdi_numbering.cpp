@@ -85,7 +85,8 @@ std::vector<int> number_side_by_spacing(const std::vector<Vec3>& centroids, cons
   for (double k = o.min_scale; k <= o.max_scale + 1e-9; k += std::max(o.scale_step, 1e-3)) {
     for (auto& row : dp) row.fill(inf);
     for (size_t p = 1; p <= 8; ++p)
-      dp[0][p] = std::abs(gap[0] - k * centre[p]) + o.skip_cost * static_cast<double>(p - 1);
+      if (o.first_position <= 0 || static_cast<int>(p) == o.first_position)
+        dp[0][p] = std::abs(gap[0] - k * centre[p]) + o.skip_cost * static_cast<double>(p - 1);
     for (size_t i = 1; i < n; ++i)
       for (size_t p = 2; p <= 8; ++p)
         for (size_t r = 1; r < p; ++r) {

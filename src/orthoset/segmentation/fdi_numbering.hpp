@@ -43,6 +43,7 @@ double mean_crown_width(int fdi);
 struct SpacingNumberingOptions {
   double skip_cost = 2.0;  ///< mm-equivalent, per position left free (before the first tooth too)
   double min_scale = 0.85, max_scale = 1.15, scale_step = 0.01;  ///< of the mean crown widths
+  int first_position = 0;  ///< 1..8: the first tooth's position, fixed (0: chosen like the others)
 };
 
 /// Positions 1..8 (strictly increasing) for the teeth of one side of an arch from their spacing alone:

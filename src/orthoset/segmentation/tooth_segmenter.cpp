@@ -65,6 +65,7 @@ ToothSegmenter::ToothSegmenter(Mesh mesh, SegmentationOptions options)
       curvature_(compute_curvature(mesh_, options_)),
       detected_(concave_feature_region(mesh_, topo_, curvature_, options_.feature)),
       painter_(mesh_, topo_, detected_) {
+  uncentred_free_radius_ = options_.growing.tooth_free_radius;
   cut_concavity_ = cut_concavity(mesh_, options_.smoothing);
   report(options_.progress, 0.6, "thinning");
   rethin_and_barrier(nullptr);
@@ -332,6 +333,11 @@ void ToothSegmenter::set_seeds(std::vector<ToothSeed> seeds) {
 
 void ToothSegmenter::set_centred_seeds(std::vector<ToothSeed> seeds) {
   options_.growing.tooth_free_radius = options_.centred_seed_free_radius;
+  set_seeds(std::move(seeds));
+}
+
+void ToothSegmenter::set_uncentred_seeds(std::vector<ToothSeed> seeds) {
+  options_.growing.tooth_free_radius = uncentred_free_radius_;
   set_seeds(std::move(seeds));
 }
 

@@ -93,6 +93,9 @@ class ToothSegmenter {
   /// options().centred_seed_free_radius as its free radius (as with_centred_seeds; the corrections that
   /// follow too). Automatic mode uses it to regrow from the centres of the teeth its first pass grew.
   void set_centred_seeds(std::vector<ToothSeed> seeds);
+  /// set_seeds with the free radius the segmenter was constructed with again (undoes set_centred_seeds):
+  /// the first pass of an automatic run on a segmenter that has already run one.
+  void set_uncentred_seeds(std::vector<ToothSeed> seeds);
 
   // --- corrections (incremental) ----------------------------------------------------------------------
   void move_seed(int seed_index, int vertex);
@@ -149,6 +152,7 @@ class ToothSegmenter {
 
   Mesh mesh_;
   SegmentationOptions options_;
+  double uncentred_free_radius_ = 0;  ///< mm: options_.growing.tooth_free_radius as constructed
   MeshTopology topo_;
   Curvature curvature_;
   std::vector<char> detected_;
