@@ -518,6 +518,27 @@ TEST(AutomaticSegmentation, UpperCentralIncisorsAreNumberedByTheirSize) {
   }
 }
 
+// A lower side whose tooth next to the midline was numbered 2 while the other side has its 1: on
+// iosseg-033-lower (jaw given) every tooth of the right side was numbered one on (41 -> 42, ..., 47 -> 48);
+// numbered again from 1 (number_centrals_by_area), each gets its own number (id 0.5 -> 1.0, measured).
+TEST(AutomaticSegmentation, ALowerSideNextToACentralIncisorStartsAtOne) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  const std::string id = "iosseg-033-lower";
+  const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+  auto run = [&](bool by_area) {
+    AutomaticOptions o;
+    o.jaw = Jaw::kLower;
+    o.number_centrals_by_area = by_area;
+    return automatic_labels(id, o);
+  };
+  const std::vector<int> off = run(false), on = run(true);
+  for (const int fdi : {41, 44, 47}) {
+    EXPECT_LT(iou_of(gt.labels, off, fdi), 0.5) << fdi;
+    EXPECT_GT(iou_of(gt.labels, on, fdi), 0.8) << fdi;
+  }
+  EXPECT_GT(id_rate_of(gt, on), 0.95);
+}
+
 // The jaw checked again with the grown teeth (jaw_centrals_weight): iosseg-033-lower (jaw score +1.12)
 // and t3ds-01A6HAN6-upper (-0.88, a plaster model) were segmented in the wrong jaw; their central pairs
 // (0.71 and 1.46 of their neighbours' areas) overturn it, and the arch is segmented for the right jaw.
