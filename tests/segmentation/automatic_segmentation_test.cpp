@@ -539,6 +539,29 @@ TEST(AutomaticSegmentation, ALowerSideNextToACentralIncisorStartsAtOne) {
   EXPECT_GT(id_rate_of(gt, on), 0.95);
 }
 
+// Both first premolars extracted and their spaces closed, numbered as a full arch by the partition: on
+// iosseg-017-upper the first molars were numbered 15 and 25 (and every tooth behind them one short). Their
+// areas are a molar's on both sides (renumber_extractions), so every tooth from the 4 on is numbered one
+// on: id 0.43 -> 0.93 (measured), the regions unchanged.
+TEST(AutomaticSegmentation, AnArchWithBothFirstPremolarsExtractedIsNumberedAsOne) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  const std::string id = "iosseg-017-upper";
+  const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+  auto run = [&](bool renumber) {
+    AutomaticOptions o;
+    o.renumber_extractions = renumber;
+    return automatic_labels(id, o);
+  };
+  const std::vector<int> off = run(false), on = run(true);
+  for (const int fdi : {16, 26}) {
+    EXPECT_LT(iou_of(gt.labels, off, fdi), 0.5) << fdi;
+    EXPECT_GT(iou_of(gt.labels, on, fdi), 0.8) << fdi;
+  }
+  EXPECT_LT(id_rate_of(gt, off), 0.5);
+  EXPECT_GT(id_rate_of(gt, on), 0.9);
+  for (size_t v = 0; v < on.size(); ++v) ASSERT_EQ(on[v] > 0, off[v] > 0) << "vertex " << v;
+}
+
 // The jaw checked again with the grown teeth (jaw_centrals_weight): iosseg-033-lower (jaw score +1.12)
 // and t3ds-01A6HAN6-upper (-0.88, a plaster model) were segmented in the wrong jaw; their central pairs
 // (0.71 and 1.46 of their neighbours' areas) overturn it, and the arch is segmented for the right jaw.

@@ -550,6 +550,33 @@ bool renumbered_by_central_areas(ToothSegmenter& seg, std::span<const double> ar
   return true;
 }
 
+// Both first premolars extracted and their spaces closed (AutomaticOptions::renumber_extractions): when
+// on both sides of the arch the tooth numbered 5 is a molar by its area (at least extraction_molar_share
+// of the 3's and of the 4's), every tooth from the 4 on is numbered one on (the 4 is the second premolar,
+// the 5 the first molar). Returns whether any number changed.
+bool renumbered_for_extractions(ToothSegmenter& seg, std::span<const double> area, const AutoSeeds& found,
+                                const AutomaticOptions& o) {
+  if (found.jaw != Jaw::kUpper && found.jaw != Jaw::kLower) return false;
+  const std::vector<int>& labels = seg.labels();
+  std::map<int, double> region;  // FDI -> area
+  for (size_t v = 0; v < labels.size(); ++v)
+    if (labels[v] > 0) region[labels[v]] += area[v];
+  const std::array<int, 2> quadrants = found.jaw == Jaw::kUpper ? std::array{1, 2} : std::array{4, 3};
+  for (const int q : quadrants) {
+    const auto at = [&](int p) {
+      const auto it = region.find(10 * q + p);
+      return it == region.end() ? 0.0 : it->second;
+    };
+    if (at(3) <= 0 || at(4) <= 0 || at(8) > 0 || at(5) < o.extraction_molar_share * std::max(at(3), at(4)))
+      return false;
+  }
+  // From the back so that a new number never collides with an old one.
+  for (const int q : quadrants)
+    for (int p = 7; p >= 4; --p)
+      if (region.count(10 * q + p)) seg.renumber(10 * q + p, 10 * q + p + 1);
+  return true;
+}
+
 }  // namespace
 
 Jaw renumber_teeth(ToothSegmenter& seg, const ArchFrame& frame, Jaw jaw, const NumberingOptions& options) {
@@ -652,6 +679,8 @@ AutomaticResult run_automatic(ToothSegmenter& seg, std::span<const double> area,
   }
   if (options.reseed_at_centres && options.number_centrals_by_area)
     renumbered_by_central_areas(seg, area, found, options);
+  if (options.reseed_at_centres && options.renumber_extractions)
+    renumbered_for_extractions(seg, area, found, options);
   out.teeth = static_cast<int>(found.teeth.size());
   return out;
 }

@@ -130,6 +130,13 @@ struct AutomaticOptions {
   double central_ratio = 0.85;
   double lateral_ratio = 0.75;
   double central_oversize = 1.5;
+  /// Then, when on both sides the tooth numbered 5 is a molar by its area (at least extraction_molar_share
+  /// of the larger of the 3's and the 4's: a first molar's crown is about 1.5-1.8 times a premolar's or a
+  /// canine's), the arch is an extraction case numbered as a full one (both first premolars missing,
+  /// their spaces closed): every tooth from the 4 on is numbered one on (none may be an 8 already). On the
+  /// corpus: iosseg-017-upper (1.67 on its weaker side); the highest of the others 1.40 (iosseg-009-upper).
+  bool renumber_extractions = true;
+  double extraction_molar_share = 1.5;
   /// When the jaw is detected (jaw kUnknown): the grown teeth's central pair share (the smaller area of
   /// the two teeth next to the midline over the larger of their outer neighbours': upper centrals are the
   /// largest front crowns, lower ones the smallest; on the corpus median 1.35 in upper jaws, 0.75 in
