@@ -344,10 +344,10 @@ struct GrownTooth {
   double s;       ///< mm along the crown curve
 };
 
-// The seeds with the crowns grown from two numbers merged (AutomaticOptions::merge_split_crowns), or empty
-// when there is none.
-std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const AutoSeeds& found,
-                                           std::span<const double> area, const AutomaticOptions& o) {
+// The segmenter's teeth with a permanent tooth's number (mean_crown_width > 0), ordered along the crown
+// curve.
+std::vector<GrownTooth> grown_teeth(const ToothSegmenter& seg, std::span<const double> area,
+                                    const AutoSeeds& found) {
   const Mesh& mesh = seg.mesh();
   const std::vector<int>& labels = seg.labels();
   std::map<int, std::pair<Vec3, double>> region;  // FDI -> (area-weighted sum of positions, area)
@@ -356,14 +356,22 @@ std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const Auto
       auto [r, fresh] = region.try_emplace(labels[v], Vec3::Zero(), 0.0);
       r->second.first += area[v] * mesh.positions[v], r->second.second += area[v];
     }
-  using Tooth = GrownTooth;
-  std::vector<Tooth> teeth;
+  std::vector<GrownTooth> teeth;
   for (const auto& [fdi, r] : region)
     if (r.second > 0 && mean_crown_width(fdi) > 0) {
       const Vec3 c = r.first / r.second;
       teeth.push_back({fdi, c, r.second, found.curve.locate(c).first});
     }
-  std::sort(teeth.begin(), teeth.end(), [](const Tooth& a, const Tooth& b) { return a.s < b.s; });
+  std::sort(teeth.begin(), teeth.end(), [](const GrownTooth& a, const GrownTooth& b) { return a.s < b.s; });
+  return teeth;
+}
+
+// The seeds with the crowns grown from two numbers merged (AutomaticOptions::merge_split_crowns), or empty
+// when there is none.
+std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const AutoSeeds& found,
+                                           std::span<const double> area, const AutomaticOptions& o) {
+  using Tooth = GrownTooth;
+  std::vector<Tooth> teeth = grown_teeth(seg, area, found);
   // Neighbouring pairs closer than split_crown_share of their spacing, nearest first; a tooth in one merge.
   std::vector<std::pair<double, size_t>> close;
   for (size_t i = 0; i + 1 < teeth.size(); ++i) {
@@ -458,21 +466,7 @@ bool renumbered_by_central_areas(ToothSegmenter& seg, std::span<const double> ar
                                  const AutomaticOptions& o) {
   if (found.jaw != Jaw::kUpper && found.jaw != Jaw::kLower) return false;
   const bool upper = found.jaw == Jaw::kUpper;
-  const Mesh& mesh = seg.mesh();
-  const std::vector<int>& labels = seg.labels();
-  std::map<int, std::pair<Vec3, double>> region;  // FDI -> (area-weighted sum of positions, area)
-  for (size_t v = 0; v < labels.size(); ++v)
-    if (labels[v] >= 11 && labels[v] <= 48) {
-      auto [r, fresh] = region.try_emplace(labels[v], Vec3::Zero(), 0.0);
-      r->second.first += area[v] * mesh.positions[v], r->second.second += area[v];
-    }
-  std::vector<GrownTooth> teeth;
-  for (const auto& [fdi, r] : region)
-    if (r.second > 0 && mean_crown_width(fdi) > 0) {
-      const Vec3 c = r.first / r.second;
-      teeth.push_back({fdi, c, r.second, found.curve.locate(c).first});
-    }
-  std::sort(teeth.begin(), teeth.end(), [](const GrownTooth& a, const GrownTooth& b) { return a.s < b.s; });
+  const std::vector<GrownTooth> teeth = grown_teeth(seg, area, found);
   // The arch must run from one quadrant to the other: [0, m) in the first teeth's quadrant, [m, n) in the
   // other's.
   const size_t n = teeth.size();
