@@ -525,12 +525,12 @@ bool renumbered_by_central_areas(ToothSegmenter& seg, std::span<const double> ar
       for (size_t i = k; i-- > 0;) idx.push_back(i);
     else
       for (size_t i = k; i < n; ++i) idx.push_back(i);
-    // The side's quadrant: the one its teeth (the most of them) have, or the other side's other one.
+    // The side's quadrant: the first tooth's along the arch for [0, k), the last one's for [k, n).
     const int q = side == 0 ? q_lo : teeth[n - 1].fdi / 10;
     std::vector<Vec3> centroids;
     for (const size_t i : idx) centroids.push_back(teeth[i].centroid);
     const std::vector<int> pos =
-        number_side_by_spacing(centroids, mid, found.curve.frame.occlusal, Jaw::kUpper,
+        number_side_by_spacing(centroids, mid, found.curve.frame.occlusal, found.jaw,
                                {.skip_cost = o.renumber_skip_cost, .first_position = first[side]});
     if (pos.empty()) return false;
     for (size_t j = 0; j < idx.size(); ++j) to[teeth[idx[j]].fdi] = q * 10 + pos[j];
