@@ -185,10 +185,8 @@ TEST(SmoothOutlines, HasAConcavityOfItsOwnOnlyOnAFineMesh) {
   for (const int subdivisions : {4, 6}) {  // ~0.65 mm and ~0.16 mm edges
     Mesh m = test::icosphere(subdivisions, 10.0);
     for (auto& f : m.faces) std::swap(f[1], f[2]);
-    SmoothingOptions fine;  // the fine cut is off by default (cut_fine_below 0): seg10a's 0.4 mm
-    fine.cut_fine_below = 0.4;
-    EXPECT_TRUE(cut_concavity(m).empty());
-    const std::vector<double> c = cut_concavity(m, fine);
+    EXPECT_EQ(SmoothingOptions{}.cut_fine_below, 0.4);  // on by default again since round 12 (seg12a)
+    const std::vector<double> c = cut_concavity(m);
     if (subdivisions == 4) {
       EXPECT_TRUE(c.empty());
       continue;

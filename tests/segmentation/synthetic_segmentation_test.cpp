@@ -1,8 +1,9 @@
 // Segmentation of synthetic arches (orthoset synth: exact ground truth).
-// The issue's goal is mean tooth IoU >= 0.98 here in automatic mode. Since round 10 (seg10a) it is reached
-// at the synth default of 100k vertices on seeds 1 and 2 (ReachesTheIssueGoalAtTheDefaultResolution), not
-// yet at 20k nor on every held-out 100k arch (DISABLED_ReachesTheIssueGoal below; docs/segmentation.md,
-// "Outline precision (seg6a)" to "Outline precision, round 10 (seg10a)"). Measured at
+// The issue's goal is mean tooth IoU >= 0.98 here in automatic mode. Since round 12 (seg12a) it is reached
+// with the default options at the synth default of 100k vertices on seeds 1, 2, 3 and 5
+// (ReachesTheIssueGoalAtTheDefaultResolution), not yet at 20k nor on held-out seed 4
+// (DISABLED_ReachesTheIssueGoal below; docs/segmentation.md, "Outline precision (seg6a)" to "Fine-mesh cut,
+// round 12 (seg12a)"). Measured at
 // 20k vertices since the synthetic labels were made exact at mesh resolution (seg6a: the mesh split along
 // the groove's deepest line, a 0.8 mm crown-gum blend) and the outline cut's outer share went 0.5 -> 0.55:
 // with the ground-truth seeds 0.954 (open upper, seed 1), 0.950 (closed lower, seed 2), 0.951 (open lower,
@@ -123,11 +124,11 @@ TEST(SyntheticSegmentation, AutomaticModeNumbersEveryToothOfTheDemoCase) {
 
 // Automatic mode on each arch (jaw, seed, closed) at `orthoset synth`'s default resolution: every tooth
 // matched and numbered, mean tooth IoU at least `floor` (recorded as tooth_iou_<seed>).
-void expect_at_the_default_resolution(std::initializer_list<std::tuple<Jaw, int, bool>> arches, double floor,
-                                      const SegmentationOptions& options = {}) {
+void expect_at_the_default_resolution(std::initializer_list<std::tuple<Jaw, int, bool>> arches,
+                                      double floor) {
   for (const auto& [jaw, seed, closed] : arches) {
     const auto r = segment_synthetic(jaw, static_cast<std::uint64_t>(seed), closed, Jaw::kUnknown,
-                                     SynthOptions{}.target_vertices, options);
+                                     SynthOptions{}.target_vertices);
     ::testing::Test::RecordProperty("tooth_iou_" + std::to_string(seed), std::to_string(r.tooth_iou));
     EXPECT_EQ(r.missed, 0) << seed;
     EXPECT_EQ(r.extra, 0) << seed;
@@ -137,58 +138,47 @@ void expect_at_the_default_resolution(std::initializer_list<std::tuple<Jaw, int,
 }
 
 // The issue's goal at `orthoset synth`'s default resolution (100k vertices, 0.29 mm median edge), automatic
-// mode: mean tooth IoU >= 0.98 on the open upper arch (seed 1) and the closed lower one (seed 2), 14/14
-// matched and numbered. History (2026-12-15): 0.9731 / 0.9548 (46 of seed 2 flooded 630 gum vertices
-// beyond the cut's 4 rings); the cut's 2 mm band (seg7a, on where needed since seg8a) and cut_floor 0.01
-// 0.9760 / 0.9709; the sharp-groove cost (seg9a) 0.9796 / 0.9746; round 10 (seg10a): on a mesh this fine
-// the cut weighs a one-ring concavity of its own and the thinned boundary is no wall for it
+// mode, default options: mean tooth IoU >= 0.98 on the open upper arch (seed 1), the closed lower one (seed
+// 2), the open lower one (seed 3) and a second open upper one (seed 5), 14/14 matched and numbered each.
+// History (2026-12-15): 0.9731 / 0.9548 on seeds 1 / 2 (46 of seed 2 flooded 630 gum vertices beyond the
+// cut's 4 rings); the cut's 2 mm band (seg7a, on where needed since seg8a) and cut_floor 0.01 0.9760 /
+// 0.9709; the sharp-groove cost (seg9a) 0.9796 / 0.9746; round 10 (seg10a): on a mesh this fine the cut
+// weighs a one-ring concavity of its own and the thinned boundary is no wall for it
 // (SmoothingOptions::cut_fine_below) 0.9823 / 0.9814, and seg7a's contact rule there
-// (SmoothingOptions::contacts) 0.9825 / 0.9818. That fine cut is OFF by default (it costs real scans made
-// fine 0.006 mean tooth IoU in automatic mode: FineRealScan, SmoothingOptions::cut_fine_below), so the goal
-// is asserted with it turned on (cut_fine_below 0.4 mm); the default's figures are guarded by
-// AutomaticModeAtTheDefaultResolution. Runs in about 30 s (two 100k arches are synthesised).
-SegmentationOptions with_the_fine_cut() {
-  SegmentationOptions o;
-  o.smoothing.cut_fine_below = 0.4;
-  return o;
+// (SmoothingOptions::contacts) 0.9825 / 0.9818. Session 8 turned that fine cut off (it cost real scans made
+// fine 0.006 in automatic mode); round 12 (seg12a) found why (automatic mode's first pass; FineRealScan),
+// made that pass cut coarse and turned it back on: seeds 1 / 2 / 3 / 5 0.9825 / 0.9816 / 0.9804 / 0.9804
+// (without the fine cut 0.9796 / 0.9746 / 0.9747 / 0.9767). Seeds 3 and 5 were never used to choose a rule or
+// a value. About 60 s (four 100k arches are synthesised and segmented).
+TEST(SyntheticSegmentation, ReachesTheIssueGoalAtTheDefaultResolution) {
+  expect_at_the_default_resolution(
+      {{Jaw::kUpper, 1, false}, {Jaw::kLower, 2, true}, {Jaw::kLower, 3, false}, {Jaw::kUpper, 5, false}},
+      0.98);
 }
 
-TEST(SyntheticSegmentation, ReachesTheIssueGoalAtTheDefaultResolutionWithTheFineCut) {
-  expect_at_the_default_resolution({{Jaw::kUpper, 1, false}, {Jaw::kLower, 2, true}}, 0.98,
-                                   with_the_fine_cut());
-}
-
-// The default options (no fine cut) at 100k: 0.9796 / 0.9746 (seg9a), 14/14 matched and numbered.
-TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolution) {
-  expect_at_the_default_resolution({{Jaw::kUpper, 1, false}, {Jaw::kLower, 2, true}}, 0.972);
-}
-
-// Held out (never used to choose a rule or a value): the open lower arch (seed 3) and the closed upper one
-// (seed 4) at 100k, with the fine cut. Measured 2026-12-15 (seg10a): 0.9803 / 0.9779 (without it: 0.9747 /
-// 0.9720); the floor guards them, the goal itself is DISABLED_ReachesTheIssueGoal's. About 30 s.
-TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolutionOnHeldOutArchesWithTheFineCut) {
-  expect_at_the_default_resolution({{Jaw::kLower, 3, false}, {Jaw::kUpper, 4, true}}, 0.975,
-                                   with_the_fine_cut());
+// Held out (never used to choose a rule or a value): the closed upper arch (seed 4) and the closed lower one
+// (seed 6) at 100k, default options. Measured 2026-12-15 (seg12a): 0.9781 / 0.9801 (without the fine cut:
+// 0.9720 / 0.9749); the floor guards them, the goal itself for seed 4 is DISABLED_ReachesTheIssueGoal's.
+// About 30 s.
+TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolutionOnHeldOutArches) {
+  expect_at_the_default_resolution({{Jaw::kUpper, 4, true}, {Jaw::kLower, 6, true}}, 0.975);
 }
 
 // The issue's goal (mean tooth IoU >= 0.98, automatic, default options) where it is still missed. Disabled
-// because it is not reached. With the default options (no fine cut) 100k seeds 1 / 2 are at 0.9796 / 0.9746
-// and 3 / 4 at 0.9747 / 0.9720. With the fine cut (measured 2026-12-15, seg10a, docs/segmentation.md
-// "Outline precision, round 10 (seg10a)"):
+// because it is not reached (measured 2026-12-15, seg10a / seg12a, docs/segmentation.md "Outline
+// precision, round 10 (seg10a)" and "Fine-mesh cut, round 12 (seg12a)"):
 // - 20k (seeds 1 / 2): 0.9578 / 0.9532, short by 0.022 / 0.027. There the cut keeps the barrier (median edge
 //   0.63 mm, over cut_fine_below) and no tooth crosses seg9a's sharp-groove threshold.
-// - 100k, held-out seed 4 (closed upper): 0.9779, short by 0.0021; seeds 3 (open lower), 5 (open upper)
-//   and 6 (closed lower) reach it (0.9803 / 0.9804 / 0.9801). What is left at 100k is mostly deepest-line
-//   vertices given to a crown next to a contact: on seed 2, 230 of the 262 such vertices lie within 9 rings
-//   (2.5 mm) of a crown-to-crown contact, where the gingival papilla between two crowns is narrower than the
-//   two grooves' concave bands and its middle is the most concave ring (1-ring fit: 2.57 /mm against the
-//   labelled line's 2.08), so the cut gives the papilla's flanks to the crowns.
+// - 100k, held-out seed 4 (closed upper): 0.9781, short by 0.0019; seed 6 (closed lower) reaches it by
+//   0.0001 (0.9801). What is left at 100k is mostly deepest-line vertices given to a crown next to a
+//   contact: on seed 2, 230 of the 262 such vertices lie within 9 rings (2.5 mm) of a crown-to-crown
+//   contact, where the gingival papilla between two crowns is narrower than the two grooves' concave bands
+//   and its middle is the most concave ring (1-ring fit: 2.57 /mm against the labelled line's 2.08), so the
+//   cut gives the papilla's flanks to the crowns.
 TEST(SyntheticSegmentation, DISABLED_ReachesTheIssueGoal) {
   for (const auto& [jaw, seed, closed, vertices] :
        {std::tuple{Jaw::kUpper, 1, false, 20000}, std::tuple{Jaw::kLower, 2, true, 20000},
-        std::tuple{Jaw::kUpper, 1, false, 100000}, std::tuple{Jaw::kLower, 2, true, 100000},
-        std::tuple{Jaw::kLower, 3, false, 100000}, std::tuple{Jaw::kUpper, 4, true, 100000},
-        std::tuple{Jaw::kUpper, 5, false, 100000}, std::tuple{Jaw::kLower, 6, true, 100000}}) {
+        std::tuple{Jaw::kUpper, 4, true, 100000}, std::tuple{Jaw::kLower, 6, true, 100000}}) {
     const auto r = segment_synthetic(jaw, static_cast<std::uint64_t>(seed), closed, Jaw::kUnknown, vertices);
     EXPECT_EQ(r.missed, 0) << seed << " " << vertices;
     EXPECT_GE(r.tooth_iou, 0.98) << seed << " " << vertices;

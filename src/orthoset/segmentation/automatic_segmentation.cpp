@@ -495,7 +495,10 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
   std::vector<ToothSeed> seeds;
   for (const auto& t : found.teeth)
     for (int v : t.seeds) seeds.push_back({v, t.fdi});
-  seg.set_seeds(seeds);
+  if (options.reseed_at_centres)
+    seg.set_seeds_with_coarse_cut(seeds);  // the first pass sizes the second's seeds (seg12a)
+  else
+    seg.set_seeds(seeds);
   if (options.reseed_at_centres) {
     std::vector<ToothSeed> centred = centred_seeds(seg, found, options);
     if (options.add_unclaimed_pieces)

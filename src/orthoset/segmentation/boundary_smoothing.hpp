@@ -86,11 +86,14 @@ struct SmoothingOptions {
   /// is). The labelled real scans (median edges 0.7-1.2 mm) and 20k-vertex synthetic arches (0.63 mm) keep
   /// the barrier; a 100k-vertex arch (0.29 mm) takes its own: automatic 0.9796 / 0.9746 -> 0.9823 /
   /// 0.9814 (open upper seed 1 / closed lower seed 2) (docs/segmentation.md, "Outline precision, round
-  /// 10 (seg10a)"). OFF by default (0): on real scans made fine (16 labelled scans Loop-subdivided to
-  /// 256k faces, median edge 0.17-0.26 mm like a full-resolution intra-oral scan) it costs automatic mode
-  /// 0.9086 -> 0.9022 mean tooth IoU, a neighbour taking a fifth of a crown on 4 lower arches
-  /// (FineRealScan tests; "Validated on subdivided real scans (seg11)"). 0.4 turns it on.
-  double cut_fine_below = 0.0;
+  /// 10 (seg10a)"). On real scans made fine (16 labelled scans Loop-subdivided to 256k faces, median
+  /// edge 0.17-0.26 mm like a full-resolution intra-oral scan) it cost automatic mode 0.9083 -> 0.9022
+  /// (seg11), a neighbour taking a fifth of a crown on 4 lower arches: in automatic mode's first pass
+  /// it gives the papilla tips between touching crowns to the crowns, which moves the first-pass gingiva
+  /// away from the second pass's seeds and so widens their free disks (gum_clearance) across the contact.
+  /// So the first pass cuts coarse (ToothSegmenter::set_seeds_with_coarse_cut): 0.9096 (seg12a; the
+  /// synthetic figures unchanged). 0 = never.
+  double cut_fine_below = 0.4;
   double cut_curvature_radius = 0.0;  ///< mm
   double cut_paint_from = 1e6;  ///< 1/mm: a barrier at or above this is paint (GrowingOptions::painted_wall)
   /// In a full run (no `region`) where the cut has its own concavity (a fine mesh), refine_contacts follows

@@ -335,6 +335,17 @@ void ToothSegmenter::set_centred_seeds(std::vector<ToothSeed> seeds) {
   set_seeds(std::move(seeds));
 }
 
+void ToothSegmenter::set_seeds_with_coarse_cut(std::vector<ToothSeed> seeds) {
+  std::vector<double> fine;
+  fine.swap(cut_concavity_);
+  struct Restore {
+    std::vector<double>& to;
+    std::vector<double>& from;
+    ~Restore() { to.swap(from); }
+  } restore{cut_concavity_, fine};
+  set_seeds(std::move(seeds));
+}
+
 void ToothSegmenter::move_seed(int seed_index, int vertex) {
   forget_paint_edits();
   if (seed_index < 0 || seed_index >= static_cast<int>(seeds_.size()) || vertex < 0 ||

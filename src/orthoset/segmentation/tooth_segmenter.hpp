@@ -93,6 +93,11 @@ class ToothSegmenter {
   /// options().centred_seed_free_radius as its free radius (as with_centred_seeds; the corrections that
   /// follow too). Automatic mode uses it to regrow from the centres of the teeth its first pass grew.
   void set_centred_seeds(std::vector<ToothSeed> seeds);
+  /// set_seeds with the coarse outline cut (the flood's barrier, no contact rule) even on a fine mesh
+  /// (SmoothingOptions::cut_fine_below). Automatic mode's first pass, whose outlines only place and size
+  /// the second pass's seeds: their free radius is sized by the distance to the first pass's gingiva,
+  /// which the fine cut moves at the papillae (docs/segmentation.md, "Fine-mesh cut, round 12 (seg12a)").
+  void set_seeds_with_coarse_cut(std::vector<ToothSeed> seeds);
 
   // --- corrections (incremental) ----------------------------------------------------------------------
   void move_seed(int seed_index, int vertex);
