@@ -96,6 +96,11 @@ class ToothSegmenter {
   /// set_seeds with the free radius the segmenter was constructed with again (undoes set_centred_seeds):
   /// the first pass of an automatic run on a segmenter that has already run one.
   void set_uncentred_seeds(std::vector<ToothSeed> seeds);
+  /// set_uncentred_seeds with the coarse outline cut (the flood's barrier, no contact rule) even on a fine
+  /// mesh (SmoothingOptions::cut_fine_below). Automatic mode's first pass, whose outlines only place and size
+  /// the second pass's seeds: their free radius is sized by the distance to the first pass's gingiva,
+  /// which the fine cut moves at the papillae (docs/segmentation.md, "Fine-mesh cut, round 12 (seg12a)").
+  void set_seeds_with_coarse_cut(std::vector<ToothSeed> seeds);
 
   // --- corrections (incremental) ----------------------------------------------------------------------
   void move_seed(int seed_index, int vertex);
