@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <span>
 #include <string_view>
@@ -638,17 +639,8 @@ double papilla_shear(const PreparedScan& p, const Neighbours& n,
 // the border vertices moved, flips and crossings.
 struct CombinationCounts {
   int asserted = 0, released = 0;  // combinations checked, and those with a border release
-  int open = 0;                    // known open combinations (KnownOpenCombination) met
 };
-// A combination still open on a scan (docs/gum.md, round 10): its flips are asserted 0 and its crossing gum
-// face pairs at most `max_crossings` (a ceiling above the measured count: a regression guard, not the goal).
-struct KnownOpenCombination {
-  const char* scan;
-  const char* combination;  // ArchCombination::name
-  int max_crossings;
-};
-CombinationCounts check_whole_arch_combinations(std::span<const std::string> scans,
-                                                std::span<const KnownOpenCombination> open = {}) {
+CombinationCounts check_whole_arch_combinations(std::span<const std::string> scans) {
   CombinationCounts counts;
   int& asserted = counts.asserted;
   int& released_combinations = counts.released;
@@ -697,7 +689,10 @@ CombinationCounts check_whole_arch_combinations(std::span<const std::string> sca
         if (const double x = papilla_shear(p, pairs[k], motions); x > shear)
           shear = x, single_shear = single[k];
       }
+      const auto start = std::chrono::steady_clock::now();
       const GumUpdateResult r = deformer.update(motions, out);
+      const double update_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
       EXPECT_TRUE(r.ok);
       if (!r.ok) continue;
       const MorphQuality q = morph_quality(p.mesh, p.parts, out);
@@ -728,21 +723,13 @@ CombinationCounts check_whole_arch_combinations(std::span<const std::string> sca
       std::printf(
           "%s, %s:%s; papilla shear %.2f mm (single moves up to %.2f mm); flips %d, gum self-intersections "
           "%d, "
-          "p99 / worst dihedral change %.1f° / %.0f°; released:%s\n",
+          "p99 / worst dihedral change %.1f° / %.0f°; update %.1f ms wall; released:%s\n",
           id.c_str(), combo.name, share_text.c_str(), shear, single_shear, q.flipped_faces, crossings,
-          q.p99_dihedral_change_deg, q.max_dihedral_change_deg,
+          q.p99_dihedral_change_deg, q.max_dihedral_change_deg, update_ms,
           released.empty() ? " none" : released.c_str());
       EXPECT_TRUE(r.feasible);
       EXPECT_FALSE(r.crossings_unchecked);  // every relaxed patch and released tooth's gum was checked
       EXPECT_EQ(q.flipped_faces, 0);
-      const auto known = std::find_if(open.begin(), open.end(), [&](const KnownOpenCombination& k) {
-        return id == k.scan && std::string_view(combo.name) == k.combination;
-      });
-      if (known != open.end()) {
-        ++counts.open;
-        EXPECT_LE(crossings, known->max_crossings);
-        continue;
-      }
       ++asserted;
       EXPECT_EQ(crossings, 0);
     }
@@ -760,21 +747,16 @@ TEST(MorphQuality, SampleScansWholeArchCombinationsWithTheBorderFixed) {
 }
 
 // Six scans that no parameter of the default set-up was tuned on (held out, round 10; ~8 s): the same check
-// of the same 10 combinations. 59 of the 60 are clean. Still open: the bucco-lingual scissor on
+// of the same 10 combinations, all 60 clean. The last one cleared (round 11) was the bucco-lingual scissor on
 // t3ds-01EDMPPZ-upper (no tooth touches, so every tooth makes its whole 3 mm / 20° move; the morph folds 40
-// gum faces and crosses 71 pairs between 22, 23 and 24, the FoldRelaxer unfolds every flip into overlapping
-// sheets, 217 crossing pairs, 0 flips). The settings measured in round 10 that clear it (interdental gap 6
-// mm, papilla widening 4.5 mm) break 4-5 other rows of the 130 (docs/gum.md), so it is bounded here, not
-// asserted clean.
+// gum faces between 22, 23 and 24, the FoldRelaxer's unfold laid them over each other, 217 crossing pairs):
+// FoldRelaxer::untangle's line search (fold_relax.hpp) now leaves none.
 const std::string kHeldOutScans[] = {"iosseg-035-lower", "iosseg-048-upper", "iosseg-068-upper",
                                      "iosseg-081-upper", "iosseg-093-upper", "t3ds-01EDMPPZ-upper"};
-const KnownOpenCombination kHeldOutOpen[] = {
-    {"t3ds-01EDMPPZ-upper", "alternating ±(buccal 3 + rotation 20°)", 250}};  // measured 217
 TEST(MorphQuality, HeldOutScansWholeArchCombinationsWithTheBorderFixed) {
   ORTHOSET_REQUIRE_SHARED_DATA();
-  const CombinationCounts c = check_whole_arch_combinations(kHeldOutScans, kHeldOutOpen);
-  EXPECT_EQ(c.asserted, 59);  // 10 combinations x 6 scans, less the open one
-  EXPECT_EQ(c.open, 1);       // the open combination was met (a fix makes it clean: move it to asserted)
+  const CombinationCounts c = check_whole_arch_combinations(kHeldOutScans);
+  EXPECT_EQ(c.asserted, 60);  // 10 combinations x 6 scans
 }
 
 // The sample table of docs/gum.md: every 20th scan of ../shared/data/scans that is not an alsh scan (those

@@ -88,10 +88,12 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
   }
   if (!(options.min_area >= 0.0) || !(options.squeezed_min_area >= 0.0) || options.iterations < 1 ||
       options.max_rounds < 1 || !(options.watch_safety > 0.0) || !(options.far_watch_safety >= 0.0) ||
-      options.max_untangle_vertices < 0) {
+      options.max_untangle_vertices < 0 || options.untangle_passes < 0 || options.untangle_projections < 0 ||
+      !(options.separation_gap >= 0.0) || options.max_untangle_updates < 0) {
     throw InvalidInput(
         "fold relaxation: areas must be >= 0, iterations and rounds >= 1, watch_safety > 0, far_watch_safety "
-        ">= 0, max_untangle_vertices >= 0");
+        ">= 0, max_untangle_vertices, untangle_passes, untangle_projections, separation_gap and "
+        "max_untangle_updates >= 0");
   }
   const size_t n = arch.positions.size();
   std::vector<char> storage;
@@ -222,6 +224,14 @@ FoldRelaxer::FoldRelaxer(const Mesh& arch, const ArchParts& parts, const GumWeig
   crossing_.reserve(6 * faces_.size());
   relaxed_.reserve(static_cast<size_t>(std::max<long>(options.max_vertex_updates, 0)) + n);
   seeds_.reserve(6 * faces_.size());
+  rest_ = arch.positions;
+  push_.assign(n, Vec3::Zero());
+  push_count_.assign(n, 0);
+  pushed_.reserve(n);
+  best_.reserve(n);
+  touched_.reserve(n);
+  touched_mark_.assign(n, 0);
+  touched_saved_.reserve(n);
 }
 
 bool FoldRelaxer::flipped(std::span<const Vec3> p, int f) const noexcept {
@@ -358,6 +368,66 @@ int FoldRelaxer::patch_intersections(std::span<const Vec3> p) noexcept {
   return count;
 }
 
+// Pushes the faces of each crossing pair that patch_intersections finds (crossing_: 6 corners a pair) apart:
+// of the two planes, the one that needs the smaller shift, the other face moved along its normal until all
+// its corners lie separation_gap on the side of it that the face had at rest; half the shift to each face
+// when both have patch vertices (only those move). A vertex in several pairs takes the mean of its pushes.
+void FoldRelaxer::push_apart(std::span<Vec3> p) noexcept {
+  patch_intersections(p);
+  const std::span<const Vec3> rest(rest_), now(p);
+  auto corner = [](std::span<const Vec3> x, const int* f, int i) -> const Vec3& {
+    return x[static_cast<size_t>(f[i])];
+  };
+  auto centroid = [&](std::span<const Vec3> x, const int* f) -> Vec3 {
+    return (corner(x, f, 0) + corner(x, f, 1) + corner(x, f, 2)) / 3.0;
+  };
+  auto unit_normal = [&](std::span<const Vec3> x, const int* f) -> Vec3 {
+    return (corner(x, f, 1) - corner(x, f, 0)).cross(corner(x, f, 2) - corner(x, f, 0)).normalized();
+  };
+  auto add_push = [&](int v, const Vec3& d) {
+    const auto vi = static_cast<size_t>(v);
+    if (!in_region_[vi]) return;
+    if (push_count_[vi]++ == 0) {
+      pushed_.push_back(v);  // within capacity: one per vertex
+      push_[vi] = Vec3::Zero();
+    }
+    push_[vi] += d;
+  };
+  for (size_t k = 0; k + 6 <= crossing_.size(); k += 6) {
+    const int* pair[2] = {&crossing_[k], &crossing_[k + 3]};
+    double shift = 1e300;
+    Vec3 direction = Vec3::Zero();
+    int mover = 1;
+    for (int side = 0; side < 2; ++side) {
+      const int* plane = pair[side];
+      const int* face = pair[1 - side];
+      const double s =
+          unit_normal(rest, plane).dot(centroid(rest, face) - centroid(rest, plane)) >= 0 ? 1.0 : -1.0;
+      const Vec3 n = s * unit_normal(now, plane), o = centroid(now, plane);
+      double need = 0.0;
+      for (int i = 0; i < 3; ++i)
+        need = std::max(need, options_.separation_gap - n.dot(corner(now, face, i) - o));
+      if (need < shift) shift = need, direction = n, mover = 1 - side;
+    }
+    int inside[2] = {0, 0};
+    for (int f = 0; f < 2; ++f) {
+      for (int i = 0; i < 3; ++i) inside[f] += in_region_[static_cast<size_t>(pair[f][i])];
+    }
+    if (inside[0] + inside[1] == 0 || !(shift > 0.0) || !std::isfinite(shift)) continue;
+    const double share = inside[mover] == 0 ? 0.0 : inside[1 - mover] == 0 ? 1.0 : 0.5;
+    for (int i = 0; i < 3; ++i) {
+      add_push(pair[mover][i], share * shift * direction);
+      add_push(pair[1 - mover][i], -(1.0 - share) * shift * direction);
+    }
+  }
+  for (int v : pushed_) {
+    const auto vi = static_cast<size_t>(v);
+    p[vi] += push_[vi] / push_count_[vi];
+    push_count_[vi] = 0;
+  }
+  pushed_.clear();
+}
+
 bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_area, long& budget,
                               std::span<const int> seed_vertices, PatchMode mode) noexcept {
   const std::span<const Vec3> p(positions);
@@ -393,7 +463,10 @@ bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_ar
         for (int k = vv_offset_[v]; k < vv_offset_[v + 1]; ++k) add(vv_[static_cast<size_t>(k)]);
       }
     }
-    for (int it = 0; it < options_.iterations && budget > 0; ++it) {
+    const int iterations =
+        mode == PatchMode::kSeparate ? std::max(options_.iterations / 2, 1) : options_.iterations;
+    for (int it = 0; it < iterations && budget > 0; ++it) {
+      if (mode == PatchMode::kSeparate) push_apart(positions);
       if (mode == PatchMode::kUntangle) {
         for (int v : region_) {
           const auto vi = static_cast<size_t>(v);
@@ -407,13 +480,27 @@ bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_ar
       for (int v : region_) fix_vertex(positions, v, min_area);
       budget -= static_cast<long>(region_.size());
     }
+    if (mode != PatchMode::kUnflip) {  // closing projections: the state measured has no flip if it can
+      for (int it = 0; it < options_.untangle_projections && budget > 0; ++it) {
+        for (int v : region_) fix_vertex(positions, v, min_area);
+        budget -= static_cast<long>(region_.size());
+      }
+    }
     // Faces of the patch still flipped.
     mark_patch_faces();
     int left = 0;
     for (int f : marked_faces_) left += flipped(p, f);
     for (int f : marked_faces_) face_mark_[static_cast<size_t>(f)] = 0;
     marked_faces_.clear();
-    if (left == 0 && mode == PatchMode::kUntangle && patch_intersections(p) > 0) left = 1;
+    if (left == 0 && mode != PatchMode::kUnflip) {
+      const int crossings = patch_intersections(p);
+      if (crossings < best_count_) {  // the best round of the pass so far
+        best_count_ = crossings;
+        best_.clear();
+        for (int v : region_) best_.push_back(positions[static_cast<size_t>(v)]);  // within capacity
+      }
+      if (crossings > 0) left = 1;
+    }
     if (left == 0) {
       resolved = true;
       break;
@@ -423,7 +510,19 @@ bool FoldRelaxer::relax_patch(std::span<Vec3> positions, int seed, double min_ar
   // morph made it: pushing its vertices further only tangles the gum more.
   if (!resolved) {
     for (size_t i = 0; i < region_.size(); ++i) positions[static_cast<size_t>(region_[i])] = saved_[i];
+    // An untangle pass keeps its best round (region_ then was a prefix of region_ now).
+    for (size_t i = 0; i < best_.size(); ++i) positions[static_cast<size_t>(region_[i])] = best_[i];
   }
+  if (mode != PatchMode::kUnflip) {  // the vertices this pass moved
+    for (size_t i = 0, moved = resolved ? region_.size() : best_.size(); i < moved; ++i) {
+      const auto vi = static_cast<size_t>(region_[i]);
+      if (touched_mark_[vi]) continue;
+      touched_mark_[vi] = 1;
+      touched_.push_back(region_[i]);  // within capacity: one per vertex
+      touched_saved_.push_back(saved_[i]);
+    }
+  }
+  best_.clear();
   for (int v : region_) in_region_[static_cast<size_t>(v)] = 0;
   return resolved;
 }
@@ -444,13 +543,40 @@ int FoldRelaxer::untangle(std::span<const int> vertices, std::span<Vec3> positio
   if (positions.size() != movable_.size()) return 0;
   set_region(vertices);
   if (static_cast<long>(region_.size()) > options_.max_untangle_vertices) return -1;  // work bound: unchecked
-  if (region_.empty() || patch_intersections(positions) == 0) return 0;
-  seeds_.assign(crossing_.begin(), crossing_.end());  // within the capacity reserved: 6 per face pair
-  long budget = options_.max_vertex_updates;
-  for (const double area : {options_.min_area, options_.squeezed_min_area}) {
-    if (relax_patch(positions, -1, area, budget, seeds_, PatchMode::kUntangle)) return 0;
+  if (region_.empty()) return 0;
+  int count = patch_intersections(positions);
+  if (count == 0) return 0;
+  for (int v : touched_) touched_mark_[static_cast<size_t>(v)] = 0;
+  touched_.clear();
+  touched_saved_.clear();
+  for (int v : region_) {
+    touched_mark_[static_cast<size_t>(v)] = 1;
+    touched_.push_back(v);  // within capacity: one per vertex
+    touched_saved_.push_back(positions[static_cast<size_t>(v)]);
   }
-  set_region(vertices);
+  seeds_.assign(crossing_.begin(), crossing_.end());  // within the capacity reserved: 6 per face pair
+  // The line search: a pass is kept only where it leaves fewer crossings among the vertices moved so far.
+  for (int pass = 0, stalled = 0; pass < options_.untangle_passes && stalled < 2; ++pass) {
+    for (size_t i = 0; i < touched_.size(); ++i)
+      touched_saved_[i] = positions[static_cast<size_t>(touched_[i])];
+    best_count_ = count;
+    long budget = options_.max_untangle_updates;
+    relax_patch(positions, -1, options_.min_area, budget, seeds_,
+                pass % 2 == 0 ? PatchMode::kUntangle : PatchMode::kSeparate);
+    set_region(touched_);
+    const int now = patch_intersections(positions);
+    if (now == 0) return 0;
+    if (now < count) {
+      count = now;
+      stalled = 0;
+      seeds_.assign(crossing_.begin(), crossing_.end());
+    } else {  // not kept
+      for (size_t i = 0; i < touched_.size(); ++i)
+        positions[static_cast<size_t>(touched_[i])] = touched_saved_[i];
+      ++stalled;
+    }
+  }
+  set_region(touched_);
   return patch_intersections(positions);
 }
 

@@ -17,6 +17,10 @@
 // Since gum8 the relaxed patches are checked for gum faces crossing the gum next to them (a fold's sheets
 // pushed over each other: whole-arch combinations, 306 crossing pairs in 9 of 70 on the sample scans); those
 // are untangled (untangle()): umbrella half-steps each followed by the same projection, so no face flips.
+// Since gum11 the untangle is a line search over passes that alternate those sweeps with sweeps that push
+// the faces of each crossing pair apart (each back to the side of the other it had at rest); a pass is kept
+// only when it leaves fewer crossing pairs, and within a pass the state with no flip and the fewest
+// crossings is kept (docs/gum.md, round 11: the bucco-lingual scissor on t3ds-01EDMPPZ-upper, 217 -> 0).
 //
 // Cost: every update counts the flipped faces among the watched ones (where the weights fall: near a fixed
 // border, and since gum7 elsewhere too, with a smaller safety factor) that its motions could fold
@@ -58,6 +62,14 @@ struct FoldRelaxOptions {
   /// work bound of untangle(): a region of more free gum vertices is not checked for crossings (-1; a border
   /// release on a densely split arch: tens of thousands)
   long max_untangle_vertices = 5000;
+  /// passes of untangle()'s line search (alternating smoothing and pushing crossing faces apart); it stops
+  /// early once no crossing is left or two passes in a row left no fewer
+  int untangle_passes = 12;
+  /// projection-only sweeps closing each round of an untangle pass (so the state it measures has no flip)
+  int untangle_projections = 16;
+  double separation_gap = 0.01;  ///< mm; a pushed face ends this far on its rest side of the other's plane
+  /// work bound of one untangle pass (vertex relaxations)
+  long max_untangle_updates = 200000;
   /// the arch's scan_border_flags when already computed (gum_morph.hpp); empty = computed here
   std::span<const char> border_flags = {};
 };
@@ -92,11 +104,15 @@ class FoldRelaxer {
   /// far_watch_safety elsewhere). O(W), blocks of faces that no moved tooth moves skipped.
   size_t faces_to_check(std::span<const Eigen::Isometry3d> motions) noexcept;
   /// Where the gum faces of `vertices` (arch vertex indices; only free gum vertices off the border count)
-  /// cross another face near them, relaxes them as a fold is relaxed (the crossing faces' corners, grown by a
-  /// ring per round, every sweep halfway to the neighbours' mean, then projected so no face flips); a patch
-  /// left crossing or flipped gets its positions back. Returns the crossing face pairs left. GumDeformer runs
-  /// it over a released tooth's gum, where the border release can press the gum over itself without flipping
-  /// a face. Never throws or allocates; O(F + patch faces x faces near them).
+  /// cross another face near them, relaxes them as a fold is relaxed: up to untangle_passes passes, each a
+  /// patch seeded by the corners of the crossing faces and grown by a ring per round, its sweeps alternately
+  /// (pass by pass) halfway to the neighbours' mean or pushing each crossing pair's faces apart (along the
+  /// normal of one, to the side of it the other had at rest), each round closed by untangle_projections
+  /// projections so no face flips. A pass keeps the round with no flip and the fewest crossings, and is kept
+  /// only if it leaves fewer crossing pairs among the vertices moved so far (else they get their positions
+  /// back). Returns the crossing face pairs left among them. GumDeformer runs it over a released tooth's gum,
+  /// where the border release can press the gum over itself without flipping a face. Never throws or
+  /// allocates; O(passes x rounds x (F + patch faces x faces near them)).
   int untangle(std::span<const int> vertices, std::span<Vec3> positions) noexcept;
 
   int num_watched_faces() const noexcept { return static_cast<int>(watched_.size()); }
@@ -108,16 +124,20 @@ class FoldRelaxer {
   std::pair<int, int> count_flipped(std::span<const Vec3> p) noexcept;  ///< checked, flipped
   void fix_vertex(std::span<Vec3> p, int v, double min_area) const noexcept;
   /// How a patch is relaxed: kUnflip projects its vertices until no face is flipped; kUntangle (untangle())
-  /// also smooths each sweep and counts the patch resolved only once it crosses no face near it.
-  enum class PatchMode { kUnflip, kUntangle };
+  /// also smooths each sweep and counts the patch resolved only once it crosses no face near it either;
+  /// kSeparate (untangle()) pushes crossing faces apart each sweep instead of smoothing. Both untangle modes
+  /// close each round with projections and keep the round with no flip and the fewest crossings.
+  enum class PatchMode { kUnflip, kUntangle, kSeparate };
   bool relax_patch(std::span<Vec3> positions, int seed, double min_area, long& budget,
                    std::span<const int> seed_vertices = {}, PatchMode mode = PatchMode::kUnflip) noexcept;
   int patch_intersections(std::span<const Vec3> p) noexcept;
+  void push_apart(std::span<Vec3> p) noexcept;
   void set_region(std::span<const int> vertices) noexcept;
   void mark_patch_faces() noexcept;
   FoldRelaxOptions options_;
   std::vector<Face> faces_;        ///< the arch's faces
   std::vector<Vec3> rest_normal_;  ///< per face (gum faces only; zero otherwise)
+  std::vector<Vec3> rest_;         ///< per vertex: the arch's positions (mm)
   std::vector<int> watched_;       ///< gum faces that a motion could fold (index order)
   struct WatchedFace {
     Face face;
@@ -148,6 +168,14 @@ class FoldRelaxer {
   std::vector<int> crossing_;  ///< corners of the crossing face pairs that patch_intersections found
   std::vector<int> seeds_;
   std::vector<int> relaxed_;  ///< the vertices of this update's resolved patches
+  // untangle()'s line search
+  std::vector<Vec3> push_;                ///< per vertex: the sum of its pushes in a kSeparate sweep
+  std::vector<int> push_count_, pushed_;  ///< per vertex: how many; the vertices pushed
+  std::vector<Vec3> best_;                ///< region_'s positions (a prefix) at the best round of a pass
+  int best_count_ = 0;                    ///< crossing pairs of that round (to beat)
+  std::vector<int> touched_;              ///< the vertices that the passes moved so far (and the seeds)
+  std::vector<char> touched_mark_;        ///< per vertex: in touched_
+  std::vector<Vec3> touched_saved_;       ///< touched_'s positions before the current pass
 };
 
 }  // namespace orthoset
