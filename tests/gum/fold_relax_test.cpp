@@ -78,6 +78,15 @@ TEST(FoldRelaxer, RejectsBadOptions) {
   FoldRelaxOptions bound;
   bound.max_untangle_vertices = -1;
   EXPECT_THROW(FoldRelaxer(a.mesh, parts, w, bound), InvalidInput);
+  // untangle()'s line search (round 11)
+  for (int k = 0; k < 4; ++k) {
+    FoldRelaxOptions u;
+    if (k == 0) u.untangle_passes = -1;
+    if (k == 1) u.untangle_projections = -1;
+    if (k == 2) u.separation_gap = -0.01;
+    if (k == 3) u.max_untangle_updates = -1;
+    EXPECT_THROW(FoldRelaxer(a.mesh, parts, w, u), InvalidInput) << k;
+  }
 }
 
 }  // namespace
