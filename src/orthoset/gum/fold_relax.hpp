@@ -66,7 +66,7 @@ struct FoldRelaxOptions {
   /// early once no crossing is left or two passes in a row left no fewer
   int untangle_passes = 12;
   /// projection-only sweeps closing each round of an untangle pass (so the state it measures has no flip)
-  int untangle_projections = 16;
+  int untangle_projections = 8;
   double separation_gap = 0.01;  ///< mm; a pushed face ends this far on its rest side of the other's plane
   /// work bound of one untangle pass (vertex relaxations)
   long max_untangle_updates = 200000;
