@@ -337,6 +337,15 @@ std::vector<ToothSeed> with_regained_parts(const ToothSegmenter& seg, const Auto
   return regained ? seeds : std::vector<ToothSeed>{};
 }
 
+// Each tooth's area (mm²) by its FDI number, from the segmenter's labels.
+std::map<int, double> tooth_areas(const ToothSegmenter& seg, std::span<const double> area) {
+  const std::vector<int>& labels = seg.labels();
+  std::map<int, double> region;
+  for (size_t v = 0; v < labels.size(); ++v)
+    if (labels[v] > 0) region[labels[v]] += area[v];
+  return region;
+}
+
 struct GrownTooth {
   int fdi;
   Vec3 centroid;  ///< mm
@@ -551,10 +560,7 @@ bool renumbered_by_central_areas(ToothSegmenter& seg, std::span<const double> ar
 bool renumbered_for_extractions(ToothSegmenter& seg, std::span<const double> area, const AutoSeeds& found,
                                 const AutomaticOptions& o) {
   if (found.jaw != Jaw::kUpper && found.jaw != Jaw::kLower) return false;
-  const std::vector<int>& labels = seg.labels();
-  std::map<int, double> region;  // FDI -> area
-  for (size_t v = 0; v < labels.size(); ++v)
-    if (labels[v] > 0) region[labels[v]] += area[v];
+  const std::map<int, double> region = tooth_areas(seg, area);
   const std::array<int, 2> quadrants = found.jaw == Jaw::kUpper ? std::array{1, 2} : std::array{4, 3};
   for (const int q : quadrants) {
     const auto at = [&](int p) {
@@ -686,10 +692,7 @@ AutomaticResult run_automatic(ToothSegmenter& seg, std::span<const double> area,
 // next to the midline over the larger of their outer neighbours', the teeth ordered by their numbers
 // along the arch (quadrants 1 and 2, or 4 and 3). NaN with fewer than two teeth on a side.
 double central_pair_share(const ToothSegmenter& seg, std::span<const double> area, Jaw jaw) {
-  const std::vector<int>& labels = seg.labels();
-  std::map<int, double> region;  // FDI -> area
-  for (size_t v = 0; v < labels.size(); ++v)
-    if (labels[v] > 0) region[labels[v]] += area[v];
+  const std::map<int, double> region = tooth_areas(seg, area);
   const int q_right = jaw == Jaw::kLower ? 4 : 1, q_left = jaw == Jaw::kLower ? 3 : 2;
   std::vector<double> right, left;  // from the midline outwards
   for (const auto& [fdi, a] : region) {
