@@ -159,7 +159,12 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
       if (b + d >= 0 && b + d < nbins) m = std::max(m, bin_top[static_cast<size_t>(b + d)]);
     level[static_cast<size_t>(b)] = m;
   }
-  auto crown_level = [&](int v) { return level[static_cast<size_t>(bin_of(v))]; };
+  // Each vertex's crown level, taken now: arch_s is overwritten below with positions along the crown curve
+  // (another origin and scale), which these bins do not follow (read through them, the parts' tops and the
+  // passes between pieces were measured against the crown level at another place along the arch).
+  std::vector<double> vertex_level(static_cast<size_t>(n));
+  for (int v = 0; v < n; ++v) vertex_level[static_cast<size_t>(v)] = level[static_cast<size_t>(bin_of(v))];
+  auto crown_level = [&](int v) { return vertex_level[static_cast<size_t>(v)]; };
   // Pieces of the non-feature surface.
   std::vector<int> comp(static_cast<size_t>(n), -1);
   std::vector<ToothCandidate> pieces;
