@@ -237,7 +237,10 @@ TEST(AutomaticSegmentation, ALeftOutCrownBetweenTwoTeethGetsTheFreeNumber) {
 
 // The molar behind the last tooth of a side that the partition left out (its cusp pieces lie no higher
 // than that tooth's top): found with add_end_molars, missed without. On a lower arch whose retromolar pads
-// rise above the molars nothing is added.
+// rise above the molars nothing is added. (iosseg-090-lower's 48 was the case here until the parts' tops
+// were measured against the crown level at their own place along the arch: the partition now finds it,
+// IoU 0.94 without the rule; on the corpus the rule still finds 8 end molars on every other scan, e.g.
+// alsh-001C-upper's 17, IoU 0 -> 0.93 welded, as `orthoset segment` runs.)
 TEST(AutomaticSegmentation, AnEndMolarLeftOutByThePartitionIsAdded) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   auto run = [](const std::string& id, bool add) {
@@ -248,7 +251,7 @@ TEST(AutomaticSegmentation, AnEndMolarLeftOutByThePartitionIsAdded) {
     return seg.labels();
   };
   for (const auto& [id, fdi] :
-       {std::pair{std::string("t3ds-51MXL2ZA-upper"), 17}, std::pair{std::string("iosseg-090-lower"), 48}}) {
+       {std::pair{std::string("t3ds-51MXL2ZA-upper"), 17}, std::pair{std::string("alsh-001C-upper"), 17}}) {
     const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
     auto iou = [&](const std::vector<int>& labels) {
       int both = 0, either = 0;
@@ -263,6 +266,9 @@ TEST(AutomaticSegmentation, AnEndMolarLeftOutByThePartitionIsAdded) {
   }
   const std::vector<int> off = run("iosseg-033-lower", false), on = run("iosseg-033-lower", true);
   EXPECT_EQ(std::set<int>(on.begin(), on.end()), std::set<int>(off.begin(), off.end()));
+  // The molar the rule was once needed for is found with it on (by the partition, now).
+  const LabelSet gt90 = read_label_set(test::scans_dir() / "iosseg-090-lower.json");
+  EXPECT_GT(iou_of(gt90.labels, run("iosseg-090-lower", true), 48), 0.9);
 }
 
 // Lower incisors joined by weak interproximal grooves: on iosseg-093-lower one region spans 32 and 33,
@@ -514,6 +520,28 @@ TEST(AutomaticSegmentation, UpperCentralIncisorsAreNumberedByTheirSize) {
     EXPECT_LT(id_off, 0.7) << id;
     EXPECT_GT(id_on, 0.9) << id;
     // Only numbers change: the same vertices are teeth.
+    for (size_t v = 0; v < on.size(); ++v) ASSERT_EQ(on[v] > 0, off[v] > 0) << id << " vertex " << v;
+  }
+}
+
+// The midline a tooth away in a lower jaw (midline_by_first_molars): on iosseg-036-lower and
+// iosseg-091-lower one side's first five teeth were numbered 1..5 with the fifth a molar by its area (1.63,
+// 1.55 of the largest before it), while the other side had five teeth and no molar in front of its first
+// molar. The tooth next to the midline goes to the short side and both sides are numbered again: id 0.21
+// -> 0.93 and 0 -> 1.0 (measured); the regions stay the same.
+TEST(AutomaticSegmentation, TheFirstMolarsMoveAMidlineATooth) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const std::string id : {"iosseg-036-lower", "iosseg-091-lower"}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto run = [&](bool by_molars) {
+      AutomaticOptions o;
+      o.midline_by_first_molars = by_molars;
+      return automatic_labels(id, o);
+    };
+    const std::vector<int> off = run(false), on = run(true);
+    EXPECT_LT(id_rate_of(gt, off), 0.3) << id;
+    EXPECT_GT(id_rate_of(gt, on), 0.9) << id;
+    for (const int fdi : {31, 41}) EXPECT_GT(iou_of(gt.labels, on, fdi), 0.8) << id << " " << fdi;
     for (size_t v = 0; v < on.size(); ++v) ASSERT_EQ(on[v] > 0, off[v] > 0) << id << " vertex " << v;
   }
 }

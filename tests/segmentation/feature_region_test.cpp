@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 #include "orthoset/io/mesh_io.hpp"
@@ -15,35 +16,67 @@
 namespace orthoset {
 namespace {
 
-// On a real scan: alsh-014C-upper's canine 23 carries a convex patch of 1.6 mm² ringed by concavity,
-// whose wall cut the crown in automatic mode (the tooth grown over it: IoU 0.32 against the ground truth
-// with holes filled only up to the speck size, 1.5 mm²); with holes under 10 mm² filled it is segmented
-// whole (0.87).
+// On a real scan: alsh-014C-upper's canine 23 carries a convex patch of 1.6 mm² ringed by concavity. With
+// holes filled only up to the speck size (1.5 mm²) it stays a hole of the band inside the crown, whose wall
+// cut the crown in automatic mode (IoU 0.32 against the ground truth, when the automatic seeds still
+// measured the parts' tops against the crown level at another place along the arch, which seeded the
+// patch); with holes under 10 mm² filled the band has no hole inside 23. The automatic mode, seeded from
+// the parts' tops measured right, no longer seeds the patch and grows one tooth over nearly all of 23 with
+// either setting (the same labels; 122 of its 136 vertices; IoU 0.58, as the tooth also takes 73 gingiva
+// vertices: the regain rule's doing, not a cut).
 TEST(FeatureRegion, ACuspRingNoLongerCutsACrownOnARealScan) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   const std::string id = "alsh-014C-upper";
   const Mesh mesh = read_mesh(test::scans_dir() / (id + ".ply"));
   const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
   const WeldedMesh welded = weld_duplicate_vertices(mesh);
-  auto iou_of_23 = [&](double min_hole_area) {
-    SegmentationOptions o;
-    o.feature.min_hole_area = min_hole_area;
-    ToothSegmenter seg(welded.mesh, o);
-    segment_automatically(seg);
-    const std::vector<int> labels = unweld(seg.labels(), welded.to_welded);
-    // The tooth grown over GT 23 (its number may differ: this is about the outline, not the numbering).
-    std::map<int, int> overlap;
-    for (size_t v = 0; v < gt.labels.size(); ++v)
-      if (gt.labels[v] == 23 && labels[v] > 0) ++overlap[labels[v]];
-    int best = 0, on_23 = 0;
-    for (const auto& [fdi, n] : overlap)
-      if (n > on_23) best = fdi, on_23 = n;
-    int either = 0;
-    for (size_t v = 0; v < gt.labels.size(); ++v) either += gt.labels[v] == 23 || labels[v] == best;
-    return either > 0 ? static_cast<double>(on_23) / either : 0.0;
+  std::vector<int> gt_welded(welded.mesh.positions.size(), 0);
+  for (size_t v = 0; v < gt.labels.size(); ++v)
+    gt_welded[static_cast<size_t>(welded.to_welded[v])] = gt.labels[v];
+  // The holes of the band (components outside it) smaller than 10 mm² that lie wholly on GT 23.
+  auto holes_in_23 = [&](double min_hole_area) {
+    FeatureOptions o;
+    o.min_hole_area = min_hole_area;
+    ToothSegmenter seg(welded.mesh);
+    const std::vector<char> band = concave_feature_region(seg.mesh(), seg.topology(), seg.curvature(), o);
+    const std::vector<double> area = vertex_areas(seg.mesh());
+    std::vector<char> seen(band.size(), 0);
+    int count = 0;
+    for (size_t s = 0; s < band.size(); ++s) {
+      if (band[s] || seen[s]) continue;
+      std::vector<int> stack{static_cast<int>(s)};
+      seen[s] = 1;
+      double a = 0;
+      bool on_23 = true;
+      while (!stack.empty()) {
+        const auto v = static_cast<size_t>(stack.back());
+        stack.pop_back();
+        a += area[v];
+        on_23 = on_23 && gt_welded[v] == 23;
+        for (int w : seg.topology().vertex_neighbors(static_cast<int>(v)))
+          if (!band[static_cast<size_t>(w)] && !seen[static_cast<size_t>(w)]) {
+            seen[static_cast<size_t>(w)] = 1;
+            stack.push_back(w);
+          }
+      }
+      count += on_23 && a < 10.0;
+    }
+    return count;
   };
-  EXPECT_LT(iou_of_23(1.5), 0.5);
-  EXPECT_GT(iou_of_23(FeatureOptions{}.min_hole_area), 0.8);
+  EXPECT_EQ(holes_in_23(1.5), 1);
+  EXPECT_EQ(holes_in_23(FeatureOptions{}.min_hole_area), 0);
+  // The share of GT 23 that the tooth grown most over it holds (its number may differ: this is about the
+  // outline, not the numbering).
+  ToothSegmenter seg(welded.mesh);
+  segment_automatically(seg);
+  const std::vector<int> labels = unweld(seg.labels(), welded.to_welded);
+  std::map<int, int> overlap;
+  int n = 0;
+  for (size_t v = 0; v < gt.labels.size(); ++v)
+    if (gt.labels[v] == 23) ++n, overlap[labels[v]] += labels[v] > 0;
+  int on_23 = 0;
+  for (const auto& [fdi, c] : overlap) on_23 = std::max(on_23, c);
+  EXPECT_GT(static_cast<double>(on_23) / n, 0.85);  // measured 122 of 136 vertices
 }
 
 }  // namespace

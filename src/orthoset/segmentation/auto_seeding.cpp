@@ -432,7 +432,8 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
   struct PartRef {
     size_t tooth;
     double area, top;
-    Vec3 sum;  // area-weighted sum of its positions
+    Vec3 sum;     // area-weighted sum of its positions
+    double kmax;  // area-weighted sum of its k_max
     int vertex = -1;
   };
   std::vector<PartRef> refs;
@@ -443,35 +444,40 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
     t.fdi = pt.fdi;
     for (const PiecePart& pp : pt.parts) {
       const int id = static_cast<int>(refs.size()) + 1;
-      double a = 0, tp = -std::numeric_limits<double>::infinity();
+      double a = 0, tp = -std::numeric_limits<double>::infinity(), kmax = 0;
       Vec3 sum = Vec3::Zero();
       for (int v : cand[static_cast<size_t>(pp.piece)].vertices) {
-        const double s = arch_s[static_cast<size_t>(v)];
+        const auto u = static_cast<size_t>(v);
+        const double s = arch_s[u];
         if (s < pp.s_lo || s >= pp.s_hi) continue;
-        lab[static_cast<size_t>(v)] = id;
+        lab[u] = id;
         t.vertices.push_back(v);
-        a += area[static_cast<size_t>(v)];
-        sum += area[static_cast<size_t>(v)] * mesh.positions[static_cast<size_t>(v)];
-        tp = std::max(tp, h[static_cast<size_t>(v)] - crown_level(v));
+        a += area[u];
+        sum += area[u] * mesh.positions[u];
+        kmax += area[u] * curvature.k_max[u];
+        tp = std::max(tp, h[u] - crown_level(v));
       }
-      refs.push_back({split.size(), a, tp, sum});
+      refs.push_back({split.size(), a, tp, sum, kmax});
     }
     describe(mesh, area, arch_s, t);
     split.push_back(std::move(t));
   }
   for (const auto& s : central_vertices(mesh, topo, lab))
     refs[static_cast<size_t>(s.label - 1)].vertex = s.vertex;
-  // A tooth's largest part that reaches up to the crowns (its largest part when none does) always gets a
-  // seed; its other parts when they are not specks and reach up to the crowns (a low part is more likely
-  // a papilla or a gingival fold than a cusp).
-  auto high = [&](const PartRef& r) { return r.top > -options.seed_top_depth; };
-  std::vector<char> has_high(split.size(), 0);
+  // A tooth's largest part that reaches up near the tooth's top always gets a seed; its other parts when
+  // they are not specks and reach up as far, or nearly as far and are convex like cusps (a low part is
+  // more likely a papilla or a gingival fold than a cusp).
+  std::vector<double> tooth_top(split.size(), -std::numeric_limits<double>::infinity());
   for (const PartRef& r : refs)
-    if (r.vertex >= 0 && high(r)) has_high[r.tooth] = 1;
+    if (r.vertex >= 0) tooth_top[r.tooth] = std::max(tooth_top[r.tooth], r.top);
+  auto high = [&](const PartRef& r) {
+    const double depth = tooth_top[r.tooth] - r.top;
+    return depth < options.seed_top_depth ||
+           (depth < options.seed_cusp_depth && r.kmax >= options.seed_cusp_kmax * r.area);
+  };
   for (const PartRef& r : refs) {
     ToothCandidate& t = split[r.tooth];
-    if (r.vertex >= 0 && (high(r) || !has_high[r.tooth]) && r.area > t.seed_area)
-      t.seed = r.vertex, t.seed_area = r.area;
+    if (r.vertex >= 0 && high(r) && r.area > t.seed_area) t.seed = r.vertex, t.seed_area = r.area;
   }
   std::vector<double> crown_area(split.size(), 0);
   for (const PartRef& r : refs) {

@@ -31,11 +31,21 @@ struct AutoSeedOptions {
   double candidate_threshold = 0.3;  ///< 1/mm: feature cut for crown pieces
   double min_piece_area = 5.0;       ///< mm²: smaller pieces are specks
   double min_seed_area = 1.0;        ///< mm²: parts of a tooth smaller than this get no seed of their own...
-  double seed_top_depth = 2.0;       ///< mm: ...nor parts whose top lies deeper below the crown level
-  double max_depth = 10.0;           ///< mm: a crown's top lies at most this far below the local crown level
-  double max_arch_offset = 25.0;     ///< mm: pieces farther from the arch curve are gingiva
-  double flat_arch_offset = 14.0;    ///< mm: pieces farther than this need crown-like convexity...
-  double min_crown_kmax = 0.33;      ///< 1/mm: ...a mean k_max of at least this
+  /// mm: ...nor parts whose top lies deeper than this below the top of their tooth's highest part (a cusp
+  /// reaches up nearly as far as the tooth's other cusps; a papilla or a gingival fold grouped with the
+  /// tooth lies lower), or than seed_cusp_depth when they are convex like cusps (area-weighted mean k_max
+  /// at least seed_cusp_kmax). Measured against the tooth's own top, and a molar's distal cusps often lie
+  /// 2-2.5 mm down (the crown level, the highest surface within 4.5 mm along the arch, is a neighbour's or
+  /// the mesial cusp's); the flat parts that deep are an incisor's labial face or gingiva, whose seed
+  /// floods the gingiva in the first pass. Whole corpus: docs/segmentation.md, "Automatic seeding, round
+  /// 13". Also: passes count as grooves between pieces whose tops lie within this of the crown level.
+  double seed_top_depth = 2.0;
+  double seed_cusp_depth = 2.5;    ///< mm
+  double seed_cusp_kmax = 0.45;    ///< 1/mm
+  double max_depth = 10.0;         ///< mm: a crown's top lies at most this far below the local crown level
+  double max_arch_offset = 25.0;   ///< mm: pieces farther from the arch curve are gingiva
+  double flat_arch_offset = 14.0;  ///< mm: pieces farther than this need crown-like convexity...
+  double min_crown_kmax = 0.33;    ///< 1/mm: ...a mean k_max of at least this
   double gum_cut_depth = 4.0;     ///< mm: parts of the gingiva piece this close to the crown level are crowns
   int max_border_vertices = 10;   ///< pieces with more scan-border vertices are gingiva...
   bool cut_border_pieces = true;  ///< ...and their parts near the crown level are crowns, as for the largest
@@ -79,7 +89,7 @@ struct ToothCandidate {
   double area = 0;                    ///< mm²
   double arch_position = 0;           ///< mm, signed arc length of the centroid
   double arch_min = 0, arch_max = 0;  ///< mm, extent along the arch
-  int seed = -1;  ///< most central vertex of its largest part reaching up to the crowns (else its largest)
+  int seed = -1;  ///< most central vertex of its largest part reaching up near its top (seed_top_depth)
   double seed_area = 0;                ///< mm²: area of that part
   std::vector<int> seeds;              ///< one per part (piece) of the tooth
   Vec3 crown_centroid = Vec3::Zero();  ///< mm: area-weighted centroid of the parts with a seed

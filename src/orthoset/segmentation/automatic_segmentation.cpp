@@ -466,6 +466,31 @@ std::vector<ToothSeed> without_non_crowns(const ToothSegmenter& seg, std::span<c
   return seeds;
 }
 
+// The side of the midline (0: teeth [0, m) of `teeth`, ordered along the arch; 1: [m, n)) that lacks a tooth
+// in front of its first molar while the other has one too many (AutomaticOptions::midline_by_first_molars),
+// or -1.
+int side_short_of_a_tooth(const std::vector<GrownTooth>& teeth, size_t m, const AutomaticOptions& o) {
+  std::array<std::vector<const GrownTooth*>, 2> side;  // from the midline outwards
+  for (size_t i = m; i-- > 0;) side[0].push_back(&teeth[i]);
+  for (size_t i = m; i < teeth.size(); ++i) side[1].push_back(&teeth[i]);
+  // Whether side t's j-th tooth has at least `share` of the largest area before it.
+  auto jumps = [&](size_t t, size_t j, double share) {
+    double before = 0;
+    for (size_t i = 0; i < j; ++i) before = std::max(before, side[t][i]->area);
+    return side[t][j]->area >= share * before;
+  };
+  for (size_t t = 0; t < 2; ++t) {
+    const size_t u = 1 - t;
+    if (side[t].size() < 5 || side[u].size() < 6 || side[u][0]->fdi % 10 != 1) continue;
+    bool numbered = true;
+    for (size_t i = 0; i < 5; ++i) numbered = numbered && side[t][i]->fdi % 10 == static_cast<int>(i) + 1;
+    if (numbered && jumps(t, 4, o.first_molar_share) && !jumps(t, 3, o.first_molar_share) &&
+        !jumps(u, 3, o.premolar_share) && !jumps(u, 4, o.premolar_share))
+      return static_cast<int>(t);
+  }
+  return -1;
+}
+
 // Upper central incisors are the widest front teeth (AutomaticOptions::number_centrals_by_area): the
 // regions' areas decide which two neighbouring teeth are the centrals and whether the tooth next to the
 // midline is a central or a lateral (in a lower jaw it is a central when the other side has one); the
@@ -493,13 +518,17 @@ bool renumbered_by_central_areas(ToothSegmenter& seg, std::span<const double> ar
     return outer > 0 ? std::min(a(k - 1), a(k)) / outer : 0.0;
   };
   size_t k = m;
-  for (const size_t c : {m - 1, m + 1})
-    if (upper && c >= 1 && c < n && score(c) >= o.central_shift_ratio && score(c) > score(k)) k = c;
+  const int short_side = o.midline_by_first_molars ? side_short_of_a_tooth(teeth, m, o) : -1;
+  if (short_side >= 0)
+    k = short_side == 0 ? m + 1 : m - 1;
+  else if (o.number_centrals_by_area)
+    for (const size_t c : {m - 1, m + 1})
+      if (upper && c >= 1 && c < n && score(c) >= o.central_shift_ratio && score(c) > score(k)) k = c;
   // First positions of the two sides ([0, k) and [k, n)); 0 = as they are.
   std::array<int, 2> first{0, 0};
   if (k != m) {
     first = {1, 1};
-  } else {
+  } else if (o.number_centrals_by_area) {
     // The midline stays; a side whose first tooth is not numbered 1 while the other's is: a central when it
     // is about as large as the other central (much larger, it holds two crowns), a lateral when clearly
     // smaller (a region over two crowns says nothing: the other central must not be much larger than the
@@ -680,7 +709,7 @@ AutomaticResult run_automatic(ToothSegmenter& seg, std::span<const double> area,
     std::vector<ToothSeed> kept = without_non_crowns(seg, area, options);
     if (!kept.empty()) seg.set_centred_seeds(std::move(kept));
   }
-  if (options.reseed_at_centres && options.number_centrals_by_area)
+  if (options.reseed_at_centres && (options.number_centrals_by_area || options.midline_by_first_molars))
     renumbered_by_central_areas(seg, area, found, options);
   if (options.reseed_at_centres && options.renumber_extractions)
     renumbered_for_extractions(seg, area, found, options);

@@ -130,6 +130,21 @@ struct AutomaticOptions {
   double central_ratio = 0.85;
   double lateral_ratio = 0.75;
   double central_oversize = 1.5;
+  /// Before that, in either jaw, the first molars check the midline: a first molar's crown is 1.5-1.8
+  /// times a premolar's, so a side whose first five teeth are numbered 1..5 with the fifth a molar by its
+  /// area (at least first_molar_share of the largest of the four before it, the fourth not) lacks a tooth
+  /// in front of its molar, and when the other side starts at 1, has six teeth or more and no molar among
+  /// its fourth and fifth (neither reaches premolar_share of the largest before it), that side has one
+  /// too many: the midline lies one tooth over. The tooth next to it on the long side goes to the short
+  /// side, and both sides are numbered again from 1 by their spacing (as above). On the corpus it fires on
+  /// the three lower scans numbered a tooth off across the midline (iosseg-036-lower, iosseg-091-lower,
+  /// t3ds-JDRJHMFZ-lower: fifth teeth 1.63, 1.55, 1.95 of the largest before them, the long sides' fourth
+  /// and fifth at most 1.13) and on no other (the nearest: iosseg-069-lower's 45 at 1.42; mixed
+  /// dentitions whose second deciduous molars look like molars, iosseg-072-lower and t3ds-ZGH1UT1Q-lower,
+  /// have one on the long side too: 1.31, 1.39).
+  bool midline_by_first_molars = true;
+  double first_molar_share = 1.5;
+  double premolar_share = 1.25;
   /// Then, when on both sides the tooth numbered 5 is a molar by its area (at least extraction_molar_share
   /// of the larger of the 3's and the 4's: a first molar's crown is about 1.5-1.8 times a premolar's or a
   /// canine's), the arch is an extraction case numbered as a full one (both first premolars missing,
