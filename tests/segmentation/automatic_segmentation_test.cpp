@@ -239,7 +239,7 @@ TEST(AutomaticSegmentation, ALeftOutCrownBetweenTwoTeethGetsTheFreeNumber) {
 // than that tooth's top): found with add_end_molars, missed without. On a lower arch whose retromolar pads
 // rise above the molars nothing is added. (iosseg-090-lower's 48 was the case here until the parts' tops
 // were measured against the crown level at their own place along the arch: the partition now finds it,
-// IoU 0.94 without the rule; on the corpus the rule still finds 8 end molars on every other scan, e.g.
+// IoU 0.94 without the rule; on two every-4th samples (79 scans) the rule still finds 7 end molars, e.g.
 // alsh-001C-upper's 17, IoU 0 -> 0.93 welded, as `orthoset segment` runs.)
 TEST(AutomaticSegmentation, AnEndMolarLeftOutByThePartitionIsAdded) {
   ORTHOSET_REQUIRE_SHARED_DATA();

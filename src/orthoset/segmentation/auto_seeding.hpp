@@ -89,9 +89,9 @@ struct ToothCandidate {
   double area = 0;                    ///< mm²
   double arch_position = 0;           ///< mm, signed arc length of the centroid
   double arch_min = 0, arch_max = 0;  ///< mm, extent along the arch
-  int seed = -1;  ///< most central vertex of its largest part reaching up near its top (seed_top_depth)
-  double seed_area = 0;                ///< mm²: area of that part
-  std::vector<int> seeds;              ///< one per part (piece) of the tooth
+  int seed = -1;           ///< most central vertex of its largest part with a seed (seed_top_depth)
+  double seed_area = 0;    ///< mm²: area of that part
+  std::vector<int> seeds;  ///< one per part (piece) of the tooth
   Vec3 crown_centroid = Vec3::Zero();  ///< mm: area-weighted centroid of the parts with a seed
   int fdi = 0;                         ///< FDI number
 };

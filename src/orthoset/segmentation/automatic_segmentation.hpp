@@ -136,7 +136,8 @@ struct AutomaticOptions {
   /// in front of its molar, and when the other side starts at 1, has six teeth or more and no molar among
   /// its fourth and fifth (neither reaches premolar_share of the largest before it), that side has one
   /// too many: the midline lies one tooth over. The tooth next to it on the long side goes to the short
-  /// side, and both sides are numbered again from 1 by their spacing (as above). On the corpus it fires on
+  /// side, and both sides are numbered again from 1 by their spacing (as above). On the corpus (the rule
+  /// on and off, round 13's seeding without its convexity test) it fires on
   /// the three lower scans numbered a tooth off across the midline (iosseg-036-lower, iosseg-091-lower,
   /// t3ds-JDRJHMFZ-lower: fifth teeth 1.63, 1.55, 1.95 of the largest before them, the long sides' fourth
   /// and fifth at most 1.13) and on no other (the nearest: iosseg-069-lower's 45 at 1.42; mixed
