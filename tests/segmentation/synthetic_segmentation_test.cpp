@@ -1,9 +1,9 @@
 // Segmentation of synthetic arches (orthoset synth: exact ground truth).
 // The issue's goal is mean tooth IoU >= 0.98 here in automatic mode. Since round 12 (seg12a) it is reached
 // with the default options at the synth default of 100k vertices on seeds 1, 2, 3 and 5
-// (ReachesTheIssueGoalAtTheDefaultResolution), not yet at 20k nor on held-out seed 4
-// (DISABLED_ReachesTheIssueGoal below; docs/segmentation.md, "Outline precision (seg6a)" to "Fine-mesh cut,
-// round 12 (seg12a)"). Measured at
+// (ReachesTheIssueGoalAtTheDefaultResolution), not yet at 20k, on held-out seeds 4 and 6 nor on the demo
+// (DISABLED_ReachesTheIssueGoal below; docs/segmentation.md, "Outline precision (seg6a)" to "Synthetic goal,
+// round 13 (seg13b)"). Measured at
 // 20k vertices since the synthetic labels were made exact at mesh resolution (seg6a: the mesh split along
 // the groove's deepest line, a 0.8 mm crown-gum blend) and the outline cut's outer share went 0.5 -> 0.55:
 // with the ground-truth seeds 0.954 (open upper, seed 1), 0.950 (closed lower, seed 2), 0.951 (open lower,
@@ -23,8 +23,10 @@
 #include <string>
 #include <tuple>
 #include <utility>
+#include <vector>
 
 #include "orthoset/segmentation/automatic_segmentation.hpp"
+#include "orthoset/segmentation/edge_distance.hpp"
 #include "orthoset/segmentation/seeds_from_labels.hpp"
 #include "orthoset/segmentation/segmentation_metrics.hpp"
 #include "orthoset/segmentation/welding.hpp"
@@ -95,30 +97,42 @@ TEST(SyntheticSegmentation, AutomaticModeOnAClosedLowerArch) {
 }
 
 // The demo case (scripts/demo.sh: `orthoset synth --jaw both --seed 1 --crowding 2 --vertices 100000`,
-// then `orthoset segment --jaw`): every tooth of both arches found and numbered. Measured 2026-12-15:
-// upper IoU 0.920, lower 0.953, 14/14 each, id 1.0 (the lower's 47 was never seeded while a gingival
-// strip behind it, 3.3-3.5 mm below the crowns, was not treated as low: AutoSeedOptions::low_piece_depth).
-TEST(SyntheticSegmentation, AutomaticModeNumbersEveryToothOfTheDemoCase) {
+// then `orthoset segment --jaw`), automatic mode with the jaw given, default options: upper and lower.
+std::pair<SegmentationScore, SegmentationScore> demo_scores() {
   SynthOptions o;
   o.seed = 1;
   o.malocclusion.crowding = 2;
   o.target_vertices = 100000;
   const SynthOcclusion demo = synthesize_occlusion(o);
-  for (const auto& [jaw, arch] : {std::pair{Jaw::kUpper, &demo.upper}, std::pair{Jaw::kLower, &demo.lower}}) {
-    const WeldedMesh w = weld_duplicate_vertices(arch->mesh);
+  auto score = [](Jaw jaw, const SynthArch& arch) {
+    const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
     ToothSegmenter seg(w.mesh);
     AutomaticOptions ao;
     ao.jaw = jaw;
     segment_automatically(seg, ao);
     LabelSet gt, pred;
-    gt.labels = arch->labels.labels;
+    gt.labels = arch.labels.labels;
     pred.labels = unweld(seg.labels(), w.to_welded);
-    const auto r = score_segmentation(gt, pred);
-    const char* name = jaw == Jaw::kUpper ? "upper" : "lower";
+    return score_segmentation(gt, pred);
+  };
+  return {score(Jaw::kUpper, demo.upper), score(Jaw::kLower, demo.lower)};
+}
+
+// The demo case: every tooth of both arches found and numbered. Measured 2026-12-15:
+// upper IoU 0.920, lower 0.953, 14/14 each, id 1.0 (the lower's 47 was never seeded while a gingival
+// strip behind it, 3.3-3.5 mm below the crowns, was not treated as low: AutoSeedOptions::low_piece_depth).
+// Round 13 (seg13b), on seg13-base c9357ae: upper 0.9618 (27 regained its crown with the crown level read
+// at each part's own place along the arch: 0.649 -> 0.982), lower 0.9786. The bounds guard that (0.955 /
+// 0.975); the issue's 0.98 is missed (DISABLED_ReachesTheIssueGoal says why).
+TEST(SyntheticSegmentation, AutomaticModeNumbersEveryToothOfTheDemoCase) {
+  const auto [upper, lower] = demo_scores();
+  for (const auto& [r, name, floor] :
+       {std::tuple{upper, "upper", 0.955}, std::tuple{lower, "lower", 0.975}}) {
+    RecordProperty(std::string("tooth_iou_") + name, std::to_string(r.tooth_iou));
     EXPECT_EQ(r.missed, 0) << name;
     EXPECT_EQ(r.extra, 0) << name;
     EXPECT_EQ(r.id_rate, 1.0) << name;
-    EXPECT_GE(r.tooth_iou, 0.9) << name;
+    EXPECT_GE(r.tooth_iou, floor) << name;
   }
 }
 
@@ -164,17 +178,21 @@ TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolutionOnHeldOutArches) 
   expect_at_the_default_resolution({{Jaw::kUpper, 4, true}, {Jaw::kLower, 6, true}}, 0.975);
 }
 
-// The issue's goal (mean tooth IoU >= 0.98, automatic, default options) where it is still missed. Disabled
-// because it is not reached (measured 2026-12-15, seg10a / seg12a, docs/segmentation.md "Outline
-// precision, round 10 (seg10a)" and "Fine-mesh cut, round 12 (seg12a)"):
-// - 20k (seeds 1 / 2): 0.9578 / 0.9532, short by 0.022 / 0.027. There the cut keeps the barrier (median edge
-//   0.63 mm, over cut_fine_below) and no tooth crosses seg9a's sharp-groove threshold.
-// - 100k, held-out seed 4 (closed upper): 0.9781, short by 0.0019; seed 6 (closed lower) reaches it by
-//   0.0001 (0.9801). What is left at 100k is mostly deepest-line vertices given to a crown next to a
-//   contact: on seed 2, 230 of the 262 such vertices lie within 9 rings (2.5 mm) of a crown-to-crown
-//   contact, where the gingival papilla between two crowns is narrower than the two grooves' concave bands
-//   and its middle is the most concave ring (1-ring fit: 2.57 /mm against the labelled line's 2.08), so the
-//   cut gives the papilla's flanks to the crowns.
+// The issue's goal (mean tooth IoU >= 0.98, automatic, default options) where it is still missed; the
+// arches that reach it are ReachesTheIssueGoalAtTheDefaultResolution's. Disabled because it is not reached.
+// Measured 2026-12-16 (seg13b, seg13-base c9357ae; docs/segmentation.md "Synthetic goal, round 13
+// (seg13b)"), short by:
+// - 20k, seed 1 (open upper) 0.9578 (0.022), seed 2 (closed lower) 0.9532 (0.027);
+// - 100k, held-out seed 4 (closed upper) 0.9781 (0.0019), seed 6 (closed lower) 0.979997 (0.000003; 0.9801
+//   before the crown-level fix of c9357ae);
+// - the demo, upper 0.9618 (0.018), lower 0.9786 (0.0014).
+// Except the demo upper, what is left is the first gum ring: the deepest-line vertices (gingiva in the
+// labels) given to a crown, two thirds of them within 2.5 mm of a crown-to-crown contact (the papillae;
+// TheRestIsTheFirstGumRing); seeded mode with the labels' central seeds loses as much (0.9571 / 0.9467 at
+// 20k, 0.9784 / 0.9802 at 100k), so neither the seeds nor their free radii decide it: the outline cut does.
+// The demo upper: 11 and 12 take 328 / 168 palatal gum vertices (0.840 / 0.863) inside their free disks,
+// and with them out 11-13 would give 0.983; but those disks are what keeps 13 out of the palatal collar
+// (DISABLED_TheDemosCanineStaysOutOfThePalatalCollar).
 TEST(SyntheticSegmentation, DISABLED_ReachesTheIssueGoal) {
   for (const auto& [jaw, seed, closed, vertices] :
        {std::tuple{Jaw::kUpper, 1, false, 20000}, std::tuple{Jaw::kLower, 2, true, 20000},
@@ -183,6 +201,82 @@ TEST(SyntheticSegmentation, DISABLED_ReachesTheIssueGoal) {
     EXPECT_EQ(r.missed, 0) << seed << " " << vertices;
     EXPECT_GE(r.tooth_iou, 0.98) << seed << " " << vertices;
   }
+  const auto [upper, lower] = demo_scores();
+  EXPECT_GE(upper.tooth_iou, 0.98) << "demo upper";
+  EXPECT_GE(lower.tooth_iou, 0.98) << "demo lower";
+}
+
+// What is left of the goal at 20k and at 100k (DISABLED_ReachesTheIssueGoal): nearly all the gingiva a
+// crown takes is the first gum ring next to a crown (the labels' deepest line), and most of it lies within
+// 2.5 mm of a crown-to-crown contact, where the papilla is narrower than the two grooves' concave bands.
+// Measured 2026-12-16 (seg13b): 20k seed 1 168 of 168 in the first ring, 111 within 2.5 mm of a contact;
+// 100k seed 4 281 / 178 of 287, seed 6 319 / 295 of 341; 20k seed 2 125 / 85 of 126.
+TEST(SyntheticSegmentation, TheRestIsTheFirstGumRing) {
+  const SynthArch arch = test::synthetic_arch(Jaw::kUpper, 1, false);
+  const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
+  ToothSegmenter seg(w.mesh);
+  segment_automatically(seg, {});
+  std::vector<int> gt(w.mesh.positions.size(), 0);
+  for (size_t i = 0; i < arch.labels.labels.size(); ++i)
+    gt[static_cast<size_t>(w.to_welded[i])] = arch.labels.labels[i];
+  const MeshTopology& topo = seg.topology();
+  auto label = [&](int v) { return gt[static_cast<size_t>(v)]; };
+  const std::vector<double> to_contact = edge_distance(
+      w.mesh, topo,
+      [&](int v) {
+        for (int u : topo.vertex_neighbors(v))
+          if (label(v) > 0 && label(u) > 0 && label(u) != label(v)) return true;
+        return false;
+      },
+      [](int, int) { return true; });
+  int taken = 0, first_ring = 0, near_contact = 0;
+  for (int v = 0; v < topo.num_vertices(); ++v) {
+    if (seg.labels()[static_cast<size_t>(v)] <= 0 || label(v) != 0) continue;
+    ++taken;
+    bool next_to_crown = false;
+    for (int u : topo.vertex_neighbors(v)) next_to_crown = next_to_crown || label(u) > 0;
+    first_ring += next_to_crown;
+    near_contact += to_contact[static_cast<size_t>(v)] < 2.5;
+  }
+  RecordProperty("gum_taken", taken);
+  ASSERT_GT(taken, 0);
+  EXPECT_GE(first_ring, 0.95 * taken);
+  EXPECT_GE(near_contact, 0.5 * taken);
+}
+
+// The demo's upper canine (13) with the labels' central seeds (seeded mode, where no free disk is capped by
+// a first pass): its own crown and no more. Disabled because it floods the palatal collar: 0.520, 1456 gum
+// vertices (measured 2026-12-16, seg13b). The collar of the crowded incisors is a strip between the
+// crowns' grooves and its concave edge on the palate. 13's palatal groove is open to it: the feature region
+// has a one-vertex gap there (k_min -0.39 against the 0.5 threshold) and 890 of the 1371 strip vertices
+// that automatic mode's first pass gives 13 are reachable from its crown without crossing the thinned
+// boundary, so 13's flood takes the strip, as far as 23, before the gingiva's gets there. In automatic mode
+// 11 and 12 hold the strip next to them inside their free disks (their seeds 4.4 / 3.1 mm from their
+// palatal gingiva, the disks 5.25 / 4.25 mm), which stops 13 (0.975) but costs them 328 / 168 gum vertices;
+// capping those disks (seg12d's recap, /work/wt/seg13b-leak-recap.patch) frees 11 and 12 (0.969 / 0.973)
+// and 13 floods again (0.607). Filling the feature region's one-vertex gaps (a non-feature vertex whose
+// ring holds two runs of feature vertices) on top still leaves 13 865 gum vertices.
+TEST(SyntheticSegmentation, DISABLED_TheDemosCanineStaysOutOfThePalatalCollar) {
+  SynthOptions o;
+  o.seed = 1;
+  o.malocclusion.crowding = 2;
+  o.target_vertices = 100000;
+  const SynthArch arch = synthesize_occlusion(o).upper;
+  const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
+  std::vector<ToothSeed> seeds;
+  for (const auto& c : central_vertices(arch.mesh, MeshTopology(arch.mesh), arch.labels.labels))
+    seeds.push_back({w.to_welded[static_cast<size_t>(c.vertex)], c.label});
+  ToothSegmenter seg(w.mesh, with_centred_seeds({}));
+  seg.set_seeds(seeds);
+  const std::vector<int> pred = unweld(seg.labels(), w.to_welded);
+  int both = 0, either = 0;
+  for (size_t v = 0; v < pred.size(); ++v) {
+    const bool g = arch.labels.labels[v] == 13, p = pred[v] == 13;
+    both += g && p;
+    either += g || p;
+  }
+  ASSERT_GT(either, 0);
+  EXPECT_GE(static_cast<double>(both) / either, 0.97);
 }
 
 // The jaw is detected from the scan alone (palate, partition costs, occlusal bend), for open and closed
