@@ -50,6 +50,28 @@ SegmentationScore segment_synthetic(Jaw jaw, std::uint64_t seed, bool closed, Ja
   return score_segmentation(gt, pred);
 }
 
+// Seeded mode on `arch`: one seed per tooth at its crown's most central vertex (the labels'), the labels
+// on the arch's own vertices.
+std::vector<int> seeded_labels(const SynthArch& arch) {
+  const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
+  std::vector<ToothSeed> seeds;
+  for (const auto& c : central_vertices(arch.mesh, MeshTopology(arch.mesh), arch.labels.labels))
+    seeds.push_back({w.to_welded[static_cast<size_t>(c.vertex)], c.label});
+  ToothSegmenter seg(w.mesh, with_centred_seeds({}));
+  seg.set_seeds(seeds);
+  return unweld(seg.labels(), w.to_welded);
+}
+
+// The demo case's options (scripts/demo.sh: `orthoset synth --jaw both --seed 1 --crowding 2 --vertices
+// 100000`).
+SynthOptions demo_options() {
+  SynthOptions o;
+  o.seed = 1;
+  o.malocclusion.crowding = 2;
+  o.target_vertices = 100000;
+  return o;
+}
+
 // Measured 2026-12-15 (seg6a + seg6b): 14/14 matched, tooth IoU 0.955, id 1.0 (seg5a, before the exact
 // labels and the second pass: 13/14, 0.861, id 0.93); with cut_floor 0.01 (seg8a) 0.9578 (floor 0.95).
 TEST(SyntheticSegmentation, AutomaticModeOnAnOpenUpperArch) {
@@ -70,15 +92,9 @@ TEST(SyntheticSegmentation, SeededOutlines) {
   for (const auto& [jaw, seed, closed] : {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true},
                                           std::tuple{Jaw::kLower, 3, false}}) {
     const SynthArch arch = test::synthetic_arch(jaw, static_cast<int>(seed), closed);
-    const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
-    std::vector<ToothSeed> seeds;
-    for (const auto& c : central_vertices(arch.mesh, MeshTopology(arch.mesh), arch.labels.labels))
-      seeds.push_back({w.to_welded[static_cast<size_t>(c.vertex)], c.label});
-    ToothSegmenter seg(w.mesh, with_centred_seeds({}));
-    seg.set_seeds(seeds);
     LabelSet gt, pred;
     gt.labels = arch.labels.labels;
-    pred.labels = unweld(seg.labels(), w.to_welded);
+    pred.labels = seeded_labels(arch);
     const auto r = score_segmentation(gt, pred);
     EXPECT_EQ(r.missed, 0) << seed;
     EXPECT_GE(r.tooth_iou, 0.945) << seed;
@@ -96,14 +112,10 @@ TEST(SyntheticSegmentation, AutomaticModeOnAClosedLowerArch) {
   EXPECT_EQ(r.id_rate, 1.0);
 }
 
-// The demo case (scripts/demo.sh: `orthoset synth --jaw both --seed 1 --crowding 2 --vertices 100000`,
-// then `orthoset segment --jaw`), automatic mode with the jaw given, default options: upper and lower.
+// The demo case (demo_options(), then `orthoset segment --jaw`), automatic mode with the jaw given, default
+// options: upper and lower.
 std::pair<SegmentationScore, SegmentationScore> demo_scores() {
-  SynthOptions o;
-  o.seed = 1;
-  o.malocclusion.crowding = 2;
-  o.target_vertices = 100000;
-  const SynthOcclusion demo = synthesize_occlusion(o);
+  const SynthOcclusion demo = synthesize_occlusion(demo_options());
   auto score = [](Jaw jaw, const SynthArch& arch) {
     const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
     ToothSegmenter seg(w.mesh);
@@ -255,20 +267,12 @@ TEST(SyntheticSegmentation, TheRestIsTheFirstGumRing) {
 // palatal gingiva, the disks 5.25 / 4.25 mm), which stops 13 (0.975) but costs them 328 / 168 gum vertices;
 // capping those disks (seg12d's recap, /work/wt/seg13b-leak-recap.patch) frees 11 and 12 (0.969 / 0.973)
 // and 13 floods again (0.607). Filling the feature region's one-vertex gaps (a non-feature vertex whose
-// ring holds two runs of feature vertices) on top still leaves 13 865 gum vertices.
+// ring holds two runs of feature vertices) on top still leaves 13 865 gum vertices, of which only 23 are
+// then reachable from its crown without crossing the thinned boundary: the strip becomes a cell walled on
+// every side with no seed in it, and the flood gives it at the wall's level to the nearest front, 13's.
 TEST(SyntheticSegmentation, DISABLED_TheDemosCanineStaysOutOfThePalatalCollar) {
-  SynthOptions o;
-  o.seed = 1;
-  o.malocclusion.crowding = 2;
-  o.target_vertices = 100000;
-  const SynthArch arch = synthesize_occlusion(o).upper;
-  const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
-  std::vector<ToothSeed> seeds;
-  for (const auto& c : central_vertices(arch.mesh, MeshTopology(arch.mesh), arch.labels.labels))
-    seeds.push_back({w.to_welded[static_cast<size_t>(c.vertex)], c.label});
-  ToothSegmenter seg(w.mesh, with_centred_seeds({}));
-  seg.set_seeds(seeds);
-  const std::vector<int> pred = unweld(seg.labels(), w.to_welded);
+  const SynthArch arch = synthesize_occlusion(demo_options()).upper;
+  const std::vector<int> pred = seeded_labels(arch);
   int both = 0, either = 0;
   for (size_t v = 0; v < pred.size(); ++v) {
     const bool g = arch.labels.labels[v] == 13, p = pred[v] == 13;
