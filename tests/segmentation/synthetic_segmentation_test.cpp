@@ -269,7 +269,7 @@ TEST(SyntheticSegmentation, TheRestIsTheFirstGumRing) {
 // and 13 floods again (0.607). Filling the feature region's one-vertex gaps (a non-feature vertex whose
 // ring holds two runs of feature vertices) on top still leaves 13 865 gum vertices, of which only 23 are
 // then reachable from its crown without crossing the thinned boundary: the strip becomes a cell walled on
-// every side with no seed in it, and the flood gives it at the wall's level to the nearest front, 13's.
+// every side with no seed in it, and the flood gives it at the wall's level to the shorter path, 13's.
 TEST(SyntheticSegmentation, DISABLED_TheDemosCanineStaysOutOfThePalatalCollar) {
   const SynthArch arch = synthesize_occlusion(demo_options()).upper;
   const std::vector<int> pred = seeded_labels(arch);
