@@ -270,6 +270,9 @@ TEST(SyntheticSegmentation, TheRestIsTheFirstGumRing) {
 // ring holds two runs of feature vertices) on top still leaves 13 865 gum vertices, of which only 23 are
 // then reachable from its crown without crossing the thinned boundary: the strip becomes a cell walled on
 // every side with no seed in it, and the flood gives it at the wall's level to the shorter path, 13's.
+// Both changed (gap fill, and a tooth front going on one level above a wall it crosses outside its free
+// disk) give 13 0.978 and the demo upper 0.9801, but the gap fill costs the real scans (docs/segmentation.md,
+// "Synthetic goal, round 13 (seg13b)").
 TEST(SyntheticSegmentation, DISABLED_TheDemosCanineStaysOutOfThePalatalCollar) {
   const SynthArch arch = synthesize_occlusion(demo_options()).upper;
   const std::vector<int> pred = seeded_labels(arch);
