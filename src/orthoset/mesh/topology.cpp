@@ -6,105 +6,99 @@
 #include "orthoset/mesh/error.hpp"
 
 namespace orthoset {
-namespace {
-
-// Fill CSR offsets/list from (key, value) pairs with keys in [0, n).
-void build_csr(int n, const std::vector<std::pair<int, int>>& pairs, std::vector<int>& offsets,
-               std::vector<int>& list) {
-  offsets.assign(static_cast<size_t>(n) + 1, 0);
-  for (const auto& [k, v] : pairs) ++offsets[static_cast<size_t>(k) + 1];
-  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
-  list.resize(pairs.size());
-  std::vector<int> cursor(offsets.begin(), offsets.end() - 1);
-  for (const auto& [k, v] : pairs) list[static_cast<size_t>(cursor[static_cast<size_t>(k)]++)] = v;
-}
-
-}  // namespace
 
 MeshTopology::MeshTopology(const Mesh& mesh) : num_vertices_(mesh.num_vertices()) {
   const size_t nf = mesh.faces.size();
-  // Sort half-edges by their undirected key to number the edges.
+  const auto nv = static_cast<size_t>(num_vertices_);
+  // Half-edges bucketed by their smaller vertex (a counting sort, in face order), then each bucket sorted
+  // by the larger vertex, stably: the order (smaller, larger, face) that numbers the edges.
   struct HalfEdge {
-    int a, b, face, corner;
+    int b, face, corner;
   };
-  std::vector<HalfEdge> half(nf * 3);
+  std::vector<int> start(nv + 1, 0);
   for (size_t f = 0; f < nf; ++f) {
     for (int k = 0; k < 3; ++k) {
-      int a = mesh.faces[f][static_cast<size_t>(k)];
-      int b = mesh.faces[f][static_cast<size_t>((k + 1) % 3)];
+      const int a = mesh.faces[f][static_cast<size_t>(k)];
+      const int b = mesh.faces[f][static_cast<size_t>((k + 1) % 3)];
       if (a < 0 || a >= num_vertices_ || b < 0 || b >= num_vertices_) {
         throw InvalidInput("MeshTopology: face index out of range");
       }
-      if (a > b) std::swap(a, b);
-      half[f * 3 + static_cast<size_t>(k)] = {a, b, static_cast<int>(f), k};
+      ++start[static_cast<size_t>(std::min(a, b)) + 1];
     }
   }
-  std::sort(half.begin(), half.end(), [](const HalfEdge& x, const HalfEdge& y) {
-    return x.a != y.a ? x.a < y.a : (x.b != y.b ? x.b < y.b : x.face < y.face);
-  });
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<HalfEdge> half(nf * 3);
+  {
+    std::vector<int> cursor(start.begin(), start.end() - 1);
+    for (size_t f = 0; f < nf; ++f) {
+      for (int k = 0; k < 3; ++k) {
+        const int a = mesh.faces[f][static_cast<size_t>(k)];
+        const int b = mesh.faces[f][static_cast<size_t>((k + 1) % 3)];
+        half[static_cast<size_t>(cursor[static_cast<size_t>(std::min(a, b))]++)] = {std::max(a, b),
+                                                                                    static_cast<int>(f), k};
+      }
+    }
+  }
   face_edges_.assign(nf, {-1, -1, -1});
-  std::vector<std::pair<int, int>> edge_face_pairs;
-  edge_face_pairs.reserve(half.size());
-  for (size_t i = 0; i < half.size();) {
-    size_t j = i;
-    const int e = static_cast<int>(edge_vertices_.size());
-    edge_vertices_.push_back({half[i].a, half[i].b});
-    while (j < half.size() && half[j].a == half[i].a && half[j].b == half[i].b) {
-      face_edges_[static_cast<size_t>(half[j].face)][static_cast<size_t>(half[j].corner)] = e;
-      edge_face_pairs.emplace_back(e, half[j].face);
-      ++j;
+  edge_vertices_.reserve(nf * 3 / 2 + nv);
+  edge_face_offsets_.reserve(nf * 3 / 2 + nv + 1);
+  edge_face_offsets_.push_back(0);
+  edge_face_list_.resize(nf * 3);
+  std::vector<int> neighbor_count(nv, 0);
+  size_t slot = 0;
+  for (size_t a = 0; a < nv; ++a) {
+    const auto first = half.begin() + start[a], last = half.begin() + start[a + 1];
+    // Buckets are small (about three half-edges): insertion sort, stable.
+    for (auto it = first; it != last; ++it)
+      for (auto j = it; j != first && std::prev(j)->b > j->b; --j) std::iter_swap(j, std::prev(j));
+    for (auto it = first; it != last;) {
+      const int e = static_cast<int>(edge_vertices_.size());
+      edge_vertices_.push_back({static_cast<int>(a), it->b});
+      ++neighbor_count[a], ++neighbor_count[static_cast<size_t>(it->b)];
+      const int b = it->b;
+      for (; it != last && it->b == b; ++it) {
+        face_edges_[static_cast<size_t>(it->face)][static_cast<size_t>(it->corner)] = e;
+        edge_face_list_[slot++] = it->face;
+      }
+      edge_face_offsets_.push_back(static_cast<int>(slot));
     }
-    i = j;
   }
-  build_csr(num_edges(), edge_face_pairs, edge_face_offsets_, edge_face_list_);
-
-  std::vector<std::pair<int, int>> vv, vf;
-  vv.reserve(edge_vertices_.size() * 2);
-  for (const auto& [a, b] : edge_vertices_) {
-    vv.emplace_back(a, b);
-    vv.emplace_back(b, a);
+  // Neighbours ascending: of each vertex first the smaller ends of its edges (in edge order, so
+  // ascending), then the larger ones (ascending within its bucket).
+  vertex_neighbor_offsets_.assign(nv + 1, 0);
+  for (size_t v = 0; v < nv; ++v)
+    vertex_neighbor_offsets_[v + 1] = vertex_neighbor_offsets_[v] + neighbor_count[v];
+  vertex_neighbor_list_.resize(static_cast<size_t>(vertex_neighbor_offsets_[nv]));
+  {
+    std::vector<int> cursor(vertex_neighbor_offsets_.begin(), vertex_neighbor_offsets_.end() - 1);
+    for (const auto& [a, b] : edge_vertices_)
+      vertex_neighbor_list_[static_cast<size_t>(cursor[static_cast<size_t>(b)]++)] = a;
+    for (const auto& [a, b] : edge_vertices_)
+      vertex_neighbor_list_[static_cast<size_t>(cursor[static_cast<size_t>(a)]++)] = b;
   }
-  std::sort(vv.begin(), vv.end());
-  build_csr(num_vertices_, vv, vertex_neighbor_offsets_, vertex_neighbor_list_);
-  vf.reserve(nf * 3);
-  for (size_t f = 0; f < nf; ++f) {
-    for (int v : mesh.faces[f]) vf.emplace_back(v, static_cast<int>(f));
+  vertex_face_offsets_.assign(nv + 1, 0);
+  for (const Face& f : mesh.faces)
+    for (int v : f) ++vertex_face_offsets_[static_cast<size_t>(v) + 1];
+  std::partial_sum(vertex_face_offsets_.begin(), vertex_face_offsets_.end(), vertex_face_offsets_.begin());
+  vertex_face_list_.resize(nf * 3);
+  {
+    std::vector<int> cursor(vertex_face_offsets_.begin(), vertex_face_offsets_.end() - 1);
+    for (size_t f = 0; f < nf; ++f)
+      for (int v : mesh.faces[f])
+        vertex_face_list_[static_cast<size_t>(cursor[static_cast<size_t>(v)]++)] = static_cast<int>(f);
   }
-  build_csr(num_vertices_, vf, vertex_face_offsets_, vertex_face_list_);
-}
-
-std::span<const int> MeshTopology::edge_faces(int e) const {
-  const auto b = static_cast<size_t>(edge_face_offsets_[static_cast<size_t>(e)]);
-  const auto n = static_cast<size_t>(edge_face_offsets_[static_cast<size_t>(e) + 1]) - b;
-  return {edge_face_list_.data() + b, n};
+  boundary_vertex_.assign(nv, 0);
+  for (int e = 0; e < num_edges(); ++e)
+    if (is_boundary_edge(e)) {
+      boundary_vertex_[static_cast<size_t>(edge_vertices_[static_cast<size_t>(e)][0])] = 1;
+      boundary_vertex_[static_cast<size_t>(edge_vertices_[static_cast<size_t>(e)][1])] = 1;
+    }
 }
 
 int MeshTopology::face_neighbor(int f, int k) const {
   const auto faces = edge_faces(face_edge(f, k));
   if (faces.size() != 2) return -1;
   return faces[0] == f ? faces[1] : faces[0];
-}
-
-std::span<const int> MeshTopology::vertex_neighbors(int v) const {
-  const auto b = static_cast<size_t>(vertex_neighbor_offsets_[static_cast<size_t>(v)]);
-  const auto n = static_cast<size_t>(vertex_neighbor_offsets_[static_cast<size_t>(v) + 1]) - b;
-  return {vertex_neighbor_list_.data() + b, n};
-}
-
-std::span<const int> MeshTopology::vertex_faces(int v) const {
-  const auto b = static_cast<size_t>(vertex_face_offsets_[static_cast<size_t>(v)]);
-  const auto n = static_cast<size_t>(vertex_face_offsets_[static_cast<size_t>(v) + 1]) - b;
-  return {vertex_face_list_.data() + b, n};
-}
-
-bool MeshTopology::is_boundary_vertex(int v) const {
-  for (int f : vertex_faces(v)) {
-    for (int k = 0; k < 3; ++k) {
-      const auto [a, b] = edge_vertices(face_edge(f, k));
-      if ((a == v || b == v) && is_boundary_edge(face_edge(f, k))) return true;
-    }
-  }
-  return false;
 }
 
 std::vector<std::vector<int>> boundary_loops(const Mesh& mesh, const MeshTopology& topo) {

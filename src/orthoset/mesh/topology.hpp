@@ -2,8 +2,8 @@
 //
 // Undirected edges are numbered 0..num_edges()-1. For each edge we keep its two end vertices and the
 // faces using it (1 = boundary, 2 = interior manifold, >2 = non-manifold). Per vertex the one-ring
-// neighbours and incident faces are stored in compressed (CSR) arrays. Cost: O(F log F) to build,
-// ~100 bytes per face. Rebuild after any change of Mesh::faces.
+// neighbours and incident faces are stored in compressed (CSR) arrays. Cost: O(F) to build (counting
+// sorts; a small sort per vertex), ~100 bytes per face. Rebuild after any change of Mesh::faces.
 #pragma once
 
 #include <span>
@@ -24,26 +24,34 @@ class MeshTopology {
   /// The two vertices of edge e (smaller index first).
   std::array<int, 2> edge_vertices(int e) const { return edge_vertices_[static_cast<size_t>(e)]; }
   /// Faces incident to edge e.
-  std::span<const int> edge_faces(int e) const;
+  std::span<const int> edge_faces(int e) const { return row(edge_face_offsets_, edge_face_list_, e); }
   /// Edge k (0..2) of face f: the edge from corner k to corner (k+1)%3.
   int face_edge(int f, int k) const { return face_edges_[static_cast<size_t>(f)][static_cast<size_t>(k)]; }
   /// Face across edge k of face f; -1 on a boundary or non-manifold edge.
   int face_neighbor(int f, int k) const;
   /// Vertices sharing an edge with v (sorted ascending).
-  std::span<const int> vertex_neighbors(int v) const;
-  /// Faces incident to v.
-  std::span<const int> vertex_faces(int v) const;
+  std::span<const int> vertex_neighbors(int v) const {
+    return row(vertex_neighbor_offsets_, vertex_neighbor_list_, v);
+  }
+  /// Faces incident to v (ascending).
+  std::span<const int> vertex_faces(int v) const { return row(vertex_face_offsets_, vertex_face_list_, v); }
 
   bool is_boundary_edge(int e) const { return edge_faces(e).size() == 1; }
-  bool is_boundary_vertex(int v) const;
+  /// Whether v is an end of a boundary edge.
+  bool is_boundary_vertex(int v) const { return boundary_vertex_[static_cast<size_t>(v)] != 0; }
 
  private:
+  static std::span<const int> row(const std::vector<int>& offsets, const std::vector<int>& list, int i) {
+    const auto b = static_cast<size_t>(offsets[static_cast<size_t>(i)]);
+    return {list.data() + b, static_cast<size_t>(offsets[static_cast<size_t>(i) + 1]) - b};
+  }
   int num_vertices_ = 0;
   std::vector<std::array<int, 2>> edge_vertices_;
   std::vector<int> edge_face_offsets_, edge_face_list_;
   std::vector<std::array<int, 3>> face_edges_;
   std::vector<int> vertex_neighbor_offsets_, vertex_neighbor_list_;
   std::vector<int> vertex_face_offsets_, vertex_face_list_;
+  std::vector<char> boundary_vertex_;  // per vertex: 1 on a boundary edge
 };
 
 /// Boundary loops as ordered vertex cycles, each following the orientation of its faces. Only
