@@ -1,5 +1,7 @@
 #include "orthoset/mesh/topology.hpp"
 
+#include <algorithm>
+
 #include "orthoset/mesh/error.hpp"
 #include "orthoset/mesh/measures.hpp"
 #include "test_support.hpp"
@@ -63,6 +65,67 @@ TEST(Topology, DetectsNonManifoldEdgeFlippedFaceAndComponents) {
   m.positions.emplace_back(0.5, -1, 0.5);
   m.faces.push_back({0, 1, m.num_vertices() - 1});  // a third face on edge 0-1
   EXPECT_EQ(manifold_report(m).non_manifold_edges, 1);
+}
+
+// The contract the segmentation's floods rely on for their order: edges numbered by (smaller, larger)
+// vertex, each edge's faces ascending, neighbours ascending, every vertex's faces ascending; on a mesh with
+// a hole, a non-manifold edge and degenerate faces (a repeated vertex), the faces in shuffled order.
+TEST(Topology, ArraysAreInTheirDocumentedOrderOnAnIrregularMesh) {
+  Mesh m = test::icosphere(2);
+  std::erase_if(m.faces, [](const Face& f) { return f[0] == 3 || f[1] == 3 || f[2] == 3; });
+  m.positions.emplace_back(2.0, 0.0, 0.0);
+  const int extra = m.num_vertices() - 1;
+  m.faces.push_back({m.faces[0][0], m.faces[0][1], extra});  // a third face on one edge
+  m.faces.push_back({5, 5, 7});                              // degenerate faces
+  m.faces.push_back({8, 9, 8});
+  for (size_t i = 0; i + 1 < m.faces.size(); i += 2)  // a fixed shuffle
+    std::swap(m.faces[i], m.faces[(i * 7919) % m.faces.size()]);
+  const MeshTopology topo(m);
+  // Edges: exactly the distinct (min, max) pairs of the faces' sides, in ascending order.
+  std::vector<std::array<int, 2>> sides;
+  for (const Face& f : m.faces)
+    for (size_t k = 0; k < 3; ++k)
+      sides.push_back({std::min(f[k], f[(k + 1) % 3]), std::max(f[k], f[(k + 1) % 3])});
+  std::sort(sides.begin(), sides.end());
+  sides.erase(std::unique(sides.begin(), sides.end()), sides.end());
+  ASSERT_EQ(topo.num_edges(), static_cast<int>(sides.size()));
+  for (int e = 0; e < topo.num_edges(); ++e) {
+    EXPECT_EQ(topo.edge_vertices(e), sides[static_cast<size_t>(e)]);
+    const auto faces = topo.edge_faces(e);
+    EXPECT_TRUE(std::is_sorted(faces.begin(), faces.end()));
+    for (int f : faces) {  // each listed face has this side, at the corner face_edge names
+      bool found = false;
+      for (int k = 0; k < 3; ++k) found = found || topo.face_edge(f, k) == e;
+      EXPECT_TRUE(found);
+    }
+  }
+  for (int f = 0; f < topo.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = m.faces[static_cast<size_t>(f)][static_cast<size_t>(k)];
+      const int b = m.faces[static_cast<size_t>(f)][static_cast<size_t>((k + 1) % 3)];
+      EXPECT_EQ(topo.edge_vertices(topo.face_edge(f, k)), (std::array{std::min(a, b), std::max(a, b)}));
+    }
+  int boundary = 0;
+  for (int v = 0; v < topo.num_vertices(); ++v) {
+    const auto nb = topo.vertex_neighbors(v);
+    EXPECT_TRUE(std::is_sorted(nb.begin(), nb.end()));
+    const auto vf = topo.vertex_faces(v);
+    EXPECT_TRUE(std::is_sorted(vf.begin(), vf.end()));
+    // Neighbours: the other ends of v's edges (v itself once per end of an edge (v, v)).
+    std::vector<int> ends;
+    bool on_border = false;
+    for (int e = 0; e < topo.num_edges(); ++e) {
+      const auto [a, b] = topo.edge_vertices(e);
+      if (a == v) ends.push_back(b);
+      if (b == v) ends.push_back(a);
+      on_border = on_border || ((a == v || b == v) && topo.is_boundary_edge(e));
+    }
+    std::sort(ends.begin(), ends.end());
+    EXPECT_TRUE(std::equal(nb.begin(), nb.end(), ends.begin(), ends.end())) << v;
+    EXPECT_EQ(topo.is_boundary_vertex(v), on_border) << v;
+    boundary += on_border;
+  }
+  EXPECT_GT(boundary, 0);
 }
 
 TEST(Measures, BoxAndSphereAreaVolume) {
