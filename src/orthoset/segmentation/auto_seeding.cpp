@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <queue>
 
 #include <Eigen/Dense>
@@ -113,6 +115,77 @@ std::vector<PiecePass> piece_passes(const Mesh& mesh, const MeshTopology& topo,
       if (std::isfinite(reach[b])) out.push_back({static_cast<int>(a), static_cast<int>(b), reach[b]});
   }
   return out;
+}
+
+// The teeth of a partition of the crown pieces (their vertices `pieces`, arch positions `arch_s`, heights
+// `rel` relative to the crown level).
+std::vector<ToothCandidate> partition_teeth(const Mesh& mesh, const MeshTopology& topo,
+                                            const AutoSeedOptions& options, const ArchPartition& part,
+                                            const std::vector<std::vector<int>>& pieces,
+                                            const std::vector<double>& arch_s,
+                                            const std::vector<double>& area, const std::vector<double>& rel) {
+  // Each part of a piece in a tooth gets a seed at its most central vertex (several seeds with one number
+  // grow into one tooth).
+  std::vector<int> lab(mesh.positions.size(), 0);
+  struct PartRef {
+    size_t tooth;
+    double area, top;
+    Vec3 sum;  // area-weighted sum of its positions
+    int vertex = -1;
+  };
+  std::vector<PartRef> refs;
+  std::vector<ToothCandidate> split;
+  for (size_t ti = 0; ti < part.teeth.size(); ++ti) {
+    const PartitionTooth& pt = part.teeth[ti];
+    ToothCandidate t;
+    t.fdi = pt.fdi;
+    for (const PiecePart& pp : pt.parts) {
+      const int id = static_cast<int>(refs.size()) + 1;
+      double a = 0, tp = -std::numeric_limits<double>::infinity();
+      Vec3 sum = Vec3::Zero();
+      for (int v : pieces[static_cast<size_t>(pp.piece)]) {
+        const double s = arch_s[static_cast<size_t>(v)];
+        if (s < pp.s_lo || s >= pp.s_hi) continue;
+        lab[static_cast<size_t>(v)] = id;
+        t.vertices.push_back(v);
+        a += area[static_cast<size_t>(v)];
+        sum += area[static_cast<size_t>(v)] * mesh.positions[static_cast<size_t>(v)];
+        tp = std::max(tp, rel[static_cast<size_t>(v)]);
+      }
+      refs.push_back({split.size(), a, tp, sum});
+    }
+    describe(mesh, area, arch_s, t);
+    split.push_back(std::move(t));
+  }
+  for (const auto& s : central_vertices(mesh, topo, lab))
+    refs[static_cast<size_t>(s.label - 1)].vertex = s.vertex;
+  // A tooth's largest part that reaches up to the crowns (its largest part when none does) always gets a
+  // seed; its other parts when they are not specks and reach up to the crowns (a low part is more likely
+  // a papilla or a gingival fold than a cusp).
+  auto high = [&](const PartRef& r) { return r.top > -options.seed_top_depth; };
+  std::vector<char> has_high(split.size(), 0);
+  for (const PartRef& r : refs)
+    if (r.vertex >= 0 && high(r)) has_high[r.tooth] = 1;
+  for (const PartRef& r : refs) {
+    ToothCandidate& t = split[r.tooth];
+    if (r.vertex >= 0 && (high(r) || !has_high[r.tooth]) && r.area > t.seed_area)
+      t.seed = r.vertex, t.seed_area = r.area;
+  }
+  std::vector<double> crown_area(split.size(), 0);
+  for (const PartRef& r : refs) {
+    ToothCandidate& t = split[r.tooth];
+    if (r.vertex < 0) continue;
+    if (r.vertex == t.seed || (r.area >= options.min_seed_area && high(r))) {
+      t.seeds.push_back(r.vertex);
+      if (crown_area[r.tooth] == 0) t.crown_centroid = Vec3::Zero();
+      t.crown_centroid += r.sum;
+      crown_area[r.tooth] += r.area;
+    }
+  }
+  for (size_t i = 0; i < split.size(); ++i)
+    if (crown_area[i] > 0) split[i].crown_centroid /= crown_area[i];
+  std::erase_if(split, [](const ToothCandidate& t) { return t.seeds.empty(); });
+  return split;
 }
 
 }  // namespace
@@ -347,13 +420,11 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
       sorted.push_back(std::move(cand[i])), st.push_back(cand_top[i]), so.push_back(cand_off[i]);
     cand = std::move(sorted), cand_top = std::move(st), cand_off = std::move(so);
   }
-  {
-    std::vector<double> rel(static_cast<size_t>(n));
-    for (int v = 0; v < n; ++v) rel[static_cast<size_t>(v)] = h[static_cast<size_t>(v)] - crown_level(v);
-    for (const auto& c : cand) out.pieces.push_back(c.vertices);
-    out.piece_tops = cand_top;
-    out.passes = piece_passes(mesh, topo, out.pieces, rel, options.pass_max_depth, options.pass_radius);
-  }
+  std::vector<double> rel(static_cast<size_t>(n));
+  for (int v = 0; v < n; ++v) rel[static_cast<size_t>(v)] = h[static_cast<size_t>(v)] - crown_level(v);
+  for (const auto& c : cand) out.pieces.push_back(c.vertices);
+  out.piece_tops = cand_top;
+  out.passes = piece_passes(mesh, topo, out.pieces, rel, options.pass_max_depth, options.pass_radius);
   std::vector<ArchPiece> arch_pieces(cand.size());
   for (size_t i = 0; i < cand.size(); ++i) {
     ArchPiece& ap = arch_pieces[i];
@@ -398,6 +469,7 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
   PartitionOptions popt = options.partition;
   if (options.mirror_midline) popt.midline_priors.push_back(out.mirror_axis);
   ArchPartition part;
+  std::optional<ArchPartition> other_part;  // jaw not given: the other jaw's partition
   if (jaw != Jaw::kUnknown) {
     part = partition_arch(arch_pieces, jaw, popt, grooves);
     out.jaw = jaw;
@@ -424,70 +496,32 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
     const bool upper = out.jaw_score > 0;
     out.jaw = upper ? Jaw::kUpper : Jaw::kLower;
     part = upper ? std::move(up) : std::move(lo);
+    other_part = upper ? std::move(lo) : std::move(up);
   }
   out.midline = part.midline;
-  // Each part of a piece in a tooth gets a seed at its most central vertex (several seeds with one number
-  // grow into one tooth).
-  std::vector<int> lab(static_cast<size_t>(n), 0);
-  struct PartRef {
-    size_t tooth;
-    double area, top;
-    Vec3 sum;  // area-weighted sum of its positions
-    int vertex = -1;
-  };
-  std::vector<PartRef> refs;
-  std::vector<ToothCandidate> split;
-  for (size_t ti = 0; ti < part.teeth.size(); ++ti) {
-    const PartitionTooth& pt = part.teeth[ti];
-    ToothCandidate t;
-    t.fdi = pt.fdi;
-    for (const PiecePart& pp : pt.parts) {
-      const int id = static_cast<int>(refs.size()) + 1;
-      double a = 0, tp = -std::numeric_limits<double>::infinity();
-      Vec3 sum = Vec3::Zero();
-      for (int v : cand[static_cast<size_t>(pp.piece)].vertices) {
-        const double s = arch_s[static_cast<size_t>(v)];
-        if (s < pp.s_lo || s >= pp.s_hi) continue;
-        lab[static_cast<size_t>(v)] = id;
-        t.vertices.push_back(v);
-        a += area[static_cast<size_t>(v)];
-        sum += area[static_cast<size_t>(v)] * mesh.positions[static_cast<size_t>(v)];
-        tp = std::max(tp, h[static_cast<size_t>(v)] - crown_level(v));
-      }
-      refs.push_back({split.size(), a, tp, sum});
-    }
-    describe(mesh, area, arch_s, t);
-    split.push_back(std::move(t));
+  out.teeth = partition_teeth(mesh, topo, options, part, out.pieces, arch_s, area, rel);
+  if (other_part) {  // find_tooth_seeds for the other jaw, from the partition made for it here
+    AutoSeeds base = out;
+    base.jaw = base.jaw == Jaw::kUpper ? Jaw::kLower : Jaw::kUpper;
+    base.upper_cost = base.lower_cost = base.jaw_score = 0;
+    base.front_narrow = 0;
+    base.incisal_profile = {};
+    base.teeth.clear();
+    base.midline = other_part->midline;
+    struct Other {
+      AutoSeeds base;
+      ArchPartition part;
+      std::vector<double> arch_s, area, rel;
+    };
+    const auto other = std::make_shared<const Other>(
+        Other{std::move(base), std::move(*other_part), std::move(arch_s), area, std::move(rel)});
+    out.other_jaw = [&mesh, &topo, options, other]() {
+      AutoSeeds o = other->base;
+      o.teeth =
+          partition_teeth(mesh, topo, options, other->part, o.pieces, other->arch_s, other->area, other->rel);
+      return o;
+    };
   }
-  for (const auto& s : central_vertices(mesh, topo, lab))
-    refs[static_cast<size_t>(s.label - 1)].vertex = s.vertex;
-  // A tooth's largest part that reaches up to the crowns (its largest part when none does) always gets a
-  // seed; its other parts when they are not specks and reach up to the crowns (a low part is more likely
-  // a papilla or a gingival fold than a cusp).
-  auto high = [&](const PartRef& r) { return r.top > -options.seed_top_depth; };
-  std::vector<char> has_high(split.size(), 0);
-  for (const PartRef& r : refs)
-    if (r.vertex >= 0 && high(r)) has_high[r.tooth] = 1;
-  for (const PartRef& r : refs) {
-    ToothCandidate& t = split[r.tooth];
-    if (r.vertex >= 0 && (high(r) || !has_high[r.tooth]) && r.area > t.seed_area)
-      t.seed = r.vertex, t.seed_area = r.area;
-  }
-  std::vector<double> crown_area(split.size(), 0);
-  for (const PartRef& r : refs) {
-    ToothCandidate& t = split[r.tooth];
-    if (r.vertex < 0) continue;
-    if (r.vertex == t.seed || (r.area >= options.min_seed_area && high(r))) {
-      t.seeds.push_back(r.vertex);
-      if (crown_area[r.tooth] == 0) t.crown_centroid = Vec3::Zero();
-      t.crown_centroid += r.sum;
-      crown_area[r.tooth] += r.area;
-    }
-  }
-  for (size_t i = 0; i < split.size(); ++i)
-    if (crown_area[i] > 0) split[i].crown_centroid /= crown_area[i];
-  std::erase_if(split, [](const ToothCandidate& t) { return t.seeds.empty(); });
-  out.teeth = std::move(split);
   return out;
 }
 

@@ -14,6 +14,8 @@
 //    FDI number, so a tooth grows from all of its cusps.
 #pragma once
 
+#include <functional>
+
 #include <array>
 #include <vector>
 
@@ -109,6 +111,9 @@ struct AutoSeeds {
   std::vector<std::vector<int>> pieces;     ///< the crown pieces given to the partition (their vertices)
   std::vector<double> piece_tops;           ///< mm: each piece's highest vertex relative to the crown level
   std::vector<PiecePass> passes;            ///< between pieces within reach of each other
+  /// Jaw not given: what find_tooth_seeds would return with the other jaw given, made on call from the
+  /// partition already made for it (the jaw check's rerun, automatic_segmentation.cpp); empty otherwise.
+  std::function<AutoSeeds()> other_jaw;
 };
 
 AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Curvature& curvature,
