@@ -617,11 +617,13 @@ Jaw renumber_teeth(ToothSegmenter& seg, const ArchFrame& frame, Jaw jaw, const N
 
 namespace {
 
-// The automatic mode for options.jaw (kUnknown: detected); `found` gets the seeds it started from.
+// The automatic mode for options.jaw (kUnknown: detected); `found` gets the seeds it started from (`given`
+// when not null: find_tooth_seeds' result for options.jaw, already made).
 AutomaticResult run_automatic(ToothSegmenter& seg, std::span<const double> area,
-                              const AutomaticOptions& options, AutoSeeds& found) {
+                              const AutomaticOptions& options, AutoSeeds& found, AutoSeeds* given = nullptr) {
   AutomaticResult out;
-  found = find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(), options.seeding, options.jaw);
+  found = given ? std::move(*given)
+                : find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(), options.seeding, options.jaw);
   out.frame = found.frame;
   out.jaw = found.jaw;
   std::vector<ToothSeed> seeds;
@@ -718,7 +720,12 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
   if (!std::isfinite(score) || (score > 0) == (out.jaw == Jaw::kUpper)) return out;
   AutomaticOptions flipped = options;
   flipped.jaw = out.jaw == Jaw::kUpper ? Jaw::kLower : Jaw::kUpper;
-  return run_automatic(seg, area, flipped, found);
+  // The seeds for the other jaw come from the partition the first run made for it: the arch frame, the
+  // crown pieces and the passes between them do not depend on the jaw (what the segmenter holds, topology,
+  // curvature, feature region and its thinning, neither).
+  if (!found.other_jaw) return run_automatic(seg, area, flipped, found);
+  AutoSeeds other = found.other_jaw();
+  return run_automatic(seg, area, flipped, found, &other);
 }
 
 }  // namespace orthoset
