@@ -388,6 +388,7 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
   };
   auto concavity = [&](int v) { return std::min(measured(v), options.cut_max_concavity + shift) - shift; };
   thread_local std::vector<double> groove;
+  thread_local std::vector<Vec3> keep_at;  // the seed positions of the tooth being cut
   for (const int t : teeth) {
     std::vector<int>& starts = outline[static_cast<size_t>(t)];
     std::sort(starts.begin(), starts.end());
@@ -408,6 +409,18 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
         }
       }
     }
+    // The tooth's own seeds: its vertices within cut_keep_radius of one stay the tooth's.
+    keep_at.clear();
+    if (options.cut_keep_radius > 0)
+      for (const Seed& sd : seeds)
+        if (sd.label == t && sd.vertex >= 0 && sd.vertex < n)
+          keep_at.push_back(mesh.positions[static_cast<size_t>(sd.vertex)]);
+    const double keep2 = options.cut_keep_radius * options.cut_keep_radius;
+    auto near_seed = [&](int u) {
+      for (const Vec3& c : keep_at)
+        if ((mesh.positions[static_cast<size_t>(u)] - c).squaredNorm() < keep2) return true;
+      return false;
+    };
     // The band: `rings` rings on each side of the outline (both sides of every outline edge). Returns
     // true when the cut reached the band's outermost ring (the outline wants to move farther).
     int last_ring = 0;  // band[last_ring..] is the outermost ring
@@ -448,7 +461,8 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
       for (size_t i = 0; i < band.size(); ++i) {
         const int u = band[i];
         const int sl = seed_label[static_cast<size_t>(u)];
-        if (sl == t) flow.add(src, static_cast<int>(i), kInf, 0);
+        if (sl == t || (labels[static_cast<size_t>(u)] == t && near_seed(u)))
+          flow.add(src, static_cast<int>(i), kInf, 0);
         if (sl >= 0 && sl != t) flow.add(static_cast<int>(i), snk, kInf, 0);
         for (int w : topo.vertex_neighbors(u)) {
           const int j = local[static_cast<size_t>(w)];

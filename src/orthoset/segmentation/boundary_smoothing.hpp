@@ -78,6 +78,11 @@ struct SmoothingOptions {
   double cut_wall_from = 100.0;
   /// A tooth the cut would shrink below this share of its vertices keeps its outline (in that pass).
   double cut_min_kept = 0.7;
+  /// mm: a tooth's vertices within this (straight) distance of one of its seeds stay the tooth's in the
+  /// cut (0 = off). The cut goes by concavity alone, and on an upper premolar or molar the central fissure
+  /// is as concave as the gingival groove: without it the cut gave the lingual cusps the flood had to the
+  /// gingiva. Seeded mode sets it (SegmentationOptions::centred_seed_keep_radius, with_centred_seeds).
+  double cut_keep_radius = 0.0;
   /// mm: on a mesh whose median edge is shorter than this (0 = never), ToothSegmenter gives the cut a
   /// concavity of its own (cut_concavity), fitted over cut_curvature_radius (0 = the one-ring only),
   /// instead of the flood's 0.5 mm fit (FeatureOptions::curvature_radius), which there spans two rings

@@ -40,6 +40,13 @@ struct SegmentationOptions {
   /// mm: tooth_free_radius for seeds a user placed at the crown's centre (seeded mode; see
   /// with_centred_seeds). The automatic seeds are not always central and keep growing.tooth_free_radius.
   double centred_seed_free_radius = 6.5;
+  /// mm: SmoothingOptions::cut_keep_radius for seeds a user placed at the crown's centre (seeded mode; see
+  /// with_centred_seeds): the outline cut leaves every tooth the vertices within this of its seed. On the
+  /// 157 real scans, seeded (docs/segmentation.md, "Seeded mode, round 13 (seg13d)"): every 4th scan,
+  /// four samples, mean tooth IoU +0.0004 to +0.0041 (3 mm: smaller gains; 4 mm: less on one sample;
+  /// 5 mm: -0.005). Automatic mode's second pass (set_centred_seeds) does not use it: there it cost
+  /// FDI id 0.913 -> 0.888 on one sample.
+  double centred_seed_keep_radius = 3.5;
   /// mm: a numbered tooth (FDI known: seeded mode, or corrections after numbering) grows with
   /// tooth_radius = half the mean mesio-distal width of its type + this; < 0: growing.tooth_radius for
   /// every tooth. Teeth not numbered yet always use growing.tooth_radius.
@@ -62,9 +69,11 @@ struct SegmentationOptions {
 };
 
 /// The options for seeds placed at the crowns' centres (seeded mode, `--seeds`/`--seeds-from-labels`):
-/// barriers are ignored within centred_seed_free_radius of a seed.
+/// barriers are ignored within centred_seed_free_radius of a seed, and the outline cut keeps every
+/// tooth's vertices within centred_seed_keep_radius of its seed.
 inline SegmentationOptions with_centred_seeds(SegmentationOptions o) {
   o.growing.tooth_free_radius = o.centred_seed_free_radius;
+  o.smoothing.cut_keep_radius = o.centred_seed_keep_radius;
   return o;
 }
 
