@@ -136,6 +136,37 @@ TEST(SmoothOutlines, CutsASharpGrooveOnTheCrownSideOfItsDeepestLine) {
   EXPECT_EQ(mild, mild_plain);
 }
 
+// A concave fissure ring inside a tooth, cheaper than its flat outline: the plain cut moves the outline
+// onto the fissure and gives the band between them away (an upper molar's lingual cusp given to the
+// gingiva along its central fissure); with cut_keep_radius every tooth vertex within that distance of the
+// seed stays the tooth's.
+TEST(SmoothOutlines, KeepsATeethsVerticesNearItsSeed) {
+  const Mesh m = test::icosphere(5, 10.0);  // ~0.5 mm edges
+  const MeshTopology topo(m);
+  std::vector<double> barrier(m.positions.size(), 0.0);
+  for (size_t v = 0; v < barrier.size(); ++v)
+    barrier[v] = std::abs(m.positions[v].z() - 6.0) < 0.35 ? 1.5 : 0.0;
+  std::vector<int> start(m.positions.size(), 0);
+  for (size_t v = 0; v < start.size(); ++v) start[v] = m.positions[v].z() > 5.0 ? 1 : 0;
+  const int seed = top_vertex(m);
+  const std::vector<Seed> seeds{{seed, 1}};
+  const Vec3 at = m.positions[static_cast<size_t>(seed)];
+  SmoothingOptions keep;
+  keep.cut_keep_radius = 9.6;  // reaches z = 5.4 on the sphere
+  auto lost = [&](const std::vector<int>& labels, double within) {
+    int n = 0;
+    for (size_t v = 0; v < labels.size(); ++v)
+      n += start[v] == 1 && labels[v] != 1 && (m.positions[v] - at).norm() < within;
+    return n;
+  };
+  std::vector<int> plain = start, kept = start;
+  smooth_outlines(m, topo, barrier, seeds, plain);
+  smooth_outlines(m, topo, barrier, seeds, kept, keep);
+  EXPECT_GT(lost(plain, keep.cut_keep_radius), 100);  // the plain cut runs on the fissure
+  EXPECT_EQ(lost(kept, keep.cut_keep_radius), 0);
+  EXPECT_TRUE(outline_report(m, topo, kept, 1).clean());
+}
+
 // On a fine mesh the cut weighs the concavity it is given (cut_concavity's one-ring fit) instead of the
 // barrier, whose 0.5 mm fit blurs the groove over several rings and whose thinned-boundary wall may lie on
 // the gum side of the deepest line (on the 100k-vertex synthetic arches it does at 74 % of the line
@@ -336,6 +367,33 @@ TEST(SmoothOutlines, EveryToothOutlineIsOneCleanLoopOnRealScans) {
       EXPECT_TRUE(r.clean()) << id << " tooth " << t << ": pieces " << r.pieces << " loops " << r.loops
                              << " pinches " << r.pinches << " spurs " << r.spurs;
     }
+  }
+}
+
+// Seeded mode's cut keeps the crowns its flood had (seg13d): on these two scans the cut without
+// cut_keep_radius gave half of a third molar to the gingiva (iosseg-085-lower 48: 128 of its 288 labelled
+// vertices kept; iosseg-008-upper 18: 67 of 132).
+TEST(SmoothOutlines, SeededCutKeepsTheCrownsTheFloodHadOnRealScans) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, fdi] : {std::pair{"iosseg-085-lower", 48}, std::pair{"iosseg-008-upper", 18}}) {
+    const Scan s = load(id);
+    auto kept_share = [&](double keep_radius, double* scan_iou) {
+      SegmentationOptions o = with_centred_seeds({});
+      if (keep_radius >= 0) o.smoothing.cut_keep_radius = keep_radius;
+      ToothSegmenter seg(s.mesh, o);
+      seg.set_seeds(s.seeds);
+      int gt = 0, own = 0;
+      for (size_t v = 0; v < s.gt.labels.size(); ++v)
+        if (s.gt.labels[v] == fdi) ++gt, own += seg.labels()[v] == fdi;
+      LabelSet pred;
+      pred.labels = seg.labels();
+      *scan_iou = score_segmentation(s.gt, pred).tooth_iou_all;
+      return static_cast<double>(own) / gt;
+    };
+    double with_keep = 0, without = 0;
+    EXPECT_GE(kept_share(-1, &with_keep), 0.85) << id << " " << fdi;
+    EXPECT_LT(kept_share(0, &without), 0.6) << id << " " << fdi;
+    EXPECT_GT(with_keep, without) << id;  // the scan as a whole gains too
   }
 }
 
