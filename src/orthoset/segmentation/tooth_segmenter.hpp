@@ -42,10 +42,10 @@ struct SegmentationOptions {
   double centred_seed_free_radius = 6.5;
   /// mm: SmoothingOptions::cut_keep_radius for seeds a user placed at the crown's centre (seeded mode; see
   /// with_centred_seeds): the outline cut leaves every tooth the vertices within this of its seed. On the
-  /// 157 real scans, seeded (docs/segmentation.md, "Seeded mode, round 13 (seg13d)"): every 4th scan,
-  /// four samples, mean tooth IoU +0.0004 to +0.0041 (3 mm: smaller gains; 4 mm: less on one sample;
-  /// 5 mm: -0.005). Automatic mode's second pass (set_centred_seeds) does not use it: there it cost
-  /// FDI id 0.913 -> 0.888 on one sample.
+  /// 157 real scans, seeded (docs/segmentation.md, "Seeded mode, round 13 (seg13d)"): mean tooth IoU
+  /// 0.9259 -> 0.9285, with missed = 0 0.9066 -> 0.9099, missed 46 -> 44; on four samples of every 4th
+  /// scan +0.0004 to +0.0041 (3 mm: smaller gains; 4 mm: less on one sample; 5 mm: -0.005). Automatic mode's
+  /// second pass (set_centred_seeds) does not use it: there it cost FDI id 0.913 -> 0.888 on one sample.
   double centred_seed_keep_radius = 3.5;
   /// mm: a numbered tooth (FDI known: seeded mode, or corrections after numbering) grows with
   /// tooth_radius = half the mean mesio-distal width of its type + this; < 0: growing.tooth_radius for
