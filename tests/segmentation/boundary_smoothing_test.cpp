@@ -139,7 +139,7 @@ TEST(SmoothOutlines, CutsASharpGrooveOnTheCrownSideOfItsDeepestLine) {
 // A concave fissure ring inside a tooth, cheaper than its flat outline: the plain cut moves the outline
 // onto the fissure and gives the band between them away (an upper molar's lingual cusp given to the
 // gingiva along its central fissure); with cut_keep_radius every tooth vertex within that distance of the
-// seed stays the tooth's.
+// seed given as `keep` stays the tooth's (a seed not given as `keep` is cut as without the radius).
 TEST(SmoothOutlines, KeepsATeethsVerticesNearItsSeed) {
   const Mesh m = test::icosphere(5, 10.0);  // ~0.5 mm edges
   const MeshTopology topo(m);
@@ -159,12 +159,14 @@ TEST(SmoothOutlines, KeepsATeethsVerticesNearItsSeed) {
       n += start[v] == 1 && labels[v] != 1 && (m.positions[v] - at).norm() < within;
     return n;
   };
-  std::vector<int> plain = start, kept = start;
+  std::vector<int> plain = start, kept = start, not_kept = start;
   smooth_outlines(m, topo, barrier, seeds, plain);
-  smooth_outlines(m, topo, barrier, seeds, kept, keep);
+  smooth_outlines(m, topo, barrier, seeds, kept, keep, {}, {}, seeds);
+  smooth_outlines(m, topo, barrier, seeds, not_kept, keep);
   EXPECT_GT(lost(plain, keep.cut_keep_radius), 100);  // the plain cut runs on the fissure
   EXPECT_EQ(lost(kept, keep.cut_keep_radius), 0);
   EXPECT_TRUE(outline_report(m, topo, kept, 1).clean());
+  EXPECT_EQ(not_kept, plain);
 }
 
 // On a fine mesh the cut weighs the concavity it is given (cut_concavity's one-ring fit) instead of the

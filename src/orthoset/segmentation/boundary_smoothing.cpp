@@ -291,9 +291,10 @@ class MaxFlow {
 
 void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                      std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,
-                     std::span<const int> region, std::span<const double> concavity) {
+                     std::span<const int> region, std::span<const double> concavity,
+                     std::span<const Seed> keep) {
   for (int pass = 0; pass < options.cut_passes; ++pass)
-    cut_outlines(mesh, topo, barrier, seeds, labels, options, region, concavity);
+    cut_outlines(mesh, topo, barrier, seeds, labels, options, region, concavity, keep);
   if (!concavity.empty() && region.empty()) refine_contacts(mesh, topo, seeds, labels, options.contacts);
 }
 
@@ -334,7 +335,8 @@ int cut_band_rings(const Mesh& mesh, std::span<const int> outline, const MeshTop
 
 void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                   std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,
-                  std::span<const int> region, std::span<const double> concavity_in) {
+                  std::span<const int> region, std::span<const double> concavity_in,
+                  std::span<const Seed> keep) {
   if (options.cut_rings <= 0) return;
   const int n = topo.num_vertices();
   // Per-thread work arrays, neutral between calls (a local update costs what it touches).
@@ -409,10 +411,10 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
         }
       }
     }
-    // The tooth's own seeds: its vertices within cut_keep_radius of one stay the tooth's.
+    // The tooth's seeds in `keep`: its vertices within cut_keep_radius of one stay the tooth's.
     keep_at.clear();
     if (options.cut_keep_radius > 0)
-      for (const Seed& sd : seeds)
+      for (const Seed& sd : keep)
         if (sd.label == t && sd.vertex >= 0 && sd.vertex < n)
           keep_at.push_back(mesh.positions[static_cast<size_t>(sd.vertex)]);
     const double keep2 = options.cut_keep_radius * options.cut_keep_radius;

@@ -78,10 +78,13 @@ struct SmoothingOptions {
   double cut_wall_from = 100.0;
   /// A tooth the cut would shrink below this share of its vertices keeps its outline (in that pass).
   double cut_min_kept = 0.7;
-  /// mm: a tooth's vertices within this (straight) distance of one of its seeds stay the tooth's in the
-  /// cut (0 = off). The cut goes by concavity alone, and on an upper premolar or molar the central fissure
-  /// is as concave as the gingival groove: without it the cut gave the lingual cusps the flood had to the
-  /// gingiva. Seeded mode sets it (SegmentationOptions::centred_seed_keep_radius, with_centred_seeds).
+  /// mm: a tooth's vertices within this (straight) distance of one of its seeds given as `keep` (see
+  /// smooth_outlines) stay the tooth's in the cut (0 = off). The cut goes by concavity alone, and on an upper
+  /// premolar or molar the central fissure is as concave as the gingival groove: without it the cut gave the
+  /// lingual cusps the flood had to the gingiva. Seeded mode sets it
+  /// (SegmentationOptions::centred_seed_keep_radius, with_centred_seeds), and ToothSegmenter gives the cut as
+  /// `keep` the seeds with no free radius of their own (a user's clicks, not the automatic seeds a case
+  /// recorded, which must give the automatic labels again).
   double cut_keep_radius = 0.0;
   /// mm: on a mesh whose median edge is shorter than this (0 = never), ToothSegmenter gives the cut a
   /// concavity of its own (cut_concavity), fitted over cut_curvature_radius (0 = the one-ring only),
@@ -129,12 +132,13 @@ void refine_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
 /// Seeds keep their label. With a `region`, only teeth holding a vertex of it are cut, within it. In a
 /// full run a tooth whose cut reaches the band's outermost ring is cut again on `cut_band_rings` rings.
 /// A non-empty `concavity` (1/mm per vertex, cut_concavity's) replaces the barrier's in the cost at every
-/// vertex that is not paint (see SmoothingOptions::cut_fine_below). Cost O(band x flow augmentations)
-/// per tooth.
+/// vertex that is not paint (see SmoothingOptions::cut_fine_below). A tooth's vertices within
+/// cut_keep_radius of one of its seeds in `keep` (seeds placed at the crown's centre) are not given up.
+/// Cost O(band x flow augmentations) per tooth.
 void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                      std::span<const Seed> seeds, std::vector<int>& labels,
                      const SmoothingOptions& options = {}, std::span<const int> region = {},
-                     std::span<const double> concavity = {});
+                     std::span<const double> concavity = {}, std::span<const Seed> keep = {});
 /// The rings the cut's band spans on each side of an outline whose vertices are `outline`:
 /// max(cut_rings, ceil(cut_band / their edges' mean length)), at most cut_max_rings. O(outline).
 int cut_band_rings(const Mesh& mesh, std::span<const int> outline, const MeshTopology& topo,
@@ -145,7 +149,8 @@ std::vector<double> cut_concavity(const Mesh& mesh, const SmoothingOptions& opti
 /// One pass of smooth_outlines.
 void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                   std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,
-                  std::span<const int> region = {}, std::span<const double> concavity = {});
+                  std::span<const int> region = {}, std::span<const double> concavity = {},
+                  std::span<const Seed> keep = {});
 
 /// Cleans `labels` in place (one label per vertex, -1 = unreached, which is treated as gingiva 0).
 /// With a `region` (the vertices an incremental update changed, plus a margin), only the pieces touching

@@ -195,6 +195,15 @@ std::vector<Seed> ToothSegmenter::growth_seeds() const {
   return out;
 }
 
+std::vector<Seed> ToothSegmenter::kept_seeds(const std::vector<Seed>& seeds) const {
+  // growth_seeds lists the tooth seeds first, in the order of seeds_.
+  std::vector<Seed> out;
+  if (options_.smoothing.cut_keep_radius <= 0) return out;
+  for (size_t i = 0; i < seeds_.size() && i < seeds.size(); ++i)
+    if (seeds_[i].free_radius < 0) out.push_back(seeds[i]);
+  return out;
+}
+
 void ToothSegmenter::full_segment() {
   report(options_.progress, 0.8, "region growing");
   const std::vector<Seed> seeds = growth_seeds();
@@ -290,7 +299,8 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
     refine_outlines(mesh_, topo_, barrier_, seeds, precut_, options_.growing, options_.smoothing);
     clean_labels(topo_, seeds, precut_, options_.smoothing);
     labels_ = precut_;
-    smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, {}, cut_concavity_);
+    smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, {}, cut_concavity_,
+                    kept_seeds(seeds));
     if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_);
     report(options_.progress, 1.0, "done");
     return;
@@ -316,7 +326,8 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
       mark_[static_cast<size_t>(v)] = 0;
       labels_[static_cast<size_t>(v)] = precut_[static_cast<size_t>(v)];
     }
-    smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, recut, cut_concavity_);
+    smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, recut, cut_concavity_,
+                    kept_seeds(seeds));
     if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_, recut);
   }
   report(options_.progress, 1.0, "done");

@@ -41,7 +41,8 @@ struct SegmentationOptions {
   /// with_centred_seeds). The automatic seeds are not always central and keep growing.tooth_free_radius.
   double centred_seed_free_radius = 6.5;
   /// mm: SmoothingOptions::cut_keep_radius for seeds a user placed at the crown's centre (seeded mode; see
-  /// with_centred_seeds): the outline cut leaves every tooth the vertices within this of its seed. On the
+  /// with_centred_seeds): the outline cut leaves every tooth the vertices within this of its seed (of a
+  /// seed with no free radius of its own: automatic seeds replayed from a case keep their labels). On the
   /// 157 real scans, seeded (docs/segmentation.md, "Seeded mode, round 13 (seg13d)"): mean tooth IoU
   /// 0.9259 -> 0.9285, with missed = 0 0.9066 -> 0.9099, missed 46 -> 44; on four samples of every 4th
   /// scan +0.0004 to +0.0041 (3 mm: smaller gains; 4 mm: less on one sample; 5 mm: -0.005). Automatic mode's
@@ -152,6 +153,9 @@ class ToothSegmenter {
  private:
   int region_id(int seed_index) const;
   std::vector<Seed> growth_seeds() const;
+  /// Of growth_seeds' `seeds`, those whose cut keeps smoothing.cut_keep_radius around them: the seeds with
+  /// no free radius of their own (placed by the user; the automatic seeds a case recorded carry theirs).
+  std::vector<Seed> kept_seeds(const std::vector<Seed>& seeds) const;
   /// Re-thins around `stroke` (everywhere without one) and updates the barrier; changed_barrier_ = the
   /// vertices whose barrier changed (stroke only).
   void rethin_and_barrier(const PaintStroke* stroke);
