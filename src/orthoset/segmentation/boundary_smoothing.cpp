@@ -291,9 +291,10 @@ class MaxFlow {
 
 void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                      std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,
-                     std::span<const int> region, std::span<const double> concavity) {
+                     std::span<const int> region, std::span<const double> concavity,
+                     std::span<const Seed> keep) {
   for (int pass = 0; pass < options.cut_passes; ++pass)
-    cut_outlines(mesh, topo, barrier, seeds, labels, options, region, concavity);
+    cut_outlines(mesh, topo, barrier, seeds, labels, options, region, concavity, keep);
   if (!concavity.empty() && region.empty()) refine_contacts(mesh, topo, seeds, labels, options.contacts);
 }
 
@@ -334,7 +335,8 @@ int cut_band_rings(const Mesh& mesh, std::span<const int> outline, const MeshTop
 
 void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                   std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,
-                  std::span<const int> region, std::span<const double> concavity_in) {
+                  std::span<const int> region, std::span<const double> concavity_in,
+                  std::span<const Seed> keep) {
   if (options.cut_rings <= 0) return;
   const int n = topo.num_vertices();
   // Per-thread work arrays, neutral between calls (a local update costs what it touches).
@@ -388,6 +390,7 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
   };
   auto concavity = [&](int v) { return std::min(measured(v), options.cut_max_concavity + shift) - shift; };
   thread_local std::vector<double> groove;
+  thread_local std::vector<Vec3> keep_at;  // the seed positions of the tooth being cut
   for (const int t : teeth) {
     std::vector<int>& starts = outline[static_cast<size_t>(t)];
     std::sort(starts.begin(), starts.end());
@@ -408,6 +411,18 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
         }
       }
     }
+    // The tooth's seeds in `keep`: its vertices within cut_keep_radius of one stay the tooth's.
+    keep_at.clear();
+    if (options.cut_keep_radius > 0)
+      for (const Seed& sd : keep)
+        if (sd.label == t && sd.vertex >= 0 && sd.vertex < n)
+          keep_at.push_back(mesh.positions[static_cast<size_t>(sd.vertex)]);
+    const double keep2 = options.cut_keep_radius * options.cut_keep_radius;
+    auto near_seed = [&](int u) {
+      for (const Vec3& c : keep_at)
+        if ((mesh.positions[static_cast<size_t>(u)] - c).squaredNorm() < keep2) return true;
+      return false;
+    };
     // The band: `rings` rings on each side of the outline (both sides of every outline edge). Returns
     // true when the cut reached the band's outermost ring (the outline wants to move farther).
     int last_ring = 0;  // band[last_ring..] is the outermost ring
@@ -448,7 +463,8 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
       for (size_t i = 0; i < band.size(); ++i) {
         const int u = band[i];
         const int sl = seed_label[static_cast<size_t>(u)];
-        if (sl == t) flow.add(src, static_cast<int>(i), kInf, 0);
+        if (sl == t || (labels[static_cast<size_t>(u)] == t && near_seed(u)))
+          flow.add(src, static_cast<int>(i), kInf, 0);
         if (sl >= 0 && sl != t) flow.add(static_cast<int>(i), snk, kInf, 0);
         for (int w : topo.vertex_neighbors(u)) {
           const int j = local[static_cast<size_t>(w)];
