@@ -6,6 +6,21 @@
 #include "orthoset/mesh/error.hpp"
 
 namespace orthoset {
+namespace {
+
+// Fills CSR `offsets` / `list` with the (key, value) pairs that `pairs(emit)` emits by calling
+// emit(key, value), keys in [0, n): a counting sort, each key's values in the order they were emitted.
+template <class Pairs>
+void fill_csr(size_t n, const Pairs& pairs, std::vector<int>& offsets, std::vector<int>& list) {
+  offsets.assign(n + 1, 0);
+  pairs([&](int key, int) { ++offsets[static_cast<size_t>(key) + 1]; });
+  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
+  list.resize(static_cast<size_t>(offsets[n]));
+  std::vector<int> cursor(offsets.begin(), offsets.end() - 1);
+  pairs([&](int key, int value) { list[static_cast<size_t>(cursor[static_cast<size_t>(key)]++)] = value; });
+}
+
+}  // namespace
 
 MeshTopology::MeshTopology(const Mesh& mesh) : num_vertices_(mesh.num_vertices()) {
   const size_t nf = mesh.faces.size();
@@ -44,7 +59,6 @@ MeshTopology::MeshTopology(const Mesh& mesh) : num_vertices_(mesh.num_vertices()
   edge_face_offsets_.reserve(nf * 3 / 2 + nv + 1);
   edge_face_offsets_.push_back(0);
   edge_face_list_.resize(nf * 3);
-  std::vector<int> neighbor_count(nv, 0);
   size_t slot = 0;
   for (size_t a = 0; a < nv; ++a) {
     const auto first = half.begin() + start[a], last = half.begin() + start[a + 1];
@@ -54,7 +68,6 @@ MeshTopology::MeshTopology(const Mesh& mesh) : num_vertices_(mesh.num_vertices()
     for (auto it = first; it != last;) {
       const int e = static_cast<int>(edge_vertices_.size());
       edge_vertices_.push_back({static_cast<int>(a), it->b});
-      ++neighbor_count[a], ++neighbor_count[static_cast<size_t>(it->b)];
       const int b = it->b;
       for (; it != last && it->b == b; ++it) {
         face_edges_[static_cast<size_t>(it->face)][static_cast<size_t>(it->corner)] = e;
@@ -65,28 +78,20 @@ MeshTopology::MeshTopology(const Mesh& mesh) : num_vertices_(mesh.num_vertices()
   }
   // Neighbours ascending: of each vertex first the smaller ends of its edges (in edge order, so
   // ascending), then the larger ones (ascending within its bucket).
-  vertex_neighbor_offsets_.assign(nv + 1, 0);
-  for (size_t v = 0; v < nv; ++v)
-    vertex_neighbor_offsets_[v + 1] = vertex_neighbor_offsets_[v] + neighbor_count[v];
-  vertex_neighbor_list_.resize(static_cast<size_t>(vertex_neighbor_offsets_[nv]));
-  {
-    std::vector<int> cursor(vertex_neighbor_offsets_.begin(), vertex_neighbor_offsets_.end() - 1);
-    for (const auto& [a, b] : edge_vertices_)
-      vertex_neighbor_list_[static_cast<size_t>(cursor[static_cast<size_t>(b)]++)] = a;
-    for (const auto& [a, b] : edge_vertices_)
-      vertex_neighbor_list_[static_cast<size_t>(cursor[static_cast<size_t>(a)]++)] = b;
-  }
-  vertex_face_offsets_.assign(nv + 1, 0);
-  for (const Face& f : mesh.faces)
-    for (int v : f) ++vertex_face_offsets_[static_cast<size_t>(v) + 1];
-  std::partial_sum(vertex_face_offsets_.begin(), vertex_face_offsets_.end(), vertex_face_offsets_.begin());
-  vertex_face_list_.resize(nf * 3);
-  {
-    std::vector<int> cursor(vertex_face_offsets_.begin(), vertex_face_offsets_.end() - 1);
-    for (size_t f = 0; f < nf; ++f)
-      for (int v : mesh.faces[f])
-        vertex_face_list_[static_cast<size_t>(cursor[static_cast<size_t>(v)]++)] = static_cast<int>(f);
-  }
+  fill_csr(
+      nv,
+      [&](auto emit) {
+        for (const auto& [a, b] : edge_vertices_) emit(b, a);
+        for (const auto& [a, b] : edge_vertices_) emit(a, b);
+      },
+      vertex_neighbor_offsets_, vertex_neighbor_list_);
+  fill_csr(
+      nv,
+      [&](auto emit) {
+        for (size_t f = 0; f < nf; ++f)
+          for (int v : mesh.faces[f]) emit(v, static_cast<int>(f));
+      },
+      vertex_face_offsets_, vertex_face_list_);
   boundary_vertex_.assign(nv, 0);
   for (int e = 0; e < num_edges(); ++e)
     if (is_boundary_edge(e)) {
