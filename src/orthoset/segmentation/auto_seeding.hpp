@@ -14,9 +14,8 @@
 //    FDI number, so a tooth grows from all of its cusps.
 #pragma once
 
-#include <functional>
-
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "orthoset/geometry/curvature.hpp"

@@ -646,13 +646,10 @@ Jaw renumber_teeth(ToothSegmenter& seg, const ArchFrame& frame, Jaw jaw, const N
 
 namespace {
 
-// The automatic mode for options.jaw (kUnknown: detected); `found` gets the seeds it started from (`given`
-// when not null: find_tooth_seeds' result for options.jaw, already made).
+// The automatic mode from `found`, find_tooth_seeds' result for options.jaw (kUnknown: detected).
 AutomaticResult run_automatic(ToothSegmenter& seg, std::span<const double> area,
-                              const AutomaticOptions& options, AutoSeeds& found, AutoSeeds* given = nullptr) {
+                              const AutomaticOptions& options, const AutoSeeds& found) {
   AutomaticResult out;
-  found = given ? std::move(*given)
-                : find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(), options.seeding, options.jaw);
   out.frame = found.frame;
   out.jaw = found.jaw;
   std::vector<ToothSeed> seeds;
@@ -738,7 +735,8 @@ double central_pair_share(const ToothSegmenter& seg, std::span<const double> are
 
 AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOptions& options) {
   const std::vector<double> area = vertex_areas(seg.mesh());  // mm², shared by the rules
-  AutoSeeds found;
+  const AutoSeeds found =
+      find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(), options.seeding, options.jaw);
   AutomaticResult out = run_automatic(seg, area, options, found);
   if (options.jaw != Jaw::kUnknown || options.jaw_centrals_weight <= 0 || !options.reseed_at_centres)
     return out;
@@ -752,9 +750,10 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
   // The seeds for the other jaw come from the partition the first run made for it: the arch frame, the
   // crown pieces and the passes between them do not depend on the jaw (what the segmenter holds, topology,
   // curvature, feature region and its thinning, neither).
-  if (!found.other_jaw) return run_automatic(seg, area, flipped, found);
-  AutoSeeds other = found.other_jaw();
-  return run_automatic(seg, area, flipped, found, &other);
+  const AutoSeeds other = found.other_jaw ? found.other_jaw()
+                                          : find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(),
+                                                             options.seeding, flipped.jaw);
+  return run_automatic(seg, area, flipped, other);
 }
 
 }  // namespace orthoset
