@@ -16,6 +16,55 @@
 namespace orthoset {
 namespace {
 
+// A flat grid, nx x ny vertices `step` mm apart in x and y, each square cut along the same diagonal.
+Mesh grid(int nx, int ny, double step) {
+  Mesh m;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) m.positions.emplace_back(i * step, j * step, 0.0);
+  auto at = [&](int i, int j) { return j * nx + i; };
+  for (int j = 0; j + 1 < ny; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {
+      m.faces.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      m.faces.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  return m;
+}
+
+// Collar gaps (FeatureOptions::collar_*): a one-vertex break in a band of one-vertex lines is filled where
+// filling it closes off a long narrow strip (25 x 2 mm, as a gingival collar between the crowns' grooves and
+// its edge on the palate), not where it closes off a compact piece (6 x 6 mm, as a cusp cut off by a
+// fissure), nor where it closes nothing off (a break in a line with the same surface on both sides).
+TEST(FeatureRegion, ACollarGapIsFilledAndACuspsIsNot) {
+  const double h = 0.25;
+  const Mesh m = grid(161, 49, h);
+  const MeshTopology topo(m);
+  auto at = [](int i, int j) { return j * 161 + i; };
+  std::vector<char> flags(m.positions.size(), 0);
+  auto rectangle = [&](int i0, int i1, int j0, int j1) {
+    for (int i = i0; i <= i1; ++i)
+      flags[static_cast<size_t>(at(i, j0))] = flags[static_cast<size_t>(at(i, j1))] = 1;
+    for (int j = j0; j <= j1; ++j)
+      flags[static_cast<size_t>(at(i0, j))] = flags[static_cast<size_t>(at(i1, j))] = 1;
+  };
+  rectangle(20, 120, 16, 24);   // the strip: 25 mm x 2 mm
+  rectangle(128, 152, 16, 40);  // the compact piece: 6 mm x 6 mm
+  for (int i = 10; i <= 100; ++i) flags[static_cast<size_t>(at(i, 44))] = 1;  // a line
+  const int strip_gap = at(20, 20), cusp_gap = at(128, 28), line_gap = at(50, 44);
+  for (int g : {strip_gap, cusp_gap, line_gap}) flags[static_cast<size_t>(g)] = 0;
+  const std::vector<double> area = vertex_areas(m);
+  std::vector<char> filled = flags;
+  EXPECT_EQ(fill_collar_gaps(m, topo, filled, area, FeatureOptions{}), 1);
+  EXPECT_EQ(filled[static_cast<size_t>(strip_gap)], 1);
+  EXPECT_EQ(filled[static_cast<size_t>(cusp_gap)], 0);
+  EXPECT_EQ(filled[static_cast<size_t>(line_gap)], 0);
+  filled[static_cast<size_t>(strip_gap)] = 0;
+  EXPECT_EQ(filled, flags);  // nothing else changed
+  FeatureOptions off;
+  off.collar_min_extent = 0;
+  EXPECT_EQ(fill_collar_gaps(m, topo, filled, area, off), 0);
+  EXPECT_EQ(filled, flags);
+}
+
 // On a real scan: alsh-014C-upper's canine 23 carries a convex patch of 1.6 mm² ringed by concavity. With
 // holes filled only up to the speck size (1.5 mm²) it stays a hole of the band inside the crown, whose wall
 // cut the crown in automatic mode (IoU 0.32 against the ground truth, when the automatic seeds still

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
+
 #include "test_support.hpp"
 
 namespace orthoset {
@@ -31,6 +34,54 @@ TEST(RegionGrowing, WallSeparatesTheSeeds) {
       EXPECT_EQ(st.labels[static_cast<size_t>(v)], 0);
     }
   }
+}
+
+// The wall rule (GrowingOptions::teeth_yield_at_walls): a cell without a seed, walled off from the tooth
+// above and from the gingiva below, goes to the gingiva, though the tooth is nearer (with the rule off it
+// is the tooth's). A walled cell inside the tooth's own region stays the tooth's: the gingiva cannot reach
+// it but through the tooth.
+TEST(RegionGrowing, ACellBehindAWallOnEachSideGoesToTheGingiva) {
+  const Mesh m = test::icosphere(4, 10.0);
+  const MeshTopology topo(m);
+  int north = 0, south = 0;
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    if (m.positions[static_cast<size_t>(v)].z() > m.positions[static_cast<size_t>(north)].z()) north = v;
+    if (m.positions[static_cast<size_t>(v)].z() < m.positions[static_cast<size_t>(south)].z()) south = v;
+  }
+  GrowingOptions o;
+  o.tooth_radius = 100;  // no size limit for this test
+  // Walls: the tooth's outline at z = 6, the cell's lower edge at z = 2 and a small ring on the tooth's cap,
+  // about 4.4 mm from its seed (beyond the free radius and wall_yield_radius).
+  const Vec3 cusp = 10.0 * Vec3(std::sin(0.44), 0.0, std::cos(0.44));
+  std::vector<double> barrier(m.positions.size(), 0.0);
+  for (size_t v = 0; v < barrier.size(); ++v) {
+    const Vec3& p = m.positions[v];
+    if (std::abs(p.z() - 6.0) < 0.5 || std::abs(p.z() - 2.0) < 0.5 || std::abs((p - cusp).norm() - 1.3) < 0.4)
+      barrier[v] = o.wall;
+  }
+  const std::vector<Seed> seeds{{north, 1}, {south, 0}};
+  auto cell_labels = [&](const GrowingOptions& opt) {
+    const GrowthState st = grow_regions(m, topo, barrier, seeds, opt);
+    std::map<int, int> between, ringed;
+    for (size_t v = 0; v < barrier.size(); ++v) {
+      if (barrier[v] > 0) continue;
+      const Vec3& p = m.positions[v];
+      if (p.z() > 2.5 && p.z() < 5.5) ++between[st.labels[v]];
+      if ((p - cusp).norm() < 0.9) ++ringed[st.labels[v]];
+    }
+    return std::pair{between, ringed};
+  };
+  const auto [between, ringed] = cell_labels(o);
+  ASSERT_EQ(between.size(), 1u);
+  EXPECT_EQ(between.begin()->first, 0);  // the gingiva
+  ASSERT_EQ(ringed.size(), 1u);
+  EXPECT_EQ(ringed.begin()->first, 1);
+  GrowingOptions off = o;
+  off.teeth_yield_at_walls = false;
+  const auto [between_off, ringed_off] = cell_labels(off);
+  ASSERT_EQ(between_off.size(), 1u);
+  EXPECT_EQ(between_off.begin()->first, 1);  // the nearer seed's
+  EXPECT_EQ(ringed_off, ringed);
 }
 
 TEST(RegionGrowing, IncrementalEqualsFullWhenTheChangeIsInside) {

@@ -1,8 +1,191 @@
 #include "orthoset/segmentation/feature_region.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <utility>
+
 #include "orthoset/mesh/measures.hpp"
 
 namespace orthoset {
+namespace {
+
+constexpr int kMaxLink = 64;
+
+int find_root(std::vector<int>& parent, int i) {
+  while (parent[static_cast<size_t>(i)] != i)
+    i = parent[static_cast<size_t>(i)] = parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
+  return i;
+}
+
+// The runs of v's link (neighbours joined by the edge opposite v in a face when both have the same flag):
+// run[i] = the run of neighbour i (a root index). Returns false for a vertex with too large a link.
+bool link_runs(const MeshTopology& topo, const std::vector<char>& flags, int v, std::vector<int>& run) {
+  const auto nbrs = topo.vertex_neighbors(v);
+  const int k = static_cast<int>(nbrs.size());
+  if (k == 0 || k > kMaxLink) return false;
+  run.resize(static_cast<size_t>(k));
+  for (int i = 0; i < k; ++i) run[static_cast<size_t>(i)] = i;
+  auto index_of = [&](int w) {
+    for (int i = 0; i < k; ++i)
+      if (nbrs[static_cast<size_t>(i)] == w) return i;
+    return -1;
+  };
+  for (int f : topo.vertex_faces(v)) {
+    int other[2], n_other = 0;
+    for (int c = 0; c < 3; ++c) {
+      const auto ev = topo.edge_vertices(topo.face_edge(f, c));
+      if (ev[0] != v && ev[1] != v) other[0] = ev[0], other[1] = ev[1], n_other = 2;
+    }
+    if (n_other != 2 || flags[static_cast<size_t>(other[0])] != flags[static_cast<size_t>(other[1])])
+      continue;
+    const int a = index_of(other[0]), b = index_of(other[1]);
+    if (a < 0 || b < 0) continue;
+    const int ra = find_root(run, a), rb = find_root(run, b);
+    if (ra != rb) run[static_cast<size_t>(ra)] = rb;
+  }
+  for (int i = 0; i < k; ++i) run[static_cast<size_t>(i)] = find_root(run, i);
+  return true;
+}
+
+}  // namespace
+
+int fill_collar_gaps(const Mesh& mesh, const MeshTopology& topo, std::vector<char>& flags,
+                     std::span<const double> vertex_area, const FeatureOptions& options) {
+  if (options.collar_min_extent <= 0) return 0;
+  const int n = topo.num_vertices();
+  // Per gap: each run of non-band neighbours starts a search (breadth first, in lockstep, over vertices
+  // outside the band and other than the gap); searches that meet are one side. A side whose searches all
+  // run out before it exceeds collar_max_area is closed off by the gap.
+  std::vector<int> stamp(static_cast<size_t>(n), 0), owner(static_cast<size_t>(n), -1);
+  int current = 0;
+  std::vector<int> run, group;
+  std::vector<std::vector<int>> queue;
+  std::vector<size_t> head;
+  std::vector<double> group_area;
+  std::vector<int> to_fill;
+  std::vector<double> dist(static_cast<size_t>(n), std::numeric_limits<double>::infinity());
+  std::vector<int> touched;
+  for (int g = 0; g < n; ++g) {
+    if (flags[static_cast<size_t>(g)] || topo.is_boundary_vertex(g) || !link_runs(topo, flags, g, run))
+      continue;
+    const auto nbrs = topo.vertex_neighbors(g);
+    // Roots of band runs and of outside runs.
+    std::vector<int> band_roots, out_roots;
+    for (size_t i = 0; i < nbrs.size(); ++i) {
+      auto& roots = flags[static_cast<size_t>(nbrs[i])] ? band_roots : out_roots;
+      if (std::find(roots.begin(), roots.end(), run[i]) == roots.end()) roots.push_back(run[i]);
+    }
+    if (band_roots.size() < 2 || out_roots.size() < 2) continue;
+    ++current;
+    stamp[static_cast<size_t>(g)] = current;
+    owner[static_cast<size_t>(g)] = -1;
+    const size_t m = out_roots.size();
+    queue.assign(m, {});
+    head.assign(m, 0);
+    group.resize(m);
+    group_area.assign(m, 0.0);
+    for (size_t s = 0; s < m; ++s) group[s] = static_cast<int>(s);
+    auto group_of = [&](int s) {
+      while (group[static_cast<size_t>(s)] != s) s = group[static_cast<size_t>(s)];
+      return s;
+    };
+    auto claim = [&](int v, int s) {
+      stamp[static_cast<size_t>(v)] = current;
+      owner[static_cast<size_t>(v)] = s;
+      queue[static_cast<size_t>(s)].push_back(v);
+      group_area[static_cast<size_t>(group_of(s))] += vertex_area[static_cast<size_t>(v)];
+    };
+    for (size_t i = 0; i < nbrs.size(); ++i)
+      if (!flags[static_cast<size_t>(nbrs[i])]) {
+        const auto s =
+            static_cast<int>(std::find(out_roots.begin(), out_roots.end(), run[i]) - out_roots.begin());
+        if (stamp[static_cast<size_t>(nbrs[i])] != current) claim(nbrs[i], s);
+      }
+    int closed = -1;  // the group found closed off
+    for (bool active = true; active && closed < 0;) {
+      active = false;
+      for (size_t s = 0; s < m && closed < 0; ++s) {
+        const int gs = group_of(static_cast<int>(s));
+        if (group_area[static_cast<size_t>(gs)] > options.collar_max_area) continue;  // too big: stops
+        if (head[s] == queue[s].size()) continue;
+        active = true;
+        const int v = queue[s][head[s]++];
+        for (int w : topo.vertex_neighbors(v)) {
+          const auto wi = static_cast<size_t>(w);
+          if (flags[wi]) continue;
+          if (stamp[wi] != current) {
+            claim(w, static_cast<int>(s));
+            continue;
+          }
+          if (owner[wi] < 0) continue;  // the gap
+          const int go = group_of(owner[wi]), gn = group_of(static_cast<int>(s));
+          if (go != gn) {
+            group[static_cast<size_t>(go)] = gn;
+            group_area[static_cast<size_t>(gn)] += group_area[static_cast<size_t>(go)];
+          }
+        }
+      }
+      // A group all of whose searches have run out, while another group remains: closed off.
+      for (size_t s = 0; s < m && closed < 0; ++s) {
+        const int gs = group_of(static_cast<int>(s));
+        if (gs != static_cast<int>(s) || group_area[s] > options.collar_max_area) continue;
+        bool done = true, alone = true;
+        for (size_t q = 0; q < m; ++q) {
+          if (group_of(static_cast<int>(q)) != gs)
+            alone = false;
+          else if (head[q] != queue[q].size())
+            done = false;
+        }
+        if (done && !alone) closed = gs;
+      }
+    }
+    if (closed < 0) continue;
+    const double area = group_area[static_cast<size_t>(closed)];
+    if (area < options.min_hole_area) continue;
+    // The side's extent: the longest shortest path from the gap within it (mm).
+    using Entry = std::pair<double, int>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
+    touched.clear();
+    auto in_side = [&](int w) {
+      return stamp[static_cast<size_t>(w)] == current && owner[static_cast<size_t>(w)] >= 0 &&
+             group_of(owner[static_cast<size_t>(w)]) == closed;
+    };
+    for (int w : nbrs)
+      if (in_side(w)) {
+        const double d =
+            (mesh.positions[static_cast<size_t>(w)] - mesh.positions[static_cast<size_t>(g)]).norm();
+        if (d < dist[static_cast<size_t>(w)]) {
+          if (std::isinf(dist[static_cast<size_t>(w)])) touched.push_back(w);
+          dist[static_cast<size_t>(w)] = d;
+          heap.emplace(d, w);
+        }
+      }
+    double extent = 0;
+    while (!heap.empty()) {
+      const auto [d, v] = heap.top();
+      heap.pop();
+      if (d > dist[static_cast<size_t>(v)]) continue;
+      extent = std::max(extent, d);
+      for (int w : topo.vertex_neighbors(v)) {
+        if (!in_side(w)) continue;
+        const double dw =
+            d + (mesh.positions[static_cast<size_t>(w)] - mesh.positions[static_cast<size_t>(v)]).norm();
+        if (dw < dist[static_cast<size_t>(w)]) {
+          if (std::isinf(dist[static_cast<size_t>(w)])) touched.push_back(w);
+          dist[static_cast<size_t>(w)] = dw;
+          heap.emplace(dw, w);
+        }
+      }
+    }
+    for (int w : touched) dist[static_cast<size_t>(w)] = std::numeric_limits<double>::infinity();
+    if (extent >= options.collar_min_extent && area <= options.collar_max_width * extent)
+      to_fill.push_back(g);
+  }
+  for (int g : to_fill) flags[static_cast<size_t>(g)] = 1;
+  return static_cast<int>(to_fill.size());
+}
 
 std::vector<double> vertex_areas(const Mesh& mesh) {
   std::vector<double> a(mesh.positions.size(), 0.0);
@@ -51,6 +234,7 @@ std::vector<char> concave_feature_region(const Mesh& mesh, const MeshTopology& t
   for (size_t v = 0; v < flags.size(); ++v) flags[v] = curvature.k_min[v] < -options.threshold;
   remove_small_components(mesh, topo, flags, 1, options.min_speck_area);
   remove_small_components(mesh, topo, flags, 0, options.min_hole_area);
+  if (options.collar_min_extent > 0) fill_collar_gaps(mesh, topo, flags, vertex_areas(mesh), options);
   return flags;
 }
 

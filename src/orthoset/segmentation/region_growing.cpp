@@ -109,8 +109,13 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
                                 (1.0 + options.concavity_weight * 0.5 * (barrier[v] + barrier[wi]));
     double lvl = level;
     const int w = static_cast<int>(wi);
-    if (label == 0 || d > free_radius || barrier[wi] == options.painted_wall)
-      lvl = std::max(lvl, level_of(w));
+    const bool outside_free = d > free_radius;
+    if (label == 0 || outside_free || barrier[wi] == options.painted_wall) lvl = std::max(lvl, level_of(w));
+    // Wall rule (see the header): beyond its free disk and wall_yield_radius a tooth crosses a wall one
+    // level above the wall's own, so the gingiva, crossing one there too, wins the cell behind it.
+    if (label != 0 && outside_free && options.teeth_yield_at_walls && d > options.wall_yield_radius &&
+        barrier[wi] >= options.wall && barrier[wi] != options.painted_wall)
+      lvl = std::max(lvl, level_of(w) + 1);
     if (label != 0) {
       const double reach = options.euclidean_size
                                ? (mesh.positions[wi] - mesh.positions[static_cast<size_t>(origin)]).norm()

@@ -5,6 +5,7 @@
 // along the path whose highest "barrier" value is lowest (barrier = concavity, 1/mm, quantised to
 // `level_step`; thinned-boundary vertices carry `wall`), ties broken by the shorter path (mm). So a tooth
 // floods its crown, stops at its groove, and only where the groove is broken do the fronts meet halfway.
+// Beyond a wall the gingiva wins over a tooth that had to cross one too (GrowingOptions, wall rule).
 // Boundary vertices of the thinned feature get the label of whichever region claims them first.
 // Cost O(V log V).
 #pragma once
@@ -49,6 +50,15 @@ struct GrowingOptions {
   /// value), which, unlike every other barrier, a tooth respects even within its free radius. Matched
   /// exactly: curvature barriers can be anything, up to +inf on degenerate vertices.
   double painted_wall = 1e9;
+  /// Wall rule, for teeth: a tooth front that steps onto a wall vertex (barrier >= wall, not painted)
+  /// farther along its path than its free radius and than wall_yield_radius (mm) goes on one level above
+  /// that wall's, so a cell that the gingiva and a tooth can each reach only across a wall (a gingival
+  /// collar closed off between the crowns' grooves and its edge on the palate) goes to the gingiva. A cell
+  /// inside a crown is still the tooth's: the gingiva cannot reach it but through the tooth. Walls within
+  /// wall_yield_radius of the seed may be its own crown's fissures (a seed off the centre, free radius
+  /// 2.5 mm): there the rule does not apply (docs/segmentation.md, "Barriers and the palatal collar").
+  bool teeth_yield_at_walls = true;
+  double wall_yield_radius = 3.0;
 };
 
 /// The flood's result per vertex: label (-1 = unreached), and the key it was reached with, so that a
