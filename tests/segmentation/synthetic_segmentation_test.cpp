@@ -135,11 +135,13 @@ std::pair<SegmentationScore, SegmentationScore> demo_scores() {
 // strip behind it, 3.3-3.5 mm below the crowns, was not treated as low: AutoSeedOptions::low_piece_depth).
 // Round 13 (seg13b), on seg13-base c9357ae: upper 0.9618 (27 regained its crown with the crown level read
 // at each part's own place along the arch: 0.649 -> 0.982), lower 0.9786. The bounds guard that (0.955 /
-// 0.975); the issue's 0.98 is missed (DISABLED_ReachesTheIssueGoal says why).
+// 0.975); the issue's 0.98 is missed (DISABLED_ReachesTheIssueGoal says why). Round 14 (seg14b): the
+// palatal collar closed off and given to the gingiva, upper 0.9804 (11 0.840 -> 0.976, 12 0.863 -> 0.971);
+// the upper bound is raised to 0.975 to guard it.
 TEST(SyntheticSegmentation, AutomaticModeNumbersEveryToothOfTheDemoCase) {
   const auto [upper, lower] = demo_scores();
   for (const auto& [r, name, floor] :
-       {std::tuple{upper, "upper", 0.955}, std::tuple{lower, "lower", 0.975}}) {
+       {std::tuple{upper, "upper", 0.975}, std::tuple{lower, "lower", 0.975}}) {
     RecordProperty(std::string("tooth_iou_") + name, std::to_string(r.tooth_iou));
     EXPECT_EQ(r.missed, 0) << name;
     EXPECT_EQ(r.extra, 0) << name;
@@ -204,7 +206,9 @@ TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolutionOnHeldOutArches) 
 // 20k, 0.9784 / 0.9802 at 100k), so neither the seeds nor their free radii decide it: the outline cut does.
 // The demo upper: 11 and 12 take 328 / 168 palatal gum vertices (0.840 / 0.863) inside their free disks,
 // and with them out 11-13 would give 0.983; but those disks are what keeps 13 out of the palatal collar
-// (DISABLED_TheDemosCanineStaysOutOfThePalatalCollar).
+// (TheDemosCanineStaysOutOfThePalatalCollar). Round 14 (seg14b, 2026-12-16): the demo upper reaches it
+// (0.9804: the collar closed off and given to the gingiva); still short: 20k 0.9590 / 0.9535, seed 4
+// 0.9789, seed 6 0.979886, demo lower 0.9786.
 TEST(SyntheticSegmentation, DISABLED_ReachesTheIssueGoal) {
   for (const auto& [jaw, seed, closed, vertices] :
        {std::tuple{Jaw::kUpper, 1, false, 20000}, std::tuple{Jaw::kLower, 2, true, 20000},
@@ -257,23 +261,14 @@ TEST(SyntheticSegmentation, TheRestIsTheFirstGumRing) {
 }
 
 // The demo's upper canine (13) with the labels' central seeds (seeded mode, where no free disk is capped by
-// a first pass): its own crown and no more. Disabled because it floods the palatal collar: 0.520, 1456 gum
-// vertices (measured 2026-12-16, seg13b). The collar of the crowded incisors is a strip between the
-// crowns' grooves and its concave edge on the palate. 13's palatal groove is open to it: the feature region
-// has a one-vertex gap there (k_min -0.39 against the 0.5 threshold) and 890 of the 1371 strip vertices
-// that automatic mode's first pass gives 13 are reachable from its crown without crossing the thinned
-// boundary, so 13's flood takes the strip, as far as 23, before the gingiva's gets there. In automatic mode
-// 11 and 12 hold the strip next to them inside their free disks (their seeds 4.4 / 3.1 mm from their
-// palatal gingiva, the disks 5.25 / 4.25 mm), which stops 13 (0.975) but costs them 328 / 168 gum vertices;
-// capping those disks (seg12d's recap, /work/wt/seg13b-leak-recap.patch) frees 11 and 12 (0.969 / 0.973)
-// and 13 floods again (0.607). Filling the feature region's one-vertex gaps (a non-feature vertex whose
-// ring holds two runs of feature vertices) on top still leaves 13 865 gum vertices, of which only 23 are
-// then reachable from its crown without crossing the thinned boundary: the strip becomes a cell walled on
-// every side with no seed in it, and the flood gives it at the wall's level to the shorter path, 13's.
-// Both changed (gap fill, and a tooth front going on one level above a wall it crosses outside its free
-// disk) give 13 0.978 and the demo upper 0.9801, but the gap fill costs the real scans (docs/segmentation.md,
-// "Synthetic goal, round 13 (seg13b)").
-TEST(SyntheticSegmentation, DISABLED_TheDemosCanineStaysOutOfThePalatalCollar) {
+// a first pass): its own crown and no more. The collar of the crowded incisors is a strip between the
+// crowns' grooves and its concave edge on the palate; 13's palatal groove was open to it through a
+// one-vertex gap of the feature region (k_min -0.39 against the 0.5 threshold), and 13 flooded it (0.520,
+// 1456 gum vertices; seg13b). Since round 14 (seg14b) the gap is filled (FeatureOptions::collar_*: its
+// filling closes off a strip 26 mm long and 1.8 mm wide) and the closed-off strip, which 13 and the
+// gingiva each reach only across a wall, goes to the gingiva (GrowingOptions::teeth_yield_at_walls):
+// 13 0.978 (measured 2026-12-16). Either change alone leaves 13 under 0.65.
+TEST(SyntheticSegmentation, TheDemosCanineStaysOutOfThePalatalCollar) {
   const SynthArch arch = synthesize_occlusion(demo_options()).upper;
   const std::vector<int> pred = seeded_labels(arch);
   int both = 0, either = 0;
