@@ -136,7 +136,7 @@ std::pair<SegmentationScore, SegmentationScore> demo_scores() {
 // Round 13 (seg13b), on seg13-base c9357ae: upper 0.9618 (27 regained its crown with the crown level read
 // at each part's own place along the arch: 0.649 -> 0.982), lower 0.9786. The bounds guard that (0.955 /
 // 0.975); the issue's 0.98 is missed (DISABLED_ReachesTheIssueGoal says why). Round 14 (seg14b): the
-// palatal collar closed off and given to the gingiva, upper 0.9804 (11 0.840 -> 0.976, 12 0.863 -> 0.971);
+// palatal collar closed off and given to the gingiva, upper 0.9804 (11 0.840 -> 0.977, 12 0.863 -> 0.974);
 // the upper bound is raised to 0.975 to guard it.
 TEST(SyntheticSegmentation, AutomaticModeNumbersEveryToothOfTheDemoCase) {
   const auto [upper, lower] = demo_scores();
@@ -267,7 +267,7 @@ TEST(SyntheticSegmentation, TheRestIsTheFirstGumRing) {
 // 1456 gum vertices; seg13b). Since round 14 (seg14b) the gap is filled (FeatureOptions::collar_*: its
 // filling closes off a strip 26 mm long and 1.8 mm wide) and the closed-off strip, which 13 and the
 // gingiva each reach only across a wall, goes to the gingiva (GrowingOptions::teeth_yield_at_walls):
-// 13 0.978 (measured 2026-12-16). Either change alone leaves 13 under 0.65.
+// 13 0.979 (measured 2026-12-16). Either change alone leaves 13 under 0.65.
 TEST(SyntheticSegmentation, TheDemosCanineStaysOutOfThePalatalCollar) {
   const SynthArch arch = synthesize_occlusion(demo_options()).upper;
   const std::vector<int> pred = seeded_labels(arch);
