@@ -281,6 +281,9 @@ TEST(AutomaticSegmentation, ALowerIncisorRegionTwiceTheirWidthIsCutIntoTwoTeeth)
     ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
     AutomaticOptions o;
     o.split_wide_incisors = split;
+    // The later rule for regions over two crowns (split_double_front_crowns) cuts the same 33 region when
+    // this one does not (both then give the same IoUs here): off, so that this rule's own effect is measured.
+    o.split_double_front_crowns = false;
     segment_automatically(seg, o);
     std::map<int, double> out;
     for (int fdi : {31, 32, 33, 41}) {
@@ -617,6 +620,30 @@ TEST(AutomaticSegmentation, TheCentralIncisorsSizeOverturnsAWrongJaw) {
     } else {
       EXPECT_EQ(id_on, id_off) << id;
     }
+  }
+}
+
+// A lower front region over two crowns with no free number next to it (split_double_front_crowns): on
+// t3ds-JDRJHMFZ-lower the 32 region held GT 32 and 33 (137 mm², 1.83 of its larger neighbour) and the
+// side behind it was numbered one short (33..37 as 32..36); on iosseg-085-lower the 31 region held both
+// central incisors (1.82) and the right side was numbered one short (42 as 41, 43 as 42). Cut in two and
+// numbered again by their spacing: id 0.43 -> 0.86 and 0.67 -> 0.93 (measured), the tooth lost in the
+// region found again.
+TEST(AutomaticSegmentation, ALowerFrontRegionOverTwoCrownsIsCutAndItsSideNumberedAgain) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, lost] :
+       {std::pair{std::string("t3ds-JDRJHMFZ-lower"), 32}, std::pair{std::string("iosseg-085-lower"), 41}}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto run = [&](bool split) {
+      AutomaticOptions o;
+      o.split_double_front_crowns = split;
+      return automatic_labels(id, o);
+    };
+    const std::vector<int> off = run(false), on = run(true);
+    EXPECT_LT(id_rate_of(gt, off), 0.7) << id;
+    EXPECT_GT(id_rate_of(gt, on), 0.85) << id;
+    EXPECT_LT(iou_of(gt.labels, off, lost), 0.5) << id;
+    EXPECT_GT(iou_of(gt.labels, on, lost), 0.6) << id;
   }
 }
 

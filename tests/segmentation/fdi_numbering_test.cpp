@@ -123,5 +123,33 @@ TEST(FdiNumbering, ASideWithItsFirstPositionFixedIsNumberedFromThere) {
               std::adjacent_find(two.begin(), two.end()) == two.end());
 }
 
+// fit_side_by_spacing gives number_side_by_spacing's positions and the cost of the fit: a side of a lower
+// arch at its mean widths fits exactly (cost 0 at scale 1); with one central incisor given to this side
+// as well (its centroid a central's width across the midline) the fit costs more, so comparing the costs
+// tells on which side a tooth belongs.
+TEST(FdiNumbering, TheSpacingFitsCostTellsWhichSideATooth) {
+  const double lower[8] = {5.4, 5.9, 6.9, 7.0, 7.1, 11.0, 10.5, 10.0};
+  std::vector<Vec3> centroids;
+  double acc = 0;
+  for (int p = 1; p <= 7; ++p) {
+    const double c = acc + lower[p - 1] / 2;
+    acc += lower[p - 1];
+    centroids.push_back(Vec3(c, 0, 0.2 * (p % 2)));
+  }
+  const SpacingNumbering fit = fit_side_by_spacing(centroids, Vec3::Zero(), Vec3::UnitZ(), Jaw::kLower);
+  EXPECT_EQ(fit.positions, (std::vector<int>{1, 2, 3, 4, 5, 6, 7}));
+  EXPECT_EQ(fit.positions, number_side_by_spacing(centroids, Vec3::Zero(), Vec3::UnitZ(), Jaw::kLower));
+  EXPECT_NEAR(fit.cost, 0.0, 1e-9);
+  std::vector<Vec3> more{Vec3(-lower[0] / 2, 0, 0)};
+  more.insert(more.end(), centroids.begin(), centroids.end());
+  const Vec3 shifted(-lower[0], 0, 0);  // the midline a central's width over
+  const SpacingNumbering worse = fit_side_by_spacing(more, shifted, Vec3::UnitZ(), Jaw::kLower);
+  ASSERT_EQ(worse.positions.size(), 8u);
+  EXPECT_GT(worse.cost, fit.cost + 1.0);
+  const SpacingNumbering none = fit_side_by_spacing({}, Vec3::Zero(), Vec3::UnitZ(), Jaw::kLower);
+  EXPECT_TRUE(none.positions.empty());
+  EXPECT_FALSE(std::isfinite(none.cost));
+}
+
 }  // namespace
 }  // namespace orthoset

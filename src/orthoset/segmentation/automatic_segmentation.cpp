@@ -606,6 +606,120 @@ bool renumbered_for_extractions(ToothSegmenter& seg, std::span<const double> are
   return true;
 }
 
+// A lower front crown grown as one region over two crowns (AutomaticOptions::split_double_front_crowns):
+// the seeds with it cut in two and the arch numbered again by its spacing, or empty when there is none.
+std::vector<ToothSeed> split_double_front_crown(const ToothSegmenter& seg, const AutoSeeds& found,
+                                                std::span<const double> area, const AutomaticOptions& o) {
+  const Mesh& mesh = seg.mesh();
+  const std::vector<int>& labels = seg.labels();
+  const std::vector<GrownTooth> teeth = grown_teeth(seg, area, found);
+  // The arch must run from one quadrant to the other: [0, m) in the first teeth's quadrant, [m, n) in the
+  // other's.
+  const size_t n = teeth.size();
+  if (n < 4) return {};
+  const int q_lo = teeth.front().fdi / 10, q_hi = teeth.back().fdi / 10;
+  size_t m = 0;
+  while (m < n && teeth[m].fdi / 10 == q_lo) ++m;
+  for (size_t i = m; i < n; ++i)
+    if (teeth[i].fdi / 10 == q_lo) return {};
+  if (m < 1 || m >= n || q_lo == q_hi) return {};
+  // The front tooth with the largest area against the larger of its two neighbours, when over the share.
+  size_t best = n;
+  double best_ratio = o.double_crown_share;
+  for (size_t i = 1; i + 1 < n; ++i) {
+    const int q = teeth[i].fdi / 10, p = teeth[i].fdi % 10;
+    if ((q != 3 && q != 4) || p < 1 || p > 3) continue;
+    const double ratio = teeth[i].area / std::max(teeth[i - 1].area, teeth[i + 1].area);
+    if (ratio >= best_ratio) best_ratio = ratio, best = i;
+  }
+  if (best == n) return {};
+  // Cut at its area's median arch position.
+  const int fdi = teeth[best].fdi;
+  std::vector<std::pair<double, int>> order;
+  double total = 0;
+  for (size_t v = 0; v < labels.size(); ++v)
+    if (labels[v] == fdi) {
+      order.emplace_back(found.curve.locate(mesh.positions[v]).first, static_cast<int>(v));
+      total += area[v];
+    }
+  if (order.empty()) return {};
+  std::sort(order.begin(), order.end());
+  double acc = 0, cut = order[0].first;
+  for (const auto& [sv, v] : order) {
+    acc += area[static_cast<size_t>(v)];
+    if (acc >= 0.5 * total) {
+      cut = sv;
+      break;
+    }
+  }
+  std::array<Vec3, 2> c{Vec3::Zero(), Vec3::Zero()};  // the halves below and above the cut
+  std::array<double, 2> a{0, 0};
+  std::vector<int> part(labels.size(), 0);
+  for (const auto& [sv, v] : order) {
+    const auto u = static_cast<size_t>(v);
+    const size_t h = sv < cut ? 0 : 1;
+    c[h] += area[u] * mesh.positions[u], a[h] += area[u];
+    part[u] = static_cast<int>(h) + 1;
+  }
+  if (a[0] <= 0 || a[1] <= 0) return {};
+  // The arch with the halves for the tooth, ordered along the curve; index n + 2 stands for the new ones.
+  std::vector<Vec3> centroid;
+  std::vector<size_t> source;  // index into teeth, or n + h for half h
+  for (size_t i = 0; i < n; ++i) {
+    if (i != best) {
+      centroid.push_back(teeth[i].centroid), source.push_back(i);
+      continue;
+    }
+    for (size_t h = 0; h < 2; ++h) centroid.push_back(c[h] / a[h]), source.push_back(n + h);
+  }
+  // Where the midline may lie: where it is (both halves on the tooth's side), or between the halves when
+  // the tooth is a central incisor next to it. The one whose two sides fit the spacing better is taken.
+  std::vector<size_t> bounds{best < m ? m + 1 : m};
+  if (best + 1 == m || best == m) bounds.push_back(best + 1);
+  double best_cost = std::numeric_limits<double>::infinity();
+  std::map<size_t, int> number;  // index into `centroid` -> FDI
+  for (const size_t b : bounds) {
+    double cost = 0;
+    std::map<size_t, int> to;
+    const Vec3 mid = 0.5 * (centroid[b - 1] + centroid[b]);
+    for (size_t side = 0; side < 2; ++side) {
+      std::vector<size_t> idx;  // from the midline outwards
+      if (side == 0)
+        for (size_t i = b; i-- > 0;) idx.push_back(i);
+      else
+        for (size_t i = b; i < centroid.size(); ++i) idx.push_back(i);
+      std::vector<Vec3> pts;
+      for (const size_t i : idx) pts.push_back(centroid[i]);
+      const SpacingNumbering fit = fit_side_by_spacing(pts, mid, found.curve.frame.occlusal, Jaw::kLower,
+                                                       {.skip_cost = o.renumber_skip_cost});
+      cost += fit.cost;
+      for (size_t j = 0; j < fit.positions.size(); ++j)
+        to[idx[j]] = (side == 0 ? q_lo : q_hi) * 10 + fit.positions[j];
+    }
+    if (cost < best_cost) best_cost = cost, number = std::move(to);
+  }
+  if (!std::isfinite(best_cost)) return {};
+  std::map<int, int> renumbered;  // old FDI -> new FDI of the other teeth
+  for (const auto& [i, f] : number)
+    if (source[i] < n) renumbered[teeth[source[i]].fdi] = f;
+  std::set<int> given;
+  for (const auto& [i, f] : number) given.insert(f);
+  std::vector<ToothSeed> seeds;
+  for (ToothSeed t : seg.seeds()) {
+    if (t.fdi == fdi) continue;
+    if (const auto it = renumbered.find(t.fdi); it != renumbered.end())
+      t.fdi = it->second;
+    else if (given.count(t.fdi))
+      continue;  // a seed without a region whose number now belongs to a tooth
+    seeds.push_back(t);
+  }
+  // Each half is seeded at its most central vertex (seeds_from_labels.hpp).
+  for (const auto& cv : central_vertices(mesh, seg.topology(), part))
+    for (const auto& [i, f] : number)
+      if (source[i] == n + static_cast<size_t>(cv.label - 1)) seeds.push_back({cv.vertex, f});
+  return seeds;
+}
+
 }  // namespace
 
 Jaw renumber_teeth(ToothSegmenter& seg, const ArchFrame& frame, Jaw jaw, const NumberingOptions& options) {
@@ -737,14 +851,22 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
   const std::vector<double> area = vertex_areas(seg.mesh());  // mm², shared by the rules
   const AutoSeeds found =
       find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(), options.seeding, options.jaw);
+  // The rules that need the jaw decided, once it is (the jaw check below reads the central incisors' areas).
+  auto finished = [&](const AutomaticResult& out, const AutoSeeds& used) {
+    if (options.reseed_at_centres && options.split_double_front_crowns && out.jaw == Jaw::kLower) {
+      std::vector<ToothSeed> split = split_double_front_crown(seg, used, area, options);
+      if (!split.empty()) seg.set_centred_seeds(std::move(split));
+    }
+    return out;
+  };
   AutomaticResult out = run_automatic(seg, area, options, found);
   if (options.jaw != Jaw::kUnknown || options.jaw_centrals_weight <= 0 || !options.reseed_at_centres)
-    return out;
+    return finished(out, found);
   // The jaw once more, with the grown teeth: upper centrals are the largest front crowns, lower ones the
   // smallest. When the cue overturns the jaw, the arch is segmented again for the other jaw.
   const double share = central_pair_share(seg, area, out.jaw);
   const double score = found.jaw_score + options.jaw_centrals_weight * (share - options.jaw_centrals_share);
-  if (!std::isfinite(score) || (score > 0) == (out.jaw == Jaw::kUpper)) return out;
+  if (!std::isfinite(score) || (score > 0) == (out.jaw == Jaw::kUpper)) return finished(out, found);
   AutomaticOptions flipped = options;
   flipped.jaw = out.jaw == Jaw::kUpper ? Jaw::kLower : Jaw::kUpper;
   // The seeds for the other jaw come from the partition the first run made for it: the arch frame, the
@@ -753,7 +875,7 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
   const AutoSeeds other = found.other_jaw ? found.other_jaw()
                                           : find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(),
                                                              options.seeding, flipped.jaw);
-  return run_automatic(seg, area, flipped, other);
+  return finished(run_automatic(seg, area, flipped, other), other);
 }
 
 }  // namespace orthoset

@@ -160,6 +160,17 @@ struct AutomaticOptions {
   /// jaw_centrals_share). When its sign overturns the jaw, the arch is segmented again for the other jaw
   /// (on the corpus: the two scans in the wrong jaw, none of the others). 0: never.
   double jaw_centrals_weight = 5.0;
+  /// Once the jaw is decided, in a lower jaw: an incisor or canine (1..3) whose region has at least
+  /// double_crown_share of the larger of its two neighbours' areas along the arch holds two crowns (lower
+  /// front crowns are alike in size): it is cut at its area's median arch position, each half is seeded at
+  /// its most central vertex, and both sides are numbered again by their spacing (number_side_by_spacing,
+  /// renumber_skip_cost), the midline where it was or, for a central incisor, between the halves, whichever
+  /// fits the spacing better (fit_side_by_spacing); the arch is grown once more. Unlike split_wide_incisors
+  /// no free number is needed: the side's numbers behind the cut move on. On main's labels of the corpus the
+  /// two lower regions over two crowns have 1.82-1.83 of their larger neighbour, the highest over one crown
+  /// 1.56 (a canine; incisors 1.41).
+  bool split_double_front_crowns = true;
+  double double_crown_share = 1.7;
   double jaw_centrals_share = 1.05;
   double flat_molar_max_kmax = 0.30;    ///< 1/mm
   double flat_molar_max_kmin = -0.115;  ///< 1/mm

@@ -67,8 +67,13 @@ double mean_crown_width(int fdi) {
 
 std::vector<int> number_side_by_spacing(const std::vector<Vec3>& centroids, const Vec3& midline,
                                         const Vec3& occlusal, Jaw jaw, const SpacingNumberingOptions& o) {
+  return fit_side_by_spacing(centroids, midline, occlusal, jaw, o).positions;
+}
+
+SpacingNumbering fit_side_by_spacing(const std::vector<Vec3>& centroids, const Vec3& midline,
+                                     const Vec3& occlusal, Jaw jaw, const SpacingNumberingOptions& o) {
   const size_t n = centroids.size();
-  if (n == 0 || n > 8) return {};
+  if (n == 0 || n > 8) return {{}, std::numeric_limits<double>::infinity()};
   const auto& W = jaw == Jaw::kLower ? kLowerWidth : kUpperWidth;
   std::array<double, 9> centre{};  // mm from the midline, positions 1..8
   double acc = 0;
@@ -106,7 +111,8 @@ std::vector<int> number_side_by_spacing(const std::vector<Vec3>& centroids, cons
       }
     }
   }
-  return std::isfinite(best) ? out : std::vector<int>{};
+  if (!std::isfinite(best)) return {{}, best};
+  return {out, best};
 }
 
 Jaw detect_jaw(const std::vector<ToothPlace>& teeth) {

@@ -59,6 +59,17 @@ std::vector<int> number_side_by_spacing(const std::vector<Vec3>& centroids, cons
                                         const Vec3& occlusal, Jaw jaw,
                                         const SpacingNumberingOptions& options = {});
 
+struct SpacingNumbering {
+  std::vector<int> positions;  ///< as number_side_by_spacing's result
+  double cost = 0;             ///< mm-equivalent: the minimised sum (infinite when `positions` is empty)
+};
+
+/// number_side_by_spacing with the cost of its fit, to compare numberings of different sets of teeth (one
+/// tooth given to one side or the other, one region counted as one tooth or two).
+SpacingNumbering fit_side_by_spacing(const std::vector<Vec3>& centroids, const Vec3& midline,
+                                     const Vec3& occlusal, Jaw jaw,
+                                     const SpacingNumberingOptions& options = {});
+
 /// Detects the jaw from the spacing of the two teeth nearest the midline (kUnknown with < 2 teeth).
 Jaw detect_jaw(const std::vector<ToothPlace>& teeth);
 
