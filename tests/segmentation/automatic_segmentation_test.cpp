@@ -647,5 +647,27 @@ TEST(AutomaticSegmentation, ALowerFrontRegionOverTwoCrownsIsCutAndItsSideNumbere
   }
 }
 
+// One premolar missing on each side, numbered the first on one side and the second on the other
+// (match_extraction_sides): iosseg-017-lower's 35 was numbered 34, iosseg-078-lower's 45 was numbered 44
+// (both lack both first premolars). Numbered 5 on both sides: id 0.93 -> 1.0 and 0.92 -> 1.0 (measured),
+// the regions unchanged.
+TEST(AutomaticSegmentation, OnePremolarMissingOnEachSideIsTheFirstOnBoth) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, fdi] :
+       {std::pair{std::string("iosseg-017-lower"), 35}, std::pair{std::string("iosseg-078-lower"), 45}}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto run = [&](bool match) {
+      AutomaticOptions o;
+      o.match_extraction_sides = match;
+      return automatic_labels(id, o);
+    };
+    const std::vector<int> off = run(false), on = run(true);
+    EXPECT_LT(iou_of(gt.labels, off, fdi), 0.5) << id;
+    EXPECT_GT(iou_of(gt.labels, on, fdi), 0.9) << id;
+    EXPECT_EQ(id_rate_of(gt, on), 1.0) << id;
+    for (size_t v = 0; v < on.size(); ++v) ASSERT_EQ(on[v] > 0, off[v] > 0) << id << " vertex " << v;
+  }
+}
+
 }  // namespace
 }  // namespace orthoset

@@ -720,6 +720,23 @@ std::vector<ToothSeed> split_double_front_crown(const ToothSegmenter& seg, const
   return seeds;
 }
 
+// One premolar missing on both sides, numbered as the first on one side and the second on the other
+// (AutomaticOptions::match_extraction_sides): the side's 4 is numbered 5. Returns whether it changed.
+bool renumbered_extraction_sides(ToothSegmenter& seg, std::span<const double> area, const AutoSeeds& found) {
+  if (found.jaw != Jaw::kUpper && found.jaw != Jaw::kLower) return false;
+  const std::map<int, double> region = tooth_areas(seg, area);
+  const std::array<int, 2> quadrants = found.jaw == Jaw::kUpper ? std::array{1, 2} : std::array{4, 3};
+  std::array<int, 2> single{0, 0};  // the one premolar's position on each side (0: not one)
+  for (size_t i = 0; i < 2; ++i) {
+    const auto has = [&](int p) { return region.count(10 * quadrants[i] + p) > 0; };
+    if (has(3) && has(6) && has(4) != has(5)) single[i] = has(4) ? 4 : 5;
+  }
+  if (single[0] == 0 || single[1] == 0 || single[0] == single[1]) return false;
+  const int q = quadrants[single[0] == 4 ? 0 : 1];
+  seg.renumber(10 * q + 4, 10 * q + 5);
+  return true;
+}
+
 }  // namespace
 
 Jaw renumber_teeth(ToothSegmenter& seg, const ArchFrame& frame, Jaw jaw, const NumberingOptions& options) {
@@ -826,6 +843,8 @@ AutomaticResult run_automatic(ToothSegmenter& seg, std::span<const double> area,
     renumbered_by_central_areas(seg, area, found, options);
   if (options.reseed_at_centres && options.renumber_extractions)
     renumbered_for_extractions(seg, area, found, options);
+  if (options.reseed_at_centres && options.match_extraction_sides)
+    renumbered_extraction_sides(seg, area, found);
   out.teeth = static_cast<int>(found.teeth.size());
   return out;
 }

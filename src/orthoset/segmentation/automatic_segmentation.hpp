@@ -153,6 +153,14 @@ struct AutomaticOptions {
   /// corpus: iosseg-017-upper (1.67 on its weaker side); the highest of the others 1.40 (iosseg-009-upper).
   bool renumber_extractions = true;
   double extraction_molar_share = 1.5;
+  /// Then, when each side has one premolar between its 3 and its 6 and the two are numbered differently
+  /// (a 4 on one side, a 5 on the other), the 4 is numbered 5: premolars are mostly extracted in pairs,
+  /// both sides alike, and the first premolars are the ones taken (the partition cannot tell two premolars
+  /// apart by their widths: arch_partition.hpp's closed spaces). On the corpus 11 of the 14 sides with one
+  /// premolar between a canine and a first molar lack their first premolar; of the 5 arches with one
+  /// premolar missing on each side, 4 lack both first premolars (iosseg-017-lower/-upper, iosseg-078-lower,
+  /// iosseg-083-upper), alsh-014C-upper lacks 15 and 24 (this rule would number its 14 as 15).
+  bool match_extraction_sides = true;
   /// When the jaw is detected (jaw kUnknown): the grown teeth's central pair share (the smaller area of
   /// the two teeth next to the midline over the larger of their outer neighbours': upper centrals are the
   /// largest front crowns, lower ones the smallest; on the corpus median 1.35 in upper jaws, 0.75 in
