@@ -647,6 +647,30 @@ TEST(AutomaticSegmentation, ALowerFrontRegionOverTwoCrownsIsCutAndItsSideNumbere
   }
 }
 
+// The same in an upper jaw, where the region must also be wide enough along the arch for two crowns:
+// iosseg-069-upper's 23 region held GT 23 and 24 (286 mm², 2.11 of its larger neighbour, 1.69 of a canine's
+// width) and 24..27 were numbered 23..26; iosseg-071-upper's 14 held GT 13 and 14 (1.89, 1.96) and 15, 16
+// were numbered 16, 17; iosseg-093-upper's 12 held GT 11 and 12 (1.71, 2.89), numbered from 2 on that side
+// (11 had no region). Cut and numbered again: id 0.64 / 0.77 / 0.86 -> 1.0 each (measured).
+TEST(AutomaticSegmentation, AnUpperRegionOverTwoCrownsIsCutAndItsSideNumberedAgain) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, lost] :
+       {std::pair{std::string("iosseg-069-upper"), 24}, std::pair{std::string("iosseg-071-upper"), 13},
+        std::pair{std::string("iosseg-093-upper"), 11}}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto run = [&](double width_share) {
+      AutomaticOptions o;
+      o.double_crown_width_share = width_share;  // <= 0: never in an upper jaw
+      return automatic_labels(id, o);
+    };
+    const std::vector<int> off = run(0.0), on = run(AutomaticOptions{}.double_crown_width_share);
+    EXPECT_LT(id_rate_of(gt, off), 0.9) << id;
+    EXPECT_GT(id_rate_of(gt, on), 0.95) << id;
+    EXPECT_LT(iou_of(gt.labels, off, lost), 0.6) << id;
+    EXPECT_GT(iou_of(gt.labels, on, lost), 0.8) << id;
+  }
+}
+
 // One premolar missing on each side, numbered the first on one side and the second on the other
 // (match_extraction_sides): iosseg-017-lower's 35 was numbered 34, iosseg-078-lower's 45 was numbered 44
 // (both lack both first premolars). Numbered 5 on both sides: id 0.93 -> 1.0 and 0.92 -> 1.0 (measured),

@@ -623,14 +623,24 @@ std::vector<ToothSeed> split_double_front_crown(const ToothSegmenter& seg, const
   for (size_t i = m; i < n; ++i)
     if (teeth[i].fdi / 10 == q_lo) return {};
   if (m < 1 || m >= n || q_lo == q_hi) return {};
-  // The front tooth with the largest area against the larger of its two neighbours, when over the share.
+  // The front tooth with the largest area against the larger of its two neighbours, when over the share
+  // (and, in an upper jaw, wide enough along the arch for two crowns).
+  const bool upper = found.jaw == Jaw::kUpper;
+  auto extent = [&](int fdi) {
+    std::vector<double> sv, wv;
+    for (size_t v = 0; v < labels.size(); ++v)
+      if (labels[v] == fdi) sv.push_back(found.curve.locate(mesh.positions[v]).first), wv.push_back(area[v]);
+    return quantile_extent(sv, wv, 0.05, 0.95);
+  };
   size_t best = n;
   double best_ratio = o.double_crown_share;
   for (size_t i = 1; i + 1 < n; ++i) {
-    const int q = teeth[i].fdi / 10, p = teeth[i].fdi % 10;
-    if ((q != 3 && q != 4) || p < 1 || p > 3) continue;
+    const int p = teeth[i].fdi % 10;
+    if (p < 1 || p > (upper ? 5 : 3)) continue;
     const double ratio = teeth[i].area / std::max(teeth[i - 1].area, teeth[i + 1].area);
-    if (ratio >= best_ratio) best_ratio = ratio, best = i;
+    if (ratio < best_ratio) continue;
+    if (upper && extent(teeth[i].fdi) < o.double_crown_width_share * mean_crown_width(teeth[i].fdi)) continue;
+    best_ratio = ratio, best = i;
   }
   if (best == n) return {};
   // Cut at its area's median arch position.
@@ -673,12 +683,21 @@ std::vector<ToothSeed> split_double_front_crown(const ToothSegmenter& seg, const
     for (size_t h = 0; h < 2; ++h) centroid.push_back(c[h] / a[h]), source.push_back(n + h);
   }
   // Where the midline may lie: where it is (both halves on the tooth's side), or between the halves when
-  // the tooth is a central incisor next to it. The one whose two sides fit the spacing better is taken.
-  std::vector<size_t> bounds{best < m ? m + 1 : m};
-  if (best + 1 == m || best == m) bounds.push_back(best + 1);
+  // the tooth is a central incisor next to it and the other side starts with a central too (one of the
+  // two is then a lateral). Only the sides with a half are numbered again, and a side's tooth next to the
+  // midline keeps its position, so a side the partition numbered from a lateral (a central missing) stays
+  // so; a half next to the midline takes the region's position, or (the midline where it is) the one
+  // before it: the partition numbered the region from its centre, which lies between the two crowns.
+  // Of these, the numbering whose sides fit the spacing best is taken.
+  const int p_best = fdi % 10;
+  std::vector<std::pair<size_t, int>> choices{{best < m ? m + 1 : m, p_best}};  // (bound, a half's first)
+  if ((best + 1 == m || best == m) && p_best > 1) choices.emplace_back(best < m ? m + 1 : m, p_best - 1);
+  const size_t other_first = best < m ? m : m - 1;  // the other side's tooth next to the midline
+  if ((best + 1 == m || best == m) && p_best == 1 && teeth[other_first].fdi % 10 == 1)
+    choices.emplace_back(best + 1, 1);
   double best_cost = std::numeric_limits<double>::infinity();
   std::map<size_t, int> number;  // index into `centroid` -> FDI
-  for (const size_t b : bounds) {
+  for (const auto& [b, half_first] : choices) {
     double cost = 0;
     std::map<size_t, int> to;
     const Vec3 mid = 0.5 * (centroid[b - 1] + centroid[b]);
@@ -688,13 +707,21 @@ std::vector<ToothSeed> split_double_front_crown(const ToothSegmenter& seg, const
         for (size_t i = b; i-- > 0;) idx.push_back(i);
       else
         for (size_t i = b; i < centroid.size(); ++i) idx.push_back(i);
+      if (idx.empty()) continue;
       std::vector<Vec3> pts;
       for (const size_t i : idx) pts.push_back(centroid[i]);
-      const SpacingNumbering fit = fit_side_by_spacing(pts, mid, found.curve.frame.occlusal, Jaw::kLower,
-                                                       {.skip_cost = o.renumber_skip_cost});
-      cost += fit.cost;
-      for (size_t j = 0; j < fit.positions.size(); ++j)
-        to[idx[j]] = (side == 0 ? q_lo : q_hi) * 10 + fit.positions[j];
+      const size_t inner = source[idx.front()];
+      const int first = inner < n ? teeth[inner].fdi % 10 : half_first;
+      const SpacingNumbering fit =
+          fit_side_by_spacing(pts, mid, found.curve.frame.occlusal, found.jaw,
+                              {.skip_cost = o.renumber_skip_cost, .first_position = first});
+      cost += fit.cost;  // every side's fit counts, the sides kept as they are too
+      bool halved = false;
+      for (const size_t i : idx) halved = halved || source[i] >= n;
+      for (size_t j = 0; j < idx.size(); ++j)
+        to[idx[j]] = !halved                    ? teeth[source[idx[j]]].fdi
+                     : j < fit.positions.size() ? (side == 0 ? q_lo : q_hi) * 10 + fit.positions[j]
+                                                : 0;
     }
     if (cost < best_cost) best_cost = cost, number = std::move(to);
   }
@@ -872,7 +899,8 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
       find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(), options.seeding, options.jaw);
   // The rules that need the jaw decided, once it is (the jaw check below reads the central incisors' areas).
   auto finished = [&](const AutomaticResult& out, const AutoSeeds& used) {
-    if (options.reseed_at_centres && options.split_double_front_crowns && out.jaw == Jaw::kLower) {
+    if (options.reseed_at_centres && options.split_double_front_crowns &&
+        (out.jaw == Jaw::kLower || (out.jaw == Jaw::kUpper && options.double_crown_width_share > 0))) {
       std::vector<ToothSeed> split = split_double_front_crown(seg, used, area, options);
       if (!split.empty()) seg.set_centred_seeds(std::move(split));
     }

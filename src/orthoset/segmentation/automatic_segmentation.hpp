@@ -177,8 +177,16 @@ struct AutomaticOptions {
   /// no free number is needed: the side's numbers behind the cut move on. On main's labels of the corpus the
   /// two lower regions over two crowns have 1.82-1.83 of their larger neighbour, the highest over one crown
   /// 1.56 (a canine; incisors 1.41).
+  /// In an upper jaw (crowns of unlike sizes: centrals 8.6 mm, laterals 6.6; a crown that flooded its
+  /// gingiva grows in area, not along the arch) the same for positions 1..5, when the region also spans
+  /// at least double_crown_width_share of its type's mean width along the arch (5-95 % area quantiles;
+  /// <= 0: never in an upper jaw). On the corpus (this round's labels) the five upper regions of 1..5 over
+  /// 1.7 and 1.6 hold two crowns each (iosseg-069-upper 23, iosseg-071-upper 14, alsh-024C-upper 15,
+  /// iosseg-093-upper 12, iosseg-040-upper 21: widths 1.69-2.89); over 1.7 in area, the two regions on one
+  /// crown are 1.15 and 1.50 wide (t3ds-01EDMPPZ-upper 13, t3ds-013TXGFK-upper 21).
   bool split_double_front_crowns = true;
   double double_crown_share = 1.7;
+  double double_crown_width_share = 1.6;
   double jaw_centrals_share = 1.05;
   double flat_molar_max_kmax = 0.30;    ///< 1/mm
   double flat_molar_max_kmin = -0.115;  ///< 1/mm
