@@ -623,6 +623,26 @@ TEST(AutomaticSegmentation, TheCentralIncisorsSizeOverturnsAWrongJaw) {
   }
 }
 
+// Two halves of one crown a little farther apart than split_crown_share, each under half the area of the
+// other side's tooth with the same number (split_half_share, split_half_area): iosseg-040-upper's 16 and
+// 17 both lay on GT 16, t3ds-013TXGFK-upper's 11 and 12 on GT 11. Merged, the crown is one tooth: GT 16
+// IoU 0.55 -> 0.96 and GT 11 0.4 -> 0.94 (measured).
+TEST(AutomaticSegmentation, TwoHalvesOfACrownTheOtherSideHasWholeAreMerged) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, fdi] :
+       {std::pair{std::string("iosseg-040-upper"), 16}, std::pair{std::string("t3ds-013TXGFK-upper"), 11}}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto run = [&](double half_area) {
+      AutomaticOptions o;
+      o.split_half_area = half_area;  // 0: never
+      return automatic_labels(id, o);
+    };
+    const std::vector<int> off = run(0.0), on = run(AutomaticOptions{}.split_half_area);
+    EXPECT_LT(iou_of(gt.labels, off, fdi), 0.6) << id;
+    EXPECT_GT(iou_of(gt.labels, on, fdi), 0.9) << id;
+  }
+}
+
 // A lower front region over two crowns with no free number next to it (split_double_front_crowns): on
 // t3ds-JDRJHMFZ-lower the 32 region held GT 32 and 33 (137 mm², 1.83 of its larger neighbour) and the
 // side behind it was numbered one short (33..37 as 32..36); on iosseg-085-lower the 31 region held both

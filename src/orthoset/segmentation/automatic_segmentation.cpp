@@ -381,12 +381,24 @@ std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const Auto
                                            std::span<const double> area, const AutomaticOptions& o) {
   using Tooth = GrownTooth;
   std::vector<Tooth> teeth = grown_teeth(seg, area, found);
-  // Neighbouring pairs closer than split_crown_share of their spacing, nearest first; a tooth in one merge.
+  // Neighbouring pairs closer than split_crown_share of their spacing (or than split_half_share when
+  // both are small against the same numbers on the other side), nearest first; a tooth in one merge.
+  std::map<int, double> area_of;
+  for (const Tooth& t : teeth) area_of[t.fdi] = t.area;
+  auto mirror_area = [&](int fdi) {
+    static constexpr std::array<int, 5> kMirror{0, 2, 1, 4, 3};  // quadrant -> the other side's
+    const auto it = area_of.find(kMirror[static_cast<size_t>(fdi / 10 % 5)] * 10 + fdi % 10);
+    return it == area_of.end() ? 0.0 : it->second;
+  };
   std::vector<std::pair<double, size_t>> close;
   for (size_t i = 0; i + 1 < teeth.size(); ++i) {
-    const double spacing = 0.5 * (mean_crown_width(teeth[i].fdi) + mean_crown_width(teeth[i + 1].fdi));
-    const double share = (teeth[i].centroid - teeth[i + 1].centroid).norm() / spacing;
-    if (share < o.split_crown_share) close.emplace_back(share, i);
+    const Tooth &a = teeth[i], &b = teeth[i + 1];
+    const double spacing = 0.5 * (mean_crown_width(a.fdi) + mean_crown_width(b.fdi));
+    const double share = (a.centroid - b.centroid).norm() / spacing;
+    const double mirror = std::max(mirror_area(a.fdi), mirror_area(b.fdi));
+    const bool halves = a.fdi / 10 == b.fdi / 10 && share < o.split_half_share &&
+                        std::max(a.area, b.area) < o.split_half_area * mirror;
+    if (share < o.split_crown_share || halves) close.emplace_back(share, i);
   }
   if (close.empty()) return {};
   std::sort(close.begin(), close.end());

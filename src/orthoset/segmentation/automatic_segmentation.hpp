@@ -96,6 +96,11 @@ struct AutomaticOptions {
   /// pair of two crowns 0.63.
   bool merge_split_crowns = true;
   double split_crown_share = 0.6;
+  /// Also merged: two teeth of one side closer than split_half_share whose larger region has less than
+  /// split_half_area of the larger of the other side's teeth with the same two numbers (each is half a
+  /// crown the other side has whole).
+  double split_half_share = 0.75;
+  double split_half_area = 0.55;
   double split_crown_speck = 0.25;
   double renumber_skip_cost = 2.0;  ///< mm-equivalent: per position left free when a side is renumbered
   /// At the end, a third molar (position 8) whose region is flat goes to the gingiva: area-weighted mean
