@@ -98,7 +98,9 @@ struct AutomaticOptions {
   double split_crown_share = 0.6;
   /// Also merged: two teeth of one side closer than split_half_share whose larger region has less than
   /// split_half_area of the larger of the other side's teeth with the same two numbers (each is half a
-  /// crown the other side has whole).
+  /// crown the other side has whole; 0: never). On the corpus (round 14) it merges iosseg-040-upper's 16
+  /// and 17 and t3ds-013TXGFK-upper's 11 and 12, each pair on one crown; of the pairs of two crowns closer
+  /// than 0.75, the nearest to it has 0.60 of the other side's (iosseg-038-lower 36 and 37).
   double split_half_share = 0.75;
   double split_half_area = 0.55;
   double split_crown_speck = 0.25;
@@ -173,26 +175,29 @@ struct AutomaticOptions {
   /// jaw_centrals_share). When its sign overturns the jaw, the arch is segmented again for the other jaw
   /// (on the corpus: the two scans in the wrong jaw, none of the others). 0: never.
   double jaw_centrals_weight = 5.0;
-  /// Once the jaw is decided, in a lower jaw: an incisor or canine (1..3) whose region has at least
-  /// double_crown_share of the larger of its two neighbours' areas along the arch holds two crowns (lower
-  /// front crowns are alike in size): it is cut at its area's median arch position, each half is seeded at
-  /// its most central vertex, and both sides are numbered again by their spacing (number_side_by_spacing,
-  /// renumber_skip_cost), the midline where it was or, for a central incisor, between the halves, whichever
-  /// fits the spacing better (fit_side_by_spacing); the arch is grown once more. Unlike split_wide_incisors
-  /// no free number is needed: the side's numbers behind the cut move on. On main's labels of the corpus the
-  /// two lower regions over two crowns have 1.82-1.83 of their larger neighbour, the highest over one crown
-  /// 1.56 (a canine; incisors 1.41).
-  /// In an upper jaw (crowns of unlike sizes: centrals 8.6 mm, laterals 6.6; a crown that flooded its
-  /// gingiva grows in area, not along the arch) the same for positions 1..5, when the region also spans
-  /// at least double_crown_width_share of its type's mean width along the arch (5-95 % area quantiles;
-  /// <= 0: never in an upper jaw). On the corpus (this round's labels) the five upper regions of 1..5 over
-  /// 1.7 and 1.6 hold two crowns each (iosseg-069-upper 23, iosseg-071-upper 14, alsh-024C-upper 15,
-  /// iosseg-093-upper 12, iosseg-040-upper 21: widths 1.69-2.89); over 1.7 in area, the two regions on one
+  double jaw_centrals_share = 1.05;
+  /// Once the jaw is decided (the jaw check above reads the central incisors' areas), in a lower jaw: an
+  /// incisor or canine (1..3) whose region has at least double_crown_share of the larger of its two
+  /// neighbours' areas along the arch holds two crowns (lower front crowns are alike in size). In an upper
+  /// jaw (crowns of unlike sizes: centrals 8.6 mm, laterals 6.6; a crown that flooded its gingiva grows in
+  /// area, not along the arch) the same for positions 1..5 when the region also spans at least
+  /// double_crown_width_share of its type's mean width along the arch (5-95 % area quantiles; <= 0: never
+  /// in an upper jaw). The region (the largest share, one per arch) is cut at its area's median arch
+  /// position, each half seeded at its most central vertex, and the arch grown once more with the sides
+  /// that hold a half numbered again by their spacing (fit_side_by_spacing, renumber_skip_cost). A side's
+  /// tooth next to the midline keeps its position (a side the partition numbered from a lateral stays
+  /// so); a half there takes the region's position or the one before it (the partition numbered the region
+  /// from its centre, between the two crowns); for a central incisor whose other side starts with a central
+  /// too the midline may also lie between the halves. Of these, the numbering whose two sides (the kept
+  /// ones too) fit the spacing best is taken. Unlike split_wide_incisors no free number is needed: the
+  /// numbers behind the cut move on. On the corpus (round 14) the two lower regions over two crowns have
+  /// 1.82-1.83 of their larger neighbour, the highest over one crown 1.56 (a canine; incisors 1.41); the
+  /// five upper regions of 1..5 over 1.7 and 1.6 hold two crowns each (iosseg-069-upper 23, -071-upper 14,
+  /// -093-upper 12, -040-upper 21, alsh-024C-upper 15: widths 1.69-2.89), the two over 1.7 in area on one
   /// crown are 1.15 and 1.50 wide (t3ds-01EDMPPZ-upper 13, t3ds-013TXGFK-upper 21).
   bool split_double_front_crowns = true;
   double double_crown_share = 1.7;
   double double_crown_width_share = 1.6;
-  double jaw_centrals_share = 1.05;
   double flat_molar_max_kmax = 0.30;    ///< 1/mm
   double flat_molar_max_kmin = -0.115;  ///< 1/mm
 };
