@@ -512,6 +512,10 @@ TEST(AutomaticSegmentation, UpperCentralIncisorsAreNumberedByTheirSize) {
     auto run = [&](bool by_area) {
       AutomaticOptions o;
       o.number_centrals_by_area = by_area;
+      // The later cut of a region over two crowns (split_double_front_crowns) looks at positions 1..5 only,
+      // so on alsh-024C-upper it cuts the 15 region when this rule numbers it 15 and not when it stays 16:
+      // off, so that only this rule's numbers differ between the two runs.
+      o.split_double_front_crowns = false;
       return automatic_labels(id, o);
     };
     const std::vector<int> off = run(false), on = run(true);
