@@ -6,6 +6,7 @@
 #include <optional>
 #include <queue>
 
+#include <tbb/parallel_invoke.h>
 #include <Eigen/Dense>
 
 #include "orthoset/segmentation/feature_region.hpp"
@@ -486,8 +487,11 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
     // lower molars wide: the partition with the jaw's widths is the cheaper one), the bend of the occlusal
     // outline (curve of Spee: in the jaw's own frame a lower arch rises to its ends, an upper one falls
     // away), the narrow front crowns and the incisal profile (jaw_cues.hpp).
-    ArchPartition up = partition_arch(arch_pieces, Jaw::kUpper, popt, grooves);
-    ArchPartition lo = partition_arch(arch_pieces, Jaw::kLower, popt, grooves);
+    // The two jaws' partitions are independent (partition_arch is a pure function): run side by side in
+    // one scoped call, which returns when both are done (the same results as one after the other).
+    ArchPartition up, lo;
+    tbb::parallel_invoke([&] { up = partition_arch(arch_pieces, Jaw::kUpper, popt, grooves); },
+                         [&] { lo = partition_arch(arch_pieces, Jaw::kLower, popt, grooves); });
     out.upper_cost = up.cost, out.lower_cost = lo.cost;
     std::vector<FrontPiece> front(cand.size());
     for (size_t i = 0; i < cand.size(); ++i)
