@@ -281,6 +281,9 @@ TEST(AutomaticSegmentation, ALowerIncisorRegionTwiceTheirWidthIsCutIntoTwoTeeth)
     ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
     AutomaticOptions o;
     o.split_wide_incisors = split;
+    // The later rule for regions over two crowns (split_double_front_crowns) cuts the same 33 region when
+    // this one does not (both then give the same IoUs here): off, so that this rule's own effect is measured.
+    o.split_double_front_crowns = false;
     segment_automatically(seg, o);
     std::map<int, double> out;
     for (int fdi : {31, 32, 33, 41}) {
@@ -509,6 +512,10 @@ TEST(AutomaticSegmentation, UpperCentralIncisorsAreNumberedByTheirSize) {
     auto run = [&](bool by_area) {
       AutomaticOptions o;
       o.number_centrals_by_area = by_area;
+      // The later cut of a region over two crowns (split_double_front_crowns) looks at positions 1..5 only,
+      // so on alsh-024C-upper it cuts the 15 region when this rule numbers it 15 and not when it stays 16:
+      // off, so that only this rule's numbers differ between the two runs.
+      o.split_double_front_crowns = false;
       return automatic_labels(id, o);
     };
     const std::vector<int> off = run(false), on = run(true);
@@ -617,6 +624,96 @@ TEST(AutomaticSegmentation, TheCentralIncisorsSizeOverturnsAWrongJaw) {
     } else {
       EXPECT_EQ(id_on, id_off) << id;
     }
+  }
+}
+
+// Two halves of one crown a little farther apart than split_crown_share, each under half the area of the
+// other side's tooth with the same number (split_half_share, split_half_area): iosseg-040-upper's 16 and
+// 17 both lay on GT 16, t3ds-013TXGFK-upper's 11 and 12 on GT 11. Merged, the crown is one tooth: GT 16
+// IoU 0.55 -> 0.96 and GT 11 0.4 -> 0.94 (measured).
+TEST(AutomaticSegmentation, TwoHalvesOfACrownTheOtherSideHasWholeAreMerged) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, fdi] :
+       {std::pair{std::string("iosseg-040-upper"), 16}, std::pair{std::string("t3ds-013TXGFK-upper"), 11}}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto run = [&](double half_area) {
+      AutomaticOptions o;
+      o.split_half_area = half_area;  // 0: never
+      return automatic_labels(id, o);
+    };
+    const std::vector<int> off = run(0.0), on = run(AutomaticOptions{}.split_half_area);
+    EXPECT_LT(iou_of(gt.labels, off, fdi), 0.6) << id;
+    EXPECT_GT(iou_of(gt.labels, on, fdi), 0.9) << id;
+  }
+}
+
+// A lower front region over two crowns with no free number next to it (split_double_front_crowns): on
+// t3ds-JDRJHMFZ-lower the 32 region held GT 32 and 33 (137 mm², 1.83 of its larger neighbour) and the
+// side behind it was numbered one short (33..37 as 32..36); on iosseg-085-lower the 31 region held both
+// central incisors (1.82) and the right side was numbered one short (42 as 41, 43 as 42). Cut in two and
+// numbered again by their spacing: id 0.43 -> 0.86 and 0.67 -> 0.93 (measured), the tooth lost in the
+// region found again.
+TEST(AutomaticSegmentation, ALowerFrontRegionOverTwoCrownsIsCutAndItsSideNumberedAgain) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, lost] :
+       {std::pair{std::string("t3ds-JDRJHMFZ-lower"), 32}, std::pair{std::string("iosseg-085-lower"), 41}}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto run = [&](bool split) {
+      AutomaticOptions o;
+      o.split_double_front_crowns = split;
+      return automatic_labels(id, o);
+    };
+    const std::vector<int> off = run(false), on = run(true);
+    EXPECT_LT(id_rate_of(gt, off), 0.7) << id;
+    EXPECT_GT(id_rate_of(gt, on), 0.85) << id;
+    EXPECT_LT(iou_of(gt.labels, off, lost), 0.5) << id;
+    EXPECT_GT(iou_of(gt.labels, on, lost), 0.6) << id;
+  }
+}
+
+// The same in an upper jaw, where the region must also be wide enough along the arch for two crowns:
+// iosseg-069-upper's 23 region held GT 23 and 24 (286 mm², 2.11 of its larger neighbour, 1.69 of a canine's
+// width) and 24..27 were numbered 23..26; iosseg-071-upper's 14 held GT 13 and 14 (1.89, 1.96) and 15, 16
+// were numbered 16, 17; iosseg-093-upper's 12 held GT 11 and 12 (1.71, 2.89), numbered from 2 on that side
+// (11 had no region). Cut and numbered again: id 0.64 / 0.77 / 0.86 -> 1.0 each (measured).
+TEST(AutomaticSegmentation, AnUpperRegionOverTwoCrownsIsCutAndItsSideNumberedAgain) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, lost] :
+       {std::pair{std::string("iosseg-069-upper"), 24}, std::pair{std::string("iosseg-071-upper"), 13},
+        std::pair{std::string("iosseg-093-upper"), 11}}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto run = [&](double width_share) {
+      AutomaticOptions o;
+      o.double_crown_width_share = width_share;  // <= 0: never in an upper jaw
+      return automatic_labels(id, o);
+    };
+    const std::vector<int> off = run(0.0), on = run(AutomaticOptions{}.double_crown_width_share);
+    EXPECT_LT(id_rate_of(gt, off), 0.9) << id;
+    EXPECT_GT(id_rate_of(gt, on), 0.95) << id;
+    EXPECT_LT(iou_of(gt.labels, off, lost), 0.6) << id;
+    EXPECT_GT(iou_of(gt.labels, on, lost), 0.8) << id;
+  }
+}
+
+// One premolar missing on each side, numbered the first on one side and the second on the other
+// (match_extraction_sides): iosseg-017-lower's 35 was numbered 34, iosseg-078-lower's 45 was numbered 44
+// (both lack both first premolars). Numbered 5 on both sides: id 0.93 -> 1.0 and 0.92 -> 1.0 (measured),
+// the regions unchanged.
+TEST(AutomaticSegmentation, OnePremolarMissingOnEachSideIsTheFirstOnBoth) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, fdi] :
+       {std::pair{std::string("iosseg-017-lower"), 35}, std::pair{std::string("iosseg-078-lower"), 45}}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto run = [&](bool match) {
+      AutomaticOptions o;
+      o.match_extraction_sides = match;
+      return automatic_labels(id, o);
+    };
+    const std::vector<int> off = run(false), on = run(true);
+    EXPECT_LT(iou_of(gt.labels, off, fdi), 0.5) << id;
+    EXPECT_GT(iou_of(gt.labels, on, fdi), 0.9) << id;
+    EXPECT_EQ(id_rate_of(gt, on), 1.0) << id;
+    for (size_t v = 0; v < on.size(); ++v) ASSERT_EQ(on[v] > 0, off[v] > 0) << id << " vertex " << v;
   }
 }
 

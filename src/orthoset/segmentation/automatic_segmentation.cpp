@@ -381,12 +381,24 @@ std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const Auto
                                            std::span<const double> area, const AutomaticOptions& o) {
   using Tooth = GrownTooth;
   std::vector<Tooth> teeth = grown_teeth(seg, area, found);
-  // Neighbouring pairs closer than split_crown_share of their spacing, nearest first; a tooth in one merge.
+  // Neighbouring pairs closer than split_crown_share of their spacing (or than split_half_share when
+  // both are small against the same numbers on the other side), nearest first; a tooth in one merge.
+  std::map<int, double> area_of;
+  for (const Tooth& t : teeth) area_of[t.fdi] = t.area;
+  auto mirror_area = [&](int fdi) {
+    static constexpr std::array<int, 5> kMirror{0, 2, 1, 4, 3};  // quadrant -> the other side's
+    const auto it = area_of.find(kMirror[static_cast<size_t>(fdi / 10 % 5)] * 10 + fdi % 10);
+    return it == area_of.end() ? 0.0 : it->second;
+  };
   std::vector<std::pair<double, size_t>> close;
   for (size_t i = 0; i + 1 < teeth.size(); ++i) {
-    const double spacing = 0.5 * (mean_crown_width(teeth[i].fdi) + mean_crown_width(teeth[i + 1].fdi));
-    const double share = (teeth[i].centroid - teeth[i + 1].centroid).norm() / spacing;
-    if (share < o.split_crown_share) close.emplace_back(share, i);
+    const Tooth &a = teeth[i], &b = teeth[i + 1];
+    const double spacing = 0.5 * (mean_crown_width(a.fdi) + mean_crown_width(b.fdi));
+    const double share = (a.centroid - b.centroid).norm() / spacing;
+    const double mirror = std::max(mirror_area(a.fdi), mirror_area(b.fdi));
+    const bool halves = a.fdi / 10 == b.fdi / 10 && share < o.split_half_share &&
+                        std::max(a.area, b.area) < o.split_half_area * mirror;
+    if (share < o.split_crown_share || halves) close.emplace_back(share, i);
   }
   if (close.empty()) return {};
   std::sort(close.begin(), close.end());
@@ -606,6 +618,164 @@ bool renumbered_for_extractions(ToothSegmenter& seg, std::span<const double> are
   return true;
 }
 
+// A lower front crown grown as one region over two crowns (AutomaticOptions::split_double_front_crowns):
+// the seeds with it cut in two and the arch numbered again by its spacing, or empty when there is none.
+std::vector<ToothSeed> split_double_front_crown(const ToothSegmenter& seg, const AutoSeeds& found,
+                                                std::span<const double> area, const AutomaticOptions& o) {
+  const Mesh& mesh = seg.mesh();
+  const std::vector<int>& labels = seg.labels();
+  const std::vector<GrownTooth> teeth = grown_teeth(seg, area, found);
+  // The arch must run from one quadrant to the other: [0, m) in the first teeth's quadrant, [m, n) in the
+  // other's.
+  const size_t n = teeth.size();
+  if (n < 4) return {};
+  const int q_lo = teeth.front().fdi / 10, q_hi = teeth.back().fdi / 10;
+  size_t m = 0;
+  while (m < n && teeth[m].fdi / 10 == q_lo) ++m;
+  for (size_t i = m; i < n; ++i)
+    if (teeth[i].fdi / 10 == q_lo) return {};
+  if (m < 1 || m >= n || q_lo == q_hi) return {};
+  // The front tooth with the largest area against the larger of its two neighbours, when over the share
+  // (and, in an upper jaw, wide enough along the arch for two crowns).
+  const bool upper = found.jaw == Jaw::kUpper;
+  auto extent = [&](int fdi) {
+    std::vector<double> sv, wv;
+    for (size_t v = 0; v < labels.size(); ++v)
+      if (labels[v] == fdi) sv.push_back(found.curve.locate(mesh.positions[v]).first), wv.push_back(area[v]);
+    return quantile_extent(sv, wv, 0.05, 0.95);
+  };
+  size_t best = n;
+  double best_ratio = o.double_crown_share;
+  for (size_t i = 1; i + 1 < n; ++i) {
+    const int p = teeth[i].fdi % 10;
+    if (p < 1 || p > (upper ? 5 : 3)) continue;
+    const double ratio = teeth[i].area / std::max(teeth[i - 1].area, teeth[i + 1].area);
+    if (ratio < best_ratio) continue;
+    if (upper && extent(teeth[i].fdi) < o.double_crown_width_share * mean_crown_width(teeth[i].fdi)) continue;
+    best_ratio = ratio, best = i;
+  }
+  if (best == n) return {};
+  // Cut at its area's median arch position.
+  const int fdi = teeth[best].fdi;
+  std::vector<std::pair<double, int>> order;
+  double total = 0;
+  for (size_t v = 0; v < labels.size(); ++v)
+    if (labels[v] == fdi) {
+      order.emplace_back(found.curve.locate(mesh.positions[v]).first, static_cast<int>(v));
+      total += area[v];
+    }
+  if (order.empty()) return {};
+  std::sort(order.begin(), order.end());
+  double acc = 0, cut = order[0].first;
+  for (const auto& [sv, v] : order) {
+    acc += area[static_cast<size_t>(v)];
+    if (acc >= 0.5 * total) {
+      cut = sv;
+      break;
+    }
+  }
+  std::array<Vec3, 2> c{Vec3::Zero(), Vec3::Zero()};  // the halves below and above the cut
+  std::array<double, 2> a{0, 0};
+  std::vector<int> part(labels.size(), 0);
+  for (const auto& [sv, v] : order) {
+    const auto u = static_cast<size_t>(v);
+    const size_t h = sv < cut ? 0 : 1;
+    c[h] += area[u] * mesh.positions[u], a[h] += area[u];
+    part[u] = static_cast<int>(h) + 1;
+  }
+  if (a[0] <= 0 || a[1] <= 0) return {};
+  // The arch with the halves for the tooth, ordered along the curve; index n + 2 stands for the new ones.
+  std::vector<Vec3> centroid;
+  std::vector<size_t> source;  // index into teeth, or n + h for half h
+  for (size_t i = 0; i < n; ++i) {
+    if (i != best) {
+      centroid.push_back(teeth[i].centroid), source.push_back(i);
+      continue;
+    }
+    for (size_t h = 0; h < 2; ++h) centroid.push_back(c[h] / a[h]), source.push_back(n + h);
+  }
+  // Where the midline may lie: where it is (both halves on the tooth's side), or between the halves when
+  // the tooth is a central incisor next to it and the other side starts with a central too (one of the
+  // two is then a lateral). Only the sides with a half are numbered again, and a side's tooth next to the
+  // midline keeps its position, so a side the partition numbered from a lateral (a central missing) stays
+  // so; a half next to the midline takes the region's position, or (the midline where it is) the one
+  // before it: the partition numbered the region from its centre, which lies between the two crowns.
+  // Of these, the numbering whose sides fit the spacing best is taken.
+  const int p_best = fdi % 10;
+  std::vector<std::pair<size_t, int>> choices{{best < m ? m + 1 : m, p_best}};  // (bound, a half's first)
+  if ((best + 1 == m || best == m) && p_best > 1) choices.emplace_back(best < m ? m + 1 : m, p_best - 1);
+  const size_t other_first = best < m ? m : m - 1;  // the other side's tooth next to the midline
+  if ((best + 1 == m || best == m) && p_best == 1 && teeth[other_first].fdi % 10 == 1)
+    choices.emplace_back(best + 1, 1);
+  double best_cost = std::numeric_limits<double>::infinity();
+  std::map<size_t, int> number;  // index into `centroid` -> FDI
+  for (const auto& [b, half_first] : choices) {
+    double cost = 0;
+    std::map<size_t, int> to;
+    const Vec3 mid = 0.5 * (centroid[b - 1] + centroid[b]);
+    for (size_t side = 0; side < 2; ++side) {
+      std::vector<size_t> idx;  // from the midline outwards
+      if (side == 0)
+        for (size_t i = b; i-- > 0;) idx.push_back(i);
+      else
+        for (size_t i = b; i < centroid.size(); ++i) idx.push_back(i);
+      if (idx.empty()) continue;
+      std::vector<Vec3> pts;
+      for (const size_t i : idx) pts.push_back(centroid[i]);
+      const size_t inner = source[idx.front()];
+      const int first = inner < n ? teeth[inner].fdi % 10 : half_first;
+      const SpacingNumbering fit =
+          fit_side_by_spacing(pts, mid, found.curve.frame.occlusal, found.jaw,
+                              {.skip_cost = o.renumber_skip_cost, .first_position = first});
+      cost += fit.cost;  // every side's fit counts, the sides kept as they are too
+      bool halved = false;
+      for (const size_t i : idx) halved = halved || source[i] >= n;
+      for (size_t j = 0; j < idx.size(); ++j)
+        to[idx[j]] = !halved                    ? teeth[source[idx[j]]].fdi
+                     : j < fit.positions.size() ? (side == 0 ? q_lo : q_hi) * 10 + fit.positions[j]
+                                                : 0;
+    }
+    if (cost < best_cost) best_cost = cost, number = std::move(to);
+  }
+  if (!std::isfinite(best_cost)) return {};
+  std::map<int, int> renumbered;  // old FDI -> new FDI of the other teeth
+  for (const auto& [i, f] : number)
+    if (source[i] < n) renumbered[teeth[source[i]].fdi] = f;
+  std::set<int> given;
+  for (const auto& [i, f] : number) given.insert(f);
+  std::vector<ToothSeed> seeds;
+  for (ToothSeed t : seg.seeds()) {
+    if (t.fdi == fdi) continue;
+    if (const auto it = renumbered.find(t.fdi); it != renumbered.end())
+      t.fdi = it->second;
+    else if (given.count(t.fdi))
+      continue;  // a seed without a region whose number now belongs to a tooth
+    seeds.push_back(t);
+  }
+  // Each half is seeded at its most central vertex (seeds_from_labels.hpp).
+  for (const auto& cv : central_vertices(mesh, seg.topology(), part))
+    for (const auto& [i, f] : number)
+      if (source[i] == n + static_cast<size_t>(cv.label - 1)) seeds.push_back({cv.vertex, f});
+  return seeds;
+}
+
+// One premolar missing on both sides, numbered as the first on one side and the second on the other
+// (AutomaticOptions::match_extraction_sides): the side's 4 is numbered 5. Returns whether it changed.
+bool renumbered_extraction_sides(ToothSegmenter& seg, std::span<const double> area, const AutoSeeds& found) {
+  if (found.jaw != Jaw::kUpper && found.jaw != Jaw::kLower) return false;
+  const std::map<int, double> region = tooth_areas(seg, area);
+  const std::array<int, 2> quadrants = found.jaw == Jaw::kUpper ? std::array{1, 2} : std::array{4, 3};
+  std::array<int, 2> single{0, 0};  // the one premolar's position on each side (0: not one)
+  for (size_t i = 0; i < 2; ++i) {
+    const auto has = [&](int p) { return region.count(10 * quadrants[i] + p) > 0; };
+    if (has(3) && has(6) && has(4) != has(5)) single[i] = has(4) ? 4 : 5;
+  }
+  if (single[0] == 0 || single[1] == 0 || single[0] == single[1]) return false;
+  const int q = quadrants[single[0] == 4 ? 0 : 1];
+  seg.renumber(10 * q + 4, 10 * q + 5);
+  return true;
+}
+
 }  // namespace
 
 Jaw renumber_teeth(ToothSegmenter& seg, const ArchFrame& frame, Jaw jaw, const NumberingOptions& options) {
@@ -712,6 +882,8 @@ AutomaticResult run_automatic(ToothSegmenter& seg, std::span<const double> area,
     renumbered_by_central_areas(seg, area, found, options);
   if (options.reseed_at_centres && options.renumber_extractions)
     renumbered_for_extractions(seg, area, found, options);
+  if (options.reseed_at_centres && options.match_extraction_sides)
+    renumbered_extraction_sides(seg, area, found);
   out.teeth = static_cast<int>(found.teeth.size());
   return out;
 }
@@ -737,14 +909,23 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
   const std::vector<double> area = vertex_areas(seg.mesh());  // mm², shared by the rules
   const AutoSeeds found =
       find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(), options.seeding, options.jaw);
+  // The rules that need the jaw decided, once it is (the jaw check below reads the central incisors' areas).
+  auto finished = [&](const AutomaticResult& out, const AutoSeeds& used) {
+    if (options.reseed_at_centres && options.split_double_front_crowns &&
+        (out.jaw == Jaw::kLower || (out.jaw == Jaw::kUpper && options.double_crown_width_share > 0))) {
+      std::vector<ToothSeed> split = split_double_front_crown(seg, used, area, options);
+      if (!split.empty()) seg.set_centred_seeds(std::move(split));
+    }
+    return out;
+  };
   AutomaticResult out = run_automatic(seg, area, options, found);
   if (options.jaw != Jaw::kUnknown || options.jaw_centrals_weight <= 0 || !options.reseed_at_centres)
-    return out;
+    return finished(out, found);
   // The jaw once more, with the grown teeth: upper centrals are the largest front crowns, lower ones the
   // smallest. When the cue overturns the jaw, the arch is segmented again for the other jaw.
   const double share = central_pair_share(seg, area, out.jaw);
   const double score = found.jaw_score + options.jaw_centrals_weight * (share - options.jaw_centrals_share);
-  if (!std::isfinite(score) || (score > 0) == (out.jaw == Jaw::kUpper)) return out;
+  if (!std::isfinite(score) || (score > 0) == (out.jaw == Jaw::kUpper)) return finished(out, found);
   AutomaticOptions flipped = options;
   flipped.jaw = out.jaw == Jaw::kUpper ? Jaw::kLower : Jaw::kUpper;
   // The seeds for the other jaw come from the partition the first run made for it: the arch frame, the
@@ -753,7 +934,7 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
   const AutoSeeds other = found.other_jaw ? found.other_jaw()
                                           : find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(),
                                                              options.seeding, flipped.jaw);
-  return run_automatic(seg, area, flipped, other);
+  return finished(run_automatic(seg, area, flipped, other), other);
 }
 
 }  // namespace orthoset
