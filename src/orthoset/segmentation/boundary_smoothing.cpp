@@ -295,7 +295,10 @@ void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
                      std::span<const Seed> keep) {
   for (int pass = 0; pass < options.cut_passes; ++pass)
     cut_outlines(mesh, topo, barrier, seeds, labels, options, region, concavity, keep);
-  if (!concavity.empty() && region.empty()) refine_contacts(mesh, topo, seeds, labels, options.contacts);
+  if (!concavity.empty() && region.empty()) {
+    refine_contacts(mesh, topo, seeds, labels, options.contacts);
+    settle_contacts_on_planes(mesh, topo, seeds, labels, options.contacts);
+  }
 }
 
 std::vector<double> cut_concavity(const Mesh& mesh, const SmoothingOptions& options) {

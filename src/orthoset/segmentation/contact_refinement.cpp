@@ -19,6 +19,75 @@ Vec3 area_normal(const Mesh& mesh, const MeshTopology& topo, int v) {
 
 }  // namespace
 
+int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
+                              std::vector<int>& labels, const ContactOptions& options,
+                              std::span<const int> region) {
+  if (!(options.plane_radius > 0)) return 0;
+  const int n = topo.num_vertices();
+  thread_local std::vector<char> is_seed, seen;  // per thread, all zero between calls
+  if (is_seed.size() != static_cast<size_t>(n)) {
+    is_seed.assign(static_cast<size_t>(n), 0);
+    seen.assign(static_cast<size_t>(n), 0);
+  }
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 1;
+  thread_local std::vector<std::pair<int, int>> changes;
+  thread_local std::vector<int> near;
+  changes.clear();
+  const double r2 = options.plane_radius * options.plane_radius;
+  auto decide = [&](int v) {
+    const int a = labels[static_cast<size_t>(v)];
+    if (a <= 0 || is_seed[static_cast<size_t>(v)]) return;
+    int b = -1;
+    for (int w : topo.vertex_neighbors(v)) {
+      const int lw = labels[static_cast<size_t>(w)];
+      if (lw > 0 && lw != a) b = b < 0 ? lw : std::min(b, lw);
+    }
+    if (b < 0) return;
+    // The vertices within plane_radius of v, reached through vertices within it.
+    const Vec3& p = mesh.positions[static_cast<size_t>(v)];
+    near.assign(1, v);
+    seen[static_cast<size_t>(v)] = 1;
+    for (size_t k = 0; k < near.size(); ++k)
+      for (int w : topo.vertex_neighbors(near[k]))
+        if (!seen[static_cast<size_t>(w)] &&
+            (mesh.positions[static_cast<size_t>(w)] - p).squaredNorm() < r2) {
+          seen[static_cast<size_t>(w)] = 1;
+          near.push_back(w);
+        }
+    Vec3 na = Vec3::Zero(), nb = Vec3::Zero(), ca = Vec3::Zero(), cb = Vec3::Zero();
+    int ka = 0, kb = 0;
+    for (int w : near) {
+      seen[static_cast<size_t>(w)] = 0;
+      const int lw = labels[static_cast<size_t>(w)];
+      if (w == v || (lw != a && lw != b)) continue;
+      const Vec3 nw = area_normal(mesh, topo, w);
+      if (nw.norm() == 0) continue;
+      const Vec3& q = mesh.positions[static_cast<size_t>(w)];
+      if (lw == a)
+        na += nw.normalized(), ca += q, ++ka;
+      else
+        nb += nw.normalized(), cb += q, ++kb;
+    }
+    if (ka < 3 || kb < 3 || na.norm() == 0 || nb.norm() == 0) return;
+    na.normalize(), nb.normalize(), ca /= ka, cb /= kb;
+    if (na.dot(nb) > options.plane_max_cosine) return;
+    // In a valley each side's normal leans toward the other side: (na - nb) . (ca - cb) < 0 with the
+    // normals pointing out of the solid; the sign turns the heights so that it reads as one either way.
+    const double sense = (na - nb).dot(ca - cb) < 0 ? 1.0 : -1.0;
+    const double ha = sense * (p - ca).dot(na), hb = sense * (p - cb).dot(nb);
+    if (hb < ha) changes.emplace_back(v, b);
+  };
+  if (region.empty())
+    for (int v = 0; v < n; ++v) decide(v);
+  else
+    for (int v : region) decide(v);
+  for (const auto& [v, l] : changes) labels[static_cast<size_t>(v)] = l;
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 0;
+  return static_cast<int>(changes.size());
+}
+
 int refine_contacts(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
                     std::vector<int>& labels, const ContactOptions& options, std::span<const int> region) {
   if (options.margin < 0 || options.rings <= 0) return 0;

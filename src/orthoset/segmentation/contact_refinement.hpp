@@ -18,6 +18,15 @@ namespace orthoset {
 struct ContactOptions {
   int rings = 2;        ///< the neighbourhood whose normals stand for each crown's side (vertex rings)
   double margin = 0.1;  ///< cosine by which the other crown's side must be nearer (0..2; < 0 = off)
+  /// mm: settle_contacts_on_planes fits each crown's plane to its vertices within this distance of the
+  /// contact vertex (0 = off). 0.9 mm: three rings of a 100k-vertex synthetic arch (0.29 mm edges).
+  double plane_radius = 0.9;
+  /// settle_contacts_on_planes acts only where the two crowns' mean normals there have a cosine at most
+  /// this: their faces face each other across the contact (a slot narrower than 90 degrees), as between
+  /// touching crowns scanned or generated in full. Where they do not (cosine > 0: the shallow notch of a
+  /// decimated scan's interproximal bridge), which plane a vertex lies on says nothing (seg14a: on the
+  /// 157 labelled 16k scans without it automatic 0.9235 -> 0.9197, at -0.3 0.9220).
+  double plane_max_cosine = 0.0;
 };
 
 /// Every tooth vertex (label > 0) with a neighbour of another tooth takes that tooth's label when its
@@ -29,5 +38,21 @@ struct ContactOptions {
 int refine_contacts(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
                     std::vector<int>& labels, const ContactOptions& options = {},
                     std::span<const int> region = {});
+
+/// Every tooth vertex v (label a > 0) with a neighbour of another tooth b takes b when it lies nearer
+/// b's plane than a's, from the side the surface is on: each crown's plane goes through the mean position
+/// of its vertices within `plane_radius` of v (v left out) with their mean unit normal, and in the crease
+/// between two crowns the surface is on each side the upper one of the two planes (the other runs beneath
+/// it), so v goes to b when its height over b's plane is lower than over a's (heights taken along the
+/// normals, signed so that the crease is a valley whatever the faces' orientation). Only where the two
+/// mean normals' cosine is at most `plane_max_cosine`, and each side has 3 vertices or more. At a contact
+/// narrower than an edge (a 0.3 mm blend at 0.29 mm edges) the normals of the vertices beside it mix both
+/// faces (refine_contacts then errs), but the position is still on one plane. All vertices are decided on
+/// the labels as given, then changed at once; seeds keep their label; gingiva (0) is never involved. With a
+/// `region`, only its vertices are decided. Returns the vertices changed. Cost O(contact vertices x the
+/// vertices within plane_radius).
+int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
+                              std::vector<int>& labels, const ContactOptions& options = {},
+                              std::span<const int> region = {});
 
 }  // namespace orthoset
