@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 namespace orthoset {
 namespace {
@@ -84,6 +85,60 @@ TEST(RefineContacts, KeepsSeedsTheGumAndFlatContacts) {
   std::vector<int> again = true_labels(g);
   for (int j = 0; j < g.rows; ++j) again[static_cast<size_t>(g.at(g.columns / 2, j))] = 1;
   EXPECT_EQ(refine_contacts(g.mesh, topo, {}, again, off), 0);
+}
+
+// The row just on crown 2's side of the crease (x = +0.25 edge) given to crown 1, as the cut leaves it
+// where the crease is narrower than an edge.
+std::vector<int> one_row_off(const Fold& g) {
+  std::vector<int> labels = true_labels(g);
+  for (int j = 0; j < g.rows; ++j) labels[static_cast<size_t>(g.at(g.columns / 2, j))] = 1;
+  return labels;
+}
+
+TEST(SettleContactsOnPlanes, AContactRowGivenToTheNeighbourGoesBackToThePlaneItLiesOn) {
+  // Crease angles of 53 and 28 degrees (slopes 2 and 4: the two faces face each other, as between touching
+  // crowns), on 0.3 mm edges like a 100k-vertex synthetic arch; either face orientation.
+  for (const double slope : {2.0, 4.0})
+    for (const bool flipped : {false, true}) {
+      Fold g = folded_grid(30, 24, 0.1, slope);
+      if (flipped)
+        for (auto& f : g.mesh.faces) std::swap(f[1], f[2]);
+      const MeshTopology topo(g.mesh);
+      const std::vector<int> truth = true_labels(g);
+      std::vector<int> labels = one_row_off(g);
+      const std::vector<Seed> seeds{{g.at(0, g.rows / 2), 1}, {g.at(g.columns - 1, g.rows / 2), 2}};
+      EXPECT_EQ(settle_contacts_on_planes(g.mesh, topo, seeds, labels), g.rows) << slope << flipped;
+      EXPECT_EQ(labels, truth) << slope << flipped;
+      // Right labels stay right: the rule does not walk on into the other crown.
+      EXPECT_EQ(settle_contacts_on_planes(g.mesh, topo, seeds, labels), 0) << slope << flipped;
+      EXPECT_EQ(labels, truth) << slope << flipped;
+    }
+}
+
+TEST(SettleContactsOnPlanes, KeepsSeedsTheGumAndShallowContacts) {
+  const Fold g = folded_grid(30, 24, 0.1, 2.0);
+  const MeshTopology topo(g.mesh);
+  std::vector<int> labels = one_row_off(g);
+  const int seeded = g.at(g.columns / 2, 3), gum = g.at(g.columns / 2, 8);
+  labels[static_cast<size_t>(gum)] = 0;
+  const std::vector<Seed> seeds{{seeded, 1}, {g.at(g.columns - 1, 0), 2}};
+  EXPECT_GT(settle_contacts_on_planes(g.mesh, topo, seeds, labels), 0);
+  EXPECT_EQ(labels[static_cast<size_t>(seeded)], 1);
+  EXPECT_EQ(labels[static_cast<size_t>(gum)], 0);
+  // Where the faces do not face each other (a flat contact, or a notch of 127 degrees: cosine 0.6 > 0),
+  // which plane a vertex lies on is not asked: no vertex changes.
+  for (const double slope : {0.0, 0.5}) {
+    const Fold shallow = folded_grid(30, 24, 0.1, slope);
+    std::vector<int> shallow_labels = one_row_off(shallow);
+    EXPECT_EQ(settle_contacts_on_planes(shallow.mesh, MeshTopology(shallow.mesh), {}, shallow_labels), 0)
+        << slope;
+    EXPECT_EQ(shallow_labels, one_row_off(shallow)) << slope;
+  }
+  // plane_radius 0 turns it off.
+  ContactOptions off;
+  off.plane_radius = 0;
+  std::vector<int> again = one_row_off(g);
+  EXPECT_EQ(settle_contacts_on_planes(g.mesh, topo, {}, again, off), 0);
 }
 
 }  // namespace

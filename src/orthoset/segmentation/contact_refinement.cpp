@@ -61,6 +61,11 @@ int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::s
       seen[static_cast<size_t>(w)] = 0;
       const int lw = labels[static_cast<size_t>(w)];
       if (w == v || (lw != a && lw != b)) continue;
+      // Each side's plane from its vertices off the contested row (none next to the other side's).
+      bool contested = false;
+      for (int u : topo.vertex_neighbors(w))
+        contested = contested || labels[static_cast<size_t>(u)] == a + b - lw;
+      if (contested) continue;
       const Vec3 nw = area_normal(mesh, topo, w);
       if (nw.norm() == 0) continue;
       const Vec3& q = mesh.positions[static_cast<size_t>(w)];
