@@ -1,9 +1,10 @@
 // Segmentation of synthetic arches (orthoset synth: exact ground truth).
 // The issue's goal is mean tooth IoU >= 0.98 here in automatic mode. Since round 12 (seg12a) it is reached
 // with the default options at the synth default of 100k vertices on seeds 1, 2, 3 and 5
-// (ReachesTheIssueGoalAtTheDefaultResolution), not yet at 20k, on held-out seeds 4 and 6 nor on the demo
-// (DISABLED_ReachesTheIssueGoal below; docs/segmentation.md, "Outline precision (seg6a)" to "Synthetic goal,
-// round 13 (seg13b)"). Measured at
+// (ReachesTheIssueGoalAtTheDefaultResolution), since round 14 (seg14a) also on the held-out seeds 4 and 6
+// (AutomaticModeAtTheDefaultResolutionOnHeldOutArches) and the demo's lower arch; not yet at 20k nor on the
+// demo's upper arch (DISABLED_ReachesTheIssueGoal below; docs/segmentation.md, "Outline precision (seg6a)"
+// to "Outline precision, round 14 (seg14a)"). Measured at
 // 20k vertices since the synthetic labels were made exact at mesh resolution (seg6a: the mesh split along
 // the groove's deepest line, a 0.8 mm crown-gum blend) and the outline cut's outer share went 0.5 -> 0.55:
 // with the ground-truth seeds 0.954 (open upper, seed 1), 0.950 (closed lower, seed 2), 0.951 (open lower,
@@ -134,12 +135,13 @@ std::pair<SegmentationScore, SegmentationScore> demo_scores() {
 // upper IoU 0.920, lower 0.953, 14/14 each, id 1.0 (the lower's 47 was never seeded while a gingival
 // strip behind it, 3.3-3.5 mm below the crowns, was not treated as low: AutoSeedOptions::low_piece_depth).
 // Round 13 (seg13b), on seg13-base c9357ae: upper 0.9618 (27 regained its crown with the crown level read
-// at each part's own place along the arch: 0.649 -> 0.982), lower 0.9786. The bounds guard that (0.955 /
-// 0.975); the issue's 0.98 is missed (DISABLED_ReachesTheIssueGoal says why).
+// at each part's own place along the arch: 0.649 -> 0.982), lower 0.9786. Round 14 (seg14a: the contact
+// vertices settled on the crowns' planes, settle_contacts_on_planes): upper 0.9650, lower 0.9812. The bounds
+// guard that: the upper 0.955 (its 0.98 is missed, DISABLED_ReachesTheIssueGoal says why), the lower the
+// issue's 0.98.
 TEST(SyntheticSegmentation, AutomaticModeNumbersEveryToothOfTheDemoCase) {
   const auto [upper, lower] = demo_scores();
-  for (const auto& [r, name, floor] :
-       {std::tuple{upper, "upper", 0.955}, std::tuple{lower, "lower", 0.975}}) {
+  for (const auto& [r, name, floor] : {std::tuple{upper, "upper", 0.955}, std::tuple{lower, "lower", 0.98}}) {
     RecordProperty(std::string("tooth_iou_") + name, std::to_string(r.tooth_iou));
     EXPECT_EQ(r.missed, 0) << name;
     EXPECT_EQ(r.extra, 0) << name;
@@ -184,10 +186,11 @@ TEST(SyntheticSegmentation, ReachesTheIssueGoalAtTheDefaultResolution) {
 
 // Held out (never used to choose a rule or a value): the closed upper arch (seed 4) and the closed lower one
 // (seed 6) at 100k, default options. Measured 2026-12-15 (seg12a): 0.9781 / 0.9801 (without the fine cut:
-// 0.9720 / 0.9749); the floor guards them, the goal itself for seed 4 is DISABLED_ReachesTheIssueGoal's.
+// 0.9720 / 0.9749), guarded at 0.975; round 14 (seg14a: settle_contacts_on_planes, the crown-to-crown
+// contact vertices each on its crown's plane): 0.9817 / 0.9837, so the floor is the issue's goal.
 // About 30 s.
 TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolutionOnHeldOutArches) {
-  expect_at_the_default_resolution({{Jaw::kUpper, 4, true}, {Jaw::kLower, 6, true}}, 0.975);
+  expect_at_the_default_resolution({{Jaw::kUpper, 4, true}, {Jaw::kLower, 6, true}}, 0.98);
 }
 
 // The issue's goal (mean tooth IoU >= 0.98, automatic, default options) where it is still missed; the
@@ -195,9 +198,10 @@ TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolutionOnHeldOutArches) 
 // Measured 2026-12-16 (seg13b, seg13-base c9357ae; docs/segmentation.md "Synthetic goal, round 13
 // (seg13b)"), short by:
 // - 20k, seed 1 (open upper) 0.9578 (0.022), seed 2 (closed lower) 0.9532 (0.027);
-// - 100k, held-out seed 4 (closed upper) 0.9781 (0.0019), seed 6 (closed lower) 0.979997 (0.000003; 0.9801
-//   before the crown-level fix of c9357ae);
-// - the demo, upper 0.9618 (0.018), lower 0.9786 (0.0014).
+// - the demo, upper 0.9618 (0.018).
+// (100k seeds 4 / 6 and the demo lower, 0.9781 / 0.979997 / 0.9786 then, reach it since round 14, seg14a:
+// 0.9817 / 0.9837 / 0.9812; the demo upper 0.9650. At 20k the round-14 rule does not act: it is for fine
+// meshes only, SmoothingOptions::contacts; on the coarse labelled scans it cost 0.002-0.004.)
 // Except the demo upper, what is left is the first gum ring: the deepest-line vertices (gingiva in the
 // labels) given to a crown, two thirds of them within 2.5 mm of a crown-to-crown contact (the papillae;
 // TheRestIsTheFirstGumRing); seeded mode with the labels' central seeds loses as much (0.9571 / 0.9467 at
@@ -207,15 +211,13 @@ TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolutionOnHeldOutArches) 
 // (DISABLED_TheDemosCanineStaysOutOfThePalatalCollar).
 TEST(SyntheticSegmentation, DISABLED_ReachesTheIssueGoal) {
   for (const auto& [jaw, seed, closed, vertices] :
-       {std::tuple{Jaw::kUpper, 1, false, 20000}, std::tuple{Jaw::kLower, 2, true, 20000},
-        std::tuple{Jaw::kUpper, 4, true, 100000}, std::tuple{Jaw::kLower, 6, true, 100000}}) {
+       {std::tuple{Jaw::kUpper, 1, false, 20000}, std::tuple{Jaw::kLower, 2, true, 20000}}) {
     const auto r = segment_synthetic(jaw, static_cast<std::uint64_t>(seed), closed, Jaw::kUnknown, vertices);
     EXPECT_EQ(r.missed, 0) << seed << " " << vertices;
     EXPECT_GE(r.tooth_iou, 0.98) << seed << " " << vertices;
   }
   const auto [upper, lower] = demo_scores();
   EXPECT_GE(upper.tooth_iou, 0.98) << "demo upper";
-  EXPECT_GE(lower.tooth_iou, 0.98) << "demo lower";
 }
 
 // What is left of the goal at 20k and at 100k (DISABLED_ReachesTheIssueGoal): nearly all the gingiva a
