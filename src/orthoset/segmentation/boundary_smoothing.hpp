@@ -10,7 +10,8 @@
 // 4. Cut along the groove (smooth_outlines): each tooth's outline becomes the cheapest closed cut near it
 //    (a minimum s-t cut weighted by concavity: a discrete geodesic active contour). In a full run on a fine
 //    mesh (see SmoothingOptions::cut_fine_below) each contact vertex between two crowns then goes to the
-//    crown whose surface it continues (refine_contacts, contact_refinement.hpp).
+//    crown whose surface it continues (refine_contacts, contact_refinement.hpp), and then to the crown whose
+//    plane it lies on where the two crowns' faces face each other (settle_contacts_on_planes).
 // 5. Tidy (tidy_outlines): spurs and pinches left are removed. outline_report checks the result.
 #pragma once
 
@@ -110,6 +111,10 @@ struct SmoothingOptions {
   /// 157 real scans it cost automatic mode 3 missed teeth (115 -> 118) by moving the second pass's seeds
   /// (seg7a, round 7). Not in incremental updates: there it put a paint stroke on the 213k-face scan at
   /// 26-31 ms CPU (full runs only: 22-23 ms, main 27-30 ms in the same run).
+  /// seg14a: then settle_contacts_on_planes (ContactOptions::plane_radius), in the same runs only: 100k
+  /// automatic, seeds 1-6 0.9825 / 0.9816 / 0.9805 / 0.9781 / 0.9804 / 0.9800 -> 0.9842 / 0.9842 / 0.9835 /
+  /// 0.9817 / 0.9821 / 0.9837 (docs/segmentation.md, "Outline precision, round 14 (seg14a)"); on coarse
+  /// meshes it cost the 157 real scans 0.0015-0.01.
   ContactOptions contacts = {};
   bool tidy = true;  ///< tidy_outlines after the cut (spurs and pinches removed)
 };

@@ -23,9 +23,10 @@ struct ContactOptions {
   double plane_radius = 0.9;
   /// settle_contacts_on_planes acts only where the two crowns' mean normals there have a cosine at most
   /// this: their faces face each other across the contact (a slot narrower than 90 degrees), as between
-  /// touching crowns scanned or generated in full. Where they do not (cosine > 0: the shallow notch of a
-  /// decimated scan's interproximal bridge), which plane a vertex lies on says nothing (seg14a: on the
-  /// 157 labelled 16k scans without it automatic 0.9235 -> 0.9197, at -0.3 0.9220).
+  /// touching crowns generated or scanned in full. Where they do not (the shallow notch of a decimated
+  /// scan's interproximal bridge), which plane a vertex lies on says little. seg14a: run on the 157 labelled
+  /// 16k scans too (where it is not called), it cost automatic mode 0.9235 -> 0.9138 without this
+  /// condition, 0.9197 with it (docs/segmentation.md, "Outline precision, round 14 (seg14a)").
   double plane_max_cosine = 0.0;
 };
 
