@@ -24,16 +24,30 @@ int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::s
                               std::span<const int> region) {
   if (!(options.plane_radius > 0)) return 0;
   const int n = topo.num_vertices();
-  thread_local std::vector<char> is_seed, seen;  // per thread, all zero between calls
+  thread_local std::vector<char> is_seed, seen, has_normal;  // per thread, all zero between calls
+  thread_local std::vector<Vec3> normal;                     // unit normals, valid where has_normal
   if (is_seed.size() != static_cast<size_t>(n)) {
     is_seed.assign(static_cast<size_t>(n), 0);
     seen.assign(static_cast<size_t>(n), 0);
+    has_normal.assign(static_cast<size_t>(n), 0);
+    normal.assign(static_cast<size_t>(n), Vec3::Zero());
   }
   for (const Seed& s : seeds)
     if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 1;
   thread_local std::vector<std::pair<int, int>> changes;
-  thread_local std::vector<int> near;
+  thread_local std::vector<int> near, normals_made;
   changes.clear();
+  normals_made.clear();
+  // A vertex's unit normal (zero for a vertex without area), each made once per call.
+  auto unit_normal = [&](int w) -> const Vec3& {
+    if (!has_normal[static_cast<size_t>(w)]) {
+      has_normal[static_cast<size_t>(w)] = 1;
+      normals_made.push_back(w);
+      const Vec3 nw = area_normal(mesh, topo, w);
+      normal[static_cast<size_t>(w)] = nw.norm() == 0 ? Vec3::Zero() : Vec3(nw.normalized());
+    }
+    return normal[static_cast<size_t>(w)];
+  };
   const double r2 = options.plane_radius * options.plane_radius;
   auto decide = [&](int v) {
     const int a = labels[static_cast<size_t>(v)];
@@ -66,13 +80,13 @@ int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::s
       for (int u : topo.vertex_neighbors(w))
         contested = contested || labels[static_cast<size_t>(u)] == a + b - lw;
       if (contested) continue;
-      const Vec3 nw = area_normal(mesh, topo, w);
-      if (nw.norm() == 0) continue;
+      const Vec3& nw = unit_normal(w);
+      if (nw.squaredNorm() == 0) continue;
       const Vec3& q = mesh.positions[static_cast<size_t>(w)];
       if (lw == a)
-        na += nw.normalized(), ca += q, ++ka;
+        na += nw, ca += q, ++ka;
       else
-        nb += nw.normalized(), cb += q, ++kb;
+        nb += nw, cb += q, ++kb;
     }
     if (ka < 3 || kb < 3 || na.norm() == 0 || nb.norm() == 0) return;
     na.normalize(), nb.normalize(), ca /= ka, cb /= kb;
@@ -88,6 +102,7 @@ int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::s
   else
     for (int v : region) decide(v);
   for (const auto& [v, l] : changes) labels[static_cast<size_t>(v)] = l;
+  for (int w : normals_made) has_normal[static_cast<size_t>(w)] = 0;
   for (const Seed& s : seeds)
     if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 0;
   return static_cast<int>(changes.size());
