@@ -55,6 +55,83 @@ TEST(ToothSegmenter, SeededModeOnRealScans) {
   }
 }
 
+// Seeded mode's crown shapes (crown_shape.hpp): on iosseg-098-upper the seeds of 14, 15 and 25 sit on the
+// palatal cusp, and with round limits the buccal cusp went to the gum (IoU 0.40-0.50, 3 of the corpus'
+// 44 seeded misses; measured with the shapes 0.95-0.97).
+TEST(ToothSegmenter, CrownShapedSeedsKeepBothCuspsOfUpperPremolars) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  const Scan s = load("iosseg-098-upper");
+  auto segment = [&](bool shaped) {
+    SegmentationOptions o = with_centred_seeds({});
+    EXPECT_TRUE(o.crown_shaped_seeds);
+    o.crown_shaped_seeds = shaped;
+    ToothSegmenter seg(s.mesh, o);
+    seg.set_seeds(gt_seeds(s));
+    return seg.labels();
+  };
+  auto iou = [&](const std::vector<int>& labels, int fdi) {
+    int both = 0, either = 0;
+    for (size_t v = 0; v < labels.size(); ++v) {
+      both += labels[v] == fdi && s.gt.labels[v] == fdi;
+      either += labels[v] == fdi || s.gt.labels[v] == fdi;
+    }
+    return static_cast<double>(both) / either;
+  };
+  const std::vector<int> round = segment(false), shaped = segment(true);
+  for (int fdi : {14, 15, 25}) {
+    EXPECT_LT(iou(round, fdi), 0.55) << fdi;
+    EXPECT_GT(iou(shaped, fdi), 0.9) << fdi;
+  }
+  EXPECT_GT(tooth_iou(shaped, s.gt), tooth_iou(round, s.gt) + 0.1);
+}
+
+// Moving, adding or deleting a seed changes its neighbours' crown shapes (the line through their
+// neighbours' seeds): with the exact flood and no outline post-processing the incremental result is still a
+// full run's, for moves of 2 mm along the arch.
+TEST(ToothSegmenterIncremental, CrownShapedSeedMovesEqualAFullRun) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  SegmentationOptions o = with_centred_seeds({});
+  o.exact_flood = true;
+  o.smoothing.band_rings = 0;
+  o.smoothing.iterations = 0;
+  o.smoothing.cut_rings = 0;
+  o.smoothing.tidy = false;
+  const Scan s = load("iosseg-098-upper");
+  const std::vector<ToothSeed> seeds = gt_seeds(s);
+  ToothSegmenter seg(s.mesh, o);
+  seg.set_seeds(seeds);
+  auto nearest = [&](const Vec3& p) {
+    int best = 0;
+    for (int v = 0; v < s.mesh.num_vertices(); ++v)
+      if ((s.mesh.positions[static_cast<size_t>(v)] - p).squaredNorm() <
+          (s.mesh.positions[static_cast<size_t>(best)] - p).squaredNorm())
+        best = v;
+    return best;
+  };
+  int checked = 0;
+  for (size_t i = 1; i + 1 < seeds.size(); i += 3) {
+    const Vec3 p = s.mesh.positions[static_cast<size_t>(seeds[i].vertex)];
+    const Vec3 along = (s.mesh.positions[static_cast<size_t>(seeds[i + 1].vertex)] - p).normalized();
+    const int w = nearest(p + 2.0 * along);
+    seg.move_seed(static_cast<int>(i), w);
+    auto moved = seeds;
+    moved[i].vertex = w;
+    ToothSegmenter full(s.mesh, o);
+    full.set_seeds(moved);
+    EXPECT_EQ(seg.labels(), full.labels()) << "seed " << i;
+    seg.move_seed(static_cast<int>(i), seeds[i].vertex);
+    ++checked;
+  }
+  EXPECT_GE(checked, 4);
+  // A seed deleted (a full run) and added again (incremental): both neighbours' shapes change.
+  const ToothSeed again = seeds[4];
+  seg.delete_seed(4);
+  seg.add_seed(again.vertex, again.fdi);
+  ToothSegmenter full(s.mesh, o);
+  full.set_seeds(seg.seeds());
+  EXPECT_EQ(seg.labels(), full.labels());
+}
+
 TEST(ToothSegmenter, CorrectionsAreIncrementalAndUndoable) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   const Scan s = load("iosseg-065-lower");

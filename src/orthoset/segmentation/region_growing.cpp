@@ -18,6 +18,7 @@ struct Item {
   int vertex, label, origin;
   double radius;       // the origin seed's tooth_radius (mm)
   double free_radius;  // the origin seed's tooth_free_radius (mm)
+  const Seed* shape;   // the origin seed when it has a metric (Seed::metric), else nullptr
   bool operator>(const Item& o) const {
     if (level != o.level) return level > o.level;
     if (rank != o.rank) return rank > o.rank;
@@ -80,41 +81,55 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
     return true;
   };
   auto level_of = [&](int v) { return std::floor(barrier[static_cast<size_t>(v)] / options.level_step); };
+  // A length as the origin seed counts it (Seed::metric).
+  auto length = [](const Seed* shape, const Vec3& e) {
+    return shape ? std::sqrt(std::max(0.0, e.dot(shape->metric * e))) : e.norm();
+  };
+  auto shape_of = [](const Seed& s) { return s.label > 0 && !s.metric.isZero(0) ? &s : nullptr; };
   for (const Seed& s : seeds) {
     if (s.vertex < 0 || s.vertex >= n) throw InvalidInput("region growing: a seed vertex is out of range");
     if (!is_free[static_cast<size_t>(s.vertex)]) continue;
     if (!better(static_cast<size_t>(s.vertex), 0.0, 2, 0.0)) continue;
     push({0.0, 2, 0.0, s.vertex, s.label, s.vertex, s.radius > 0 ? s.radius : options.tooth_radius,
-          s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius});
+          s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius, shape_of(s)});
   }
   // The tooth seeds' radii, for the fronts re-emitted from unchanged vertices (found by origin).
-  thread_local std::vector<std::pair<int, std::pair<double, double>>> tooth_radii;
+  struct Radii {
+    double radius, free_radius;
+    const Seed* shape;
+  };
+  thread_local std::vector<std::pair<int, Radii>> tooth_radii;
   tooth_radii.clear();
   for (const Seed& s : seeds)
     if (s.label > 0)
       tooth_radii.push_back({s.vertex,
                              {s.radius > 0 ? s.radius : options.tooth_radius,
-                              s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius}});
-  std::sort(tooth_radii.begin(), tooth_radii.end());
+                              s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius, shape_of(s)}});
+  std::sort(tooth_radii.begin(), tooth_radii.end(), [](const auto& a, const auto& b) {
+    return std::tuple{a.first, a.second.radius, a.second.free_radius} <
+           std::tuple{b.first, b.second.radius, b.second.free_radius};
+  });
   auto radii_of = [&](int origin) {
     const auto it = std::lower_bound(tooth_radii.begin(), tooth_radii.end(), origin,
                                      [](const auto& e, int o) { return e.first < o; });
     if (it != tooth_radii.end() && it->first == origin) return it->second;
-    return std::pair{options.tooth_radius, options.tooth_free_radius};
+    return Radii{options.tooth_radius, options.tooth_free_radius, nullptr};
   };
+  auto gum_radii = [&] { return Radii{0.0, options.tooth_free_radius, nullptr}; };
   // One step of a front (level, dist, label, origin, radii of its seed) from v to w: (level, rank, dist).
   auto step = [&](double level, double dist, int label, int origin, double radius, double free_radius,
-                  size_t v, size_t wi) {
-    const double d = dist + (mesh.positions[wi] - mesh.positions[v]).norm() *
+                  const Seed* shape, size_t v, size_t wi) {
+    const double d = dist + length(shape, mesh.positions[wi] - mesh.positions[v]) *
                                 (1.0 + options.concavity_weight * 0.5 * (barrier[v] + barrier[wi]));
     double lvl = level;
     const int w = static_cast<int>(wi);
     if (label == 0 || d > free_radius || barrier[wi] == options.painted_wall)
       lvl = std::max(lvl, level_of(w));
     if (label != 0) {
-      const double reach = options.euclidean_size
-                               ? (mesh.positions[wi] - mesh.positions[static_cast<size_t>(origin)]).norm()
-                               : d;
+      const double reach =
+          options.euclidean_size
+              ? length(shape, mesh.positions[wi] - mesh.positions[static_cast<size_t>(origin)])
+              : d;
       if (reach > radius)
         lvl = std::max(lvl, std::floor((reach - radius) * options.size_slope / options.level_step));
     }
@@ -133,9 +148,8 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
       if (is_free[vi] || st.labels[vi] < 0 || done[vi]) continue;
       done[vi] = 1;
       boundary.push_back(v);
-      const auto [radius, free_radius] =
-          st.labels[vi] > 0 ? radii_of(st.origin[vi]) : std::pair{0.0, options.tooth_free_radius};
-      push({st.level[vi], 2, st.dist[vi], v, st.labels[vi], st.origin[vi], radius, free_radius});
+      const Radii r = st.labels[vi] > 0 ? radii_of(st.origin[vi]) : gum_radii();
+      push({st.level[vi], 2, st.dist[vi], v, st.labels[vi], st.origin[vi], r.radius, r.free_radius, r.shape});
     }
   while (!heap.empty()) {
     std::pop_heap(heap.begin(), heap.end(), std::greater<>{});
@@ -154,8 +168,9 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
       const auto wi = static_cast<size_t>(w);
       if (done[wi] || !is_free[wi]) continue;
       const auto [lvl, rank, d] =
-          step(it.level, it.dist, it.label, it.origin, it.radius, it.free_radius, v, wi);
-      if (better(wi, lvl, rank, d)) push({lvl, rank, d, w, it.label, it.origin, it.radius, it.free_radius});
+          step(it.level, it.dist, it.label, it.origin, it.radius, it.free_radius, it.shape, v, wi);
+      if (better(wi, lvl, rank, d))
+        push({lvl, rank, d, w, it.label, it.origin, it.radius, it.free_radius, it.shape});
     }
   }
   for (int v : boundary) done[static_cast<size_t>(v)] = 0;
@@ -177,10 +192,9 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
       for (int u : topo.vertex_neighbors(w)) {
         const auto ui = static_cast<size_t>(u);
         if (st.labels[ui] < 0) continue;
-        const auto [radius, free_radius] =
-            st.labels[ui] > 0 ? radii_of(st.origin[ui]) : std::pair{0.0, options.tooth_free_radius};
-        const auto key =
-            step(st.level[ui], st.dist[ui], st.labels[ui], st.origin[ui], radius, free_radius, ui, wi);
+        const Radii r = st.labels[ui] > 0 ? radii_of(st.origin[ui]) : gum_radii();
+        const auto key = step(st.level[ui], st.dist[ui], st.labels[ui], st.origin[ui], r.radius,
+                              r.free_radius, r.shape, ui, wi);
         if (!found || key < best)
           found = true, best = key, best_label = st.labels[ui], best_origin = st.origin[ui];
       }

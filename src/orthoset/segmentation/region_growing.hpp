@@ -22,6 +22,10 @@ struct Seed {
   int label = 0;            ///< region id: 0 = gingiva, teeth > 0
   double radius = 0;        ///< mm: this tooth's GrowingOptions::tooth_radius (0 = the options' value)
   double free_radius = -1;  ///< mm: this tooth's GrowingOptions::tooth_free_radius (< 0 = the options' value)
+  /// A crown-shaped free area and size limit (teeth only): a step or offset e counts sqrt(e' M e) mm
+  /// towards this seed's free_radius and radius, M = `metric` (symmetric positive definite; an ellipsoid
+  /// instead of a ball). Zero: plain lengths.
+  Eigen::Matrix3d metric = Eigen::Matrix3d::Zero();
 };
 
 struct GrowingOptions {

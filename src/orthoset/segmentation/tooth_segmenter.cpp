@@ -6,6 +6,7 @@
 #include <set>
 
 #include "orthoset/mesh/error.hpp"
+#include "orthoset/segmentation/crown_shape.hpp"
 #include "orthoset/segmentation/thinning.hpp"
 
 namespace orthoset {
@@ -17,11 +18,9 @@ constexpr int kProvisionalBase = 900;
 // width of its type (permanent teeth, positions 1..8; textbook means) plus `margin`. 0 (the options'
 // tooth_radius) for a tooth not numbered yet or a negative margin.
 double crown_radius(int fdi, double margin) {
-  static constexpr double kUpper[9] = {0, 8.5, 6.5, 7.5, 7.0, 6.5, 10.0, 9.0, 8.5};
-  static constexpr double kLower[9] = {0, 5.0, 5.5, 6.5, 7.0, 7.0, 11.0, 10.0, 10.0};
-  const int quadrant = fdi / 10, position = fdi % 10;
-  if (margin < 0 || position < 1 || position > 8 || quadrant < 1 || quadrant > 4) return 0.0;
-  return 0.5 * (quadrant <= 2 ? kUpper[position] : kLower[position]) + margin;
+  const double width = typical_crown_width(fdi);
+  if (margin < 0 || width <= 0) return 0.0;
+  return 0.5 * width + margin;
 }
 
 // A numbered tooth's free radius (GrowingOptions::tooth_free_radius, mm): at most half its mean crown
@@ -66,6 +65,7 @@ ToothSegmenter::ToothSegmenter(Mesh mesh, SegmentationOptions options)
       detected_(concave_feature_region(mesh_, topo_, curvature_, options_.feature)),
       painter_(mesh_, topo_, detected_) {
   uncentred_free_radius_ = options_.growing.tooth_free_radius;
+  if (options_.crown_shaped_seeds) occlusal_axis_ = least_spread_axis(mesh_);
   cut_concavity_ = cut_concavity(mesh_, options_.smoothing);
   report(options_.progress, 0.6, "thinning");
   rethin_and_barrier(nullptr);
@@ -167,6 +167,14 @@ std::vector<Seed> ToothSegmenter::growth_seeds() const {
     out.push_back({seeds_[i].vertex, region_id(static_cast<int>(i)),
                    crown_radius(seeds_[i].fdi, options_.crown_radius_margin), free});
   }
+  if (options_.crown_shaped_seeds) {
+    // A numbered seed of the user's floods with its crown's shape (crown_shape.hpp).
+    std::vector<PlacedSeed> placed;
+    for (const ToothSeed& t : seeds_)
+      placed.push_back({mesh_.positions[static_cast<size_t>(t.vertex)], t.free_radius < 0 ? t.fdi : 0});
+    const std::vector<Eigen::Matrix3d> metrics = crown_metrics(placed, occlusal_axis_);
+    for (size_t i = 0; i < seeds_.size(); ++i) out[i].metric = metrics[i];
+  }
   const double c2 = options_.gum_seed_clearance * options_.gum_seed_clearance;
   auto far_from_teeth = [&](int v, double limit2) {
     for (const ToothSeed& s : seeds_)
@@ -212,8 +220,24 @@ void ToothSegmenter::full_segment() {
   finish(seeds);
 }
 
-void ToothSegmenter::local_segment(const std::vector<int>& ids, const std::vector<Vec3>& centres) {
+void ToothSegmenter::local_segment(const std::vector<int>& touched, const std::vector<Vec3>& centres) {
   const auto n = mesh_.positions.size();
+  const std::vector<Seed> seeds = growth_seeds();
+  // A tooth whose crown shape changed (a neighbour's seed moved, came or went) floods again too.
+  std::vector<int> ids = touched;
+  if (options_.crown_shaped_seeds) {
+    std::map<int, std::vector<const Eigen::Matrix3d*>> before, now;
+    for (const Seed& s : flood_seeds_)
+      if (s.label > 0) before[s.label].push_back(&s.metric);
+    for (const Seed& s : seeds)
+      if (s.label > 0) now[s.label].push_back(&s.metric);
+    for (const auto& [label, metrics] : now) {
+      const auto it = before.find(label);
+      bool same = it != before.end() && it->second.size() == metrics.size();
+      for (size_t k = 0; same && k < metrics.size(); ++k) same = *metrics[k] == *it->second[k];
+      if (!same) ids.push_back(label);
+    }
+  }
   if (mask_.size() != n) mask_.assign(n, 0);
   std::vector<char>& mask = mask_;  // all zero again at the end, even when a step throws
   std::vector<int> region;
@@ -263,7 +287,6 @@ void ToothSegmenter::local_segment(const std::vector<int>& ids, const std::vecto
         }
     }
   };
-  const std::vector<Seed> seeds = growth_seeds();
   // Seeds that appeared or went since the last flood (the gingiva's border seeds move with the teeth's).
   auto key = [](const Seed& s) { return std::pair{s.vertex, s.label}; };
   std::vector<std::pair<int, int>> now, before, changed;

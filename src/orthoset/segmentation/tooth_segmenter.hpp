@@ -48,6 +48,14 @@ struct SegmentationOptions {
   /// scan +0.0004 to +0.0041 (3 mm: smaller gains; 4 mm: less on one sample; 5 mm: -0.005). Automatic mode's
   /// second pass (set_centred_seeds) does not use it: there it cost FDI id 0.913 -> 0.888 on one sample.
   double centred_seed_keep_radius = 3.5;
+  /// Seeded mode's crown shape (with_centred_seeds copies it to crown_shaped_seeds): every numbered seed a
+  /// user placed (ToothSeed::free_radius < 0) floods with crown_metrics' metric (crown_shape.hpp), so that
+  /// its free area and size limit reach its type's mean depth / width times as far across the arch as
+  /// along it (upper premolars 1.3-1.4, canines 1.07, molars 1.1-1.2; 1 for upper incisors and lower
+  /// molars). On the 157 real scans, seeded (docs/segmentation.md, "Seeded mode, round 14 (seg14d)"):
+  /// mean tooth IoU 0.9285 -> 0.9327, missed 44 -> 24.
+  bool centred_seed_crown_shape = true;
+  bool crown_shaped_seeds = false;  ///< in effect now (off: automatic mode); read at construction too
   /// mm: a numbered tooth (FDI known: seeded mode, or corrections after numbering) grows with
   /// tooth_radius = half the mean mesio-distal width of its type + this; < 0: growing.tooth_radius for
   /// every tooth. Teeth not numbered yet always use growing.tooth_radius.
@@ -75,6 +83,7 @@ struct SegmentationOptions {
 inline SegmentationOptions with_centred_seeds(SegmentationOptions o) {
   o.growing.tooth_free_radius = o.centred_seed_free_radius;
   o.smoothing.cut_keep_radius = o.centred_seed_keep_radius;
+  o.crown_shaped_seeds = o.centred_seed_crown_shape;
   return o;
 }
 
@@ -163,14 +172,16 @@ class ToothSegmenter {
   /// After a stroke, undo or redo: re-segments the teeth next to a changed barrier and the gingiva near it.
   void resegment_after_paint();
   void full_segment();
-  /// Re-floods teeth `ids` and the gingiva within local_gum_radius of `centres`.
-  void local_segment(const std::vector<int>& ids, const std::vector<Vec3>& centres);
+  /// Re-floods teeth `touched` (and those whose crown shape changed) and the gingiva within
+  /// local_gum_radius of `centres`.
+  void local_segment(const std::vector<int>& touched, const std::vector<Vec3>& centres);
   /// Labels from the flood, refined and cleaned; with a `region`, only there (incremental updates).
   void finish(const std::vector<Seed>& seeds, std::span<const int> region = {});
 
   Mesh mesh_;
   SegmentationOptions options_;
-  double uncentred_free_radius_ = 0;  ///< mm: options_.growing.tooth_free_radius as constructed
+  double uncentred_free_radius_ = 0;    ///< mm: options_.growing.tooth_free_radius as constructed
+  Vec3 occlusal_axis_ = Vec3::UnitZ();  ///< least_spread_axis (with crown_shaped_seeds only)
   MeshTopology topo_;
   Curvature curvature_;
   std::vector<char> detected_;

@@ -1,0 +1,41 @@
+// The shape of a crown around a user's seed (seeded mode): the tooth type's textbook size and the line
+// through the neighbouring teeth's seeds give each seed a metric (Seed::metric) under which its flood's
+// free area and size limit are ellipsoids, longer bucco-lingually than along the arch.
+//
+// A seed a user clicks at a crown's centre lies on a cusp more often than at the crown's middle: on an
+// upper premolar it sits on one cusp and the other cusp lies 6-8 mm away across the central fissure,
+// beyond a round free disk and size limit sized by the mesio-distal width (docs/segmentation.md, "Seeded
+// mode, round 14 (seg14d)"). Lengths across the arch (in the occlusal plane) count width / depth times
+// as much as lengths along it; occlusal heights count in full.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "orthoset/mesh/mesh.hpp"
+
+namespace orthoset {
+
+/// mm: the mesio-distal crown width of a permanent tooth's type (FDI 11-48, textbook means; the flood's
+/// size limits, ToothSegmenter's crown radius; fdi_numbering has its own table); 0 for any other number.
+double typical_crown_width(int fdi);
+/// mm: the bucco-lingual crown depth of a permanent tooth's type (FDI 11-48, textbook means); 0 for any
+/// other number.
+double typical_crown_depth(int fdi);
+
+/// The direction in which the mesh's vertices spread least: an arch's occlusal axis, up to its sign.
+Vec3 least_spread_axis(const Mesh& mesh);
+
+struct PlacedSeed {
+  Vec3 position;  ///< mm
+  int fdi = 0;    ///< FDI number (0 = not numbered: no shape)
+};
+
+/// One metric per seed (Seed::metric): M = a a' + s² b b' + n n', with n = `occlusal` (unit), a the
+/// direction along the arch at the seed (the line from the previous to the next tooth of its arch that
+/// has a seed, in the occlusal plane), b = n x a across it, and s = min(1, width / depth) of its type.
+/// Zero (plain lengths) for a seed with no number, s = 1, or a tooth that has a seeded neighbour on one
+/// side only (the end of an arch). Several seeds of one number: the first one places the tooth.
+std::vector<Eigen::Matrix3d> crown_metrics(std::span<const PlacedSeed> seeds, const Vec3& occlusal);
+
+}  // namespace orthoset
