@@ -49,11 +49,12 @@ struct SegmentationOptions {
   /// second pass (set_centred_seeds) does not use it: there it cost FDI id 0.913 -> 0.888 on one sample.
   double centred_seed_keep_radius = 3.5;
   /// Seeded mode's crown shape (with_centred_seeds copies it to crown_shaped_seeds): every numbered seed a
-  /// user placed (ToothSeed::free_radius < 0) floods with crown_metrics' metric (crown_shape.hpp), so that
-  /// its free area and size limit reach its type's mean depth / width times as far across the arch as
-  /// along it (upper premolars 1.3-1.4, canines 1.07, molars 1.1-1.2; 1 for upper incisors and lower
-  /// molars). On the 157 real scans, seeded (docs/segmentation.md, "Seeded mode, round 14 (seg14d)"):
-  /// mean tooth IoU 0.9285 -> 0.9327, missed 44 -> 24.
+  /// user placed (ToothSeed::free_radius < 0) with a seeded neighbour on both sides floods with
+  /// crown_metrics' metric (crown_shape.hpp), so that its free area and size limit reach its type's mean
+  /// depth / width times as far across the arch as along it (upper premolars 1.29-1.38, canines
+  /// 1.07-1.15, molars 1.1-1.22, lower premolars 1.07-1.14; upper incisors and lower molars stay round).
+  /// On the 157 real scans, seeded (docs/segmentation.md, "Seeded mode, round 14 (seg14d)"): mean tooth
+  /// IoU 0.9285 -> 0.9327, missed 44 -> 24; automatic mode does not use it.
   bool centred_seed_crown_shape = true;
   bool crown_shaped_seeds = false;  ///< in effect now (off: automatic mode); read at construction too
   /// mm: a numbered tooth (FDI known: seeded mode, or corrections after numbering) grows with
