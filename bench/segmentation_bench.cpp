@@ -67,8 +67,11 @@ void BM_PaintStroke(benchmark::State& state, const fs::path& path, PaintMode mod
   // How much the stroke changes (so a stroke that changes nothing cannot pass for a fast one).
   const std::vector<int> before = seg.labels();
   seg.paint(stroke);
-  int relabelled = 0;
-  for (size_t u = 0; u < before.size(); ++u) relabelled += seg.labels()[u] != before[u] ? 1 : 0;
+  int relabelled = 0, to_gingiva = 0;
+  for (size_t u = 0; u < before.size(); ++u) {
+    relabelled += seg.labels()[u] != before[u] ? 1 : 0;
+    to_gingiva += seg.labels()[u] != before[u] && seg.labels()[u] == 0 ? 1 : 0;
+  }
   seg.undo_paint();
   if (seg.labels() != before) state.SkipWithError("undo did not restore the labels");
   for (auto _ : state) {  // the stroke only: its undo (an exact restore, not timed) follows untimed
@@ -80,6 +83,7 @@ void BM_PaintStroke(benchmark::State& state, const fs::path& path, PaintMode mod
   state.counters["faces"] = static_cast<double>(m.num_faces());
   state.counters["ops_per_iter"] = 1;
   state.counters["relabelled"] = relabelled;
+  state.counters["to_gingiva"] = to_gingiva;
 }
 BENCHMARK_CAPTURE(BM_PaintStroke, scan16k, kSmall, PaintMode::kAdd)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PaintStroke, scan200k, kLarge, PaintMode::kAdd)->Unit(benchmark::kMillisecond);
