@@ -1,55 +1,16 @@
 #include "orthoset/segmentation/feature_region.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <queue>
 #include <utility>
 
 #include "orthoset/mesh/measures.hpp"
+#include "orthoset/segmentation/vertex_link.hpp"
 
 namespace orthoset {
-namespace {
-
-constexpr int kMaxLink = 64;
-
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[static_cast<size_t>(i)] != i)
-    i = parent[static_cast<size_t>(i)] = parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
-  return i;
-}
-
-// The runs of v's link (neighbours joined by the edge opposite v in a face when both have the same flag):
-// run[i] = the run of neighbour i (a root index). Returns false for a vertex with too large a link.
-bool link_runs(const MeshTopology& topo, const std::vector<char>& flags, int v, std::vector<int>& run) {
-  const auto nbrs = topo.vertex_neighbors(v);
-  const int k = static_cast<int>(nbrs.size());
-  if (k == 0 || k > kMaxLink) return false;
-  run.resize(static_cast<size_t>(k));
-  for (int i = 0; i < k; ++i) run[static_cast<size_t>(i)] = i;
-  auto index_of = [&](int w) {
-    for (int i = 0; i < k; ++i)
-      if (nbrs[static_cast<size_t>(i)] == w) return i;
-    return -1;
-  };
-  for (int f : topo.vertex_faces(v)) {
-    int other[2], n_other = 0;
-    for (int c = 0; c < 3; ++c) {
-      const auto ev = topo.edge_vertices(topo.face_edge(f, c));
-      if (ev[0] != v && ev[1] != v) other[0] = ev[0], other[1] = ev[1], n_other = 2;
-    }
-    if (n_other != 2 || flags[static_cast<size_t>(other[0])] != flags[static_cast<size_t>(other[1])])
-      continue;
-    const int a = index_of(other[0]), b = index_of(other[1]);
-    if (a < 0 || b < 0) continue;
-    const int ra = find_root(run, a), rb = find_root(run, b);
-    if (ra != rb) run[static_cast<size_t>(ra)] = rb;
-  }
-  for (int i = 0; i < k; ++i) run[static_cast<size_t>(i)] = find_root(run, i);
-  return true;
-}
-
-}  // namespace
 
 int fill_collar_gaps(const Mesh& mesh, const MeshTopology& topo, std::vector<char>& flags,
                      std::span<const double> vertex_area, const FeatureOptions& options) {
@@ -60,7 +21,8 @@ int fill_collar_gaps(const Mesh& mesh, const MeshTopology& topo, std::vector<cha
   // run out before it exceeds collar_max_area is closed off by the gap.
   std::vector<int> stamp(static_cast<size_t>(n), 0), owner(static_cast<size_t>(n), -1);
   int current = 0;
-  std::vector<int> run, group;
+  std::array<int, kMaxLinkSize> run;
+  std::vector<int> group;
   std::vector<std::vector<int>> queue;
   std::vector<size_t> head;
   std::vector<double> group_area;
@@ -68,7 +30,8 @@ int fill_collar_gaps(const Mesh& mesh, const MeshTopology& topo, std::vector<cha
   std::vector<double> dist(static_cast<size_t>(n), std::numeric_limits<double>::infinity());
   std::vector<int> touched;
   for (int g = 0; g < n; ++g) {
-    if (flags[static_cast<size_t>(g)] || topo.is_boundary_vertex(g) || !link_runs(topo, flags, g, run))
+    if (flags[static_cast<size_t>(g)] || topo.is_boundary_vertex(g) ||
+        vertex_link_runs(topo, flags, g, run) == 0)
       continue;
     const auto nbrs = topo.vertex_neighbors(g);
     // Roots of band runs and of outside runs.
