@@ -17,6 +17,18 @@ Vec3 area_normal(const Mesh& mesh, const MeshTopology& topo, int v) {
   return n;
 }
 
+// The lowest-numbered crown other than v's own among v's neighbours (the crown v is in contact with), or
+// -1 where v touches no other crown.
+int other_crown_next_to(const MeshTopology& topo, const std::vector<int>& labels, int v) {
+  const int a = labels[static_cast<size_t>(v)];
+  int b = -1;
+  for (int w : topo.vertex_neighbors(v)) {
+    const int lw = labels[static_cast<size_t>(w)];
+    if (lw > 0 && lw != a) b = b < 0 ? lw : std::min(b, lw);
+  }
+  return b;
+}
+
 }  // namespace
 
 int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
@@ -52,11 +64,7 @@ int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::s
   auto decide = [&](int v) {
     const int a = labels[static_cast<size_t>(v)];
     if (a <= 0 || is_seed[static_cast<size_t>(v)]) return;
-    int b = -1;
-    for (int w : topo.vertex_neighbors(v)) {
-      const int lw = labels[static_cast<size_t>(w)];
-      if (lw > 0 && lw != a) b = b < 0 ? lw : std::min(b, lw);
-    }
+    const int b = other_crown_next_to(topo, labels, v);
     if (b < 0) return;
     // The vertices within plane_radius of v, reached through vertices within it.
     const Vec3& p = mesh.positions[static_cast<size_t>(v)];
@@ -125,11 +133,7 @@ int refine_contacts(const Mesh& mesh, const MeshTopology& topo, std::span<const 
   auto decide = [&](int v) {
     const int a = labels[static_cast<size_t>(v)];
     if (a <= 0 || is_seed[static_cast<size_t>(v)]) return;
-    int b = -1;
-    for (int w : topo.vertex_neighbors(v)) {
-      const int lw = labels[static_cast<size_t>(w)];
-      if (lw > 0 && lw != a) b = b < 0 ? lw : std::min(b, lw);
-    }
+    const int b = other_crown_next_to(topo, labels, v);
     if (b < 0) return;
     // The vertices within `rings` rings of v.
     near.assign(1, v);
