@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <iterator>
 #include <map>
 
@@ -23,22 +24,25 @@ int arch_place(int fdi) {
   return (quadrant <= 2 ? 0 : 16) + (quadrant == 1 || quadrant == 4 ? 8 - position : 7 + position);
 }
 
+// A per-type table's value for a permanent tooth (index: position 1..8, per jaw), 0 for any other number.
+double type_value(int fdi, const std::array<double, 9>& upper, const std::array<double, 9>& lower) {
+  const auto [quadrant, position] = quadrant_position(fdi);
+  if (quadrant == 0) return 0.0;
+  return (quadrant <= 2 ? upper : lower)[static_cast<size_t>(position)];
+}
+
 }  // namespace
 
 double typical_crown_width(int fdi) {
-  static constexpr double kUpper[9] = {0, 8.5, 6.5, 7.5, 7.0, 6.5, 10.0, 9.0, 8.5};
-  static constexpr double kLower[9] = {0, 5.0, 5.5, 6.5, 7.0, 7.0, 11.0, 10.0, 10.0};
-  const auto [quadrant, position] = quadrant_position(fdi);
-  if (quadrant == 0) return 0.0;
-  return quadrant <= 2 ? kUpper[position] : kLower[position];
+  static constexpr std::array<double, 9> kUpper{0, 8.5, 6.5, 7.5, 7.0, 6.5, 10.0, 9.0, 8.5};
+  static constexpr std::array<double, 9> kLower{0, 5.0, 5.5, 6.5, 7.0, 7.0, 11.0, 10.0, 10.0};
+  return type_value(fdi, kUpper, kLower);
 }
 
 double typical_crown_depth(int fdi) {
-  static constexpr double kUpper[9] = {0, 7.0, 6.0, 8.0, 9.0, 9.0, 11.0, 11.0, 10.0};
-  static constexpr double kLower[9] = {0, 6.0, 6.5, 7.5, 7.5, 8.0, 10.5, 10.0, 9.5};
-  const auto [quadrant, position] = quadrant_position(fdi);
-  if (quadrant == 0) return 0.0;
-  return quadrant <= 2 ? kUpper[position] : kLower[position];
+  static constexpr std::array<double, 9> kUpper{0, 7.0, 6.0, 8.0, 9.0, 9.0, 11.0, 11.0, 10.0};
+  static constexpr std::array<double, 9> kLower{0, 6.0, 6.5, 7.5, 7.5, 8.0, 10.5, 10.0, 9.5};
+  return type_value(fdi, kUpper, kLower);
 }
 
 Vec3 least_spread_axis(const Mesh& mesh) {
