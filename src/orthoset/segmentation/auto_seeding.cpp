@@ -208,7 +208,7 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
   std::vector<char> feature(static_cast<size_t>(n));
   for (int v = 0; v < n; ++v)
     feature[static_cast<size_t>(v)] = curvature.k_min[static_cast<size_t>(v)] < -options.candidate_threshold;
-  remove_small_components(mesh, topo, feature, 1, 1.0);
+  remove_small_components(area, topo, feature, 1, 1.0);
   std::vector<double> h(static_cast<size_t>(n));
   for (int v = 0; v < n; ++v)
     h[static_cast<size_t>(v)] = fr.local(mesh.positions[static_cast<size_t>(v)]).z();

@@ -159,9 +159,8 @@ std::vector<double> vertex_areas(const Mesh& mesh) {
   return a;
 }
 
-int remove_small_components(const Mesh& mesh, const MeshTopology& topo, std::vector<char>& flags, char value,
-                            double min_area) {
-  const std::vector<double> area = vertex_areas(mesh);
+int remove_small_components(std::span<const double> area, const MeshTopology& topo, std::vector<char>& flags,
+                            char value, double min_area) {
   const int n = topo.num_vertices();
   std::vector<char> seen(static_cast<size_t>(n), 0);
   std::vector<int> stack, comp;
@@ -195,9 +194,10 @@ std::vector<char> concave_feature_region(const Mesh& mesh, const MeshTopology& t
                                          const Curvature& curvature, const FeatureOptions& options) {
   std::vector<char> flags(mesh.positions.size(), 0);
   for (size_t v = 0; v < flags.size(); ++v) flags[v] = curvature.k_min[v] < -options.threshold;
-  remove_small_components(mesh, topo, flags, 1, options.min_speck_area);
-  remove_small_components(mesh, topo, flags, 0, options.min_hole_area);
-  if (options.collar_min_extent > 0) fill_collar_gaps(mesh, topo, flags, vertex_areas(mesh), options);
+  const std::vector<double> area = vertex_areas(mesh);
+  remove_small_components(area, topo, flags, 1, options.min_speck_area);
+  remove_small_components(area, topo, flags, 0, options.min_hole_area);
+  if (options.collar_min_extent > 0) fill_collar_gaps(mesh, topo, flags, area, options);
   return flags;
 }
 

@@ -49,10 +49,10 @@ std::vector<char> concave_feature_region(const Mesh& mesh, const MeshTopology& t
 int fill_collar_gaps(const Mesh& mesh, const MeshTopology& topo, std::vector<char>& flags,
                      std::span<const double> vertex_area, const FeatureOptions& options);
 
-/// Removes connected components of `value` in `flags` (vertex graph) whose area (one third of the incident
-/// face areas per vertex, mm²) is below min_area, setting them to !value. Returns the number removed.
-int remove_small_components(const Mesh& mesh, const MeshTopology& topo, std::vector<char>& flags, char value,
-                            double min_area);
+/// Removes connected components of `value` in `flags` (vertex graph) whose area (the sum of their
+/// `vertex_area`s, mm²: vertex_areas) is below min_area, setting them to !value. Returns the number removed.
+int remove_small_components(std::span<const double> vertex_area, const MeshTopology& topo,
+                            std::vector<char>& flags, char value, double min_area);
 
 /// Vertex areas (one third of the incident face areas, mm²).
 std::vector<double> vertex_areas(const Mesh& mesh);
