@@ -83,4 +83,23 @@ std::vector<Eigen::Matrix3d> crown_metrics(std::span<const PlacedSeed> seeds, co
   return out;
 }
 
+std::vector<CrownCell> crown_cells(std::span<const PlacedSeed> seeds) {
+  std::vector<CrownCell> out(seeds.size());
+  std::map<int, const PlacedSeed*> placed;  // arch place -> that tooth's first seed
+  for (const PlacedSeed& s : seeds)
+    if (arch_place(s.fdi) >= 0) placed.try_emplace(arch_place(s.fdi), &s);
+  auto rival = [](const PlacedSeed* s) { return CellRival{s->position, 0.5 * typical_crown_width(s->fdi)}; };
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    const int place = arch_place(seeds[i].fdi);
+    if (place < 0) continue;
+    out[i].scale = 0.5 * typical_crown_width(seeds[i].fdi);
+    const auto at = placed.find(place);
+    if (at != placed.begin() && std::prev(at)->first / 16 == place / 16)
+      out[i].rivals[0] = rival(std::prev(at)->second);
+    const auto next = std::next(at);
+    if (next != placed.end() && next->first / 16 == place / 16) out[i].rivals[1] = rival(next->second);
+  }
+  return out;
+}
+
 }  // namespace orthoset

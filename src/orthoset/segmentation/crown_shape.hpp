@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "orthoset/mesh/mesh.hpp"
+#include "orthoset/segmentation/region_growing.hpp"
 
 namespace orthoset {
 
@@ -37,5 +38,17 @@ struct PlacedSeed {
 /// Zero (plain lengths) for a seed with no number, s = 1, or a tooth that has a seeded neighbour on one
 /// side only (the end of an arch). Several seeds of one number: the first one places the tooth.
 std::vector<Eigen::Matrix3d> crown_metrics(std::span<const PlacedSeed> seeds, const Vec3& occlusal);
+
+/// A seed's cell among its neighbours along the arch (Seed::cell_scale, Seed::rivals).
+struct CrownCell {
+  double scale = 0;  ///< mm: half the typical mesio-distal width of its type (0: no number, no cell)
+  std::array<CellRival, 2> rivals{};
+};
+
+/// One cell per seed: a numbered seed's rivals are the previous and the next tooth of its arch that has a
+/// seed (the first seed of that number), each with its own scale. The crown of a tooth seeded at its
+/// centre ends at the contact with its neighbour, which lies where the lengths from the two seeds are
+/// about in the ratio of the two crowns' widths.
+std::vector<CrownCell> crown_cells(std::span<const PlacedSeed> seeds);
 
 }  // namespace orthoset

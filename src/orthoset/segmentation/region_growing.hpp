@@ -10,6 +10,7 @@
 // Cost O(V log V).
 #pragma once
 
+#include <array>
 #include <span>
 #include <vector>
 
@@ -17,6 +18,12 @@
 #include "orthoset/mesh/topology.hpp"
 
 namespace orthoset {
+
+/// A neighbouring tooth's seed, as a rival of a tooth's cell (Seed::rivals).
+struct CellRival {
+  Vec3 position = Vec3::Zero();  ///< mm: the neighbour's seed
+  double scale = 0;              ///< mm: the neighbour's cell scale (0 = no rival)
+};
 
 struct Seed {
   int vertex = -1;          ///< seed vertex
@@ -27,6 +34,13 @@ struct Seed {
   /// towards this seed's free_radius and radius, M = `metric` (symmetric positive definite; an ellipsoid
   /// instead of a ball). Zero: plain lengths.
   Eigen::Matrix3d metric = Eigen::Matrix3d::Zero();
+  /// Cell rule (teeth only): a tooth keeps to its cell among its neighbours along the arch, a
+  /// multiplicatively weighted Voronoi cell. At a vertex p whose length from this seed, L, exceeds
+  /// (1 + GrowingOptions::cell_margin) x cell_scale / r.scale x the length from a rival r's seed (both
+  /// lengths in this seed's metric), the level rises by cell_slope per mm of the excess. cell_scale (mm):
+  /// half the tooth's typical mesio-distal width; 0 = no cell.
+  double cell_scale = 0;
+  std::array<CellRival, 2> rivals{};  ///< the previous and the next seeded tooth of the arch (scale 0: none)
 };
 
 struct GrowingOptions {
@@ -63,6 +77,10 @@ struct GrowingOptions {
   /// 2.5 mm): there the rule does not apply (docs/segmentation.md, "Barriers and the palatal collar").
   bool teeth_yield_at_walls = true;
   double wall_yield_radius = 3.0;
+  /// Cell rule (Seed::cell_scale): the slack before a tooth's level rises beyond its cell (a fraction of
+  /// the normalised length), and the rise (1/mm per mm).
+  double cell_margin = 0.5;
+  double cell_slope = 1.0;
 };
 
 /// The flood's result per vertex: label (-1 = unreached), and the key it was reached with, so that a

@@ -173,7 +173,11 @@ std::vector<Seed> ToothSegmenter::growth_seeds() const {
     for (const ToothSeed& t : seeds_)
       placed.push_back({mesh_.positions[static_cast<size_t>(t.vertex)], t.free_radius < 0 ? t.fdi : 0});
     const std::vector<Eigen::Matrix3d> metrics = crown_metrics(placed, occlusal_axis_);
-    for (size_t i = 0; i < seeds_.size(); ++i) out[i].metric = metrics[i];
+    const std::vector<CrownCell> cells = crown_cells(placed);
+    for (size_t i = 0; i < seeds_.size(); ++i) {
+      out[i].metric = metrics[i];
+      if (options_.crown_cells) out[i].cell_scale = cells[i].scale, out[i].rivals = cells[i].rivals;
+    }
   }
   const double c2 = options_.gum_seed_clearance * options_.gum_seed_clearance;
   auto far_from_teeth = [&](int v, double limit2) {
@@ -223,18 +227,24 @@ void ToothSegmenter::full_segment() {
 void ToothSegmenter::local_segment(const std::vector<int>& touched, const std::vector<Vec3>& centres) {
   const auto n = mesh_.positions.size();
   const std::vector<Seed> seeds = growth_seeds();
-  // A tooth whose crown shape changed (a neighbour's seed moved, came or went) floods again too.
+  // A tooth whose crown shape or cell changed (a neighbour's seed moved, came or went) floods again too.
   std::vector<int> ids = touched;
   if (options_.crown_shaped_seeds) {
-    std::map<int, std::vector<const Eigen::Matrix3d*>> before, now;
+    auto same_shape = [](const Seed& a, const Seed& b) {
+      bool same = a.metric == b.metric && a.cell_scale == b.cell_scale;
+      for (size_t k = 0; k < a.rivals.size(); ++k)
+        same = same && a.rivals[k].position == b.rivals[k].position && a.rivals[k].scale == b.rivals[k].scale;
+      return same;
+    };
+    std::map<int, std::vector<const Seed*>> before, now;
     for (const Seed& s : flood_seeds_)
-      if (s.label > 0) before[s.label].push_back(&s.metric);
+      if (s.label > 0) before[s.label].push_back(&s);
     for (const Seed& s : seeds)
-      if (s.label > 0) now[s.label].push_back(&s.metric);
-    for (const auto& [label, metrics] : now) {
+      if (s.label > 0) now[s.label].push_back(&s);
+    for (const auto& [label, shapes] : now) {
       const auto it = before.find(label);
-      bool same = it != before.end() && it->second.size() == metrics.size();
-      for (size_t k = 0; same && k < metrics.size(); ++k) same = *metrics[k] == *it->second[k];
+      bool same = it != before.end() && it->second.size() == shapes.size();
+      for (size_t k = 0; same && k < shapes.size(); ++k) same = same_shape(*shapes[k], *it->second[k]);
       if (!same) ids.push_back(label);
     }
   }

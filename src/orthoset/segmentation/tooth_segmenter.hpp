@@ -57,6 +57,10 @@ struct SegmentationOptions {
   /// IoU 0.9285 -> 0.9327, missed 44 -> 24; automatic mode does not use it.
   bool centred_seed_crown_shape = true;
   bool crown_shaped_seeds = false;  ///< in effect now (off: automatic mode); read at construction too
+  /// With crown_shaped_seeds: every numbered seed of the user's also keeps to its cell among its seeded
+  /// neighbours along the arch (crown_cells, crown_shape.hpp; Seed::cell_scale). On the 157 real scans,
+  /// seeded (docs/segmentation.md, "Seeded mode, round 15 (seg15c)"): mean tooth IoU 0.9325 -> 0.9331.
+  bool crown_cells = true;
   /// mm: a numbered tooth (FDI known: seeded mode, or corrections after numbering) grows with
   /// tooth_radius = half the mean mesio-distal width of its type + this; < 0: growing.tooth_radius for
   /// every tooth. Teeth not numbered yet always use growing.tooth_radius.
