@@ -100,5 +100,88 @@ TEST(CrownShape, TheFloodsFreeAreaAndSizeLimitFollowTheMetric) {
   }
 }
 
+// A numbered seed's cell: its scale is half its type's width; its rivals are the nearest seeded teeth of its
+// arch on either side (the first seed of that number), each with its own scale; not the other jaw, not a
+// seed with no number.
+TEST(CrownShape, CellsAreTheSeededNeighboursAlongTheArch) {
+  const std::vector<PlacedSeed> seeds{{{-7.5, 0, 0}, 13}, {{0, 0.5, 0}, 14}, {{7, 0, 0}, 15},
+                                      {{8, 0, 0}, 15},    {{-3, 0, 0}, 0},   {{20, 0, 0}, 17},
+                                      {{40, 0, 0}, 21},   {{40, 0, -9}, 31}};
+  const std::vector<CrownCell> c = crown_cells(seeds);
+  ASSERT_EQ(c.size(), seeds.size());
+  auto rival_is = [&](size_t i, size_t side, int of) {
+    const CellRival& r = c[i].rivals[side];
+    if (of < 0) return r.scale == 0.0;
+    return r.position == seeds[static_cast<size_t>(of)].position &&
+           r.scale == 0.5 * typical_crown_width(seeds[static_cast<size_t>(of)].fdi);
+  };
+  EXPECT_EQ(c[1].scale, 0.5 * typical_crown_width(14));
+  // From the patient's right to left: 17, 15, 14, 13, (12, 11 not seeded), 21.
+  EXPECT_TRUE(rival_is(1, 0, 2));  // 14: the first seed of 15, and 13
+  EXPECT_TRUE(rival_is(1, 1, 0));
+  for (size_t i : {2, 3}) {  // both seeds of 15: 17 (16 has no seed) and 14
+    EXPECT_TRUE(rival_is(i, 0, 5));
+    EXPECT_TRUE(rival_is(i, 1, 1));
+  }
+  EXPECT_TRUE(rival_is(5, 0, -1));  // 17 ends the row
+  EXPECT_TRUE(rival_is(5, 1, 2));
+  EXPECT_TRUE(rival_is(0, 0, 1));  // 13: 14 and, across the unseeded incisors, 21
+  EXPECT_TRUE(rival_is(0, 1, 6));
+  EXPECT_TRUE(rival_is(6, 0, 0));
+  EXPECT_TRUE(rival_is(6, 1, -1));
+  EXPECT_TRUE(rival_is(7, 0, -1));  // the lower 31 has no seeded neighbour in its arch
+  EXPECT_TRUE(rival_is(7, 1, -1));
+  EXPECT_GT(c[7].scale, 0.0);
+  // No number: no cell, and no rival of anyone.
+  EXPECT_EQ(c[4].scale, 0.0);
+  for (const CrownCell& cell : c)
+    for (const CellRival& r : cell.rivals) EXPECT_NE(r.position, seeds[4].position);
+}
+
+// The flood honours a seed's cell: on a flat grid with no barrier but a groove ringing the neighbour's
+// seed (1 mm round it), the tooth whose path is flat takes the neighbour's whole crown beyond the groove
+// without cells; with them it stops at (1 + cell_margin) x the weighted midpoint and the neighbour, across
+// its groove, keeps its side.
+TEST(CrownShape, AToothKeepsToItsCellAgainstANeighbourBehindAGroove) {
+  Mesh m;
+  const int k = 97;
+  for (int j = 0; j < k; ++j)
+    for (int i = 0; i < k; ++i) m.positions.push_back({-12 + 0.25 * i, -12 + 0.25 * j, 0});
+  for (int j = 0; j + 1 < k; ++j)
+    for (int i = 0; i + 1 < k; ++i) {
+      const int a = j * k + i;
+      m.faces.push_back({a, a + 1, a + k + 1});
+      m.faces.push_back({a, a + k + 1, a + k});
+    }
+  const MeshTopology topo(m);
+  auto at = [&](double x, double y) {
+    return static_cast<size_t>(std::lround((y + 12) / 0.25) * k + std::lround((x + 12) / 0.25));
+  };
+  const Vec3 pa(-4, 0, 0), pb(4, 0, 0);
+  std::vector<double> barrier(m.positions.size(), 0.0);
+  for (size_t v = 0; v < m.positions.size(); ++v) {
+    const double r = (m.positions[v] - pb).norm();
+    if (r > 0.9 && r < 1.2) barrier[v] = 1.0;  // the groove round b's seed
+  }
+  GrowingOptions o;
+  o.size_slope = 0;
+  Seed a{static_cast<int>(at(-4, 0)), 1, 100.0, 0.5}, b{static_cast<int>(at(4, 0)), 2, 100.0, 0.5};
+  const GrowthState plain = grow_regions(m, topo, barrier, std::vector<Seed>{a, b}, o);
+  EXPECT_EQ(plain.labels[at(6, 0)], 1);  // a took b's crown beyond the groove
+  EXPECT_EQ(plain.labels[at(4, 3)], 1);
+  EXPECT_EQ(plain.labels[at(4, 0)], 2);
+  a.cell_scale = 3.5, b.cell_scale = 3.5;
+  a.rivals[1] = {pb, 3.5};
+  b.rivals[0] = {pa, 3.5};
+  const GrowthState cells = grow_regions(m, topo, barrier, std::vector<Seed>{a, b}, o);
+  EXPECT_EQ(cells.labels[at(6, 0)], 2);
+  EXPECT_EQ(cells.labels[at(4, 3)], 2);
+  EXPECT_EQ(cells.labels[at(4, 0)], 2);
+  // a keeps its own side and the slack: 1.5 x the length to b's seed.
+  EXPECT_EQ(cells.labels[at(-8, 0)], 1);
+  EXPECT_EQ(cells.labels[at(0.5, 0)], 1);
+  EXPECT_EQ(cells.labels[at(-4, 8)], 1);
+}
+
 }  // namespace
 }  // namespace orthoset

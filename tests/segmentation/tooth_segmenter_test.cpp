@@ -85,6 +85,39 @@ TEST(ToothSegmenter, CrownShapedSeedsKeepBothCuspsOfUpperPremolars) {
   EXPECT_GT(tooth_iou(shaped, s.gt), tooth_iou(round, s.gt) + 0.1);
 }
 
+// Seeded mode's cells (crown_cells): a lower incisor whose seed lies behind its own incisal groove was
+// flooded from its neighbour across a weak contact (the whole corpus, seeded: iosseg-076-lower 31 / 43
+// 0.59 / 0.71 -> 0.90 / 0.92, iosseg-046-lower 41 0.68 -> 0.92, measured; no tooth lost more than 0.02).
+TEST(ToothSegmenter, CellsKeepLowerIncisorsFromTheirNeighbours) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  auto iou = [](const Scan& s, const std::vector<int>& labels, int fdi) {
+    int both = 0, either = 0;
+    for (size_t v = 0; v < labels.size(); ++v) {
+      both += labels[v] == fdi && s.gt.labels[v] == fdi;
+      either += labels[v] == fdi || s.gt.labels[v] == fdi;
+    }
+    return static_cast<double>(both) / either;
+  };
+  for (const auto& [id, teeth] : std::vector<std::pair<std::string, std::vector<int>>>{
+           {"iosseg-076-lower", {31, 43}}, {"iosseg-046-lower", {41}}}) {
+    const Scan s = load(id);
+    auto segment = [&](bool cells) {
+      SegmentationOptions o = with_centred_seeds({});
+      EXPECT_TRUE(o.crown_cells);
+      o.crown_cells = cells;
+      ToothSegmenter seg(s.mesh, o);
+      seg.set_seeds(gt_seeds(s));
+      return seg.labels();
+    };
+    const std::vector<int> without = segment(false), with = segment(true);
+    for (int fdi : teeth) {
+      EXPECT_LT(iou(s, without, fdi), 0.75) << id << " " << fdi;
+      EXPECT_GT(iou(s, with, fdi), 0.85) << id << " " << fdi;
+    }
+    EXPECT_GT(tooth_iou(with, s.gt), tooth_iou(without, s.gt)) << id;
+  }
+}
+
 // Moving, adding or deleting a seed changes its neighbours' crown shapes (the line through their
 // neighbours' seeds): with the exact flood and no outline post-processing the incremental result is still a
 // full run's, for moves of 2 mm along the arch.

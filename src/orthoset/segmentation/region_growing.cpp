@@ -18,8 +18,8 @@ struct Item {
   int vertex, label, origin;
   double radius;       // the origin seed's tooth_radius (mm)
   double free_radius;  // the origin seed's tooth_free_radius (mm)
-  const Seed* shape;   // the origin seed when it has a metric (Seed::metric), else nullptr
-  const Seed* cell;    // the origin seed when it has a cell (Seed::cell_scale), else nullptr
+  const Seed*
+      seed;  // the origin seed when it has a metric or a cell (Seed::metric, cell_scale), else nullptr
   bool operator>(const Item& o) const {
     if (level != o.level) return level > o.level;
     if (rank != o.rank) return rank > o.rank;
@@ -87,10 +87,12 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
     return shape ? std::sqrt(std::max(0.0, e.dot(shape->metric * e))) : e.norm();
   };
   auto shape_of = [](const Seed& s) { return s.label > 0 && !s.metric.isZero(0) ? &s : nullptr; };
-  auto cell_of = [](const Seed& s) { return s.label > 0 && s.cell_scale > 0 ? &s : nullptr; };
+  // The origin seed an item carries: one with a metric or a cell (else plain lengths, no cell).
+  auto shaped = [&](const Seed& s) {
+    return shape_of(s) || (s.label > 0 && s.cell_scale > 0) ? &s : nullptr;
+  };
   // The level a front of `cell`'s tooth needs at p by the cell rule (0 inside its cell; see the header).
-  auto cell_level = [&](const Seed* cell, const Vec3& p) {
-    const Seed* shape = shape_of(*cell);
+  auto cell_level = [&](const Seed* cell, const Seed* shape, const Vec3& p) {
     const double own = length(shape, p - mesh.positions[static_cast<size_t>(cell->vertex)]);
     double excess = 0;
     for (const CellRival& r : cell->rivals)
@@ -104,22 +106,20 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
     if (!is_free[static_cast<size_t>(s.vertex)]) continue;
     if (!better(static_cast<size_t>(s.vertex), 0.0, 2, 0.0)) continue;
     push({0.0, 2, 0.0, s.vertex, s.label, s.vertex, s.radius > 0 ? s.radius : options.tooth_radius,
-          s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius, shape_of(s), cell_of(s)});
+          s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius, shaped(s)});
   }
   // The tooth seeds' radii, for the fronts re-emitted from unchanged vertices (found by origin).
   struct Radii {
     double radius, free_radius;
-    const Seed* shape;
-    const Seed* cell;
+    const Seed* seed;
   };
   thread_local std::vector<std::pair<int, Radii>> tooth_radii;
   tooth_radii.clear();
   for (const Seed& s : seeds)
     if (s.label > 0)
-      tooth_radii.push_back(
-          {s.vertex,
-           {s.radius > 0 ? s.radius : options.tooth_radius,
-            s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius, shape_of(s), cell_of(s)}});
+      tooth_radii.push_back({s.vertex,
+                             {s.radius > 0 ? s.radius : options.tooth_radius,
+                              s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius, shaped(s)}});
   std::sort(tooth_radii.begin(), tooth_radii.end(), [](const auto& a, const auto& b) {
     return std::tuple{a.first, a.second.radius, a.second.free_radius} <
            std::tuple{b.first, b.second.radius, b.second.free_radius};
@@ -128,12 +128,13 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
     const auto it = std::lower_bound(tooth_radii.begin(), tooth_radii.end(), origin,
                                      [](const auto& e, int o) { return e.first < o; });
     if (it != tooth_radii.end() && it->first == origin) return it->second;
-    return Radii{options.tooth_radius, options.tooth_free_radius, nullptr, nullptr};
+    return Radii{options.tooth_radius, options.tooth_free_radius, nullptr};
   };
-  auto gum_radii = [&] { return Radii{0.0, options.tooth_free_radius, nullptr, nullptr}; };
+  auto gum_radii = [&] { return Radii{0.0, options.tooth_free_radius, nullptr}; };
   // One step of a front (level, dist, label, origin, radii of its seed) from v to w: (level, rank, dist).
   auto step = [&](double level, double dist, int label, int origin, double radius, double free_radius,
-                  const Seed* shape, const Seed* cell, size_t v, size_t wi) {
+                  const Seed* seed, size_t v, size_t wi) {
+    const Seed* shape = seed ? shape_of(*seed) : nullptr;
     const double d = dist + length(shape, mesh.positions[wi] - mesh.positions[v]) *
                                 (1.0 + options.concavity_weight * 0.5 * (barrier[v] + barrier[wi]));
     double lvl = level;
@@ -152,7 +153,7 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
               : d;
       if (reach > radius)
         lvl = std::max(lvl, std::floor((reach - radius) * options.size_slope / options.level_step));
-      if (cell) lvl = std::max(lvl, cell_level(cell, mesh.positions[wi]));
+      if (seed && seed->cell_scale > 0) lvl = std::max(lvl, cell_level(seed, shape, mesh.positions[wi]));
     }
     // Ridge rule (see the header): a front stepping from a flat vertex onto a vertex whose own barrier
     // sets the level wins a tie of levels there, the gingiva before a tooth.
@@ -170,8 +171,7 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
       done[vi] = 1;
       boundary.push_back(v);
       const Radii r = st.labels[vi] > 0 ? radii_of(st.origin[vi]) : gum_radii();
-      push({st.level[vi], 2, st.dist[vi], v, st.labels[vi], st.origin[vi], r.radius, r.free_radius, r.shape,
-            r.cell});
+      push({st.level[vi], 2, st.dist[vi], v, st.labels[vi], st.origin[vi], r.radius, r.free_radius, r.seed});
     }
   while (!heap.empty()) {
     std::pop_heap(heap.begin(), heap.end(), std::greater<>{});
@@ -190,9 +190,9 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
       const auto wi = static_cast<size_t>(w);
       if (done[wi] || !is_free[wi]) continue;
       const auto [lvl, rank, d] =
-          step(it.level, it.dist, it.label, it.origin, it.radius, it.free_radius, it.shape, it.cell, v, wi);
+          step(it.level, it.dist, it.label, it.origin, it.radius, it.free_radius, it.seed, v, wi);
       if (better(wi, lvl, rank, d))
-        push({lvl, rank, d, w, it.label, it.origin, it.radius, it.free_radius, it.shape, it.cell});
+        push({lvl, rank, d, w, it.label, it.origin, it.radius, it.free_radius, it.seed});
     }
   }
   for (int v : boundary) done[static_cast<size_t>(v)] = 0;
@@ -216,7 +216,7 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
         if (st.labels[ui] < 0) continue;
         const Radii r = st.labels[ui] > 0 ? radii_of(st.origin[ui]) : gum_radii();
         const auto key = step(st.level[ui], st.dist[ui], st.labels[ui], st.origin[ui], r.radius,
-                              r.free_radius, r.shape, r.cell, ui, wi);
+                              r.free_radius, r.seed, ui, wi);
         if (!found || key < best)
           found = true, best = key, best_label = st.labels[ui], best_origin = st.origin[ui];
       }

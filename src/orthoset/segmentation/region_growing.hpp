@@ -6,6 +6,8 @@
 // `level_step`; thinned-boundary vertices carry `wall`), ties broken by the shorter path (mm). So a tooth
 // floods its crown, stops at its groove, and only where the groove is broken do the fronts meet halfway.
 // Beyond a wall the gingiva wins over a tooth that had to cross one too (GrowingOptions, wall rule).
+// A seed may carry a crown shape (Seed::metric) and a cell among its neighbours (Seed::cell_scale): seeded
+// mode's user seeds, whose teeth are numbered.
 // Boundary vertices of the thinned feature get the label of whichever region claims them first.
 // Cost O(V log V).
 #pragma once
@@ -77,8 +79,11 @@ struct GrowingOptions {
   /// 2.5 mm): there the rule does not apply (docs/segmentation.md, "Barriers and the palatal collar").
   bool teeth_yield_at_walls = true;
   double wall_yield_radius = 3.0;
-  /// Cell rule (Seed::cell_scale): the slack before a tooth's level rises beyond its cell (a fraction of
-  /// the normalised length), and the rise (1/mm per mm).
+  /// Cell rule (Seed::cell_scale): the slack beyond a tooth's cell before its level rises (a fraction of
+  /// the weighted length to the rival: a seed is not always at its crown's middle, nor a crown of its
+  /// type's width), and the rise (1/mm per mm of excess: ten times the size slope, so that a neighbour
+  /// behind a groove of its own keeps its crown). Seeded mode, 157 scans: margin 0.35 / 0.5 gave mean
+  /// tooth IoU 0.9330 / 0.9331, 0.2 / 0.7 lower (docs/segmentation.md, "Seeded mode, round 15 (seg15c)").
   double cell_margin = 0.5;
   double cell_slope = 1.0;
 };
