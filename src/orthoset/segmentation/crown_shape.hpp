@@ -6,7 +6,9 @@
 // upper premolar it sits on one cusp and the other cusp lies 6-8 mm away across the central fissure,
 // beyond a round free disk and size limit sized by the mesio-distal width (docs/segmentation.md, "Seeded
 // mode, round 14 (seg14d)"). Lengths across the arch (in the occlusal plane) count width / depth times
-// as much as lengths along it; occlusal heights count in full.
+// as much as lengths along it; occlusal heights count in full. Each seed also gets a cell among its
+// seeded neighbours along the arch (crown_cells, Seed::cell_scale): its flood does not reach far past the
+// contact with the next crown (docs/segmentation.md, "Seeded mode, round 15 (seg15c)").
 #pragma once
 
 #include <span>
