@@ -212,15 +212,17 @@ TEST(SmoothOutlines, FollowsItsOwnConcavityNotTheThinnedBoundaryOnAFineMesh) {
 }
 
 // cut_concavity: the one-ring concavity (1/mm) on a mesh whose median edge is under cut_fine_below, none on
-// a coarser one (the labelled real scans' median edges are 0.61-0.93 mm: they keep the barrier). Inside a
-// sphere of radius 10 mm (faces turned inward) the concavity is 1/10 mm everywhere.
+// a coarser one (the labelled real scans' median edges are 0.61-1.12 mm: those over 0.75 mm keep the
+// barrier; seg15a moved the threshold from 0.4 mm, so a 20k-vertex synthetic arch's 0.63 mm edges and
+// those of 9 real scans get the fine cut). Inside a sphere of radius 10 mm (faces turned inward) the
+// concavity is 1/10 mm everywhere.
 TEST(SmoothOutlines, HasAConcavityOfItsOwnOnlyOnAFineMesh) {
-  for (const int subdivisions : {4, 6}) {  // ~0.65 mm and ~0.16 mm edges
+  for (const int subdivisions : {3, 4, 6}) {  // ~1.3 mm, ~0.65 mm and ~0.16 mm edges
     Mesh m = test::icosphere(subdivisions, 10.0);
     for (auto& f : m.faces) std::swap(f[1], f[2]);
-    EXPECT_EQ(SmoothingOptions{}.cut_fine_below, 0.4);  // on by default again since round 12 (seg12a)
+    EXPECT_EQ(SmoothingOptions{}.cut_fine_below, 0.75);  // seg15a (0.4 since round 12, seg12a)
     const std::vector<double> c = cut_concavity(m);
-    if (subdivisions == 4) {
+    if (subdivisions == 3) {
       EXPECT_TRUE(c.empty());
       continue;
     }

@@ -74,13 +74,15 @@ SynthOptions demo_options() {
 }
 
 // Measured 2026-12-15 (seg6a + seg6b): 14/14 matched, tooth IoU 0.955, id 1.0 (seg5a, before the exact
-// labels and the second pass: 13/14, 0.861, id 0.93); with cut_floor 0.01 (seg8a) 0.9578 (floor 0.95).
+// labels and the second pass: 13/14, 0.861, id 0.93); with cut_floor 0.01 (seg8a) 0.9578 (floor 0.95);
+// round 15 (seg15a: the fine cut on edges under 0.75 mm, SmoothingOptions::cut_fine_below) 0.9590 -> 0.9640
+// (floor 0.96).
 TEST(SyntheticSegmentation, AutomaticModeOnAnOpenUpperArch) {
   const auto r = segment_synthetic(Jaw::kUpper, 1, false, Jaw::kUnknown);
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
   EXPECT_EQ(r.missed, 0);
   EXPECT_EQ(r.extra, 0);
-  EXPECT_GE(r.tooth_iou, 0.95);
+  EXPECT_GE(r.tooth_iou, 0.96);
   EXPECT_EQ(r.id_rate, 1.0);
 }
 
@@ -103,13 +105,14 @@ TEST(SyntheticSegmentation, SeededOutlines) {
 }
 
 // Measured 2026-12-15 (seg6a + seg6b): 14/14 matched, id 1.0, tooth IoU 0.949 (first pass alone 0.920;
-// seg5a: 0.891); with cut_floor 0.01 (seg8a) 0.9532 (floor 0.95).
+// seg5a: 0.891); with cut_floor 0.01 (seg8a) 0.9532 (floor 0.95); round 15 (seg15a: the fine cut on
+// edges under 0.75 mm) 0.9535 -> 0.9574 (floor 0.955).
 TEST(SyntheticSegmentation, AutomaticModeOnAClosedLowerArch) {
   const auto r = segment_synthetic(Jaw::kLower, 2, true, Jaw::kUnknown);
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
   EXPECT_EQ(r.missed, 0);
   EXPECT_EQ(r.extra, 0);
-  EXPECT_GE(r.tooth_iou, 0.95);
+  EXPECT_GE(r.tooth_iou, 0.955);
   EXPECT_EQ(r.id_rate, 1.0);
 }
 
@@ -210,7 +213,10 @@ TEST(SyntheticSegmentation, AutomaticModeAtTheDefaultResolutionOnHeldOutArches) 
 // and with them out 11-13 would give 0.983; but those disks are what keeps 13 out of the palatal collar
 // (TheDemosCanineStaysOutOfThePalatalCollar). Round 14 (seg14b, 2026-12-16): the demo upper reaches it
 // (0.9804: the collar closed off and given to the gingiva); still short: 20k 0.9590 / 0.9535, seed 4
-// 0.9789, seed 6 0.979886, demo lower 0.9786.
+// 0.9789, seed 6 0.979886, demo lower 0.9786. Round 15 (seg15a, 2026-12-16): with the fine cut on meshes
+// whose median edge is under 0.75 mm (SmoothingOptions::cut_fine_below, 0.4 before) 20k 0.9640 / 0.9574
+// (short by 0.016 / 0.023), 50k upper seed 18 0.9676 -> 0.9764; the first gum ring is still what is left
+// (170 / 121 vertices).
 TEST(SyntheticSegmentation, DISABLED_ReachesTheIssueGoal) {
   for (const auto& [jaw, seed, closed, vertices] :
        {std::tuple{Jaw::kUpper, 1, false, 20000}, std::tuple{Jaw::kLower, 2, true, 20000}}) {

@@ -92,17 +92,24 @@ struct SmoothingOptions {
   /// instead of the flood's 0.5 mm fit (FeatureOptions::curvature_radius), which there spans two rings
   /// and more and blurs the groove's deepest line over them. With it, the thinned boundary is no wall for
   /// the cut (its place across the groove is the 0.5 mm fit's; only paint, barrier >= cut_paint_from, still
-  /// is). The labelled real scans (median edges 0.7-1.2 mm) and 20k-vertex synthetic arches (0.63 mm) keep
-  /// the barrier; a 100k-vertex arch (0.29 mm) takes its own: automatic 0.9796 / 0.9746 -> 0.9823 /
-  /// 0.9814 (open upper seed 1 / closed lower seed 2) (docs/segmentation.md, "Outline precision, round
-  /// 10 (seg10a)"). On real scans made fine (16 labelled scans Loop-subdivided to 256k faces, median
+  /// is). The labelled real scans (median edges 0.7-1.2 mm) and 20k-vertex synthetic arches (0.63 mm) kept
+  /// the barrier at 0.4 mm (see below); a 100k-vertex arch (0.29 mm) takes its own: automatic 0.9796 / 0.9746
+  /// -> 0.9823 / 0.9814 (open upper seed 1 / closed lower seed 2) (docs/segmentation.md, "Outline precision,
+  /// round 10 (seg10a)"). On real scans made fine (16 labelled scans Loop-subdivided to 256k faces, median
   /// edge 0.17-0.26 mm like a full-resolution intra-oral scan) it cost automatic mode 0.9083 -> 0.9022
   /// (seg11), a neighbour taking a fifth of a crown on 4 lower arches: in automatic mode's first pass
   /// it gives the papilla tips between touching crowns to the crowns, which moves the first-pass gingiva
   /// away from the second pass's seeds and so widens their free disks (gum_clearance) across the contact.
   /// So the first pass cuts coarse (ToothSegmenter::set_seeds_with_coarse_cut): 0.9096 (seg12a; the
   /// synthetic figures unchanged). 0 = never.
-  double cut_fine_below = 0.4;
+  /// 0.75 (seg15a; 0.4 before): the fine cut pays wherever the edges are this short, not only under 0.4 mm.
+  /// 20k-vertex synthetic arches (0.63-0.68 mm) automatic 0.9590 / 0.9535 -> 0.9640 / 0.9574 (open upper
+  /// seed 1 / closed lower seed 2), 50k (0.49 mm) 0.9676 -> 0.9764; the 9 labelled real scans with median
+  /// edges of 0.61-0.75 mm automatic +0.0077 on average (7 up, 2 down by <= 0.001), seeded +0.0036; the
+  /// other 148 unchanged. Up to 0.85 mm (62 scans) the IoU still gains (+0.0005 over the corpus) but one
+  /// scan's automatic numbering shifts (iosseg-015-lower id 0.93 -> 0.50); on every scan id 0.9450 -> 0.9395
+  /// (docs/segmentation.md, "Coarse outlines, round 15 (seg15a)").
+  double cut_fine_below = 0.75;
   double cut_curvature_radius = 0.0;  ///< mm
   double cut_paint_from = 1e6;  ///< 1/mm: a barrier at or above this is paint (GrowingOptions::painted_wall)
   /// In a full run (no `region`) where the cut has its own concavity (a fine mesh), refine_contacts follows
