@@ -116,6 +116,24 @@ TEST(SyntheticSegmentation, AutomaticModeOnAClosedLowerArch) {
   EXPECT_EQ(r.id_rate, 1.0);
 }
 
+// Held out at coarse resolution (never used to choose a rule or a value; seg15a, 2026-12-16): the open lower
+// arch, seed 3, at 20k vertices (0.58 mm median edge) and the closed upper arch, seed 5, at 30k (0.63 mm;
+// `orthoset synth --jaw lower --seed 3 --open --vertices 20000`, `--seed 5 --vertices 30000`), automatic,
+// default options. Measured on main 9cfcce4 0.9519 / 0.9671, with the fine cut on edges under 0.75 mm
+// (SmoothingOptions::cut_fine_below) 0.9539 / 0.9677, guarded at 0.95 / 0.965: short of the 0.98 as
+// the 20k arches above are (the first gum ring).
+TEST(SyntheticSegmentation, AutomaticModeOnHeldOutCoarseArches) {
+  for (const auto& [jaw, seed, closed, vertices, floor] :
+       {std::tuple{Jaw::kLower, 3, false, 20000, 0.95}, std::tuple{Jaw::kUpper, 5, true, 30000, 0.965}}) {
+    const auto r = segment_synthetic(jaw, static_cast<std::uint64_t>(seed), closed, Jaw::kUnknown, vertices);
+    RecordProperty("tooth_iou_" + std::to_string(seed), std::to_string(r.tooth_iou));
+    EXPECT_EQ(r.missed, 0) << seed;
+    EXPECT_EQ(r.extra, 0) << seed;
+    EXPECT_EQ(r.id_rate, 1.0) << seed;
+    EXPECT_GE(r.tooth_iou, floor) << seed;
+  }
+}
+
 // The demo case (demo_options(), then `orthoset segment --jaw`), automatic mode with the jaw given, default
 // options: upper and lower.
 std::pair<SegmentationScore, SegmentationScore> demo_scores() {
