@@ -121,7 +121,8 @@ struct SmoothingOptions {
   /// seg14a: then settle_contacts_on_planes (ContactOptions::plane_radius), in the same runs only: 100k
   /// automatic, seeds 1-6 0.9825 / 0.9816 / 0.9805 / 0.9781 / 0.9804 / 0.9800 -> 0.9842 / 0.9842 / 0.9835 /
   /// 0.9817 / 0.9821 / 0.9837 (docs/segmentation.md, "Outline precision, round 14 (seg14a)"); on coarse
-  /// meshes it cost the 157 real scans 0.0015-0.01.
+  /// meshes it cost the 157 real scans 0.0015-0.01. Since seg15a "fine" means a median edge under 0.75 mm
+  /// (cut_fine_below), which 9 of the labelled scans have: both rules run there, with the fine cut.
   ContactOptions contacts = {};
   bool tidy = true;  ///< tidy_outlines after the cut (spurs and pinches removed)
 };
