@@ -717,5 +717,101 @@ TEST(AutomaticSegmentation, OnePremolarMissingOnEachSideIsTheFirstOnBoth) {
   }
 }
 
+// An incisor's or canine's free disk stays on its crown (AutomaticOptions::front_free_share): where the
+// first pass flooded the gingiva next to a front crown, the distance to its gingiva let the second pass's
+// disk reach over the crown's edge. Measured (round 15): iosseg-094-lower 41 0.47 -> 0.95, iosseg-024-upper
+// 12 0.48 -> 0.94 (both missed before).
+TEST(AutomaticSegmentation, AFrontCrownsFreeDiskStaysOnItsCrown) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, fdi] :
+       {std::pair{std::string("iosseg-094-lower"), 41}, std::pair{std::string("iosseg-024-upper"), 12}}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto run = [&](double share) {
+      AutomaticOptions o;
+      o.front_free_share = share;
+      return automatic_labels(id, o);
+    };
+    const std::vector<int> off = run(0), on = run(AutomaticOptions{}.front_free_share);
+    EXPECT_LT(iou_of(gt.labels, off, fdi), 0.5) << id;
+    EXPECT_GT(iou_of(gt.labels, on, fdi), 0.9) << id;
+    EXPECT_EQ(id_rate_of(gt, on), 1.0) << id;
+  }
+}
+
+// A small concave region between two teeth is a strip of the gingival margin
+// (AutomaticOptions::drop_gum_fragments): iosseg-072-upper's 22 (30 mm², 0.30 of its smaller neighbour,
+// mean k_min -0.40, 87 % gingiva) shifted 23..27 by one; dropped, its side is numbered from its spacing.
+TEST(AutomaticSegmentation, ASmallConcaveRegionBetweenTwoTeethGoesToTheGingiva) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  const std::string id = "iosseg-072-upper";
+  const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+  auto run = [&](bool drop) {
+    AutomaticOptions o;
+    o.drop_gum_fragments = drop;
+    return automatic_labels(id, o);
+  };
+  const std::vector<int> off = run(false), on = run(true);
+  EXPECT_LE(id_rate_of(gt, off), 0.5);
+  EXPECT_GT(id_rate_of(gt, on), 0.9);
+  // The teeth behind the fragment carry their own numbers (measured 0.965 / 0.973 / 0.939 / 0.736 / 0.736;
+  // 25 and 26 lose the same vertices to each other as before, when they were numbered 26 and 27).
+  for (const int fdi : {22, 23, 24}) EXPECT_GT(iou_of(gt.labels, on, fdi), 0.9) << fdi;
+  for (const int fdi : {25, 26}) EXPECT_GT(iou_of(gt.labels, on, fdi), 0.7) << fdi;
+  // Little more than the fragment's vertices change hands between teeth and gingiva.
+  size_t changed = 0;
+  for (size_t v = 0; v < on.size(); ++v) changed += (on[v] > 0) != (off[v] > 0);
+  EXPECT_LT(changed, 100u);
+}
+
+// A skipped position the side's spacing has no room for is closed (AutomaticOptions::close_unspaced_gaps):
+// the partition numbered iosseg-009-lower's right side 41 42 44..47, t3ds-ZGH1UT1Q-lower's 41..44 46 47 and
+// iosseg-051-upper's left side 21..24 26 27 while each other side has the skipped tooth and the spacing
+// fits a side without the skip better by 5.8, 8.4 and 6.1 mm-equivalent. The regions are unchanged.
+TEST(AutomaticSegmentation, ASkippedPositionTheSpacingHasNoRoomForIsClosed) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, fdi] :
+       {std::pair{std::string("iosseg-009-lower"), 43}, std::pair{std::string("t3ds-ZGH1UT1Q-lower"), 45},
+        std::pair{std::string("iosseg-051-upper"), 25}}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto run = [&](bool close) {
+      AutomaticOptions o;
+      o.close_unspaced_gaps = close;
+      return automatic_labels(id, o);
+    };
+    const std::vector<int> off = run(false), on = run(true);
+    EXPECT_LT(iou_of(gt.labels, off, fdi), 0.5) << id;
+    EXPECT_GT(iou_of(gt.labels, on, fdi), 0.85) << id;
+    EXPECT_GT(id_rate_of(gt, on), id_rate_of(gt, off) + 0.1) << id;
+    for (size_t v = 0; v < on.size(); ++v) ASSERT_EQ(on[v] > 0, off[v] > 0) << id << " vertex " << v;
+  }
+}
+
+// The ectopic canines of `orthoset synth --jaw upper --seed 13 --ectopic 13 23` (buccal, 3 mm high, their
+// neighbours drifted into their space), automatic mode, default options: 13 of 14 teeth matched and numbered
+// right, mean tooth IoU over them >= 0.96 (round 15: 0.9640; 0.9565 before front_free_share, whose cap keeps
+// 21 out of the gingiva that 23 floods: 0.891 -> 0.984; 22 stays at 0.674 and 23 at 0.496, just under the
+// match's 0.5). 23 itself still takes about 1500 gingiva vertices (its
+// cervical collar and the gum palatal of it, between 22 and 24), in seeded mode with the labels' central
+// seeds too (about 2000): the region growing, not the seeds nor the numbers, decides it.
+TEST(AutomaticSegmentation, EctopicCaninesAreNumberedAndTheirNeighboursStayOnTheirCrowns) {
+  SynthOptions so;
+  so.seed = 13;
+  so.malocclusion.ectopic = {13, 23};
+  const SynthArch arch = synthesize_arch(Jaw::kUpper, so);
+  const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
+  ToothSegmenter seg(w.mesh);
+  segment_automatically(seg);
+  LabelSet gt, pred;
+  gt.labels = arch.labels.labels;
+  pred.labels = unweld(seg.labels(), w.to_welded);
+  const SegmentationScore r = score_segmentation(gt, pred);
+  RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
+  EXPECT_GE(r.tooth_iou, 0.96);
+  EXPECT_LE(r.missed, 1);
+  EXPECT_GE(r.id_rate, 13.0 / 14.0 - 1e-9);
+  for (const int fdi : {13, 21, 24}) EXPECT_GT(iou_of(gt.labels, pred.labels, fdi), 0.95) << fdi;
+  EXPECT_GT(iou_of(gt.labels, pred.labels, 22), 0.6);
+}
+
 }  // namespace
 }  // namespace orthoset

@@ -151,5 +151,28 @@ TEST(FdiNumbering, TheSpacingFitsCostTellsWhichSideATooth) {
   EXPECT_FALSE(std::isfinite(none.cost));
 }
 
+// spacing_cost is the fit's cost for given positions: equal to fit_side_by_spacing's at its positions, and
+// for a numbering that skips a position where the spacing has no room, higher by about the skipped
+// position's width plus the skip cost (here the lower lateral, 5.9 mm, + 2).
+TEST(FdiNumbering, TheSpacingCostOfGivenPositions) {
+  const double lower[8] = {5.4, 5.9, 6.9, 7.0, 7.1, 11.0, 10.5, 10.0};
+  std::vector<Vec3> centroids;
+  double acc = 0;
+  for (int p = 1; p <= 6; ++p) {
+    const double c = acc + lower[p - 1] / 2;
+    acc += lower[p - 1];
+    centroids.push_back(Vec3(c, 0, 0.3 * (p % 2)));
+  }
+  const SpacingNumbering fit = fit_side_by_spacing(centroids, Vec3::Zero(), Vec3::UnitZ(), Jaw::kLower);
+  EXPECT_NEAR(spacing_cost(centroids, Vec3::Zero(), Vec3::UnitZ(), Jaw::kLower, fit.positions), fit.cost,
+              1e-9);
+  const double skipped =
+      spacing_cost(centroids, Vec3::Zero(), Vec3::UnitZ(), Jaw::kLower, {1, 3, 4, 5, 6, 7});
+  EXPECT_GT(skipped, fit.cost + 5.0);
+  EXPECT_FALSE(
+      std::isfinite(spacing_cost(centroids, Vec3::Zero(), Vec3::UnitZ(), Jaw::kLower, {1, 2, 2, 3, 4, 5})));
+  EXPECT_FALSE(std::isfinite(spacing_cost(centroids, Vec3::Zero(), Vec3::UnitZ(), Jaw::kLower, {1, 2, 3})));
+}
+
 }  // namespace
 }  // namespace orthoset

@@ -37,6 +37,14 @@ std::vector<double> depth_in_region(const Mesh& mesh, const MeshTopology& topo, 
       [&](int v, int w) { return label(v) > 0 && label(w) == label(v); });
 }
 
+// mm: the most a second-pass seed of tooth `fdi` may have as its free radius by its type
+// (AutomaticOptions::front_free_share; unlimited behind the canines).
+double front_free_radius(int fdi, const AutomaticOptions& o) {
+  const double share = o.front_free_share;
+  if (share <= 0 || fdi % 10 < 1 || fdi % 10 > 3) return std::numeric_limits<double>::infinity();
+  return share * mean_crown_width(fdi);
+}
+
 // The second pass's seeds (AutomaticOptions::reseed_at_centres), from the first pass's labels.
 std::vector<ToothSeed> centred_seeds(const ToothSegmenter& seg, const AutoSeeds& found,
                                      const AutomaticOptions& o) {
@@ -67,7 +75,8 @@ std::vector<ToothSeed> centred_seeds(const ToothSegmenter& seg, const AutoSeeds&
     if (best[t] >= 0)
       out.push_back({best[t], found.teeth[t].fdi,
                      o.gum_clearance >= 0
-                         ? std::max(0.0, to_gum[static_cast<size_t>(best[t])] - o.gum_clearance)
+                         ? std::max(0.0, std::min(to_gum[static_cast<size_t>(best[t])] - o.gum_clearance,
+                                                  front_free_radius(found.teeth[t].fdi, o)))
                          : -1.0});
   return out;
 }
@@ -478,6 +487,106 @@ std::vector<ToothSeed> without_non_crowns(const ToothSegmenter& seg, std::span<c
   return seeds;
 }
 
+// A region between two teeth that is small against both and concave (AutomaticOptions::drop_gum_fragments)
+// goes to the gingiva, and its side is numbered again from its spacing with its first tooth's position
+// kept. Returns whether any tooth went.
+bool dropped_gum_fragments(ToothSegmenter& seg, std::span<const double> area, const AutoSeeds& found,
+                           const AutomaticOptions& o) {
+  const std::vector<GrownTooth> teeth = grown_teeth(seg, area, found);
+  const size_t n = teeth.size();
+  if (n < 3) return false;
+  const std::vector<int>& labels = seg.labels();
+  const Curvature& curv = seg.curvature();
+  std::map<int, double> kmin;  // FDI -> area x k_min
+  for (size_t v = 0; v < labels.size(); ++v)
+    if (labels[v] > 0) kmin[labels[v]] += area[v] * curv.k_min[v];
+  std::set<int> gone, sides;
+  for (size_t i = 1; i + 1 < n; ++i) {
+    const GrownTooth& t = teeth[i];
+    if (t.fdi % 10 == 8 || t.area <= 0) continue;
+    const double smaller = std::min(teeth[i - 1].area, teeth[i + 1].area);
+    if (t.area < o.gum_fragment_share * smaller && kmin[t.fdi] < o.gum_fragment_max_kmin * t.area)
+      gone.insert(t.fdi), sides.insert(t.fdi / 10);
+  }
+  if (gone.empty()) return false;
+  std::vector<ToothSeed> seeds = seg.seeds();
+  std::erase_if(seeds, [&](const ToothSeed& t) { return gone.count(t.fdi) > 0; });
+  seg.set_centred_seeds(std::move(seeds));
+  // The sides that lost a tooth, numbered again from the midline (the point between the teeth next to it
+  // on either side), their first tooth keeping its position.
+  std::vector<GrownTooth> kept = grown_teeth(seg, area, found);
+  std::map<int, int> to;
+  for (const int q : sides) {
+    std::vector<const GrownTooth*> side, other;
+    for (const GrownTooth& g : kept) (g.fdi / 10 == q ? side : other).push_back(&g);
+    auto by_midline = [&](const GrownTooth* x, const GrownTooth* y) {
+      return std::abs(x->s - found.midline) < std::abs(y->s - found.midline);
+    };
+    std::sort(side.begin(), side.end(), by_midline);
+    std::sort(other.begin(), other.end(), by_midline);
+    if (side.empty() || other.empty()) continue;
+    const Vec3 mid = 0.5 * (side.front()->centroid + other.front()->centroid);
+    std::vector<Vec3> centroids;
+    for (const GrownTooth* g : side) centroids.push_back(g->centroid);
+    const std::vector<int> pos =
+        number_side_by_spacing(centroids, mid, found.curve.frame.occlusal, found.jaw,
+                               {.skip_cost = o.renumber_skip_cost, .first_position = side.front()->fdi % 10});
+    if (pos.empty()) continue;
+    for (size_t j = 0; j < side.size(); ++j) to[side[j]->fdi] = q * 10 + pos[j];
+  }
+  // Two steps so that a new number never collides with an old one.
+  for (const auto& [from, dest] : to) seg.renumber(from, 3000 + from);
+  for (const auto& [from, dest] : to) seg.renumber(3000 + from, dest);
+  return true;
+}
+
+// A side that skips a position between two of its teeth where its spacing has no room for a tooth while
+// the other side has one there (AutomaticOptions::close_unspaced_gaps) is numbered again from its spacing,
+// its first tooth's position kept. Returns whether any number changed.
+bool renumbered_unspaced_gaps(ToothSegmenter& seg, std::span<const double> area, const AutoSeeds& found,
+                              const AutomaticOptions& o) {
+  if (found.jaw != Jaw::kUpper && found.jaw != Jaw::kLower) return false;
+  const std::vector<GrownTooth> teeth = grown_teeth(seg, area, found);
+  std::map<int, std::vector<const GrownTooth*>> sides;  // quadrant -> teeth by number (from the midline)
+  for (const GrownTooth& g : teeth) sides[g.fdi / 10].push_back(&g);
+  if (sides.size() != 2) return false;
+  for (auto& [q, side] : sides)
+    std::sort(side.begin(), side.end(),
+              [](const GrownTooth* x, const GrownTooth* y) { return x->fdi < y->fdi; });
+  const Vec3 mid = 0.5 * (sides.begin()->second.front()->centroid + sides.rbegin()->second.front()->centroid);
+  std::map<int, int> to;
+  for (const auto& [q, side] : sides) {
+    const auto& other = q == sides.begin()->first ? sides.rbegin()->second : sides.begin()->second;
+    std::set<int> there;
+    for (const GrownTooth* g : other) there.insert(g->fdi % 10);
+    // A position skipped between two teeth of this side that the other side has.
+    bool skip = false;
+    for (size_t i = 1; i < side.size(); ++i)
+      for (int p = side[i - 1]->fdi % 10 + 1; p < side[i]->fdi % 10; ++p) skip = skip || there.count(p) > 0;
+    if (!skip) continue;
+    std::vector<Vec3> centroids;
+    std::vector<int> now;
+    for (const GrownTooth* g : side) centroids.push_back(g->centroid), now.push_back(g->fdi % 10);
+    const SpacingNumberingOptions so{.skip_cost = o.renumber_skip_cost, .first_position = now.front()};
+    const SpacingNumbering fit =
+        fit_side_by_spacing(centroids, mid, found.curve.frame.occlusal, found.jaw, so);
+    if (fit.positions.empty()) continue;
+    bool closed = true;  // the fit skips no position between two teeth
+    for (size_t i = 1; i < fit.positions.size(); ++i)
+      closed = closed && fit.positions[i] == fit.positions[i - 1] + 1;
+    const double cost = spacing_cost(centroids, mid, found.curve.frame.occlusal, found.jaw, now, so);
+    if (!closed || cost - fit.cost < o.unspaced_gap_cost) continue;
+    for (size_t i = 0; i < side.size(); ++i) to[side[i]->fdi] = q * 10 + fit.positions[i];
+  }
+  bool changed = false;
+  for (const auto& [from, dest] : to) changed = changed || from != dest;
+  if (!changed) return false;
+  // Two steps so that a new number never collides with an old one.
+  for (const auto& [from, dest] : to) seg.renumber(from, 3000 + from);
+  for (const auto& [from, dest] : to) seg.renumber(3000 + from, dest);
+  return true;
+}
+
 // The side of the midline (0: teeth [0, m) of `teeth`, ordered along the arch; 1: [m, n)) that lacks a tooth
 // in front of its first molar while the other has one too many (AutomaticOptions::midline_by_first_molars),
 // or -1.
@@ -878,6 +987,8 @@ AutomaticResult run_automatic(ToothSegmenter& seg, std::span<const double> area,
     std::vector<ToothSeed> kept = without_non_crowns(seg, area, options);
     if (!kept.empty()) seg.set_centred_seeds(std::move(kept));
   }
+  if (options.reseed_at_centres && options.drop_gum_fragments)
+    dropped_gum_fragments(seg, area, found, options);
   if (options.reseed_at_centres && (options.number_centrals_by_area || options.midline_by_first_molars))
     renumbered_by_central_areas(seg, area, found, options);
   if (options.reseed_at_centres && options.renumber_extractions)
@@ -916,6 +1027,8 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
       std::vector<ToothSeed> split = split_double_front_crown(seg, used, area, options);
       if (!split.empty()) seg.set_centred_seeds(std::move(split));
     }
+    if (options.reseed_at_centres && options.close_unspaced_gaps)
+      renumbered_unspaced_gaps(seg, area, used, options);
     return out;
   };
   AutomaticResult out = run_automatic(seg, area, options, found);

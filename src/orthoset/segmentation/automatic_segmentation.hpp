@@ -24,6 +24,15 @@ struct AutomaticOptions {
   bool reseed_at_centres = true;
   double centre_depth_share = 0.3;
   double gum_clearance = 0.5;  ///< mm
+  /// An incisor's or canine's second-pass free radius is also at most front_free_share of its type's mean
+  /// crown width (fdi_numbering.hpp; <= 0: no such limit). A front crown has no fissure for its seed to
+  /// cross, and the distance to the first pass's gingiva overstates the room where the first pass
+  /// flooded it (its own region or its neighbour's: ToothSegmenter's cap, half the width + 1 mm, then
+  /// reaches over the crown's edge). Premolars and molars keep the longer radius: their seeds must
+  /// cross the central fissure (at 0.5 for every tooth two molars were grown as two regions each,
+  /// iosseg-091-lower and iosseg-072-lower). Whole corpus: docs/segmentation.md, "Automatic numbering,
+  /// round 15".
+  double front_free_share = 0.55;
   /// The second pass also seeds each crown piece that the partition left out and the first pass gave to
   /// the gingiva, when its top lies within unclaimed_top_depth of the crown level, it has
   /// unclaimed_min_area, lies within crown_curve_offset of the arch curve, at least unclaimed_clearance
@@ -119,6 +128,18 @@ struct AutomaticOptions {
   /// to the gingiva (on the corpus 8 regions on the gingiva, none of the 2119 on a crown: their lowest
   /// is 0.288).
   double flat_tooth_max_kmax = 0.275;
+  /// Then a tooth between two others along the arch (not a third molar) whose region has less than
+  /// gum_fragment_share of the smaller neighbour's area and is concave (area-weighted mean k_min below
+  /// gum_fragment_max_kmin) is a strip of the gingival margin, not a crown: a crown is convex across its
+  /// surface or flat (its region's mean k_min is rarely below -0.2 unless it is a molar with deep
+  /// fissures, and those are large), while the groove along a crown's cervical edge is concave. It goes to
+  /// the gingiva and its side is numbered again from its spacing (number_side_by_spacing, its first
+  /// tooth's position kept), so the teeth behind it are not shifted by one. On the corpus (round 15) four
+  /// interior regions have less than 0.45 of their smaller neighbour: the one on the gingiva has mean
+  /// k_min -0.40 (iosseg-072-upper's 22, 87 % gingiva), the three on crowns -0.05 to -0.18.
+  bool drop_gum_fragments = true;
+  double gum_fragment_share = 0.45;
+  double gum_fragment_max_kmin = -0.3;  ///< 1/mm
   /// At the end, the regions' areas check the numbers at the midline. In an upper jaw (central incisor
   /// 8.6 mm wide, lateral 6.6: the centrals' crowns are the largest in front), two neighbouring teeth
   /// across the midline are the centrals when the smaller of them has at least central_shift_ratio of the
@@ -195,6 +216,11 @@ struct AutomaticOptions {
   /// five upper regions of 1..5 over 1.7 and 1.6 hold two crowns each (iosseg-069-upper 23, -071-upper 14,
   /// -093-upper 12, -040-upper 21, alsh-024C-upper 15: widths 1.69-2.89), the two over 1.7 in area on one
   /// crown are 1.15 and 1.50 wide (t3ds-01EDMPPZ-upper 13, t3ds-013TXGFK-upper 21).
+  /// Last (after split_double_front_crowns): a side that skips a position between two of its teeth which
+  /// the other side has, while its spacing (fit_side_by_spacing, its first tooth's position kept) skips none
+  /// and fits better by at least unspaced_gap_cost (mm-equivalent), is numbered by its spacing.
+  bool close_unspaced_gaps = true;
+  double unspaced_gap_cost = 5.0;
   bool split_double_front_crowns = true;
   double double_crown_share = 1.7;
   double double_crown_width_share = 1.6;

@@ -115,6 +115,35 @@ SpacingNumbering fit_side_by_spacing(const std::vector<Vec3>& centroids, const V
   return {out, best};
 }
 
+double spacing_cost(const std::vector<Vec3>& centroids, const Vec3& midline, const Vec3& occlusal, Jaw jaw,
+                    const std::vector<int>& positions, const SpacingNumberingOptions& o) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const size_t n = centroids.size();
+  if (n == 0 || positions.size() != n) return inf;
+  for (size_t i = 0; i < n; ++i)
+    if (positions[i] < 1 || positions[i] > 8 || (i > 0 && positions[i] <= positions[i - 1])) return inf;
+  const auto& W = jaw == Jaw::kLower ? kLowerWidth : kUpperWidth;
+  std::array<double, 9> centre{};  // mm from the midline, positions 1..8 (0: the midline)
+  double acc = 0;
+  for (size_t p = 1; p <= 8; ++p) centre[p] = acc + W[p - 1] / 2, acc += W[p - 1];
+  const Vec3 up = occlusal.normalized();
+  auto planar = [&](const Vec3& d) { return (d - d.dot(up) * up).norm(); };
+  double best = inf;
+  for (double k = o.min_scale; k <= o.max_scale + 1e-9; k += std::max(o.scale_step, 1e-3)) {
+    double cost = 0;
+    int before = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const auto p = static_cast<size_t>(positions[i]);
+      const double gap = planar(centroids[i] - (i == 0 ? midline : centroids[i - 1]));
+      cost += std::abs(gap - k * (centre[p] - centre[static_cast<size_t>(before)])) +
+              o.skip_cost * static_cast<double>(positions[i] - before - 1);
+      before = positions[i];
+    }
+    best = std::min(best, cost);
+  }
+  return best;
+}
+
 Jaw detect_jaw(const std::vector<ToothPlace>& teeth) {
   const ToothPlace *pos = nullptr, *neg = nullptr;
   for (const auto& t : teeth) {

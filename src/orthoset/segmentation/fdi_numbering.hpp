@@ -70,6 +70,12 @@ SpacingNumbering fit_side_by_spacing(const std::vector<Vec3>& centroids, const V
                                      const Vec3& occlusal, Jaw jaw,
                                      const SpacingNumberingOptions& options = {});
 
+/// The cost fit_side_by_spacing minimises, for the given `positions` (one per centroid, strictly increasing,
+/// 1..8) at the best scale: to compare a numbering with the best one. Infinite for positions that are not
+/// such a list.
+double spacing_cost(const std::vector<Vec3>& centroids, const Vec3& midline, const Vec3& occlusal, Jaw jaw,
+                    const std::vector<int>& positions, const SpacingNumberingOptions& options = {});
+
 /// Detects the jaw from the spacing of the two teeth nearest the midline (kUnknown with < 2 teeth).
 Jaw detect_jaw(const std::vector<ToothPlace>& teeth);
 
