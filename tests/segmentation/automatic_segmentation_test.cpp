@@ -367,7 +367,9 @@ TEST(AutomaticSegmentation, ACrownGrownFromTwoNumbersBecomesOneTooth) {
   double off_sum = 0, on_sum = 0;
   for (const std::string id : {"iosseg-070-upper", "iosseg-013-lower", "iosseg-068-lower"}) {
     const SegmentationScore off = score(id, false), on = score(id, true);
-    EXPECT_LE(off.id_rate, 0.5) << id;  // measured 0.43, 0.50, 0.33
+    // measured 0.43, 0.57, 0.33 (iosseg-013-lower 0.50 before round 15's front_free_share: one front
+    // crown fewer lost to its neighbour's flood)
+    EXPECT_LE(off.id_rate, 0.6) << id;
     EXPECT_GE(on.id_rate, 0.75) << id;  // 0.86, 0.93, 0.75
     EXPECT_LT(on.extra, off.extra) << id;
     off_sum += off.id_rate, on_sum += on.id_rate;
@@ -388,6 +390,7 @@ TEST(AutomaticSegmentation, NoToothIsASpeck) {
       o.min_tooth_area = min_area;
       o.flat_tooth_max_kmax = 0;  // a speck's k_max may be that of a flat region
       o.regain_seeded_parts = false;
+      o.drop_gum_fragments = false;  // it drops the concave speck too (round 15): min_tooth_area is measured
       segment_automatically(seg, o);
       const std::vector<double> area = vertex_areas(seg.mesh());
       std::map<int, double> out;
