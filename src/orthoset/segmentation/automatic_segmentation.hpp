@@ -131,12 +131,13 @@ struct AutomaticOptions {
   /// Then a tooth between two others along the arch (not a third molar) whose region has less than
   /// gum_fragment_share of the smaller neighbour's area and is concave (area-weighted mean k_min below
   /// gum_fragment_max_kmin) is a strip of the gingival margin, not a crown: a crown is convex across its
-  /// surface or flat (its region's mean k_min is rarely below -0.2 unless it is a molar with deep
-  /// fissures, and those are large), while the groove along a crown's cervical edge is concave. It goes to
-  /// the gingiva and its side is numbered again from its spacing (number_side_by_spacing, its first
-  /// tooth's position kept), so the teeth behind it are not shifted by one. On the corpus (round 15) four
-  /// interior regions have less than 0.45 of their smaller neighbour: the one on the gingiva has mean
-  /// k_min -0.40 (iosseg-072-upper's 22, 87 % gingiva), the three on crowns -0.05 to -0.18.
+  /// surface or flat, while the groove along a crown's cervical edge is concave. It goes to the gingiva
+  /// and its side is numbered again from its spacing (number_side_by_spacing, its first tooth's position
+  /// kept), so the teeth behind it are not shifted by one. On the corpus (round 15) four interior regions
+  /// have less than 0.45 of their smaller neighbour: the one on the gingiva has mean k_min -0.40
+  /// (iosseg-072-upper's 22, 87 % gingiva), the three on crowns -0.05 to -0.18; the most concave regions
+  /// on a crown (down to -0.49: an end molar, a premolar of t3ds-JDRJHMFZ-lower) are under 0.45 of no
+  /// neighbour.
   bool drop_gum_fragments = true;
   double gum_fragment_share = 0.45;
   double gum_fragment_max_kmin = -0.3;  ///< 1/mm
@@ -218,7 +219,12 @@ struct AutomaticOptions {
   /// crown are 1.15 and 1.50 wide (t3ds-01EDMPPZ-upper 13, t3ds-013TXGFK-upper 21).
   /// Last (after split_double_front_crowns): a side that skips a position between two of its teeth which
   /// the other side has, while its spacing (fit_side_by_spacing, its first tooth's position kept) skips none
-  /// and fits better by at least unspaced_gap_cost (mm-equivalent), is numbered by its spacing.
+  /// and fits better by at least unspaced_gap_cost (mm-equivalent), is numbered by its spacing: where the
+  /// arch has no room for a tooth, the partition's skip (chosen by the crowns' widths) is wrong, unless a
+  /// space was closed. Extraction cases skip the same position on both sides and are left alone. On the
+  /// corpus (round 15) the sides it renumbers gain 11 GT teeth numbered right and lose 3 (a front tooth
+  /// missing with its space closed, iosseg-022-lower and alsh-014C-upper); below 5 the nearest side it
+  /// would get wrong fits 4.6 better (alsh-013C-upper), above it the nearest it gets right 5.8.
   bool close_unspaced_gaps = true;
   double unspaced_gap_cost = 5.0;
   bool split_double_front_crowns = true;
