@@ -589,8 +589,8 @@ bool renumbered_by_central_areas(ToothSegmenter& seg, std::span<const double> ar
   for (const auto& [from, dest] : to) changed = changed || from != dest;
   if (!changed) return false;
   // Two steps so that a new number never collides with an old one.
-  for (const auto& [from, dest] : to) seg.renumber(from, 3000 + from);
-  for (const auto& [from, dest] : to) seg.renumber(3000 + from, dest);
+  for (const auto& [from, dest] : to) seg.relabel(from, 3000 + from);
+  for (const auto& [from, dest] : to) seg.relabel(3000 + from, dest);
   return true;
 }
 
@@ -614,7 +614,7 @@ bool renumbered_for_extractions(ToothSegmenter& seg, std::span<const double> are
   // From the back so that a new number never collides with an old one.
   for (const int q : quadrants)
     for (int p = 7; p >= 4; --p)
-      if (region.count(10 * q + p)) seg.renumber(10 * q + p, 10 * q + p + 1);
+      if (region.count(10 * q + p)) seg.relabel(10 * q + p, 10 * q + p + 1);
   return true;
 }
 
@@ -772,7 +772,7 @@ bool renumbered_extraction_sides(ToothSegmenter& seg, std::span<const double> ar
   }
   if (single[0] == 0 || single[1] == 0 || single[0] == single[1]) return false;
   const int q = quadrants[single[0] == 4 ? 0 : 1];
-  seg.renumber(10 * q + 4, 10 * q + 5);
+  seg.relabel(10 * q + 4, 10 * q + 5);
   return true;
 }
 
@@ -809,8 +809,8 @@ Jaw renumber_teeth(ToothSegmenter& seg, const ArchFrame& frame, Jaw jaw, const N
   }
   const Numbering num = number_teeth(places, jaw, options);
   // Two steps so that a new number never collides with an old one.
-  for (size_t i = 0; i < ids.size(); ++i) seg.renumber(ids[i], 2000 + static_cast<int>(i));
-  for (size_t i = 0; i < ids.size(); ++i) seg.renumber(2000 + static_cast<int>(i), num.fdi[i]);
+  for (size_t i = 0; i < ids.size(); ++i) seg.relabel(ids[i], 2000 + static_cast<int>(i));
+  for (size_t i = 0; i < ids.size(); ++i) seg.relabel(2000 + static_cast<int>(i), num.fdi[i]);
   return num.jaw;
 }
 

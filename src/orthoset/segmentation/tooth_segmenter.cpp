@@ -150,7 +150,7 @@ void ToothSegmenter::resegment_after_paint() {
     if ((mesh_.positions[static_cast<size_t>(v)] - centres.back()).norm() > 0.5 * options_.local_gum_radius &&
         (mesh_.positions[static_cast<size_t>(v)] - centre).norm() > 0.5 * options_.local_gum_radius)
       centres.push_back(mesh_.positions[static_cast<size_t>(v)]);
-  local_segment(std::vector<int>(ids.begin(), ids.end()), centres);
+  local_segment(std::vector<int>(ids.begin(), ids.end()), centres, changed_barrier_);
 }
 
 int ToothSegmenter::region_id(int seed_index) const {
@@ -220,7 +220,8 @@ void ToothSegmenter::full_segment() {
   finish(seeds);
 }
 
-void ToothSegmenter::local_segment(const std::vector<int>& touched, const std::vector<Vec3>& centres) {
+void ToothSegmenter::local_segment(const std::vector<int>& touched, const std::vector<Vec3>& centres,
+                                   std::span<const int> barrier_changed) {
   const auto n = mesh_.positions.size();
   const std::vector<Seed> seeds = growth_seeds();
   // A tooth whose crown shape changed (a neighbour's seed moved, came or went) floods again too.
@@ -310,21 +311,35 @@ void ToothSegmenter::local_segment(const std::vector<int>& touched, const std::v
   flood_seeds_ = seeds;
   // The refinement and clean-up run on the re-flooded area and a margin of rings around it only.
   add_rings(topo_, options_.smoothing.band_rings + 2, region, mask);
-  finish(seeds, region);
+  finish(seeds, region, barrier_changed);
 }
 
-void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int> region) {
+void ToothSegmenter::full_outlines(const std::vector<Seed>& seeds, const std::vector<int>& flood,
+                                   std::vector<int>& precut, std::vector<int>& labels) const {
+  // Full run: flood -> outline refinement -> clean-up -> (kept: the labels before the cut) -> cut -> tidy.
+  precut = flood;
+  for (int& l : precut)
+    if (l < 0) l = 0;
+  refine_outlines(mesh_, topo_, barrier_, seeds, precut, options_.growing, options_.smoothing);
+  clean_labels(topo_, seeds, precut, options_.smoothing);
+  labels = precut;
+  smooth_outlines(mesh_, topo_, barrier_, seeds, labels, options_.smoothing, {}, cut_concavity_,
+                  kept_seeds(seeds));
+  if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels);
+}
+
+std::vector<int> ToothSegmenter::full_run_labels() const {
+  const std::vector<Seed> seeds = growth_seeds();
+  const GrowthState g = grow_regions(mesh_, topo_, barrier_, seeds, options_.growing);
+  std::vector<int> precut, labels;
+  full_outlines(seeds, g.labels, precut, labels);
+  return labels;
+}
+
+void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int> region,
+                            std::span<const int> barrier_changed) {
   if (region.empty() || precut_.size() != growth_.labels.size()) {
-    // Full run: flood -> outline refinement -> clean-up -> (kept: the labels before the cut) -> cut -> tidy.
-    precut_ = growth_.labels;
-    for (int& l : precut_)
-      if (l < 0) l = 0;
-    refine_outlines(mesh_, topo_, barrier_, seeds, precut_, options_.growing, options_.smoothing);
-    clean_labels(topo_, seeds, precut_, options_.smoothing);
-    labels_ = precut_;
-    smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, {}, cut_concavity_,
-                    kept_seeds(seeds));
-    if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_);
+    full_outlines(seeds, growth_.labels, precut_, labels_);
     report(options_.progress, 1.0, "done");
     return;
   }
@@ -338,12 +353,21 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
   }
   refine_outlines(mesh_, topo_, barrier_, seeds, precut_, options_.growing, options_.smoothing, region);
   clean_labels(topo_, seeds, precut_, options_.smoothing, region, &mesh_);
+  if (mark_.size() != precut_.size()) mark_.assign(precut_.size(), 0);
   std::vector<int> recut;
   for (size_t i = 0; i < region.size(); ++i)
-    if (precut_[static_cast<size_t>(region[i])] != before[i]) recut.push_back(region[i]);
+    if (precut_[static_cast<size_t>(region[i])] != before[i]) {
+      recut.push_back(region[i]);
+      mark_[static_cast<size_t>(region[i])] = 1;
+    }
+  // The cut weighs the barrier: where a stroke changed it, the cut is redone even where the labels before
+  // it stayed (an erased groove the cut had followed lets the tooth have its part back).
+  for (int v : barrier_changed)
+    if (!mark_[static_cast<size_t>(v)]) {
+      recut.push_back(v);
+      mark_[static_cast<size_t>(v)] = 1;
+    }
   if (!recut.empty()) {
-    if (mark_.size() != precut_.size()) mark_.assign(precut_.size(), 0);
-    for (int v : recut) mark_[static_cast<size_t>(v)] = 1;
     add_rings(topo_, options_.smoothing.cut_rings * options_.smoothing.cut_passes + 2, recut, mark_);
     for (int v : recut) {
       mark_[static_cast<size_t>(v)] = 0;
@@ -446,16 +470,40 @@ void ToothSegmenter::split_tooth(int fdi, int vertex_a, int vertex_b, int new_fd
   full_segment();
 }
 
-void ToothSegmenter::renumber(int old_fdi, int new_fdi) {
+void ToothSegmenter::relabel(int old_fdi, int new_fdi) {
   forget_paint_edits();
-  for (auto& s : seeds_)
-    if (s.fdi == old_fdi) s.fdi = new_fdi;
+  for (size_t i = 0; i < seeds_.size(); ++i)
+    if (region_id(static_cast<int>(i)) == old_fdi) seeds_[i].fdi = new_fdi;
   for (int& l : growth_.labels)
     if (l == old_fdi) l = new_fdi;
   for (int& l : labels_)
     if (l == old_fdi) l = new_fdi;
   for (int& l : precut_)
     if (l == old_fdi) l = new_fdi;
+  for (Seed& s : flood_seeds_)
+    if (s.label == old_fdi) s.label = new_fdi;
+}
+
+void ToothSegmenter::renumber(int old_fdi, int new_fdi) {
+  // A number is more than a name: it sets the tooth's size limit, free radius and crown shape (and its
+  // neighbours' shapes), and a number already in use joins the two teeth. Where any of that changes, the
+  // tooth is grown again (as a full run with the new numbers would), else only the labels change.
+  const std::vector<Seed> before = growth_seeds();
+  bool joins = false;
+  std::vector<Vec3> centres;
+  for (size_t i = 0; i < seeds_.size(); ++i) {
+    joins = joins || (seeds_[i].fdi == new_fdi && new_fdi > 0);
+    if (region_id(static_cast<int>(i)) == old_fdi)
+      centres.push_back(mesh_.positions[static_cast<size_t>(seeds_[i].vertex)]);
+  }
+  relabel(old_fdi, new_fdi);
+  if (centres.empty() || old_fdi == new_fdi) return;
+  const std::vector<Seed> after = growth_seeds();
+  bool same = !joins && before.size() == after.size();
+  for (size_t i = 0; same && i < after.size(); ++i)
+    same = before[i].vertex == after[i].vertex && before[i].radius == after[i].radius &&
+           before[i].free_radius == after[i].free_radius && before[i].metric == after[i].metric;
+  if (!same) local_segment({new_fdi}, centres);
 }
 
 namespace {

@@ -133,8 +133,14 @@ class ToothSegmenter {
   void merge_teeth(int kept, int absorbed);
   /// Splits tooth `fdi` into two grown from vertex_a (keeps `fdi`) and vertex_b (gets `new_fdi`).
   void split_tooth(int fdi, int vertex_a, int vertex_b, int new_fdi = 0);
-  /// Gives every seed numbered `old_fdi` the number `new_fdi` (labels only: no re-growing).
+  /// Gives tooth `old_fdi` (the seeds numbered so, or the seed whose provisional id it is) the number
+  /// `new_fdi`. The number sets the tooth's size limit, free radius and crown shape: where those change
+  /// (or `new_fdi` is another tooth's, which joins them), the tooth is grown again, so that the result is
+  /// a full run's with the new numbers; else only the labels change.
   void renumber(int old_fdi, int new_fdi);
+  /// renumber's labels only, never re-growing: for automatic numbering, which passes through temporary
+  /// numbers (the result is then not a full run's where a number changes how a tooth grows).
+  void relabel(int old_fdi, int new_fdi);
 
   // --- paint (incremental) ----------------------------------------------------------------------------
   /// A stroke repairs the detection: painted-in vertices become walls that no tooth crosses, not even
@@ -153,6 +159,9 @@ class ToothSegmenter {
   const std::vector<int>& labels() const noexcept { return labels_; }
   /// Teeth3DS labels: FDI and instances 1..n in ascending FDI order.
   ToothLabels tooth_labels(Jaw jaw = Jaw::kUnknown) const;
+  /// The labels a full run (set_seeds) gives for the seeds, options and feature boundary in effect now,
+  /// without changing the segmenter: what every incremental correction is meant to give. O(a full run).
+  std::vector<int> full_run_labels() const;
   const std::vector<char>& feature_region() const noexcept { return painter_.region(); }
   const std::vector<char>& boundary() const noexcept { return boundary_; }
   const Mesh& mesh() const noexcept { return mesh_; }
@@ -174,10 +183,18 @@ class ToothSegmenter {
   void resegment_after_paint();
   void full_segment();
   /// Re-floods teeth `touched` (and those whose crown shape changed) and the gingiva within
-  /// local_gum_radius of `centres`.
-  void local_segment(const std::vector<int>& touched, const std::vector<Vec3>& centres);
-  /// Labels from the flood, refined and cleaned; with a `region`, only there (incremental updates).
-  void finish(const std::vector<Seed>& seeds, std::span<const int> region = {});
+  /// local_gum_radius of `centres`; `barrier_changed`: the vertices whose barrier changed (a stroke), where
+  /// the outline cut is redone too.
+  void local_segment(const std::vector<int>& touched, const std::vector<Vec3>& centres,
+                     std::span<const int> barrier_changed = {});
+  /// Labels from the flood, refined and cleaned; with a `region`, only there (incremental updates), and the
+  /// cut redone where the labels before it changed or the barrier did (`barrier_changed`: the cut weighs it).
+  void finish(const std::vector<Seed>& seeds, std::span<const int> region = {},
+              std::span<const int> barrier_changed = {});
+  /// A full run's outline steps on the flood's labels `flood`: `precut` = refined and cleaned, `labels` =
+  /// then cut and tidied.
+  void full_outlines(const std::vector<Seed>& seeds, const std::vector<int>& flood, std::vector<int>& precut,
+                     std::vector<int>& labels) const;
 
   Mesh mesh_;
   SegmentationOptions options_;
