@@ -345,15 +345,28 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
   }
   // Incremental: the labels before the cut are updated in the region (with the unchanged ones around as
   // context, as in a full run); only where they changed is the cut redone, within the rings it can move.
+  // The refinement and clean-up of an area cut out of the mesh go wrong within a few rings of its edge
+  // (a band cut short floods from the cut): they run on the region plus 2 x outline_context_rings, and
+  // keep what they give on the region plus outline_context_rings only (the change can spread that far).
+  if (mark_.size() != precut_.size()) mark_.assign(precut_.size(), 0);
+  std::vector<int> wide(region.begin(), region.end());
+  for (int v : wide) mark_[static_cast<size_t>(v)] = 1;
+  const int context = options_.outline_context_rings;
+  add_rings(topo_, context, wide, mark_);
+  const size_t kept = wide.size();
+  add_rings(topo_, context, wide, mark_);
+  for (int v : wide) mark_[static_cast<size_t>(v)] = 0;
   std::vector<int> before;
-  before.reserve(region.size());
-  for (int v : region) {
+  before.reserve(wide.size());
+  for (int v : wide) {
     before.push_back(precut_[static_cast<size_t>(v)]);
     precut_[static_cast<size_t>(v)] = std::max(0, growth_.labels[static_cast<size_t>(v)]);
   }
-  refine_outlines(mesh_, topo_, barrier_, seeds, precut_, options_.growing, options_.smoothing, region);
-  clean_labels(topo_, seeds, precut_, options_.smoothing, region, &mesh_);
-  if (mark_.size() != precut_.size()) mark_.assign(precut_.size(), 0);
+  refine_outlines(mesh_, topo_, barrier_, seeds, precut_, options_.growing, options_.smoothing, wide);
+  clean_labels(topo_, seeds, precut_, options_.smoothing, wide, &mesh_);
+  for (size_t i = kept; i < wide.size(); ++i) precut_[static_cast<size_t>(wide[i])] = before[i];
+  wide.resize(kept);
+  region = wide;  // from here on: the area whose labels before the cut may have changed
   std::vector<int> recut;
   for (size_t i = 0; i < region.size(); ++i)
     if (precut_[static_cast<size_t>(region[i])] != before[i]) {
@@ -368,14 +381,26 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
       mark_[static_cast<size_t>(v)] = 1;
     }
   if (!recut.empty()) {
-    add_rings(topo_, options_.smoothing.cut_rings * options_.smoothing.cut_passes + 2, recut, mark_);
-    for (int v : recut) {
-      mark_[static_cast<size_t>(v)] = 0;
-      labels_[static_cast<size_t>(v)] = precut_[static_cast<size_t>(v)];
+    // The cut, too, runs on more than it keeps: its band cut short where the area ends pins the outline
+    // there. It is redone on the rings the cut can move plus cut_context_rings, and kept on the first.
+    const int reach = options_.smoothing.cut_rings * options_.smoothing.cut_passes + 2;
+    add_rings(topo_, reach, recut, mark_);
+    const size_t cut_kept = recut.size();
+    const int cut_context = options_.cut_context_rings;
+    add_rings(topo_, cut_context, recut, mark_);
+    std::vector<int> old_labels;
+    old_labels.reserve(recut.size() - cut_kept);
+    for (size_t i = 0; i < recut.size(); ++i) {
+      const auto v = static_cast<size_t>(recut[i]);
+      mark_[v] = 0;
+      if (i >= cut_kept) old_labels.push_back(labels_[v]);
+      labels_[v] = precut_[v];
     }
     smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, recut, cut_concavity_,
                     kept_seeds(seeds));
     if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_, recut);
+    for (size_t i = cut_kept; i < recut.size(); ++i)
+      labels_[static_cast<size_t>(recut[i])] = old_labels[i - cut_kept];
   }
   report(options_.progress, 1.0, "done");
 }
@@ -572,8 +597,14 @@ void ToothSegmenter::restore(const PaintEdit& e, bool after) {
 }
 
 void ToothSegmenter::forget_paint_edits() {
-  undo_edits_.clear();
-  redo_edits_.clear();
+  // The feature's part of an edit (boundary, thinning order, barrier) does not depend on the seeds: it
+  // stays, so that an undo or redo after a seed change still gives back the feature exactly.
+  for (std::vector<PaintEdit>* stack : {&undo_edits_, &redo_edits_})
+    for (PaintEdit& e : *stack) {
+      e.segmentation = false;
+      e.level.clear(), e.dist.clear(), e.growth_labels.clear(), e.origin.clear(), e.labels.clear();
+      e.precut.clear();
+    }
 }
 
 void ToothSegmenter::paint(const PaintStroke& stroke) {
@@ -603,16 +634,24 @@ bool ToothSegmenter::replay_paint(Replay direction) {
     painter_.redo();
   else
     painter_.undo();
-  if (!from.empty()) {  // exact: no seed changed since the stroke (or its undo)
-    restore(from.back(), redo);
-    to.push_back(std::move(from.back()));
-    from.pop_back();
+  if (from.empty()) {  // no edit recorded (cannot happen while the stacks follow the painter's)
+    forget_paint_edits();
+    const PaintStroke s = redo ? painter_.strokes().back() : undone;
+    rethin_and_barrier(&s);
+    resegment_after_paint();
     return true;
   }
-  forget_paint_edits();
-  const PaintStroke s = redo ? painter_.strokes().back() : undone;
-  rethin_and_barrier(&s);
-  resegment_after_paint();
+  PaintEdit& e = from.back();
+  restore(e, redo);  // exact where no seed changed since the stroke (or its undo); else the feature only
+  if (!e.segmentation) {
+    // A seed changed since: the feature is given back exactly, and the teeth next to where its barrier
+    // changed are re-segmented (as after a stroke).
+    changed_barrier_.clear();
+    for (const auto& [v, was, now] : e.barrier) changed_barrier_.push_back(v);
+    resegment_after_paint();
+  }
+  to.push_back(std::move(e));
+  from.pop_back();
   return true;
 }
 

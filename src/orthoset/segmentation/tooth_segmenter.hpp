@@ -70,6 +70,13 @@ struct SegmentationOptions {
   double min_gum_border = 15.0;   ///< mm: border loops shorter than this (holes in the scan) seed no gingiva
   double local_gum_radius = 8.0;  ///< mm: incremental updates re-flood the gingiva within this of a change
   double rethin_margin = 2.0;     ///< mm: a paint stroke re-thins the feature within its radius + this
+  /// Vertex rings: incremental updates refine and clean the outlines on the re-flooded area plus twice
+  /// this, and keep the result on the area plus this (the outermost rings, cut off from the outlines
+  /// around them, are not a full run's; see finish).
+  int outline_context_rings = 4;
+  /// Vertex rings: incremental updates redo the outline cut on the rings it can move around a change plus
+  /// this, and keep it on the first (see finish).
+  int cut_context_rings = 10;
   /// Incremental updates widen the re-flooded area until the flood equals a full run's (the teeth and
   /// gingiva next to it that a full run would change are flooded again too; see regrow_regions). Off: the
   /// touched teeth and the gingiva within local_gum_radius only (about half the time for a seed move at
@@ -219,11 +226,13 @@ class ToothSegmenter {
   std::vector<Seed> flood_seeds_;  ///< the seeds growth_ was flooded from
 
   /// What one stroke changed (vertex, before, after) in the state a stroke touches, so that undo and redo
-  /// give back exactly the state before / after it. The stacks hold the latest strokes' edits; a seed
-  /// operation empties them (undo and redo then re-segment around the stroke instead).
+  /// give back exactly the state before / after it. A seed operation drops the segmentation's part of
+  /// every edit and keeps the feature's (undo and redo then give back the feature exactly and re-segment
+  /// where its barrier changed).
   template <class T>
   using Changes = std::vector<std::tuple<int, T, T>>;
   struct PaintEdit {
+    bool segmentation = true;  ///< false: a seed changed since, only the feature's part is kept
     Changes<char> boundary;
     Changes<double> priority, barrier, level, dist;
     Changes<int> growth_labels, origin, labels, precut;
@@ -238,8 +247,8 @@ class ToothSegmenter {
   void restore(const PaintEdit& edit, bool after);
   void forget_paint_edits();
   enum class Replay { kUndo, kRedo };
-  /// Undo or redo of the last / next stroke: exact from its edit while no seed changed, else re-segmented
-  /// around the stroke.
+  /// Undo or redo of the last / next stroke: exact from its edit while no seed changed, else the feature
+  /// exact and the segmentation re-segmented where the barrier changed.
   bool replay_paint(Replay direction);
   StateCopy before_;
   std::vector<PaintEdit> undo_edits_, redo_edits_;
