@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <set>
 
 #include <Eigen/Geometry>
 
@@ -356,17 +357,207 @@ TEST(ToothSegmenterPaint, AGrooveDrawnAcrossACrownCutsItAndErasingItHealsIt) {
     const int before = count_label(base, t);
     EXPECT_EQ(beyond_cut, 0) << "tooth " << t << ": " << beyond << " vertices beyond the groove before";
     EXPECT_LT(cut, before) << "tooth " << t;
-    // Mostly healed: the re-thinning around the strokes is local and order-dependent, so the detected
-    // groove next to the drawn one can come back thinner (measured: 10 of 12 teeth within 5 %, two
-    // lateral incisors at 88-91 %); undo, below, is exact.
-    EXPECT_GT(healed, 0.85 * before) << "tooth " << t << " cut " << cut;
-    EXPECT_LT(healed, 1.05 * before) << "tooth " << t << " cut " << cut;
+    // Healed as a full run on the same strokes heals it: the incremental cut is redone where the erasing
+    // changed the barrier (measured: 11 of 12 teeth as before, one vertex more or less on the others;
+    // before seg15d two lateral incisors stayed at 85-86 %, 42 at 216 of 254, where a full run gave 254).
+    EXPECT_GT(healed, 0.98 * before) << "tooth " << t << " cut " << cut;
+    EXPECT_LT(healed, 1.02 * before) << "tooth " << t << " cut " << cut;
+    EXPECT_NEAR(healed, count_label(seg.full_run_labels(), t), 3) << "tooth " << t;
     for (size_t i = 0; i < centres.size() + static_cast<size_t>(erased); ++i) seg.undo_paint();
     EXPECT_EQ(seg.labels(), base) << "undo gives back the labels exactly";
     EXPECT_EQ(seg.boundary(), base_boundary);
     ++tested;
   }
   EXPECT_GE(tested, 8);
+}
+
+int differing(const std::vector<int>& a, const std::vector<int>& b) {
+  int d = 0;
+  for (size_t v = 0; v < a.size(); ++v) d += a[v] != b[v];
+  return d;
+}
+
+// The vertex of `labels` label `t` next to another label nearest to `p` (an outline vertex of tooth t).
+int outline_vertex_near(const ToothSegmenter& seg, int t, const Vec3& p) {
+  const std::vector<int>& labels = seg.labels();
+  int best = -1;
+  for (int v = 0; v < seg.mesh().num_vertices(); ++v) {
+    if (labels[static_cast<size_t>(v)] != t) continue;
+    bool outline = false;
+    for (int w : seg.topology().vertex_neighbors(v)) outline = outline || labels[static_cast<size_t>(w)] != t;
+    if (outline && (best < 0 || (seg.mesh().positions[static_cast<size_t>(v)] - p).squaredNorm() <
+                                    (seg.mesh().positions[static_cast<size_t>(best)] - p).squaredNorm()))
+      best = v;
+  }
+  return best;
+}
+
+int nearest_vertex(const Mesh& mesh, const Vec3& p) {
+  int best = 0;
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    if ((mesh.positions[static_cast<size_t>(v)] - p).squaredNorm() <
+        (mesh.positions[static_cast<size_t>(best)] - p).squaredNorm())
+      best = v;
+  return best;
+}
+
+// Every kind of correction, one after the other with no full run in between, against a full run on the
+// same inputs (full_run_labels: the same seeds and feature boundary). With the exact flood the flood is a
+// full run's; the outline steps run locally on a wider area than they keep (docs/segmentation.md,
+// "Incremental corrections, round 15 (seg15d)"), and on every 8th scan of the corpus 92 % of random
+// corrections then give a full run's labels exactly, the rest a few outline vertices (up to ~200). Here,
+// each step from a full run's labels: most steps exact, none more than 1.5 % of the scan off (measured:
+// 27 of 30 exact, the others 24-96 vertices of ~8k).
+TEST(ToothSegmenterIncremental, CorrectionsAgreeWithAFullRun) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const std::string id : {"iosseg-065-lower", "t3ds-013H18FF-upper", "iosseg-011-upper"}) {
+    const Scan s = load(id);
+    const std::vector<ToothSeed> seeds = gt_seeds(s);
+    ASSERT_GE(seeds.size(), 8u) << id;
+    SegmentationOptions o = with_centred_seeds({});
+    o.exact_flood = true;
+    ToothSegmenter seg(s.mesh, o);
+    seg.set_seeds(seeds);
+    const int bound = s.mesh.num_vertices() * 3 / 200;
+    int steps = 0, exact = 0;
+    auto check = [&](const std::string& what) {
+      const int d = differing(seg.labels(), seg.full_run_labels());
+      EXPECT_LE(d, bound) << id << ": " << what;
+      ++steps;
+      exact += d == 0;
+      if (d > 0) seg.set_seeds(seg.seeds());  // the next step starts from a full run's labels
+    };
+    auto at = [&](size_t i) { return s.mesh.positions[static_cast<size_t>(seeds[i].vertex)]; };
+    // Paint: a dab on an outline, an erasing dab on another, a groove across a crown and its erasure.
+    seg.paint({s.mesh.positions[static_cast<size_t>(outline_vertex_near(seg, seeds[2].fdi, at(2)))], 0.8,
+               PaintMode::kAdd});
+    check("add dab");
+    seg.paint({s.mesh.positions[static_cast<size_t>(outline_vertex_near(seg, seeds[5].fdi, at(5)))], 0.8,
+               PaintMode::kErase});
+    check("erase dab");
+    const Vec3 across = (at(7) - at(6)).cross(Vec3::UnitZ()).normalized();
+    std::vector<Vec3> groove;
+    for (double u = -3; u <= 3; u += 0.3)
+      groove.push_back(s.mesh.positions[static_cast<size_t>(
+          nearest_vertex(s.mesh, at(6) + 0.35 * (at(7) - at(6)) + u * across))]);
+    for (const Vec3& p : groove) seg.paint({p, 0.35, PaintMode::kAdd});
+    check("groove");
+    for (const Vec3& p : groove) seg.paint({p, 0.35, PaintMode::kErase});
+    check("groove erased");
+    // Seeds: moved 1 mm along the arch, one added on the gum side of a tooth, two teeth merged, one
+    // renumbered to another type's number (its size limit changes).
+    seg.move_seed(3, nearest_vertex(s.mesh, at(3) + (at(4) - at(3)).normalized()));
+    check("seed moved");
+    seg.add_seed(seeds[1].vertex == 0 ? 1 : nearest_vertex(s.mesh, at(1) + 1.5 * across), 0);
+    check("seed added");
+    seg.merge_teeth(seeds[0].fdi, seeds[1].fdi);
+    check("merged");
+    std::set<int> used;
+    for (const ToothSeed& t : seg.seeds()) used.insert(t.fdi);
+    int to = 10 * (seeds[4].fdi / 10) + 8;
+    while (used.count(to) && to % 10 > 1) --to;
+    seg.renumber(seeds[4].fdi, to);
+    check("renumbered");
+    // Undo and redo after the seed changes.
+    ASSERT_TRUE(seg.undo_paint());
+    check("undo");
+    ASSERT_TRUE(seg.redo_paint());
+    check("redo");
+    EXPECT_GE(exact, steps / 2) << id << ": steps equal to a full run's";
+    // A fresh segmenter given the same strokes and seeds has the same feature boundary.
+    ToothSegmenter fresh(s.mesh, seg.options());
+    for (const PaintStroke& stroke : seg.strokes()) fresh.paint(stroke);
+    fresh.set_seeds(seg.seeds());
+    EXPECT_EQ(fresh.boundary(), seg.boundary()) << id;
+    EXPECT_EQ(fresh.labels(), seg.full_run_labels()) << id;
+  }
+}
+
+// Undo and redo give back the exact labels while no seed changed; after a seed change they give back the
+// feature boundary exactly (a fresh segmenter's with the strokes left) and re-segment around it.
+TEST(ToothSegmenterIncremental, UndoAndRedoGiveBackTheExactLabels) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  const Scan s = load("iosseg-065-lower");
+  const std::vector<ToothSeed> seeds = gt_seeds(s);
+  ToothSegmenter seg(s.mesh, with_centred_seeds({}));
+  seg.set_seeds(seeds);
+  const std::vector<int> l0 = seg.labels();
+  const std::vector<char> b0 = seg.boundary();
+  auto at = [&](size_t i) { return s.mesh.positions[static_cast<size_t>(seeds[i].vertex)]; };
+  seg.paint({s.mesh.positions[static_cast<size_t>(outline_vertex_near(seg, seeds[2].fdi, at(2)))], 1.0,
+             PaintMode::kAdd});
+  const std::vector<int> l1 = seg.labels();
+  const std::vector<char> b1 = seg.boundary();
+  // A groove drawn across the first tooth's crown, 2 mm from its seed towards the next one, dab by dab.
+  const Vec3 dir = (at(1) - at(0)).normalized();
+  const Vec3 across = dir.cross(Vec3::UnitZ()).normalized();
+  std::vector<PaintStroke> groove;
+  for (double u = -4; u <= 4; u += 0.25)
+    groove.push_back(
+        {s.mesh.positions[static_cast<size_t>(nearest_vertex(s.mesh, at(0) + 2.0 * dir + u * across))], 0.35,
+         PaintMode::kAdd});
+  for (const PaintStroke& p : groove) seg.paint(p);
+  const std::vector<int> l2 = seg.labels();
+  EXPECT_NE(l1, l0);
+  EXPECT_NE(l2, l1);
+  for (size_t i = 0; i < groove.size(); ++i) ASSERT_TRUE(seg.undo_paint());
+  EXPECT_EQ(seg.labels(), l1);
+  EXPECT_EQ(seg.boundary(), b1);
+  ASSERT_TRUE(seg.undo_paint());
+  EXPECT_EQ(seg.labels(), l0);
+  EXPECT_EQ(seg.boundary(), b0);
+  for (size_t i = 0; i <= groove.size(); ++i) ASSERT_TRUE(seg.redo_paint());
+  EXPECT_EQ(seg.labels(), l2);
+  EXPECT_FALSE(seg.redo_paint());
+  // A seed moved and back, then every stroke undone: the boundary is the one before any stroke, exactly,
+  // and the labels are (nearly) a full run's.
+  seg.move_seed(4, seg.topology().vertex_neighbors(seeds[4].vertex)[0]);
+  seg.move_seed(4, seeds[4].vertex);
+  for (size_t i = 0; i <= groove.size(); ++i) ASSERT_TRUE(seg.undo_paint());
+  EXPECT_FALSE(seg.undo_paint());
+  EXPECT_EQ(seg.boundary(), b0);
+  EXPECT_LE(differing(seg.labels(), seg.full_run_labels()), s.mesh.num_vertices() / 200);
+  ASSERT_TRUE(seg.redo_paint());
+  EXPECT_EQ(seg.boundary(), b1);
+}
+
+// A number sets a tooth's size limit and free radius: renumbering re-grows it as a full run with the new
+// number does (exact flood, outline steps off: equal labels); relabel only renames.
+TEST(ToothSegmenterIncremental, RenumberingGrowsTheToothAsAFullRunDoes) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  SegmentationOptions o = with_centred_seeds({});
+  o.exact_flood = true;
+  o.smoothing.band_rings = 0;
+  o.smoothing.iterations = 0;
+  o.smoothing.cut_rings = 0;
+  o.smoothing.tidy = false;
+  const Scan s = load("iosseg-065-lower");
+  const std::vector<ToothSeed> seeds = gt_seeds(s);
+  ToothSegmenter seg(s.mesh, o);
+  seg.set_seeds(seeds);
+  // A canine numbered as a molar of its quadrant that the scan does not hold (a larger size limit).
+  int canine = -1;
+  for (const ToothSeed& t : seeds)
+    if (t.fdi % 10 == 3) canine = t.fdi;
+  ASSERT_GT(canine, 0);
+  std::set<int> used;
+  for (const ToothSeed& t : seeds) used.insert(t.fdi);
+  int molar = 10 * (canine / 10) + 8;
+  while (used.count(molar)) --molar;
+  ASSERT_GE(molar % 10, 6);
+  const int before = count_label(seg.labels(), canine);
+  seg.renumber(canine, molar);
+  EXPECT_EQ(count_label(seg.labels(), canine), 0);
+  auto renumbered = seeds;
+  for (ToothSeed& t : renumbered)
+    if (t.fdi == canine) t.fdi = molar;
+  ToothSegmenter full(s.mesh, o);
+  full.set_seeds(renumbered);
+  EXPECT_EQ(seg.labels(), full.labels());
+  EXPECT_NE(count_label(seg.labels(), molar), before) << "the molar's size limit changes the flood";
+  const std::vector<int> grown = seg.labels();
+  seg.relabel(molar, 99);
+  EXPECT_EQ(count_label(seg.labels(), 99), count_label(grown, molar));
 }
 
 }  // namespace
