@@ -407,7 +407,7 @@ int nearest_vertex(const Mesh& mesh, const Vec3& p) {
 // "Incremental corrections, round 15 (seg15d)"), and on every 8th scan of the corpus 92 % of random
 // corrections then give a full run's labels exactly, the rest a few outline vertices (up to ~200). Here,
 // each step from a full run's labels: most steps exact, none more than 1.5 % of the scan off (measured:
-// 27 of 30 exact, the others 24-96 vertices of ~8k).
+// before the re-sync was added, 4 of 30 steps added 7-96 differing vertices of ~8k, the rest none).
 TEST(ToothSegmenterIncremental, CorrectionsAgreeWithAFullRun) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   for (const std::string id : {"iosseg-065-lower", "t3ds-013H18FF-upper", "iosseg-011-upper"}) {
