@@ -150,7 +150,7 @@ void ToothSegmenter::resegment_after_paint() {
     if ((mesh_.positions[static_cast<size_t>(v)] - centres.back()).norm() > 0.5 * options_.local_gum_radius &&
         (mesh_.positions[static_cast<size_t>(v)] - centre).norm() > 0.5 * options_.local_gum_radius)
       centres.push_back(mesh_.positions[static_cast<size_t>(v)]);
-  local_segment(std::vector<int>(ids.begin(), ids.end()), centres);
+  local_segment(std::vector<int>(ids.begin(), ids.end()), centres, changed_barrier_);
 }
 
 int ToothSegmenter::region_id(int seed_index) const {
@@ -224,7 +224,8 @@ void ToothSegmenter::full_segment() {
   finish(seeds);
 }
 
-void ToothSegmenter::local_segment(const std::vector<int>& touched, const std::vector<Vec3>& centres) {
+void ToothSegmenter::local_segment(const std::vector<int>& touched, const std::vector<Vec3>& centres,
+                                   std::span<const int> barrier_changed) {
   const auto n = mesh_.positions.size();
   const std::vector<Seed> seeds = growth_seeds();
   // A tooth whose crown shape or cell changed (a neighbour's seed moved, came or went) floods again too.
@@ -320,48 +321,96 @@ void ToothSegmenter::local_segment(const std::vector<int>& touched, const std::v
   flood_seeds_ = seeds;
   // The refinement and clean-up run on the re-flooded area and a margin of rings around it only.
   add_rings(topo_, options_.smoothing.band_rings + 2, region, mask);
-  finish(seeds, region);
+  finish(seeds, region, barrier_changed);
 }
 
-void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int> region) {
+void ToothSegmenter::full_outlines(const std::vector<Seed>& seeds, const std::vector<int>& flood,
+                                   std::vector<int>& precut, std::vector<int>& labels) const {
+  // Full run: flood -> outline refinement -> clean-up -> (kept: the labels before the cut) -> cut -> tidy.
+  precut = flood;
+  for (int& l : precut)
+    if (l < 0) l = 0;
+  refine_outlines(mesh_, topo_, barrier_, seeds, precut, options_.growing, options_.smoothing);
+  clean_labels(topo_, seeds, precut, options_.smoothing);
+  labels = precut;
+  smooth_outlines(mesh_, topo_, barrier_, seeds, labels, options_.smoothing, {}, cut_concavity_,
+                  kept_seeds(seeds));
+  if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels);
+}
+
+std::vector<int> ToothSegmenter::full_run_labels() const {
+  const std::vector<Seed> seeds = growth_seeds();
+  const GrowthState g = grow_regions(mesh_, topo_, barrier_, seeds, options_.growing);
+  std::vector<int> precut, labels;
+  full_outlines(seeds, g.labels, precut, labels);
+  return labels;
+}
+
+void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int> region,
+                            std::span<const int> barrier_changed) {
   if (region.empty() || precut_.size() != growth_.labels.size()) {
-    // Full run: flood -> outline refinement -> clean-up -> (kept: the labels before the cut) -> cut -> tidy.
-    precut_ = growth_.labels;
-    for (int& l : precut_)
-      if (l < 0) l = 0;
-    refine_outlines(mesh_, topo_, barrier_, seeds, precut_, options_.growing, options_.smoothing);
-    clean_labels(topo_, seeds, precut_, options_.smoothing);
-    labels_ = precut_;
-    smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, {}, cut_concavity_,
-                    kept_seeds(seeds));
-    if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_);
+    full_outlines(seeds, growth_.labels, precut_, labels_);
     report(options_.progress, 1.0, "done");
     return;
   }
   // Incremental: the labels before the cut are updated in the region (with the unchanged ones around as
   // context, as in a full run); only where they changed is the cut redone, within the rings it can move.
+  // The refinement and clean-up of an area cut out of the mesh go wrong within a few rings of its edge
+  // (a band cut short floods from the cut): they run on the region plus 2 x outline_context_rings, and
+  // keep what they give on the region plus outline_context_rings only (the change can spread that far).
+  if (mark_.size() != precut_.size()) mark_.assign(precut_.size(), 0);
+  std::vector<int> wide(region.begin(), region.end());
+  for (int v : wide) mark_[static_cast<size_t>(v)] = 1;
+  const int context = options_.outline_context_rings;
+  add_rings(topo_, context, wide, mark_);
+  const size_t kept = wide.size();
+  add_rings(topo_, context, wide, mark_);
+  for (int v : wide) mark_[static_cast<size_t>(v)] = 0;
   std::vector<int> before;
-  before.reserve(region.size());
-  for (int v : region) {
+  before.reserve(wide.size());
+  for (int v : wide) {
     before.push_back(precut_[static_cast<size_t>(v)]);
     precut_[static_cast<size_t>(v)] = std::max(0, growth_.labels[static_cast<size_t>(v)]);
   }
-  refine_outlines(mesh_, topo_, barrier_, seeds, precut_, options_.growing, options_.smoothing, region);
-  clean_labels(topo_, seeds, precut_, options_.smoothing, region, &mesh_);
+  refine_outlines(mesh_, topo_, barrier_, seeds, precut_, options_.growing, options_.smoothing, wide);
+  clean_labels(topo_, seeds, precut_, options_.smoothing, wide, &mesh_);
+  for (size_t i = kept; i < wide.size(); ++i) precut_[static_cast<size_t>(wide[i])] = before[i];
+  wide.resize(kept);
+  region = wide;  // from here on: the area whose labels before the cut may have changed
   std::vector<int> recut;
   for (size_t i = 0; i < region.size(); ++i)
-    if (precut_[static_cast<size_t>(region[i])] != before[i]) recut.push_back(region[i]);
+    if (precut_[static_cast<size_t>(region[i])] != before[i]) {
+      recut.push_back(region[i]);
+      mark_[static_cast<size_t>(region[i])] = 1;
+    }
+  // The cut weighs the barrier: where a stroke changed it, the cut is redone even where the labels before
+  // it stayed (an erased groove the cut had followed lets the tooth have its part back).
+  for (int v : barrier_changed)
+    if (!mark_[static_cast<size_t>(v)]) {
+      recut.push_back(v);
+      mark_[static_cast<size_t>(v)] = 1;
+    }
   if (!recut.empty()) {
-    if (mark_.size() != precut_.size()) mark_.assign(precut_.size(), 0);
-    for (int v : recut) mark_[static_cast<size_t>(v)] = 1;
-    add_rings(topo_, options_.smoothing.cut_rings * options_.smoothing.cut_passes + 2, recut, mark_);
-    for (int v : recut) {
-      mark_[static_cast<size_t>(v)] = 0;
-      labels_[static_cast<size_t>(v)] = precut_[static_cast<size_t>(v)];
+    // The cut, too, runs on more than it keeps: its band cut short where the area ends pins the outline
+    // there. It is redone on the rings the cut can move plus cut_context_rings, and kept on the first.
+    const int reach = options_.smoothing.cut_rings * options_.smoothing.cut_passes + 2;
+    add_rings(topo_, reach, recut, mark_);
+    const size_t cut_kept = recut.size();
+    const int cut_context = options_.cut_context_rings;
+    add_rings(topo_, cut_context, recut, mark_);
+    std::vector<int> old_labels;
+    old_labels.reserve(recut.size() - cut_kept);
+    for (size_t i = 0; i < recut.size(); ++i) {
+      const auto v = static_cast<size_t>(recut[i]);
+      mark_[v] = 0;
+      if (i >= cut_kept) old_labels.push_back(labels_[v]);
+      labels_[v] = precut_[v];
     }
     smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, recut, cut_concavity_,
                     kept_seeds(seeds));
     if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_, recut);
+    for (size_t i = cut_kept; i < recut.size(); ++i)
+      labels_[static_cast<size_t>(recut[i])] = old_labels[i - cut_kept];
   }
   report(options_.progress, 1.0, "done");
 }
@@ -456,16 +505,40 @@ void ToothSegmenter::split_tooth(int fdi, int vertex_a, int vertex_b, int new_fd
   full_segment();
 }
 
-void ToothSegmenter::renumber(int old_fdi, int new_fdi) {
+void ToothSegmenter::relabel(int old_fdi, int new_fdi) {
   forget_paint_edits();
-  for (auto& s : seeds_)
-    if (s.fdi == old_fdi) s.fdi = new_fdi;
+  for (size_t i = 0; i < seeds_.size(); ++i)
+    if (region_id(static_cast<int>(i)) == old_fdi) seeds_[i].fdi = new_fdi;
   for (int& l : growth_.labels)
     if (l == old_fdi) l = new_fdi;
   for (int& l : labels_)
     if (l == old_fdi) l = new_fdi;
   for (int& l : precut_)
     if (l == old_fdi) l = new_fdi;
+  for (Seed& s : flood_seeds_)
+    if (s.label == old_fdi) s.label = new_fdi;
+}
+
+void ToothSegmenter::renumber(int old_fdi, int new_fdi) {
+  // A number is more than a name: it sets the tooth's size limit, free radius and crown shape (and its
+  // neighbours' shapes), and a number already in use joins the two teeth. Where any of that changes, the
+  // tooth is grown again (as a full run with the new numbers would), else only the labels change.
+  const std::vector<Seed> before = growth_seeds();
+  bool joins = false;
+  std::vector<Vec3> centres;
+  for (size_t i = 0; i < seeds_.size(); ++i) {
+    joins = joins || (seeds_[i].fdi == new_fdi && new_fdi > 0);
+    if (region_id(static_cast<int>(i)) == old_fdi)
+      centres.push_back(mesh_.positions[static_cast<size_t>(seeds_[i].vertex)]);
+  }
+  relabel(old_fdi, new_fdi);
+  if (centres.empty() || old_fdi == new_fdi) return;
+  const std::vector<Seed> after = growth_seeds();
+  bool same = !joins && before.size() == after.size();
+  for (size_t i = 0; same && i < after.size(); ++i)
+    same = before[i].vertex == after[i].vertex && before[i].radius == after[i].radius &&
+           before[i].free_radius == after[i].free_radius && before[i].metric == after[i].metric;
+  if (!same) local_segment({new_fdi}, centres);
 }
 
 namespace {
@@ -534,8 +607,14 @@ void ToothSegmenter::restore(const PaintEdit& e, bool after) {
 }
 
 void ToothSegmenter::forget_paint_edits() {
-  undo_edits_.clear();
-  redo_edits_.clear();
+  // The feature's part of an edit (boundary, thinning order, barrier) does not depend on the seeds: it
+  // stays, so that an undo or redo after a seed change still gives back the feature exactly.
+  for (std::vector<PaintEdit>* stack : {&undo_edits_, &redo_edits_})
+    for (PaintEdit& e : *stack) {
+      e.segmentation = false;
+      e.level.clear(), e.dist.clear(), e.growth_labels.clear(), e.origin.clear(), e.labels.clear();
+      e.precut.clear();
+    }
 }
 
 void ToothSegmenter::paint(const PaintStroke& stroke) {
@@ -565,16 +644,24 @@ bool ToothSegmenter::replay_paint(Replay direction) {
     painter_.redo();
   else
     painter_.undo();
-  if (!from.empty()) {  // exact: no seed changed since the stroke (or its undo)
-    restore(from.back(), redo);
-    to.push_back(std::move(from.back()));
-    from.pop_back();
+  if (from.empty()) {  // no edit recorded (cannot happen while the stacks follow the painter's)
+    forget_paint_edits();
+    const PaintStroke s = redo ? painter_.strokes().back() : undone;
+    rethin_and_barrier(&s);
+    resegment_after_paint();
     return true;
   }
-  forget_paint_edits();
-  const PaintStroke s = redo ? painter_.strokes().back() : undone;
-  rethin_and_barrier(&s);
-  resegment_after_paint();
+  PaintEdit& e = from.back();
+  restore(e, redo);  // exact where no seed changed since the stroke (or its undo); else the feature only
+  if (!e.segmentation) {
+    // A seed changed since: the feature is given back exactly, and the teeth next to where its barrier
+    // changed are re-segmented (as after a stroke).
+    changed_barrier_.clear();
+    for (const auto& [v, was, now] : e.barrier) changed_barrier_.push_back(v);
+    resegment_after_paint();
+  }
+  to.push_back(std::move(e));
+  from.pop_back();
   return true;
 }
 

@@ -74,6 +74,13 @@ struct SegmentationOptions {
   double min_gum_border = 15.0;   ///< mm: border loops shorter than this (holes in the scan) seed no gingiva
   double local_gum_radius = 8.0;  ///< mm: incremental updates re-flood the gingiva within this of a change
   double rethin_margin = 2.0;     ///< mm: a paint stroke re-thins the feature within its radius + this
+  /// Vertex rings: incremental updates refine and clean the outlines on the re-flooded area plus twice
+  /// this, and keep the result on the area plus this (the outermost rings, cut off from the outlines
+  /// around them, are not a full run's; see finish).
+  int outline_context_rings = 4;
+  /// Vertex rings: incremental updates redo the outline cut on the rings it can move around a change plus
+  /// this, and keep it on the first (see finish).
+  int cut_context_rings = 10;
   /// Incremental updates widen the re-flooded area until the flood equals a full run's (the teeth and
   /// gingiva next to it that a full run would change are flooded again too; see regrow_regions). Off: the
   /// touched teeth and the gingiva within local_gum_radius only (about half the time for a seed move at
@@ -137,8 +144,14 @@ class ToothSegmenter {
   void merge_teeth(int kept, int absorbed);
   /// Splits tooth `fdi` into two grown from vertex_a (keeps `fdi`) and vertex_b (gets `new_fdi`).
   void split_tooth(int fdi, int vertex_a, int vertex_b, int new_fdi = 0);
-  /// Gives every seed numbered `old_fdi` the number `new_fdi` (labels only: no re-growing).
+  /// Gives tooth `old_fdi` (the seeds numbered so, or the seed whose provisional id it is) the number
+  /// `new_fdi`. The number sets the tooth's size limit, free radius and crown shape: where those change
+  /// (or `new_fdi` is another tooth's, which joins them), the tooth is grown again, so that the result is
+  /// a full run's with the new numbers; else only the labels change.
   void renumber(int old_fdi, int new_fdi);
+  /// renumber's labels only, never re-growing: for automatic numbering, which passes through temporary
+  /// numbers (the result is then not a full run's where a number changes how a tooth grows).
+  void relabel(int old_fdi, int new_fdi);
 
   // --- paint (incremental) ----------------------------------------------------------------------------
   /// A stroke repairs the detection: painted-in vertices become walls that no tooth crosses, not even
@@ -157,6 +170,9 @@ class ToothSegmenter {
   const std::vector<int>& labels() const noexcept { return labels_; }
   /// Teeth3DS labels: FDI and instances 1..n in ascending FDI order.
   ToothLabels tooth_labels(Jaw jaw = Jaw::kUnknown) const;
+  /// The labels a full run (set_seeds) gives for the seeds, options and feature boundary in effect now,
+  /// without changing the segmenter: what every incremental correction is meant to give. O(a full run).
+  std::vector<int> full_run_labels() const;
   const std::vector<char>& feature_region() const noexcept { return painter_.region(); }
   const std::vector<char>& boundary() const noexcept { return boundary_; }
   const Mesh& mesh() const noexcept { return mesh_; }
@@ -178,10 +194,18 @@ class ToothSegmenter {
   void resegment_after_paint();
   void full_segment();
   /// Re-floods teeth `touched` (and those whose crown shape changed) and the gingiva within
-  /// local_gum_radius of `centres`.
-  void local_segment(const std::vector<int>& touched, const std::vector<Vec3>& centres);
-  /// Labels from the flood, refined and cleaned; with a `region`, only there (incremental updates).
-  void finish(const std::vector<Seed>& seeds, std::span<const int> region = {});
+  /// local_gum_radius of `centres`; `barrier_changed`: the vertices whose barrier changed (a stroke), where
+  /// the outline cut is redone too.
+  void local_segment(const std::vector<int>& touched, const std::vector<Vec3>& centres,
+                     std::span<const int> barrier_changed = {});
+  /// Labels from the flood, refined and cleaned; with a `region`, only there (incremental updates), and the
+  /// cut redone where the labels before it changed or the barrier did (`barrier_changed`: the cut weighs it).
+  void finish(const std::vector<Seed>& seeds, std::span<const int> region = {},
+              std::span<const int> barrier_changed = {});
+  /// A full run's outline steps on the flood's labels `flood`: `precut` = refined and cleaned, `labels` =
+  /// then cut and tidied.
+  void full_outlines(const std::vector<Seed>& seeds, const std::vector<int>& flood, std::vector<int>& precut,
+                     std::vector<int>& labels) const;
 
   Mesh mesh_;
   SegmentationOptions options_;
@@ -206,11 +230,13 @@ class ToothSegmenter {
   std::vector<Seed> flood_seeds_;  ///< the seeds growth_ was flooded from
 
   /// What one stroke changed (vertex, before, after) in the state a stroke touches, so that undo and redo
-  /// give back exactly the state before / after it. The stacks hold the latest strokes' edits; a seed
-  /// operation empties them (undo and redo then re-segment around the stroke instead).
+  /// give back exactly the state before / after it. A seed operation drops the segmentation's part of
+  /// every edit and keeps the feature's (undo and redo then give back the feature exactly and re-segment
+  /// where its barrier changed).
   template <class T>
   using Changes = std::vector<std::tuple<int, T, T>>;
   struct PaintEdit {
+    bool segmentation = true;  ///< false: a seed changed since, only the feature's part is kept
     Changes<char> boundary;
     Changes<double> priority, barrier, level, dist;
     Changes<int> growth_labels, origin, labels, precut;
@@ -225,8 +251,8 @@ class ToothSegmenter {
   void restore(const PaintEdit& edit, bool after);
   void forget_paint_edits();
   enum class Replay { kUndo, kRedo };
-  /// Undo or redo of the last / next stroke: exact from its edit while no seed changed, else re-segmented
-  /// around the stroke.
+  /// Undo or redo of the last / next stroke: exact from its edit while no seed changed, else the feature
+  /// exact and the segmentation re-segmented where the barrier changed.
   bool replay_paint(Replay direction);
   StateCopy before_;
   std::vector<PaintEdit> undo_edits_, redo_edits_;
