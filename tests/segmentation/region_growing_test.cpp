@@ -84,6 +84,46 @@ TEST(RegionGrowing, ACellBehindAWallOnEachSideGoesToTheGingiva) {
   EXPECT_EQ(ringed_off, ringed);
 }
 
+// The wall rule's margin (GrowingOptions::wall_yield_margin): the cell still goes to the gingiva when the
+// gingiva's wall is the sharper one, by more than one level_step (a labial collar under a sharp line: 0.57
+// vs 0.76-0.78 1/mm on `orthoset synth --jaw upper --seed 10`, docs/segmentation.md, "Synthetic sweep at
+// the default resolution, round 15"). With a margin of one level (the rule's first form) it is the tooth's.
+TEST(RegionGrowing, ACellBehindASharperGumWallStillGoesToTheGingiva) {
+  const Mesh m = test::icosphere(4, 10.0);
+  const MeshTopology topo(m);
+  int north = 0, south = 0;
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    if (m.positions[static_cast<size_t>(v)].z() > m.positions[static_cast<size_t>(north)].z()) north = v;
+    if (m.positions[static_cast<size_t>(v)].z() < m.positions[static_cast<size_t>(south)].z()) south = v;
+  }
+  GrowingOptions o;
+  o.tooth_radius = 100;  // no size limit for this test
+  // Walls (thinned boundary: o.wall plus the concavity): the tooth's outline at z = 6 (0.55 1/mm), the
+  // cell's lower edge at z = 2 (0.8 1/mm, three levels above).
+  std::vector<double> barrier(m.positions.size(), 0.0);
+  for (size_t v = 0; v < barrier.size(); ++v) {
+    const Vec3& p = m.positions[v];
+    if (std::abs(p.z() - 6.0) < 0.5) barrier[v] = o.wall + 0.55;
+    if (std::abs(p.z() - 2.0) < 0.5) barrier[v] = o.wall + 0.8;
+  }
+  const std::vector<Seed> seeds{{north, 1}, {south, 0}};
+  auto between = [&](const GrowingOptions& opt) {
+    const GrowthState st = grow_regions(m, topo, barrier, seeds, opt);
+    std::map<int, int> count;
+    for (size_t v = 0; v < barrier.size(); ++v)
+      if (barrier[v] == 0 && m.positions[v].z() > 2.5 && m.positions[v].z() < 5.5) ++count[st.labels[v]];
+    return count;
+  };
+  const auto cell = between(o);
+  ASSERT_EQ(cell.size(), 1u);
+  EXPECT_EQ(cell.begin()->first, 0);  // the gingiva
+  GrowingOptions one_level = o;
+  one_level.wall_yield_margin = 0;
+  const auto cell_one = between(one_level);
+  ASSERT_EQ(cell_one.size(), 1u);
+  EXPECT_EQ(cell_one.begin()->first, 1);  // the tooth's: 0.55 + one level is below 0.8
+}
+
 TEST(RegionGrowing, IncrementalEqualsFullWhenTheChangeIsInside) {
   const Mesh m = test::icosphere(4, 10.0);
   const MeshTopology topo(m);

@@ -130,6 +130,8 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
     if (it != tooth_radii.end() && it->first == origin) return it->second;
     return Radii{options.tooth_radius, options.tooth_free_radius, nullptr};
   };
+  // The wall rule's rise (levels): at least one, else wall_yield_margin's worth.
+  const double yield_levels = std::max(1.0, std::ceil(options.wall_yield_margin / options.level_step));
   auto gum_radii = [&] { return Radii{0.0, options.tooth_free_radius, nullptr}; };
   // One step of a front (level, dist, label, origin, radii of its seed) from v to w: (level, rank, dist).
   auto step = [&](double level, double dist, int label, int origin, double radius, double free_radius,
@@ -145,7 +147,7 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
     // level above the wall's own, so the gingiva, crossing one there too, wins the cell behind it.
     if (label != 0 && outside_free && options.teeth_yield_at_walls && d > options.wall_yield_radius &&
         barrier[wi] >= options.wall && barrier[wi] != options.painted_wall)
-      lvl = std::max(lvl, level_of(w) + 1);
+      lvl = std::max(lvl, level_of(w) + yield_levels);
     if (label != 0) {
       const double reach =
           options.euclidean_size

@@ -71,14 +71,18 @@ struct GrowingOptions {
   /// exactly: curvature barriers can be anything, up to +inf on degenerate vertices.
   double painted_wall = 1e9;
   /// Wall rule, for teeth: a tooth front that steps onto a wall vertex (barrier >= wall, not painted)
-  /// farther along its path than its free radius and than wall_yield_radius (mm) goes on one level above
-  /// that wall's, so a cell that the gingiva and a tooth can each reach only across a wall (a gingival
-  /// collar closed off between the crowns' grooves and its edge on the palate) goes to the gingiva. A cell
+  /// farther along its path than its free radius and than wall_yield_radius (mm) goes on wall_yield_margin
+  /// (1/mm, at least one level) above that wall's level, so a cell that the gingiva and a tooth can each
+  /// reach only across a wall (a gingival collar closed off between the crowns' grooves and its edge on the
+  /// palate, or a labial band under a sharp line, whose wall may be more concave than the crown's groove by
+  /// 0.2-0.25 1/mm: docs/segmentation.md, "Synthetic sweep at the default resolution, round 15") goes to the
+  /// gingiva unless the gingiva's wall is sharper than the tooth's by more than the margin. A cell
   /// inside a crown is still the tooth's: the gingiva cannot reach it but through the tooth. Walls within
   /// wall_yield_radius of the seed may be its own crown's fissures (a seed off the centre, free radius
   /// 2.5 mm): there the rule does not apply (docs/segmentation.md, "Barriers and the palatal collar").
   bool teeth_yield_at_walls = true;
   double wall_yield_radius = 3.0;
+  double wall_yield_margin = 0.5;
   /// Cell rule (Seed::cell_scale): the slack beyond a tooth's cell before its level rises (a fraction of
   /// the weighted length to the rival: a seed is not always at its crown's middle, nor a crown of its
   /// type's width), and the rise (1/mm per mm of excess: ten times the size slope, so that a neighbour
