@@ -449,6 +449,11 @@ TEST(ToothSegmenterIncremental, CorrectionsAgreeWithAFullRun) {
     ASSERT_GE(seeds.size(), 8u) << id;
     SegmentationOptions o = with_centred_seeds({});
     o.exact_flood = true;
+    // On a mesh finer than SmoothingOptions::cut_fine_below (iosseg-065-lower's median edge is under 0.75 mm
+    // since round 15, seg15a) a full run also applies the contact rules, which incremental updates do not
+    // (docs/segmentation.md, "Not done"): this test pins the coarse path, where the flood and the outline
+    // steps are what differs.
+    o.smoothing.cut_fine_below = 0.4;
     ToothSegmenter seg(s.mesh, o);
     seg.set_seeds(seeds);
     const int bound = s.mesh.num_vertices() * 3 / 200;
@@ -560,6 +565,11 @@ TEST(ToothSegmenterIncremental, RenumberingGrowsTheToothAsAFullRunDoes) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   SegmentationOptions o = with_centred_seeds({});
   o.exact_flood = true;
+  // On a mesh finer than SmoothingOptions::cut_fine_below (iosseg-065-lower's median edge is under 0.75 mm
+  // since round 15, seg15a) a full run also applies the contact rules, which incremental updates do not
+  // (docs/segmentation.md, "Not done"): this test pins the coarse path, where the flood and the outline
+  // steps are what differs.
+  o.smoothing.cut_fine_below = 0.4;
   o.smoothing.band_rings = 0;
   o.smoothing.iterations = 0;
   o.smoothing.cut_rings = 0;
