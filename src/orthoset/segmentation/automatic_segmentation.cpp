@@ -487,6 +487,17 @@ std::vector<ToothSeed> without_non_crowns(const ToothSegmenter& seg, std::span<c
   return seeds;
 }
 
+// Gives each tooth numbered `from` the number `dest` (`to`: from -> dest) in two steps, so that a new number
+// never collides with an old one. Returns whether any number changed.
+bool relabelled(ToothSegmenter& seg, const std::map<int, int>& to) {
+  bool changed = false;
+  for (const auto& [from, dest] : to) changed = changed || from != dest;
+  if (!changed) return false;
+  for (const auto& [from, dest] : to) seg.relabel(from, 3000 + from);
+  for (const auto& [from, dest] : to) seg.relabel(3000 + from, dest);
+  return true;
+}
+
 // A region between two teeth that is small against both and concave (AutomaticOptions::drop_gum_fragments)
 // goes to the gingiva, and its side is numbered again from its spacing with its first tooth's position
 // kept. Returns whether any tooth went.
@@ -534,9 +545,7 @@ bool dropped_gum_fragments(ToothSegmenter& seg, std::span<const double> area, co
     if (pos.empty()) continue;
     for (size_t j = 0; j < side.size(); ++j) to[side[j]->fdi] = q * 10 + pos[j];
   }
-  // Two steps so that a new number never collides with an old one.
-  for (const auto& [from, dest] : to) seg.relabel(from, 3000 + from);
-  for (const auto& [from, dest] : to) seg.relabel(3000 + from, dest);
+  relabelled(seg, to);
   return true;
 }
 
@@ -578,13 +587,7 @@ bool renumbered_unspaced_gaps(ToothSegmenter& seg, std::span<const double> area,
     if (!closed || cost - fit.cost < o.unspaced_gap_cost) continue;
     for (size_t i = 0; i < side.size(); ++i) to[side[i]->fdi] = q * 10 + fit.positions[i];
   }
-  bool changed = false;
-  for (const auto& [from, dest] : to) changed = changed || from != dest;
-  if (!changed) return false;
-  // Two steps so that a new number never collides with an old one.
-  for (const auto& [from, dest] : to) seg.relabel(from, 3000 + from);
-  for (const auto& [from, dest] : to) seg.relabel(3000 + from, dest);
-  return true;
+  return relabelled(seg, to);
 }
 
 // The side of the midline (0: teeth [0, m) of `teeth`, ordered along the arch; 1: [m, n)) that lacks a tooth
@@ -694,13 +697,7 @@ bool renumbered_by_central_areas(ToothSegmenter& seg, std::span<const double> ar
     if (pos.empty()) return false;
     for (size_t j = 0; j < idx.size(); ++j) to[teeth[idx[j]].fdi] = q * 10 + pos[j];
   }
-  bool changed = false;
-  for (const auto& [from, dest] : to) changed = changed || from != dest;
-  if (!changed) return false;
-  // Two steps so that a new number never collides with an old one.
-  for (const auto& [from, dest] : to) seg.relabel(from, 3000 + from);
-  for (const auto& [from, dest] : to) seg.relabel(3000 + from, dest);
-  return true;
+  return relabelled(seg, to);
 }
 
 // Both first premolars extracted and their spaces closed (AutomaticOptions::renumber_extractions): when
