@@ -18,6 +18,7 @@
 #include "orthoset/segmentation/segmentation_metrics.hpp"
 #include "orthoset/segmentation/welding.hpp"
 #include "orthoset/synth/arch_synth.hpp"
+#include "segmentation/synthetic_runs.hpp"
 #include "test_support.hpp"
 
 namespace orthoset {
@@ -801,19 +802,15 @@ TEST(AutomaticSegmentation, EctopicCaninesAreNumberedAndTheirNeighboursStayOnThe
   so.seed = 13;
   so.malocclusion.ectopic = {13, 23};
   const SynthArch arch = synthesize_arch(Jaw::kUpper, so);
-  const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
-  ToothSegmenter seg(w.mesh);
-  segment_automatically(seg);
-  LabelSet gt, pred;
-  gt.labels = arch.labels.labels;
-  pred.labels = unweld(seg.labels(), w.to_welded);
-  const SegmentationScore r = score_segmentation(gt, pred);
+  const test::ScoredLabels run = test::segment_synthetic_arch(arch);
+  const SegmentationScore& r = run.score;
+  const std::vector<int>& gt = arch.labels.labels;
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
   EXPECT_GE(r.tooth_iou, 0.96);
   EXPECT_LE(r.missed, 1);
   EXPECT_GE(r.id_rate, 13.0 / 14.0 - 1e-9);
-  for (const int fdi : {13, 21, 24}) EXPECT_GT(iou_of(gt.labels, pred.labels, fdi), 0.95) << fdi;
-  EXPECT_GT(iou_of(gt.labels, pred.labels, 22), 0.6);
+  for (const int fdi : {13, 21, 24}) EXPECT_GT(iou_of(gt, run.labels, fdi), 0.95) << fdi;
+  EXPECT_GT(iou_of(gt, run.labels, 22), 0.6);
 }
 
 }  // namespace

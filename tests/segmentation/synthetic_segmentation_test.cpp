@@ -32,6 +32,7 @@
 #include "orthoset/segmentation/segmentation_metrics.hpp"
 #include "orthoset/segmentation/welding.hpp"
 #include "orthoset/synth/arch_synth.hpp"
+#include "segmentation/synthetic_runs.hpp"
 #include "test_support.hpp"
 
 namespace orthoset {
@@ -39,16 +40,11 @@ namespace {
 
 SegmentationScore segment_synthetic(Jaw jaw, std::uint64_t seed, bool closed, Jaw jaw_flag,
                                     int vertices = 20000, const SegmentationOptions& options = {}) {
-  const SynthArch arch = test::synthetic_arch(jaw, static_cast<int>(seed), closed, vertices);
-  const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
-  ToothSegmenter seg(w.mesh, options);
   AutomaticOptions ao;
   ao.jaw = jaw_flag;
-  segment_automatically(seg, ao);
-  LabelSet gt, pred;
-  gt.labels = arch.labels.labels;
-  pred.labels = unweld(seg.labels(), w.to_welded);
-  return score_segmentation(gt, pred);
+  return test::segment_synthetic_arch(test::synthetic_arch(jaw, static_cast<int>(seed), closed, vertices),
+                                      options, ao)
+      .score;
 }
 
 // Seeded mode on `arch`: one seed per tooth at its crown's most central vertex (the labels'), the labels

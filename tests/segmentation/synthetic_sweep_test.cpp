@@ -14,8 +14,8 @@
 
 #include "orthoset/segmentation/automatic_segmentation.hpp"
 #include "orthoset/segmentation/segmentation_metrics.hpp"
-#include "orthoset/segmentation/welding.hpp"
 #include "orthoset/synth/arch_synth.hpp"
+#include "segmentation/synthetic_runs.hpp"
 
 namespace orthoset {
 namespace {
@@ -31,14 +31,7 @@ void expect_sweep(Jaw jaw, std::initializer_list<SweepCase> cases) {
   for (const SweepCase& c : cases) {
     SynthOptions o;  // orthoset synth's defaults
     o.seed = static_cast<std::uint64_t>(c.seed);
-    const SynthArch arch = synthesize_arch(jaw, o);
-    const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
-    ToothSegmenter seg(w.mesh);
-    segment_automatically(seg);
-    LabelSet gt, pred;
-    gt.labels = arch.labels.labels;
-    pred.labels = unweld(seg.labels(), w.to_welded);
-    const SegmentationScore r = score_segmentation(gt, pred);
+    const SegmentationScore r = test::segment_synthetic_arch(synthesize_arch(jaw, o)).score;
     ::testing::Test::RecordProperty("tooth_iou_" + std::to_string(c.seed), std::to_string(r.tooth_iou));
     EXPECT_EQ(r.missed, 0) << c.seed;
     EXPECT_EQ(r.extra, 0) << c.seed;
