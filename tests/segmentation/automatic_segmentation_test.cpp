@@ -319,6 +319,7 @@ TEST(AutomaticSegmentation, AFlatThirdMolarRegionGoesToTheGingiva) {
     AutomaticOptions o;
     o.drop_flat_third_molars = drop;
     o.flat_tooth_max_kmax = 0;  // the rule for any number would take these 8s too
+    o.drop_gum_ends = false;    // and so would the rule for small last teeth on the gingiva (round 16)
     segment_automatically(seg, o);
     std::map<int, std::array<int, 3>>
         region;  // predicted 8 -> (vertices, on the GT gingiva, on its GT tooth)
@@ -765,6 +766,73 @@ TEST(AutomaticSegmentation, ASmallConcaveRegionBetweenTwoTeethGoesToTheGingiva) 
   size_t changed = 0;
   for (size_t v = 0; v < on.size(); ++v) changed += (on[v] > 0) != (off[v] > 0);
   EXPECT_LT(changed, 100u);
+}
+
+// The last tooth of a side, small against the tooth before it, whose outline runs along no concave groove
+// lies on the gingiva behind the arch (AutomaticOptions::drop_gum_ends): iosseg-075-lower's 48 (46 mm²,
+// 0.28 of its 47, outline mean k_min -0.28), t3ds-KBN31K7D-upper's 28 (64 mm², 0.37, -0.22) and
+// iosseg-072-upper's 17 (82 mm², 0.47, -0.12), none of them a GT tooth. Each costs the scan a whole label
+// of TSA; it goes, and nothing else moves.
+TEST(AutomaticSegmentation, ARegionOnTheGingivaBehindTheLastToothGoesToIt) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, fdi] :
+       {std::pair{std::string("iosseg-075-lower"), 48}, std::pair{std::string("t3ds-KBN31K7D-upper"), 28},
+        std::pair{std::string("iosseg-072-upper"), 17}}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto run = [&](bool drop) {
+      AutomaticOptions o;
+      o.drop_gum_ends = drop;
+      return automatic_labels(id, o);
+    };
+    const std::vector<int> off = run(false), on = run(true);
+    LabelSet p_off, p_on;
+    p_off.labels = off, p_on.labels = on;
+    const SegmentationScore s_off = score_segmentation(gt, p_off), s_on = score_segmentation(gt, p_on);
+    // The region is there without the rule, mostly on the gingiva, and gone with it.
+    size_t region = 0, on_gum = 0;
+    for (size_t v = 0; v < off.size(); ++v)
+      if (off[v] == fdi) ++region, on_gum += gt.labels[v] != fdi;
+    EXPECT_GT(region, 50u) << id;
+    EXPECT_GT(static_cast<double>(on_gum), 0.6 * static_cast<double>(region)) << id;
+    EXPECT_EQ(std::count(on.begin(), on.end(), fdi), 0) << id;
+    EXPECT_EQ(s_on.extra, s_off.extra - 1) << id;
+    EXPECT_EQ(s_on.missed, s_off.missed) << id;
+    EXPECT_GE(s_on.id_rate, s_off.id_rate) << id;
+    EXPECT_GT(s_on.tsa, s_off.tsa + 0.05) << id;
+  }
+}
+
+// Two regions of one side whose centroids lie closer along the crown curve than 0.35 of their spacing are
+// one crown grown from two seeds side by side (AutomaticOptions::split_arch_share): alsh-024C-upper's 16
+// and 17 on GT 16 (a half of the 15 region split_double_front_crowns cut, and the old 16), 0.05 of their
+// spacing apart, and iosseg-081-upper's 17 and 18 on GT 17 (0.27). merge_split_crowns' 3-D distance keeps
+// them apart (buccal and palatal offsets). Merged, the side's numbers behind them move back by one.
+TEST(AutomaticSegmentation, TwoRegionsSideBySideAlongTheArchAreOneCrown) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, fdi] :
+       {std::pair{std::string("alsh-024C-upper"), 16}, std::pair{std::string("iosseg-081-upper"), 17}}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    auto run = [&](double share) {
+      AutomaticOptions o;
+      o.split_arch_share = share;
+      return automatic_labels(id, o);
+    };
+    const std::vector<int> off = run(0), on = run(AutomaticOptions{}.split_arch_share);
+    LabelSet p_off, p_on;
+    p_off.labels = off, p_on.labels = on;
+    const SegmentationScore s_off = score_segmentation(gt, p_off), s_on = score_segmentation(gt, p_on);
+    // Measured: 024C 16 0.39 -> 0.85, 081 17 0.48 -> 0.66 (its region also takes half of GT 16).
+    EXPECT_LT(iou_of(gt.labels, off, fdi), 0.5) << id;
+    EXPECT_GT(iou_of(gt.labels, on, fdi), 0.6) << id;
+    EXPECT_LT(s_on.missed, s_off.missed) << id;
+    EXPECT_EQ(s_on.extra, 0) << id;
+    EXPECT_GT(s_on.id_rate, s_off.id_rate + 0.05) << id;
+    EXPECT_GT(s_on.tsa, s_off.tsa + 0.05) << id;
+    // The merged crown is grown again from both seeds: few vertices change between teeth and gingiva.
+    size_t changed = 0;
+    for (size_t v = 0; v < on.size(); ++v) changed += (on[v] > 0) != (off[v] > 0);
+    EXPECT_LT(changed, 100u) << id;  // measured 42 and 1
+  }
 }
 
 // A skipped position the side's spacing has no room for is closed (AutomaticOptions::close_unspaced_gaps):

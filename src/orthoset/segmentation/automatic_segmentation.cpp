@@ -384,10 +384,12 @@ std::vector<GrownTooth> grown_teeth(const ToothSegmenter& seg, std::span<const d
   return teeth;
 }
 
-// The seeds with the crowns grown from two numbers merged (AutomaticOptions::merge_split_crowns), or empty
-// when there is none.
+// The seeds with the crowns grown from two numbers merged (AutomaticOptions::merge_split_crowns; with
+// `stacked_only`, only the pairs close along the arch, AutomaticOptions::split_arch_share), or empty when
+// there is none.
 std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const AutoSeeds& found,
-                                           std::span<const double> area, const AutomaticOptions& o) {
+                                           std::span<const double> area, const AutomaticOptions& o,
+                                           bool stacked_only = false) {
   using Tooth = GrownTooth;
   std::vector<Tooth> teeth = grown_teeth(seg, area, found);
   // Neighbouring pairs closer than split_crown_share of their spacing (or than split_half_share when
@@ -407,7 +409,8 @@ std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const Auto
     const double mirror = std::max(mirror_area(a.fdi), mirror_area(b.fdi));
     const bool halves = a.fdi / 10 == b.fdi / 10 && share < o.split_half_share &&
                         std::max(a.area, b.area) < o.split_half_area * mirror;
-    if (share < o.split_crown_share || halves) close.emplace_back(share, i);
+    const bool stacked = a.fdi / 10 == b.fdi / 10 && std::abs(a.s - b.s) < o.split_arch_share * spacing;
+    if (stacked_only ? stacked : (share < o.split_crown_share || halves)) close.emplace_back(share, i);
   }
   if (close.empty()) return {};
   std::sort(close.begin(), close.end());
@@ -546,6 +549,48 @@ bool dropped_gum_fragments(ToothSegmenter& seg, std::span<const double> area, co
     for (size_t j = 0; j < side.size(); ++j) to[side[j]->fdi] = q * 10 + pos[j];
   }
   relabelled(seg, to);
+  return true;
+}
+
+// The last tooth of a side whose region is small against the tooth before it and whose outline does not
+// run along a concave groove (AutomaticOptions::drop_gum_ends) goes to the gingiva. Returns whether any
+// tooth went.
+bool dropped_gum_ends(ToothSegmenter& seg, std::span<const double> area, const AutoSeeds& found,
+                      const AutomaticOptions& o) {
+  const std::vector<GrownTooth> teeth = grown_teeth(seg, area, found);
+  const std::vector<int>& labels = seg.labels();
+  const MeshTopology& topo = seg.topology();
+  const Curvature& curv = seg.curvature();
+  std::map<int, std::pair<double, double>> outline;  // FDI -> (outline area, outline area x k_min)
+  for (size_t v = 0; v < labels.size(); ++v) {
+    if (labels[v] <= 0) continue;
+    bool edge = false;  // the scan's border is no outline: its curvature is unreliable
+    for (int w : topo.vertex_neighbors(static_cast<int>(v)))
+      edge = edge || labels[static_cast<size_t>(w)] != labels[v];
+    if (!edge) continue;
+    auto& t = outline[labels[v]];
+    t.first += area[v], t.second += area[v] * curv.k_min[v];
+  }
+  std::map<int, std::vector<const GrownTooth*>> sides;  // quadrant -> teeth from the midline outwards
+  for (const GrownTooth& g : teeth) sides[g.fdi / 10].push_back(&g);
+  std::set<int> gone;
+  for (auto& [q, side] : sides) {
+    if (side.size() < 2) continue;
+    std::sort(side.begin(), side.end(), [&](const GrownTooth* x, const GrownTooth* y) {
+      return std::abs(x->s - found.midline) < std::abs(y->s - found.midline);
+    });
+    const GrownTooth& last = *side.back();
+    const GrownTooth& before = *side[side.size() - 2];
+    const auto it = outline.find(last.fdi);
+    if (it == outline.end() || it->second.first <= 0) continue;
+    if (last.area < o.gum_end_share * before.area &&
+        it->second.second > o.gum_end_min_outline_kmin * it->second.first)
+      gone.insert(last.fdi);
+  }
+  if (gone.empty()) return false;
+  std::vector<ToothSeed> seeds = seg.seeds();
+  std::erase_if(seeds, [&](const ToothSeed& t) { return gone.count(t.fdi) > 0; });
+  seg.set_centred_seeds(std::move(seeds));
   return true;
 }
 
@@ -1023,6 +1068,11 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
         (out.jaw == Jaw::kLower || (out.jaw == Jaw::kUpper && options.double_crown_width_share > 0))) {
       std::vector<ToothSeed> split = split_double_front_crown(seg, used, area, options);
       if (!split.empty()) seg.set_centred_seeds(std::move(split));
+    }
+    if (options.reseed_at_centres && options.drop_gum_ends) dropped_gum_ends(seg, area, used, options);
+    if (options.reseed_at_centres && options.split_arch_share > 0) {
+      std::vector<ToothSeed> merged = merged_split_crowns(seg, used, area, options, true);
+      if (!merged.empty()) seg.set_centred_seeds(std::move(merged));
     }
     if (options.reseed_at_centres && options.close_unspaced_gaps)
       renumbered_unspaced_gaps(seg, area, used, options);

@@ -227,6 +227,32 @@ struct AutomaticOptions {
   /// would get wrong fits 4.6 better (alsh-013C-upper), above it the nearest it gets right 5.8.
   bool close_unspaced_gaps = true;
   double unspaced_gap_cost = 5.0;
+  /// After split_double_front_crowns, the last tooth of a side (the farthest from the midline) goes to the
+  /// gingiva when its region has less than gum_end_share of the area of the tooth before it and its
+  /// outline does not run along a concave groove: the area-weighted mean k_min of its outline vertices
+  /// (those with a neighbour of another label; the scan's border is left out, its curvature is
+  /// unreliable) is above gum_end_min_outline_kmin. A crown's outline follows the gingival and the
+  /// interproximal grooves; a region grown on the retromolar pad, the tuberosity or the gingiva behind
+  /// the last molar has no such rim. On the corpus (round 16: the last teeth with less than 0.5 of the
+  /// tooth before them) the regions on the gingiva have outline means of -0.12, -0.22, -0.26, -0.28 (it
+  /// drops these four: iosseg-072-upper, t3ds-KBN31K7D-upper, t3ds-Q5GSR6N2-lower, iosseg-075-lower),
+  /// -0.42, -0.48, -0.61 and -0.70; the regions on a crown -0.40 (iosseg-092-upper's 28, a third of its
+  /// crown), -0.45 (iosseg-008-upper's 18, matched) and below. A region is the last one of its side and
+  /// nothing behind it is renumbered.
+  bool drop_gum_ends = true;
+  double gum_end_share = 0.5;
+  double gum_end_min_outline_kmin = -0.35;  ///< 1/mm
+  /// Then two teeth of one side whose centroids lie closer along the crown curve than split_arch_share of
+  /// the mean of their types' crown widths are one crown grown from two seeds side by side (a buccal and a
+  /// lingual part; a half of split_double_front_crowns on its neighbour's crown): they are merged as in
+  /// merge_split_crowns (the number nearer the midline kept, the side numbered again by its spacing; 0:
+  /// never). merge_split_crowns measures the 3-D distance of the centroids, which the parts' buccal and
+  /// lingual offsets keep above its 0.6. On the corpus (round 16, the final teeth) the pairs closer than
+  /// 0.4 along the arch lie on one crown each (alsh-024C-upper 16/17 0.05, iosseg-081-upper 17/18 0.27,
+  /// t3ds-4O6ZE6F3-upper 27/28 0.36), the nearest pair of two crowns at 0.43 (t3ds-JDRJHMFZ-lower 45/46).
+  /// In merge_split_crowns' place (before the jaw check and the front cuts) it also merged a pair of
+  /// iosseg-072-upper there and shifted that side's numbers, so it runs at the end only.
+  double split_arch_share = 0.35;
   bool split_double_front_crowns = true;
   double double_crown_share = 1.7;
   double double_crown_width_share = 1.6;
