@@ -959,9 +959,9 @@ Jaw renumber_teeth(ToothSegmenter& seg, const ArchFrame& frame, Jaw jaw, const N
     places.push_back({frame.arch_position(t.c), t.hi - t.lo, t.c});
   }
   const Numbering num = number_teeth(places, jaw, options);
-  // Two steps so that a new number never collides with an old one.
-  for (size_t i = 0; i < ids.size(); ++i) seg.relabel(ids[i], 2000 + static_cast<int>(i));
-  for (size_t i = 0; i < ids.size(); ++i) seg.relabel(2000 + static_cast<int>(i), num.fdi[i]);
+  std::map<int, int> to;
+  for (size_t i = 0; i < ids.size(); ++i) to[ids[i]] = num.fdi[i];
+  relabelled(seg, to);
   return num.jaw;
 }
 
