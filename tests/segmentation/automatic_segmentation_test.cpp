@@ -802,7 +802,7 @@ TEST(AutomaticSegmentation, ARegionOnTheGingivaBehindTheLastToothGoesToIt) {
   }
 }
 
-// Two regions of one side whose centroids lie closer along the crown curve than 0.35 of their spacing are
+// Two regions of one side whose centroids lie closer along the crown curve than 0.4 of their spacing are
 // one crown grown from two seeds side by side (AutomaticOptions::split_arch_share): alsh-024C-upper's 16
 // and 17 on GT 16 (a half of the 15 region split_double_front_crowns cut, and the old 16), 0.05 of their
 // spacing apart, and iosseg-081-upper's 17 and 18 on GT 17 (0.27). merge_split_crowns' 3-D distance keeps

@@ -249,10 +249,11 @@ struct AutomaticOptions {
   /// never). merge_split_crowns measures the 3-D distance of the centroids, which the parts' buccal and
   /// lingual offsets keep above its 0.6. On the corpus (round 16, the final teeth) the pairs closer than
   /// 0.4 along the arch lie on one crown each (alsh-024C-upper 16/17 0.05, iosseg-081-upper 17/18 0.27,
-  /// t3ds-4O6ZE6F3-upper 27/28 0.36), the nearest pair of two crowns at 0.43 (t3ds-JDRJHMFZ-lower 45/46).
+  /// t3ds-4O6ZE6F3-upper 27/28 0.36), the nearest pair of two crowns at 0.43 (t3ds-JDRJHMFZ-lower 45/46):
+  /// 0.4 lies between (a thin margin).
   /// In merge_split_crowns' place (before the jaw check and the front cuts) it also merged a pair of
   /// iosseg-072-upper there and shifted that side's numbers, so it runs at the end only.
-  double split_arch_share = 0.35;
+  double split_arch_share = 0.4;
   bool split_double_front_crowns = true;
   double double_crown_share = 1.7;
   double double_crown_width_share = 1.6;
