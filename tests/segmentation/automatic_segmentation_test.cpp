@@ -424,6 +424,7 @@ TEST(AutomaticSegmentation, AFlatRegionOfAnyNumberGoesToTheGingiva) {
       ToothSegmenter seg(welded.mesh);  // the alsh scans have seams
       AutomaticOptions o;
       o.flat_tooth_max_kmax = kmax;
+      o.drop_gum_ends = false;  // it takes alsh-023C-upper's 17 too (round 16): this measures the flat rule
       segment_automatically(seg, o);
       return unweld(seg.labels(), welded.to_welded);
     };
