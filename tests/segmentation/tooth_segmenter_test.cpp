@@ -449,11 +449,6 @@ TEST(ToothSegmenterIncremental, CorrectionsAgreeWithAFullRun) {
     ASSERT_GE(seeds.size(), 8u) << id;
     SegmentationOptions o = with_centred_seeds({});
     o.exact_flood = true;
-    // On a mesh finer than SmoothingOptions::cut_fine_below (iosseg-065-lower's median edge is under 0.75 mm
-    // since round 15, seg15a) a full run also applies the contact rules, which incremental updates do not
-    // (docs/segmentation.md, "Not done"): this test pins the coarse path, where the flood and the outline
-    // steps are what differs.
-    o.smoothing.cut_fine_below = 0.4;
     ToothSegmenter seg(s.mesh, o);
     seg.set_seeds(seeds);
     const int bound = s.mesh.num_vertices() * 3 / 200;
@@ -502,6 +497,8 @@ TEST(ToothSegmenterIncremental, CorrectionsAgreeWithAFullRun) {
     ASSERT_TRUE(seg.redo_paint());
     check("redo");
     EXPECT_GE(exact, steps / 2) << id << ": steps equal to a full run's";
+    ::testing::Test::RecordProperty(id + "_exact_steps",
+                                    std::to_string(exact) + " of " + std::to_string(steps));
     // A fresh segmenter given the same strokes and seeds has the same feature boundary.
     ToothSegmenter fresh(s.mesh, seg.options());
     for (const PaintStroke& stroke : seg.strokes()) fresh.paint(stroke);
@@ -565,11 +562,6 @@ TEST(ToothSegmenterIncremental, RenumberingGrowsTheToothAsAFullRunDoes) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   SegmentationOptions o = with_centred_seeds({});
   o.exact_flood = true;
-  // On a mesh finer than SmoothingOptions::cut_fine_below (iosseg-065-lower's median edge is under 0.75 mm
-  // since round 15, seg15a) a full run also applies the contact rules, which incremental updates do not
-  // (docs/segmentation.md, "Not done"): this test pins the coarse path, where the flood and the outline
-  // steps are what differs.
-  o.smoothing.cut_fine_below = 0.4;
   o.smoothing.band_rings = 0;
   o.smoothing.iterations = 0;
   o.smoothing.cut_rings = 0;
@@ -601,6 +593,41 @@ TEST(ToothSegmenterIncremental, RenumberingGrowsTheToothAsAFullRunDoes) {
   const std::vector<int> grown = seg.labels();
   seg.relabel(molar, 99);
   EXPECT_EQ(count_label(seg.labels(), 99), count_label(grown, molar));
+}
+
+// A renumbering that changes only the tooth's cell (seg15c's cell rule: an upper central incisor numbered
+// as the lateral incisor the scan lacks; both keep round limits, and with no crown-width margins the same
+// size limit and free radius) re-grows the tooth and its neighbours as a full run does.
+TEST(ToothSegmenterIncremental, RenumberingThatChangesOnlyTheCellRegrows) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  SegmentationOptions o = with_centred_seeds({});
+  o.exact_flood = true;
+  o.crown_radius_margin = -1;
+  o.free_radius_margin = -1;
+  o.growing.cell_margin = 0;  // the cells bind wherever a tooth reaches past its share of the way
+  o.smoothing.band_rings = 0;
+  o.smoothing.iterations = 0;
+  o.smoothing.cut_rings = 0;
+  o.smoothing.tidy = false;
+  const Scan s = load("iosseg-098-upper");
+  std::vector<ToothSeed> seeds = gt_seeds(s);
+  std::erase_if(seeds, [](const ToothSeed& t) { return t.fdi == 12; });
+  ASSERT_EQ(std::count_if(seeds.begin(), seeds.end(), [](const ToothSeed& t) { return t.fdi == 11; }), 1);
+  ToothSegmenter seg(s.mesh, o);
+  seg.set_seeds(seeds);
+  const std::vector<int> before = seg.labels();
+  seg.renumber(11, 12);
+  auto renumbered = seeds;
+  for (ToothSeed& t : renumbered)
+    if (t.fdi == 11) t.fdi = 12;
+  ToothSegmenter full(s.mesh, o);
+  full.set_seeds(renumbered);
+  EXPECT_EQ(seg.labels(), full.labels());
+  // The cell changes the flood (else this would test nothing): the renamed labels are not a full run's.
+  std::vector<int> renamed = before;
+  for (int& l : renamed)
+    if (l == 11) l = 12;
+  EXPECT_GT(differing(renamed, full.labels()), 0);
 }
 
 }  // namespace

@@ -241,6 +241,14 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
 
 }  // namespace
 
+bool same_growth(const Seed& a, const Seed& b) {
+  bool same = a.radius == b.radius && a.free_radius == b.free_radius && a.metric == b.metric &&
+              a.cell_scale == b.cell_scale;
+  for (size_t k = 0; same && k < a.rivals.size(); ++k)
+    same = a.rivals[k].position == b.rivals[k].position && a.rivals[k].scale == b.rivals[k].scale;
+  return same;
+}
+
 GrowthState grow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                          std::span<const Seed> seeds, const GrowingOptions& options) {
   const auto n = static_cast<size_t>(topo.num_vertices());

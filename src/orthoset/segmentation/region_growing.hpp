@@ -45,6 +45,10 @@ struct Seed {
   std::array<CellRival, 2> rivals{};  ///< the previous and the next seeded tooth of the arch (scale 0: none)
 };
 
+/// Whether two seeds grow alike from the same vertex: equal radius, free radius, metric, cell scale and
+/// rivals (every field but `vertex` and `label`). A tooth whose seeds' growth changed must be flooded again.
+bool same_growth(const Seed& a, const Seed& b);
+
 struct GrowingOptions {
   double level_step = 0.08;  ///< 1/mm: barrier values within one step count as equal (then distance decides)
   double wall = 1e3;         ///< barrier value of thinned-boundary vertices

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "orthoset/mesh/error.hpp"
+#include "orthoset/segmentation/contact_refinement.hpp"
 #include "orthoset/segmentation/crown_shape.hpp"
 #include "orthoset/segmentation/thinning.hpp"
 
@@ -228,24 +229,19 @@ void ToothSegmenter::local_segment(const std::vector<int>& touched, const std::v
                                    std::span<const int> barrier_changed) {
   const auto n = mesh_.positions.size();
   const std::vector<Seed> seeds = growth_seeds();
-  // A tooth whose crown shape or cell changed (a neighbour's seed moved, came or went) floods again too.
+  // A tooth whose seeds grow differently now (its crown shape or cell changed: a neighbour's seed moved,
+  // came or went) floods again too.
   std::vector<int> ids = touched;
-  if (options_.crown_shaped_seeds) {
-    auto same_shape = [](const Seed& a, const Seed& b) {
-      bool same = a.metric == b.metric && a.cell_scale == b.cell_scale;
-      for (size_t k = 0; k < a.rivals.size(); ++k)
-        same = same && a.rivals[k].position == b.rivals[k].position && a.rivals[k].scale == b.rivals[k].scale;
-      return same;
-    };
+  {
     std::map<int, std::vector<const Seed*>> before, now;
     for (const Seed& s : flood_seeds_)
       if (s.label > 0) before[s.label].push_back(&s);
     for (const Seed& s : seeds)
       if (s.label > 0) now[s.label].push_back(&s);
-    for (const auto& [label, shapes] : now) {
+    for (const auto& [label, grown] : now) {
       const auto it = before.find(label);
-      bool same = it != before.end() && it->second.size() == shapes.size();
-      for (size_t k = 0; same && k < shapes.size(); ++k) same = same_shape(*shapes[k], *it->second[k]);
+      bool same = it != before.end() && it->second.size() == grown.size();
+      for (size_t k = 0; same && k < grown.size(); ++k) same = same_growth(*grown[k], *it->second[k]);
       if (!same) ids.push_back(label);
     }
   }
@@ -397,7 +393,14 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
     add_rings(topo_, reach, recut, mark_);
     const size_t cut_kept = recut.size();
     const int cut_context = options_.cut_context_rings;
-    add_rings(topo_, cut_context, recut, mark_);
+    // A fine mesh's contact rules (as in a full run's smooth_outlines) decide a vertex from the labels
+    // within ContactOptions::rings of it: refine_contacts runs on the cut's area but its outermost rings
+    // (whose neighbourhoods reach past what was re-cut), settle_contacts_on_planes on the kept area.
+    const bool contacts = !cut_concavity_.empty();
+    const int contact_rings = std::min(cut_context, options_.smoothing.contacts.rings + 1);
+    add_rings(topo_, cut_context - contact_rings, recut, mark_);
+    const size_t refined = recut.size();
+    add_rings(topo_, contact_rings, recut, mark_);
     std::vector<int> old_labels;
     old_labels.reserve(recut.size() - cut_kept);
     for (size_t i = 0; i < recut.size(); ++i) {
@@ -408,6 +411,12 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
     }
     smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, recut, cut_concavity_,
                     kept_seeds(seeds));
+    if (contacts) {
+      const std::span<const int> all(recut);
+      refine_contacts(mesh_, topo_, seeds, labels_, options_.smoothing.contacts, all.first(refined));
+      settle_contacts_on_planes(mesh_, topo_, seeds, labels_, options_.smoothing.contacts,
+                                all.first(cut_kept));
+    }
     if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_, recut);
     for (size_t i = cut_kept; i < recut.size(); ++i)
       labels_[static_cast<size_t>(recut[i])] = old_labels[i - cut_kept];
@@ -520,9 +529,10 @@ void ToothSegmenter::relabel(int old_fdi, int new_fdi) {
 }
 
 void ToothSegmenter::renumber(int old_fdi, int new_fdi) {
-  // A number is more than a name: it sets the tooth's size limit, free radius and crown shape (and its
-  // neighbours' shapes), and a number already in use joins the two teeth. Where any of that changes, the
-  // tooth is grown again (as a full run with the new numbers would), else only the labels change.
+  // A number is more than a name: it sets the tooth's size limit, free radius, crown shape and cell (and
+  // its neighbours' shapes and cells), and a number already in use joins the two teeth. Where any of that
+  // changes, the tooth is grown again (as a full run with the new numbers would), else only the labels
+  // change.
   const std::vector<Seed> before = growth_seeds();
   bool joins = false;
   std::vector<Vec3> centres;
@@ -536,8 +546,7 @@ void ToothSegmenter::renumber(int old_fdi, int new_fdi) {
   const std::vector<Seed> after = growth_seeds();
   bool same = !joins && before.size() == after.size();
   for (size_t i = 0; same && i < after.size(); ++i)
-    same = before[i].vertex == after[i].vertex && before[i].radius == after[i].radius &&
-           before[i].free_radius == after[i].free_radius && before[i].metric == after[i].metric;
+    same = before[i].vertex == after[i].vertex && same_growth(before[i], after[i]);
   if (!same) local_segment({new_fdi}, centres);
 }
 

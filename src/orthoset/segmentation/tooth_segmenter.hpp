@@ -145,9 +145,10 @@ class ToothSegmenter {
   /// Splits tooth `fdi` into two grown from vertex_a (keeps `fdi`) and vertex_b (gets `new_fdi`).
   void split_tooth(int fdi, int vertex_a, int vertex_b, int new_fdi = 0);
   /// Gives tooth `old_fdi` (the seeds numbered so, or the seed whose provisional id it is) the number
-  /// `new_fdi`. The number sets the tooth's size limit, free radius and crown shape: where those change
-  /// (or `new_fdi` is another tooth's, which joins them), the tooth is grown again, so that the result is
-  /// a full run's with the new numbers; else only the labels change.
+  /// `new_fdi`. The number sets the tooth's size limit, free radius, crown shape and cell (and its
+  /// neighbours' cells): where any seed's growth changes (same_growth) or `new_fdi` is another tooth's
+  /// (which joins them), the tooth is grown again, so that the result is a full run's with the new
+  /// numbers; else only the labels change.
   void renumber(int old_fdi, int new_fdi);
   /// renumber's labels only, never re-growing: for automatic numbering, which passes through temporary
   /// numbers (the result is then not a full run's where a number changes how a tooth grows).
@@ -199,7 +200,9 @@ class ToothSegmenter {
   void local_segment(const std::vector<int>& touched, const std::vector<Vec3>& centres,
                      std::span<const int> barrier_changed = {});
   /// Labels from the flood, refined and cleaned; with a `region`, only there (incremental updates), and the
-  /// cut redone where the labels before it changed or the barrier did (`barrier_changed`: the cut weighs it).
+  /// cut redone where the labels before it changed or the barrier did (`barrier_changed`: the cut weighs it),
+  /// followed there, on a fine mesh (cut_concavity_ not empty), by the contact rules a full run's cut applies
+  /// (refine_contacts, settle_contacts_on_planes), so that the result is a full run's there too.
   void finish(const std::vector<Seed>& seeds, std::span<const int> region = {},
               std::span<const int> barrier_changed = {});
   /// A full run's outline steps on the flood's labels `flood`: `precut` = refined and cleaned, `labels` =
