@@ -436,11 +436,13 @@ int nearest_vertex(const Mesh& mesh, const Vec3& p) {
 
 // Every kind of correction, one after the other with no full run in between, against a full run on the
 // same inputs (full_run_labels: the same seeds and feature boundary). With the exact flood the flood is a
-// full run's; the outline steps run locally on a wider area than they keep (docs/segmentation.md,
-// "Incremental corrections, round 15 (seg15d)"), and on every 8th scan of the corpus 92 % of random
-// corrections then give a full run's labels exactly, the rest a few outline vertices (up to ~200). Here,
-// each step from a full run's labels: most steps exact, none more than 1.5 % of the scan off (measured:
-// before the re-sync was added, 4 of 30 steps added 7-96 differing vertices of ~8k, the rest none).
+// full run's; the outline steps run locally on a wider area than they keep, the cut widens where it moves
+// past what it keeps, and on a fine mesh (iosseg-065-lower: median edge under cut_fine_below) the contact
+// rules run there too (docs/segmentation.md, "Incremental corrections, rounds 15 (seg15d) and 16
+// (seg16e)"): on every 8th scan of the corpus 95 % of random corrections then give a full run's labels
+// exactly, the rest a few outline vertices (up to ~100). Here, each step from a full run's labels: at least
+// three quarters of the steps exact (measured: 10, 10 and 9 of 10; with the contact rules but not the
+// widening 10, 7 and 9), none more than 1.5 % of the scan off.
 TEST(ToothSegmenterIncremental, CorrectionsAgreeWithAFullRun) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   for (const std::string id : {"iosseg-065-lower", "t3ds-013H18FF-upper", "iosseg-011-upper"}) {
@@ -496,7 +498,7 @@ TEST(ToothSegmenterIncremental, CorrectionsAgreeWithAFullRun) {
     check("undo");
     ASSERT_TRUE(seg.redo_paint());
     check("redo");
-    EXPECT_GE(exact, steps / 2) << id << ": steps equal to a full run's";
+    EXPECT_GE(4 * exact, 3 * steps) << id << ": steps equal to a full run's";
     ::testing::Test::RecordProperty(id + "_exact_steps",
                                     std::to_string(exact) + " of " + std::to_string(steps));
     // A fresh segmenter given the same strokes and seeds has the same feature boundary.

@@ -33,9 +33,10 @@ double free_radius(int fdi, double options_free, double margin) {
   return std::min(options_free, half + margin);
 }
 
-// Appends to `vertices` (all flagged in `flags`) the vertices within `rings` rings of them, flagging them.
-void add_rings(const MeshTopology& topo, int rings, std::vector<int>& vertices, std::vector<char>& flags) {
-  size_t from = 0;
+// Appends to `vertices` (all flagged in `flags`) the vertices within `rings` rings of those from index
+// `from` on, flagging them.
+void add_rings(const MeshTopology& topo, int rings, std::vector<int>& vertices, std::vector<char>& flags,
+               size_t from = 0) {
   for (int r = 0; r < rings; ++r) {
     const size_t to = vertices.size();
     for (size_t i = from; i < to; ++i)
@@ -389,37 +390,68 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
   if (!recut.empty()) {
     // The cut, too, runs on more than it keeps: its band cut short where the area ends pins the outline
     // there. It is redone on the rings the cut can move plus cut_context_rings, and kept on the first.
+    // Where it then changes the first kCheckedRings rings beyond what it keeps (the outline moves farther
+    // than that: a full run's would too), the kept area is widened by the rings it can move around them
+    // and the cut redone (at most cut_widen_rounds times).
+    constexpr int kCheckedRings = 2;
     const int reach = options_.smoothing.cut_rings * options_.smoothing.cut_passes + 2;
-    add_rings(topo_, reach, recut, mark_);
-    const size_t cut_kept = recut.size();
-    const int cut_context = options_.cut_context_rings;
+    const int cut_context = std::max(options_.cut_context_rings, kCheckedRings);
     // A fine mesh's contact rules (as in a full run's smooth_outlines) decide a vertex from the labels
     // within ContactOptions::rings of it: refine_contacts runs on the cut's area but its outermost rings
     // (whose neighbourhoods reach past what was re-cut), settle_contacts_on_planes on the kept area.
     const bool contacts = !cut_concavity_.empty();
-    const int contact_rings = std::min(cut_context, options_.smoothing.contacts.rings + 1);
-    add_rings(topo_, cut_context - contact_rings, recut, mark_);
-    const size_t refined = recut.size();
-    add_rings(topo_, contact_rings, recut, mark_);
-    std::vector<int> old_labels;
-    old_labels.reserve(recut.size() - cut_kept);
-    for (size_t i = 0; i < recut.size(); ++i) {
-      const auto v = static_cast<size_t>(recut[i]);
-      mark_[v] = 0;
-      if (i >= cut_kept) old_labels.push_back(labels_[v]);
-      labels_[v] = precut_[v];
+    const int contact_rings = std::min(cut_context - kCheckedRings, options_.smoothing.contacts.rings + 1);
+    std::vector<int> old_labels, spill;
+    size_t grown_from = 0;
+    for (int round = 0;; ++round) {
+      add_rings(topo_, reach, recut, mark_, grown_from);
+      const size_t cut_kept = recut.size();
+      add_rings(topo_, kCheckedRings, recut, mark_);
+      const size_t checked = recut.size();
+      add_rings(topo_, cut_context - kCheckedRings - contact_rings, recut, mark_);
+      const size_t refined = recut.size();
+      add_rings(topo_, contact_rings, recut, mark_);
+      old_labels.clear();
+      for (size_t i = 0; i < recut.size(); ++i) {
+        const auto v = static_cast<size_t>(recut[i]);
+        if (i >= cut_kept) old_labels.push_back(labels_[v]);
+        labels_[v] = precut_[v];
+      }
+      smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, recut, cut_concavity_,
+                      kept_seeds(seeds));
+      if (contacts) {
+        const std::span<const int> all(recut);
+        refine_contacts(mesh_, topo_, seeds, labels_, options_.smoothing.contacts, all.first(refined));
+        settle_contacts_on_planes(mesh_, topo_, seeds, labels_, options_.smoothing.contacts,
+                                  all.first(cut_kept));
+      }
+      if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_, recut);
+      spill.clear();
+      for (size_t i = cut_kept; i < checked; ++i)
+        if (labels_[static_cast<size_t>(recut[i])] != old_labels[i - cut_kept]) spill.push_back(recut[i]);
+      for (size_t i = cut_kept; i < recut.size(); ++i) {
+        const auto v = static_cast<size_t>(recut[i]);
+        labels_[v] = old_labels[i - cut_kept];
+        mark_[v] = 0;
+      }
+      // Where a full run would cut on a wider band than cut_rings (a mesh finer than cut_band / cut_rings:
+      // see SmoothingOptions::cut_band), the narrow cut is not a full run's, and widening would spread it.
+      if (!spill.empty() &&
+          cut_band_rings(mesh_, spill, topo_, options_.smoothing) > options_.smoothing.cut_rings)
+        spill.clear();
+      if (spill.empty() || round >= options_.cut_widen_rounds) {
+        for (size_t i = 0; i < cut_kept; ++i) mark_[static_cast<size_t>(recut[i])] = 0;
+        break;
+      }
+      // The next round starts from the kept area and the checked rings that changed (the rings around
+      // these reach the rest again).
+      recut.resize(cut_kept);
+      grown_from = cut_kept;
+      for (int v : spill) {
+        mark_[static_cast<size_t>(v)] = 1;
+        recut.push_back(v);
+      }
     }
-    smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, recut, cut_concavity_,
-                    kept_seeds(seeds));
-    if (contacts) {
-      const std::span<const int> all(recut);
-      refine_contacts(mesh_, topo_, seeds, labels_, options_.smoothing.contacts, all.first(refined));
-      settle_contacts_on_planes(mesh_, topo_, seeds, labels_, options_.smoothing.contacts,
-                                all.first(cut_kept));
-    }
-    if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_, recut);
-    for (size_t i = cut_kept; i < recut.size(); ++i)
-      labels_[static_cast<size_t>(recut[i])] = old_labels[i - cut_kept];
   }
   report(options_.progress, 1.0, "done");
 }

@@ -81,6 +81,11 @@ struct SegmentationOptions {
   /// Vertex rings: incremental updates redo the outline cut on the rings it can move around a change plus
   /// this, and keep it on the first (see finish).
   int cut_context_rings = 10;
+  /// Incremental updates widen the re-cut area where the cut changed the two rings beyond what it keeps
+  /// (the outline moved farther than the rings it was given) and cut again, at most this many times; not
+  /// where a full run cuts on a wider band (SmoothingOptions::cut_band: edges under cut_band / cut_rings,
+  /// 0.5 mm), whose outlines the narrow incremental cut does not give (widening would spread its own).
+  int cut_widen_rounds = 2;
   /// Incremental updates widen the re-flooded area until the flood equals a full run's (the teeth and
   /// gingiva next to it that a full run would change are flooded again too; see regrow_regions). Off: the
   /// touched teeth and the gingiva within local_gum_radius only (about half the time for a seed move at
