@@ -392,7 +392,7 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
     return concavity_in.empty() || b >= options.cut_paint_from ? b : concavity_in[static_cast<size_t>(v)];
   };
   auto concavity = [&](int v) { return std::min(measured(v), options.cut_max_concavity + shift) - shift; };
-  thread_local std::vector<double> groove;
+  thread_local std::vector<double> groove, band_concavity;
   thread_local std::vector<Vec3> keep_at;  // the seed positions of the tooth being cut
   for (const int t : teeth) {
     std::vector<int>& starts = outline[static_cast<size_t>(t)];
@@ -456,27 +456,42 @@ void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const do
       const int src = static_cast<int>(band.size()), snk = src + 1;
       flow.reset(snk + 1);
       constexpr double kInf = 1e30;
-      auto cost = [&](int tail, int head) {  // tail on the tooth's side, head outside it
+      // The band's concavities, once per vertex (each is read from every edge it lies on).
+      band_concavity.resize(band.size());
+      for (size_t i = 0; i < band.size(); ++i) band_concavity[i] = concavity(band[i]);
+      auto concavity_at = [&](int v, int j) {
+        return j >= 0 ? band_concavity[static_cast<size_t>(j)] : concavity(v);
+      };
+      // The cost of an arc from tail (on the tooth's side) to head (outside it); j_tail, j_head: their
+      // places in the band (-1: outside it).
+      auto cost = [&](int tail, int j_tail, int head, int j_head) {
         const double share = labels[static_cast<size_t>(head)] == 0 ? outer_share : 0.5;
-        const double c = share * concavity(head) + (1 - share) * concavity(tail);
+        const double c = share * concavity_at(head, j_head) + (1 - share) * concavity_at(tail, j_tail);
         const double len =
             (mesh.positions[static_cast<size_t>(tail)] - mesh.positions[static_cast<size_t>(head)]).norm();
         return len * (options.cut_floor + std::exp(-options.cut_beta * c));
       };
       for (size_t i = 0; i < band.size(); ++i) {
         const int u = band[i];
+        const int iu = static_cast<int>(i);
         const int sl = seed_label[static_cast<size_t>(u)];
-        if (sl == t || (labels[static_cast<size_t>(u)] == t && near_seed(u)))
-          flow.add(src, static_cast<int>(i), kInf, 0);
-        if (sl >= 0 && sl != t) flow.add(static_cast<int>(i), snk, kInf, 0);
+        const bool u_gum = labels[static_cast<size_t>(u)] == 0;
+        if (sl == t || (labels[static_cast<size_t>(u)] == t && near_seed(u))) flow.add(src, iu, kInf, 0);
+        if (sl >= 0 && sl != t) flow.add(iu, snk, kInf, 0);
         for (int w : topo.vertex_neighbors(u)) {
           const int j = local[static_cast<size_t>(w)];
           if (j >= 0) {
-            if (w > u) flow.add(static_cast<int>(i), j, cost(u, w), cost(w, u));
+            if (w > u) {
+              const double uw = cost(u, iu, w, j);
+              // Both ways the same where neither end is gingiva (both shares 0.5; the sum and the
+              // length are symmetric to the last bit): computed once.
+              const bool same = (!u_gum && labels[static_cast<size_t>(w)] != 0) || outer_share == 0.5;
+              flow.add(iu, j, uw, same ? uw : cost(w, j, u, iu));
+            }
           } else if (labels[static_cast<size_t>(w)] == t) {
-            flow.add(src, static_cast<int>(i), cost(w, u), 0);
+            flow.add(src, iu, cost(w, -1, u, iu), 0);
           } else {
-            flow.add(static_cast<int>(i), snk, cost(u, w), 0);
+            flow.add(iu, snk, cost(u, iu, w, -1), 0);
           }
         }
       }
