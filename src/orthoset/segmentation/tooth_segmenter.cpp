@@ -1,5 +1,7 @@
 #include "orthoset/segmentation/tooth_segmenter.hpp"
 
+#include <tbb/parallel_invoke.h>
+
 #include <algorithm>
 #include <cstring>
 #include <map>
@@ -66,9 +68,11 @@ ToothSegmenter::ToothSegmenter(Mesh mesh, SegmentationOptions options)
       painter_(mesh_, topo_, detected_) {
   uncentred_free_radius_ = options_.growing.tooth_free_radius;
   if (options_.crown_shaped_seeds) occlusal_axis_ = least_spread_axis(mesh_);
-  cut_concavity_ = cut_concavity(mesh_, options_.smoothing);
   report(options_.progress, 0.6, "thinning");
-  rethin_and_barrier(nullptr);
+  // The cut's own concavity (a second curvature fit, in parallel itself, on fine meshes only) does not
+  // depend on the thinning (serial): both run side by side.
+  tbb::parallel_invoke([&] { cut_concavity_ = cut_concavity(mesh_, options_.smoothing); },
+                       [&] { rethin_and_barrier(nullptr); });
   // The gingiva is seeded on the scan's border, not on the rims of holes (a hole in a crown would
   // otherwise keep a ring of gingiva inside the tooth).
   for (const auto& loop : boundary_loops(mesh_, topo_)) {
