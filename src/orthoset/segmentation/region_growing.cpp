@@ -179,6 +179,9 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
     std::pop_heap(heap.begin(), heap.end(), std::greater<>{});
     const Item it = heap.back();
     heap.pop_back();
+    // The flood waits on memory: the next vertex to pop is most often the heap's top now, so its
+    // neighbour list is fetched while this one's neighbours are stepped to (a hint only).
+    if (!heap.empty()) __builtin_prefetch(topo.vertex_neighbors(heap.front().vertex).data());
     const auto v = static_cast<size_t>(it.vertex);
     if (is_free[v]) {
       if (done[v]) continue;
