@@ -6,6 +6,9 @@
 #include <optional>
 #include <queue>
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 #include <Eigen/Dense>
 
@@ -76,12 +79,23 @@ std::vector<PiecePass> piece_passes(const Mesh& mesh, const MeshTopology& topo,
   std::vector<int> owner(n, -1);
   for (size_t i = 0; i < pieces.size(); ++i)
     for (int v : pieces[i]) owner[static_cast<size_t>(v)] = static_cast<int>(i);
-  std::vector<double> best(n, -std::numeric_limits<double>::infinity());
-  std::vector<int> stamp(n, -1);
-  std::vector<double> reach(pieces.size());
-  std::vector<PiecePass> out;
+  // The searches from the pieces are independent of each other: they run in parallel, each thread with
+  // its own work arrays (a search reads only what it stamped with its piece's tag), and their passes are
+  // joined in the order of the pieces.
+  struct Scratch {
+    std::vector<double> best, reach;
+    std::vector<int> stamp;
+  };
+  tbb::enumerable_thread_specific<Scratch> scratch([&] {
+    return Scratch{std::vector<double>(n, -std::numeric_limits<double>::infinity()),
+                   std::vector<double>(pieces.size()), std::vector<int>(n, -1)};
+  });
+  std::vector<std::vector<PiecePass>> passes(pieces.size());
   using Entry = std::pair<double, int>;
-  for (size_t a = 0; a < pieces.size(); ++a) {
+  auto search = [&](size_t a, Scratch& sc) {
+    std::vector<double>& best = sc.best;
+    std::vector<double>& reach = sc.reach;
+    std::vector<int>& stamp = sc.stamp;
     Vec3 c = Vec3::Zero();
     for (int v : pieces[a]) c += mesh.positions[static_cast<size_t>(v)];
     c /= static_cast<double>(std::max<size_t>(1, pieces[a].size()));
@@ -113,8 +127,14 @@ std::vector<PiecePass> piece_passes(const Mesh& mesh, const MeshTopology& topo,
       }
     }
     for (size_t b = a + 1; b < pieces.size(); ++b)
-      if (std::isfinite(reach[b])) out.push_back({static_cast<int>(a), static_cast<int>(b), reach[b]});
-  }
+      if (std::isfinite(reach[b])) passes[a].push_back({static_cast<int>(a), static_cast<int>(b), reach[b]});
+  };
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, pieces.size()), [&](const tbb::blocked_range<size_t>& r) {
+    Scratch& sc = scratch.local();
+    for (size_t a = r.begin(); a < r.end(); ++a) search(a, sc);
+  });
+  std::vector<PiecePass> out;
+  for (const auto& p : passes) out.insert(out.end(), p.begin(), p.end());
   return out;
 }
 
