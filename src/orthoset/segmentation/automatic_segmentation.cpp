@@ -7,6 +7,8 @@
 #include <set>
 #include <span>
 
+#include <tbb/parallel_invoke.h>
+
 #include "orthoset/segmentation/edge_distance.hpp"
 #include "orthoset/segmentation/feature_region.hpp"
 #include "orthoset/segmentation/jaw_cues.hpp"
@@ -52,7 +54,10 @@ std::vector<ToothSeed> centred_seeds(const ToothSegmenter& seg, const AutoSeeds&
   const std::vector<int>& labels = seg.labels();
   std::map<int, size_t> tooth_of;  // FDI -> index into found.teeth
   for (size_t i = 0; i < found.teeth.size(); ++i) tooth_of[found.teeth[i].fdi] = i;
-  const std::vector<double> depth = depth_in_region(mesh, seg.topology(), labels);
+  // The depth in the regions and the distance to the gingiva (below) are independent: computed side by side.
+  std::vector<double> depth, to_gum;
+  tbb::parallel_invoke([&] { depth = depth_in_region(mesh, seg.topology(), labels); },
+                       [&] { to_gum = distance_to_gingiva(mesh, seg.topology(), labels); });
   std::vector<size_t> tooth(labels.size(), found.teeth.size());  // of each vertex (size(): none)
   std::vector<double> deepest(found.teeth.size(), 0);
   for (size_t v = 0; v < labels.size(); ++v) {
@@ -69,7 +74,6 @@ std::vector<ToothSeed> centred_seeds(const ToothSegmenter& seg, const AutoSeeds&
     const double d = (mesh.positions[v] - found.teeth[t].crown_centroid).squaredNorm();
     if (d < nearest[t]) nearest[t] = d, best[t] = static_cast<int>(v);
   }
-  const std::vector<double> to_gum = distance_to_gingiva(mesh, seg.topology(), labels);
   std::vector<ToothSeed> out;
   for (size_t t = 0; t < found.teeth.size(); ++t)
     if (best[t] >= 0)
