@@ -24,8 +24,9 @@ int vertex_link_runs(const MeshTopology& topo, const std::vector<char>& flags, i
   };
   // Link edges: the edge opposite v in every incident face joins two neighbours of the same kind.
   for (int f : topo.vertex_faces(v)) {
+    // A face of v has at most one edge without v (v once: the opposite edge; v twice: none).
     int other[2], n_other = 0;
-    for (int c = 0; c < 3; ++c) {
+    for (int c = 0; c < 3 && n_other == 0; ++c) {
       const auto ev = topo.edge_vertices(topo.face_edge(f, c));
       if (ev[0] != v && ev[1] != v) other[0] = ev[0], other[1] = ev[1], n_other = 2;
     }
