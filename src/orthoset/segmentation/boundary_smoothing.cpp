@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <set>
@@ -221,34 +222,34 @@ bool majority_sweep(const MeshTopology& topo, const std::vector<char>& is_seed, 
 class MaxFlow {
  public:
   void reset(int nodes) {
-    nodes_ = static_cast<size_t>(nodes);
+    nodes_ = static_cast<Index>(nodes);
     tail_.clear();
     head_.clear();
     cap_.clear();
   }
   void add(int u, int v, double cap_uv, double cap_vu) {  // arc 2k = u->v, its reverse 2k+1 = v->u
-    tail_.push_back(u), head_.push_back(v), cap_.push_back(cap_uv);
-    tail_.push_back(v), head_.push_back(u), cap_.push_back(cap_vu);
+    tail_.push_back(static_cast<Index>(u)), head_.push_back(static_cast<Index>(v)), cap_.push_back(cap_uv);
+    tail_.push_back(static_cast<Index>(v)), head_.push_back(static_cast<Index>(u)), cap_.push_back(cap_vu);
   }
   void run(int s, int t) {
     // Arcs sorted by tail, stably (a counting sort): pos_[a] = arc a's place in the row graph.
-    const size_t m = tail_.size();
-    start_.assign(nodes_ + 1, 0);
-    for (int u : tail_) ++start_[static_cast<size_t>(u) + 1];
-    for (size_t v = 0; v < nodes_; ++v) start_[v + 1] += start_[v];
+    const Index m = static_cast<Index>(tail_.size());
+    start_.assign(static_cast<size_t>(nodes_) + 1, 0);
+    for (Index u : tail_) ++start_[static_cast<size_t>(u) + 1];
+    for (Index v = 0; v < nodes_; ++v) start_[v + 1] += start_[v];
     pos_.resize(m);
     fill_.assign(start_.begin(), start_.end() - 1);
-    for (size_t a = 0; a < m; ++a) pos_[a] = fill_[static_cast<size_t>(tail_[a])]++;
+    for (Index a = 0; a < m; ++a) pos_[a] = fill_[tail_[a]]++;
     sorted_.resize(m);
     capacity_.resize(m);
-    for (size_t a = 0; a < m; ++a) {
-      sorted_[pos_[a]] = {static_cast<size_t>(tail_[a]), static_cast<size_t>(head_[a])};
+    for (Index a = 0; a < m; ++a) {
+      sorted_[pos_[a]] = {tail_[a], head_[a]};
       capacity_[pos_[a]] = cap_[a];
     }
     graph_ = Graph(boost::edges_are_sorted, sorted_.begin(), sorted_.end(), nodes_);
     residual_.assign(m, 0.0);
     reverse_.resize(m);
-    for (size_t a = 0; a < m; ++a) reverse_[pos_[a]] = Edge(static_cast<size_t>(head_[a]), pos_[a ^ 1]);
+    for (Index a = 0; a < m; ++a) reverse_[pos_[a]] = Edge(head_[a], pos_[a ^ 1]);
     color_.assign(nodes_, boost::white_color);
     distance_.assign(nodes_, 0);
     predecessor_.assign(nodes_, Edge());
@@ -261,24 +262,28 @@ class MaxFlow {
                                       boost::make_iterator_property_map(predecessor_.begin(), vertex_index),
                                       boost::make_iterator_property_map(color_.begin(), vertex_index),
                                       boost::make_iterator_property_map(distance_.begin(), vertex_index),
-                                      vertex_index, static_cast<size_t>(s), static_cast<size_t>(t));
+                                      vertex_index, static_cast<Index>(s), static_cast<Index>(t));
   }
   /// After run(): the source side of a minimum cut (the source's search tree).
   void source_side(int s, std::vector<char>& in) const {
     const auto source_color = color_[static_cast<size_t>(s)];
     in.assign(nodes_, 0);
-    for (size_t v = 0; v < nodes_; ++v) in[v] = color_[v] == source_color;
+    for (Index v = 0; v < nodes_; ++v) in[v] = color_[v] == source_color;
   }
 
  private:
+  // 32-bit vertex and arc indices (a band has far fewer than 2^32 arcs): half the memory of size_t ones
+  // for the row graph, its reverse arcs and the sort, which the algorithm walks over and over. The
+  // algorithm and the order it visits arcs in do not depend on the index type.
+  using Index = std::uint32_t;
   using Graph = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, boost::no_property,
-                                                   boost::no_property, size_t, size_t>;
+                                                   boost::no_property, Index, Index>;
   using Edge = boost::graph_traits<Graph>::edge_descriptor;
-  size_t nodes_ = 0;
-  std::vector<int> tail_, head_;
+  Index nodes_ = 0;
+  std::vector<Index> tail_, head_;
   std::vector<double> cap_;
-  std::vector<size_t> start_, fill_, pos_;
-  std::vector<std::pair<size_t, size_t>> sorted_;
+  std::vector<Index> start_, fill_, pos_;
+  std::vector<std::pair<Index, Index>> sorted_;
   std::vector<double> capacity_, residual_;
   std::vector<Edge> reverse_, predecessor_;
   std::vector<boost::default_color_type> color_;
