@@ -221,14 +221,20 @@ std::vector<ToothCandidate> partition_teeth(const Mesh& mesh, const MeshTopology
 AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Curvature& curvature,
                            const AutoSeedOptions& options, Jaw jaw) {
   AutoSeeds out;
-  out.frame = find_arch_frame(mesh, topo, curvature);
-  const ArchFrame& fr = out.frame;
   const int n = mesh.num_vertices();
-  const std::vector<double> area = vertex_areas(mesh);
+  // The arch frame and the candidate feature (cleaned of specks) do not depend on each other: computed
+  // side by side.
+  std::vector<double> area;
   std::vector<char> feature(static_cast<size_t>(n));
-  for (int v = 0; v < n; ++v)
-    feature[static_cast<size_t>(v)] = curvature.k_min[static_cast<size_t>(v)] < -options.candidate_threshold;
-  remove_small_components(area, topo, feature, 1, 1.0);
+  tbb::parallel_invoke([&] { out.frame = find_arch_frame(mesh, topo, curvature); },
+                       [&] {
+                         area = vertex_areas(mesh);
+                         for (int v = 0; v < n; ++v)
+                           feature[static_cast<size_t>(v)] =
+                               curvature.k_min[static_cast<size_t>(v)] < -options.candidate_threshold;
+                         remove_small_components(area, topo, feature, 1, 1.0);
+                       });
+  const ArchFrame& fr = out.frame;
   std::vector<double> h(static_cast<size_t>(n));
   for (int v = 0; v < n; ++v)
     h[static_cast<size_t>(v)] = fr.local(mesh.positions[static_cast<size_t>(v)]).z();
