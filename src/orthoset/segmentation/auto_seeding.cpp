@@ -236,14 +236,17 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
                        });
   const ArchFrame& fr = out.frame;
   std::vector<double> h(static_cast<size_t>(n));
-  for (int v = 0; v < n; ++v)
-    h[static_cast<size_t>(v)] = fr.local(mesh.positions[static_cast<size_t>(v)]).z();
   // Crown level along the arch: the highest surface in each 3 mm of arch length (the occlusal plane of a
   // tilted scan or a curve of Spee is not flat, so one global level would lose the lower teeth).
   std::vector<double> arch_s(static_cast<size_t>(n));
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, 4096), [&](const tbb::blocked_range<int>& r) {
+    for (int v = r.begin(); v < r.end(); ++v) {  // per vertex, independent
+      h[static_cast<size_t>(v)] = fr.local(mesh.positions[static_cast<size_t>(v)]).z();
+      arch_s[static_cast<size_t>(v)] = fr.arch_position(mesh.positions[static_cast<size_t>(v)]);
+    }
+  });
   double smin = std::numeric_limits<double>::infinity(), smax = -smin;
   for (int v = 0; v < n; ++v) {
-    arch_s[static_cast<size_t>(v)] = fr.arch_position(mesh.positions[static_cast<size_t>(v)]);
     smin = std::min(smin, arch_s[static_cast<size_t>(v)]);
     smax = std::max(smax, arch_s[static_cast<size_t>(v)]);
   }
@@ -426,12 +429,15 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
   }
   const CrownCurve& curve = out.curve;
   std::vector<double> cand_off(cand.size());
-  for (size_t i = 0; i < cand.size(); ++i) {
-    for (int v : cand[i].vertices)
-      arch_s[static_cast<size_t>(v)] = curve.locate(mesh.positions[static_cast<size_t>(v)]).first;
-    describe(mesh, area, arch_s, cand[i]);
-    cand_off[i] = curve.locate(cand[i].centroid).second;
-  }
+  // Per candidate, independent (their vertices are disjoint).
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, cand.size()), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      for (int v : cand[i].vertices)
+        arch_s[static_cast<size_t>(v)] = curve.locate(mesh.positions[static_cast<size_t>(v)]).first;
+      describe(mesh, area, arch_s, cand[i]);
+      cand_off[i] = curve.locate(cand[i].centroid).second;
+    }
+  });
   {
     std::vector<size_t> keep;
     for (size_t i = 0; i < cand.size(); ++i)
