@@ -6,6 +6,9 @@
 #include <optional>
 #include <queue>
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 #include <Eigen/Dense>
 
@@ -76,12 +79,23 @@ std::vector<PiecePass> piece_passes(const Mesh& mesh, const MeshTopology& topo,
   std::vector<int> owner(n, -1);
   for (size_t i = 0; i < pieces.size(); ++i)
     for (int v : pieces[i]) owner[static_cast<size_t>(v)] = static_cast<int>(i);
-  std::vector<double> best(n, -std::numeric_limits<double>::infinity());
-  std::vector<int> stamp(n, -1);
-  std::vector<double> reach(pieces.size());
-  std::vector<PiecePass> out;
+  // The searches from the pieces are independent of each other: they run in parallel, each thread with
+  // its own work arrays (a search reads only what it stamped with its piece's tag), and their passes are
+  // joined in the order of the pieces.
+  struct Scratch {
+    std::vector<double> best, reach;
+    std::vector<int> stamp;
+  };
+  tbb::enumerable_thread_specific<Scratch> scratch([&] {
+    return Scratch{std::vector<double>(n, -std::numeric_limits<double>::infinity()),
+                   std::vector<double>(pieces.size()), std::vector<int>(n, -1)};
+  });
+  std::vector<std::vector<PiecePass>> passes(pieces.size());
   using Entry = std::pair<double, int>;
-  for (size_t a = 0; a < pieces.size(); ++a) {
+  auto search = [&](size_t a, Scratch& sc) {
+    std::vector<double>& best = sc.best;
+    std::vector<double>& reach = sc.reach;
+    std::vector<int>& stamp = sc.stamp;
     Vec3 c = Vec3::Zero();
     for (int v : pieces[a]) c += mesh.positions[static_cast<size_t>(v)];
     c /= static_cast<double>(std::max<size_t>(1, pieces[a].size()));
@@ -113,8 +127,14 @@ std::vector<PiecePass> piece_passes(const Mesh& mesh, const MeshTopology& topo,
       }
     }
     for (size_t b = a + 1; b < pieces.size(); ++b)
-      if (std::isfinite(reach[b])) out.push_back({static_cast<int>(a), static_cast<int>(b), reach[b]});
-  }
+      if (std::isfinite(reach[b])) passes[a].push_back({static_cast<int>(a), static_cast<int>(b), reach[b]});
+  };
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, pieces.size()), [&](const tbb::blocked_range<size_t>& r) {
+    Scratch& sc = scratch.local();
+    for (size_t a = r.begin(); a < r.end(); ++a) search(a, sc);
+  });
+  std::vector<PiecePass> out;
+  for (const auto& p : passes) out.insert(out.end(), p.begin(), p.end());
   return out;
 }
 
@@ -201,23 +221,32 @@ std::vector<ToothCandidate> partition_teeth(const Mesh& mesh, const MeshTopology
 AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Curvature& curvature,
                            const AutoSeedOptions& options, Jaw jaw) {
   AutoSeeds out;
-  out.frame = find_arch_frame(mesh, topo, curvature);
-  const ArchFrame& fr = out.frame;
   const int n = mesh.num_vertices();
-  const std::vector<double> area = vertex_areas(mesh);
+  // The arch frame and the candidate feature (cleaned of specks) do not depend on each other: computed
+  // side by side.
+  std::vector<double> area;
   std::vector<char> feature(static_cast<size_t>(n));
-  for (int v = 0; v < n; ++v)
-    feature[static_cast<size_t>(v)] = curvature.k_min[static_cast<size_t>(v)] < -options.candidate_threshold;
-  remove_small_components(area, topo, feature, 1, 1.0);
+  tbb::parallel_invoke([&] { out.frame = find_arch_frame(mesh, topo, curvature); },
+                       [&] {
+                         area = vertex_areas(mesh);
+                         for (int v = 0; v < n; ++v)
+                           feature[static_cast<size_t>(v)] =
+                               curvature.k_min[static_cast<size_t>(v)] < -options.candidate_threshold;
+                         remove_small_components(area, topo, feature, 1, 1.0);
+                       });
+  const ArchFrame& fr = out.frame;
   std::vector<double> h(static_cast<size_t>(n));
-  for (int v = 0; v < n; ++v)
-    h[static_cast<size_t>(v)] = fr.local(mesh.positions[static_cast<size_t>(v)]).z();
   // Crown level along the arch: the highest surface in each 3 mm of arch length (the occlusal plane of a
   // tilted scan or a curve of Spee is not flat, so one global level would lose the lower teeth).
   std::vector<double> arch_s(static_cast<size_t>(n));
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, 4096), [&](const tbb::blocked_range<int>& r) {
+    for (int v = r.begin(); v < r.end(); ++v) {  // per vertex, independent
+      h[static_cast<size_t>(v)] = fr.local(mesh.positions[static_cast<size_t>(v)]).z();
+      arch_s[static_cast<size_t>(v)] = fr.arch_position(mesh.positions[static_cast<size_t>(v)]);
+    }
+  });
   double smin = std::numeric_limits<double>::infinity(), smax = -smin;
   for (int v = 0; v < n; ++v) {
-    arch_s[static_cast<size_t>(v)] = fr.arch_position(mesh.positions[static_cast<size_t>(v)]);
     smin = std::min(smin, arch_s[static_cast<size_t>(v)]);
     smax = std::max(smax, arch_s[static_cast<size_t>(v)]);
   }
@@ -400,12 +429,15 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
   }
   const CrownCurve& curve = out.curve;
   std::vector<double> cand_off(cand.size());
-  for (size_t i = 0; i < cand.size(); ++i) {
-    for (int v : cand[i].vertices)
-      arch_s[static_cast<size_t>(v)] = curve.locate(mesh.positions[static_cast<size_t>(v)]).first;
-    describe(mesh, area, arch_s, cand[i]);
-    cand_off[i] = curve.locate(cand[i].centroid).second;
-  }
+  // Per candidate, independent (their vertices are disjoint).
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, cand.size()), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      for (int v : cand[i].vertices)
+        arch_s[static_cast<size_t>(v)] = curve.locate(mesh.positions[static_cast<size_t>(v)]).first;
+      describe(mesh, area, arch_s, cand[i]);
+      cand_off[i] = curve.locate(cand[i].centroid).second;
+    }
+  });
   {
     std::vector<size_t> keep;
     for (size_t i = 0; i < cand.size(); ++i)
