@@ -289,6 +289,32 @@ class MaxFlow {
 
 }  // namespace
 
+void settle_contacts_until_stable(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
+                                  std::vector<int>& labels, const ContactOptions& options) {
+  if (!(options.plane_fine_below > 0) || options.plane_sweeps <= 1 || mesh.faces.empty() ||
+      median_edge(mesh) >= options.plane_fine_below) {
+    settle_contacts_on_planes(mesh, topo, seeds, labels, options);
+    return;
+  }
+  ContactOptions fine = options;
+  fine.plane_radius = options.plane_fine_radius;
+  std::vector<int> before = labels, region;
+  std::vector<char> in_region(labels.size(), 0);
+  for (int sweep = 0; sweep < options.plane_sweeps; ++sweep) {
+    if (settle_contacts_on_planes(mesh, topo, seeds, labels, fine, region) == 0) return;
+    // The next sweep decides the changed vertices and their neighbours only (the new contested rows).
+    for (int v : region) in_region[static_cast<size_t>(v)] = 0;
+    region.clear();
+    for (size_t v = 0; v < labels.size(); ++v) {
+      if (labels[v] == before[v]) continue;
+      before[v] = labels[v];
+      for (int w : topo.vertex_neighbors(static_cast<int>(v)))
+        if (!in_region[static_cast<size_t>(w)]) in_region[static_cast<size_t>(w)] = 1, region.push_back(w);
+      if (!in_region[v]) in_region[v] = 1, region.push_back(static_cast<int>(v));
+    }
+  }
+}
+
 void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                      std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,
                      std::span<const int> region, std::span<const double> concavity,
@@ -297,12 +323,12 @@ void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
     cut_outlines(mesh, topo, barrier, seeds, labels, options, region, concavity, keep);
   if (!concavity.empty() && region.empty()) {
     refine_contacts(mesh, topo, seeds, labels, options.contacts);
-    settle_contacts_on_planes(mesh, topo, seeds, labels, options.contacts);
+    settle_contacts_until_stable(mesh, topo, seeds, labels, options.contacts);
   }
 }
 
-std::vector<double> cut_concavity(const Mesh& mesh, const SmoothingOptions& options) {
-  if (options.cut_fine_below <= 0 || mesh.faces.empty()) return {};
+double median_edge(const Mesh& mesh) {
+  if (mesh.faces.empty()) return 0;
   std::vector<double> edges;
   edges.reserve(mesh.faces.size());
   for (const auto& f : mesh.faces)  // one edge per face: about a third of the edges, evenly spread
@@ -310,7 +336,12 @@ std::vector<double> cut_concavity(const Mesh& mesh, const SmoothingOptions& opti
         (mesh.positions[static_cast<size_t>(f[0])] - mesh.positions[static_cast<size_t>(f[1])]).norm());
   const auto mid = edges.begin() + static_cast<std::ptrdiff_t>(edges.size() / 2);
   std::nth_element(edges.begin(), mid, edges.end());
-  if (*mid >= options.cut_fine_below) return {};
+  return *mid;
+}
+
+std::vector<double> cut_concavity(const Mesh& mesh, const SmoothingOptions& options) {
+  if (options.cut_fine_below <= 0 || mesh.faces.empty()) return {};
+  if (median_edge(mesh) >= options.cut_fine_below) return {};
   CurvatureOptions co;
   co.radius = options.cut_curvature_radius;
   const Curvature k = principal_curvature(mesh, co);

@@ -11,7 +11,8 @@
 //    (a minimum s-t cut weighted by concavity: a discrete geodesic active contour). In a full run on a fine
 //    mesh (see SmoothingOptions::cut_fine_below) each contact vertex between two crowns then goes to the
 //    crown whose surface it continues (refine_contacts, contact_refinement.hpp), and then to the crown whose
-//    plane it lies on where the two crowns' faces face each other (settle_contacts_on_planes).
+//    plane it lies on where the two crowns' faces face each other (settle_contacts_on_planes; on a very
+//    fine mesh repeated until it changes nothing: settle_contacts_until_stable).
 // 5. Tidy (tidy_outlines): spurs and pinches left are removed. outline_report checks the result.
 #pragma once
 
@@ -159,6 +160,15 @@ int cut_band_rings(const Mesh& mesh, std::span<const int> outline, const MeshTop
 /// The cut's own concavity (1/mm per vertex: max(0, -k_min) of a fit over cut_curvature_radius) where
 /// the mesh's median edge is under cut_fine_below; else empty (the cut then weighs the barrier). O(V).
 std::vector<double> cut_concavity(const Mesh& mesh, const SmoothingOptions& options = {});
+/// The median edge length of the mesh (mm; one edge per face sampled, as cut_fine_below compares). O(F).
+double median_edge(const Mesh& mesh);
+/// settle_contacts_on_planes once, or, on a mesh whose median edge is under options.plane_fine_below,
+/// with planes over plane_fine_radius, repeated until it changes nothing (at most plane_sweeps times; a
+/// sweep after the first decides only the vertices changed by the one before and their neighbours).
+/// smooth_outlines calls it in full runs on a fine mesh. Cost O(V + contact vertices x the vertices within
+/// the radius) for the first sweep, O(V + changed x ...) for each later one.
+void settle_contacts_until_stable(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
+                                  std::vector<int>& labels, const ContactOptions& options = {});
 /// One pass of smooth_outlines.
 void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                   std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,

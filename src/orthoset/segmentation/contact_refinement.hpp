@@ -28,6 +28,20 @@ struct ContactOptions {
   /// 16k scans too (where it is not called), it cost automatic mode 0.9235 -> 0.9138 without this
   /// condition, 0.9197 with it (docs/segmentation.md, "Outline precision, round 14 (seg14a)").
   double plane_max_cosine = 0.0;
+  /// mm: on a mesh whose median edge is under this (0 = never), smooth_outlines fits the planes over
+  /// plane_fine_radius instead of plane_radius and repeats settle_contacts_on_planes until it changes
+  /// nothing, at most plane_sweeps times (later sweeps decide only the vertices next to a change). One
+  /// call moves a contact line by one row; where two crowns meet at a flat contact point (no crease for the
+  /// cut to follow: rotated premolars) the cut can leave the line two or three rows into one crown over
+  /// 2-3 mm, and at 0.29 mm edges that takes several sweeps, each fit reaching past those rows to the
+  /// crown's own surface (1.2 mm: four rings). seg16a: 100k upper seed 7 0.9765 -> 0.9782 (its 15 -> 14
+  /// block of 21 vertices goes back), 50k seed 18 0.9764 -> 0.9780. Not at the labelled scans' 0.61-1.2
+  /// mm: on the 9 under 0.75 mm (where the plane rule runs) the wide fit cost automatic mode -0.0017 and
+  /// the sweeps -0.0005 (both -0.0024); 0.55 lies between the 50k arch (0.49) and the finest labelled scan
+  /// (docs/segmentation.md, "Outlines, round 16 (seg16a)").
+  double plane_fine_below = 0.55;
+  double plane_fine_radius = 1.2;  ///< mm
+  int plane_sweeps = 8;
 };
 
 /// Every tooth vertex (label > 0) with a neighbour of another tooth takes that tooth's label when its
