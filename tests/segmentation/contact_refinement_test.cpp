@@ -5,6 +5,8 @@
 #include <cmath>
 #include <utility>
 
+#include "orthoset/segmentation/boundary_smoothing.hpp"
+
 namespace orthoset {
 namespace {
 
@@ -139,6 +141,36 @@ TEST(SettleContactsOnPlanes, KeepsSeedsTheGumAndShallowContacts) {
   off.plane_radius = 0;
   std::vector<int> again = one_row_off(g);
   EXPECT_EQ(settle_contacts_on_planes(g.mesh, topo, {}, again, off), 0);
+}
+
+// settle_contacts_until_stable (boundary_smoothing.hpp) is this rule repeated; tested here with its grids.
+TEST(SettleContactsUntilStable, AContactLineSeveralRowsOffGoesBackOnAFineMesh) {
+  // 0.1 mm edges (under plane_fine_below): crown 1 holds the three columns next to the crease on crown 2's
+  // side, as the cut leaves a flat contact point. One call moves the line one row; repeated, it settles on
+  // the crease and stays there.
+  for (const double slope : {2.0, 4.0}) {
+    const Fold g = folded_grid(40, 24, 0.1, slope);
+    const MeshTopology topo(g.mesh);
+    const std::vector<int> truth = true_labels(g);
+    std::vector<int> off = truth;
+    for (int j = 0; j < g.rows; ++j)
+      for (int i = g.columns / 2; i < g.columns / 2 + 3; ++i) off[static_cast<size_t>(g.at(i, j))] = 1;
+    const std::vector<Seed> seeds{{g.at(0, g.rows / 2), 1}, {g.at(g.columns - 1, g.rows / 2), 2}};
+    std::vector<int> once = off;
+    settle_contacts_on_planes(g.mesh, topo, seeds, once);
+    EXPECT_NE(once, truth) << slope;
+    std::vector<int> labels = off;
+    settle_contacts_until_stable(g.mesh, topo, seeds, labels);
+    EXPECT_EQ(labels, truth) << slope;
+    settle_contacts_until_stable(g.mesh, topo, seeds, labels);
+    EXPECT_EQ(labels, truth) << slope;
+    // plane_fine_below 0 (or a mesh as coarse as the labelled scans) gives the one call only.
+    ContactOptions single;
+    single.plane_fine_below = 0;
+    std::vector<int> one = off;
+    settle_contacts_until_stable(g.mesh, topo, seeds, one, single);
+    EXPECT_EQ(one, once) << slope;
+  }
 }
 
 }  // namespace

@@ -40,13 +40,15 @@ void expect_sweep(Jaw jaw, std::initializer_list<SweepCase> cases) {
   }
 }
 
-// Upper seed 7: 0.9765, short of the goal with no flood: the outline losses are spread over every tooth
-// (12 0.963, 13 0.969, 15 0.964, 26 of 15's vertices lost to a neighbour), the outline cut's first gum ring
-// as on 20k (SyntheticSegmentation.DISABLED_ReachesTheIssueGoal); guarded at its measured figure.
+// Upper seed 7: 0.9784 (0.9765 before seg16a), short of the goal with no flood. seg16a: its rotated
+// premolars meet at flat contact points, where the cut left 15's contact line two or three rows inside 15
+// (21 vertices to 14; 24 / 25 alike) and the repeated plane rule (settle_contacts_until_stable) takes them
+// back; what is left is the papillae's first gum ring (213 of its 452 wrong vertices; 50 crown-to-crown),
+// as on 20k (SyntheticSegmentation.DISABLED_ReachesTheIssueGoal). Guarded at its measured figure.
 TEST(SyntheticSweep, UpperArchesAtTheDefaultResolution) {
   expect_sweep(
       Jaw::kUpper,
-      {{7, 0.976}, {8, 0.98}, {9, 0.98}, {10, 0.98}, {11, 0.98}, {12, 0.98}, {13, 0.98}, {14, 0.98}});
+      {{7, 0.978}, {8, 0.98}, {9, 0.98}, {10, 0.98}, {11, 0.98}, {12, 0.98}, {13, 0.98}, {14, 0.98}});
 }
 
 TEST(SyntheticSweep, LowerArchesAtTheDefaultResolution) {

@@ -20,6 +20,19 @@
 namespace orthoset {
 namespace {
 
+// The median edge length of the mesh (mm; one edge per face sampled). O(F).
+double median_edge(const Mesh& mesh) {
+  if (mesh.faces.empty()) return 0;
+  std::vector<double> edges;
+  edges.reserve(mesh.faces.size());
+  for (const auto& f : mesh.faces)  // one edge per face: about a third of the edges, evenly spread
+    edges.push_back(
+        (mesh.positions[static_cast<size_t>(f[0])] - mesh.positions[static_cast<size_t>(f[1])]).norm());
+  const auto mid = edges.begin() + static_cast<std::ptrdiff_t>(edges.size() / 2);
+  std::nth_element(edges.begin(), mid, edges.end());
+  return *mid;
+}
+
 // Relabels the piece `comp` (label `lab`) with the label most of its surroundings carry (`around`:
 // label -> count; the first of equal counts wins). Returns true if it changed.
 bool give_to_majority(const std::vector<int>& comp, const std::map<int, int>& around, int lab,
@@ -325,18 +338,6 @@ void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
     refine_contacts(mesh, topo, seeds, labels, options.contacts);
     settle_contacts_until_stable(mesh, topo, seeds, labels, options.contacts);
   }
-}
-
-double median_edge(const Mesh& mesh) {
-  if (mesh.faces.empty()) return 0;
-  std::vector<double> edges;
-  edges.reserve(mesh.faces.size());
-  for (const auto& f : mesh.faces)  // one edge per face: about a third of the edges, evenly spread
-    edges.push_back(
-        (mesh.positions[static_cast<size_t>(f[0])] - mesh.positions[static_cast<size_t>(f[1])]).norm());
-  const auto mid = edges.begin() + static_cast<std::ptrdiff_t>(edges.size() / 2);
-  std::nth_element(edges.begin(), mid, edges.end());
-  return *mid;
 }
 
 std::vector<double> cut_concavity(const Mesh& mesh, const SmoothingOptions& options) {

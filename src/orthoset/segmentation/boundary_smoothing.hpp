@@ -160,8 +160,6 @@ int cut_band_rings(const Mesh& mesh, std::span<const int> outline, const MeshTop
 /// The cut's own concavity (1/mm per vertex: max(0, -k_min) of a fit over cut_curvature_radius) where
 /// the mesh's median edge is under cut_fine_below; else empty (the cut then weighs the barrier). O(V).
 std::vector<double> cut_concavity(const Mesh& mesh, const SmoothingOptions& options = {});
-/// The median edge length of the mesh (mm; one edge per face sampled, as cut_fine_below compares). O(F).
-double median_edge(const Mesh& mesh);
 /// settle_contacts_on_planes once, or, on a mesh whose median edge is under options.plane_fine_below,
 /// with planes over plane_fine_radius, repeated until it changes nothing (at most plane_sweeps times; a
 /// sweep after the first decides only the vertices changed by the one before and their neighbours).
