@@ -13,6 +13,8 @@
 #include "orthoset/segmentation/automatic_segmentation.hpp"
 #include "orthoset/segmentation/seeds_from_labels.hpp"
 #include "orthoset/segmentation/segmentation_metrics.hpp"
+#include "orthoset/segmentation/welding.hpp"
+#include "orthoset/synth/arch_synth.hpp"
 #include "test_support.hpp"
 
 namespace orthoset {
@@ -443,6 +445,59 @@ int nearest_vertex(const Mesh& mesh, const Vec3& p) {
 // exactly, the rest a few outline vertices (up to ~100). Here, each step from a full run's labels: at least
 // three quarters of the steps exact (measured: 10, 10 and 9 of 10; with the contact rules but not the
 // widening 10, 7 and 9), none more than 1.5 % of the scan off.
+// On a mesh finer than ContactOptions::plane_fine_below (0.55 mm median edge: the synth default's 100k
+// vertices, the 213k-face unlabelled scan) a full run repeats the plane rule until it is stable
+// (settle_contacts_until_stable); incremental updates run the same function on the area they keep.
+TEST(ToothSegmenterIncremental, CorrectionsAgreeWithAFullRunWhereThePlaneRuleRepeats) {
+  SynthOptions so;  // orthoset synth's defaults
+  so.seed = 3;
+  const SynthArch arch = synthesize_arch(Jaw::kUpper, so);
+  const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
+  std::vector<int> gt(static_cast<size_t>(w.mesh.num_vertices()), 0);
+  for (size_t v = 0; v < w.to_welded.size(); ++v)
+    gt[static_cast<size_t>(w.to_welded[v])] = arch.labels.labels[v];
+  std::vector<ToothSeed> seeds;
+  for (const auto& c : central_vertices(w.mesh, MeshTopology(w.mesh), gt))
+    seeds.push_back({c.vertex, c.label});
+  ASSERT_GE(seeds.size(), 12u);
+  SegmentationOptions o = with_centred_seeds({});
+  o.exact_flood = true;
+  std::vector<double> edges;
+  for (const auto& f : w.mesh.faces)
+    for (int k = 0; k < 3; ++k)
+      edges.push_back((w.mesh.positions[static_cast<size_t>(f[k])] -
+                       w.mesh.positions[static_cast<size_t>(f[(k + 1) % 3])])
+                          .norm());
+  std::nth_element(edges.begin(), edges.begin() + static_cast<long>(edges.size() / 2), edges.end());
+  ASSERT_LT(edges[edges.size() / 2], o.smoothing.contacts.plane_fine_below);  // the premise
+  ToothSegmenter seg(w.mesh, o);
+  seg.set_seeds(seeds);
+  auto at = [&](size_t i) { return w.mesh.positions[static_cast<size_t>(seeds[i].vertex)]; };
+  int steps = 0, exact = 0;
+  std::string differences;  // vertices differing from a full run, per step
+  auto check = [&](const std::string& what) {
+    const int d = differing(seg.labels(), seg.full_run_labels());
+    EXPECT_LE(d, 20) << what;  // measured 0-6 vertices of 50k (0-7 with one plane sweep only)
+    ++steps;
+    exact += d == 0;
+    if (!differences.empty()) differences.push_back(' ');
+    differences.append(std::to_string(d));
+    if (d > 0) seg.set_seeds(seg.seeds());
+  };
+  for (size_t i : {2u, 5u, 8u}) {
+    seg.paint({w.mesh.positions[static_cast<size_t>(outline_vertex_near(seg, seeds[i].fdi, at(i)))], 0.8,
+               PaintMode::kAdd});
+    check("add dab " + std::to_string(i));
+  }
+  for (size_t i : {3u, 6u, 9u}) {
+    seg.move_seed(static_cast<int>(i), nearest_vertex(w.mesh, at(i) + (at(i + 1) - at(i)).normalized()));
+    check("seed moved " + std::to_string(i));
+  }
+  ::testing::Test::RecordProperty("exact_steps", std::to_string(exact) + " of " + std::to_string(steps));
+  ::testing::Test::RecordProperty("differing_vertices", differences);
+  EXPECT_GE(2 * exact, steps);
+}
+
 TEST(ToothSegmenterIncremental, CorrectionsAgreeWithAFullRun) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   for (const std::string id : {"iosseg-065-lower", "t3ds-013H18FF-upper", "iosseg-011-upper"}) {

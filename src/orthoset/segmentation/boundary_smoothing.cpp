@@ -308,27 +308,30 @@ class MaxFlow {
 }  // namespace
 
 void settle_contacts_until_stable(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
-                                  std::vector<int>& labels, const ContactOptions& options) {
+                                  std::vector<int>& labels, const ContactOptions& options,
+                                  std::span<const int> region) {
   if (!(options.plane_fine_below > 0) || options.plane_sweeps <= 1 || mesh.faces.empty() ||
       median_edge(mesh) >= options.plane_fine_below) {
-    settle_contacts_on_planes(mesh, topo, seeds, labels, options);
+    settle_contacts_on_planes(mesh, topo, seeds, labels, options, region);
     return;
   }
   ContactOptions fine = options;
   fine.plane_radius = options.plane_fine_radius;
-  std::vector<int> before = labels, region;
+  std::vector<int> before = labels, next(region.begin(), region.end());
   std::vector<char> in_region(labels.size(), 0);
   for (int sweep = 0; sweep < options.plane_sweeps; ++sweep) {
-    if (settle_contacts_on_planes(mesh, topo, seeds, labels, fine, region) == 0) return;
+    // The first sweep decides `region` (all vertices when it is empty), each later one the vertices
+    // changed by the sweep before and their neighbours.
+    if (settle_contacts_on_planes(mesh, topo, seeds, labels, fine, next) == 0) return;
     // The next sweep decides the changed vertices and their neighbours only (the new contested rows).
-    for (int v : region) in_region[static_cast<size_t>(v)] = 0;
-    region.clear();
+    for (int v : next) in_region[static_cast<size_t>(v)] = 0;
+    next.clear();
     for (size_t v = 0; v < labels.size(); ++v) {
       if (labels[v] == before[v]) continue;
       before[v] = labels[v];
       for (int w : topo.vertex_neighbors(static_cast<int>(v)))
-        if (!in_region[static_cast<size_t>(w)]) in_region[static_cast<size_t>(w)] = 1, region.push_back(w);
-      if (!in_region[v]) in_region[v] = 1, region.push_back(static_cast<int>(v));
+        if (!in_region[static_cast<size_t>(w)]) in_region[static_cast<size_t>(w)] = 1, next.push_back(w);
+      if (!in_region[v]) in_region[v] = 1, next.push_back(static_cast<int>(v));
     }
   }
 }

@@ -117,9 +117,9 @@ struct SmoothingOptions {
   /// it (seg7a's rule, d8ce084). 100k automatic, seeds 1-6: 0.9823 / 0.9814 / 0.9787 / 0.9771 / 0.9803 /
   /// 0.9780 -> 0.9825 / 0.9818 / 0.9803 / 0.9779 / 0.9804 / 0.9801 (seg10a). Not on coarse meshes: on the
   /// 157 real scans it cost automatic mode 3 missed teeth (115 -> 118) by moving the second pass's seeds
-  /// (seg7a, round 7). Not in incremental updates: there it put a paint stroke on the 213k-face scan at
-  /// 26-31 ms CPU (full runs only: 22-23 ms, main 27-30 ms in the same run).
-  /// seg14a: then settle_contacts_on_planes (ContactOptions::plane_radius), in the same runs only: 100k
+  /// (seg7a, round 7). smooth_outlines runs the contact rules in full runs only; since seg16e
+  /// ToothSegmenter's incremental updates run them on the area they redo (tooth_segmenter.hpp).
+  /// seg14a: then settle_contacts_on_planes (ContactOptions::plane_radius), in the same runs: 100k
   /// automatic, seeds 1-6 0.9825 / 0.9816 / 0.9805 / 0.9781 / 0.9804 / 0.9800 -> 0.9842 / 0.9842 / 0.9835 /
   /// 0.9817 / 0.9821 / 0.9837 (docs/segmentation.md, "Outline precision, round 14 (seg14a)"); on coarse
   /// meshes it cost the 157 real scans 0.0015-0.01. Since seg15a "fine" means a median edge under 0.75 mm
@@ -163,10 +163,12 @@ std::vector<double> cut_concavity(const Mesh& mesh, const SmoothingOptions& opti
 /// settle_contacts_on_planes once, or, on a mesh whose median edge is under options.plane_fine_below,
 /// with planes over plane_fine_radius, repeated until it changes nothing (at most plane_sweeps times; a
 /// sweep after the first decides only the vertices changed by the one before and their neighbours).
-/// smooth_outlines calls it in full runs on a fine mesh. Cost O(V + contact vertices x the vertices within
-/// the radius) for the first sweep, O(V + changed x ...) for each later one.
+/// smooth_outlines calls it in full runs on a fine mesh, ToothSegmenter's incremental updates on the area
+/// they keep (`region`: the first sweep decides only its vertices; empty = all). Cost O(V + contact
+/// vertices x the vertices within the radius) for the first sweep, O(V + changed x ...) for each later one.
 void settle_contacts_until_stable(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
-                                  std::vector<int>& labels, const ContactOptions& options = {});
+                                  std::vector<int>& labels, const ContactOptions& options = {},
+                                  std::span<const int> region = {});
 /// One pass of smooth_outlines.
 void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                   std::span<const Seed> seeds, std::vector<int>& labels, const SmoothingOptions& options,

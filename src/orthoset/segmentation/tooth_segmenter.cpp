@@ -402,7 +402,7 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
     const int cut_context = std::max(options_.cut_context_rings, kCheckedRings);
     // A fine mesh's contact rules (as in a full run's smooth_outlines) decide a vertex from the labels
     // within ContactOptions::rings of it: refine_contacts runs on the cut's area but its outermost rings
-    // (whose neighbourhoods reach past what was re-cut), settle_contacts_on_planes on the kept area.
+    // (whose neighbourhoods reach past what was re-cut), settle_contacts_until_stable on the kept area.
     const bool contacts = !cut_concavity_.empty();
     const int contact_rings = std::min(cut_context - kCheckedRings, options_.smoothing.contacts.rings + 1);
     std::vector<int> old_labels, spill;
@@ -426,8 +426,8 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
       if (contacts) {
         const std::span<const int> all(recut);
         refine_contacts(mesh_, topo_, seeds, labels_, options_.smoothing.contacts, all.first(refined));
-        settle_contacts_on_planes(mesh_, topo_, seeds, labels_, options_.smoothing.contacts,
-                                  all.first(cut_kept));
+        settle_contacts_until_stable(mesh_, topo_, seeds, labels_, options_.smoothing.contacts,
+                                     all.first(cut_kept));
       }
       if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_, recut);
       spill.clear();
