@@ -160,15 +160,15 @@ TEST(SettleContactsUntilStable, AContactLineSeveralRowsOffGoesBackOnAFineMesh) {
     settle_contacts_on_planes(g.mesh, topo, seeds, once);
     EXPECT_NE(once, truth) << slope;
     std::vector<int> labels = off;
-    settle_contacts_until_stable(g.mesh, topo, seeds, labels);
+    settle_contacts_until_stable(g.mesh, topo, seeds, labels, {}, median_edge_length(g.mesh));
     EXPECT_EQ(labels, truth) << slope;
-    settle_contacts_until_stable(g.mesh, topo, seeds, labels);
+    settle_contacts_until_stable(g.mesh, topo, seeds, labels, {}, median_edge_length(g.mesh));
     EXPECT_EQ(labels, truth) << slope;
     // plane_fine_below 0 (or a mesh as coarse as the labelled scans) gives the one call only.
     ContactOptions single;
     single.plane_fine_below = 0;
     std::vector<int> one = off;
-    settle_contacts_until_stable(g.mesh, topo, seeds, one, single);
+    settle_contacts_until_stable(g.mesh, topo, seeds, one, single, median_edge_length(g.mesh));
     EXPECT_EQ(one, once) << slope;
   }
 }

@@ -462,14 +462,7 @@ TEST(ToothSegmenterIncremental, CorrectionsAgreeWithAFullRunWhereThePlaneRuleRep
   ASSERT_GE(seeds.size(), 12u);
   SegmentationOptions o = with_centred_seeds({});
   o.exact_flood = true;
-  std::vector<double> edges;
-  for (const auto& f : w.mesh.faces)
-    for (int k = 0; k < 3; ++k)
-      edges.push_back((w.mesh.positions[static_cast<size_t>(f[k])] -
-                       w.mesh.positions[static_cast<size_t>(f[(k + 1) % 3])])
-                          .norm());
-  std::nth_element(edges.begin(), edges.begin() + static_cast<long>(edges.size() / 2), edges.end());
-  ASSERT_LT(edges[edges.size() / 2], o.smoothing.contacts.plane_fine_below);  // the premise
+  ASSERT_LT(median_edge_length(w.mesh), o.smoothing.contacts.plane_fine_below);  // the premise
   ToothSegmenter seg(w.mesh, o);
   seg.set_seeds(seeds);
   auto at = [&](size_t i) { return w.mesh.positions[static_cast<size_t>(seeds[i].vertex)]; };

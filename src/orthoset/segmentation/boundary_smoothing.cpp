@@ -21,19 +21,6 @@
 namespace orthoset {
 namespace {
 
-// The median edge length of the mesh (mm; one edge per face sampled). O(F).
-double median_edge(const Mesh& mesh) {
-  if (mesh.faces.empty()) return 0;
-  std::vector<double> edges;
-  edges.reserve(mesh.faces.size());
-  for (const auto& f : mesh.faces)  // one edge per face: about a third of the edges, evenly spread
-    edges.push_back(
-        (mesh.positions[static_cast<size_t>(f[0])] - mesh.positions[static_cast<size_t>(f[1])]).norm());
-  const auto mid = edges.begin() + static_cast<std::ptrdiff_t>(edges.size() / 2);
-  std::nth_element(edges.begin(), mid, edges.end());
-  return *mid;
-}
-
 // Relabels the piece `comp` (label `lab`) with the label most of its surroundings carry (`around`:
 // label -> count; the first of equal counts wins). Returns true if it changed.
 bool give_to_majority(const std::vector<int>& comp, const std::map<int, int>& around, int lab,
@@ -307,11 +294,23 @@ class MaxFlow {
 
 }  // namespace
 
+double median_edge_length(const Mesh& mesh) {
+  if (mesh.faces.empty()) return 0;
+  std::vector<double> edges;
+  edges.reserve(mesh.faces.size());
+  for (const auto& f : mesh.faces)  // one edge per face: about a third of the edges, evenly spread
+    edges.push_back(
+        (mesh.positions[static_cast<size_t>(f[0])] - mesh.positions[static_cast<size_t>(f[1])]).norm());
+  const auto mid = edges.begin() + static_cast<std::ptrdiff_t>(edges.size() / 2);
+  std::nth_element(edges.begin(), mid, edges.end());
+  return *mid;
+}
+
 void settle_contacts_until_stable(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
-                                  std::vector<int>& labels, const ContactOptions& options,
+                                  std::vector<int>& labels, const ContactOptions& options, double median_edge,
                                   std::span<const int> region) {
   if (!(options.plane_fine_below > 0) || options.plane_sweeps <= 1 || mesh.faces.empty() ||
-      median_edge(mesh) >= options.plane_fine_below) {
+      median_edge >= options.plane_fine_below) {
     settle_contacts_on_planes(mesh, topo, seeds, labels, options, region);
     return;
   }
@@ -344,13 +343,13 @@ void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const
     cut_outlines(mesh, topo, barrier, seeds, labels, options, region, concavity, keep);
   if (!concavity.empty() && region.empty()) {
     refine_contacts(mesh, topo, seeds, labels, options.contacts);
-    settle_contacts_until_stable(mesh, topo, seeds, labels, options.contacts);
+    settle_contacts_until_stable(mesh, topo, seeds, labels, options.contacts, median_edge_length(mesh));
   }
 }
 
 std::vector<double> cut_concavity(const Mesh& mesh, const SmoothingOptions& options) {
   if (options.cut_fine_below <= 0 || mesh.faces.empty()) return {};
-  if (median_edge(mesh) >= options.cut_fine_below) return {};
+  if (median_edge_length(mesh) >= options.cut_fine_below) return {};
   CurvatureOptions co;
   co.radius = options.cut_curvature_radius;
   const Curvature k = principal_curvature(mesh, co);

@@ -160,14 +160,18 @@ int cut_band_rings(const Mesh& mesh, std::span<const int> outline, const MeshTop
 /// The cut's own concavity (1/mm per vertex: max(0, -k_min) of a fit over cut_curvature_radius) where
 /// the mesh's median edge is under cut_fine_below; else empty (the cut then weighs the barrier). O(V).
 std::vector<double> cut_concavity(const Mesh& mesh, const SmoothingOptions& options = {});
-/// settle_contacts_on_planes once, or, on a mesh whose median edge is under options.plane_fine_below,
+/// The median edge length of `mesh` (mm; one edge of each face sampled: about a third of the edges, evenly
+/// spread), the measure of cut_fine_below and ContactOptions::plane_fine_below. 0 without faces. O(F).
+double median_edge_length(const Mesh& mesh);
+/// settle_contacts_on_planes once, or, on a mesh whose median edge (`median_edge`, mm: median_edge_length,
+/// which callers that settle many times measure once) is under options.plane_fine_below,
 /// with planes over plane_fine_radius, repeated until it changes nothing (at most plane_sweeps times; a
 /// sweep after the first decides only the vertices changed by the one before and their neighbours).
 /// smooth_outlines calls it in full runs on a fine mesh, ToothSegmenter's incremental updates on the area
 /// they keep (`region`: the first sweep decides only its vertices; empty = all). Cost O(V + contact
 /// vertices x the vertices within the radius) for the first sweep, O(V + changed x ...) for each later one.
 void settle_contacts_until_stable(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
-                                  std::vector<int>& labels, const ContactOptions& options = {},
+                                  std::vector<int>& labels, const ContactOptions& options, double median_edge,
                                   std::span<const int> region = {});
 /// One pass of smooth_outlines.
 void cut_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,

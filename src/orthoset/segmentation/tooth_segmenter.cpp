@@ -69,6 +69,7 @@ ToothSegmenter::ToothSegmenter(Mesh mesh, SegmentationOptions options)
       detected_(concave_feature_region(mesh_, topo_, curvature_, options_.feature)),
       painter_(mesh_, topo_, detected_) {
   uncentred_free_radius_ = options_.growing.tooth_free_radius;
+  median_edge_ = median_edge_length(mesh_);
   if (options_.crown_shaped_seeds) occlusal_axis_ = least_spread_axis(mesh_);
   report(options_.progress, 0.6, "thinning");
   // The cut's own concavity (a second curvature fit, in parallel itself, on fine meshes only) does not
@@ -426,7 +427,7 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
       if (contacts) {
         const std::span<const int> all(recut);
         refine_contacts(mesh_, topo_, seeds, labels_, options_.smoothing.contacts, all.first(refined));
-        settle_contacts_until_stable(mesh_, topo_, seeds, labels_, options_.smoothing.contacts,
+        settle_contacts_until_stable(mesh_, topo_, seeds, labels_, options_.smoothing.contacts, median_edge_,
                                      all.first(cut_kept));
       }
       if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_, recut);

@@ -227,6 +227,7 @@ class ToothSegmenter {
   std::vector<double> thin_priority_;  ///< thinning order: k_min, painted-in vertices last
   std::vector<double> barrier_;
   std::vector<double> cut_concavity_;  ///< the cut's own (cut_concavity; empty on a coarse mesh)
+  double median_edge_ = 0;             ///< mm: median_edge_length of the mesh, for the incremental plane rule
   std::vector<int> border_;            ///< vertices on the scan's open border
   std::vector<ToothSeed> seeds_;
   GrowthState growth_;
