@@ -4,11 +4,22 @@
 
 #include <cmath>
 #include <map>
+#include <utility>
 
 #include "test_support.hpp"
 
 namespace orthoset {
 namespace {
+
+// The highest and the lowest vertex along z (the first of equals).
+std::pair<int, int> poles(const Mesh& m) {
+  int north = 0, south = 0;
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    if (m.positions[static_cast<size_t>(v)].z() > m.positions[static_cast<size_t>(north)].z()) north = v;
+    if (m.positions[static_cast<size_t>(v)].z() < m.positions[static_cast<size_t>(south)].z()) south = v;
+  }
+  return {north, south};
+}
 
 TEST(RegionGrowing, WallSeparatesTheSeeds) {
   const Mesh m = test::icosphere(4, 10.0);
@@ -16,11 +27,7 @@ TEST(RegionGrowing, WallSeparatesTheSeeds) {
   std::vector<double> barrier(m.positions.size(), 0.0);
   for (size_t v = 0; v < barrier.size(); ++v)
     if (std::abs(m.positions[v].z() - 3.0) < 0.6) barrier[v] = 5.0;  // a groove ring above the equator
-  int north = 0, south = 0;
-  for (int v = 0; v < m.num_vertices(); ++v) {
-    if (m.positions[static_cast<size_t>(v)].z() > m.positions[static_cast<size_t>(north)].z()) north = v;
-    if (m.positions[static_cast<size_t>(v)].z() < m.positions[static_cast<size_t>(south)].z()) south = v;
-  }
+  const auto [north, south] = poles(m);
   GrowingOptions o;
   o.tooth_radius = 100;  // no size limit for this test
   const std::vector<Seed> seeds{{north, 1}, {south, 0}};
@@ -43,11 +50,7 @@ TEST(RegionGrowing, WallSeparatesTheSeeds) {
 TEST(RegionGrowing, ACellBehindAWallOnEachSideGoesToTheGingiva) {
   const Mesh m = test::icosphere(4, 10.0);
   const MeshTopology topo(m);
-  int north = 0, south = 0;
-  for (int v = 0; v < m.num_vertices(); ++v) {
-    if (m.positions[static_cast<size_t>(v)].z() > m.positions[static_cast<size_t>(north)].z()) north = v;
-    if (m.positions[static_cast<size_t>(v)].z() < m.positions[static_cast<size_t>(south)].z()) south = v;
-  }
+  const auto [north, south] = poles(m);
   GrowingOptions o;
   o.tooth_radius = 100;  // no size limit for this test
   // Walls: the tooth's outline at z = 6, the cell's lower edge at z = 2 and a small ring on the tooth's cap,
@@ -91,11 +94,7 @@ TEST(RegionGrowing, ACellBehindAWallOnEachSideGoesToTheGingiva) {
 TEST(RegionGrowing, ACellBehindASharperGumWallStillGoesToTheGingiva) {
   const Mesh m = test::icosphere(4, 10.0);
   const MeshTopology topo(m);
-  int north = 0, south = 0;
-  for (int v = 0; v < m.num_vertices(); ++v) {
-    if (m.positions[static_cast<size_t>(v)].z() > m.positions[static_cast<size_t>(north)].z()) north = v;
-    if (m.positions[static_cast<size_t>(v)].z() < m.positions[static_cast<size_t>(south)].z()) south = v;
-  }
+  const auto [north, south] = poles(m);
   GrowingOptions o;
   o.tooth_radius = 100;  // no size limit for this test
   // Walls (thinned boundary: o.wall plus the concavity): the tooth's outline at z = 6 (0.55 1/mm), the
