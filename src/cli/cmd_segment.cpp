@@ -130,8 +130,10 @@ void run_segment(const SegmentArgs& a) {
   }
   if (tty) fmt::print(stderr, "\n");
   ToothLabels labels = seg.tooth_labels(jaw);
-  labels.labels = unweld(labels.labels, welded.to_welded);
-  labels.instances = unweld(labels.instances, welded.to_welded);
+  // Each side of a seam takes the label of its own faces.
+  const std::vector<int> by_faces = to_welded_by_faces(labels.labels, welded.to_welded, mesh);
+  labels.labels = unweld(labels.labels, by_faces);
+  labels.instances = unweld(labels.instances, by_faces);
   labels.id_patient = fs::path(a.scan).stem().string();
   rec.jaw = jaw;
   rec.seeds = seg.seeds();

@@ -1,6 +1,7 @@
 #include "orthoset/segmentation/welding.hpp"
 
 #include <algorithm>
+#include <array>
 #include <numeric>
 
 namespace orthoset {
@@ -48,6 +49,67 @@ WeldedMesh weld_duplicate_vertices(const Mesh& mesh) {
 std::vector<int> unweld(const std::vector<int>& welded_values, const std::vector<int>& to_welded) {
   std::vector<int> out(to_welded.size());
   for (size_t v = 0; v < to_welded.size(); ++v) out[v] = welded_values[static_cast<size_t>(to_welded[v])];
+  return out;
+}
+
+std::vector<int> to_welded_by_faces(const std::vector<int>& welded_values, const std::vector<int>& to_welded,
+                                    const Mesh& input) {
+  std::vector<int> out = to_welded;
+  std::vector<int> copies(welded_values.size(), 0);
+  for (int w : to_welded) ++copies[static_cast<size_t>(w)];
+  // Per seam copy: (value, faces voting for it, a welded vertex of such a face carrying it).
+  struct Vote {
+    int value, count, source;
+  };
+  std::vector<std::vector<Vote>> votes(to_welded.size());
+  for (const Face& f : input.faces) {
+    const std::array<int, 3> w{to_welded[static_cast<size_t>(f[0])], to_welded[static_cast<size_t>(f[1])],
+                               to_welded[static_cast<size_t>(f[2])]};
+    // The face's value: that of its vertices off the seam (they lie on the face's own side) where they
+    // agree, else (every vertex on a seam) the value at least two of its vertices hold.
+    int value = 0, source = -1, off = 0;
+    bool agree = true;
+    for (int k : w)
+      if (copies[static_cast<size_t>(k)] < 2) {
+        const int x = welded_values[static_cast<size_t>(k)];
+        if (off++ == 0)
+          value = x, source = k;
+        else
+          agree = agree && x == value;
+      }
+    if (!agree) continue;  // off the seam, two values: no vote
+    if (off == 0)
+      for (int a = 0; a < 3 && source < 0; ++a)
+        for (int b = a + 1; b < 3; ++b)
+          if (welded_values[static_cast<size_t>(w[static_cast<size_t>(a)])] ==
+              welded_values[static_cast<size_t>(w[static_cast<size_t>(b)])]) {
+            source = w[static_cast<size_t>(a)];
+            value = welded_values[static_cast<size_t>(source)];
+            break;
+          }
+    if (source < 0) continue;  // on the seam, three values: no vote
+    for (int v : f) {
+      if (copies[static_cast<size_t>(to_welded[static_cast<size_t>(v)])] < 2) continue;
+      std::vector<Vote>& mine = votes[static_cast<size_t>(v)];
+      auto it = std::find_if(mine.begin(), mine.end(), [&](const Vote& x) { return x.value == value; });
+      if (it == mine.end())
+        mine.push_back({value, 1, source});
+      else
+        ++it->count;
+    }
+  }
+  for (size_t v = 0; v < votes.size(); ++v) {
+    const std::vector<Vote>& mine = votes[v];
+    if (mine.empty()) continue;
+    const int own = welded_values[static_cast<size_t>(to_welded[v])];
+    int own_count = 0;
+    const Vote* best = &mine.front();
+    for (const Vote& x : mine) {
+      if (x.value == own) own_count = x.count;
+      if (x.count > best->count) best = &x;
+    }
+    if (best->value != own && best->count > own_count) out[v] = best->source;
+  }
   return out;
 }
 
