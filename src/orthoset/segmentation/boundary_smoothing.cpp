@@ -306,32 +306,46 @@ double median_edge_length(const Mesh& mesh) {
   return *mid;
 }
 
+namespace {
+
+// Repeats `rule` (a settle_contacts_on_planes-like call: labels, region, changed) until it changes
+// nothing, at most `sweeps` times: the first sweep decides `region` (all vertices when it is empty), each
+// later one the vertices changed by the sweep before and their neighbours.
+template <class Rule>
+void repeat_until_stable(const MeshTopology& topo, size_t n, std::span<const int> region, int sweeps,
+                         Rule&& rule) {
+  // Per-thread work arrays (`queued` all zero between calls): a sweep's cost follows what it decides.
+  thread_local std::vector<char> queued;
+  thread_local std::vector<int> next, changed;
+  if (queued.size() != n) queued.assign(n, 0);
+  next.assign(region.begin(), region.end());
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    changed.clear();
+    if (rule(std::span<const int>(next), &changed) == 0) return;
+    next.clear();
+    for (int v : changed) {
+      for (int w : topo.vertex_neighbors(v))
+        if (!queued[static_cast<size_t>(w)]) queued[static_cast<size_t>(w)] = 1, next.push_back(w);
+      if (!queued[static_cast<size_t>(v)]) queued[static_cast<size_t>(v)] = 1, next.push_back(v);
+    }
+    for (int v : next) queued[static_cast<size_t>(v)] = 0;
+  }
+}
+}  // namespace
+
 void settle_contacts_until_stable(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
                                   std::vector<int>& labels, const ContactOptions& options, double median_edge,
                                   std::span<const int> region) {
   if (!(options.plane_fine_below > 0) || options.plane_sweeps <= 1 || mesh.faces.empty() ||
       median_edge >= options.plane_fine_below) {
     settle_contacts_on_planes(mesh, topo, seeds, labels, options, region);
-    return;
-  }
-  ContactOptions fine = options;
-  fine.plane_radius = options.plane_fine_radius;
-  std::vector<int> before = labels, next(region.begin(), region.end());
-  std::vector<char> in_region(labels.size(), 0);
-  for (int sweep = 0; sweep < options.plane_sweeps; ++sweep) {
-    // The first sweep decides `region` (all vertices when it is empty), each later one the vertices
-    // changed by the sweep before and their neighbours.
-    if (settle_contacts_on_planes(mesh, topo, seeds, labels, fine, next) == 0) return;
-    // The next sweep decides the changed vertices and their neighbours only (the new contested rows).
-    for (int v : next) in_region[static_cast<size_t>(v)] = 0;
-    next.clear();
-    for (size_t v = 0; v < labels.size(); ++v) {
-      if (labels[v] == before[v]) continue;
-      before[v] = labels[v];
-      for (int w : topo.vertex_neighbors(static_cast<int>(v)))
-        if (!in_region[static_cast<size_t>(w)]) in_region[static_cast<size_t>(w)] = 1, next.push_back(w);
-      if (!in_region[v]) in_region[v] = 1, next.push_back(static_cast<int>(v));
-    }
+  } else {
+    ContactOptions fine = options;
+    fine.plane_radius = options.plane_fine_radius;
+    repeat_until_stable(topo, labels.size(), region, options.plane_sweeps,
+                        [&](std::span<const int> r, std::vector<int>* changed) {
+                          return settle_contacts_on_planes(mesh, topo, seeds, labels, fine, r, changed);
+                        });
   }
 }
 

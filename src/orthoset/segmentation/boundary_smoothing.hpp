@@ -169,7 +169,8 @@ double median_edge_length(const Mesh& mesh);
 /// sweep after the first decides only the vertices changed by the one before and their neighbours).
 /// smooth_outlines calls it in full runs on a fine mesh, ToothSegmenter's incremental updates on the area
 /// they keep (`region`: the first sweep decides only its vertices; empty = all). Cost O(V + contact
-/// vertices x the vertices within the radius) for the first sweep, O(V + changed x ...) for each later one.
+/// vertices x the vertices within the radius) for the first sweep (O(region x ...) with a `region`),
+/// O(changed x ...) for each later one.
 void settle_contacts_until_stable(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
                                   std::vector<int>& labels, const ContactOptions& options, double median_edge,
                                   std::span<const int> region = {});

@@ -33,7 +33,7 @@ int other_crown_next_to(const MeshTopology& topo, const std::vector<int>& labels
 
 int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
                               std::vector<int>& labels, const ContactOptions& options,
-                              std::span<const int> region) {
+                              std::span<const int> region, std::vector<int>* changed) {
   if (!(options.plane_radius > 0)) return 0;
   const int n = topo.num_vertices();
   thread_local std::vector<char> is_seed, seen, has_normal;  // per thread, all zero between calls
@@ -109,7 +109,10 @@ int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::s
     for (int v = 0; v < n; ++v) decide(v);
   else
     for (int v : region) decide(v);
-  for (const auto& [v, l] : changes) labels[static_cast<size_t>(v)] = l;
+  for (const auto& [v, l] : changes) {
+    labels[static_cast<size_t>(v)] = l;
+    if (changed) changed->push_back(v);
+  }
   for (int w : normals_made) has_normal[static_cast<size_t>(w)] = 0;
   for (const Seed& s : seeds)
     if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 0;

@@ -65,9 +65,9 @@ int refine_contacts(const Mesh& mesh, const MeshTopology& topo, std::span<const 
 /// faces (refine_contacts then errs), but the position is still on one plane. All vertices are decided on
 /// the labels as given, then changed at once; seeds keep their label; gingiva (0) is never involved. With a
 /// `region`, only its vertices are decided. Returns the vertices changed. Cost O(contact vertices x the
-/// vertices within plane_radius).
+/// vertices within plane_radius). With `changed`, the changed vertices are also appended to it.
 int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
                               std::vector<int>& labels, const ContactOptions& options = {},
-                              std::span<const int> region = {});
+                              std::span<const int> region = {}, std::vector<int>* changed = nullptr);
 
 }  // namespace orthoset
