@@ -173,5 +173,96 @@ TEST(SettleContactsUntilStable, AContactLineSeveralRowsOffGoesBackOnAFineMesh) {
   }
 }
 
+// A crown (1, x < 0) meeting the gingiva (0, x > 0) in the crease of a fold, with a neighbouring crown (2)
+// on the crown's side of its top `papilla_rows` rows: the corner of a papilla between two crowns.
+std::vector<int> crown_and_gum(const Fold& g, int papilla_rows) {
+  std::vector<int> labels(g.mesh.positions.size());
+  for (int j = 0; j < g.rows; ++j)
+    for (int i = 0; i < g.columns; ++i)
+      labels[static_cast<size_t>(g.at(i, j))] = g.x(i) > 0 ? 0 : j >= g.rows - papilla_rows ? 2 : 1;
+  return labels;
+}
+
+// crown_and_gum with crown 1 holding the first `columns` columns on the gingiva's side (in the rows
+// below the papilla), as the outline cut leaves the papilla's flank.
+std::vector<int> gum_columns_taken(const Fold& g, int papilla_rows, int columns) {
+  std::vector<int> labels = crown_and_gum(g, papilla_rows);
+  for (int j = 0; j < g.rows - papilla_rows; ++j)
+    for (int i = g.columns / 2; i < g.columns / 2 + columns; ++i) labels[static_cast<size_t>(g.at(i, j))] = 1;
+  return labels;
+}
+
+TEST(ReleaseGumOnNormals, AGumRowTakenBesideAPapillaGoesBackToTheGum) {
+  // 0.2 mm edges, a 3.2 x 2.4 mm patch: every vertex within gum_contact_distance (2.5 mm) of crown 2.
+  // The taken row lies on the gingiva's face, its normal nearer the gingiva's than the crown's; the
+  // crown's own last row (on the crown's face) stays. Either face orientation, crease 90 / 53 degrees.
+  for (const double slope : {1.0, 2.0})
+    for (const bool flipped : {false, true}) {
+      Fold g = folded_grid(16, 12, 0.2, slope);
+      if (flipped)
+        for (auto& f : g.mesh.faces) std::swap(f[1], f[2]);
+      const MeshTopology topo(g.mesh);
+      const std::vector<int> truth = crown_and_gum(g, 2);
+      std::vector<int> labels = gum_columns_taken(g, 2, 1);
+      const std::vector<Seed> seeds{{g.at(0, 0), 1}, {g.at(0, g.rows - 1), 2}};
+      const double edge = median_edge_length(g.mesh);
+      EXPECT_EQ(release_gum_on_normals(g.mesh, topo, seeds, labels, {}, edge), g.rows - 2)
+          << slope << flipped;
+      EXPECT_EQ(labels, truth) << slope << flipped;
+      // Right labels stay right: the rule does not walk on into the crown.
+      EXPECT_EQ(release_gum_on_normals(g.mesh, topo, seeds, labels, {}, edge), 0) << slope << flipped;
+      EXPECT_EQ(labels, truth) << slope << flipped;
+    }
+}
+
+TEST(ReleaseGumOnNormals, ActsOnlyAtAPapillaAndKeepsSeeds) {
+  const Fold g = folded_grid(16, 12, 0.2, 1.0);
+  const MeshTopology topo(g.mesh);
+  const double edge = median_edge_length(g.mesh);
+  // No other crown within gum_contact_distance (a crown's labial or lingual margin): nothing changes.
+  std::vector<int> lone = gum_columns_taken(g, 0, 1);
+  EXPECT_EQ(release_gum_on_normals(g.mesh, topo, {}, lone, {}, edge), 0);
+  EXPECT_EQ(lone, gum_columns_taken(g, 0, 1));
+  // Beside the papilla a seed on the taken row keeps its label; the rest of the row goes.
+  std::vector<int> labels = gum_columns_taken(g, 2, 1);
+  const int seeded = g.at(g.columns / 2, 4);
+  EXPECT_EQ(release_gum_on_normals(g.mesh, topo, std::vector<Seed>{{seeded, 1}}, labels, {}, edge),
+            g.rows - 3);
+  EXPECT_EQ(labels[static_cast<size_t>(seeded)], 1);
+  // gum_radius 0 (or gum_contact_distance 0) turns it off.
+  for (const bool radius : {true, false}) {
+    ContactOptions off;
+    (radius ? off.gum_radius : off.gum_contact_distance) = 0;
+    std::vector<int> again = gum_columns_taken(g, 2, 1);
+    EXPECT_EQ(release_gum_on_normals(g.mesh, topo, {}, again, off, edge), 0) << radius;
+  }
+}
+
+TEST(SettleContactsUntilStable, RepeatsTheGumRuleUntilThePapillaFlankIsBack) {
+  // Crown 1 holds two columns of the gingiva's side: one call gives back the outer one (on the gingiva's
+  // face; of the inner one only where it touched the gingiva), the settling repeats it until the line is on
+  // the crease, on any mesh it is called on.
+  const Fold g = folded_grid(16, 12, 0.2, 1.0);
+  const MeshTopology topo(g.mesh);
+  const double edge = median_edge_length(g.mesh);
+  const std::vector<int> truth = crown_and_gum(g, 2);
+  std::vector<int> once = gum_columns_taken(g, 2, 2);
+  EXPECT_GE(release_gum_on_normals(g.mesh, topo, {}, once, {}, edge), g.rows - 2);
+  EXPECT_NE(once, truth);
+  for (const double fine_below : {0.55, 0.0}) {
+    ContactOptions options;
+    options.plane_fine_below = fine_below;
+    std::vector<int> labels = gum_columns_taken(g, 2, 2);
+    settle_contacts_until_stable(g.mesh, topo, {}, labels, options, edge);
+    EXPECT_EQ(labels, truth) << fine_below;
+  }
+  // gum_sweeps 1 gives the one call.
+  ContactOptions single;
+  single.gum_sweeps = 1;
+  std::vector<int> one = gum_columns_taken(g, 2, 2);
+  settle_contacts_until_stable(g.mesh, topo, {}, one, single, edge);
+  EXPECT_EQ(one, once);
+}
+
 }  // namespace
 }  // namespace orthoset

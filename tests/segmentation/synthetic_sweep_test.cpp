@@ -44,11 +44,12 @@ void expect_sweep(Jaw jaw, std::initializer_list<SweepCase> cases) {
 // premolars meet at flat contact points, where the cut left 15's contact line two or three rows inside 15
 // (21 vertices to 14; 24 / 25 alike) and the repeated plane rule (settle_contacts_until_stable) takes them
 // back; what is left is the papillae's first gum ring (213 of its 452 wrong vertices; 50 crown-to-crown),
-// as on 20k (SyntheticSegmentation.DISABLED_ReachesTheIssueGoal). Guarded at its measured figure.
+// as on 20k (SyntheticSegmentation.DISABLED_ReachesTheIssueGoal). seg17d: 0.9811, the goal, since a crown
+// vertex beside a papilla whose normal faces the gingiva's way goes to the gingiva (release_gum_on_normals,
+// contact_refinement.hpp, in settle_contacts_until_stable).
 TEST(SyntheticSweep, UpperArchesAtTheDefaultResolution) {
-  expect_sweep(
-      Jaw::kUpper,
-      {{7, 0.978}, {8, 0.98}, {9, 0.98}, {10, 0.98}, {11, 0.98}, {12, 0.98}, {13, 0.98}, {14, 0.98}});
+  expect_sweep(Jaw::kUpper,
+               {{7, 0.98}, {8, 0.98}, {9, 0.98}, {10, 0.98}, {11, 0.98}, {12, 0.98}, {13, 0.98}, {14, 0.98}});
 }
 
 TEST(SyntheticSweep, LowerArchesAtTheDefaultResolution) {

@@ -347,6 +347,11 @@ void settle_contacts_until_stable(const Mesh& mesh, const MeshTopology& topo, st
                           return settle_contacts_on_planes(mesh, topo, seeds, labels, fine, r, changed);
                         });
   }
+  repeat_until_stable(topo, labels.size(), region, options.gum_sweeps,
+                      [&](std::span<const int> r, std::vector<int>* changed) {
+                        return release_gum_on_normals(mesh, topo, seeds, labels, options, median_edge, r,
+                                                      changed);
+                      });
 }
 
 void smooth_outlines(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,

@@ -12,7 +12,8 @@
 //    mesh (see SmoothingOptions::cut_fine_below) each contact vertex between two crowns then goes to the
 //    crown whose surface it continues (refine_contacts, contact_refinement.hpp), and then to the crown whose
 //    plane it lies on where the two crowns' faces face each other (settle_contacts_on_planes; on a very
-//    fine mesh repeated until it changes nothing: settle_contacts_until_stable).
+//    fine mesh repeated until it changes nothing: settle_contacts_until_stable), and at the papillae each
+//    crown vertex whose normal faces the gingiva's way goes to the gingiva (release_gum_on_normals).
 // 5. Tidy (tidy_outlines): spurs and pinches left are removed. outline_report checks the result.
 #pragma once
 
@@ -166,7 +167,8 @@ double median_edge_length(const Mesh& mesh);
 /// settle_contacts_on_planes once, or, on a mesh whose median edge (`median_edge`, mm: median_edge_length,
 /// which callers that settle many times measure once) is under options.plane_fine_below,
 /// with planes over plane_fine_radius, repeated until it changes nothing (at most plane_sweeps times; a
-/// sweep after the first decides only the vertices changed by the one before and their neighbours).
+/// sweep after the first decides only the vertices changed by the one before and their neighbours); then
+/// release_gum_on_normals, repeated the same way (at most gum_sweeps times).
 /// smooth_outlines calls it in full runs on a fine mesh, ToothSegmenter's incremental updates on the area
 /// they keep (`region`: the first sweep decides only its vertices; empty = all). Cost O(V + contact
 /// vertices x the vertices within the radius) for the first sweep (O(region x ...) with a `region`),

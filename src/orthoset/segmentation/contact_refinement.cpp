@@ -176,4 +176,103 @@ int refine_contacts(const Mesh& mesh, const MeshTopology& topo, std::span<const 
   return static_cast<int>(changes.size());
 }
 
+int release_gum_on_normals(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
+                           std::vector<int>& labels, const ContactOptions& options, double median_edge,
+                           std::span<const int> region, std::vector<int>* changed) {
+  if (!(options.gum_radius > 0) || !(options.gum_contact_distance > 0)) return 0;
+  const int n = topo.num_vertices();
+  thread_local std::vector<char> is_seed, seen, has_normal;  // per thread, all zero between calls
+  thread_local std::vector<Vec3> normal;                     // unit normals, valid where has_normal
+  if (is_seed.size() != static_cast<size_t>(n)) {
+    is_seed.assign(static_cast<size_t>(n), 0);
+    seen.assign(static_cast<size_t>(n), 0);
+    has_normal.assign(static_cast<size_t>(n), 0);
+    normal.assign(static_cast<size_t>(n), Vec3::Zero());
+  }
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 1;
+  thread_local std::vector<int> near, normals_made, changes;
+  changes.clear();
+  normals_made.clear();
+  auto unit_normal = [&](int w) -> const Vec3& {
+    if (!has_normal[static_cast<size_t>(w)]) {
+      has_normal[static_cast<size_t>(w)] = 1;
+      normals_made.push_back(w);
+      const Vec3 nw = area_normal(mesh, topo, w);
+      normal[static_cast<size_t>(w)] = nw.norm() == 0 ? Vec3::Zero() : Vec3(nw.normalized());
+    }
+    return normal[static_cast<size_t>(w)];
+  };
+  // The vertices within `radius` of v, reached through vertices within it, into `near` (v first); stops
+  // early once `stop` holds for one of them. `seen` is left all zero.
+  auto ball = [&](int v, double radius, auto&& stop) {
+    const Vec3& p = mesh.positions[static_cast<size_t>(v)];
+    const double r2 = radius * radius;
+    near.assign(1, v);
+    seen[static_cast<size_t>(v)] = 1;
+    bool stopped = false;
+    for (size_t k = 0; k < near.size() && !stopped; ++k)
+      for (int w : topo.vertex_neighbors(near[k]))
+        if (!seen[static_cast<size_t>(w)] &&
+            (mesh.positions[static_cast<size_t>(w)] - p).squaredNorm() < r2) {
+          seen[static_cast<size_t>(w)] = 1;
+          near.push_back(w);
+          if (stop(w)) {
+            stopped = true;
+            break;
+          }
+        }
+    for (int w : near) seen[static_cast<size_t>(w)] = 0;
+    return stopped;
+  };
+  const double radius = std::max(options.gum_radius, options.gum_rings * median_edge);
+  auto decide = [&](int v) {
+    const int a = labels[static_cast<size_t>(v)];
+    if (a <= 0 || is_seed[static_cast<size_t>(v)]) return;
+    bool margin = false;
+    for (int w : topo.vertex_neighbors(v)) margin = margin || labels[static_cast<size_t>(w)] == 0;
+    if (!margin) return;
+    const Vec3& u = unit_normal(v);
+    if (u.squaredNorm() == 0) return;
+    // Each side's mean normal from its vertices off the contested row (none next to the other side's).
+    ball(v, radius, [](int) { return false; });
+    Vec3 na = Vec3::Zero(), ng = Vec3::Zero();
+    int ka = 0, kg = 0;
+    for (int w : near) {
+      const int lw = labels[static_cast<size_t>(w)];
+      if (w == v || (lw != a && lw != 0)) continue;
+      const int other = lw == a ? 0 : a;
+      bool contested = false;
+      for (int x : topo.vertex_neighbors(w)) contested = contested || labels[static_cast<size_t>(x)] == other;
+      if (contested) continue;
+      const Vec3& nw = unit_normal(w);
+      if (nw.squaredNorm() == 0) continue;
+      if (lw == a)
+        na += nw, ++ka;
+      else
+        ng += nw, ++kg;
+    }
+    if (ka < 3 || kg < 3 || na.norm() == 0 || ng.norm() == 0) return;
+    if (!(u.dot(ng.normalized()) > u.dot(na.normalized()) + options.gum_margin)) return;
+    // Only at a papilla: another crown within gum_contact_distance.
+    if (ball(v, options.gum_contact_distance, [&](int w) {
+          const int lw = labels[static_cast<size_t>(w)];
+          return lw > 0 && lw != a;
+        }))
+      changes.push_back(v);
+  };
+  if (region.empty())
+    for (int v = 0; v < n; ++v) decide(v);
+  else
+    for (int v : region) decide(v);
+  for (int v : changes) {
+    labels[static_cast<size_t>(v)] = 0;
+    if (changed) changed->push_back(v);
+  }
+  for (int w : normals_made) has_normal[static_cast<size_t>(w)] = 0;
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 0;
+  return static_cast<int>(changes.size());
+}
+
 }  // namespace orthoset

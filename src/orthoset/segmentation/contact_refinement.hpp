@@ -4,6 +4,10 @@
 // two vertex rows beside it, which the outline cut goes by, is about equal: which row a crown gets is
 // close to chance. The two crowns' surfaces, though, meet at an angle there, so a contact vertex's normal is
 // nearer the normals of its own crown's side than of the other's.
+//
+// Where the gingiva rises between two crowns (the papilla), its groove against each crown bends sharply and
+// the outline cut tends to run one row on the gum's side of the deepest line; a crown vertex there whose
+// normal faces the gingiva's way rather than its crown's is gingiva (release_gum_on_normals).
 #pragma once
 
 #include <span>
@@ -42,6 +46,22 @@ struct ContactOptions {
   double plane_fine_below = 0.55;
   double plane_fine_radius = 1.2;  ///< mm
   int plane_sweeps = 8;
+  /// release_gum_on_normals (the papillae): a crown vertex on the outline goes to the gingiva where its
+  /// normal is nearer the gingiva's mean normal than its crown's, within gum_contact_distance of another
+  /// crown. Both means are taken over the vertices within max(gum_radius, gum_rings median edges): 1.0 mm
+  /// (3.4 rings) at 100k vertices, 1.4 mm (2.25 rings) at 20k; wider fits reach round the crown's own
+  /// curvature (20k: 2.0 mm cost 0.9640 -> 0.9583; 100k upper seed 7: 1.3 mm 0.9768). seg17d, automatic,
+  /// default options: 100k upper seed 7 0.9784 -> 0.9811, 50k seed 18 0.9781 -> 0.9795, 20k seeds 1 / 2
+  /// 0.9640 / 0.9574 -> 0.9672 / 0.9616; on the 9 labelled scans where it runs (median edge under 0.75 mm)
+  /// automatic / seeded -0.0004 / -0.0004 on their mean, no id changes (whole corpus -0.00002 / -0.00002;
+  /// everywhere on the outline instead of at the papillae: synthetic up to twice the gain, the 9 real
+  /// scans -0.0035 / -0.0040)
+  /// (docs/segmentation.md, "Papillae and contacts, round 17 (seg17d)").
+  double gum_radius = 1.0;            ///< mm (0 = off)
+  double gum_rings = 2.25;            ///< median edges
+  double gum_margin = 0.0;            ///< cosine by which the gingiva's side must be nearer (-2..2)
+  double gum_contact_distance = 2.5;  ///< mm (0 = off)
+  int gum_sweeps = 8;  ///< settle_contacts_until_stable repeats release_gum_on_normals at most this often
 };
 
 /// Every tooth vertex (label > 0) with a neighbour of another tooth takes that tooth's label when its
@@ -69,5 +89,17 @@ int refine_contacts(const Mesh& mesh, const MeshTopology& topo, std::span<const 
 int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
                               std::vector<int>& labels, const ContactOptions& options = {},
                               std::span<const int> region = {}, std::vector<int>* changed = nullptr);
+
+/// Every crown vertex v (label a > 0) next to the gingiva (0), with a vertex of another crown within
+/// `gum_contact_distance` of it (at a papilla), goes to the gingiva when its unit normal is nearer, by more
+/// than `gum_margin` in cosine, the mean unit normal of the gingiva's vertices within r = max(gum_radius,
+/// gum_rings x `median_edge`) of v than the mean unit normal of a's vertices there (neighbourhoods reached
+/// through vertices within the distance; each side off the contested row: no neighbour of the other side;
+/// 3 vertices or more each). All vertices are decided on the labels as given, then changed at once; seeds
+/// keep their label. With a `region`, only its vertices are decided; with `changed`, the changed vertices
+/// are appended to it. Returns the vertices changed. Cost O(margin vertices x the vertices within r).
+int release_gum_on_normals(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
+                           std::vector<int>& labels, const ContactOptions& options, double median_edge,
+                           std::span<const int> region = {}, std::vector<int>* changed = nullptr);
 
 }  // namespace orthoset
