@@ -1,6 +1,9 @@
 #include "orthoset/segmentation/contact_refinement.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
 
 namespace orthoset {
 namespace {
@@ -191,6 +194,15 @@ int release_gum_on_normals(const Mesh& mesh, const MeshTopology& topo, std::span
   }
   for (const Seed& s : seeds)
     if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 1;
+  // Per vertex, made once per call with its normal: the lowest and highest crown label among its
+  // neighbours (0 = none) and whether one of them is gingiva, so that each side's contested row is read
+  // without walking the neighbours again for every ball it falls in.
+  struct Touch {
+    int low = 0, high = 0;
+    bool gum = false;
+  };
+  thread_local std::vector<Touch> touch;
+  if (touch.size() != static_cast<size_t>(n)) touch.assign(static_cast<size_t>(n), Touch{});
   thread_local std::vector<int> near, normals_made, changes;
   changes.clear();
   normals_made.clear();
@@ -200,8 +212,25 @@ int release_gum_on_normals(const Mesh& mesh, const MeshTopology& topo, std::span
       normals_made.push_back(w);
       const Vec3 nw = area_normal(mesh, topo, w);
       normal[static_cast<size_t>(w)] = nw.norm() == 0 ? Vec3::Zero() : Vec3(nw.normalized());
+      Touch t;
+      for (int x : topo.vertex_neighbors(w)) {
+        const int lx = labels[static_cast<size_t>(x)];
+        if (lx == 0) t.gum = true;
+        if (lx > 0) t.low = t.low == 0 ? lx : std::min(t.low, lx), t.high = std::max(t.high, lx);
+      }
+      touch[static_cast<size_t>(w)] = t;
     }
     return normal[static_cast<size_t>(w)];
+  };
+  // Whether w (labelled a or 0) has a neighbour of the other side (0 or a); unit_normal(w) made first.
+  auto contested = [&](int w, int a) {
+    const Touch& t = touch[static_cast<size_t>(w)];
+    if (labels[static_cast<size_t>(w)] == a) return t.gum;
+    if (a < t.low || a > t.high) return false;
+    if (t.low == t.high) return true;
+    for (int x : topo.vertex_neighbors(w))
+      if (labels[static_cast<size_t>(x)] == a) return true;
+    return false;
   };
   // The vertices within `radius` of v, reached through vertices within it, into `near` (v first); stops
   // early once `stop` holds for one of them. `seen` is left all zero.
@@ -226,27 +255,60 @@ int release_gum_on_normals(const Mesh& mesh, const MeshTopology& topo, std::span
     return stopped;
   };
   const double radius = std::max(options.gum_radius, options.gum_rings * median_edge);
+  // In a full pass (no `region`), the crowns' boundary vertices (next to another label) on a grid of
+  // gum_contact_distance cells: a vertex with no other crown's boundary vertex within that distance has no
+  // papilla beside it and is passed over before its normals are fitted (the same decisions, cheaper).
+  const double d = options.gum_contact_distance;
+  thread_local std::unordered_map<std::uint64_t, std::vector<int>> grid;
+  grid.clear();
+  auto cell_of = [&](const Vec3& q, int dx, int dy, int dz) {
+    auto c = [&](double x, int o) {
+      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / d)) + o + (1 << 20)) &
+             0x1fffff;
+    };
+    return c(q.x(), dx) | c(q.y(), dy) << 21 | c(q.z(), dz) << 42;
+  };
+  if (region.empty())
+    for (int w = 0; w < n; ++w) {
+      const int lw = labels[static_cast<size_t>(w)];
+      if (lw <= 0) continue;
+      bool boundary = false;
+      for (int x : topo.vertex_neighbors(w)) boundary = boundary || labels[static_cast<size_t>(x)] != lw;
+      if (boundary) grid[cell_of(mesh.positions[static_cast<size_t>(w)], 0, 0, 0)].push_back(w);
+    }
+  auto other_crown_near = [&](int v, int a) {
+    const Vec3& p = mesh.positions[static_cast<size_t>(v)];
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find(cell_of(p, dx, dy, dz));
+          if (it == grid.end()) continue;
+          for (int w : it->second) {
+            const int lw = labels[static_cast<size_t>(w)];
+            if (lw != a && (mesh.positions[static_cast<size_t>(w)] - p).squaredNorm() < d * d) return true;
+          }
+        }
+    return false;
+  };
   auto decide = [&](int v) {
     const int a = labels[static_cast<size_t>(v)];
     if (a <= 0 || is_seed[static_cast<size_t>(v)]) return;
     bool margin = false;
     for (int w : topo.vertex_neighbors(v)) margin = margin || labels[static_cast<size_t>(w)] == 0;
-    if (!margin) return;
+    if (!margin || (region.empty() && !other_crown_near(v, a))) return;
     const Vec3& u = unit_normal(v);
     if (u.squaredNorm() == 0) return;
     // Each side's mean normal from its vertices off the contested row (none next to the other side's).
     ball(v, radius, [](int) { return false; });
     Vec3 na = Vec3::Zero(), ng = Vec3::Zero();
     int ka = 0, kg = 0;
+    bool other_crown = false;  // in the ball: then within gum_contact_distance too, when that is wider
     for (int w : near) {
       const int lw = labels[static_cast<size_t>(w)];
+      other_crown = other_crown || (lw > 0 && lw != a);
       if (w == v || (lw != a && lw != 0)) continue;
-      const int other = lw == a ? 0 : a;
-      bool contested = false;
-      for (int x : topo.vertex_neighbors(w)) contested = contested || labels[static_cast<size_t>(x)] == other;
-      if (contested) continue;
       const Vec3& nw = unit_normal(w);
-      if (nw.squaredNorm() == 0) continue;
+      if (contested(w, a) || nw.squaredNorm() == 0) continue;
       if (lw == a)
         na += nw, ++ka;
       else
@@ -255,7 +317,8 @@ int release_gum_on_normals(const Mesh& mesh, const MeshTopology& topo, std::span
     if (ka < 3 || kg < 3 || na.norm() == 0 || ng.norm() == 0) return;
     if (!(u.dot(ng.normalized()) > u.dot(na.normalized()) + options.gum_margin)) return;
     // Only at a papilla: another crown within gum_contact_distance.
-    if (ball(v, options.gum_contact_distance, [&](int w) {
+    if ((other_crown && radius <= options.gum_contact_distance) ||
+        ball(v, options.gum_contact_distance, [&](int w) {
           const int lw = labels[static_cast<size_t>(w)];
           return lw > 0 && lw != a;
         }))

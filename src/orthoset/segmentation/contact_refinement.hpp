@@ -61,7 +61,11 @@ struct ContactOptions {
   double gum_rings = 2.25;            ///< median edges
   double gum_margin = 0.0;            ///< cosine by which the gingiva's side must be nearer (-2..2)
   double gum_contact_distance = 2.5;  ///< mm (0 = off)
-  int gum_sweeps = 8;  ///< settle_contacts_until_stable repeats release_gum_on_normals at most this often
+  /// settle_contacts_until_stable repeats release_gum_on_normals at most this often: the synthetic arches
+  /// settle in 2-3 sweeps (100k upper seed 7: 96 / 10 / 1 changes), while on the 213k-face unlabelled scan
+  /// every sweep after the first still takes about 30 vertices (eight sweeps: 429 then 31-37 each), a walk
+  /// into the crown that no label can check there.
+  int gum_sweeps = 3;
 };
 
 /// Every tooth vertex (label > 0) with a neighbour of another tooth takes that tooth's label when its
