@@ -865,7 +865,11 @@ TEST(AutomaticSegmentation, ASkippedPositionTheSpacingHasNoRoomForIsClosed) {
 // 21 out of the gingiva that 23 floods: 0.891 -> 0.984; 22 stays at 0.674 and 23 at 0.496, just under the
 // match's 0.5). 23 itself still takes about 1500 gingiva vertices (its
 // cervical collar and the gum palatal of it, between 22 and 24), in seeded mode with the labels' central
-// seeds too (about 2000): the region growing, not the seeds nor the numbers, decides it.
+// seeds too (about 2000): the region growing, not the seeds nor the numbers, decides it. Round 17 (seg17d:
+// the papillae's gum, ContactOptions::gum_radius) every tooth gains a little and 23 crosses the match's 0.5
+// (0.496 -> 0.505), so 14 of 14 are matched and the mean over the matched teeth falls to 0.9315 with 23 in
+// it; the floor is therefore on the mean of the 13 other teeth (0.9635 -> 0.9643), which the earlier figure
+// was the mean of.
 TEST(AutomaticSegmentation, EctopicCaninesAreNumberedAndTheirNeighboursStayOnTheirCrowns) {
   SynthOptions so;
   so.seed = 13;
@@ -875,7 +879,11 @@ TEST(AutomaticSegmentation, EctopicCaninesAreNumberedAndTheirNeighboursStayOnThe
   const SegmentationScore& r = run.score;
   const std::vector<int>& gt = arch.labels.labels;
   RecordProperty("tooth_iou", std::to_string(r.tooth_iou));
-  EXPECT_GE(r.tooth_iou, 0.96);
+  double others = 0;
+  for (const int fdi : {11, 12, 13, 14, 15, 16, 17, 21, 22, 24, 25, 26, 27})
+    others += iou_of(gt, run.labels, fdi) / 13;
+  RecordProperty("tooth_iou_without_23", std::to_string(others));
+  EXPECT_GE(others, 0.96);
   EXPECT_LE(r.missed, 1);
   EXPECT_GE(r.id_rate, 13.0 / 14.0 - 1e-9);
   for (const int fdi : {13, 21, 24}) EXPECT_GT(iou_of(gt, run.labels, fdi), 0.95) << fdi;
