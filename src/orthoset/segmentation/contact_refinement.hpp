@@ -53,7 +53,7 @@ struct ContactOptions {
   /// curvature (20k: 2.0 mm cost 0.9640 -> 0.9583; 100k upper seed 7: 1.3 mm 0.9768). seg17d, automatic,
   /// default options: 100k upper seed 7 0.9784 -> 0.9811, 50k seed 18 0.9781 -> 0.9795, 20k seeds 1 / 2
   /// 0.9640 / 0.9574 -> 0.9672 / 0.9616; on the 9 labelled scans where it runs (median edge under 0.75 mm)
-  /// automatic / seeded -0.0004 / -0.0004 on their mean, no id changes (whole corpus -0.00002 / -0.00002;
+  /// automatic / seeded -0.0004 / -0.0003 on their mean, no id changes (whole corpus -0.00003 / -0.00002;
   /// everywhere on the outline instead of at the papillae: synthetic up to twice the gain, the 9 real
   /// scans -0.0035 / -0.0040)
   /// (docs/segmentation.md, "Papillae and contacts, round 17 (seg17d)").
