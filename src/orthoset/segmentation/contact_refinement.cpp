@@ -1,6 +1,9 @@
 #include "orthoset/segmentation/contact_refinement.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
 
 namespace orthoset {
 namespace {
@@ -33,7 +36,7 @@ int other_crown_next_to(const MeshTopology& topo, const std::vector<int>& labels
 
 int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
                               std::vector<int>& labels, const ContactOptions& options,
-                              std::span<const int> region) {
+                              std::span<const int> region, std::vector<int>* changed) {
   if (!(options.plane_radius > 0)) return 0;
   const int n = topo.num_vertices();
   thread_local std::vector<char> is_seed, seen, has_normal;  // per thread, all zero between calls
@@ -109,7 +112,10 @@ int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::s
     for (int v = 0; v < n; ++v) decide(v);
   else
     for (int v : region) decide(v);
-  for (const auto& [v, l] : changes) labels[static_cast<size_t>(v)] = l;
+  for (const auto& [v, l] : changes) {
+    labels[static_cast<size_t>(v)] = l;
+    if (changed) changed->push_back(v);
+  }
   for (int w : normals_made) has_normal[static_cast<size_t>(w)] = 0;
   for (const Seed& s : seeds)
     if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 0;
@@ -168,6 +174,165 @@ int refine_contacts(const Mesh& mesh, const MeshTopology& topo, std::span<const 
   else
     for (int v : region) decide(v);
   for (const auto& [v, l] : changes) labels[static_cast<size_t>(v)] = l;
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 0;
+  return static_cast<int>(changes.size());
+}
+
+int release_gum_on_normals(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
+                           std::vector<int>& labels, const ContactOptions& options, double median_edge,
+                           std::span<const int> region, std::vector<int>* changed) {
+  if (!(options.gum_radius > 0) || !(options.gum_contact_distance > 0)) return 0;
+  const int n = topo.num_vertices();
+  thread_local std::vector<char> is_seed, seen, has_normal;  // per thread, all zero between calls
+  thread_local std::vector<Vec3> normal;                     // unit normals, valid where has_normal
+  if (is_seed.size() != static_cast<size_t>(n)) {
+    is_seed.assign(static_cast<size_t>(n), 0);
+    seen.assign(static_cast<size_t>(n), 0);
+    has_normal.assign(static_cast<size_t>(n), 0);
+    normal.assign(static_cast<size_t>(n), Vec3::Zero());
+  }
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 1;
+  // Per vertex, made once per call with its normal: the lowest and highest crown label among its
+  // neighbours (0 = none) and whether one of them is gingiva, so that each side's contested row is read
+  // without walking the neighbours again for every ball it falls in.
+  struct Touch {
+    int low = 0, high = 0;
+    bool gum = false;
+  };
+  thread_local std::vector<Touch> touch;
+  if (touch.size() != static_cast<size_t>(n)) touch.assign(static_cast<size_t>(n), Touch{});
+  thread_local std::vector<int> near, normals_made, changes;
+  changes.clear();
+  normals_made.clear();
+  auto unit_normal = [&](int w) -> const Vec3& {
+    if (!has_normal[static_cast<size_t>(w)]) {
+      has_normal[static_cast<size_t>(w)] = 1;
+      normals_made.push_back(w);
+      const Vec3 nw = area_normal(mesh, topo, w);
+      normal[static_cast<size_t>(w)] = nw.norm() == 0 ? Vec3::Zero() : Vec3(nw.normalized());
+      Touch t;
+      for (int x : topo.vertex_neighbors(w)) {
+        const int lx = labels[static_cast<size_t>(x)];
+        if (lx == 0) t.gum = true;
+        if (lx > 0) t.low = t.low == 0 ? lx : std::min(t.low, lx), t.high = std::max(t.high, lx);
+      }
+      touch[static_cast<size_t>(w)] = t;
+    }
+    return normal[static_cast<size_t>(w)];
+  };
+  // Whether w (labelled a or 0) has a neighbour of the other side (0 or a); unit_normal(w) made first.
+  auto contested = [&](int w, int a) {
+    const Touch& t = touch[static_cast<size_t>(w)];
+    if (labels[static_cast<size_t>(w)] == a) return t.gum;
+    if (a < t.low || a > t.high) return false;
+    if (t.low == t.high) return true;
+    for (int x : topo.vertex_neighbors(w))
+      if (labels[static_cast<size_t>(x)] == a) return true;
+    return false;
+  };
+  // The vertices within `radius` of v, reached through vertices within it, into `near` (v first); stops
+  // early once `stop` holds for one of them. `seen` is left all zero.
+  auto ball = [&](int v, double radius, auto&& stop) {
+    const Vec3& p = mesh.positions[static_cast<size_t>(v)];
+    const double r2 = radius * radius;
+    near.assign(1, v);
+    seen[static_cast<size_t>(v)] = 1;
+    bool stopped = false;
+    for (size_t k = 0; k < near.size() && !stopped; ++k)
+      for (int w : topo.vertex_neighbors(near[k]))
+        if (!seen[static_cast<size_t>(w)] &&
+            (mesh.positions[static_cast<size_t>(w)] - p).squaredNorm() < r2) {
+          seen[static_cast<size_t>(w)] = 1;
+          near.push_back(w);
+          if (stop(w)) {
+            stopped = true;
+            break;
+          }
+        }
+    for (int w : near) seen[static_cast<size_t>(w)] = 0;
+    return stopped;
+  };
+  const double radius = std::max(options.gum_radius, options.gum_rings * median_edge);
+  // In a full pass (no `region`), the crowns' boundary vertices (next to another label) on a grid of
+  // gum_contact_distance cells: a vertex with no other crown's boundary vertex within that distance has no
+  // papilla beside it and is passed over before its normals are fitted (the same decisions, cheaper).
+  const double d = options.gum_contact_distance;
+  thread_local std::unordered_map<std::uint64_t, std::vector<int>> grid;
+  grid.clear();
+  auto cell_of = [&](const Vec3& q, int dx, int dy, int dz) {
+    auto c = [&](double x, int o) {
+      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / d)) + o + (1 << 20)) &
+             0x1fffff;
+    };
+    return c(q.x(), dx) | c(q.y(), dy) << 21 | c(q.z(), dz) << 42;
+  };
+  if (region.empty())
+    for (int w = 0; w < n; ++w) {
+      const int lw = labels[static_cast<size_t>(w)];
+      if (lw <= 0) continue;
+      bool boundary = false;
+      for (int x : topo.vertex_neighbors(w)) boundary = boundary || labels[static_cast<size_t>(x)] != lw;
+      if (boundary) grid[cell_of(mesh.positions[static_cast<size_t>(w)], 0, 0, 0)].push_back(w);
+    }
+  auto other_crown_near = [&](int v, int a) {
+    const Vec3& p = mesh.positions[static_cast<size_t>(v)];
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find(cell_of(p, dx, dy, dz));
+          if (it == grid.end()) continue;
+          for (int w : it->second) {
+            const int lw = labels[static_cast<size_t>(w)];
+            if (lw != a && (mesh.positions[static_cast<size_t>(w)] - p).squaredNorm() < d * d) return true;
+          }
+        }
+    return false;
+  };
+  auto decide = [&](int v) {
+    const int a = labels[static_cast<size_t>(v)];
+    if (a <= 0 || is_seed[static_cast<size_t>(v)]) return;
+    bool margin = false;
+    for (int w : topo.vertex_neighbors(v)) margin = margin || labels[static_cast<size_t>(w)] == 0;
+    if (!margin || (region.empty() && !other_crown_near(v, a))) return;
+    const Vec3& u = unit_normal(v);
+    if (u.squaredNorm() == 0) return;
+    // Each side's mean normal from its vertices off the contested row (none next to the other side's).
+    ball(v, radius, [](int) { return false; });
+    Vec3 na = Vec3::Zero(), ng = Vec3::Zero();
+    int ka = 0, kg = 0;
+    bool other_crown = false;  // in the ball: then within gum_contact_distance too, when that is wider
+    for (int w : near) {
+      const int lw = labels[static_cast<size_t>(w)];
+      other_crown = other_crown || (lw > 0 && lw != a);
+      if (w == v || (lw != a && lw != 0)) continue;
+      const Vec3& nw = unit_normal(w);
+      if (contested(w, a) || nw.squaredNorm() == 0) continue;
+      if (lw == a)
+        na += nw, ++ka;
+      else
+        ng += nw, ++kg;
+    }
+    if (ka < 3 || kg < 3 || na.norm() == 0 || ng.norm() == 0) return;
+    if (!(u.dot(ng.normalized()) > u.dot(na.normalized()) + options.gum_margin)) return;
+    // Only at a papilla: another crown within gum_contact_distance.
+    if ((other_crown && radius <= options.gum_contact_distance) ||
+        ball(v, options.gum_contact_distance, [&](int w) {
+          const int lw = labels[static_cast<size_t>(w)];
+          return lw > 0 && lw != a;
+        }))
+      changes.push_back(v);
+  };
+  if (region.empty())
+    for (int v = 0; v < n; ++v) decide(v);
+  else
+    for (int v : region) decide(v);
+  for (int v : changes) {
+    labels[static_cast<size_t>(v)] = 0;
+    if (changed) changed->push_back(v);
+  }
+  for (int w : normals_made) has_normal[static_cast<size_t>(w)] = 0;
   for (const Seed& s : seeds)
     if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 0;
   return static_cast<int>(changes.size());
