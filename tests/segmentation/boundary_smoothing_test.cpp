@@ -384,6 +384,9 @@ TEST(SmoothOutlines, SeededCutKeepsTheCrownsTheFloodHadOnRealScans) {
     auto kept_share = [&](double keep_radius, double* scan_iou) {
       SegmentationOptions o = with_centred_seeds({});
       if (keep_radius >= 0) o.smoothing.cut_keep_radius = keep_radius;
+      // The keep radius on the flood it was made for: the crown centres (round 17) give iosseg-008-upper
+      // 18 a centred origin, which keeps 0.75 of it even without the keep.
+      o.crown_centres = false;
       ToothSegmenter seg(s.mesh, o);
       seg.set_seeds(s.seeds);
       int gt = 0, own = 0;

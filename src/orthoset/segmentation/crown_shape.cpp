@@ -3,8 +3,12 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <functional>
 #include <iterator>
+#include <limits>
 #include <map>
+#include <queue>
 
 namespace orthoset {
 namespace {
@@ -98,6 +102,88 @@ std::vector<CrownCell> crown_cells(std::span<const PlacedSeed> seeds) {
       out[i].rivals[0] = rival(std::prev(at)->second);
     const auto next = std::next(at);
     if (next != placed.end() && next->first / 16 == place / 16) out[i].rivals[1] = rival(next->second);
+  }
+  return out;
+}
+
+bool centres_crown(int fdi) {
+  const auto [quadrant, position] = quadrant_position(fdi);
+  return (quadrant == 1 || quadrant == 2) && position >= 4;
+}
+
+std::vector<int> crown_centres(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                               std::span<const Seed> seeds, std::span<const PlacedSeed> placed,
+                               const Vec3& occlusal, const GrowingOptions& growing,
+                               const CrownCentreOptions& options) {
+  std::vector<int> out(seeds.size(), -1);
+  const auto n = static_cast<size_t>(topo.num_vertices());
+  std::map<int, Vec3> by_place;  // arch place -> the position of that tooth's first seed
+  for (const PlacedSeed& q : placed)
+    if (arch_place(q.fdi) >= 0) by_place.try_emplace(arch_place(q.fdi), q.position);
+  std::vector<double> dist;  // path length from the seed (in its metric); +inf = not reached
+  std::vector<int> core;
+  using Entry = std::pair<double, int>;
+  for (size_t i = 0; i < seeds.size() && i < placed.size(); ++i) {
+    const Seed& s = seeds[i];
+    if (s.label <= 0 || !centres_crown(placed[i].fdi) || s.vertex < 0 || static_cast<size_t>(s.vertex) >= n)
+      continue;
+    // The direction across the arch (in the occlusal plane): normal to the line through the previous and
+    // the next tooth of the arch that has a seed, or to the line to the one it has.
+    const int place = arch_place(placed[i].fdi);
+    const auto at = by_place.find(place);
+    const auto next = std::next(at);
+    const bool has_next = next != by_place.end() && next->first / 16 == place / 16;
+    const bool has_prev = at != by_place.begin() && std::prev(at)->first / 16 == place / 16;
+    Vec3 along = (has_next ? next->second : at->second) - (has_prev ? std::prev(at)->second : at->second);
+    along -= along.dot(occlusal) * occlusal;
+    if (along.norm() < 1e-9) continue;
+    const Vec3 across = occlusal.cross(along.normalized());
+    if (dist.empty()) dist.assign(n, std::numeric_limits<double>::infinity());
+    const bool plain = s.metric.isZero(0);
+    auto length = [&](const Vec3& e) {
+      return plain ? e.norm() : std::sqrt(std::max(0.0, e.dot(s.metric * e)));
+    };
+    const double radius = s.radius > 0 ? s.radius : growing.tooth_radius;
+    const double free_radius = s.free_radius >= 0 ? s.free_radius : growing.tooth_free_radius;
+    const Vec3& p = mesh.positions[static_cast<size_t>(s.vertex)];
+    core.clear();
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
+    dist[static_cast<size_t>(s.vertex)] = 0;
+    heap.push({0.0, s.vertex});
+    while (!heap.empty()) {
+      const auto [d, v] = heap.top();
+      heap.pop();
+      const auto vi = static_cast<size_t>(v);
+      if (d > dist[vi]) continue;
+      core.push_back(v);
+      for (int w : topo.vertex_neighbors(v)) {
+        const auto wi = static_cast<size_t>(w);
+        const double dw = d + length(mesh.positions[wi] - mesh.positions[vi]);
+        if (dw >= dist[wi] || barrier[wi] == growing.painted_wall ||
+            length(mesh.positions[wi] - p) > radius || (dw > free_radius && barrier[wi] >= options.barrier))
+          continue;
+        if (std::isinf(dist[wi])) core.push_back(-1 - w);  // listed for the reset (negative: not yet popped)
+        dist[wi] = dw;
+        heap.push({dw, w});
+      }
+    }
+    Vec3 centroid = Vec3::Zero();
+    int count = 0;
+    for (int v : core)
+      if (v >= 0) centroid += mesh.positions[static_cast<size_t>(v)], ++count;
+    centroid /= static_cast<double>(std::max(1, count));
+    centroid = p + (centroid - p).dot(across) * across;  // moved across the arch only
+    auto across2 = [&](const Vec3& e) { return e.squaredNorm() - e.dot(occlusal) * e.dot(occlusal); };
+    int best = s.vertex;
+    double best_d2 = across2(p - centroid);
+    for (int v : core)
+      if (v >= 0) {
+        const double d2 = across2(mesh.positions[static_cast<size_t>(v)] - centroid);
+        if (d2 < best_d2) best_d2 = d2, best = v;
+      }
+    if (best != s.vertex) out[i] = best;
+    for (int v : core)
+      dist[static_cast<size_t>(v >= 0 ? v : -1 - v)] = std::numeric_limits<double>::infinity();
   }
   return out;
 }

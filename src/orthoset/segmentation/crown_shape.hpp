@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "orthoset/mesh/mesh.hpp"
+#include "orthoset/mesh/topology.hpp"
 #include "orthoset/segmentation/region_growing.hpp"
 
 namespace orthoset {
@@ -52,5 +53,33 @@ struct CrownCell {
 /// centre ends at the contact with its neighbour, which lies where the lengths from the two seeds are
 /// about in the ratio of the two crowns' widths.
 std::vector<CrownCell> crown_cells(std::span<const PlacedSeed> seeds);
+
+/// Whether a tooth type's seed gets a crown centre (crown_centres): the upper premolars and molars
+/// (FDI 14-18, 24-28).
+bool centres_crown(int fdi);
+
+struct CrownCentreOptions {
+  /// 1/mm: beyond its free radius the crown's core does not cross a vertex this concave. Seeded mode, 157
+  /// scans: 0.5 / 0.8 / 1.2 / walls only gave mean tooth IoU 0.9359 / 0.9357 / 0.9356 / 0.9355 and 13 /
+  /// 12 / 12 / 13 missed, 0.3 0.9351 and 15 (docs/segmentation.md, "Seeded misses, round 17 (seg17c)").
+  double barrier = 0.8;
+};
+
+/// Seeded mode's crown centres (Seed::centre_vertex), one per seed (-1: none). A user's seed on an upper
+/// premolar or molar (centres_crown; `placed[i]`, for the first placed.size() seeds) lies on its buccal
+/// cusp more often than at the crown's middle: the most central vertex of a tall labelled crown (its
+/// buccal face and its occlusal table) is the buccal cusp's ridge, and the palatal cusp lies 6-9 mm
+/// across the arch (docs/segmentation.md, "Seeded misses, round 17 (seg17c)"). Its flood, its cell and
+/// its ties, all measured from the seed, then give the palatal half to the gum or a neighbour. The
+/// seed's core is what it reaches within its size limit (Seed::radius in Seed::metric, straight) along
+/// paths that cross no painted wall and, beyond its free radius (Seed::free_radius, along the path), no
+/// vertex of `options.barrier` or more. The core's centroid, moved to the seed's line across the arch (in
+/// the occlusal plane, normal to the line through the previous and next seeded tooth of its arch, or to
+/// the line to the one it has; none: no centre), gives the centre: the core's vertex nearest to it across
+/// `occlusal` (unit). None where that is the seed itself. `growing` gives the radii a seed leaves at 0.
+std::vector<int> crown_centres(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                               std::span<const Seed> seeds, std::span<const PlacedSeed> placed,
+                               const Vec3& occlusal, const GrowingOptions& growing,
+                               const CrownCentreOptions& options = {});
 
 }  // namespace orthoset

@@ -92,8 +92,8 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
     return shape_of(s) || (s.label > 0 && s.cell_scale > 0) ? &s : nullptr;
   };
   // The level a front of `cell`'s tooth needs at p by the cell rule (0 inside its cell; see the header).
-  auto cell_level = [&](const Seed* cell, const Seed* shape, const Vec3& p) {
-    const double own = length(shape, p - mesh.positions[static_cast<size_t>(cell->vertex)]);
+  auto cell_level = [&](const Seed* cell, const Seed* shape, const Vec3& p, const Vec3& from) {
+    const double own = length(shape, p - from);
     double excess = 0;
     for (const CellRival& r : cell->rivals)
       if (r.scale > 0)
@@ -101,13 +101,22 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
                                             length(shape, p - r.position));
     return excess > 0 ? std::floor(excess * options.cell_slope / options.level_step) : 0.0;
   };
-  for (const Seed& s : seeds) {
-    if (s.vertex < 0 || s.vertex >= n) throw InvalidInput("region growing: a seed vertex is out of range");
-    if (!is_free[static_cast<size_t>(s.vertex)]) continue;
-    if (!better(static_cast<size_t>(s.vertex), 0.0, 2, 0.0)) continue;
-    push({0.0, 2, 0.0, s.vertex, s.label, s.vertex, s.radius > 0 ? s.radius : options.tooth_radius,
-          s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius, shaped(s)});
-  }
+  // A seed's fronts start at its vertex and, for a tooth, at its centre vertex (Seed::centre_vertex).
+  auto origins = [](const Seed& s) {
+    return std::array<int, 2>{s.vertex, s.label > 0 ? s.centre_vertex : -1};
+  };
+  auto free_of = [&](const Seed& s) {
+    return s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius;
+  };
+  for (const Seed& s : seeds)
+    for (const int o : origins(s)) {
+      if (o == -1 && o != s.vertex) continue;  // no centre vertex
+      if (o < 0 || o >= n) throw InvalidInput("region growing: a seed vertex is out of range");
+      if (!is_free[static_cast<size_t>(o)]) continue;
+      if (!better(static_cast<size_t>(o), 0.0, 2, 0.0)) continue;
+      push({0.0, 2, 0.0, o, s.label, o, s.radius > 0 ? s.radius : options.tooth_radius, free_of(s),
+            shaped(s)});
+    }
   // The tooth seeds' radii, for the fronts re-emitted from unchanged vertices (found by origin).
   struct Radii {
     double radius, free_radius;
@@ -117,9 +126,9 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
   tooth_radii.clear();
   for (const Seed& s : seeds)
     if (s.label > 0)
-      tooth_radii.push_back({s.vertex,
-                             {s.radius > 0 ? s.radius : options.tooth_radius,
-                              s.free_radius >= 0 ? s.free_radius : options.tooth_free_radius, shaped(s)}});
+      for (const int o : origins(s))
+        if (o >= 0)
+          tooth_radii.push_back({o, {s.radius > 0 ? s.radius : options.tooth_radius, free_of(s), shaped(s)}});
   std::sort(tooth_radii.begin(), tooth_radii.end(), [](const auto& a, const auto& b) {
     return std::tuple{a.first, a.second.radius, a.second.free_radius} <
            std::tuple{b.first, b.second.radius, b.second.free_radius};
@@ -155,7 +164,9 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
               : d;
       if (reach > radius)
         lvl = std::max(lvl, std::floor((reach - radius) * options.size_slope / options.level_step));
-      if (seed && seed->cell_scale > 0) lvl = std::max(lvl, cell_level(seed, shape, mesh.positions[wi]));
+      if (seed && seed->cell_scale > 0)
+        lvl = std::max(
+            lvl, cell_level(seed, shape, mesh.positions[wi], mesh.positions[static_cast<size_t>(origin)]));
     }
     // Ridge rule (see the header): a front stepping from a flat vertex onto a vertex whose own barrier
     // sets the level wins a tie of levels there, the gingiva before a tooth.
@@ -208,7 +219,9 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
   if (!free_list.empty() && !seeds.empty()) {
     thread_local std::vector<int> seed_vertices;
     seed_vertices.clear();
-    for (const Seed& s : seeds) seed_vertices.push_back(s.vertex);
+    for (const Seed& s : seeds)
+      for (const int o : origins(s))
+        if (o >= 0) seed_vertices.push_back(o);
     std::sort(seed_vertices.begin(), seed_vertices.end());
     for (int w : boundary) {
       const auto wi = static_cast<size_t>(w);
@@ -246,7 +259,7 @@ std::vector<int> flood(const Mesh& mesh, const MeshTopology& topo, std::span<con
 
 bool same_growth(const Seed& a, const Seed& b) {
   bool same = a.radius == b.radius && a.free_radius == b.free_radius && a.metric == b.metric &&
-              a.cell_scale == b.cell_scale;
+              a.cell_scale == b.cell_scale && a.centre_vertex == b.centre_vertex;
   for (size_t k = 0; same && k < a.rivals.size(); ++k)
     same = a.rivals[k].position == b.rivals[k].position && a.rivals[k].scale == b.rivals[k].scale;
   return same;

@@ -43,10 +43,15 @@ struct Seed {
   /// half the tooth's typical mesio-distal width; 0 = no cell.
   double cell_scale = 0;
   std::array<CellRival, 2> rivals{};  ///< the previous and the next seeded tooth of the arch (scale 0: none)
+  /// A second origin of the same tooth (teeth only; -1: none): its front starts here too, with the same
+  /// radii, metric and cell, its lengths (free radius, size limit, cell) measured from here. Seeded mode's
+  /// crown centre (crown_centres, crown_shape.hpp) for a seed a user placed on one cusp.
+  int centre_vertex = -1;
 };
 
-/// Whether two seeds grow alike from the same vertex: equal radius, free radius, metric, cell scale and
-/// rivals (every field but `vertex` and `label`). A tooth whose seeds' growth changed must be flooded again.
+/// Whether two seeds grow alike from the same vertex: equal radius, free radius, metric, cell scale,
+/// rivals and centre vertex (every field but `vertex` and `label`). A tooth whose seeds' growth changed must
+/// be flooded again.
 bool same_growth(const Seed& a, const Seed& b);
 
 struct GrowingOptions {
@@ -106,7 +111,7 @@ struct GrowthState {
 };
 
 /// Labels every vertex reachable from a seed (others get -1). `barrier`: one value >= 0 per vertex.
-/// Throws InvalidInput on a seed vertex out of range.
+/// Throws InvalidInput on a seed vertex (or centre vertex) out of range.
 GrowthState grow_regions(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                          std::span<const Seed> seeds, const GrowingOptions& options = {});
 

@@ -185,6 +185,11 @@ std::vector<Seed> ToothSegmenter::growth_seeds() const {
       out[i].metric = metrics[i];
       if (options_.crown_cells) out[i].cell_scale = cells[i].scale, out[i].rivals = cells[i].rivals;
     }
+    if (options_.crown_centres) {
+      const std::vector<int> centres =
+          crown_centres(mesh_, topo_, barrier_, out, placed, occlusal_axis_, options_.growing);
+      for (size_t i = 0; i < seeds_.size(); ++i) out[i].centre_vertex = centres[i];
+    }
   }
   const double c2 = options_.gum_seed_clearance * options_.gum_seed_clearance;
   auto far_from_teeth = [&](int v, double limit2) {
