@@ -183,5 +183,100 @@ TEST(CrownShape, AToothKeepsToItsCellAgainstANeighbourBehindAGroove) {
   EXPECT_EQ(cells.labels[at(-4, 8)], 1);
 }
 
+// A flat 24 x 24 mm grid, 0.25 mm spacing, centred on the origin (the occlusal plane z = 0).
+struct Grid {
+  Mesh mesh;
+  static constexpr int k = 97;
+  Grid() {
+    for (int j = 0; j < k; ++j)
+      for (int i = 0; i < k; ++i) mesh.positions.push_back({-12 + 0.25 * i, -12 + 0.25 * j, 0});
+    for (int j = 0; j + 1 < k; ++j)
+      for (int i = 0; i + 1 < k; ++i) {
+        const int a = j * k + i;
+        mesh.faces.push_back({a, a + 1, a + k + 1});
+        mesh.faces.push_back({a, a + k + 1, a + k});
+      }
+  }
+  int at(double x, double y) const {
+    return static_cast<int>(std::lround((y + 12) / 0.25) * k + std::lround((x + 12) / 0.25));
+  }
+};
+
+// An upper premolar's crown, the arch along x: a plateau of radius 3.5 mm round (0, 3) ringed by a groove,
+// seeded 1.5 mm from its buccal edge (y = 1; free radius 0.5 mm). Its centre lies at the plateau's middle
+// across the arch, on the seed's line across it (x stays); other types, a seed with no neighbour in its arch
+// and a seed at the middle already get none.
+TEST(CrownShape, CrownCentresLieAtTheCoresMiddleAcrossTheArch) {
+  const Grid g;
+  const MeshTopology topo(g.mesh);
+  std::vector<double> barrier(g.mesh.positions.size(), 0.0);
+  const Vec3 middle(0, 3, 0);
+  for (size_t v = 0; v < barrier.size(); ++v) {
+    const double r = (g.mesh.positions[v] - middle).norm();
+    if (r > 3.5 && r < 4.0) barrier[v] = 1.0;
+  }
+  const GrowingOptions o;
+  auto centre_of = [&](int fdi, double x, double y, bool neighbours) {
+    std::vector<PlacedSeed> placed{{g.mesh.positions[static_cast<size_t>(g.at(x, y))], fdi}};
+    std::vector<Seed> seeds{{g.at(x, y), fdi, 5.0, 0.5}};
+    if (neighbours) {
+      placed.push_back({{-7, 0.5, 0}, fdi - 1});
+      placed.push_back({{7, 0.5, 0}, fdi + 1});
+    }
+    return crown_centres(g.mesh, topo, barrier, seeds, placed, Vec3::UnitZ(), o)[0];
+  };
+  const int c = centre_of(14, 0, 1, true);
+  ASSERT_GE(c, 0);
+  const Vec3& p = g.mesh.positions[static_cast<size_t>(c)];
+  EXPECT_NEAR(p.x(), 0.0, 1e-9);
+  EXPECT_GT(p.y(), 2.3);  // the core: the plateau within 5 mm of the seed
+  EXPECT_LT(p.y(), 3.5);
+  // Off the middle along the arch too: the centre moves across only.
+  const int off = centre_of(15, 1, 1, true);
+  ASSERT_GE(off, 0);
+  EXPECT_NEAR(g.mesh.positions[static_cast<size_t>(off)].x(), 1.0, 1e-9);
+  EXPECT_GT(g.mesh.positions[static_cast<size_t>(off)].y(), 2.0);
+  // A molar at the end of its row has one neighbour: still a centre.
+  EXPECT_GE(centre_of(17, 0, 1, true), 0);
+  // Canines, lower teeth, no neighbour, no number: none.
+  EXPECT_EQ(centre_of(13, 0, 1, true), -1);
+  EXPECT_EQ(centre_of(45, 0, 1, true), -1);
+  EXPECT_EQ(centre_of(14, 0, 1, false), -1);
+  EXPECT_EQ(centre_of(0, 0, 1, true), -1);
+  // A seed at the plateau's middle stays the only origin (or one a vertex away).
+  const int mid = centre_of(14, 0, 3, true);
+  if (mid >= 0) {
+    EXPECT_LT((g.mesh.positions[static_cast<size_t>(mid)] - middle).norm(), 0.3);
+  }
+  EXPECT_TRUE(centres_crown(14) && centres_crown(28) && !centres_crown(13) && !centres_crown(36));
+}
+
+// The flood starts from a seed's centre vertex too, with the seed's label and radii measured from there:
+// with no barrier and a size limit of 2 mm the level 4.5 mm from the seed rises, 1.5 mm from its centre
+// it does not.
+TEST(CrownShape, TheFloodAlsoStartsAtTheCentreVertex) {
+  const Grid g;
+  const MeshTopology topo(g.mesh);
+  const std::vector<double> barrier(g.mesh.positions.size(), 0.0);
+  GrowingOptions o;
+  o.size_slope = 1.0;
+  Seed seed{g.at(0, 0), 14, 2.0, 0.0};
+  const GrowthState plain = grow_regions(g.mesh, topo, barrier, std::vector<Seed>{seed}, o);
+  Seed centred = seed;
+  centred.centre_vertex = g.at(0, 3);
+  EXPECT_FALSE(same_growth(seed, centred));
+  const GrowthState twin = grow_regions(g.mesh, topo, barrier, std::vector<Seed>{centred}, o);
+  const auto far = static_cast<size_t>(g.at(0, 4.5));
+  EXPECT_GT(plain.level[far], 0);
+  EXPECT_EQ(twin.level[far], 0);
+  EXPECT_EQ(twin.labels[far], 14);
+  EXPECT_EQ(twin.origin[far], g.at(0, 3));
+  EXPECT_EQ(twin.labels[static_cast<size_t>(g.at(0, 3))], 14);
+  EXPECT_EQ(twin.origin[static_cast<size_t>(g.at(0, 0))], g.at(0, 0));
+  Seed out_of_range = seed;
+  out_of_range.centre_vertex = static_cast<int>(g.mesh.positions.size());
+  EXPECT_ANY_THROW(grow_regions(g.mesh, topo, barrier, std::vector<Seed>{out_of_range}, o));
+}
+
 }  // namespace
 }  // namespace orthoset

@@ -88,6 +88,38 @@ TEST(ToothSegmenter, CrownShapedSeedsKeepBothCuspsOfUpperPremolars) {
   EXPECT_GT(tooth_iou(shaped, s.gt), tooth_iou(round, s.gt) + 0.1);
 }
 
+// Seeded mode's crown centres (crown_centres): the seed of an upper premolar (its labelled crown's most
+// central vertex) can lie on one cusp, and the other half of the crown went to the gum or a neighbour
+// (t3ds-4O6ZE6F3-upper 25 0.48, iosseg-068-upper 25 0.48, iosseg-088-upper 24 0.51: 3 of the corpus'
+// seeded misses; measured with the centres 0.96, 0.86, 0.96).
+TEST(ToothSegmenter, CrownCentresKeepBothHalvesOfUpperPremolars) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const auto& [id, fdi] : {std::pair{"t3ds-4O6ZE6F3-upper", 25}, std::pair{"iosseg-068-upper", 25},
+                                std::pair{"iosseg-088-upper", 24}}) {
+    const Scan s = load(id);
+    auto segment = [&](bool centres) {
+      SegmentationOptions o = with_centred_seeds({});
+      EXPECT_TRUE(o.crown_centres);
+      o.crown_centres = centres;
+      ToothSegmenter seg(s.mesh, o);
+      seg.set_seeds(gt_seeds(s));
+      return seg.labels();
+    };
+    auto iou = [&](const std::vector<int>& labels) {
+      int both = 0, either = 0;
+      for (size_t v = 0; v < labels.size(); ++v) {
+        both += labels[v] == fdi && s.gt.labels[v] == fdi;
+        either += labels[v] == fdi || s.gt.labels[v] == fdi;
+      }
+      return static_cast<double>(both) / either;
+    };
+    const std::vector<int> plain = segment(false), centred = segment(true);
+    EXPECT_LT(iou(plain), 0.55) << id << " " << fdi;
+    EXPECT_GT(iou(centred), 0.8) << id << " " << fdi;
+    EXPECT_GT(tooth_iou(centred, s.gt), tooth_iou(plain, s.gt)) << id;
+  }
+}
+
 // Seeded mode's cells (crown_cells): a lower incisor whose seed lies behind its own incisal groove was
 // flooded from its neighbour across a weak contact (the whole corpus, seeded: iosseg-076-lower 31 / 43
 // 0.59 / 0.71 -> 0.90 / 0.92, iosseg-046-lower 41 0.68 -> 0.92, measured; no tooth lost more than 0.02).
