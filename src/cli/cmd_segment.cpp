@@ -99,8 +99,7 @@ void run_segment(const SegmentArgs& a) {
     // Evaluation: one seed per labelled tooth at its crown's most central vertex, numbered as labelled.
     const ToothLabels gt = read_labels(a.seed_labels);
     check_labels_match(gt, mesh, a.seed_labels, a.scan);
-    for (const auto& s : central_vertices(mesh, MeshTopology(mesh), gt.labels))
-      seeds.push_back({s.vertex, s.label});
+    for (const auto& s : seeds_from_labels(mesh, gt.labels)) seeds.push_back({s.vertex, s.label});
   }
   std::vector<PaintStroke> strokes;
   if (!a.paint.empty()) strokes = read_strokes(a.paint);

@@ -1,8 +1,10 @@
 #include "orthoset/segmentation/seeds_from_labels.hpp"
 
+#include <algorithm>
 #include <map>
 
 #include "orthoset/segmentation/edge_distance.hpp"
+#include "orthoset/segmentation/welding.hpp"
 
 namespace orthoset {
 
@@ -56,6 +58,33 @@ std::vector<LabelledSeed> central_vertices(const Mesh& mesh, const MeshTopology&
       if (comp[static_cast<size_t>(v)] == sc.second && dist[static_cast<size_t>(v)] > top)
         top = dist[static_cast<size_t>(v)], s.vertex = v;
     out.push_back(s);
+  }
+  return out;
+}
+
+std::vector<LabelledSeed> seeds_from_labels(const Mesh& mesh, std::span<const int> labels) {
+  const WeldedMesh w = weld_duplicate_vertices(mesh);
+  if (w.merged == 0) return central_vertices(mesh, MeshTopology(mesh), labels);
+  const auto nw = static_cast<size_t>(w.mesh.num_vertices());
+  // The label of each welded vertex: the one most of its copies carry, a tie to the smallest.
+  std::vector<std::map<int, int>> votes(nw);
+  for (size_t v = 0; v < w.to_welded.size() && v < labels.size(); ++v)
+    ++votes[static_cast<size_t>(w.to_welded[v])][labels[v]];
+  std::vector<int> welded_labels(nw, 0);
+  for (size_t u = 0; u < nw; ++u) {
+    int best = 0;
+    for (const auto& [label, count] : votes[u])
+      if (count > best) best = count, welded_labels[u] = label;  // ascending labels: a tie keeps the smaller
+  }
+  std::vector<LabelledSeed> out = central_vertices(w.mesh, MeshTopology(w.mesh), welded_labels);
+  for (LabelledSeed& s : out) {
+    int first = -1, own = -1;
+    for (size_t v = 0; v < w.to_welded.size() && own < 0; ++v)
+      if (w.to_welded[v] == s.vertex) {
+        if (first < 0) first = static_cast<int>(v);
+        if (v < labels.size() && labels[v] == s.label) own = static_cast<int>(v);
+      }
+    s.vertex = own >= 0 ? own : first;
   }
   return out;
 }

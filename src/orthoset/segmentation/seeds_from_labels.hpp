@@ -19,4 +19,12 @@ struct LabelledSeed {
 std::vector<LabelledSeed> central_vertices(const Mesh& mesh, const MeshTopology& topo,
                                            std::span<const int> labels);
 
+/// The same on a scan as stored (seeded mode's seeds from a label file, `--seeds-from-labels`): vertices
+/// at identical positions are welded first (weld_duplicate_vertices), so a seam is no outline, each
+/// welded vertex taking the label most of its copies carry (a tie: the smallest). Seeds are input
+/// vertices (the first copy of the central vertex that carries its label). On a seamless mesh equal to
+/// central_vertices. The alsh scans' seams split crowns (docs/segmentation.md, "Seeded misses, round 17
+/// (seg17c)"): there central_vertices gives the middle of the largest piece, often on one cusp.
+std::vector<LabelledSeed> seeds_from_labels(const Mesh& mesh, std::span<const int> labels);
+
 }  // namespace orthoset
