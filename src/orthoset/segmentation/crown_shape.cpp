@@ -181,7 +181,8 @@ std::vector<int> crown_centres(const Mesh& mesh, const MeshTopology& topo, std::
         const double d2 = across2(mesh.positions[static_cast<size_t>(v)] - centroid);
         if (d2 < best_d2) best_d2 = d2, best = v;
       }
-    if (best != s.vertex) out[i] = best;
+    if (best != s.vertex && (mesh.positions[static_cast<size_t>(best)] - p).norm() >= options.min_shift)
+      out[i] = best;
     for (int v : core)
       dist[static_cast<size_t>(v >= 0 ? v : -1 - v)] = std::numeric_limits<double>::infinity();
   }

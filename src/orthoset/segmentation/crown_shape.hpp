@@ -63,20 +63,25 @@ struct CrownCentreOptions {
   /// scans: 0.5 / 0.8 / 1.2 / walls only gave mean tooth IoU 0.9359 / 0.9357 / 0.9356 / 0.9355 and 13 /
   /// 12 / 12 / 13 missed, 0.3 0.9351 and 15 (docs/segmentation.md, "Seeded misses, round 17 (seg17c)").
   double barrier = 0.8;
+  /// mm: a centre nearer than this to the seed (straight) is none: the seed is central enough, and a
+  /// second origin a fraction of a mm off only widens the free area (the synthetic open upper arch at 20k
+  /// vertices, seed 1: 17 floods 215 gum vertices from a centre 0.48 mm off; seeded 0.9640 -> 0.9448).
+  /// 157 scans, seeded: 0 / 1 / 1.5 mm gave mean tooth IoU 0.9362 / 0.9361 / 0.9354.
+  double min_shift = 1.0;
 };
 
 /// Seeded mode's crown centres (Seed::centre_vertex), one per seed (-1: none). A user's seed on an upper
-/// premolar or molar (centres_crown; `placed[i]`, for the first placed.size() seeds) lies on its buccal
-/// cusp more often than at the crown's middle: the most central vertex of a tall labelled crown (its
-/// buccal face and its occlusal table) is the buccal cusp's ridge, and the palatal cusp lies 6-9 mm
-/// across the arch (docs/segmentation.md, "Seeded misses, round 17 (seg17c)"). Its flood, its cell and
-/// its ties, all measured from the seed, then give the palatal half to the gum or a neighbour. The
-/// seed's core is what it reaches within its size limit (Seed::radius in Seed::metric, straight) along
-/// paths that cross no painted wall and, beyond its free radius (Seed::free_radius, along the path), no
-/// vertex of `options.barrier` or more. The core's centroid, moved to the seed's line across the arch (in
-/// the occlusal plane, normal to the line through the previous and next seeded tooth of its arch, or to
-/// the line to the one it has; none: no centre), gives the centre: the core's vertex nearest to it across
-/// `occlusal` (unit). None where that is the seed itself. `growing` gives the radii a seed leaves at 0.
+/// premolar or molar (centres_crown; `placed[i]`, for the first placed.size() seeds) may lie on one cusp, and
+/// the other cusp 6-9 mm across the arch (the most central vertex of the labelled crown of
+/// t3ds-4O6ZE6F3-upper 25, iosseg-068-upper 25, iosseg-088-upper 24; docs/segmentation.md, "Seeded misses,
+/// round 17 (seg17c)"). Its flood, its cell and its ties, all measured from the seed, then give the far half
+/// to the gum or a neighbour. The seed's core is what it reaches within its size limit (Seed::radius in
+/// Seed::metric, straight) along paths that cross no painted wall and, beyond its free radius
+/// (Seed::free_radius, along the path), no vertex of `options.barrier` or more. The core's centroid, moved to
+/// the seed's line across the arch (in the occlusal plane, normal to the line through the previous and next
+/// seeded tooth of its arch, or to the line to the one it has; none: no centre), gives the centre: the core's
+/// vertex nearest to it across `occlusal` (unit). None within `options.min_shift` of the seed. `growing`
+/// gives the radii a seed leaves at 0.
 std::vector<int> crown_centres(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
                                std::span<const Seed> seeds, std::span<const PlacedSeed> placed,
                                const Vec3& occlusal, const GrowingOptions& growing,
