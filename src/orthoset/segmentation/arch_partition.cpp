@@ -1,5 +1,7 @@
 #include "orthoset/segmentation/arch_partition.hpp"
 
+#include "orthoset/segmentation/crown_widths.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -270,11 +272,8 @@ SideResult solve_side(const std::vector<Item>& items, double m, double sign, con
 
 ArchPartition partition_arch(const std::vector<ArchPiece>& pieces, Jaw jaw, const PartitionOptions& o,
                              const std::vector<PieceGroove>& grooves) {
-  static constexpr std::array<double, 8> kUpper{8.6, 6.6, 7.6, 7.0, 6.6, 10.2, 9.2, 8.6};
-  static constexpr std::array<double, 8> kLower{5.4, 5.9, 6.9, 7.0, 7.1, 11.0, 10.5, 10.0};
-  static constexpr std::array<double, 8> kNeutral{7.0, 6.25, 7.25, 7.0, 6.85, 10.6, 9.85, 9.3};
   const bool upper = jaw != Jaw::kLower;
-  const auto& W = o.neutral_widths ? kNeutral : (upper ? kUpper : kLower);
+  const CrownWidths& W = o.neutral_widths ? neutral_crown_widths() : mean_crown_widths(jaw);
   const int quad_pos = upper ? 2 : 4, quad_neg = upper ? 1 : 3;
   ArchPartition best;
   best.cost = kInf;

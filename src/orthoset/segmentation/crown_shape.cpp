@@ -1,5 +1,7 @@
 #include "orthoset/segmentation/crown_shape.hpp"
 
+#include "orthoset/segmentation/crown_widths.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
@@ -34,9 +36,7 @@ double type_value(int fdi, const std::array<double, 9>& upper, const std::array<
 }  // namespace
 
 double typical_crown_width(int fdi) {
-  static constexpr std::array<double, 9> kUpper{0, 8.5, 6.5, 7.5, 7.0, 6.5, 10.0, 9.0, 8.5};
-  static constexpr std::array<double, 9> kLower{0, 5.0, 5.5, 6.5, 7.0, 7.0, 11.0, 10.0, 10.0};
-  return type_value(fdi, kUpper, kLower);
+  return textbook_crown_width(fdi);
 }
 
 double typical_crown_depth(int fdi) {

@@ -19,8 +19,9 @@
 
 namespace orthoset {
 
-/// mm: the mesio-distal crown width of a permanent tooth's type (FDI 11-48, textbook means; the flood's
-/// size limits, ToothSegmenter's crown radius; fdi_numbering has its own table); 0 for any other number.
+/// mm: the mesio-distal crown width of a permanent tooth's type (FDI 11-48; the flood's size limits,
+/// ToothSegmenter's crown radius): textbook_crown_width of crown_widths.hpp, the module's one table of
+/// widths; 0 for any other number.
 double typical_crown_width(int fdi);
 /// mm: the bucco-lingual crown depth of a permanent tooth's type (FDI 11-48, textbook means); 0 for any
 /// other number.

@@ -8,13 +8,9 @@
 namespace orthoset {
 namespace {
 
-// Mean mesio-distal crown widths (mm), central incisor .. third molar.
-constexpr std::array<double, 8> kUpperWidth{8.6, 6.6, 7.6, 7.0, 6.6, 10.2, 9.2, 8.6};
-constexpr std::array<double, 8> kLowerWidth{5.4, 5.9, 6.9, 7.0, 7.1, 11.0, 10.5, 10.0};
-
 /// Positions 1..8 for teeth at distances d (ascending) with widths w; returns the positions.
-std::vector<int> number_side(const std::vector<double>& d, const std::vector<double>& w,
-                             const std::array<double, 8>& W, const NumberingOptions& o) {
+std::vector<int> number_side(const std::vector<double>& d, const std::vector<double>& w, const CrownWidths& W,
+                             const NumberingOptions& o) {
   const size_t n = d.size();
   if (n == 0) return {};
   std::array<double, 8> c{};
@@ -59,12 +55,6 @@ std::vector<int> number_side(const std::vector<double>& d, const std::vector<dou
 
 }  // namespace
 
-double mean_crown_width(int fdi) {
-  const int q = fdi / 10, p = fdi % 10;
-  if (q < 1 || q > 4 || p < 1 || p > 8) return 0;
-  return (q <= 2 ? kUpperWidth : kLowerWidth)[static_cast<size_t>(p - 1)];
-}
-
 std::vector<int> number_side_by_spacing(const std::vector<Vec3>& centroids, const Vec3& midline,
                                         const Vec3& occlusal, Jaw jaw, const SpacingNumberingOptions& o) {
   return fit_side_by_spacing(centroids, midline, occlusal, jaw, o).positions;
@@ -74,7 +64,7 @@ SpacingNumbering fit_side_by_spacing(const std::vector<Vec3>& centroids, const V
                                      const Vec3& occlusal, Jaw jaw, const SpacingNumberingOptions& o) {
   const size_t n = centroids.size();
   if (n == 0 || n > 8) return {{}, std::numeric_limits<double>::infinity()};
-  const auto& W = jaw == Jaw::kLower ? kLowerWidth : kUpperWidth;
+  const CrownWidths& W = mean_crown_widths(jaw);
   std::array<double, 9> centre{};  // mm from the midline, positions 1..8
   double acc = 0;
   for (size_t p = 1; p <= 8; ++p) centre[p] = acc + W[p - 1] / 2, acc += W[p - 1];
@@ -122,7 +112,7 @@ double spacing_cost(const std::vector<Vec3>& centroids, const Vec3& midline, con
   if (n == 0 || positions.size() != n) return inf;
   for (size_t i = 0; i < n; ++i)
     if (positions[i] < 1 || positions[i] > 8 || (i > 0 && positions[i] <= positions[i - 1])) return inf;
-  const auto& W = jaw == Jaw::kLower ? kLowerWidth : kUpperWidth;
+  const CrownWidths& W = mean_crown_widths(jaw);
   std::array<double, 9> centre{};  // mm from the midline, positions 1..8 (0: the midline)
   double acc = 0;
   for (size_t p = 1; p <= 8; ++p) centre[p] = acc + W[p - 1] / 2, acc += W[p - 1];
@@ -161,7 +151,7 @@ Numbering number_teeth(const std::vector<ToothPlace>& teeth, Jaw jaw, const Numb
   out.jaw = jaw == Jaw::kUnknown ? detect_jaw(teeth) : jaw;
   if (out.jaw == Jaw::kUnknown) out.jaw = Jaw::kUpper;
   const bool upper = out.jaw == Jaw::kUpper;
-  const auto& W = upper ? kUpperWidth : kLowerWidth;
+  const CrownWidths& W = mean_crown_widths(out.jaw);
   // +lateral is the patient's right for the lower jaw, the left for the upper (see header).
   const int quad_pos = upper ? 2 : 4, quad_neg = upper ? 1 : 3;
   for (int side = 0; side < 2; ++side) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "orthoset/io/labels.hpp"
+#include "orthoset/segmentation/crown_widths.hpp"  // mean_crown_width, the widths the numbering uses
 
 namespace orthoset {
 
@@ -35,10 +36,6 @@ struct Numbering {
 
 /// `teeth` in any order. Throws nothing; an empty input gives an empty result.
 Numbering number_teeth(const std::vector<ToothPlace>& teeth, Jaw jaw, const NumberingOptions& options = {});
-
-/// mm: the mean mesio-distal crown width of tooth `fdi`'s type (permanent teeth, 11..48; textbook means, the
-/// widths the numbering uses); 0 for a number that is not a permanent tooth's.
-double mean_crown_width(int fdi);
 
 struct SpacingNumberingOptions {
   double skip_cost = 2.0;  ///< mm-equivalent, per position left free (before the first tooth too)
