@@ -215,7 +215,7 @@ std::vector<ToothSeed> end_molars(const ToothSegmenter& seg, const AutoSeeds& fo
 // seeds with each such tooth cut in two, or empty when none is.
 std::vector<ToothSeed> split_wide_incisors(const ToothSegmenter& seg, const AutoSeeds& found,
                                            std::span<const double> area, const AutomaticOptions& o) {
-  static constexpr std::array<double, 3> kWidth{5.4, 5.9, 6.9};  // mm: lower teeth 1..3 (arch_partition)
+  const CrownWidths& lower_width = mean_crown_widths(Jaw::kLower);  // mm: lower teeth 1..3 at [0..2]
   const Mesh& mesh = seg.mesh();
   const std::vector<int>& labels = seg.labels();
   std::map<int, std::vector<int>> region;
@@ -248,7 +248,7 @@ std::vector<ToothSeed> split_wide_incisors(const ToothSegmenter& seg, const Auto
       a[i] = area[static_cast<size_t>(vs[i])];
       order[i] = {s[i], vs[i]};
     }
-    if (quantile_extent(s, a, 0.05, 0.95) <= o.wide_incisor_share * kWidth[static_cast<size_t>(p - 1)])
+    if (quantile_extent(s, a, 0.05, 0.95) <= o.wide_incisor_share * lower_width[static_cast<size_t>(p - 1)])
       continue;
     std::sort(order.begin(), order.end());
     double total = 0, acc = 0, cut = order.front().first;
@@ -388,12 +388,18 @@ std::vector<GrownTooth> grown_teeth(const ToothSegmenter& seg, std::span<const d
   return teeth;
 }
 
-// The seeds with the crowns grown from two numbers merged (AutomaticOptions::merge_split_crowns; with
-// `stacked_only`, only the pairs close along the arch, AutomaticOptions::split_arch_share), or empty when
-// there is none.
+// Which neighbouring pairs of grown teeth merged_split_crowns takes for one crown grown from two numbers.
+enum class SplitCrownPairs {
+  kClose,      // closer in 3-D than split_crown_share of their spacing, or two halves (split_half_share,
+               // split_half_area; AutomaticOptions::merge_split_crowns)
+  kAlongArch,  // of one side, closer along the crown curve than split_arch_share of their spacing
+};
+
+// The seeds with the crowns grown from two numbers merged (the pairs `pairs` selects), or empty when there
+// is none.
 std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const AutoSeeds& found,
                                            std::span<const double> area, const AutomaticOptions& o,
-                                           bool stacked_only = false) {
+                                           SplitCrownPairs pairs) {
   using Tooth = GrownTooth;
   std::vector<Tooth> teeth = grown_teeth(seg, area, found);
   // Neighbouring pairs closer than split_crown_share of their spacing (or than split_half_share when
@@ -414,7 +420,9 @@ std::vector<ToothSeed> merged_split_crowns(const ToothSegmenter& seg, const Auto
     const bool halves = a.fdi / 10 == b.fdi / 10 && share < o.split_half_share &&
                         std::max(a.area, b.area) < o.split_half_area * mirror;
     const bool stacked = a.fdi / 10 == b.fdi / 10 && std::abs(a.s - b.s) < o.split_arch_share * spacing;
-    if (stacked_only ? stacked : (share < o.split_crown_share || halves)) close.emplace_back(share, i);
+    const bool taken =
+        pairs == SplitCrownPairs::kAlongArch ? stacked : (share < o.split_crown_share || halves);
+    if (taken) close.emplace_back(share, i);
   }
   if (close.empty()) return {};
   std::sort(close.begin(), close.end());
@@ -1022,7 +1030,7 @@ AutomaticResult run_automatic(ToothSegmenter& seg, std::span<const double> area,
     }
   }
   if (options.reseed_at_centres && options.merge_split_crowns) {
-    std::vector<ToothSeed> merged = merged_split_crowns(seg, found, area, options);
+    std::vector<ToothSeed> merged = merged_split_crowns(seg, found, area, options, SplitCrownPairs::kClose);
     if (!merged.empty()) seg.set_centred_seeds(std::move(merged));
   }
   if (options.reseed_at_centres && options.split_wide_incisors && found.jaw == Jaw::kLower) {
@@ -1075,7 +1083,8 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
     }
     if (options.reseed_at_centres && options.drop_gum_ends) dropped_gum_ends(seg, area, used, options);
     if (options.reseed_at_centres && options.split_arch_share > 0) {
-      std::vector<ToothSeed> merged = merged_split_crowns(seg, used, area, options, true);
+      std::vector<ToothSeed> merged =
+          merged_split_crowns(seg, used, area, options, SplitCrownPairs::kAlongArch);
       if (!merged.empty()) seg.set_centred_seeds(std::move(merged));
     }
     if (options.reseed_at_centres && options.close_unspaced_gaps)
