@@ -882,5 +882,50 @@ TEST(AutomaticSegmentation, EctopicCaninesAreNumberedAndTheirNeighboursStayOnThe
   EXPECT_GT(iou_of(gt, run.labels, 22), 0.6);
 }
 
+// The final flood (AutomaticOptions::final_central_flood): every tooth grown again from its seeds and one at
+// its region's central vertex, its number kept. On iosseg-020-upper and t3ds-014996KX-upper (round 17) the
+// regions grown from the automatic seeds took gingiva or held part of their crown: mean tooth IoU 0.919 ->
+// 0.948 and 0.924 -> 0.956, id and missed unchanged. On iosseg-038-lower and t3ds-CLNVA9MZ-lower the
+// flood would shrink a tooth under final_flood_min_share of its area (iosseg-038-lower: a tooth lost to
+// its neighbour, missed 0 -> 1, id 0.77 -> 0.69), and the seeds before it are set again: the labels equal
+// those without the final flood.
+TEST(AutomaticSegmentation, TheFinalFloodFromTheRegionsCentresKeepsTheNumbers) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  auto run = [](const std::string& id, bool flood, double min_share) {
+    AutomaticOptions o;
+    o.final_central_flood = flood;
+    o.final_flood_min_share = min_share;
+    return automatic_labels(id, o);
+  };
+  const double share = AutomaticOptions{}.final_flood_min_share;
+  for (const std::string id : {"iosseg-020-upper", "t3ds-014996KX-upper"}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    LabelSet off, on;
+    off.labels = run(id, false, share), on.labels = run(id, true, share);
+    const SegmentationScore s_off = score_segmentation(gt, off), s_on = score_segmentation(gt, on);
+    EXPECT_GT(s_on.tooth_iou, s_off.tooth_iou + 0.02) << id;
+    EXPECT_LE(s_on.missed, s_off.missed) << id;
+    EXPECT_GE(s_on.id_rate, s_off.id_rate) << id;
+    // The numbers are kept: the same teeth, none of them much smaller (the rule: 0.9 of its area).
+    std::map<int, int> n_off, n_on;
+    for (int l : off.labels)
+      if (l > 0) ++n_off[l];
+    for (int l : on.labels)
+      if (l > 0) ++n_on[l];
+    ASSERT_EQ(n_on.size(), n_off.size()) << id;
+    for (const auto& [fdi, n] : n_off) EXPECT_GT(n_on[fdi], 0.8 * n) << id << " " << fdi;
+  }
+  for (const std::string id : {"iosseg-038-lower", "t3ds-CLNVA9MZ-lower"}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    LabelSet off, always;
+    off.labels = run(id, false, share), always.labels = run(id, true, 0.0);
+    EXPECT_NE(always.labels, off.labels) << id;
+    if (id == "iosseg-038-lower") {
+      EXPECT_GT(score_segmentation(gt, always).missed, score_segmentation(gt, off).missed) << id;
+    }
+    EXPECT_EQ(run(id, true, share), off.labels) << id;
+  }
+}
+
 }  // namespace
 }  // namespace orthoset

@@ -9,6 +9,7 @@
 
 #include <tbb/parallel_invoke.h>
 
+#include "orthoset/segmentation/crown_shape.hpp"
 #include "orthoset/segmentation/edge_distance.hpp"
 #include "orthoset/segmentation/feature_region.hpp"
 #include "orthoset/segmentation/jaw_cues.hpp"
@@ -1068,6 +1069,40 @@ double central_pair_share(const ToothSegmenter& seg, std::span<const double> are
   return std::min(right[0], left[0]) / std::max(right[1], left[1]);
 }
 
+// The final flood (AutomaticOptions::final_central_flood): every tooth grown again from its seeds and one
+// more at its region's central vertex, its number kept, unless a tooth is lost or its region falls under
+// final_flood_min_share of its area before it (then the seeds before it are set again).
+void reflooded_from_centres(ToothSegmenter& seg, std::span<const double> area, const AutomaticOptions& o) {
+  const std::map<int, double> before = tooth_areas(seg, area);
+  if (before.empty()) return;
+  const SegmentationOptions& so = seg.options();
+  const std::vector<double> to_gum = distance_to_gingiva(seg.mesh(), seg.topology(), seg.labels());
+  std::vector<ToothSeed> seeds;
+  for (const LabelledSeed& c : central_vertices(seg.mesh(), seg.topology(), seg.labels())) {
+    // The free radius of a seed at a crown's centre (ToothSegmenter::set_centred_seeds: at most half the
+    // type's width + free_radius_margin) and, as in the second pass, within its region's distance to the
+    // gingiva less gum_clearance: the disk, which ignores every barrier, stays on what the region held.
+    // It is the seed's own: the seeds stay automatic ones (no crown shape when a case replays them).
+    const double width = typical_crown_width(c.label);
+    double free = so.centred_seed_free_radius;
+    if (so.free_radius_margin >= 0 && width > 0) free = std::min(free, 0.5 * width + so.free_radius_margin);
+    if (o.gum_clearance >= 0)
+      free = std::max(0.0, std::min({free, to_gum[static_cast<size_t>(c.vertex)] - o.gum_clearance,
+                                     front_free_radius(c.label, o)}));
+    seeds.push_back({c.vertex, c.label, free});
+  }
+  const std::vector<ToothSeed> previous = seg.seeds();
+  seeds.insert(seeds.end(), previous.begin(), previous.end());
+  seg.set_centred_seeds(std::move(seeds));
+  const std::map<int, double> after = tooth_areas(seg, area);
+  bool kept = after.size() == before.size();
+  for (const auto& [fdi, a] : before) {
+    const auto it = after.find(fdi);
+    kept = kept && it != after.end() && it->second >= o.final_flood_min_share * a;
+  }
+  if (!kept) seg.set_centred_seeds(previous);
+}
+
 }  // namespace
 
 AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOptions& options) {
@@ -1089,6 +1124,7 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
     }
     if (options.reseed_at_centres && options.close_unspaced_gaps)
       renumbered_unspaced_gaps(seg, area, used, options);
+    if (options.reseed_at_centres && options.final_central_flood) reflooded_from_centres(seg, area, options);
     return out;
   };
   AutomaticResult out = run_automatic(seg, area, options, found);

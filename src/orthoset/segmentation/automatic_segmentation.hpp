@@ -254,6 +254,23 @@ struct AutomaticOptions {
   /// In merge_split_crowns' place (before the jaw check and the front cuts) it also merged a pair of
   /// iosseg-072-upper there and shifted that side's numbers, so it runs at the end only.
   double split_arch_share = 0.4;
+  /// Last of all, the final flood: every tooth is grown again from its seeds and one more at its
+  /// region's central vertex (central_vertices, seeds_from_labels.hpp: where a user would click), its
+  /// number kept. That seed's free radius is a seed's at a crown's centre
+  /// (SegmentationOptions::centred_seed_free_radius, at most half its type's width + free_radius_margin),
+  /// within the region's distance to the gingiva less gum_clearance and front_free_share as in the second
+  /// pass, and is the seed's own (a case replays it). The automatic seeds lie on the crown pieces (a
+  /// molar's cusps, the part of a crown the first pass grew); after the rules a region's centre adds a
+  /// seed whose free disk spans the crown. The result is kept unless a tooth is lost or some tooth's
+  /// region falls under final_flood_min_share of its area before it (then the seeds before it are set
+  /// again): a tooth whose region grows can take a neighbour's crown. On the corpus (docs/segmentation.md,
+  /// "Automatic numbering, round 17 (seg17b)"): mean tooth IoU 0.9265 -> 0.9277, FDI id 0.9537 ->
+  /// 0.9542, TSA 0.9172 -> 0.9181, missed / extra 63 / 41 -> 62 / 40. From the central seed alone (the
+  /// seeds before it dropped) 0.9285 with id 0.9537, but a premolar seeded in its fissure lost a cusp
+  /// (the 20k synthetic open upper arch's 25, IoU 0.954 -> 0.913) and the 20k closed upper arch fell by
+  /// 0.0013.
+  bool final_central_flood = true;
+  double final_flood_min_share = 0.9;
   bool split_double_front_crowns = true;
   double double_crown_share = 1.7;
   double double_crown_width_share = 1.6;
@@ -269,8 +286,9 @@ struct AutomaticResult {
 
 /// Seeds `segmenter` automatically, segments and numbers the teeth (the segmenter then holds numbered seeds
 /// and can be corrected as usual). With reseed_at_centres it floods two or three times (first pass, second
-/// pass, and the leak guard's third flood when a tooth leaked), then holds the last pass's seeds, which
-/// reproduce the result in seeded mode (free radii included).
+/// pass, and the leak guard's third flood when a tooth leaked; then the rules' floods where they fire, and
+/// the final flood, final_central_flood), then holds the last pass's seeds, which reproduce the result in
+/// seeded mode (free radii included).
 AutomaticResult segment_automatically(ToothSegmenter& segmenter, const AutomaticOptions& options = {});
 
 /// Numbers the segmenter's current teeth from their grown regions (after corrections, too).
