@@ -3,14 +3,17 @@
 // Two sets of values are in use, both per tooth type (position 1..8 of the upper or of the lower jaw):
 // - mean_crown_widths / mean_crown_width: the widths the numbering fits (arch_partition, fdi_numbering,
 //   the rules of automatic_segmentation that compare a region with its type). Means of measured
-//   permanent dentitions, in tenths of a millimetre (c9c6011; the source was not recorded, the values lie
-//   within 0.4 mm of Wheeler's below);
-// - textbook_crown_width: Wheeler's Dental Anatomy, Physiology and Occlusion (the "average crown
-//   measurements" table, mesio-distal diameter of the crown, rounded to 0.5 mm; the synthetic arches of
-//   src/orthoset/synth use the same source), as crown_shape and tooth_segmenter size a flood with them:
-//   typical_crown_width (crown_shape.hpp) is this table. The lower canine (6.5 against Wheeler's 7.0)
-//   and lower second molar (10.0 against 10.5) are as the flood's limits were measured with them.
-// Why both stay: docs/segmentation.md, "Automatic numbering, round 17 (seg17b)".
+//   permanent dentitions in tenths of a millimetre (since c9c6011; the source was not recorded), within
+//   0.4 mm of the textbook table below;
+// - textbook_crown_width: Wheeler's Dental Anatomy, Physiology and Occlusion, the mesio-distal crown
+//   diameters of its table of average crown measurements, in half millimetres (the synthetic arches of
+//   src/orthoset/synth use the same source), except the lower canine (6.5, Wheeler 7.0) and the lower
+//   second molar (10.0, Wheeler 10.5). typical_crown_width (crown_shape.hpp: the flood's size limits and
+//   free radii, the seeded mode's crown shapes) is this table.
+// One set for both was measured on the whole corpus and dropped (docs/segmentation.md, "Automatic
+// numbering, round 17 (seg17b)"): the flood with the means cost automatic FDI id 0.9537 -> 0.9477 and
+// seeded IoU 0.9333 -> 0.9321; the numbering with the textbook widths cost id 0.9537 -> 0.9175. Each set
+// is what its users' thresholds were measured with.
 #pragma once
 
 #include <array>
