@@ -22,3 +22,9 @@ if(ORTHOSET_BENCH_PEERS)
   endforeach()
 
 endif()
+# Not a benchmark: a fixed sequence of incremental corrections, hashed per step, to check that a
+# speed-only change gives the same labels (see its header).
+add_executable(segmentation_replay segmentation_replay.cpp)
+target_link_libraries(segmentation_replay PRIVATE orthoset_core)
+target_compile_definitions(segmentation_replay PRIVATE ORTHOSET_SHARED_DIR="${ORTHOSET_SHARED_DIR}")
+orthoset_warnings(segmentation_replay)
