@@ -5,18 +5,72 @@
 
 namespace orthoset {
 
-std::vector<int> stroke_vertices(const Mesh& mesh, const MeshTopology& topo, const PaintStroke& stroke) {
+VertexGrid::VertexGrid(const std::vector<Vec3>& positions, double cell) {
+  if (positions.empty()) return;
+  Vec3 lo = positions[0], hi = positions[0];
+  for (const Vec3& p : positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  if (!lo.allFinite() || !hi.allFinite()) return;  // no grid: queries find nothing, callers scan
+  const Vec3 extent = hi - lo;
+  if (!(cell > 0)) {
+    // About 2 vertices per cell on a surface: cells of side s hold ~ area / s^2 of its vertices; the
+    // area is taken as that of the box's two largest sides.
+    double a = extent[0], b = extent[1], c = extent[2];
+    if (a < b) std::swap(a, b);
+    if (b < c) std::swap(b, c);
+    if (a < b) std::swap(a, b);
+    cell = std::max(0.5, std::sqrt(2.0 * std::max(a * b, 1e-12) / static_cast<double>(positions.size())));
+  }
+  // At most 2^24 cells (coarser cells for a huge box).
+  for (;;) {
+    double cells = 1;
+    for (int k = 0; k < 3; ++k) cells *= std::floor(extent[k] / cell) + 1;
+    if (cells <= double(1 << 24)) break;
+    cell *= 2;
+  }
+  cell_ = cell;
+  origin_ = lo;
+  for (int k = 0; k < 3; ++k) size_[k] = static_cast<int>(std::floor(extent[k] / cell)) + 1;
+  const size_t cells =
+      static_cast<size_t>(size_[0]) * static_cast<size_t>(size_[1]) * static_cast<size_t>(size_[2]);
+  std::vector<int> cell_of(positions.size());
+  start_.assign(cells + 1, 0);
+  for (size_t v = 0; v < positions.size(); ++v) {
+    size_t c = 0;
+    for (int k = 2; k >= 0; --k) {
+      const int i = std::min(size_[k] - 1, static_cast<int>(std::floor((positions[v][k] - lo[k]) / cell)));
+      c = c * static_cast<size_t>(size_[k]) + static_cast<size_t>(std::max(0, i));
+    }
+    cell_of[v] = static_cast<int>(c);
+    ++start_[c + 1];
+  }
+  for (size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+  items_.resize(positions.size());
+  std::vector<int> fill(start_.begin(), start_.end() - 1);
+  for (size_t v = 0; v < positions.size(); ++v)
+    items_[static_cast<size_t>(fill[static_cast<size_t>(cell_of[v])]++)] = static_cast<int>(v);
+}
+
+std::vector<int> stroke_vertices(const Mesh& mesh, const MeshTopology& topo, const PaintStroke& stroke,
+                                 const VertexGrid* grid) {
   if (mesh.positions.empty() || !(stroke.radius > 0)) return {};
+  const double r2 = stroke.radius * stroke.radius;
+  // The vertex nearest the centre (the smallest index of equal distances), if within the radius.
   int start = -1;
   double best = std::numeric_limits<double>::infinity();
-  for (int v = 0; v < mesh.num_vertices(); ++v) {
+  auto consider = [&](int v) {
     const double d = (mesh.positions[static_cast<size_t>(v)] - stroke.center).squaredNorm();
-    if (d < best) best = d, start = v;
+    if (d < best || (d == best && v < start)) best = d, start = v;
+  };
+  if (grid && !grid->empty()) {
+    // Every vertex within the radius lies in the cells around it; the nearest, if that near, too.
+    grid->for_each_in_box(stroke.center, stroke.radius, consider);
+  } else {
+    for (int v = 0; v < mesh.num_vertices(); ++v) consider(v);
   }
-  const double r2 = stroke.radius * stroke.radius;
   std::vector<int> out;
-  if (best > r2) return out;
-  std::vector<char> seen(mesh.positions.size(), 0);
+  if (start < 0 || best > r2) return out;
+  thread_local std::vector<char> seen;  // per thread, all zero between calls
+  if (seen.size() != mesh.positions.size()) seen.assign(mesh.positions.size(), 0);
   std::vector<int> stack{start};
   seen[static_cast<size_t>(start)] = 1;
   while (!stack.empty()) {
@@ -30,6 +84,7 @@ std::vector<int> stroke_vertices(const Mesh& mesh, const MeshTopology& topo, con
         stack.push_back(w);
       }
   }
+  for (int v : out) seen[static_cast<size_t>(v)] = 0;
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -41,7 +96,7 @@ void apply_strokes(const Mesh& mesh, const MeshTopology& topo, std::span<const P
 }
 
 FeaturePainter::FeaturePainter(const Mesh& mesh, const MeshTopology& topo, std::vector<char> detected)
-    : mesh_(mesh), topo_(topo), region_(std::move(detected)) {
+    : mesh_(mesh), topo_(topo), grid_(mesh.positions), region_(std::move(detected)) {
   region_.resize(mesh.positions.size(), 0);
   marks_.assign(mesh.positions.size(), 0);
 }
@@ -50,7 +105,7 @@ std::vector<int> FeaturePainter::paint(const PaintStroke& stroke) {
   const char value = stroke.mode == PaintMode::kAdd;
   const signed char mark = stroke.mode == PaintMode::kAdd ? 1 : -1;
   Change c;
-  for (int v : stroke_vertices(mesh_, topo_, stroke)) {
+  for (int v : stroke_vertices(mesh_, topo_, stroke, &grid_)) {
     if (region_[static_cast<size_t>(v)] != value) {
       region_[static_cast<size_t>(v)] = value;
       c.vertices.push_back(v);

@@ -6,6 +6,7 @@
 // never paints the neighbouring tooth across an air gap.
 #pragma once
 
+#include <cmath>
 #include <span>
 #include <utility>
 #include <vector>
@@ -24,8 +25,52 @@ struct PaintStroke {
   friend bool operator==(const PaintStroke&, const PaintStroke&) = default;
 };
 
-/// Vertices a stroke covers (see above), ascending. Empty for an empty mesh or radius <= 0.
-std::vector<int> stroke_vertices(const Mesh& mesh, const MeshTopology& topo, const PaintStroke& stroke);
+/// A uniform grid over a mesh's vertex positions, built once (O(V)), for ball queries that cost what the
+/// ball holds instead of a pass over the mesh (a brush, the re-thinned ball, the re-flooded gingiva).
+class VertexGrid {
+ public:
+  VertexGrid() = default;
+  /// `cell`: mm; <= 0 picks one from the bounding box (about 2 vertices per cell on a scanned surface,
+  /// at least 0.5 mm).
+  explicit VertexGrid(const std::vector<Vec3>& positions, double cell = 0);
+  /// Calls f(v) for every vertex in the grid cells that meet the cube of half-width r (mm) around p: a
+  /// superset of the vertices within r of p (the caller tests the distance), in no particular order.
+  template <class F>
+  void for_each_in_box(const Vec3& p, double r, F&& f) const {
+    if (items_.empty() || !(r >= 0)) return;
+    r += 1e-6 * (1.0 + r);  // a margin for rounding: a vertex within r of p is never left out
+    int lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+      const double a = std::floor((p[k] - r - origin_[k]) / cell_),
+                   b = std::floor((p[k] + r - origin_[k]) / cell_);
+      if (!(b >= 0) || !(a < size_[k])) return;  // outside the grid (or NaN)
+      lo[k] = a < 0 ? 0 : static_cast<int>(a);
+      hi[k] = b >= size_[k] - 1 ? size_[k] - 1 : static_cast<int>(b);
+    }
+    for (int z = lo[2]; z <= hi[2]; ++z)
+      for (int y = lo[1]; y <= hi[1]; ++y) {
+        const size_t row = (static_cast<size_t>(z) * static_cast<size_t>(size_[1]) + static_cast<size_t>(y)) *
+                           static_cast<size_t>(size_[0]);
+        const int from = start_[row + static_cast<size_t>(lo[0])],
+                  to = start_[row + static_cast<size_t>(hi[0]) + 1];
+        for (int i = from; i < to; ++i) f(items_[static_cast<size_t>(i)]);
+      }
+  }
+  bool empty() const noexcept { return items_.empty(); }
+
+ private:
+  Vec3 origin_ = Vec3::Zero();
+  double cell_ = 1;
+  int size_[3] = {0, 0, 0};
+  std::vector<int>
+      start_;  ///< per cell (x fastest), the first of its vertices in items_; one more at the end
+  std::vector<int> items_;  ///< vertices by cell, ascending within a cell
+};
+
+/// Vertices a stroke covers (see above), ascending. Empty for an empty mesh or radius <= 0. With a `grid`
+/// over the mesh's positions, the same vertices, found from the cells around the stroke.
+std::vector<int> stroke_vertices(const Mesh& mesh, const MeshTopology& topo, const PaintStroke& stroke,
+                                 const VertexGrid* grid = nullptr);
 
 /// Applies strokes in order to a feature flag array (one per vertex).
 void apply_strokes(const Mesh& mesh, const MeshTopology& topo, std::span<const PaintStroke> strokes,
@@ -53,6 +98,8 @@ class FeaturePainter {
   const std::vector<signed char>& marks() const noexcept { return marks_; }
   /// The strokes now in effect, in order (what a case records).
   const std::vector<PaintStroke>& strokes() const noexcept { return strokes_; }
+  /// The grid over the mesh's vertices that strokes are found in (for ball queries of the painter's owner).
+  const VertexGrid& grid() const noexcept { return grid_; }
 
  private:
   struct Change {
@@ -61,6 +108,7 @@ class FeaturePainter {
   };
   const Mesh& mesh_;
   const MeshTopology& topo_;
+  VertexGrid grid_;
   std::vector<char> region_;
   std::vector<signed char> marks_;
   std::vector<PaintStroke> strokes_, redo_;

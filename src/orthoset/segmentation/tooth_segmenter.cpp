@@ -36,9 +36,11 @@ double free_radius(int fdi, double options_free, double margin) {
 }
 
 // Appends to `vertices` (all flagged in `flags`) the vertices within `rings` rings of those from index
-// `from` on, flagging them.
-void add_rings(const MeshTopology& topo, int rings, std::vector<int>& vertices, std::vector<char>& flags,
-               size_t from = 0) {
+// `from` on, flagging them. Returns where the last ring added starts (`from` when none is): the vertices
+// before it have all their neighbours flagged, so a later call may start there and append the same
+// vertices in the same order as from 0.
+size_t add_rings(const MeshTopology& topo, int rings, std::vector<int>& vertices, std::vector<char>& flags,
+                 size_t from = 0) {
   for (int r = 0; r < rings; ++r) {
     const size_t to = vertices.size();
     for (size_t i = from; i < to; ++i)
@@ -49,6 +51,7 @@ void add_rings(const MeshTopology& topo, int rings, std::vector<int>& vertices, 
         }
     from = to;
   }
+  return from;
 }
 
 Curvature compute_curvature(const Mesh& mesh, const SegmentationOptions& o) {
@@ -123,13 +126,16 @@ void ToothSegmenter::rethin_and_barrier(const PaintStroke* stroke) {
   if (mask_.size() != n) mask_.assign(n, 0);
   std::vector<char>& movable = mask_;
   std::vector<int> ball;
-  for (size_t v = 0; v < n; ++v)
-    if ((mesh_.positions[v] - stroke->center).squaredNorm() <= r * r) {
-      movable[v] = 1;
-      ball.push_back(static_cast<int>(v));
-      boundary_[v] = region[v];
-      thin_priority_[v] = priority(v);
-    }
+  painter_.grid().for_each_in_box(stroke->center, r, [&](int v) {
+    if ((mesh_.positions[static_cast<size_t>(v)] - stroke->center).squaredNorm() <= r * r) ball.push_back(v);
+  });
+  std::sort(ball.begin(), ball.end());  // the order of a pass over the mesh
+  for (int vi : ball) {
+    const auto v = static_cast<size_t>(vi);
+    movable[v] = 1;
+    boundary_[v] = region[v];
+    thin_priority_[v] = priority(v);
+  }
   thin_region(topo_, thin_priority_, boundary_, &movable);
   changed_barrier_.clear();
   for (int v : ball) {
@@ -268,13 +274,20 @@ void ToothSegmenter::local_segment(const std::vector<int>& touched, const std::v
   std::vector<char> is_id(static_cast<size_t>(top) + 1, 0);
   for (int l : ids)
     if (l >= 0) is_id[static_cast<size_t>(l)] = 1;
+  // The re-flooded teeth (and the vertices no front reached) by a pass over the labels, the gingiva near
+  // the centres from the grid's cells around them (the same set as a pass over the mesh: region is sorted
+  // before the flood).
   for (size_t v = 0; v < n; ++v) {
     const int l = growth_.labels[v];
-    bool in = l < 0 || (l <= top && is_id[static_cast<size_t>(l)]);
-    if (l == 0)
-      for (const Vec3& c : centres) in = in || (mesh_.positions[v] - c).squaredNorm() < r2;
-    if (in) mask[v] = 1, region.push_back(static_cast<int>(v));
+    if (l < 0 || (l <= top && is_id[static_cast<size_t>(l)]))
+      mask[v] = 1, region.push_back(static_cast<int>(v));
   }
+  for (const Vec3& c : centres)
+    painter_.grid().for_each_in_box(c, options_.local_gum_radius, [&](int vi) {
+      const auto v = static_cast<size_t>(vi);
+      if (!mask[v] && growth_.labels[v] == 0 && (mesh_.positions[v] - c).squaredNorm() < r2)
+        mask[v] = 1, region.push_back(vi);
+    });
   // Widening: the rest of w's tooth, or the gingiva within local_gum_radius of w.
   std::vector<int> stack;
   auto widen = [&](int w) {
@@ -322,8 +335,8 @@ void ToothSegmenter::local_segment(const std::vector<int>& touched, const std::v
   }
   flood_seeds_ = seeds;
   // The refinement and clean-up run on the re-flooded area and a margin of rings around it only.
-  add_rings(topo_, options_.smoothing.band_rings + 2, region, mask);
-  finish(seeds, region, barrier_changed);
+  const size_t open_from = add_rings(topo_, options_.smoothing.band_rings + 2, region, mask);
+  finish(seeds, region, barrier_changed, open_from);
 }
 
 void ToothSegmenter::full_outlines(const std::vector<Seed>& seeds, const std::vector<int>& flood,
@@ -349,7 +362,7 @@ std::vector<int> ToothSegmenter::full_run_labels() const {
 }
 
 void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int> region,
-                            std::span<const int> barrier_changed) {
+                            std::span<const int> barrier_changed, size_t region_open_from) {
   if (region.empty() || precut_.size() != growth_.labels.size()) {
     full_outlines(seeds, growth_.labels, precut_, labels_);
     report(options_.progress, 1.0, "done");
@@ -364,9 +377,9 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
   std::vector<int> wide(region.begin(), region.end());
   for (int v : wide) mark_[static_cast<size_t>(v)] = 1;
   const int context = options_.outline_context_rings;
-  add_rings(topo_, context, wide, mark_);
+  size_t open_from = add_rings(topo_, context, wide, mark_, region_open_from);
   const size_t kept = wide.size();
-  add_rings(topo_, context, wide, mark_);
+  add_rings(topo_, context, wide, mark_, open_from);
   for (int v : wide) mark_[static_cast<size_t>(v)] = 0;
   std::vector<int> before;
   before.reserve(wide.size());
@@ -409,13 +422,14 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
     std::vector<int> old_labels, spill;
     size_t grown_from = 0;
     for (int round = 0;; ++round) {
-      add_rings(topo_, reach, recut, mark_, grown_from);
+      size_t open = add_rings(topo_, reach, recut, mark_, grown_from);
+      if (grown_from > 0) open = 0;  // the kept area's outer ring had its rings given back: not closed
       const size_t cut_kept = recut.size();
-      add_rings(topo_, kCheckedRings, recut, mark_);
+      open = add_rings(topo_, kCheckedRings, recut, mark_, open);
       const size_t checked = recut.size();
-      add_rings(topo_, cut_context - kCheckedRings - contact_rings, recut, mark_);
+      open = add_rings(topo_, cut_context - kCheckedRings - contact_rings, recut, mark_, open);
       const size_t refined = recut.size();
-      add_rings(topo_, contact_rings, recut, mark_);
+      add_rings(topo_, contact_rings, recut, mark_, open);
       old_labels.clear();
       for (size_t i = 0; i < recut.size(); ++i) {
         const auto v = static_cast<size_t>(recut[i]);

@@ -208,8 +208,10 @@ class ToothSegmenter {
   /// cut redone where the labels before it changed or the barrier did (`barrier_changed`: the cut weighs it),
   /// followed there, on a fine mesh (cut_concavity_ not empty), by the contact rules a full run's cut applies
   /// (refine_contacts, settle_contacts_on_planes), so that the result is a full run's there too.
+  /// `region_open_from`: the vertices of `region` before this index have all their neighbours in it (its
+  /// rings are grown from there on).
   void finish(const std::vector<Seed>& seeds, std::span<const int> region = {},
-              std::span<const int> barrier_changed = {});
+              std::span<const int> barrier_changed = {}, size_t region_open_from = 0);
   /// A full run's outline steps on the flood's labels `flood`: `precut` = refined and cleaned, `labels` =
   /// then cut and tidied.
   void full_outlines(const std::vector<Seed>& seeds, const std::vector<int>& flood, std::vector<int>& precut,
