@@ -629,29 +629,52 @@ void apply_changes(const std::vector<std::tuple<int, T, T>>& changes, bool after
 }  // namespace
 
 void ToothSegmenter::copy_state() {
-  before_.boundary = boundary_;
-  before_.priority = thin_priority_;
-  before_.barrier = barrier_;
-  before_.level = growth_.level;
-  before_.dist = growth_.dist;
-  before_.growth_labels = growth_.labels;
-  before_.origin = growth_.origin;
-  before_.labels = labels_;
-  before_.precut = precut_;
+  // The copy is kept equal to the state by every stroke, undo and redo (copy_edit), so only the first
+  // stroke after a seed operation (which drops it) copies the arrays.
+  if (before_valid_) return;
+  tbb::parallel_invoke([&] { before_.boundary = boundary_; }, [&] { before_.priority = thin_priority_; },
+                       [&] { before_.barrier = barrier_; }, [&] { before_.level = growth_.level; },
+                       [&] { before_.dist = growth_.dist; }, [&] { before_.growth_labels = growth_.labels; },
+                       [&] { before_.origin = growth_.origin; }, [&] { before_.labels = labels_; },
+                       [&] { before_.precut = precut_; });
+  before_valid_ = true;
 }
 
 ToothSegmenter::PaintEdit ToothSegmenter::diff_state() const {
   PaintEdit e;
-  diff_into(before_.boundary, boundary_, e.boundary);
-  diff_into(before_.priority, thin_priority_, e.priority);
-  diff_into(before_.barrier, barrier_, e.barrier);
-  diff_into(before_.level, growth_.level, e.level);
-  diff_into(before_.dist, growth_.dist, e.dist);
-  diff_into(before_.growth_labels, growth_.labels, e.growth_labels);
-  diff_into(before_.origin, growth_.origin, e.origin);
-  diff_into(before_.labels, labels_, e.labels);
-  diff_into(before_.precut, precut_, e.precut);
+  // Nine independent comparisons, side by side (each writes its own list).
+  tbb::parallel_invoke([&] { diff_into(before_.boundary, boundary_, e.boundary); },
+                       [&] { diff_into(before_.priority, thin_priority_, e.priority); },
+                       [&] { diff_into(before_.barrier, barrier_, e.barrier); },
+                       [&] { diff_into(before_.level, growth_.level, e.level); },
+                       [&] { diff_into(before_.dist, growth_.dist, e.dist); },
+                       [&] { diff_into(before_.growth_labels, growth_.labels, e.growth_labels); },
+                       [&] { diff_into(before_.origin, growth_.origin, e.origin); },
+                       [&] { diff_into(before_.labels, labels_, e.labels); },
+                       [&] { diff_into(before_.precut, precut_, e.precut); });
   return e;
+}
+
+void ToothSegmenter::copy_edit(const PaintEdit& e, bool after) {
+  const bool same_sizes =
+      before_.boundary.size() == boundary_.size() && before_.priority.size() == thin_priority_.size() &&
+      before_.barrier.size() == barrier_.size() && before_.level.size() == growth_.level.size() &&
+      before_.dist.size() == growth_.dist.size() && before_.growth_labels.size() == growth_.labels.size() &&
+      before_.origin.size() == growth_.origin.size() && before_.labels.size() == labels_.size() &&
+      before_.precut.size() == precut_.size();
+  if (!same_sizes) {
+    before_valid_ = false;
+    return;
+  }
+  apply_changes(e.boundary, after, before_.boundary);
+  apply_changes(e.priority, after, before_.priority);
+  apply_changes(e.barrier, after, before_.barrier);
+  apply_changes(e.level, after, before_.level);
+  apply_changes(e.dist, after, before_.dist);
+  apply_changes(e.growth_labels, after, before_.growth_labels);
+  apply_changes(e.origin, after, before_.origin);
+  apply_changes(e.labels, after, before_.labels);
+  apply_changes(e.precut, after, before_.precut);
 }
 
 void ToothSegmenter::restore(const PaintEdit& e, bool after) {
@@ -667,6 +690,7 @@ void ToothSegmenter::restore(const PaintEdit& e, bool after) {
 }
 
 void ToothSegmenter::forget_paint_edits() {
+  before_valid_ = false;  // a seed operation changes the segmentation without an edit
   // The feature's part of an edit (boundary, thinning order, barrier) does not depend on the seeds: it
   // stays, so that an undo or redo after a seed change still gives back the feature exactly.
   for (std::vector<PaintEdit>* stack : {&undo_edits_, &redo_edits_})
@@ -679,11 +703,14 @@ void ToothSegmenter::forget_paint_edits() {
 
 void ToothSegmenter::paint(const PaintStroke& stroke) {
   copy_state();
+  before_valid_ = false;  // until the copy has the stroke's changes too (not if a step throws)
   painter_.paint(stroke);
   rethin_and_barrier(&stroke);
   resegment_after_paint();
   redo_edits_.clear();
   undo_edits_.push_back(diff_state());
+  before_valid_ = true;
+  copy_edit(undo_edits_.back(), true);
 }
 
 bool ToothSegmenter::undo_paint() {
@@ -712,7 +739,13 @@ bool ToothSegmenter::replay_paint(Replay direction) {
     return true;
   }
   PaintEdit& e = from.back();
+  const bool copied = before_valid_;
+  before_valid_ = false;
   restore(e, redo);  // exact where no seed changed since the stroke (or its undo); else the feature only
+  if (copied && e.segmentation) {  // the copy follows (a re-segmentation below would leave it behind)
+    before_valid_ = true;
+    copy_edit(e, redo);
+  }
   if (!e.segmentation) {
     // A seed changed since: the feature is given back exactly, and the teeth next to where its barrier
     // changed are re-segmented (as after a stroke).

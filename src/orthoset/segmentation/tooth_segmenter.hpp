@@ -257,8 +257,12 @@ class ToothSegmenter {
     std::vector<double> priority, barrier, level, dist;
     std::vector<int> growth_labels, origin, labels, precut;
   };
+  /// Copies the state into before_ unless the copy is still equal to it (before_valid_).
   void copy_state();
   PaintEdit diff_state() const;
+  /// Applies an edit's after (or before) values to before_, which keeps it equal to the state that
+  /// restore(edit, after) gives (drops the copy where an array changed size).
+  void copy_edit(const PaintEdit& edit, bool after);
   void restore(const PaintEdit& edit, bool after);
   void forget_paint_edits();
   enum class Replay { kUndo, kRedo };
@@ -266,6 +270,7 @@ class ToothSegmenter {
   /// exact and the segmentation re-segmented where the barrier changed.
   bool replay_paint(Replay direction);
   StateCopy before_;
+  bool before_valid_ = false;  ///< before_ equals the state (every stroke, undo and redo keep it so)
   std::vector<PaintEdit> undo_edits_, redo_edits_;
 };
 
