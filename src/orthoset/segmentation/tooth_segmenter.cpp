@@ -138,6 +138,7 @@ void ToothSegmenter::rethin_and_barrier(const PaintStroke* stroke) {
   }
   thin_region(topo_, thin_priority_, boundary_, &movable);
   changed_barrier_.clear();
+  stroke_ball_ = ball;
   for (int v : ball) {
     movable[static_cast<size_t>(v)] = 0;
     double& b = barrier_[static_cast<size_t>(v)];
@@ -333,6 +334,7 @@ void ToothSegmenter::local_segment(const std::vector<int>& touched, const std::v
     if (bad.empty() || !options_.exact_flood) break;
     for (int w : bad) widen(w);
   }
+  if (in_stroke_) flooded_.insert(flooded_.end(), region.begin(), region.end());  // every free list is in it
   flood_seeds_ = seeds;
   // The refinement and clean-up run on the re-flooded area and a margin of rings around it only.
   const size_t open_from = add_rings(topo_, options_.smoothing.band_rings + 2, region, mask);
@@ -640,18 +642,50 @@ void ToothSegmenter::copy_state() {
   before_valid_ = true;
 }
 
-ToothSegmenter::PaintEdit ToothSegmenter::diff_state() const {
+ToothSegmenter::PaintEdit ToothSegmenter::diff_state() {
   PaintEdit e;
+  // A stroke changes the feature's arrays only in its re-thinned ball (rethin_and_barrier; thin_region
+  // removes only movable vertices) and the flood's only in its free vertices (regrow_regions): those are
+  // compared there, ascending, which gives the entries a comparison of the whole arrays gives. The labels
+  // before and after the cut (whose clean-up may relabel an island beyond its area) are compared whole.
+  std::sort(flooded_.begin(), flooded_.end());
+  flooded_.erase(std::unique(flooded_.begin(), flooded_.end()), flooded_.end());
+  const bool sized =
+      before_.boundary.size() == boundary_.size() && before_.priority.size() == thin_priority_.size() &&
+      before_.barrier.size() == barrier_.size() && before_.level.size() == growth_.level.size() &&
+      before_.dist.size() == growth_.dist.size() && before_.growth_labels.size() == growth_.labels.size() &&
+      before_.origin.size() == growth_.origin.size();
+  auto diff_at = [](std::span<const int> at, const auto& before, const auto& after, auto& out) {
+    for (int v : at)
+      if (before[static_cast<size_t>(v)] != after[static_cast<size_t>(v)])
+        out.emplace_back(v, before[static_cast<size_t>(v)], after[static_cast<size_t>(v)]);
+  };
   // Nine independent comparisons, side by side (each writes its own list).
-  tbb::parallel_invoke([&] { diff_into(before_.boundary, boundary_, e.boundary); },
-                       [&] { diff_into(before_.priority, thin_priority_, e.priority); },
-                       [&] { diff_into(before_.barrier, barrier_, e.barrier); },
-                       [&] { diff_into(before_.level, growth_.level, e.level); },
-                       [&] { diff_into(before_.dist, growth_.dist, e.dist); },
-                       [&] { diff_into(before_.growth_labels, growth_.labels, e.growth_labels); },
-                       [&] { diff_into(before_.origin, growth_.origin, e.origin); },
-                       [&] { diff_into(before_.labels, labels_, e.labels); },
-                       [&] { diff_into(before_.precut, precut_, e.precut); });
+  if (sized)
+    tbb::parallel_invoke(
+        [&] {
+          diff_at(stroke_ball_, before_.boundary, boundary_, e.boundary);
+          diff_at(stroke_ball_, before_.priority, thin_priority_, e.priority);
+          diff_at(stroke_ball_, before_.barrier, barrier_, e.barrier);
+        },
+        [&] {
+          diff_at(flooded_, before_.level, growth_.level, e.level);
+          diff_at(flooded_, before_.dist, growth_.dist, e.dist);
+          diff_at(flooded_, before_.growth_labels, growth_.labels, e.growth_labels);
+          diff_at(flooded_, before_.origin, growth_.origin, e.origin);
+        },
+        [&] { diff_into(before_.labels, labels_, e.labels); },
+        [&] { diff_into(before_.precut, precut_, e.precut); });
+  else
+    tbb::parallel_invoke([&] { diff_into(before_.boundary, boundary_, e.boundary); },
+                         [&] { diff_into(before_.priority, thin_priority_, e.priority); },
+                         [&] { diff_into(before_.barrier, barrier_, e.barrier); },
+                         [&] { diff_into(before_.level, growth_.level, e.level); },
+                         [&] { diff_into(before_.dist, growth_.dist, e.dist); },
+                         [&] { diff_into(before_.growth_labels, growth_.labels, e.growth_labels); },
+                         [&] { diff_into(before_.origin, growth_.origin, e.origin); },
+                         [&] { diff_into(before_.labels, labels_, e.labels); },
+                         [&] { diff_into(before_.precut, precut_, e.precut); });
   return e;
 }
 
@@ -704,9 +738,18 @@ void ToothSegmenter::forget_paint_edits() {
 void ToothSegmenter::paint(const PaintStroke& stroke) {
   copy_state();
   before_valid_ = false;  // until the copy has the stroke's changes too (not if a step throws)
+  stroke_ball_.clear();
+  flooded_.clear();
+  in_stroke_ = true;
   painter_.paint(stroke);
   rethin_and_barrier(&stroke);
-  resegment_after_paint();
+  try {
+    resegment_after_paint();
+  } catch (...) {
+    in_stroke_ = false;
+    throw;
+  }
+  in_stroke_ = false;
   redo_edits_.clear();
   undo_edits_.push_back(diff_state());
   before_valid_ = true;

@@ -238,6 +238,9 @@ class ToothSegmenter {
   std::vector<char> mark_;   ///< work flags, all zero between calls
   std::vector<char> mask_;   ///< local_segment's re-flooded area and rethin's ball: all zero between calls
   std::vector<int> changed_barrier_;
+  std::vector<int> stroke_ball_;   ///< the last stroke's re-thinned ball (rethin_and_barrier), ascending
+  std::vector<int> flooded_;       ///< the free vertices of the stroke's floods (local_segment, in_stroke_)
+  bool in_stroke_ = false;         ///< paint() is re-segmenting (local_segment records flooded_)
   std::vector<Seed> flood_seeds_;  ///< the seeds growth_ was flooded from
 
   /// What one stroke changed (vertex, before, after) in the state a stroke touches, so that undo and redo
@@ -259,7 +262,8 @@ class ToothSegmenter {
   };
   /// Copies the state into before_ unless the copy is still equal to it (before_valid_).
   void copy_state();
-  PaintEdit diff_state() const;
+  /// The edit from before_ to the state (sorts flooded_).
+  PaintEdit diff_state();
   /// Applies an edit's after (or before) values to before_, which keeps it equal to the state that
   /// restore(edit, after) gives (drops the copy where an array changed size).
   void copy_edit(const PaintEdit& edit, bool after);
