@@ -20,11 +20,12 @@ VertexGrid::VertexGrid(const std::vector<Vec3>& positions, double cell) {
     if (a < b) std::swap(a, b);
     cell = std::max(0.5, std::sqrt(2.0 * std::max(a * b, 1e-12) / static_cast<double>(positions.size())));
   }
-  // At most 2^24 cells (coarser cells for a huge box).
+  // At most 16 cells per vertex (4096 at least): coarser cells for a box the surface fills thinly.
+  const double most = std::max(4096.0, 16.0 * static_cast<double>(positions.size()));
   for (;;) {
     double cells = 1;
     for (int k = 0; k < 3; ++k) cells *= std::floor(extent[k] / cell) + 1;
-    if (cells <= double(1 << 24)) break;
+    if (cells <= most) break;
     cell *= 2;
   }
   cell_ = cell;

@@ -31,7 +31,7 @@ class VertexGrid {
  public:
   VertexGrid() = default;
   /// `cell`: mm; <= 0 picks one from the bounding box (about 2 vertices per cell on a scanned surface,
-  /// at least 0.5 mm).
+  /// at least 0.5 mm). Cells are made coarser until there are at most 16 per vertex (4096 at least).
   explicit VertexGrid(const std::vector<Vec3>& positions, double cell = 0);
   /// Calls f(v) for every vertex in the grid cells that meet the cube of half-width r (mm) around p: a
   /// superset of the vertices within r of p (the caller tests the distance), in no particular order.
