@@ -36,9 +36,11 @@ double free_radius(int fdi, double options_free, double margin) {
 }
 
 // Appends to `vertices` (all flagged in `flags`) the vertices within `rings` rings of those from index
-// `from` on, flagging them.
-void add_rings(const MeshTopology& topo, int rings, std::vector<int>& vertices, std::vector<char>& flags,
-               size_t from = 0) {
+// `from` on, flagging them. Returns where the last ring added starts (`from` when none is): the vertices
+// before it have all their neighbours flagged, so a later call may start there and append the same
+// vertices in the same order as from 0.
+size_t add_rings(const MeshTopology& topo, int rings, std::vector<int>& vertices, std::vector<char>& flags,
+                 size_t from = 0) {
   for (int r = 0; r < rings; ++r) {
     const size_t to = vertices.size();
     for (size_t i = from; i < to; ++i)
@@ -49,6 +51,7 @@ void add_rings(const MeshTopology& topo, int rings, std::vector<int>& vertices, 
         }
     from = to;
   }
+  return from;
 }
 
 Curvature compute_curvature(const Mesh& mesh, const SegmentationOptions& o) {
@@ -123,15 +126,19 @@ void ToothSegmenter::rethin_and_barrier(const PaintStroke* stroke) {
   if (mask_.size() != n) mask_.assign(n, 0);
   std::vector<char>& movable = mask_;
   std::vector<int> ball;
-  for (size_t v = 0; v < n; ++v)
-    if ((mesh_.positions[v] - stroke->center).squaredNorm() <= r * r) {
-      movable[v] = 1;
-      ball.push_back(static_cast<int>(v));
-      boundary_[v] = region[v];
-      thin_priority_[v] = priority(v);
-    }
+  painter_.grid().for_each_in_box(stroke->center, r, [&](int v) {
+    if ((mesh_.positions[static_cast<size_t>(v)] - stroke->center).squaredNorm() <= r * r) ball.push_back(v);
+  });
+  std::sort(ball.begin(), ball.end());  // the order of a pass over the mesh
+  for (int vi : ball) {
+    const auto v = static_cast<size_t>(vi);
+    movable[v] = 1;
+    boundary_[v] = region[v];
+    thin_priority_[v] = priority(v);
+  }
   thin_region(topo_, thin_priority_, boundary_, &movable);
   changed_barrier_.clear();
+  stroke_ball_ = ball;
   for (int v : ball) {
     movable[static_cast<size_t>(v)] = 0;
     double& b = barrier_[static_cast<size_t>(v)];
@@ -273,13 +280,20 @@ void ToothSegmenter::local_segment(const std::vector<int>& touched, const std::v
   std::vector<char> is_id(static_cast<size_t>(top) + 1, 0);
   for (int l : ids)
     if (l >= 0) is_id[static_cast<size_t>(l)] = 1;
+  // The re-flooded teeth (and the vertices no front reached) by a pass over the labels, the gingiva near
+  // the centres from the grid's cells around them (the same set as a pass over the mesh: region is sorted
+  // before the flood).
   for (size_t v = 0; v < n; ++v) {
     const int l = growth_.labels[v];
-    bool in = l < 0 || (l <= top && is_id[static_cast<size_t>(l)]);
-    if (l == 0)
-      for (const Vec3& c : centres) in = in || (mesh_.positions[v] - c).squaredNorm() < r2;
-    if (in) mask[v] = 1, region.push_back(static_cast<int>(v));
+    if (l < 0 || (l <= top && is_id[static_cast<size_t>(l)]))
+      mask[v] = 1, region.push_back(static_cast<int>(v));
   }
+  for (const Vec3& c : centres)
+    painter_.grid().for_each_in_box(c, options_.local_gum_radius, [&](int vi) {
+      const auto v = static_cast<size_t>(vi);
+      if (!mask[v] && growth_.labels[v] == 0 && (mesh_.positions[v] - c).squaredNorm() < r2)
+        mask[v] = 1, region.push_back(vi);
+    });
   // Widening: the rest of w's tooth, or the gingiva within local_gum_radius of w.
   std::vector<int> stack;
   auto widen = [&](int w) {
@@ -325,10 +339,11 @@ void ToothSegmenter::local_segment(const std::vector<int>& touched, const std::v
     if (bad.empty() || !options_.exact_flood) break;
     for (int w : bad) widen(w);
   }
+  if (in_stroke_) flooded_.insert(flooded_.end(), region.begin(), region.end());  // every free list is in it
   flood_seeds_ = seeds;
   // The refinement and clean-up run on the re-flooded area and a margin of rings around it only.
-  add_rings(topo_, options_.smoothing.band_rings + 2, region, mask);
-  finish(seeds, region, barrier_changed);
+  const size_t open_from = add_rings(topo_, options_.smoothing.band_rings + 2, region, mask);
+  finish(seeds, region, barrier_changed, open_from);
 }
 
 void ToothSegmenter::full_outlines(const std::vector<Seed>& seeds, const std::vector<int>& flood,
@@ -354,7 +369,7 @@ std::vector<int> ToothSegmenter::full_run_labels() const {
 }
 
 void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int> region,
-                            std::span<const int> barrier_changed) {
+                            std::span<const int> barrier_changed, size_t region_open_from) {
   if (region.empty() || precut_.size() != growth_.labels.size()) {
     full_outlines(seeds, growth_.labels, precut_, labels_);
     report(options_.progress, 1.0, "done");
@@ -369,9 +384,9 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
   std::vector<int> wide(region.begin(), region.end());
   for (int v : wide) mark_[static_cast<size_t>(v)] = 1;
   const int context = options_.outline_context_rings;
-  add_rings(topo_, context, wide, mark_);
+  size_t open_from = add_rings(topo_, context, wide, mark_, region_open_from);
   const size_t kept = wide.size();
-  add_rings(topo_, context, wide, mark_);
+  add_rings(topo_, context, wide, mark_, open_from);
   for (int v : wide) mark_[static_cast<size_t>(v)] = 0;
   std::vector<int> before;
   before.reserve(wide.size());
@@ -414,13 +429,14 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
     std::vector<int> old_labels, spill;
     size_t grown_from = 0;
     for (int round = 0;; ++round) {
-      add_rings(topo_, reach, recut, mark_, grown_from);
+      size_t open = add_rings(topo_, reach, recut, mark_, grown_from);
+      if (grown_from > 0) open = 0;  // the kept area's outer ring had its rings given back: not closed
       const size_t cut_kept = recut.size();
-      add_rings(topo_, kCheckedRings, recut, mark_);
+      open = add_rings(topo_, kCheckedRings, recut, mark_, open);
       const size_t checked = recut.size();
-      add_rings(topo_, cut_context - kCheckedRings - contact_rings, recut, mark_);
+      open = add_rings(topo_, cut_context - kCheckedRings - contact_rings, recut, mark_, open);
       const size_t refined = recut.size();
-      add_rings(topo_, contact_rings, recut, mark_);
+      add_rings(topo_, contact_rings, recut, mark_, open);
       old_labels.clear();
       for (size_t i = 0; i < recut.size(); ++i) {
         const auto v = static_cast<size_t>(recut[i]);
@@ -620,29 +636,84 @@ void apply_changes(const std::vector<std::tuple<int, T, T>>& changes, bool after
 }  // namespace
 
 void ToothSegmenter::copy_state() {
-  before_.boundary = boundary_;
-  before_.priority = thin_priority_;
-  before_.barrier = barrier_;
-  before_.level = growth_.level;
-  before_.dist = growth_.dist;
-  before_.growth_labels = growth_.labels;
-  before_.origin = growth_.origin;
-  before_.labels = labels_;
-  before_.precut = precut_;
+  // The copy is kept equal to the state by every stroke, undo and redo (copy_edit), so only the first
+  // stroke after a seed operation (which drops it) copies the arrays.
+  if (before_valid_) return;
+  tbb::parallel_invoke([&] { before_.boundary = boundary_; }, [&] { before_.priority = thin_priority_; },
+                       [&] { before_.barrier = barrier_; }, [&] { before_.level = growth_.level; },
+                       [&] { before_.dist = growth_.dist; }, [&] { before_.growth_labels = growth_.labels; },
+                       [&] { before_.origin = growth_.origin; }, [&] { before_.labels = labels_; },
+                       [&] { before_.precut = precut_; });
+  before_valid_ = true;
 }
 
-ToothSegmenter::PaintEdit ToothSegmenter::diff_state() const {
+ToothSegmenter::PaintEdit ToothSegmenter::diff_state() {
   PaintEdit e;
-  diff_into(before_.boundary, boundary_, e.boundary);
-  diff_into(before_.priority, thin_priority_, e.priority);
-  diff_into(before_.barrier, barrier_, e.barrier);
-  diff_into(before_.level, growth_.level, e.level);
-  diff_into(before_.dist, growth_.dist, e.dist);
-  diff_into(before_.growth_labels, growth_.labels, e.growth_labels);
-  diff_into(before_.origin, growth_.origin, e.origin);
-  diff_into(before_.labels, labels_, e.labels);
-  diff_into(before_.precut, precut_, e.precut);
+  // A stroke changes the feature's arrays only in its re-thinned ball (rethin_and_barrier; thin_region
+  // removes only movable vertices) and the flood's only in its free vertices (regrow_regions): those are
+  // compared there, ascending, which gives the entries a comparison of the whole arrays gives. The labels
+  // before and after the cut (whose clean-up may relabel an island beyond its area) are compared whole.
+  std::sort(flooded_.begin(), flooded_.end());
+  flooded_.erase(std::unique(flooded_.begin(), flooded_.end()), flooded_.end());
+  const bool sized =
+      before_.boundary.size() == boundary_.size() && before_.priority.size() == thin_priority_.size() &&
+      before_.barrier.size() == barrier_.size() && before_.level.size() == growth_.level.size() &&
+      before_.dist.size() == growth_.dist.size() && before_.growth_labels.size() == growth_.labels.size() &&
+      before_.origin.size() == growth_.origin.size();
+  auto diff_at = [](std::span<const int> at, const auto& before, const auto& after, auto& out) {
+    for (int v : at)
+      if (before[static_cast<size_t>(v)] != after[static_cast<size_t>(v)])
+        out.emplace_back(v, before[static_cast<size_t>(v)], after[static_cast<size_t>(v)]);
+  };
+  // Nine independent comparisons, side by side (each writes its own list).
+  if (sized)
+    tbb::parallel_invoke(
+        [&] {
+          diff_at(stroke_ball_, before_.boundary, boundary_, e.boundary);
+          diff_at(stroke_ball_, before_.priority, thin_priority_, e.priority);
+          diff_at(stroke_ball_, before_.barrier, barrier_, e.barrier);
+        },
+        [&] {
+          diff_at(flooded_, before_.level, growth_.level, e.level);
+          diff_at(flooded_, before_.dist, growth_.dist, e.dist);
+          diff_at(flooded_, before_.growth_labels, growth_.labels, e.growth_labels);
+          diff_at(flooded_, before_.origin, growth_.origin, e.origin);
+        },
+        [&] { diff_into(before_.labels, labels_, e.labels); },
+        [&] { diff_into(before_.precut, precut_, e.precut); });
+  else
+    tbb::parallel_invoke([&] { diff_into(before_.boundary, boundary_, e.boundary); },
+                         [&] { diff_into(before_.priority, thin_priority_, e.priority); },
+                         [&] { diff_into(before_.barrier, barrier_, e.barrier); },
+                         [&] { diff_into(before_.level, growth_.level, e.level); },
+                         [&] { diff_into(before_.dist, growth_.dist, e.dist); },
+                         [&] { diff_into(before_.growth_labels, growth_.labels, e.growth_labels); },
+                         [&] { diff_into(before_.origin, growth_.origin, e.origin); },
+                         [&] { diff_into(before_.labels, labels_, e.labels); },
+                         [&] { diff_into(before_.precut, precut_, e.precut); });
   return e;
+}
+
+void ToothSegmenter::copy_edit(const PaintEdit& e, bool after) {
+  const bool same_sizes =
+      before_.boundary.size() == boundary_.size() && before_.priority.size() == thin_priority_.size() &&
+      before_.barrier.size() == barrier_.size() && before_.level.size() == growth_.level.size() &&
+      before_.dist.size() == growth_.dist.size() && before_.growth_labels.size() == growth_.labels.size() &&
+      before_.origin.size() == growth_.origin.size() && before_.labels.size() == labels_.size() &&
+      before_.precut.size() == precut_.size();
+  if (!same_sizes) {
+    before_valid_ = false;
+    return;
+  }
+  apply_changes(e.boundary, after, before_.boundary);
+  apply_changes(e.priority, after, before_.priority);
+  apply_changes(e.barrier, after, before_.barrier);
+  apply_changes(e.level, after, before_.level);
+  apply_changes(e.dist, after, before_.dist);
+  apply_changes(e.growth_labels, after, before_.growth_labels);
+  apply_changes(e.origin, after, before_.origin);
+  apply_changes(e.labels, after, before_.labels);
+  apply_changes(e.precut, after, before_.precut);
 }
 
 void ToothSegmenter::restore(const PaintEdit& e, bool after) {
@@ -658,6 +729,7 @@ void ToothSegmenter::restore(const PaintEdit& e, bool after) {
 }
 
 void ToothSegmenter::forget_paint_edits() {
+  before_valid_ = false;  // a seed operation changes the segmentation without an edit
   // The feature's part of an edit (boundary, thinning order, barrier) does not depend on the seeds: it
   // stays, so that an undo or redo after a seed change still gives back the feature exactly.
   for (std::vector<PaintEdit>* stack : {&undo_edits_, &redo_edits_})
@@ -670,11 +742,23 @@ void ToothSegmenter::forget_paint_edits() {
 
 void ToothSegmenter::paint(const PaintStroke& stroke) {
   copy_state();
+  before_valid_ = false;  // until the copy has the stroke's changes too (not if a step throws)
+  stroke_ball_.clear();
+  flooded_.clear();
+  in_stroke_ = true;
   painter_.paint(stroke);
   rethin_and_barrier(&stroke);
-  resegment_after_paint();
+  try {
+    resegment_after_paint();
+  } catch (...) {
+    in_stroke_ = false;
+    throw;
+  }
+  in_stroke_ = false;
   redo_edits_.clear();
   undo_edits_.push_back(diff_state());
+  before_valid_ = true;
+  copy_edit(undo_edits_.back(), true);
 }
 
 bool ToothSegmenter::undo_paint() {
@@ -703,7 +787,13 @@ bool ToothSegmenter::replay_paint(Replay direction) {
     return true;
   }
   PaintEdit& e = from.back();
+  const bool copied = before_valid_;
+  before_valid_ = false;
   restore(e, redo);  // exact where no seed changed since the stroke (or its undo); else the feature only
+  if (copied && e.segmentation) {  // the copy follows (a re-segmentation below would leave it behind)
+    before_valid_ = true;
+    copy_edit(e, redo);
+  }
   if (!e.segmentation) {
     // A seed changed since: the feature is given back exactly, and the teeth next to where its barrier
     // changed are re-segmented (as after a stroke).

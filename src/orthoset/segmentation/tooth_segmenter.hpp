@@ -213,8 +213,10 @@ class ToothSegmenter {
   /// cut redone where the labels before it changed or the barrier did (`barrier_changed`: the cut weighs it),
   /// followed there, on a fine mesh (cut_concavity_ not empty), by the contact rules a full run's cut applies
   /// (refine_contacts, settle_contacts_on_planes), so that the result is a full run's there too.
+  /// `region_open_from`: the vertices of `region` before this index have all their neighbours in it (its
+  /// rings are grown from there on).
   void finish(const std::vector<Seed>& seeds, std::span<const int> region = {},
-              std::span<const int> barrier_changed = {});
+              std::span<const int> barrier_changed = {}, size_t region_open_from = 0);
   /// A full run's outline steps on the flood's labels `flood`: `precut` = refined and cleaned, `labels` =
   /// then cut and tidied.
   void full_outlines(const std::vector<Seed>& seeds, const std::vector<int>& flood, std::vector<int>& precut,
@@ -241,6 +243,9 @@ class ToothSegmenter {
   std::vector<char> mark_;   ///< work flags, all zero between calls
   std::vector<char> mask_;   ///< local_segment's re-flooded area and rethin's ball: all zero between calls
   std::vector<int> changed_barrier_;
+  std::vector<int> stroke_ball_;   ///< the last stroke's re-thinned ball (rethin_and_barrier), ascending
+  std::vector<int> flooded_;       ///< the free vertices of the stroke's floods (local_segment, in_stroke_)
+  bool in_stroke_ = false;         ///< paint() is re-segmenting (local_segment records flooded_)
   std::vector<Seed> flood_seeds_;  ///< the seeds growth_ was flooded from
 
   /// What one stroke changed (vertex, before, after) in the state a stroke touches, so that undo and redo
@@ -260,8 +265,13 @@ class ToothSegmenter {
     std::vector<double> priority, barrier, level, dist;
     std::vector<int> growth_labels, origin, labels, precut;
   };
+  /// Copies the state into before_ unless the copy is still equal to it (before_valid_).
   void copy_state();
-  PaintEdit diff_state() const;
+  /// The edit from before_ to the state (sorts flooded_).
+  PaintEdit diff_state();
+  /// Applies an edit's after (or before) values to before_, which keeps it equal to the state that
+  /// restore(edit, after) gives (drops the copy where an array changed size).
+  void copy_edit(const PaintEdit& edit, bool after);
   void restore(const PaintEdit& edit, bool after);
   void forget_paint_edits();
   enum class Replay { kUndo, kRedo };
@@ -269,6 +279,7 @@ class ToothSegmenter {
   /// exact and the segmentation re-segmented where the barrier changed.
   bool replay_paint(Replay direction);
   StateCopy before_;
+  bool before_valid_ = false;  ///< before_ equals the state (every stroke, undo and redo keep it so)
   std::vector<PaintEdit> undo_edits_, redo_edits_;
 };
 
