@@ -224,6 +224,9 @@ TEST(AutomaticSegmentation, ALeftOutCrownBetweenTwoTeethGetsTheFreeNumber) {
     ToothSegmenter seg(mesh);
     AutomaticOptions o;
     o.add_unclaimed_pieces = add;
+    // The final flood (final_central_flood) regrows the teeth after the numbering and can mend what this
+    // rule mends: off in both runs, so that only this rule differs between them.
+    o.final_central_flood = false;
     segment_automatically(seg, o);
     int both = 0, either = 0;
     for (size_t v = 0; v < gt.labels.size(); ++v) {
@@ -518,6 +521,9 @@ TEST(AutomaticSegmentation, UpperCentralIncisorsAreNumberedByTheirSize) {
     auto run = [&](bool by_area) {
       AutomaticOptions o;
       o.number_centrals_by_area = by_area;
+      // The final flood (final_central_flood) regrows the teeth after the numbering and can mend what this
+      // rule mends: off in both runs, so that only this rule differs between them.
+      o.final_central_flood = false;
       // The later cut of a region over two crowns (split_double_front_crowns) looks at positions 1..5 only,
       // so on alsh-024C-upper it cuts the 15 region when this rule numbers it 15 and not when it stays 16:
       // off, so that only this rule's numbers differ between the two runs.
@@ -549,6 +555,9 @@ TEST(AutomaticSegmentation, TheFirstMolarsMoveAMidlineATooth) {
     auto run = [&](bool by_molars) {
       AutomaticOptions o;
       o.midline_by_first_molars = by_molars;
+      // The final flood (final_central_flood) regrows the teeth after the numbering and can mend what this
+      // rule mends: off in both runs, so that only this rule differs between them.
+      o.final_central_flood = false;
       return automatic_labels(id, o);
     };
     const std::vector<int> off = run(false), on = run(true);
@@ -591,6 +600,9 @@ TEST(AutomaticSegmentation, AnArchWithBothFirstPremolarsExtractedIsNumberedAsOne
   auto run = [&](bool renumber) {
     AutomaticOptions o;
     o.renumber_extractions = renumber;
+    // The final flood (final_central_flood) regrows the teeth after the numbering and can mend what this
+    // rule mends: off in both runs, so that only this rule differs between them.
+    o.final_central_flood = false;
     return automatic_labels(id, o);
   };
   const std::vector<int> off = run(false), on = run(true);
@@ -735,6 +747,9 @@ TEST(AutomaticSegmentation, AFrontCrownsFreeDiskStaysOnItsCrown) {
     auto run = [&](double share) {
       AutomaticOptions o;
       o.front_free_share = share;
+      // The final flood (final_central_flood) regrows the teeth after the numbering and can mend what this
+      // rule mends: off in both runs, so that only this rule differs between them.
+      o.final_central_flood = false;
       return automatic_labels(id, o);
     };
     const std::vector<int> off = run(0), on = run(AutomaticOptions{}.front_free_share);

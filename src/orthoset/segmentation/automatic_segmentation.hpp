@@ -265,13 +265,13 @@ struct AutomaticOptions {
   /// region falls under final_flood_min_share of its area before it (then the seeds before it are set
   /// again): a tooth whose region grows can take a neighbour's crown. On the corpus (docs/segmentation.md,
   /// "Automatic numbering, round 17 (seg17b)"): mean tooth IoU 0.9265 -> 0.9277, FDI id 0.9537 ->
-  /// 0.9542, TSA 0.9172 -> 0.9181, missed / extra 63 / 41 -> 62 / 40. From the central seed alone (the
+  /// 0.9542, TSA 0.9172 -> 0.9181, missed / extra 63 / 41 -> 62 / 40; on main after round 17's other
+  /// merges 0.9285 -> 0.9297, id 0.9537 -> 0.9542, TSA 0.9183 -> 0.9191. From the central seed alone (the
   /// seeds before it dropped) 0.9285 with id 0.9537, but a premolar seeded in its fissure lost a cusp
   /// (the 20k synthetic open upper arch's 25, IoU 0.954 -> 0.913) and the 20k closed upper arch fell by
-  /// 0.0013. Off by default: it floods the whole arch once more, and the 213k-face benchmark's CPU time
-  /// rose by 12-20 % (wall clock 20-50 % on the loaded machine), over the 3 s goal's margin (2.83-2.85 s
-  /// idle); the lead's call once the speed allows it.
-  bool final_central_flood = false;
+  /// 0.0013. It floods the whole arch once more: the 213k-face benchmark 1.68-1.80 s before round 17, 2.09 s
+  /// with it (idle, alternated; goal 3 s), the 16k one about +15 % (goal 0.5 s).
+  bool final_central_flood = true;
   double final_flood_min_share = 0.9;
   bool split_double_front_crowns = true;
   double double_crown_share = 1.7;
