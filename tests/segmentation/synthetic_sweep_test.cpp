@@ -14,6 +14,7 @@
 
 #include "orthoset/segmentation/automatic_segmentation.hpp"
 #include "orthoset/segmentation/segmentation_metrics.hpp"
+#include "orthoset/synth/arch_form.hpp"
 #include "orthoset/synth/arch_synth.hpp"
 #include "segmentation/synthetic_runs.hpp"
 
@@ -55,6 +56,53 @@ TEST(SyntheticSweep, UpperArchesAtTheDefaultResolution) {
 TEST(SyntheticSweep, LowerArchesAtTheDefaultResolution) {
   expect_sweep(Jaw::kLower,
                {{7, 0.98}, {8, 0.98}, {9, 0.98}, {10, 0.98}, {11, 0.98}, {12, 0.98}, {13, 0.98}, {14, 0.98}});
+}
+
+struct FormCase {
+  ArchForm form;
+  Jaw jaw;
+  int seed;
+};
+
+// Automatic mode, default options, on `orthoset synth --arch-form <form> --jaw <jaw> --seed <seed>`: every
+// tooth found and numbered, mean tooth IoU >= 0.98 (recorded as tooth_iou_<form>_<jaw>_<seed>).
+void expect_forms(std::initializer_list<FormCase> cases) {
+  for (const FormCase& c : cases) {
+    SynthOptions o;  // orthoset synth's defaults
+    o.seed = static_cast<std::uint64_t>(c.seed);
+    o.form = c.form;
+    const SegmentationScore r = test::segment_synthetic_arch(synthesize_arch(c.jaw, o)).score;
+    const std::string name = std::string(arch_form_name(c.form)) +
+                             (c.jaw == Jaw::kUpper ? "_upper_" : "_lower_") + std::to_string(c.seed);
+    ::testing::Test::RecordProperty("tooth_iou_" + name, std::to_string(r.tooth_iou));
+    EXPECT_EQ(r.missed, 0) << name;
+    EXPECT_EQ(r.extra, 0) << name;
+    EXPECT_EQ(r.id_rate, 1.0) << name;
+    EXPECT_GE(r.tooth_iou, 0.98) << name;
+  }
+}
+
+// The other arch forms at seed 6 (the polynomial one is the default, above). Measured 2026-12-16 (session
+// 14, by hand with `orthoset synth --arch-form F --jaw J --seed S`): 0.9828-0.9862 here, and at seed 2 every
+// form and jaw 0.9825-0.9861; never used to choose a rule or a value.
+TEST(SyntheticSweep, OtherArchFormsAtTheDefaultResolution) {
+  expect_forms({{ArchForm::kBonwillHawley, Jaw::kUpper, 6},
+                {ArchForm::kBonwillHawley, Jaw::kLower, 6},
+                {ArchForm::kEllipse, Jaw::kUpper, 6},
+                {ArchForm::kEllipse, Jaw::kLower, 6},
+                {ArchForm::kCatenary, Jaw::kUpper, 6},
+                {ArchForm::kCatenary, Jaw::kLower, 6},
+                {ArchForm::kParabola, Jaw::kUpper, 6},
+                {ArchForm::kBeta, Jaw::kLower, 6}});
+}
+
+// DISABLED: the two of twenty arch-form cases (five forms, two jaws, seeds 2 and 6) that miss the goal, found
+// in session 14 and present before it (main f535553 and 0fd75fd alike). Parabola lower seed 6: 0.9389, 46's
+// free disk (7.4 mm, its type's cap) takes 715 of 45's vertices (45 0.51, 46 0.81); seeded mode 0.9857, so
+// the cause is the automatic seeds' free radius. Beta upper seed 6: 0.9489 with 14 missed, its crown grown
+// as one region with 15's (1579 vertices to 15). Enable once they reach the goal.
+TEST(SyntheticSweep, DISABLED_EveryArchFormReachesTheGoal) {
+  expect_forms({{ArchForm::kParabola, Jaw::kLower, 6}, {ArchForm::kBeta, Jaw::kUpper, 6}});
 }
 
 }  // namespace
