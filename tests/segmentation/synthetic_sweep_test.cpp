@@ -47,7 +47,8 @@ void expect_sweep(Jaw jaw, std::initializer_list<SweepCase> cases) {
 // back; what is left is the papillae's first gum ring (213 of its 452 wrong vertices; 50 crown-to-crown),
 // as on 20k (SyntheticSegmentation.DISABLED_ReachesTheIssueGoal). seg17d: 0.9811, the goal, since a crown
 // vertex beside a papilla whose normal faces the gingiva's way goes to the gingiva (release_gum_on_normals,
-// contact_refinement.hpp, in settle_contacts_until_stable).
+// contact_refinement.hpp, in settle_contacts_until_stable); 0.9808 with the final flood after the numbering
+// (session 14).
 TEST(SyntheticSweep, UpperArchesAtTheDefaultResolution) {
   expect_sweep(Jaw::kUpper,
                {{7, 0.98}, {8, 0.98}, {9, 0.98}, {10, 0.98}, {11, 0.98}, {12, 0.98}, {13, 0.98}, {14, 0.98}});
