@@ -32,6 +32,26 @@ int other_crown_next_to(const MeshTopology& topo, const std::vector<int>& labels
   return b;
 }
 
+// A rule's per-vertex scratch arrays, kept per thread between calls (all zero between calls).
+struct BallScratch {
+  std::vector<char> is_seed, seen, has_normal;
+  std::vector<Vec3> normal;  // unit normals, valid where has_normal
+  void fit(int n) {
+    if (is_seed.size() == static_cast<size_t>(n)) return;
+    is_seed.assign(static_cast<size_t>(n), 0);
+    seen.assign(static_cast<size_t>(n), 0);
+    has_normal.assign(static_cast<size_t>(n), 0);
+    normal.assign(static_cast<size_t>(n), Vec3::Zero());
+  }
+};
+
+// Sets is_seed to `value` at the seeds' vertices (those on the mesh).
+void mark_seeds(std::vector<char>& is_seed, std::span<const Seed> seeds, char value) {
+  const int n = static_cast<int>(is_seed.size());
+  for (const Seed& s : seeds)
+    if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = value;
+}
+
 }  // namespace
 
 int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
@@ -39,16 +59,13 @@ int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::s
                               std::span<const int> region, std::vector<int>* changed) {
   if (!(options.plane_radius > 0)) return 0;
   const int n = topo.num_vertices();
-  thread_local std::vector<char> is_seed, seen, has_normal;  // per thread, all zero between calls
-  thread_local std::vector<Vec3> normal;                     // unit normals, valid where has_normal
-  if (is_seed.size() != static_cast<size_t>(n)) {
-    is_seed.assign(static_cast<size_t>(n), 0);
-    seen.assign(static_cast<size_t>(n), 0);
-    has_normal.assign(static_cast<size_t>(n), 0);
-    normal.assign(static_cast<size_t>(n), Vec3::Zero());
-  }
-  for (const Seed& s : seeds)
-    if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 1;
+  thread_local BallScratch scratch;  // per thread, one per rule
+  scratch.fit(n);
+  mark_seeds(scratch.is_seed, seeds, 1);
+  std::vector<char>& is_seed = scratch.is_seed;
+  std::vector<char>& seen = scratch.seen;
+  std::vector<char>& has_normal = scratch.has_normal;
+  std::vector<Vec3>& normal = scratch.normal;
   thread_local std::vector<std::pair<int, int>> changes;
   thread_local std::vector<int> near, normals_made;
   changes.clear();
@@ -117,8 +134,7 @@ int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::s
     if (changed) changed->push_back(v);
   }
   for (int w : normals_made) has_normal[static_cast<size_t>(w)] = 0;
-  for (const Seed& s : seeds)
-    if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 0;
+  mark_seeds(is_seed, seeds, 0);
   return static_cast<int>(changes.size());
 }
 
@@ -131,8 +147,7 @@ int refine_contacts(const Mesh& mesh, const MeshTopology& topo, std::span<const 
     is_seed.assign(static_cast<size_t>(n), 0);
     seen.assign(static_cast<size_t>(n), 0);
   }
-  for (const Seed& s : seeds)
-    if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 1;
+  mark_seeds(is_seed, seeds, 1);
   thread_local std::vector<std::pair<int, int>> changes;
   thread_local std::vector<int> near, ring, next;
   changes.clear();
@@ -174,8 +189,7 @@ int refine_contacts(const Mesh& mesh, const MeshTopology& topo, std::span<const 
   else
     for (int v : region) decide(v);
   for (const auto& [v, l] : changes) labels[static_cast<size_t>(v)] = l;
-  for (const Seed& s : seeds)
-    if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 0;
+  mark_seeds(is_seed, seeds, 0);
   return static_cast<int>(changes.size());
 }
 
@@ -184,16 +198,13 @@ int release_gum_on_normals(const Mesh& mesh, const MeshTopology& topo, std::span
                            std::span<const int> region, std::vector<int>* changed) {
   if (!(options.gum_radius > 0) || !(options.gum_contact_distance > 0)) return 0;
   const int n = topo.num_vertices();
-  thread_local std::vector<char> is_seed, seen, has_normal;  // per thread, all zero between calls
-  thread_local std::vector<Vec3> normal;                     // unit normals, valid where has_normal
-  if (is_seed.size() != static_cast<size_t>(n)) {
-    is_seed.assign(static_cast<size_t>(n), 0);
-    seen.assign(static_cast<size_t>(n), 0);
-    has_normal.assign(static_cast<size_t>(n), 0);
-    normal.assign(static_cast<size_t>(n), Vec3::Zero());
-  }
-  for (const Seed& s : seeds)
-    if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 1;
+  thread_local BallScratch scratch;  // per thread, one per rule
+  scratch.fit(n);
+  mark_seeds(scratch.is_seed, seeds, 1);
+  std::vector<char>& is_seed = scratch.is_seed;
+  std::vector<char>& seen = scratch.seen;
+  std::vector<char>& has_normal = scratch.has_normal;
+  std::vector<Vec3>& normal = scratch.normal;
   // Per vertex, made once per call with its normal: the lowest and highest crown label among its
   // neighbours (0 = none) and whether one of them is gingiva, so that each side's contested row is read
   // without walking the neighbours again for every ball it falls in.
@@ -333,8 +344,7 @@ int release_gum_on_normals(const Mesh& mesh, const MeshTopology& topo, std::span
     if (changed) changed->push_back(v);
   }
   for (int w : normals_made) has_normal[static_cast<size_t>(w)] = 0;
-  for (const Seed& s : seeds)
-    if (s.vertex >= 0 && s.vertex < n) is_seed[static_cast<size_t>(s.vertex)] = 0;
+  mark_seeds(is_seed, seeds, 0);
   return static_cast<int>(changes.size());
 }
 
