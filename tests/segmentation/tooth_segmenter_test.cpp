@@ -42,6 +42,16 @@ double tooth_iou(const std::vector<int>& pred, const LabelSet& gt) {
   return score_segmentation(gt, p).tooth_iou_all;
 }
 
+// The IoU of tooth `fdi` between the predicted labels and the ground truth (0 where neither has it).
+double fdi_iou(const std::vector<int>& pred, const LabelSet& gt, int fdi) {
+  int both = 0, either = 0;
+  for (size_t v = 0; v < pred.size(); ++v) {
+    both += pred[v] == fdi && gt.labels[v] == fdi;
+    either += pred[v] == fdi || gt.labels[v] == fdi;
+  }
+  return either > 0 ? static_cast<double>(both) / either : 0.0;
+}
+
 // Seeded mode on real scans of two datasets: every tooth found, and the measured quality holds.
 TEST(ToothSegmenter, SeededModeOnRealScans) {
   ORTHOSET_REQUIRE_SHARED_DATA();
@@ -72,18 +82,10 @@ TEST(ToothSegmenter, CrownShapedSeedsKeepBothCuspsOfUpperPremolars) {
     seg.set_seeds(gt_seeds(s));
     return seg.labels();
   };
-  auto iou = [&](const std::vector<int>& labels, int fdi) {
-    int both = 0, either = 0;
-    for (size_t v = 0; v < labels.size(); ++v) {
-      both += labels[v] == fdi && s.gt.labels[v] == fdi;
-      either += labels[v] == fdi || s.gt.labels[v] == fdi;
-    }
-    return static_cast<double>(both) / either;
-  };
   const std::vector<int> round = segment(false), shaped = segment(true);
   for (int fdi : {14, 15, 25}) {
-    EXPECT_LT(iou(round, fdi), 0.55) << fdi;
-    EXPECT_GT(iou(shaped, fdi), 0.9) << fdi;
+    EXPECT_LT(fdi_iou(round, s.gt, fdi), 0.55) << fdi;
+    EXPECT_GT(fdi_iou(shaped, s.gt, fdi), 0.9) << fdi;
   }
   EXPECT_GT(tooth_iou(shaped, s.gt), tooth_iou(round, s.gt) + 0.1);
 }
@@ -105,17 +107,9 @@ TEST(ToothSegmenter, CrownCentresKeepBothHalvesOfUpperPremolars) {
       seg.set_seeds(gt_seeds(s));
       return seg.labels();
     };
-    auto iou = [&](const std::vector<int>& labels) {
-      int both = 0, either = 0;
-      for (size_t v = 0; v < labels.size(); ++v) {
-        both += labels[v] == fdi && s.gt.labels[v] == fdi;
-        either += labels[v] == fdi || s.gt.labels[v] == fdi;
-      }
-      return static_cast<double>(both) / either;
-    };
     const std::vector<int> plain = segment(false), centred = segment(true);
-    EXPECT_LT(iou(plain), 0.55) << id << " " << fdi;
-    EXPECT_GT(iou(centred), 0.8) << id << " " << fdi;
+    EXPECT_LT(fdi_iou(plain, s.gt, fdi), 0.55) << id << " " << fdi;
+    EXPECT_GT(fdi_iou(centred, s.gt, fdi), 0.8) << id << " " << fdi;
     EXPECT_GT(tooth_iou(centred, s.gt), tooth_iou(plain, s.gt)) << id;
   }
 }
@@ -125,14 +119,6 @@ TEST(ToothSegmenter, CrownCentresKeepBothHalvesOfUpperPremolars) {
 // 0.59 / 0.71 -> 0.90 / 0.92, iosseg-046-lower 41 0.68 -> 0.92, measured; no tooth lost more than 0.02).
 TEST(ToothSegmenter, CellsKeepLowerIncisorsFromTheirNeighbours) {
   ORTHOSET_REQUIRE_SHARED_DATA();
-  auto iou = [](const Scan& s, const std::vector<int>& labels, int fdi) {
-    int both = 0, either = 0;
-    for (size_t v = 0; v < labels.size(); ++v) {
-      both += labels[v] == fdi && s.gt.labels[v] == fdi;
-      either += labels[v] == fdi || s.gt.labels[v] == fdi;
-    }
-    return static_cast<double>(both) / either;
-  };
   for (const auto& [id, teeth] : std::vector<std::pair<std::string, std::vector<int>>>{
            {"iosseg-076-lower", {31, 43}}, {"iosseg-046-lower", {41}}}) {
     const Scan s = load(id);
@@ -146,8 +132,8 @@ TEST(ToothSegmenter, CellsKeepLowerIncisorsFromTheirNeighbours) {
     };
     const std::vector<int> without = segment(false), with = segment(true);
     for (int fdi : teeth) {
-      EXPECT_LT(iou(s, without, fdi), 0.75) << id << " " << fdi;
-      EXPECT_GT(iou(s, with, fdi), 0.85) << id << " " << fdi;
+      EXPECT_LT(fdi_iou(without, s.gt, fdi), 0.75) << id << " " << fdi;
+      EXPECT_GT(fdi_iou(with, s.gt, fdi), 0.85) << id << " " << fdi;
     }
     EXPECT_GT(tooth_iou(with, s.gt), tooth_iou(without, s.gt)) << id;
   }
