@@ -149,7 +149,7 @@ SyntheticScores score_synthetic(Jaw jaw, int seed, bool closed) {
   gt.labels = arch.labels.labels;
   auto score = [&](const ToothSegmenter& seg) {
     LabelSet pred;
-    pred.labels = unweld(seg.labels(), w.to_welded);
+    pred.labels = unweld(seg.labels(), to_welded_by_faces(seg.labels(), w.to_welded, arch.mesh));
     return score_segmentation(gt, pred);
   };
   SyntheticScores out;

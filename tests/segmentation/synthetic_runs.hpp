@@ -26,7 +26,7 @@ inline ScoredLabels segment_synthetic_arch(const SynthArch& arch, const Segmenta
   segment_automatically(seg, automatic);
   LabelSet gt, pred;
   gt.labels = arch.labels.labels;
-  pred.labels = unweld(seg.labels(), w.to_welded);
+  pred.labels = unweld(seg.labels(), to_welded_by_faces(seg.labels(), w.to_welded, arch.mesh));
   const SegmentationScore score = score_segmentation(gt, pred);
   return {std::move(pred.labels), score};
 }

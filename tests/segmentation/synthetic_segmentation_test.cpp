@@ -56,7 +56,7 @@ std::vector<int> seeded_labels(const SynthArch& arch) {
     seeds.push_back({w.to_welded[static_cast<size_t>(c.vertex)], c.label});
   ToothSegmenter seg(w.mesh, with_centred_seeds({}));
   seg.set_seeds(seeds);
-  return unweld(seg.labels(), w.to_welded);
+  return unweld(seg.labels(), to_welded_by_faces(seg.labels(), w.to_welded, arch.mesh));
 }
 
 // The demo case's options (scripts/demo.sh: `orthoset synth --jaw both --seed 1 --crowding 2 --vertices
@@ -145,7 +145,7 @@ std::pair<SegmentationScore, SegmentationScore> demo_scores() {
     segment_automatically(seg, ao);
     LabelSet gt, pred;
     gt.labels = arch.labels.labels;
-    pred.labels = unweld(seg.labels(), w.to_welded);
+    pred.labels = unweld(seg.labels(), to_welded_by_faces(seg.labels(), w.to_welded, arch.mesh));
     return score_segmentation(gt, pred);
   };
   return {score(Jaw::kUpper, demo.upper), score(Jaw::kLower, demo.lower)};
