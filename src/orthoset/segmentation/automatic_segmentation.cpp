@@ -1083,9 +1083,8 @@ void reflooded_from_centres(ToothSegmenter& seg, std::span<const double> area, c
     // type's width + free_radius_margin) and, as in the second pass, within its region's distance to the
     // gingiva less gum_clearance: the disk, which ignores every barrier, stays on what the region held.
     // It is the seed's own: the seeds stay automatic ones (no crown shape when a case replays them).
-    const double width = typical_crown_width(c.label);
-    double free = so.centred_seed_free_radius;
-    if (so.free_radius_margin >= 0 && width > 0) free = std::min(free, 0.5 * width + so.free_radius_margin);
+    const double capped = crown_free_radius(c.label, so.centred_seed_free_radius, so.free_radius_margin);
+    double free = capped < 0 ? so.centred_seed_free_radius : capped;
     if (o.gum_clearance >= 0)
       free = std::max(0.0, std::min({free, to_gum[static_cast<size_t>(c.vertex)] - o.gum_clearance,
                                      front_free_radius(c.label, o)}));

@@ -43,6 +43,12 @@ double typical_crown_width(int fdi) {
   return textbook_crown_width(fdi);
 }
 
+double crown_free_radius(int fdi, double free_radius, double margin) {
+  const double half = 0.5 * typical_crown_width(fdi);
+  if (margin < 0 || half <= 0) return -1;
+  return std::min(free_radius, half + margin);
+}
+
 double typical_crown_depth(int fdi) {
   static constexpr std::array<double, 9> kUpper{0, 7.0, 6.0, 8.0, 9.0, 9.0, 11.0, 11.0, 10.0};
   static constexpr std::array<double, 9> kLower{0, 6.0, 6.5, 7.5, 7.5, 8.0, 10.5, 10.0, 9.5};

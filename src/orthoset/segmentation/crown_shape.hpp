@@ -24,6 +24,10 @@ namespace orthoset {
 /// ToothSegmenter's crown radius): textbook_crown_width of crown_widths.hpp, the module's one table of
 /// widths; 0 for any other number.
 double typical_crown_width(int fdi);
+/// mm: a numbered tooth's free radius, `free_radius` capped at half its typical_crown_width plus `margin`
+/// (so that a small tooth's free disk does not reach over its neighbour); -1 for a tooth of no known type
+/// or a negative margin (the caller's own value then holds).
+double crown_free_radius(int fdi, double free_radius, double margin);
 /// mm: the bucco-lingual crown depth of a permanent tooth's type (FDI 11-48, textbook means); 0 for any
 /// other number.
 double typical_crown_depth(int fdi);

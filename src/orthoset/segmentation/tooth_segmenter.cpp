@@ -26,15 +26,6 @@ double crown_radius(int fdi, double margin) {
   return 0.5 * width + margin;
 }
 
-// A numbered tooth's free radius (GrowingOptions::tooth_free_radius, mm): at most half its mean crown
-// width plus `margin`, so that a small tooth's free disk does not reach over its neighbour. -1 (the
-// options' value) for a tooth not numbered yet or a negative margin.
-double free_radius(int fdi, double options_free, double margin) {
-  const double half = crown_radius(fdi, 0.0);
-  if (margin < 0 || half <= 0) return -1;
-  return std::min(options_free, half + margin);
-}
-
 // Appends to `vertices` (all flagged in `flags`) the vertices within `rings` rings of those from index
 // `from` on, flagging them. Returns where the last ring added starts (`from` when none is): the vertices
 // before it have all their neighbours flagged, so a later call may start there and append the same
@@ -175,7 +166,8 @@ int ToothSegmenter::region_id(int seed_index) const {
 std::vector<Seed> ToothSegmenter::growth_seeds() const {
   std::vector<Seed> out;
   for (size_t i = 0; i < seeds_.size(); ++i) {
-    double free = free_radius(seeds_[i].fdi, options_.growing.tooth_free_radius, options_.free_radius_margin);
+    double free =
+        crown_free_radius(seeds_[i].fdi, options_.growing.tooth_free_radius, options_.free_radius_margin);
     if (seeds_[i].free_radius >= 0)
       free = std::min(free < 0 ? options_.growing.tooth_free_radius : free, seeds_[i].free_radius);
     out.push_back({seeds_[i].vertex, region_id(static_cast<int>(i)),
