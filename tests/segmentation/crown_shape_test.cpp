@@ -204,7 +204,8 @@ struct Grid {
 
 // An upper premolar's crown, the arch along x: a plateau of radius 3.5 mm round (0, 3) ringed by a groove,
 // seeded 1.5 mm from its buccal edge (y = 1; free radius 0.5 mm). Its centre lies at the plateau's middle
-// across the arch, on the seed's line across it (x stays); other types, a seed with no neighbour in its arch
+// across the arch, on the seed's line across it (x stays); a lower premolar's too; other types (canines,
+// lower molars), a seed with no neighbour in its arch
 // and a seed at the middle already get none.
 TEST(CrownShape, CrownCentresLieAtTheCoresMiddleAcrossTheArch) {
   const Grid g;
@@ -238,9 +239,12 @@ TEST(CrownShape, CrownCentresLieAtTheCoresMiddleAcrossTheArch) {
   EXPECT_GT(g.mesh.positions[static_cast<size_t>(off)].y(), 2.0);
   // A molar at the end of its row has one neighbour: still a centre.
   EXPECT_GE(centre_of(17, 0, 1, true), 0);
-  // Canines, lower teeth, no neighbour, no number: none.
+  // A lower premolar gets one as well (seg18e); canines, lower molars, no neighbour, no number: none.
+  const int lower = centre_of(45, 0, 1, true);
+  ASSERT_GE(lower, 0);
+  EXPECT_GT(g.mesh.positions[static_cast<size_t>(lower)].y(), 2.3);
   EXPECT_EQ(centre_of(13, 0, 1, true), -1);
-  EXPECT_EQ(centre_of(45, 0, 1, true), -1);
+  EXPECT_EQ(centre_of(46, 0, 1, true), -1);
   EXPECT_EQ(centre_of(14, 0, 1, false), -1);
   EXPECT_EQ(centre_of(0, 0, 1, true), -1);
   // A seed at the plateau's middle stays the only origin (or one a vertex away).
@@ -249,6 +253,7 @@ TEST(CrownShape, CrownCentresLieAtTheCoresMiddleAcrossTheArch) {
     EXPECT_LT((g.mesh.positions[static_cast<size_t>(mid)] - middle).norm(), 0.3);
   }
   EXPECT_TRUE(centres_crown(14) && centres_crown(28) && !centres_crown(13) && !centres_crown(36));
+  EXPECT_TRUE(centres_crown(34) && centres_crown(45) && !centres_crown(33) && !centres_crown(46));
 }
 
 // The flood starts from a seed's centre vertex too, with the seed's label and radii measured from there:

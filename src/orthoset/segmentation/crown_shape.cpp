@@ -114,7 +114,8 @@ std::vector<CrownCell> crown_cells(std::span<const PlacedSeed> seeds) {
 
 bool centres_crown(int fdi) {
   const auto [quadrant, position] = quadrant_position(fdi);
-  return (quadrant == 1 || quadrant == 2) && position >= 4;
+  if (quadrant == 1 || quadrant == 2) return position >= 4;
+  return (quadrant == 3 || quadrant == 4) && (position == 4 || position == 5);
 }
 
 std::vector<int> crown_centres(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,

@@ -60,7 +60,9 @@ struct CrownCell {
 std::vector<CrownCell> crown_cells(std::span<const PlacedSeed> seeds);
 
 /// Whether a tooth type's seed gets a crown centre (crown_centres): the upper premolars and molars
-/// (FDI 14-18, 24-28).
+/// (FDI 14-18, 24-28) and the lower premolars (34, 35, 44, 45). Not the lower molars (seeded mean tooth
+/// IoU over the 68 lower scans: none 0.9355, premolars 0.9372, premolars and molars 0.9371, molars alone
+/// 0.9342; docs/segmentation.md, "Seeded outlines, round 18 (seg18e)").
 bool centres_crown(int fdi);
 
 struct CrownCentreOptions {

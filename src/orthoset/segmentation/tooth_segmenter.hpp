@@ -61,10 +61,10 @@ struct SegmentationOptions {
   /// neighbours along the arch (crown_cells, crown_shape.hpp; Seed::cell_scale). On the 157 real scans,
   /// seeded (docs/segmentation.md, "Seeded mode, round 15 (seg15c)"): mean tooth IoU 0.9325 -> 0.9331.
   bool crown_cells = true;
-  /// With crown_shaped_seeds: a seed of the user's on an upper premolar or molar also floods from its
+  /// With crown_shaped_seeds: a seed of the user's on a premolar or an upper molar also floods from its
   /// crown's centre (crown_centres, crown_shape.hpp; Seed::centre_vertex). On the 157 real scans, seeded
   /// (docs/segmentation.md, "Seeded misses, round 17 (seg17c)"): mean tooth IoU 0.9345 -> 0.9361, missed
-  /// 13 -> 11, TSA 0.9620 -> 0.9635.
+  /// 13 -> 11, TSA 0.9620 -> 0.9635; with the lower premolars ("Seeded outlines, round 18 (seg18e)").
   bool crown_centres = true;
   /// mm: a numbered tooth (FDI known: seeded mode, or corrections after numbering) grows with
   /// tooth_radius = half the mean mesio-distal width of its type + this; < 0: growing.tooth_radius for
