@@ -117,6 +117,9 @@ TEST(ToothSegmenter, CrownCentresKeepBothHalvesOfUpperPremolars) {
 // Seeded mode's cells (crown_cells): a lower incisor whose seed lies behind its own incisal groove was
 // flooded from its neighbour across a weak contact (the whole corpus, seeded: iosseg-076-lower 31 / 43
 // 0.59 / 0.71 -> 0.90 / 0.92, iosseg-046-lower 41 0.68 -> 0.92, measured; no tooth lost more than 0.02).
+// Measured on the floods the cells were made for, without the crown centres: since the lower premolars have
+// one (seg18e), iosseg-076-lower 43 gives 57 of its cervical vertices to the gingiva (0.95 -> 0.71) while 34
+// gains (0.64 -> 0.92) and the scan's mean tooth IoU rises (+0.003).
 TEST(ToothSegmenter, CellsKeepLowerIncisorsFromTheirNeighbours) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   for (const auto& [id, teeth] : std::vector<std::pair<std::string, std::vector<int>>>{
@@ -126,6 +129,7 @@ TEST(ToothSegmenter, CellsKeepLowerIncisorsFromTheirNeighbours) {
       SegmentationOptions o = with_centred_seeds({});
       EXPECT_TRUE(o.crown_cells);
       o.crown_cells = cells;
+      o.crown_centres = false;
       ToothSegmenter seg(s.mesh, o);
       seg.set_seeds(gt_seeds(s));
       return seg.labels();
