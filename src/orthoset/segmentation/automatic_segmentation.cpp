@@ -1,5 +1,6 @@
 #include "orthoset/segmentation/automatic_segmentation.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -12,6 +13,7 @@
 #include "orthoset/segmentation/crown_shape.hpp"
 #include "orthoset/segmentation/edge_distance.hpp"
 #include "orthoset/segmentation/feature_region.hpp"
+#include "orthoset/segmentation/final_flood.hpp"
 #include "orthoset/segmentation/jaw_cues.hpp"
 #include "orthoset/segmentation/seeds_from_labels.hpp"
 
@@ -1070,9 +1072,11 @@ double central_pair_share(const ToothSegmenter& seg, std::span<const double> are
 }
 
 // The final flood (AutomaticOptions::final_central_flood): every tooth grown again from its seeds and one
-// more at its region's central vertex, its number kept, unless a tooth is lost or its region falls under
-// final_flood_min_share of its area before it (then the seeds before it are set again).
+// more at its region's central vertex, its number kept; a tooth whose region runs off its grooves
+// (final_flood_groove_share) keeps its seeds before it, and where a tooth is lost or its region falls under
+// final_flood_min_share of its area before it, the seeds before it are set again.
 void reflooded_from_centres(ToothSegmenter& seg, std::span<const double> area, const AutomaticOptions& o) {
+  const std::vector<int> labels_before = seg.labels();
   const std::map<int, double> before = tooth_areas(seg, area);
   if (before.empty()) return;
   const SegmentationOptions& so = seg.options();
@@ -1091,8 +1095,20 @@ void reflooded_from_centres(ToothSegmenter& seg, std::span<const double> area, c
     seeds.push_back({c.vertex, c.label, free});
   }
   const std::vector<ToothSeed> previous = seg.seeds();
-  seeds.insert(seeds.end(), previous.begin(), previous.end());
-  seg.set_centred_seeds(std::move(seeds));
+  auto with_previous = [&](std::vector<ToothSeed> centred) {
+    centred.insert(centred.end(), previous.begin(), previous.end());
+    return centred;
+  };
+  seg.set_centred_seeds(with_previous(seeds));
+  if (o.final_flood_groove_share > 0) {
+    const std::vector<int> leaked = teeth_off_their_grooves(seg.topology(), labels_before, seg.labels(),
+                                                            seg.feature_region(), o.final_flood_groove_share);
+    if (!leaked.empty()) {
+      std::erase_if(seeds,
+                    [&](const ToothSeed& s) { return std::ranges::find(leaked, s.fdi) != leaked.end(); });
+      seg.set_centred_seeds(with_previous(std::move(seeds)));
+    }
+  }
   const std::map<int, double> after = tooth_areas(seg, area);
   bool kept = after.size() == before.size();
   for (const auto& [fdi, a] : before) {

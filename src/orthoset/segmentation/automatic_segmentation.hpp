@@ -273,6 +273,15 @@ struct AutomaticOptions {
   /// with it (idle, alternated; goal 3 s), the 16k one about +15 % (goal 0.5 s).
   bool final_central_flood = true;
   double final_flood_min_share = 0.9;
+  /// Before that check, a tooth whose regrown region runs off its grooves keeps the seeds it had before
+  /// the final flood (the arch floods once more): its gum outline lies under final_flood_groove_share on
+  /// or next to the feature region, and less so than its region's before (teeth_off_their_grooves,
+  /// final_flood.hpp). A region bounded by the gingival groove has nearly all its gum outline there; one
+  /// that flooded the gum past a weak groove ends off it (iosseg-070-upper's 17 took 16's crown half and
+  /// the gum beside it, groove share 0.87 -> 0.53, IoU 0.92 -> 0.49). 0: off. On the corpus
+  /// (docs/segmentation.md, "Final flood and worst scans, round 18 (seg18d)"): mean tooth IoU 0.9297 ->
+  /// 0.9299, FDI id 0.9542 -> 0.9546, missed / extra 62 / 40 -> 61 / 39.
+  double final_flood_groove_share = 0.8;
   bool split_double_front_crowns = true;
   double double_crown_share = 1.7;
   double double_crown_width_share = 1.6;
