@@ -339,31 +339,40 @@ void ToothSegmenter::local_segment(const std::vector<int>& touched, const std::v
 }
 
 void ToothSegmenter::full_outlines(const std::vector<Seed>& seeds, const std::vector<int>& flood,
-                                   std::vector<int>& precut, std::vector<int>& labels) const {
-  // Full run: flood -> outline refinement -> clean-up -> (kept: the labels before the cut) -> cut -> tidy.
+                                   std::vector<int>& precut, std::vector<int>& cut,
+                                   std::vector<int>& labels) const {
+  // Full run: flood -> outline refinement -> clean-up -> (kept: the labels before the cut) -> cut -> (kept:
+  // the cut's labels) -> contact rules (fine mesh) -> tidy. The cut and the contact rules are
+  // smooth_outlines' steps of a full run, taken one by one to keep the labels between them.
   precut = flood;
   for (int& l : precut)
     if (l < 0) l = 0;
   refine_outlines(mesh_, topo_, barrier_, seeds, precut, options_.growing, options_.smoothing);
   clean_labels(topo_, seeds, precut, options_.smoothing);
   labels = precut;
-  smooth_outlines(mesh_, topo_, barrier_, seeds, labels, options_.smoothing, {}, cut_concavity_,
-                  kept_seeds(seeds));
+  const std::vector<Seed> keep = kept_seeds(seeds);
+  for (int pass = 0; pass < options_.smoothing.cut_passes; ++pass)
+    cut_outlines(mesh_, topo_, barrier_, seeds, labels, options_.smoothing, {}, cut_concavity_, keep);
+  cut = labels;
+  if (!cut_concavity_.empty()) {
+    refine_contacts(mesh_, topo_, seeds, labels, options_.smoothing.contacts);
+    settle_contacts_until_stable(mesh_, topo_, seeds, labels, options_.smoothing.contacts, median_edge_);
+  }
   if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels);
 }
 
 std::vector<int> ToothSegmenter::full_run_labels() const {
   const std::vector<Seed> seeds = growth_seeds();
   const GrowthState g = grow_regions(mesh_, topo_, barrier_, seeds, options_.growing);
-  std::vector<int> precut, labels;
-  full_outlines(seeds, g.labels, precut, labels);
+  std::vector<int> precut, cut, labels;
+  full_outlines(seeds, g.labels, precut, cut, labels);
   return labels;
 }
 
 void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int> region,
                             std::span<const int> barrier_changed, size_t region_open_from) {
-  if (region.empty() || precut_.size() != growth_.labels.size()) {
-    full_outlines(seeds, growth_.labels, precut_, labels_);
+  if (region.empty() || precut_.size() != growth_.labels.size() || cut_.size() != precut_.size()) {
+    full_outlines(seeds, growth_.labels, precut_, cut_, labels_);
     report(options_.progress, 1.0, "done");
     return;
   }
@@ -418,7 +427,7 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
     // (whose neighbourhoods reach past what was re-cut), settle_contacts_until_stable on the kept area.
     const bool contacts = !cut_concavity_.empty();
     const int contact_rings = std::min(cut_context - kCheckedRings, options_.smoothing.contacts.rings + 1);
-    std::vector<int> old_labels, spill;
+    std::vector<int> old_labels, old_cut, spill;
     size_t grown_from = 0;
     for (int round = 0;; ++round) {
       size_t open = add_rings(topo_, reach, recut, mark_, grown_from);
@@ -429,14 +438,18 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
       open = add_rings(topo_, cut_context - kCheckedRings - contact_rings, recut, mark_, open);
       const size_t refined = recut.size();
       add_rings(topo_, contact_rings, recut, mark_, open);
+      // The cut works on cut_ (its context: a full run's cut labels, before the contact rules), the
+      // contact rules and the tidying on labels_ (from the cut's labels here, as in a full run).
       old_labels.clear();
+      old_cut.clear();
       for (size_t i = 0; i < recut.size(); ++i) {
         const auto v = static_cast<size_t>(recut[i]);
-        if (i >= cut_kept) old_labels.push_back(labels_[v]);
-        labels_[v] = precut_[v];
+        if (i >= cut_kept) old_labels.push_back(labels_[v]), old_cut.push_back(cut_[v]);
+        cut_[v] = precut_[v];
       }
-      smooth_outlines(mesh_, topo_, barrier_, seeds, labels_, options_.smoothing, recut, cut_concavity_,
+      smooth_outlines(mesh_, topo_, barrier_, seeds, cut_, options_.smoothing, recut, cut_concavity_,
                       kept_seeds(seeds));
+      for (int v : recut) labels_[static_cast<size_t>(v)] = cut_[static_cast<size_t>(v)];
       if (contacts) {
         const std::span<const int> all(recut);
         refine_contacts(mesh_, topo_, seeds, labels_, options_.smoothing.contacts, all.first(refined));
@@ -445,11 +458,15 @@ void ToothSegmenter::finish(const std::vector<Seed>& seeds, std::span<const int>
       }
       if (options_.smoothing.tidy) tidy_outlines(mesh_, topo_, seeds, labels_, recut);
       spill.clear();
-      for (size_t i = cut_kept; i < checked; ++i)
-        if (labels_[static_cast<size_t>(recut[i])] != old_labels[i - cut_kept]) spill.push_back(recut[i]);
+      for (size_t i = cut_kept; i < checked; ++i) {
+        const auto v = static_cast<size_t>(recut[i]);
+        if (labels_[v] != old_labels[i - cut_kept] || cut_[v] != old_cut[i - cut_kept])
+          spill.push_back(recut[i]);
+      }
       for (size_t i = cut_kept; i < recut.size(); ++i) {
         const auto v = static_cast<size_t>(recut[i]);
         labels_[v] = old_labels[i - cut_kept];
+        cut_[v] = old_cut[i - cut_kept];
         mark_[v] = 0;
       }
       // Where a full run would cut on a wider band than cut_rings (a mesh finer than cut_band / cut_rings:
@@ -574,6 +591,8 @@ void ToothSegmenter::relabel(int old_fdi, int new_fdi) {
     if (l == old_fdi) l = new_fdi;
   for (int& l : precut_)
     if (l == old_fdi) l = new_fdi;
+  for (int& l : cut_)
+    if (l == old_fdi) l = new_fdi;
   for (Seed& s : flood_seeds_)
     if (s.label == old_fdi) s.label = new_fdi;
 }
@@ -635,7 +654,7 @@ void ToothSegmenter::copy_state() {
                        [&] { before_.barrier = barrier_; }, [&] { before_.level = growth_.level; },
                        [&] { before_.dist = growth_.dist; }, [&] { before_.growth_labels = growth_.labels; },
                        [&] { before_.origin = growth_.origin; }, [&] { before_.labels = labels_; },
-                       [&] { before_.precut = precut_; });
+                       [&] { before_.precut = precut_; }, [&] { before_.cut = cut_; });
   before_valid_ = true;
 }
 
@@ -657,7 +676,7 @@ ToothSegmenter::PaintEdit ToothSegmenter::diff_state() {
       if (before[static_cast<size_t>(v)] != after[static_cast<size_t>(v)])
         out.emplace_back(v, before[static_cast<size_t>(v)], after[static_cast<size_t>(v)]);
   };
-  // Nine independent comparisons, side by side (each writes its own list).
+  // Ten independent comparisons, side by side (each writes its own list).
   if (sized)
     tbb::parallel_invoke(
         [&] {
@@ -672,7 +691,7 @@ ToothSegmenter::PaintEdit ToothSegmenter::diff_state() {
           diff_at(flooded_, before_.origin, growth_.origin, e.origin);
         },
         [&] { diff_into(before_.labels, labels_, e.labels); },
-        [&] { diff_into(before_.precut, precut_, e.precut); });
+        [&] { diff_into(before_.precut, precut_, e.precut); }, [&] { diff_into(before_.cut, cut_, e.cut); });
   else
     tbb::parallel_invoke([&] { diff_into(before_.boundary, boundary_, e.boundary); },
                          [&] { diff_into(before_.priority, thin_priority_, e.priority); },
@@ -682,7 +701,8 @@ ToothSegmenter::PaintEdit ToothSegmenter::diff_state() {
                          [&] { diff_into(before_.growth_labels, growth_.labels, e.growth_labels); },
                          [&] { diff_into(before_.origin, growth_.origin, e.origin); },
                          [&] { diff_into(before_.labels, labels_, e.labels); },
-                         [&] { diff_into(before_.precut, precut_, e.precut); });
+                         [&] { diff_into(before_.precut, precut_, e.precut); },
+                         [&] { diff_into(before_.cut, cut_, e.cut); });
   return e;
 }
 
@@ -692,7 +712,7 @@ void ToothSegmenter::copy_edit(const PaintEdit& e, bool after) {
       before_.barrier.size() == barrier_.size() && before_.level.size() == growth_.level.size() &&
       before_.dist.size() == growth_.dist.size() && before_.growth_labels.size() == growth_.labels.size() &&
       before_.origin.size() == growth_.origin.size() && before_.labels.size() == labels_.size() &&
-      before_.precut.size() == precut_.size();
+      before_.precut.size() == precut_.size() && before_.cut.size() == cut_.size();
   if (!same_sizes) {
     before_valid_ = false;
     return;
@@ -706,6 +726,7 @@ void ToothSegmenter::copy_edit(const PaintEdit& e, bool after) {
   apply_changes(e.origin, after, before_.origin);
   apply_changes(e.labels, after, before_.labels);
   apply_changes(e.precut, after, before_.precut);
+  apply_changes(e.cut, after, before_.cut);
 }
 
 void ToothSegmenter::restore(const PaintEdit& e, bool after) {
@@ -718,6 +739,7 @@ void ToothSegmenter::restore(const PaintEdit& e, bool after) {
   apply_changes(e.origin, after, growth_.origin);
   apply_changes(e.labels, after, labels_);
   apply_changes(e.precut, after, precut_);
+  apply_changes(e.cut, after, cut_);
 }
 
 void ToothSegmenter::forget_paint_edits() {
@@ -728,7 +750,7 @@ void ToothSegmenter::forget_paint_edits() {
     for (PaintEdit& e : *stack) {
       e.segmentation = false;
       e.level.clear(), e.dist.clear(), e.growth_labels.clear(), e.origin.clear(), e.labels.clear();
-      e.precut.clear();
+      e.precut.clear(), e.cut.clear();
     }
 }
 

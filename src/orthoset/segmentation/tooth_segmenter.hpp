@@ -217,10 +217,10 @@ class ToothSegmenter {
   /// rings are grown from there on).
   void finish(const std::vector<Seed>& seeds, std::span<const int> region = {},
               std::span<const int> barrier_changed = {}, size_t region_open_from = 0);
-  /// A full run's outline steps on the flood's labels `flood`: `precut` = refined and cleaned, `labels` =
-  /// then cut and tidied.
+  /// A full run's outline steps on the flood's labels `flood`: `precut` = refined and cleaned, `cut` = then
+  /// cut, `labels` = then the contact rules (fine mesh) and tidied.
   void full_outlines(const std::vector<Seed>& seeds, const std::vector<int>& flood, std::vector<int>& precut,
-                     std::vector<int>& labels) const;
+                     std::vector<int>& cut, std::vector<int>& labels) const;
 
   Mesh mesh_;
   SegmentationOptions options_;
@@ -240,8 +240,11 @@ class ToothSegmenter {
   GrowthState growth_;
   std::vector<int> labels_;
   std::vector<int> precut_;  ///< labels before the outline cut (refined, cleaned): what a change re-cuts from
-  std::vector<char> mark_;   ///< work flags, all zero between calls
-  std::vector<char> mask_;   ///< local_segment's re-flooded area and rethin's ball: all zero between calls
+  /// Labels after the outline cut, before the contact rules and the tidying: the context of a change's
+  /// local cut (a full run cuts before any contact rule; docs/segmentation.md, "Free disks, round 18").
+  std::vector<int> cut_;
+  std::vector<char> mark_;  ///< work flags, all zero between calls
+  std::vector<char> mask_;  ///< local_segment's re-flooded area and rethin's ball: all zero between calls
   std::vector<int> changed_barrier_;
   std::vector<int> stroke_ball_;   ///< the last stroke's re-thinned ball (rethin_and_barrier), ascending
   std::vector<int> flooded_;       ///< the free vertices of the stroke's floods (local_segment, in_stroke_)
@@ -258,12 +261,12 @@ class ToothSegmenter {
     bool segmentation = true;  ///< false: a seed changed since, only the feature's part is kept
     Changes<char> boundary;
     Changes<double> priority, barrier, level, dist;
-    Changes<int> growth_labels, origin, labels, precut;
+    Changes<int> growth_labels, origin, labels, precut, cut;
   };
   struct StateCopy {  ///< the arrays a stroke changes, copied before it (reused between strokes)
     std::vector<char> boundary;
     std::vector<double> priority, barrier, level, dist;
-    std::vector<int> growth_labels, origin, labels, precut;
+    std::vector<int> growth_labels, origin, labels, precut, cut;
   };
   /// Copies the state into before_ unless the copy is still equal to it (before_valid_).
   void copy_state();
