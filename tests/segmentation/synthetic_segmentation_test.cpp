@@ -133,6 +133,31 @@ TEST(SyntheticSegmentation, AutomaticModeOnHeldOutCoarseArches) {
   }
 }
 
+// Never tuned on (seg18c, 2026-12-16): closed arches at 20k, 30k and 50k vertices, automatic, default
+// options (`orthoset synth --seed S --vertices N`, `--jaw lower` for 20k seed 6, 30k seed 2, 50k seed 3).
+// Measured on main d00fcf5: 20k seeds 4 / 5 / 6 0.9257 / 0.9400 / 0.9456 (median edges 0.767 / 0.773 /
+// 0.679 mm: seeds 4 and 5 lie above SmoothingOptions::cut_fine_below, so neither the fine cut nor the
+// contact rules run there), 30k seeds 1 / 2 / 3 0.9709 / 0.9652 / 0.9679, 50k seeds 1 / 2 / 3 0.9776 /
+// 0.9783 / 0.9792; every tooth matched and numbered. Guarded 0.005 under those: short of the 0.98
+// as the tuned coarse arches are (docs/segmentation.md, "Coarse arches, round 18 (seg18c)": 7-9 % of the
+// outline rows' vertices are wrong at 20k as at 100k, and a row is 2.5x the share of a crown at 20k).
+TEST(SyntheticSegmentation, AutomaticModeOnCoarseArchesNeverTunedOn) {
+  for (const auto& [jaw, seed, vertices, floor] :
+       {std::tuple{Jaw::kUpper, 4, 20000, 0.92}, std::tuple{Jaw::kUpper, 5, 20000, 0.935},
+        std::tuple{Jaw::kLower, 6, 20000, 0.94}, std::tuple{Jaw::kUpper, 1, 30000, 0.965},
+        std::tuple{Jaw::kLower, 2, 30000, 0.96}, std::tuple{Jaw::kUpper, 3, 30000, 0.963},
+        std::tuple{Jaw::kUpper, 1, 50000, 0.972}, std::tuple{Jaw::kUpper, 2, 50000, 0.973},
+        std::tuple{Jaw::kLower, 3, 50000, 0.974}}) {
+    const auto r = segment_synthetic(jaw, static_cast<std::uint64_t>(seed), true, Jaw::kUnknown, vertices);
+    const std::string name = std::to_string(vertices / 1000) + "k_" + std::to_string(seed);
+    RecordProperty("tooth_iou_" + name, std::to_string(r.tooth_iou));
+    EXPECT_EQ(r.missed, 0) << name;
+    EXPECT_EQ(r.extra, 0) << name;
+    EXPECT_EQ(r.id_rate, 1.0) << name;
+    EXPECT_GE(r.tooth_iou, floor) << name;
+  }
+}
+
 // The demo case (demo_options(), then `orthoset segment --jaw`), automatic mode with the jaw given, default
 // options: upper and lower.
 std::pair<SegmentationScore, SegmentationScore> demo_scores() {
