@@ -26,6 +26,7 @@
 #include <utility>
 #include <vector>
 
+#include "orthoset/mesh/topology.hpp"
 #include "orthoset/segmentation/automatic_segmentation.hpp"
 #include "orthoset/segmentation/edge_distance.hpp"
 #include "orthoset/segmentation/seeds_from_labels.hpp"
@@ -133,14 +134,49 @@ TEST(SyntheticSegmentation, AutomaticModeOnHeldOutCoarseArches) {
   }
 }
 
+// Where a coarse arch's loss lies (seg18c, 2026-12-16): on the open upper arch, seed 1, and the closed lower
+// one, seed 2, at 20k vertices, automatic, default options, every wrong vertex lies in the ground truth's
+// outline rows (the first gum ring, the crowns' last row, the crown vertices next to another crown), and
+// 9.9 % / 9.7 % of those rows' vertices are wrong (192 of 1942, 169 of 1745): the rate of the 100k arches
+// (9.0-10.1 %, upper seed 1 and lower seed 2), which pass the 0.98, while the rows are 2.3x the share
+// of the crowns at 20k (0.29 of the crown vertices against 0.12-0.13). Guarded: at most 3 % of the wrong
+// vertices off the rows (no flood), at most 10.5 % of the rows wrong.
+TEST(SyntheticSegmentation, ACoarseArchErrsOnlyOnItsOutlineRows) {
+  for (const auto& [jaw, seed, closed] :
+       {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true}}) {
+    const SynthArch arch = test::synthetic_arch(jaw, seed, closed);
+    const std::vector<int> pred = test::segment_synthetic_arch(arch).labels;
+    const std::vector<int>& gt = arch.labels.labels;
+    const MeshTopology topo(arch.mesh);
+    int rows = 0, wrong = 0, wrong_in_rows = 0;
+    for (int v = 0; v < topo.num_vertices(); ++v) {
+      const int l = gt[static_cast<size_t>(v)];
+      bool row = false;  // v is gum next to a crown, or a crown next to anything else
+      for (int w : topo.vertex_neighbors(v)) {
+        const int lw = gt[static_cast<size_t>(w)];
+        row = row || (l == 0 ? lw > 0 : lw != l);
+      }
+      const bool bad = pred[static_cast<size_t>(v)] != l;
+      rows += row ? 1 : 0;
+      wrong += bad ? 1 : 0;
+      wrong_in_rows += bad && row ? 1 : 0;
+    }
+    RecordProperty("wrong_share_of_rows_" + std::to_string(seed),
+                   std::to_string(static_cast<double>(wrong_in_rows) / rows));
+    ASSERT_GT(wrong, 0) << seed;
+    EXPECT_GE(wrong_in_rows, 0.97 * wrong) << seed;
+    EXPECT_LE(wrong_in_rows, 0.105 * rows) << seed;
+  }
+}
+
 // Never tuned on (seg18c, 2026-12-16): closed arches at 20k, 30k and 50k vertices, automatic, default
 // options (`orthoset synth --seed S --vertices N`, `--jaw lower` for 20k seed 6, 30k seed 2, 50k seed 3).
 // Measured on main d00fcf5: 20k seeds 4 / 5 / 6 0.9257 / 0.9400 / 0.9456 (median edges 0.767 / 0.773 /
 // 0.679 mm: seeds 4 and 5 lie above SmoothingOptions::cut_fine_below, so neither the fine cut nor the
 // contact rules run there), 30k seeds 1 / 2 / 3 0.9709 / 0.9652 / 0.9679, 50k seeds 1 / 2 / 3 0.9776 /
 // 0.9783 / 0.9792; every tooth matched and numbered. Guarded 0.005 under those: short of the 0.98
-// as the tuned coarse arches are (docs/segmentation.md, "Coarse arches, round 18 (seg18c)": 7-9 % of the
-// outline rows' vertices are wrong at 20k as at 100k, and a row is 2.5x the share of a crown at 20k).
+// as the tuned coarse arches are (docs/segmentation.md, "Coarse arches, round 18 (seg18c)": 8-10 % of the
+// outline rows' vertices are wrong at 20k-50k as at 100k; ACoarseArchErrsOnlyOnItsOutlineRows).
 TEST(SyntheticSegmentation, AutomaticModeOnCoarseArchesNeverTunedOn) {
   for (const auto& [jaw, seed, vertices, floor] :
        {std::tuple{Jaw::kUpper, 4, 20000, 0.92}, std::tuple{Jaw::kUpper, 5, 20000, 0.935},
