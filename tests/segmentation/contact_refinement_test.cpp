@@ -143,6 +143,54 @@ TEST(SettleContactsOnPlanes, KeepsSeedsTheGumAndShallowContacts) {
   EXPECT_EQ(settle_contacts_on_planes(g.mesh, topo, {}, again, off), 0);
 }
 
+// On a coarse mesh (a 0.65 mm grid folded at slope 2: 1.45 mm edges across the crease, 1.5 mm the median
+// edge given) plane_radius (0.9 mm) holds no vertex off the contested rows, so the row given to crown 1
+// stays; with the mesh's median edge the planes are fitted over plane_wide_rings edges (3 mm) and the row
+// goes back, where both sides lie flat (RMS within plane_wide_flatness, 0.3 mm). Crown 2's side bumped by
+// 1.5 mm vertically (rows alternately up and down: about 0.6 mm RMS along its normal) leaves the decision
+// to the narrow fit again.
+TEST(SettleContactsOnPlanes, AWiderFitDecidesWhereBothSidesLieFlat) {
+  constexpr double kMedianEdge = 1.5;
+  const ContactOptions options;
+  for (const bool bumped : {false, true}) {
+    Fold g = folded_grid(16, 16, 0.65, 2.0);
+    if (bumped)
+      for (int j = 0; j < g.rows; ++j)
+        for (int i = g.columns / 2 + 2; i < g.columns; ++i)
+          g.mesh.positions[static_cast<size_t>(g.at(i, j))].z() += j % 2 == 0 ? 1.5 : -1.5;
+    const MeshTopology topo(g.mesh);
+    const std::vector<Seed> seeds{{g.at(0, g.rows / 2), 1}, {g.at(g.columns - 1, g.rows / 2), 2}};
+    std::vector<int> labels = one_row_off(g);
+    EXPECT_EQ(settle_contacts_on_planes(g.mesh, topo, seeds, labels, options), 0) << bumped;  // no edge
+    EXPECT_EQ(labels, one_row_off(g)) << bumped;
+    const int changed =
+        settle_contacts_on_planes(g.mesh, topo, seeds, labels, options, {}, nullptr, kMedianEdge);
+    if (bumped) {
+      EXPECT_EQ(changed, 0);
+      EXPECT_EQ(labels, one_row_off(g));
+    } else {
+      // The rows at the grid's ends lack part of their ball; every inner row goes back, crown 1 keeps its
+      // own.
+      EXPECT_EQ(changed, g.rows - 2);
+      for (int j = 1; j + 1 < g.rows; ++j) {
+        EXPECT_EQ(labels[static_cast<size_t>(g.at(g.columns / 2, j))], 2) << j;
+        EXPECT_EQ(labels[static_cast<size_t>(g.at(g.columns / 2 - 1, j))], 1) << j;
+      }
+    }
+  }
+  // plane_wide_flatness < 0 (or plane_wide_rings 0) turns the wide fit off.
+  for (const auto& [rings, flatness] : {std::pair{2.0, -1.0}, std::pair{0.0, 0.2}}) {
+    ContactOptions off;
+    off.plane_wide_rings = rings;
+    off.plane_wide_flatness = flatness;
+    const Fold g = folded_grid(16, 16, 0.65, 2.0);
+    std::vector<int> labels = one_row_off(g);
+    EXPECT_EQ(
+        settle_contacts_on_planes(g.mesh, MeshTopology(g.mesh), {}, labels, off, {}, nullptr, kMedianEdge),
+        0);
+  }
+}
+
 // settle_contacts_until_stable (boundary_smoothing.hpp) is this rule repeated; tested here with its grids.
 TEST(SettleContactsUntilStable, AContactLineSeveralRowsOffGoesBackOnAFineMesh) {
   // 0.1 mm edges (under plane_fine_below): crown 1 holds the three columns next to the crease on crown 2's

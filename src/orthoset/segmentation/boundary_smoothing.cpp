@@ -338,13 +338,14 @@ void settle_contacts_until_stable(const Mesh& mesh, const MeshTopology& topo, st
                                   std::span<const int> region) {
   if (!(options.plane_fine_below > 0) || options.plane_sweeps <= 1 || mesh.faces.empty() ||
       median_edge >= options.plane_fine_below) {
-    settle_contacts_on_planes(mesh, topo, seeds, labels, options, region);
+    settle_contacts_on_planes(mesh, topo, seeds, labels, options, region, nullptr, median_edge);
   } else {
     ContactOptions fine = options;
     fine.plane_radius = options.plane_fine_radius;
     repeat_until_stable(topo, labels.size(), region, options.plane_sweeps,
                         [&](std::span<const int> r, std::vector<int>* changed) {
-                          return settle_contacts_on_planes(mesh, topo, seeds, labels, fine, r, changed);
+                          return settle_contacts_on_planes(mesh, topo, seeds, labels, fine, r, changed,
+                                                           median_edge);
                         });
   }
   repeat_until_stable(topo, labels.size(), region, options.gum_sweeps,

@@ -56,7 +56,7 @@ void mark_seeds(std::vector<char>& is_seed, std::span<const Seed> seeds, char va
 
 int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
                               std::vector<int>& labels, const ContactOptions& options,
-                              std::span<const int> region, std::vector<int>* changed) {
+                              std::span<const int> region, std::vector<int>* changed, double median_edge) {
   if (!(options.plane_radius > 0)) return 0;
   const int n = topo.num_vertices();
   thread_local BallScratch scratch;  // per thread, one per rule
@@ -67,7 +67,7 @@ int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::s
   std::vector<char>& has_normal = scratch.has_normal;
   std::vector<Vec3>& normal = scratch.normal;
   thread_local std::vector<std::pair<int, int>> changes;
-  thread_local std::vector<int> near, normals_made;
+  thread_local std::vector<int> near, normals_made, side;
   changes.clear();
   normals_made.clear();
   // A vertex's unit normal (zero for a vertex without area), each made once per call.
@@ -80,14 +80,13 @@ int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::s
     }
     return normal[static_cast<size_t>(w)];
   };
-  const double r2 = options.plane_radius * options.plane_radius;
-  auto decide = [&](int v) {
-    const int a = labels[static_cast<size_t>(v)];
-    if (a <= 0 || is_seed[static_cast<size_t>(v)]) return;
-    const int b = other_crown_next_to(topo, labels, v);
-    if (b < 0) return;
-    // The vertices within plane_radius of v, reached through vertices within it.
+  // Each side's plane through the vertices within `radius` of v (v left out, each side off the contested
+  // row: none next to the other side's), and the decision it gives: 1 = v goes to b, 0 = v stays, -1 = no
+  // decision (too few vertices, the two faces do not face each other, or a side lies farther than
+  // `flatness` (RMS, mm; < 0 = no limit) off its plane).
+  auto vote = [&](int v, int a, int b, double radius, double flatness) {
     const Vec3& p = mesh.positions[static_cast<size_t>(v)];
+    const double r2 = radius * radius;
     near.assign(1, v);
     seen[static_cast<size_t>(v)] = 1;
     for (size_t k = 0; k < near.size(); ++k)
@@ -99,11 +98,11 @@ int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::s
         }
     Vec3 na = Vec3::Zero(), nb = Vec3::Zero(), ca = Vec3::Zero(), cb = Vec3::Zero();
     int ka = 0, kb = 0;
+    side.clear();
     for (int w : near) {
       seen[static_cast<size_t>(w)] = 0;
       const int lw = labels[static_cast<size_t>(w)];
       if (w == v || (lw != a && lw != b)) continue;
-      // Each side's plane from its vertices off the contested row (none next to the other side's).
       bool contested = false;
       for (int u : topo.vertex_neighbors(w))
         contested = contested || labels[static_cast<size_t>(u)] == a + b - lw;
@@ -111,19 +110,42 @@ int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::s
       const Vec3& nw = unit_normal(w);
       if (nw.squaredNorm() == 0) continue;
       const Vec3& q = mesh.positions[static_cast<size_t>(w)];
+      side.push_back(w);
       if (lw == a)
         na += nw, ca += q, ++ka;
       else
         nb += nw, cb += q, ++kb;
     }
-    if (ka < 3 || kb < 3 || na.norm() == 0 || nb.norm() == 0) return;
+    if (ka < 3 || kb < 3 || na.norm() == 0 || nb.norm() == 0) return -1;
     na.normalize(), nb.normalize(), ca /= ka, cb /= kb;
-    if (na.dot(nb) > options.plane_max_cosine) return;
+    if (na.dot(nb) > options.plane_max_cosine) return -1;
+    if (flatness >= 0) {
+      double sa = 0, sb = 0;
+      for (int w : side) {
+        const Vec3& q = mesh.positions[static_cast<size_t>(w)];
+        if (labels[static_cast<size_t>(w)] == a)
+          sa += std::pow((q - ca).dot(na), 2);
+        else
+          sb += std::pow((q - cb).dot(nb), 2);
+      }
+      if (sa > flatness * flatness * ka || sb > flatness * flatness * kb) return -1;
+    }
     // In a valley each side's normal leans toward the other side: (na - nb) . (ca - cb) < 0 with the
     // normals pointing out of the solid; the sign turns the heights so that it reads as one either way.
     const double sense = (na - nb).dot(ca - cb) < 0 ? 1.0 : -1.0;
     const double ha = sense * (p - ca).dot(na), hb = sense * (p - cb).dot(nb);
-    if (hb < ha) changes.emplace_back(v, b);
+    return hb < ha ? 1 : 0;
+  };
+  const double wide_radius = options.plane_wide_rings * median_edge;
+  const bool wide = wide_radius > options.plane_radius && options.plane_wide_flatness >= 0;
+  auto decide = [&](int v) {
+    const int a = labels[static_cast<size_t>(v)];
+    if (a <= 0 || is_seed[static_cast<size_t>(v)]) return;
+    const int b = other_crown_next_to(topo, labels, v);
+    if (b < 0) return;
+    int d = wide ? vote(v, a, b, wide_radius, options.plane_wide_flatness * median_edge) : -1;
+    if (d < 0) d = vote(v, a, b, options.plane_radius, -1.0);
+    if (d == 1) changes.emplace_back(v, b);
   };
   if (region.empty())
     for (int v = 0; v < n; ++v) decide(v);

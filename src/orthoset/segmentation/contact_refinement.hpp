@@ -46,6 +46,18 @@ struct ContactOptions {
   double plane_fine_below = 0.55;
   double plane_fine_radius = 1.2;  ///< mm
   int plane_sweeps = 8;
+  /// settle_contacts_on_planes with a median edge (settle_contacts_until_stable passes the mesh's): where
+  /// plane_wide_rings median edges reach past plane_radius (a mesh coarser than 0.45 mm; 0 = never), each
+  /// side's plane is first fitted over that wider ball, and decides only where both sides lie flat on their
+  /// planes (RMS distance at most plane_wide_flatness median edges; < 0 = never); elsewhere the fit over
+  /// plane_radius decides as before. At 20k vertices (0.6-0.7 mm edges) plane_radius holds about one ring,
+  /// so that hardly a vertex has 3 on each side off the contested rows (the rule decided 5 of the 345
+  /// contact vertices of 20k seed 2). A wide fit alone costs the labelled scans under 0.75 mm, whose
+  /// decimated contacts are not planes (their labels disagree with the planes' split at 20-25 % of the
+  /// vertices, the synthetic arches' at 3 %); their crowns' sides are rarely that flat (seg18c,
+  /// docs/segmentation.md, "Coarse arches, round 18 (seg18c)").
+  double plane_wide_rings = 2.0;     ///< median edges
+  double plane_wide_flatness = 0.2;  ///< median edges
   /// release_gum_on_normals (the papillae): a crown vertex on the outline goes to the gingiva where its
   /// normal is nearer the gingiva's mean normal than its crown's, within gum_contact_distance of another
   /// crown. Both means are taken over the vertices within max(gum_radius, gum_rings median edges): 1.0 mm
@@ -89,10 +101,14 @@ int refine_contacts(const Mesh& mesh, const MeshTopology& topo, std::span<const 
 /// faces (refine_contacts then errs), but the position is still on one plane. All vertices are decided on
 /// the labels as given, then changed at once; seeds keep their label; gingiva (0) is never involved. With a
 /// `region`, only its vertices are decided. Returns the vertices changed. Cost O(contact vertices x the
-/// vertices within plane_radius). With `changed`, the changed vertices are also appended to it.
+/// vertices within plane_radius). With `changed`, the changed vertices are also appended to it. With a
+/// `median_edge` (mm; 0 = none) whose plane_wide_rings reach past plane_radius, the planes are first fitted
+/// over that wider ball and decide where both sides lie within plane_wide_flatness median edges (RMS) of
+/// their planes, the fit over plane_radius elsewhere.
 int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::span<const Seed> seeds,
                               std::vector<int>& labels, const ContactOptions& options = {},
-                              std::span<const int> region = {}, std::vector<int>* changed = nullptr);
+                              std::span<const int> region = {}, std::vector<int>* changed = nullptr,
+                              double median_edge = 0);
 
 /// Every crown vertex v (label a > 0) next to the gingiva (0), with a vertex of another crown within
 /// `gum_contact_distance` of it (at a papilla), goes to the gingiva when its unit normal is nearer, by more
