@@ -950,5 +950,43 @@ TEST(AutomaticSegmentation, TheFinalFloodFromTheRegionsCentresKeepsTheNumbers) {
   }
 }
 
+// A crown standing lower than its neighbour keeps its tooth when the depth cuts leave only its cusp tips
+// (AutoSeedOptions::subdivide_room): the beta-form synthetic upper arch seed 6, whose 14 next to the
+// canine's cusp kept two tips of 7.6 and 8.3 mm² at 1.5 mm below the crown level and was left out (15's
+// region then grew over it: automatic mean tooth IoU 0.9489 with 14 missed; 0.9848 with the option), and
+// iosseg-068-upper's lateral incisor next to its canine (missed; with the option found, the scan's
+// automatic mean tooth IoU 0.8731 -> 0.9082, id 0.93 -> 1.00, round 18).
+TEST(AutomaticSegmentation, ACrownCutDownToItsCuspTipsIsStillSeeded) {
+  // Per GT number, the FDI numbers of the teeth with a seed on that crown.
+  auto seeded_on = [](const Mesh& mesh, const std::vector<int>& gt, bool room) {
+    const WeldedMesh w = weld_duplicate_vertices(mesh);
+    std::vector<int> gt_welded(w.mesh.positions.size(), 0);
+    for (size_t v = 0; v < gt.size(); ++v) gt_welded[static_cast<size_t>(w.to_welded[v])] = gt[v];
+    ToothSegmenter seg(w.mesh);
+    AutoSeedOptions o;
+    o.subdivide_room = room;
+    const AutoSeeds found = find_tooth_seeds(seg.mesh(), seg.topology(), seg.curvature(), o, Jaw::kUpper);
+    std::map<int, std::set<int>> out;
+    for (const auto& t : found.teeth)
+      for (int v : t.seeds) out[gt_welded[static_cast<size_t>(v)]].insert(t.fdi);
+    return out;
+  };
+  SynthOptions so;
+  so.seed = 6;
+  so.form = ArchForm::kBeta;
+  const SynthArch arch = synthesize_arch(Jaw::kUpper, so);
+  const auto on = seeded_on(arch.mesh, arch.labels.labels, true);
+  for (const int fdi : {11, 12, 13, 14, 15, 16, 17, 21, 22, 23, 24, 25, 26, 27})
+    EXPECT_EQ(on.count(fdi) ? on.at(fdi) : std::set<int>{}, std::set<int>{fdi}) << fdi;
+  EXPECT_EQ(on.count(0), 0u);
+  EXPECT_EQ(seeded_on(arch.mesh, arch.labels.labels, false).count(14), 0u);  // what the option mends
+
+  const std::string id = "iosseg-068-upper";
+  const Mesh mesh = read_mesh(test::scans_dir() / (id + ".ply"));
+  const std::vector<int> gt = read_label_set(test::scans_dir() / (id + ".json")).labels;
+  EXPECT_EQ(seeded_on(mesh, gt, true)[12], std::set<int>{12});
+  EXPECT_EQ(seeded_on(mesh, gt, false).count(12), 0u);
+}
+
 }  // namespace
 }  // namespace orthoset

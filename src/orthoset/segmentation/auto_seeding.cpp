@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <queue>
+#include <tuple>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -34,6 +35,47 @@ void describe(const Mesh& mesh, const std::vector<double>& area, const std::vect
     t.arch_max = std::max(t.arch_max, s);
   }
   if (t.area > 0) t.centroid /= t.area, t.arch_position /= t.area;
+}
+
+/// The area (mm²) each of `parts` (disjoint subsets of `piece`) would have grown back over the rest of
+/// `piece`: each vertex of the piece counted for the part nearest to it along the piece's edges
+/// (multi-source Dijkstra inside the piece). `owner` is per-vertex scratch (-1 on entry and on return).
+std::vector<double> regrown_areas(const Mesh& mesh, const MeshTopology& topo, const std::vector<double>& area,
+                                  const std::vector<int>& piece, const std::vector<ToothCandidate>& parts,
+                                  std::vector<int>& owner, std::vector<double>& dist) {
+  constexpr int kOutside = -1, kFree = -2;
+  for (int v : piece) owner[static_cast<size_t>(v)] = kFree;
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  for (size_t u = 0; u < parts.size(); ++u)
+    for (int v : parts[u].vertices) {
+      owner[static_cast<size_t>(v)] = static_cast<int>(u);
+      dist[static_cast<size_t>(v)] = 0;
+      heap.push({0.0, v});
+    }
+  while (!heap.empty()) {
+    const auto [d, v] = heap.top();
+    heap.pop();
+    if (d > dist[static_cast<size_t>(v)]) continue;
+    for (int w : topo.vertex_neighbors(v)) {
+      const int ow = owner[static_cast<size_t>(w)];
+      if (ow == kOutside) continue;
+      const double nd =
+          d + (mesh.positions[static_cast<size_t>(v)] - mesh.positions[static_cast<size_t>(w)]).norm();
+      if (ow == kFree || nd < dist[static_cast<size_t>(w)]) {
+        dist[static_cast<size_t>(w)] = nd;
+        owner[static_cast<size_t>(w)] = owner[static_cast<size_t>(v)];
+        heap.push({nd, w});
+      }
+    }
+  }
+  std::vector<double> out(parts.size(), 0.0);
+  for (int v : piece) {
+    const int o = owner[static_cast<size_t>(v)];
+    if (o >= 0) out[static_cast<size_t>(o)] += area[static_cast<size_t>(v)];
+    owner[static_cast<size_t>(v)] = kOutside;
+  }
+  return out;
 }
 
 /// The bend of the arch's occlusal outline: the highest surface within `band` mm of the crown curve per
@@ -362,11 +404,14 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
       continue;
     cand.push_back(std::move(pieces[i]));
   }
+  std::vector<double> cand_room;  // mm²: the surface each candidate stands for (subdivide_room)
   // Pieces wider than a tooth hold several crowns joined by weak grooves: cut them again along weaker
   // concavity, then below their tops (the embrasures between crowns dip), keeping the parts that are
   // large enough; the partition groups parts of one crown back together.
   {
     std::vector<char> in(static_cast<size_t>(n), 0), seen(static_cast<size_t>(n), 0);
+    std::vector<int> owner(static_cast<size_t>(n), -1);
+    std::vector<double> dist(static_cast<size_t>(n), 0.0);
     const std::vector<double> levels = options.subdivide_concavity;
     const std::vector<double> depths = options.subdivide_depth;
     const size_t nlev = levels.size() + depths.size();
@@ -374,14 +419,18 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
       if (lev < levels.size()) return curvature.k_min[static_cast<size_t>(v)] >= -levels[lev];
       return h[static_cast<size_t>(v)] > crown_level(v) - depths[lev - levels.size()];
     };
-    std::vector<std::pair<ToothCandidate, size_t>> work;
-    for (auto& t : cand) work.emplace_back(std::move(t), 0);
+    std::vector<std::tuple<ToothCandidate, size_t, double>> work;
+    for (auto& t : cand) {
+      const double a = t.area;
+      work.emplace_back(std::move(t), 0, a);
+    }
     cand.clear();
     while (!work.empty()) {
-      auto [t, lev] = std::move(work.back());
+      auto [t, lev, room] = std::move(work.back());
       work.pop_back();
       if (t.arch_max - t.arch_min <= options.subdivide_width || lev >= nlev) {
         cand.push_back(std::move(t));
+        cand_room.push_back(room);
         continue;
       }
       for (int v : t.vertices) in[static_cast<size_t>(v)] = keep(v, lev), seen[static_cast<size_t>(v)] = 0;
@@ -406,10 +455,17 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
       }
       for (int v : t.vertices) in[static_cast<size_t>(v)] = 0;
       if (parts.size() < 2) {
-        work.emplace_back(std::move(t), lev + 1);
+        work.emplace_back(std::move(t), lev + 1, room);
         continue;
       }
-      for (auto& u : parts) work.emplace_back(std::move(u), lev + 1);
+      // Below the first depth the piece being cut lies above the crown level - the depth before: crown
+      // surface, which the parts stand for (AutoSeedOptions::subdivide_room).
+      std::vector<double> rooms;
+      if (options.subdivide_room && lev > levels.size())
+        rooms = regrown_areas(mesh, topo, area, t.vertices, parts, owner, dist);
+      else
+        for (const auto& u : parts) rooms.push_back(u.area);
+      for (size_t u = 0; u < parts.size(); ++u) work.emplace_back(std::move(parts[u]), lev + 1, rooms[u]);
     }
   }
   // The arch curve through the crown-like pieces (their tops at the crown level), then arch positions
@@ -444,10 +500,11 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
       if (cand_top[i] > -options.max_top_depth && std::abs(cand_off[i]) < options.max_curve_offset)
         keep.push_back(i);
     std::vector<ToothCandidate> kept;
-    std::vector<double> kt, ko;
+    std::vector<double> kt, ko, kr;
     for (size_t i : keep)
-      kept.push_back(std::move(cand[i])), kt.push_back(cand_top[i]), ko.push_back(cand_off[i]);
-    cand = std::move(kept), cand_top = std::move(kt), cand_off = std::move(ko);
+      kept.push_back(std::move(cand[i])), kt.push_back(cand_top[i]), ko.push_back(cand_off[i]),
+          kr.push_back(cand_room[i]);
+    cand = std::move(kept), cand_top = std::move(kt), cand_off = std::move(ko), cand_room = std::move(kr);
   }
   {
     std::vector<size_t> order(cand.size());
@@ -455,10 +512,11 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
     std::sort(order.begin(), order.end(),
               [&](size_t a, size_t b) { return cand[a].arch_position < cand[b].arch_position; });
     std::vector<ToothCandidate> sorted;
-    std::vector<double> st, so;
+    std::vector<double> st, so, sr;
     for (size_t i : order)
-      sorted.push_back(std::move(cand[i])), st.push_back(cand_top[i]), so.push_back(cand_off[i]);
-    cand = std::move(sorted), cand_top = std::move(st), cand_off = std::move(so);
+      sorted.push_back(std::move(cand[i])), st.push_back(cand_top[i]), so.push_back(cand_off[i]),
+          sr.push_back(cand_room[i]);
+    cand = std::move(sorted), cand_top = std::move(st), cand_off = std::move(so), cand_room = std::move(sr);
   }
   std::vector<double> rel(static_cast<size_t>(n));
   for (int v = 0; v < n; ++v) rel[static_cast<size_t>(v)] = h[static_cast<size_t>(v)] - crown_level(v);
@@ -479,7 +537,7 @@ AutoSeeds find_tooth_seeds(const Mesh& mesh, const MeshTopology& topo, const Cur
                                         (options.max_curve_offset - options.crown_curve_offset),
                                     0.0, 1.0);
     ap.discard_cost =
-        options.discard_per_area * std::min(cand[i].area, options.discard_area_cap) * f_top * f_off;
+        options.discard_per_area * std::min(cand_room[i], options.discard_area_cap) * f_top * f_off;
     ap.low = options.low_pieces && cand_top[i] < -options.low_piece_depth;
   }
   // Surface inside the arch, well lingual of the crowns: the palate of an upper jaw (a lower scan ends at

@@ -73,8 +73,16 @@ struct AutoSeedOptions {
   std::vector<double> subdivide_concavity = {0.15, 0.08};  ///< 1/mm: ...where k_min < -this...
   std::vector<double> subdivide_depth = {2.5, 1.5};        ///< mm: ...then below the local crown level - this
   double subdivide_min_area = 6.0;  ///< mm²: smaller parts of a cut piece are left out
-  bool mirror_midline = true;       ///< search the midline near the arch's mirror axis too
-  bool low_pieces = true;           ///< pieces with their top deeper than this are low (arch_partition.hpp)
+  /// A part cut out at the second depth or deeper (where the piece being cut lies above the crown level -
+  /// the depth before it, on the crowns) costs, left out of every tooth, the area of the surface of that
+  /// piece nearest to it along the surface (discard_per_area), not its own area: the cut can leave of a
+  /// crown that stands lower than a neighbour (the crown level is the highest surface within 4.5 mm along
+  /// the arch: a premolar next to a canine's cusp) only its cusp tips, which alone are cheaper to leave out
+  /// than to make a tooth of (the beta-form synthetic upper arch seed 6: 14's two tips of 7.6 and 8.3 mm²,
+  /// 14 grown into 15). On the corpus (round 18) 9 automatic scans change, 6 teeth fewer are missed: docs.
+  bool subdivide_room = true;
+  bool mirror_midline = true;  ///< search the midline near the arch's mirror axis too
+  bool low_pieces = true;      ///< pieces with their top deeper than this are low (arch_partition.hpp)
   /// mm below the crown level; crown_top_depth's value: a piece that is not a crown is measured as
   /// gingiva (3.5 left a 40 mm gingival strip 3.3-3.5 mm deep behind the demo's 47 untrimmed, so no group
   /// over it was narrow enough and 47 was never seeded; whole corpus unchanged: IoU 0.9207 -> 0.9206).
