@@ -1118,6 +1118,15 @@ void reflooded_from_centres(ToothSegmenter& seg, std::span<const double> area, c
   if (!kept) seg.set_centred_seeds(previous);
 }
 
+// AutomaticOptions::reseed_as_clicked.
+void reseeded_as_clicked(ToothSegmenter& seg) {
+  std::vector<ToothSeed> seeds;
+  for (const auto& c : central_vertices(seg.mesh(), seg.topology(), seg.labels()))
+    if (c.label > 0 && c.label < 900) seeds.push_back({c.vertex, c.label});
+  if (seeds.empty()) return;
+  seg.set_clicked_seeds(std::move(seeds));
+}
+
 }  // namespace
 
 AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOptions& options) {
@@ -1140,6 +1149,7 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
     if (options.reseed_at_centres && options.close_unspaced_gaps)
       renumbered_unspaced_gaps(seg, area, used, options);
     if (options.reseed_at_centres && options.final_central_flood) reflooded_from_centres(seg, area, options);
+    if (options.reseed_at_centres && options.reseed_as_clicked) reseeded_as_clicked(seg);
     return out;
   };
   AutomaticResult out = run_automatic(seg, area, options, found);

@@ -282,6 +282,10 @@ struct AutomaticOptions {
   /// (docs/segmentation.md, "Final flood and worst scans, round 18 (seg18d)"): mean tooth IoU 0.9297 ->
   /// 0.9299, FDI id 0.9542 -> 0.9546, missed / extra 62 / 40 -> 61 / 39.
   double final_flood_groove_share = 0.8;
+  /// Last, the teeth as a user would click them: one seed per grown tooth at its region's central vertex
+  /// (central_vertices, seeds_from_labels.hpp), numbered as grown, and the arch segmented once more with
+  /// seeded mode's options (ToothSegmenter::set_clicked_seeds).
+  bool reseed_as_clicked = true;
   bool split_double_front_crowns = true;
   double double_crown_share = 1.7;
   double double_crown_width_share = 1.6;

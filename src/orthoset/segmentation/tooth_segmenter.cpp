@@ -510,6 +510,14 @@ void ToothSegmenter::set_uncentred_seeds(std::vector<ToothSeed> seeds) {
   set_seeds(std::move(seeds));
 }
 
+void ToothSegmenter::set_clicked_seeds(std::vector<ToothSeed> seeds) {
+  const bool had_axis = options_.crown_shaped_seeds;
+  options_ = with_centred_seeds(std::move(options_));
+  uncentred_free_radius_ = options_.growing.tooth_free_radius;
+  if (options_.crown_shaped_seeds && !had_axis) occlusal_axis_ = least_spread_axis(mesh_);
+  set_seeds(std::move(seeds));
+}
+
 void ToothSegmenter::set_seeds_with_coarse_cut(std::vector<ToothSeed> seeds) {
   std::vector<double> fine;
   fine.swap(cut_concavity_);

@@ -137,6 +137,11 @@ class ToothSegmenter {
   /// set_seeds with the free radius the segmenter was constructed with again (undoes set_centred_seeds):
   /// the first pass of an automatic run on a segmenter that has already run one.
   void set_uncentred_seeds(std::vector<ToothSeed> seeds);
+  /// set_seeds for seeds a user would click, one per tooth at its crown's centre, numbered: from now on
+  /// the segmenter runs with seeded mode's options (with_centred_seeds: free radius, the cut's keep
+  /// radius, crown shapes; the corrections that follow too), as if constructed with them. Automatic mode's
+  /// last pass (AutomaticOptions::reseed_as_clicked).
+  void set_clicked_seeds(std::vector<ToothSeed> seeds);
   /// set_uncentred_seeds with the coarse outline cut (the flood's barrier, no contact rule) even on a fine
   /// mesh (SmoothingOptions::cut_fine_below). Automatic mode's first pass, whose outlines only place and size
   /// the second pass's seeds: their free radius is sized by the distance to the first pass's gingiva,
