@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <set>
@@ -145,10 +147,11 @@ TEST(AutomaticSegmentation, PassesBetweenCuspsOfOneCrownAreShallowerThanBetweenC
   }
 }
 
-// Scores of one synthetic arch (20k vertices) segmented automatically (first pass only, or both passes)
+// Scores of one synthetic arch (20k vertices) segmented automatically (first pass only, both passes, or
+// every pass)
 // and with the ground-truth seeds (one per tooth at its crown's most central vertex, centred options).
 struct SyntheticScores {
-  SegmentationScore first, automatic, seeded;
+  SegmentationScore first, second, automatic, seeded;  // automatic: all passes, the clicked seeds' too
 };
 
 SyntheticScores score_synthetic(Jaw jaw, int seed, bool closed) {
@@ -162,12 +165,13 @@ SyntheticScores score_synthetic(Jaw jaw, int seed, bool closed) {
     return score_segmentation(gt, pred);
   };
   SyntheticScores out;
-  for (const bool second : {false, true}) {
+  for (const int passes : {1, 2, 3}) {
     ToothSegmenter seg(w.mesh);
     AutomaticOptions o;
-    o.reseed_at_centres = second;
+    o.reseed_at_centres = passes >= 2;
+    o.reseed_as_clicked = passes == 3;
     segment_automatically(seg, o);
-    (second ? out.automatic : out.first) = score(seg);
+    (passes == 1 ? out.first : (passes == 2 ? out.second : out.automatic)) = score(seg);
   }
   std::vector<ToothSeed> seeds;
   for (const auto& c : central_vertices(arch.mesh, MeshTopology(arch.mesh), arch.labels.labels))
@@ -190,13 +194,18 @@ TEST(AutomaticSegmentation, SecondPassEqualsTheSeededModeOnSyntheticArches) {
        {std::tuple{Jaw::kUpper, 1, false}, std::tuple{Jaw::kLower, 2, true},
         std::tuple{Jaw::kLower, 3, false}, std::tuple{Jaw::kUpper, 4, true}}) {
     const SyntheticScores r = score_synthetic(jaw, seed, closed);
+    std::printf("seed %d: first %.4f, second %.4f, all passes %.4f, seeded %.4f\n", seed, r.first.tooth_iou,
+                r.second.tooth_iou, r.automatic.tooth_iou, r.seeded.tooth_iou);
     EXPECT_EQ(r.automatic.missed, 0) << seed;
     EXPECT_EQ(r.automatic.extra, 0) << seed;
     EXPECT_EQ(r.automatic.id_rate, 1.0) << seed;
     // One-sided (seg8a, with cut_floor 0.01): the automatic mode may do better than the ground-truth
     // seeds (closed lower seed 2: seeded 36 floods 70 gum vertices, automatic 0.9532 vs seeded 0.9467).
     EXPECT_LE(r.seeded.tooth_iou - r.automatic.tooth_iou, 0.005) << seed;
-    EXPECT_GE(r.automatic.tooth_iou, r.first.tooth_iou - 1e-4) << seed;
+    EXPECT_GE(r.second.tooth_iou, r.first.tooth_iou - 1e-4) << seed;
+    // The last pass (reseed_as_clicked) is a seeded run from the automatic teeth: on these 20k arches it
+    // moves the IoU by -0.0014 (closed upper seed 4, above cut_fine_below) to +0.000x (measured).
+    EXPECT_GE(r.automatic.tooth_iou, r.second.tooth_iou - 0.002) << seed;
     EXPECT_GE(r.automatic.tooth_iou, 0.92) << seed;
   }
 }
@@ -214,7 +223,7 @@ TEST(AutomaticSegmentation, RecordedSeedsReproduceTheAutomaticLabels) {
       segmentation_record_from_json(segmentation_record_json(rec, mesh), "x.json");
   ASSERT_EQ(back.seeds, automatic.seeds());
   size_t limited = 0;
-  for (const ToothSeed& s : back.seeds) limited += s.free_radius >= 0;
+  for (const ToothSeed& s : back.seeds) limited += s.free_radius >= 0 || s.free_cap >= 0;
   EXPECT_EQ(limited, back.seeds.size());
   ToothSegmenter seeded(mesh, with_centred_seeds({}));
   seeded.set_seeds(back.seeds);
@@ -232,6 +241,9 @@ TEST(AutomaticSegmentation, ALeftOutCrownBetweenTwoTeethGetsTheFreeNumber) {
   auto iou_of_21 = [&](bool add) {
     ToothSegmenter seg(mesh);
     AutomaticOptions o;
+    // The last pass (reseed_as_clicked) regrows every tooth from its centre with seeded mode's crown
+    // shapes, which depend on the numbers, and can mend or undo what this rule does: off in both runs.
+    o.reseed_as_clicked = false;
     o.add_unclaimed_pieces = add;
     // The final flood (final_central_flood) regrows the teeth after the numbering and can mend what this
     // rule mends: off in both runs, so that only this rule differs between them.
@@ -259,6 +271,9 @@ TEST(AutomaticSegmentation, AnEndMolarLeftOutByThePartitionIsAdded) {
   auto run = [](const std::string& id, bool add) {
     ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
     AutomaticOptions o;
+    // The last pass (reseed_as_clicked) regrows every tooth from its centre with seeded mode's crown
+    // shapes, which depend on the numbers, and can mend or undo what this rule does: off in both runs.
+    o.reseed_as_clicked = false;
     o.add_end_molars = add;
     segment_automatically(seg, o);
     return seg.labels();
@@ -401,6 +416,9 @@ TEST(AutomaticSegmentation, NoToothIsASpeck) {
     auto regions = [&](double min_area) {
       ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
       AutomaticOptions o;
+      // The last pass (reseed_as_clicked) regrows every tooth from its centre with seeded mode's crown
+      // shapes, which depend on the numbers, and can mend or undo what this rule does: off in both runs.
+      o.reseed_as_clicked = false;
       o.min_tooth_area = min_area;
       o.flat_tooth_max_kmax = 0;  // a speck's k_max may be that of a flat region
       o.regain_seeded_parts = false;
@@ -485,6 +503,9 @@ TEST(AutomaticSegmentation, AMolarsCuspsLostToTheGingivaAreRegained) {
     auto run = [&](bool regain) {
       ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
       AutomaticOptions o;
+      // The last pass (reseed_as_clicked) regrows every tooth from its centre with seeded mode's crown
+      // shapes, which depend on the numbers, and can mend or undo what this rule does: off in both runs.
+      o.reseed_as_clicked = false;
       o.regain_seeded_parts = regain;
       segment_automatically(seg, o);
       return seg.labels();
@@ -529,6 +550,9 @@ TEST(AutomaticSegmentation, UpperCentralIncisorsAreNumberedByTheirSize) {
     const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
     auto run = [&](bool by_area) {
       AutomaticOptions o;
+      // The last pass (reseed_as_clicked) regrows every tooth from its centre with seeded mode's crown
+      // shapes, which depend on the numbers, and can mend or undo what this rule does: off in both runs.
+      o.reseed_as_clicked = false;
       o.number_centrals_by_area = by_area;
       // The final flood (final_central_flood) regrows the teeth after the numbering and can mend what this
       // rule mends: off in both runs, so that only this rule differs between them.
@@ -563,6 +587,9 @@ TEST(AutomaticSegmentation, TheFirstMolarsMoveAMidlineATooth) {
     const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
     auto run = [&](bool by_molars) {
       AutomaticOptions o;
+      // The last pass (reseed_as_clicked) regrows every tooth from its centre with seeded mode's crown
+      // shapes, which depend on the numbers, and can mend or undo what this rule does: off in both runs.
+      o.reseed_as_clicked = false;
       o.midline_by_first_molars = by_molars;
       // The final flood (final_central_flood) regrows the teeth after the numbering and can mend what this
       // rule mends: off in both runs, so that only this rule differs between them.
@@ -667,6 +694,9 @@ TEST(AutomaticSegmentation, TwoHalvesOfACrownTheOtherSideHasWholeAreMerged) {
     const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
     auto run = [&](double half_area) {
       AutomaticOptions o;
+      // The last pass (reseed_as_clicked) regrows every tooth from its centre with seeded mode's crown
+      // shapes, which depend on the numbers, and can mend or undo what this rule does: off in both runs.
+      o.reseed_as_clicked = false;
       o.split_half_area = half_area;  // 0: never
       return automatic_labels(id, o);
     };
@@ -690,6 +720,9 @@ TEST(AutomaticSegmentation, ALowerFrontRegionOverTwoCrownsIsCutAndItsSideNumbere
     const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
     auto run = [&](bool split) {
       AutomaticOptions o;
+      // The last pass (reseed_as_clicked) regrows every tooth from its centre with seeded mode's crown
+      // shapes, which depend on the numbers, and can mend or undo what this rule does: off in both runs.
+      o.reseed_as_clicked = false;
       o.split_double_front_crowns = split;
       return automatic_labels(id, o);
     };
@@ -775,6 +808,9 @@ TEST(AutomaticSegmentation, AFrontCrownsFreeDiskStaysOnItsCrown) {
     const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
     auto run = [&](double share) {
       AutomaticOptions o;
+      // The last pass (reseed_as_clicked) regrows every tooth from its centre with seeded mode's crown
+      // shapes, which depend on the numbers, and can mend or undo what this rule does: off in both runs.
+      o.reseed_as_clicked = false;
       o.front_free_share = share;
       // The final flood (final_central_flood) regrows the teeth after the numbering and can mend what this
       // rule mends: off in both runs, so that only this rule differs between them.
@@ -826,6 +862,9 @@ TEST(AutomaticSegmentation, ARegionOnTheGingivaBehindTheLastToothGoesToIt) {
     const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
     auto run = [&](bool drop) {
       AutomaticOptions o;
+      // The last pass (reseed_as_clicked) regrows every tooth from its centre with seeded mode's crown
+      // shapes, which depend on the numbers, and can mend or undo what this rule does: off in both runs.
+      o.reseed_as_clicked = false;
       o.drop_gum_ends = drop;
       return automatic_labels(id, o);
     };
@@ -859,6 +898,9 @@ TEST(AutomaticSegmentation, TwoRegionsSideBySideAlongTheArchAreOneCrown) {
     const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
     auto run = [&](double share) {
       AutomaticOptions o;
+      // The last pass (reseed_as_clicked) regrows every tooth from its centre with seeded mode's crown
+      // shapes, which depend on the numbers, and can mend or undo what this rule does: off in both runs.
+      o.reseed_as_clicked = false;
       o.split_arch_share = share;
       return automatic_labels(id, o);
     };
@@ -892,6 +934,9 @@ TEST(AutomaticSegmentation, ASkippedPositionTheSpacingHasNoRoomForIsClosed) {
     const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
     auto run = [&](bool close) {
       AutomaticOptions o;
+      // The last pass (reseed_as_clicked) regrows every tooth from its centre with seeded mode's crown
+      // shapes, which depend on the numbers, and can mend or undo what this rule does: off in both runs.
+      o.reseed_as_clicked = false;
       o.close_unspaced_gaps = close;
       return automatic_labels(id, o);
     };
@@ -945,6 +990,9 @@ TEST(AutomaticSegmentation, TheFinalFloodFromTheRegionsCentresKeepsTheNumbers) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   auto run = [](const std::string& id, bool flood, double min_share) {
     AutomaticOptions o;
+    // The last pass (reseed_as_clicked) regrows every tooth from its centre with seeded mode's crown
+    // shapes, which depend on the numbers, and can mend or undo what this rule does: off in both runs.
+    o.reseed_as_clicked = false;
     o.final_central_flood = flood;
     o.final_flood_min_share = min_share;
     return automatic_labels(id, o);
@@ -1015,6 +1063,60 @@ TEST(AutomaticSegmentation, ACrownCutDownToItsCuspTipsIsStillSeeded) {
   const std::vector<int> gt = read_label_set(test::scans_dir() / (id + ".json")).labels;
   EXPECT_EQ(seeded_on(mesh, gt, true)[12], std::set<int>{12});
   EXPECT_EQ(seeded_on(mesh, gt, false).count(12), 0u);
+}
+
+// The last pass (AutomaticOptions::reseed_as_clicked) ends an automatic run as a user's seeded run from its
+// own teeth: one numbered seed per tooth, placed as a user would click (no free radius of its own, its
+// free disk capped by its region's distance to the gingiva), with seeded mode's options in effect. It wins
+// on most scans and loses on some (whole corpus 0.9305 -> 0.9354, 47 scans up and 26 down by more than
+// 0.002; docs/segmentation.md, "Clicked seeds, round 18 (lead)"): on every 5th scan (32, none chosen for it;
+// of the five such samples this one gains least, +0.0023 in the corpus run) the mean tooth IoU rises and no
+// more teeth are missed. (Every 20th scan, 8 of them, loses 0.003: too few scans to assert on.)
+TEST(AutomaticSegmentation, TheLastPassSeedsEveryToothAsAUserWould) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  std::vector<std::string> ids;
+  for (const auto& e : std::filesystem::directory_iterator(test::scans_dir()))
+    if (e.path().extension() == ".ply") ids.push_back(e.path().stem().string());
+  std::sort(ids.begin(), ids.end());
+  double sum_on = 0, sum_off = 0;
+  int missed_on = 0, missed_off = 0, n = 0;
+  for (size_t i = 0; i < ids.size(); i += 5, ++n) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (ids[i] + ".json"));
+    const WeldedMesh welded = weld_duplicate_vertices(read_mesh(test::scans_dir() / (ids[i] + ".ply")));
+    auto score = [&](bool clicked) {
+      ToothSegmenter seg(welded.mesh);
+      AutomaticOptions o;
+      o.reseed_as_clicked = clicked;
+      segment_automatically(seg, o);
+      if (clicked) {
+        EXPECT_TRUE(seg.options().crown_shaped_seeds) << ids[i];
+        EXPECT_DOUBLE_EQ(seg.options().growing.tooth_free_radius, seg.options().centred_seed_free_radius);
+        std::set<int> numbers;
+        for (const ToothSeed& s : seg.seeds()) {
+          EXPECT_TRUE(is_valid_fdi(s.fdi) && s.fdi > 0) << ids[i];
+          EXPECT_LT(s.free_radius, 0) << ids[i];
+          EXPECT_GE(s.free_cap, 0) << ids[i];
+          numbers.insert(s.fdi);
+        }
+        EXPECT_EQ(numbers.size(), seg.seeds().size()) << ids[i] << ": one seed per tooth";
+      }
+      std::vector<int> out(welded.to_welded.size());
+      for (size_t v = 0; v < out.size(); ++v) out[v] = seg.labels()[static_cast<size_t>(welded.to_welded[v])];
+      LabelSet p;
+      p.labels = std::move(out);
+      return score_segmentation(gt, p);
+    };
+    const auto on = score(true), off = score(false);
+    std::printf("%s: %.4f -> %.4f, missed %d -> %d\n", ids[i].c_str(), off.tooth_iou, on.tooth_iou,
+                off.missed, on.missed);
+    sum_on += on.tooth_iou, sum_off += off.tooth_iou;
+    missed_on += on.missed, missed_off += off.missed;
+  }
+  std::printf("%d scans: mean tooth IoU %.4f -> %.4f, missed %d -> %d\n", n, sum_off / n, sum_on / n,
+              missed_off, missed_on);
+  ASSERT_GE(n, 30);
+  EXPECT_GT(sum_on / n, sum_off / n + 0.001);
+  EXPECT_LE(missed_on, missed_off);
 }
 
 }  // namespace

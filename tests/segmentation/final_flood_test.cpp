@@ -108,10 +108,14 @@ TEST(FinalFlood, AToothThatRanOffItsGroovesKeepsItsRegionOnARealScan) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   const std::string id = "iosseg-070-upper";
   const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
-  AutomaticOptions unchecked;
+  // The last pass (reseed_as_clicked) regrows every tooth once more from its centre: off in both runs, so
+  // that only the groove check differs between them.
+  AutomaticOptions checked;
+  checked.reseed_as_clicked = false;
+  AutomaticOptions unchecked = checked;
   unchecked.final_flood_groove_share = 0;
   LabelSet off, on;
-  off.labels = automatic_labels(id, unchecked), on.labels = automatic_labels(id, AutomaticOptions{});
+  off.labels = automatic_labels(id, unchecked), on.labels = automatic_labels(id, checked);
   const SegmentationScore s_off = score_segmentation(gt, off), s_on = score_segmentation(gt, on);
   RecordProperty("tooth_iou_all_unchecked", std::to_string(s_off.tooth_iou_all));
   RecordProperty("tooth_iou_all", std::to_string(s_on.tooth_iou_all));

@@ -68,6 +68,27 @@ TEST(ToothSegmenter, SeededModeOnRealScans) {
   }
 }
 
+// set_clicked_seeds switches a segmenter built with automatic mode's options to seeded mode's
+// (with_centred_seeds): the labels equal a segmenter built with them. A seed's free cap (ToothSeed::free_cap)
+// beyond its free radius changes nothing, and it stays a user's seed (crown shape, the cut's keep radius),
+// while a cap under it keeps the free disk smaller, as a free radius of the seed's own would.
+TEST(ToothSegmenter, ClickedSeedsRunWithSeededModesOptions) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  const Scan s = load("iosseg-065-lower");
+  ToothSegmenter seeded(s.mesh, with_centred_seeds({}));
+  seeded.set_seeds(gt_seeds(s));
+  ToothSegmenter clicked(s.mesh);
+  EXPECT_FALSE(clicked.options().crown_shaped_seeds);
+  std::vector<ToothSeed> capped = gt_seeds(s);
+  for (ToothSeed& t : capped) t.free_cap = 50.0;
+  clicked.set_clicked_seeds(capped);
+  EXPECT_TRUE(clicked.options().crown_shaped_seeds);
+  EXPECT_EQ(clicked.labels(), seeded.labels());
+  for (ToothSeed& t : capped) t.free_cap = 0.0;
+  clicked.set_seeds(capped);
+  EXPECT_NE(clicked.labels(), seeded.labels());
+}
+
 // Seeded mode's crown shapes (crown_shape.hpp): on iosseg-098-upper the seeds of 14, 15 and 25 sit on the
 // palatal cusp, and with round limits the buccal cusp went to the gum (IoU 0.40-0.50, 3 of the corpus'
 // 44 seeded misses; measured with the shapes 0.95-0.97).

@@ -1119,12 +1119,16 @@ void reflooded_from_centres(ToothSegmenter& seg, std::span<const double> area, c
 }
 
 // AutomaticOptions::reseed_as_clicked.
-void reseeded_as_clicked(ToothSegmenter& seg) {
+void reseeded_as_clicked(ToothSegmenter& seg, const AutomaticOptions& o) {
+  const std::vector<double> to_gum = distance_to_gingiva(seg.mesh(), seg.topology(), seg.labels());
   std::vector<ToothSeed> seeds;
-  for (const auto& c : central_vertices(seg.mesh(), seg.topology(), seg.labels()))
-    if (c.label > 0 && c.label < 900) seeds.push_back({c.vertex, c.label});
-  if (seeds.empty()) return;
-  seg.set_clicked_seeds(std::move(seeds));
+  for (const LabelledSeed& c : central_vertices(seg.mesh(), seg.topology(), seg.labels())) {
+    if (!is_valid_fdi(c.label)) continue;  // a tooth not numbered keeps no seed of a user's
+    const double cap =
+        o.gum_clearance < 0 ? -1.0 : std::max(0.0, to_gum[static_cast<size_t>(c.vertex)] - o.gum_clearance);
+    seeds.push_back({.vertex = c.vertex, .fdi = c.label, .free_cap = cap});
+  }
+  if (!seeds.empty()) seg.set_clicked_seeds(std::move(seeds));
 }
 
 }  // namespace
@@ -1149,7 +1153,7 @@ AutomaticResult segment_automatically(ToothSegmenter& seg, const AutomaticOption
     if (options.reseed_at_centres && options.close_unspaced_gaps)
       renumbered_unspaced_gaps(seg, area, used, options);
     if (options.reseed_at_centres && options.final_central_flood) reflooded_from_centres(seg, area, options);
-    if (options.reseed_at_centres && options.reseed_as_clicked) reseeded_as_clicked(seg);
+    if (options.reseed_at_centres && options.reseed_as_clicked) reseeded_as_clicked(seg, options);
     return out;
   };
   AutomaticResult out = run_automatic(seg, area, options, found);

@@ -282,9 +282,16 @@ struct AutomaticOptions {
   /// (docs/segmentation.md, "Final flood and worst scans, round 18 (seg18d)"): mean tooth IoU 0.9297 ->
   /// 0.9299, FDI id 0.9542 -> 0.9546, missed / extra 62 / 40 -> 61 / 39.
   double final_flood_groove_share = 0.8;
-  /// Last, the teeth as a user would click them: one seed per grown tooth at its region's central vertex
-  /// (central_vertices, seeds_from_labels.hpp), numbered as grown, and the arch segmented once more with
-  /// seeded mode's options (ToothSegmenter::set_clicked_seeds).
+  /// Last of all, the teeth as a user would click them: one seed per numbered tooth at its region's
+  /// central vertex (central_vertices, seeds_from_labels.hpp), its number kept, and the arch segmented once
+  /// more with seeded mode's options (ToothSegmenter::set_clicked_seeds: free radius, the cut's keep
+  /// radius, crown shapes, cells and centres), so that an automatic run ends as a user's seeded run from
+  /// its own teeth would. Each seed's free disk is capped (ToothSeed::free_cap) by its region's distance to
+  /// the gingiva less gum_clearance: the demo's lower first molars, seeded at their centres with the full
+  /// 6.5 mm disk, crossed the buccal groove and took 516 / 639 gum vertices (demo lower 0.9833 -> 0.9638;
+  /// capped 0.9845). On the corpus (docs/segmentation.md, "Clicked seeds, round 18 (lead)"): mean tooth
+  /// IoU 0.9305 -> 0.9354, FDI id 0.9556 -> 0.9576, TSA 0.9207 -> 0.9239, missed / extra 55 / 39 ->
+  /// 50 / 34; both halves gain. The corrections that follow run with seeded mode's options too.
   bool reseed_as_clicked = true;
   bool split_double_front_crowns = true;
   double double_crown_share = 1.7;

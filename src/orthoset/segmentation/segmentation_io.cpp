@@ -90,6 +90,11 @@ std::vector<ToothSeed> read_seeds(const std::filesystem::path& path, const Mesh&
         throw FormatError(path, "\"free_radius\" must be a number >= 0 (mm)");
       t.free_radius = s["free_radius"].get<double>();
     }
+    if (s.contains("free_cap")) {
+      if (!s["free_cap"].is_number() || !(s["free_cap"].get<double>() >= 0))
+        throw FormatError(path, "\"free_cap\" must be a number >= 0 (mm)");
+      t.free_cap = s["free_cap"].get<double>();
+    }
     out.push_back(t);
   }
   return out;
@@ -128,6 +133,7 @@ nlohmann::json segmentation_record_json(const SegmentationRecord& r, const Mesh&
     const Vec3& p = mesh.positions[static_cast<size_t>(s.vertex)];
     j["seeds"].push_back({{"vertex", s.vertex}, {"point", {p.x(), p.y(), p.z()}}, {"fdi", s.fdi}});
     if (s.free_radius >= 0) j["seeds"].back()["free_radius"] = s.free_radius;
+    if (s.free_cap >= 0) j["seeds"].back()["free_cap"] = s.free_cap;
   }
   j["strokes"] = nlohmann::json::array();
   for (const auto& s : r.strokes)
@@ -153,7 +159,8 @@ SegmentationRecord segmentation_record_from_json(const nlohmann::json& j, const 
     r.jaw = jaw == "upper" ? Jaw::kUpper : (jaw == "lower" ? Jaw::kLower : Jaw::kUnknown);
     r.mode = j.value("mode", std::string("automatic"));
     for (const auto& s : j.value("seeds", nlohmann::json::array()))
-      r.seeds.push_back({s.value("vertex", -1), s.value("fdi", 0), s.value("free_radius", -1.0)});
+      r.seeds.push_back({s.value("vertex", -1), s.value("fdi", 0), s.value("free_radius", -1.0),
+                         s.value("free_cap", -1.0)});
     for (const auto& s : j.value("strokes", nlohmann::json::array())) {
       PaintStroke p;
       p.center = vec3(s.at("center"), path, "center");

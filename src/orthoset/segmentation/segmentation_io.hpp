@@ -2,8 +2,10 @@
 //
 // Seeds file:  {"seeds": [{"vertex": 123, "fdi": 11}, {"point": [x, y, z], "fdi": 0}, ...]}
 //              ("point" in mm snaps to the nearest vertex; fdi 0 = number automatically; an optional
-//              "free_radius" in mm limits that seed's free radius, ToothSeed::free_radius: the automatic
-//              mode's record has them, so its seeds given back with --seeds give the same result).
+//              "free_radius" in mm limits that seed's free radius, ToothSeed::free_radius, and an
+//              optional "free_cap" in mm caps it for a seed that stays a user's, ToothSeed::free_cap: the
+//              automatic mode's record has them, so its seeds given back with --seeds give the same
+//              result).
 // Paint file:  {"strokes": [{"center": [x, y, z], "radius": 1.5, "mode": "add" | "erase"}, ...]}
 // Record:      {"format": "orthoset-segmentation", "version": 1, "jaw": "upper"|"lower"|"unknown",
 //               "mode": "automatic"|"seeded", "seeds": [...], "strokes": [...], "teeth": [FDI, ...]}

@@ -170,6 +170,8 @@ std::vector<Seed> ToothSegmenter::growth_seeds() const {
         crown_free_radius(seeds_[i].fdi, options_.growing.tooth_free_radius, options_.free_radius_margin);
     if (seeds_[i].free_radius >= 0)
       free = std::min(free < 0 ? options_.growing.tooth_free_radius : free, seeds_[i].free_radius);
+    if (seeds_[i].free_cap >= 0)
+      free = std::min(free < 0 ? options_.growing.tooth_free_radius : free, seeds_[i].free_cap);
     out.push_back({seeds_[i].vertex, region_id(static_cast<int>(i)),
                    crown_radius(seeds_[i].fdi, options_.crown_radius_margin), free});
   }

@@ -115,6 +115,10 @@ struct ToothSeed {
   /// mm: this seed's free radius (GrowingOptions::tooth_free_radius) is at most this; < 0: no limit of its
   /// own (the options' value, capped by its number's crown width)
   double free_radius = -1;
+  /// mm: caps the free radius as free_radius does, but the seed stays one a user placed (crown shape,
+  /// the cut's keep radius): automatic mode's clicked seeds keep their free disk on the region they were
+  /// placed in (AutomaticOptions::reseed_as_clicked); < 0: no cap
+  double free_cap = -1;
   friend bool operator==(const ToothSeed&, const ToothSeed&) = default;
 };
 
