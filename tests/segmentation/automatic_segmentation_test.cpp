@@ -204,7 +204,7 @@ TEST(AutomaticSegmentation, SecondPassEqualsTheSeededModeOnSyntheticArches) {
     EXPECT_LE(r.seeded.tooth_iou - r.automatic.tooth_iou, 0.005) << seed;
     EXPECT_GE(r.second.tooth_iou, r.first.tooth_iou - 1e-4) << seed;
     // The last pass (reseed_as_clicked) is a seeded run from the automatic teeth: on these 20k arches it
-    // moves the IoU by -0.0014 (closed upper seed 4, above cut_fine_below) to +0.000x (measured).
+    // leaves seeds 1-3 as they were and costs closed upper seed 4 (above cut_fine_below) 0.0016 (measured).
     EXPECT_GE(r.automatic.tooth_iou, r.second.tooth_iou - 0.002) << seed;
     EXPECT_GE(r.automatic.tooth_iou, 0.92) << seed;
   }

@@ -97,24 +97,22 @@ TEST(SyntheticSweep, OtherArchFormsAtTheDefaultResolution) {
                 {ArchForm::kBeta, Jaw::kLower, 6}});
 }
 
-// The two forms and jaws that miss the goal at seed 6 (below) reach it at seed 2 (seg18a, main d00fcf5 and
+// The two forms and jaws that missed the goal at seed 6 (below) reach it at seed 2 (seg18a, main d00fcf5 and
 // seg18a alike: parabola lower 0.9849, beta upper 0.9825), so neither form is the cause of its miss.
 TEST(SyntheticSweep, TheFormsThatMissAtSeedSixReachTheGoalAtSeedTwo) {
   expect_forms({{ArchForm::kParabola, Jaw::kLower, 2}, {ArchForm::kBeta, Jaw::kUpper, 2}});
 }
 
-// DISABLED: the two of twenty arch-form cases (five forms, two jaws, seeds 2 and 6) that miss the goal, found
-// in session 14 and present before it (main f535553 and 0fd75fd alike). Parabola lower seed 6: 0.9389 (45
-// 0.51, 46 0.81: 715 of 45's vertices to 46, 152 to the gum). Not 46's free disk (seg18a,
-// docs/segmentation.md "Free disks, round 18"): the vertices 46 takes lie 8.0 mm from its seeds on average,
-// beyond its 6.5 mm free radius, and a free disk kept out of every other tooth's weighted cell changes none
-// of them. 45's automatic seeds sit on its buccal cusp, 1.9-3.2 mm across the arch from its crown's centre
-// (free radii 2.7 / 3.6 mm, capped by the buccal gum), and 46 reaches 45's lingual half at level 0 through an
-// open lingual contact (the first pass already gives 586 of 45's vertices to 46). The same seeds replayed
-// with 45's moved to its crown's most central vertex (free radii unchanged) give 0.9839; seeded mode gives
-// 0.9857. Beta upper seed 6: 0.9489 with 14 missed, its crown grown as one region with 15's (1579 vertices to
-// 15). Enable once they reach the goal.
-TEST(SyntheticSweep, DISABLED_EveryArchFormReachesTheGoal) {
+// The two of twenty arch-form cases (five forms, two jaws, seeds 2 and 6) that missed the goal, found in
+// session 14 and present before it (main f535553 and 0fd75fd alike), reach it since session 15 (measured
+// 0.9862 / 0.9848). Parabola lower seed 6 was 0.9389 (45 0.51, 46 0.81: 715 of 45's vertices to 46): 45's
+// automatic seeds sat on its buccal cusp and 46 reached 45's lingual half through an open lingual contact
+// (seg18a, docs/segmentation.md "Free disks, round 18"; not 46's free disk); automatic mode's last pass
+// (AutomaticOptions::reseed_as_clicked) seeds 45 at its region's centre as a user would click ("Clicked
+// seeds, round 18"). Beta upper seed 6 was 0.9489 with 14 missed, grown as one region with 15: the
+// partition dropped 14's two cusp tips (seg18b's AutoSeedOptions::subdivide_room, "Automatic seeding, arch
+// forms, round 18").
+TEST(SyntheticSweep, EveryArchFormReachesTheGoal) {
   expect_forms({{ArchForm::kParabola, Jaw::kLower, 6}, {ArchForm::kBeta, Jaw::kUpper, 6}});
 }
 
