@@ -50,6 +50,14 @@ double front_free_radius(int fdi, const AutomaticOptions& o) {
   return share * mean_crown_width(fdi);
 }
 
+// mm: the free radius that keeps a seed at `vertex` within its region's distance to the gingiva (`to_gum`,
+// distance_to_gingiva) less AutomaticOptions::gum_clearance, at most `limit`; -1 (no limit) when
+// gum_clearance < 0. The second pass, the final flood and the clicked seeds cap their free disks with it.
+double gum_free_radius(std::span<const double> to_gum, int vertex, double limit, const AutomaticOptions& o) {
+  if (o.gum_clearance < 0) return -1.0;
+  return std::max(0.0, std::min(to_gum[static_cast<size_t>(vertex)] - o.gum_clearance, limit));
+}
+
 // The second pass's seeds (AutomaticOptions::reseed_at_centres), from the first pass's labels.
 std::vector<ToothSeed> centred_seeds(const ToothSegmenter& seg, const AutoSeeds& found,
                                      const AutomaticOptions& o) {
@@ -81,10 +89,7 @@ std::vector<ToothSeed> centred_seeds(const ToothSegmenter& seg, const AutoSeeds&
   for (size_t t = 0; t < found.teeth.size(); ++t)
     if (best[t] >= 0)
       out.push_back({best[t], found.teeth[t].fdi,
-                     o.gum_clearance >= 0
-                         ? std::max(0.0, std::min(to_gum[static_cast<size_t>(best[t])] - o.gum_clearance,
-                                                  front_free_radius(found.teeth[t].fdi, o)))
-                         : -1.0});
+                     gum_free_radius(to_gum, best[t], front_free_radius(found.teeth[t].fdi, o), o)});
   return out;
 }
 
@@ -1088,11 +1093,10 @@ void reflooded_from_centres(ToothSegmenter& seg, std::span<const double> area, c
     // gingiva less gum_clearance: the disk, which ignores every barrier, stays on what the region held.
     // It is the seed's own: the seeds stay automatic ones (no crown shape when a case replays them).
     const double capped = crown_free_radius(c.label, so.centred_seed_free_radius, so.free_radius_margin);
-    double free = capped < 0 ? so.centred_seed_free_radius : capped;
-    if (o.gum_clearance >= 0)
-      free = std::max(0.0, std::min({free, to_gum[static_cast<size_t>(c.vertex)] - o.gum_clearance,
-                                     front_free_radius(c.label, o)}));
-    seeds.push_back({c.vertex, c.label, free});
+    const double free = capped < 0 ? so.centred_seed_free_radius : capped;
+    const double near_gum =
+        gum_free_radius(to_gum, c.vertex, std::min(free, front_free_radius(c.label, o)), o);
+    seeds.push_back({c.vertex, c.label, near_gum < 0 ? free : near_gum});
   }
   const std::vector<ToothSeed> previous = seg.seeds();
   auto with_previous = [&](std::vector<ToothSeed> centred) {
@@ -1124,8 +1128,7 @@ void reseeded_as_clicked(ToothSegmenter& seg, const AutomaticOptions& o) {
   std::vector<ToothSeed> seeds;
   for (const LabelledSeed& c : central_vertices(seg.mesh(), seg.topology(), seg.labels())) {
     if (!is_valid_fdi(c.label)) continue;  // a tooth not numbered keeps no seed of a user's
-    const double cap =
-        o.gum_clearance < 0 ? -1.0 : std::max(0.0, to_gum[static_cast<size_t>(c.vertex)] - o.gum_clearance);
+    const double cap = gum_free_radius(to_gum, c.vertex, std::numeric_limits<double>::infinity(), o);
     seeds.push_back({.vertex = c.vertex, .fdi = c.label, .free_cap = cap});
   }
   if (!seeds.empty()) seg.set_clicked_seeds(std::move(seeds));

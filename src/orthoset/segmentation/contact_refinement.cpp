@@ -35,13 +35,29 @@ int other_crown_next_to(const MeshTopology& topo, const std::vector<int>& labels
 // A rule's per-vertex scratch arrays, kept per thread between calls (all zero between calls).
 struct BallScratch {
   std::vector<char> is_seed, seen, has_normal;
-  std::vector<Vec3> normal;  // unit normals, valid where has_normal
+  std::vector<Vec3> normal;       // unit normals, valid where has_normal
+  std::vector<int> normals_made;  // where has_normal is set (this call)
   void fit(int n) {
     if (is_seed.size() == static_cast<size_t>(n)) return;
     is_seed.assign(static_cast<size_t>(n), 0);
     seen.assign(static_cast<size_t>(n), 0);
     has_normal.assign(static_cast<size_t>(n), 0);
     normal.assign(static_cast<size_t>(n), Vec3::Zero());
+  }
+  // Makes w's unit normal (zero for a vertex without area) unless it was made in this call; true when it
+  // is made now.
+  bool make_normal(const Mesh& mesh, const MeshTopology& topo, int w) {
+    if (has_normal[static_cast<size_t>(w)]) return false;
+    has_normal[static_cast<size_t>(w)] = 1;
+    normals_made.push_back(w);
+    const Vec3 nw = area_normal(mesh, topo, w);
+    normal[static_cast<size_t>(w)] = nw.norm() == 0 ? Vec3::Zero() : Vec3(nw.normalized());
+    return true;
+  }
+  // Forgets the normals made in this call (has_normal all zero again).
+  void forget_normals() {
+    for (int w : normals_made) has_normal[static_cast<size_t>(w)] = 0;
+    normals_made.clear();
   }
 };
 
@@ -64,20 +80,13 @@ int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::s
   mark_seeds(scratch.is_seed, seeds, 1);
   std::vector<char>& is_seed = scratch.is_seed;
   std::vector<char>& seen = scratch.seen;
-  std::vector<char>& has_normal = scratch.has_normal;
   std::vector<Vec3>& normal = scratch.normal;
   thread_local std::vector<std::pair<int, int>> changes;
-  thread_local std::vector<int> near, normals_made, side;
+  thread_local std::vector<int> near, side;
   changes.clear();
-  normals_made.clear();
   // A vertex's unit normal (zero for a vertex without area), each made once per call.
   auto unit_normal = [&](int w) -> const Vec3& {
-    if (!has_normal[static_cast<size_t>(w)]) {
-      has_normal[static_cast<size_t>(w)] = 1;
-      normals_made.push_back(w);
-      const Vec3 nw = area_normal(mesh, topo, w);
-      normal[static_cast<size_t>(w)] = nw.norm() == 0 ? Vec3::Zero() : Vec3(nw.normalized());
-    }
+    scratch.make_normal(mesh, topo, w);
     return normal[static_cast<size_t>(w)];
   };
   // Each side's plane through the vertices within `radius` of v (v left out, each side off the contested
@@ -155,7 +164,7 @@ int settle_contacts_on_planes(const Mesh& mesh, const MeshTopology& topo, std::s
     labels[static_cast<size_t>(v)] = l;
     if (changed) changed->push_back(v);
   }
-  for (int w : normals_made) has_normal[static_cast<size_t>(w)] = 0;
+  scratch.forget_normals();
   mark_seeds(is_seed, seeds, 0);
   return static_cast<int>(changes.size());
 }
@@ -225,7 +234,6 @@ int release_gum_on_normals(const Mesh& mesh, const MeshTopology& topo, std::span
   mark_seeds(scratch.is_seed, seeds, 1);
   std::vector<char>& is_seed = scratch.is_seed;
   std::vector<char>& seen = scratch.seen;
-  std::vector<char>& has_normal = scratch.has_normal;
   std::vector<Vec3>& normal = scratch.normal;
   // Per vertex, made once per call with its normal: the lowest and highest crown label among its
   // neighbours (0 = none) and whether one of them is gingiva, so that each side's contested row is read
@@ -236,15 +244,10 @@ int release_gum_on_normals(const Mesh& mesh, const MeshTopology& topo, std::span
   };
   thread_local std::vector<Touch> touch;
   if (touch.size() != static_cast<size_t>(n)) touch.assign(static_cast<size_t>(n), Touch{});
-  thread_local std::vector<int> near, normals_made, changes;
+  thread_local std::vector<int> near, changes;
   changes.clear();
-  normals_made.clear();
   auto unit_normal = [&](int w) -> const Vec3& {
-    if (!has_normal[static_cast<size_t>(w)]) {
-      has_normal[static_cast<size_t>(w)] = 1;
-      normals_made.push_back(w);
-      const Vec3 nw = area_normal(mesh, topo, w);
-      normal[static_cast<size_t>(w)] = nw.norm() == 0 ? Vec3::Zero() : Vec3(nw.normalized());
+    if (scratch.make_normal(mesh, topo, w)) {
       Touch t;
       for (int x : topo.vertex_neighbors(w)) {
         const int lx = labels[static_cast<size_t>(x)];
@@ -365,7 +368,7 @@ int release_gum_on_normals(const Mesh& mesh, const MeshTopology& topo, std::span
     labels[static_cast<size_t>(v)] = 0;
     if (changed) changed->push_back(v);
   }
-  for (int w : normals_made) has_normal[static_cast<size_t>(w)] = 0;
+  scratch.forget_normals();
   mark_seeds(is_seed, seeds, 0);
   return static_cast<int>(changes.size());
 }

@@ -168,10 +168,8 @@ std::vector<Seed> ToothSegmenter::growth_seeds() const {
   for (size_t i = 0; i < seeds_.size(); ++i) {
     double free =
         crown_free_radius(seeds_[i].fdi, options_.growing.tooth_free_radius, options_.free_radius_margin);
-    if (seeds_[i].free_radius >= 0)
-      free = std::min(free < 0 ? options_.growing.tooth_free_radius : free, seeds_[i].free_radius);
-    if (seeds_[i].free_cap >= 0)
-      free = std::min(free < 0 ? options_.growing.tooth_free_radius : free, seeds_[i].free_cap);
+    for (const double cap : {seeds_[i].free_radius, seeds_[i].free_cap})
+      if (cap >= 0) free = std::min(free < 0 ? options_.growing.tooth_free_radius : free, cap);
     out.push_back({seeds_[i].vertex, region_id(static_cast<int>(i)),
                    crown_radius(seeds_[i].fdi, options_.crown_radius_margin), free});
   }
@@ -686,33 +684,30 @@ ToothSegmenter::PaintEdit ToothSegmenter::diff_state() {
       if (before[static_cast<size_t>(v)] != after[static_cast<size_t>(v)])
         out.emplace_back(v, before[static_cast<size_t>(v)], after[static_cast<size_t>(v)]);
   };
-  // Ten independent comparisons, side by side (each writes its own list).
-  if (sized)
-    tbb::parallel_invoke(
-        [&] {
-          diff_at(stroke_ball_, before_.boundary, boundary_, e.boundary);
-          diff_at(stroke_ball_, before_.priority, thin_priority_, e.priority);
-          diff_at(stroke_ball_, before_.barrier, barrier_, e.barrier);
-        },
-        [&] {
-          diff_at(flooded_, before_.level, growth_.level, e.level);
-          diff_at(flooded_, before_.dist, growth_.dist, e.dist);
-          diff_at(flooded_, before_.growth_labels, growth_.labels, e.growth_labels);
-          diff_at(flooded_, before_.origin, growth_.origin, e.origin);
-        },
-        [&] { diff_into(before_.labels, labels_, e.labels); },
-        [&] { diff_into(before_.precut, precut_, e.precut); }, [&] { diff_into(before_.cut, cut_, e.cut); });
-  else
-    tbb::parallel_invoke([&] { diff_into(before_.boundary, boundary_, e.boundary); },
-                         [&] { diff_into(before_.priority, thin_priority_, e.priority); },
-                         [&] { diff_into(before_.barrier, barrier_, e.barrier); },
-                         [&] { diff_into(before_.level, growth_.level, e.level); },
-                         [&] { diff_into(before_.dist, growth_.dist, e.dist); },
-                         [&] { diff_into(before_.growth_labels, growth_.labels, e.growth_labels); },
-                         [&] { diff_into(before_.origin, growth_.origin, e.origin); },
-                         [&] { diff_into(before_.labels, labels_, e.labels); },
-                         [&] { diff_into(before_.precut, precut_, e.precut); },
-                         [&] { diff_into(before_.cut, cut_, e.cut); });
+  // Where `sized`, the feature's and the flood's arrays are compared at `at` only, else whole.
+  auto diff = [&](std::span<const int> at, const auto& before, const auto& after, auto& out) {
+    if (sized)
+      diff_at(at, before, after, out);
+    else
+      diff_into(before, after, out);
+  };
+  // Ten independent comparisons, in six lists side by side (each writes its own lists).
+  tbb::parallel_invoke(
+      [&] {
+        diff(stroke_ball_, before_.boundary, boundary_, e.boundary);
+        diff(stroke_ball_, before_.priority, thin_priority_, e.priority);
+        diff(stroke_ball_, before_.barrier, barrier_, e.barrier);
+      },
+      [&] {
+        diff(flooded_, before_.level, growth_.level, e.level);
+        diff(flooded_, before_.dist, growth_.dist, e.dist);
+      },
+      [&] {
+        diff(flooded_, before_.growth_labels, growth_.labels, e.growth_labels);
+        diff(flooded_, before_.origin, growth_.origin, e.origin);
+      },
+      [&] { diff_into(before_.labels, labels_, e.labels); },
+      [&] { diff_into(before_.precut, precut_, e.precut); }, [&] { diff_into(before_.cut, cut_, e.cut); });
   return e;
 }
 
