@@ -6,8 +6,16 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 file(GLOB ORTHOSET_FUZZ_IO_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/orthoset/io/*.cpp)
-add_library(orthoset_io_fuzz STATIC ${ORTHOSET_FUZZ_IO_SOURCES} ${PROJECT_SOURCE_DIR}/src/orthoset/mesh/mesh.cpp)
+# The other modules' readers need only these files besides io and mesh: the case (caseio), tooth poses,
+# and the segmentation module's seeds, paint strokes, record and label sets.
+set(ORTHOSET_FUZZ_READER_SOURCES ${PROJECT_SOURCE_DIR}/src/orthoset/caseio/case.cpp
+                                 ${PROJECT_SOURCE_DIR}/src/orthoset/teeth/poses.cpp
+                                 ${PROJECT_SOURCE_DIR}/src/orthoset/segmentation/segmentation_io.cpp
+                                 ${PROJECT_SOURCE_DIR}/src/orthoset/segmentation/segmentation_metrics.cpp)
+add_library(orthoset_io_fuzz STATIC ${ORTHOSET_FUZZ_IO_SOURCES} ${ORTHOSET_FUZZ_READER_SOURCES}
+                                    ${PROJECT_SOURCE_DIR}/src/orthoset/mesh/mesh.cpp)
 target_include_directories(orthoset_io_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(orthoset_io_fuzz PUBLIC ORTHOSET_VERSION="${PROJECT_VERSION}")
 target_link_libraries(orthoset_io_fuzz PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt)
 set(ORTHOSET_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 target_compile_options(orthoset_io_fuzz PUBLIC -fsanitize=fuzzer-no-link ${ORTHOSET_FUZZ_SANITIZERS})

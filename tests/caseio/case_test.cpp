@@ -216,6 +216,14 @@ TEST(Case, ManifestFieldErrors) {
   EXPECT_NE(
       with([](json& m) { m["arches"]["lower"]["labels"] = m["arches"]["upper"]["labels"]; }).find("labels"),
       std::string::npos);
+  // Found by fuzz/case_fuzz.cpp: a "format" that is not a string escaped as a JSON library exception,
+  // and a schema version beyond int's range wrapped into the readable range.
+  EXPECT_NE(with([](json& m) { m["format"] = 7; }).find("not an Orthoset case"), std::string::npos);
+  EXPECT_NE(with([](json& m) {
+              m["schema_version"] = 4294967297ull;
+              m["written_by"] = 3;
+            }).find("newer Orthoset (unknown)"),
+            std::string::npos);
   fs::remove(manifest_of(dir));
   EXPECT_NE(case_error_message([&] { load_case(dir); }).find("not an Orthoset case"), std::string::npos);
 }

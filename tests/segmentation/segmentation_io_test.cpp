@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 
 #include "orthoset/mesh/error.hpp"
@@ -59,6 +60,65 @@ TEST(SegmentationRecord, KeepsTheSeedsFreeCaps) {
   const SegmentationRecord back =
       segmentation_record_from_json(segmentation_record_json(rec, triangle()), "record.json");
   EXPECT_EQ(back.seeds, rec.seeds);
+}
+
+// The error a malformed input gets: FormatError whose message names the file and the key. Each of these
+// escaped before as a JSON library exception without the file's name, or was read as another value.
+void expect_format_error(const std::function<void()>& read, const std::string& name, const std::string& key) {
+  try {
+    read();
+    FAIL() << "no error for " << key;
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+  }
+}
+
+// An integer that would wrap into the int range (a vertex, an FDI number) is an error, not another seed:
+// {"vertex": 4294967297, "fdi": 4294967307} was read as vertex 1, tooth 11.
+TEST(ReadSeeds, AnIntegerThatWouldWrapIsAnError) {
+  expect_format_error([] { parse_seeds(R"({"seeds": [{"vertex": 4294967297}]})", "s.json", triangle()); },
+                      "s.json", "vertex");
+  expect_format_error(
+      [] { parse_seeds(R"({"seeds": [{"vertex": 1, "fdi": 4294967307}]})", "s.json", triangle()); }, "s.json",
+      "fdi");
+  expect_format_error([] { parse_seeds(R"({"seeds": [{"vertex": 1, "fdi": 19}]})", "s.json", triangle()); },
+                      "s.json", "fdi");
+  EXPECT_EQ(parse_seeds(R"({"seeds": [{"vertex": 2, "fdi": 48}]})", "s.json", triangle()).at(0).vertex, 2);
+}
+
+// A stroke's "mode" that is not a string, and a radius that is not a positive number, name the file.
+TEST(ReadStrokes, AModeThatIsNotAStringNamesTheFile) {
+  expect_format_error([] { parse_strokes(R"({"strokes": [{"center": [0, 1, 2], "mode": 7}]})", "p.json"); },
+                      "p.json", "mode");
+  expect_format_error(
+      [] { parse_strokes(R"({"strokes": [{"center": [0, 1, 2], "radius": -1}]})", "p.json"); }, "p.json",
+      "radius");
+  const auto strokes = parse_strokes(R"({"strokes": [{"center": [0, 1, 2], "mode": "erase"}]})", "p.json");
+  ASSERT_EQ(strokes.size(), 1u);
+  EXPECT_EQ(strokes[0].mode, PaintMode::kErase);
+}
+
+// A record with values of the wrong type or range names the file; a seed vertex must be >= 0 and the
+// teeth FDI numbers.
+TEST(SegmentationRecord, AMalformedRecordNamesTheFile) {
+  expect_format_error([] { parse_segmentation_record(R"({"format": 1})", "r.json"); }, "r.json",
+                      "segmentation record");
+  expect_format_error(
+      [] { parse_segmentation_record(R"({"format": "orthoset-segmentation", "version": "1"})", "r.json"); },
+      "r.json", "version");
+  expect_format_error(
+      [] {
+        parse_segmentation_record(R"({"format": "orthoset-segmentation", "seeds": [{"vertex": -5}]})",
+                                  "r.json");
+      },
+      "r.json", "vertex");
+  expect_format_error(
+      [] { parse_segmentation_record(R"({"format": "orthoset-segmentation", "teeth": [11, 0]})", "r.json"); },
+      "r.json", "teeth");
+  expect_format_error(
+      [] { parse_segmentation_record(R"({"format": "orthoset-segmentation", "jaw": 3})", "r.json"); },
+      "r.json", "jaw");
 }
 
 }  // namespace

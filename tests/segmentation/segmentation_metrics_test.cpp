@@ -88,6 +88,21 @@ TEST(SegmentationMetrics, ReadsEveryFormAndRejectsBadOnes) {
   }
 }
 
+// A label beyond int's range is an error naming the file, not a label wrapped into an FDI number
+// (4294967307 read as an int was 11: found by fuzz/label_set_fuzz.cpp's regression seed).
+TEST(SegmentationMetrics, ALabelOutOfRangeIsAnErrorNotAWrappedNumber) {
+  for (const auto& [name, text] :
+       {std::pair{"wrap.json", "[0, 4294967307, 11]"}, std::pair{"wrap.txt", "0 11 99999999999 12"}}) {
+    try {
+      parse_label_set(text, name);
+      FAIL() << name << ": no error";
+    } catch (const FormatError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(parse_label_set("[0, 11, 2147483647]", "max.json").labels.back(), 2147483647);
+}
+
 // The reference script and this implementation give the same numbers on real scans and perturbations.
 TEST(SegmentationMetrics, MatchesReferenceScriptOnRealScans) {
   ORTHOSET_REQUIRE_SHARED_DATA();

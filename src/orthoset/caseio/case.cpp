@@ -68,7 +68,7 @@ json read_manifest(const fs::path& folder) {
   } catch (const json::exception& e) {
     throw CaseError(path, fmt::format("the manifest is not valid JSON, it may be truncated ({})", e.what()));
   }
-  if (!m.is_object() || m.value("format", std::string{}) != "orthoset-case") {
+  if (!m.is_object() || !m.contains("format") || m["format"] != "orthoset-case") {
     throw CaseError(path,
                     "the manifest is not an Orthoset case manifest (\"format\" is not \"orthoset-case\")");
   }
@@ -76,12 +76,19 @@ json read_manifest(const fs::path& folder) {
   if (version == m.end() || !version->is_number_integer()) {
     throw CaseError(path, "the manifest has no integer \"schema_version\"");
   }
-  const int v = version->get<int>();
+  // An integer beyond int's range reads as newer (or older), never wrapped into the readable range.
+  const long long v = version->is_number_unsigned() && version->get<unsigned long long>() > (1ull << 62)
+                          ? (1ll << 62)
+                          : version->get<long long>();
   if (v > kCaseSchemaVersion) {
     throw CaseError(path,
                     fmt::format("the case has schema version {}, written by a newer Orthoset ({}); this "
                                 "build reads versions up to {}: update Orthoset to open it",
-                                v, m.value("written_by", std::string("unknown")), kCaseSchemaVersion));
+                                v,
+                                m.contains("written_by") && m["written_by"].is_string()
+                                    ? m["written_by"].get<std::string>()
+                                    : "unknown",
+                                kCaseSchemaVersion));
   }
   if (v < 1) throw CaseError(path, fmt::format("the manifest has an invalid schema_version {}", v));
   // Migrations of older schemas go here, one step per version (none yet: 1 is the first).

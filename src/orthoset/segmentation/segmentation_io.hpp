@@ -9,7 +9,12 @@
 // Paint file:  {"strokes": [{"center": [x, y, z], "radius": 1.5, "mode": "add" | "erase"}, ...]}
 // Record:      {"format": "orthoset-segmentation", "version": 1, "jaw": "upper"|"lower"|"unknown",
 //               "mode": "automatic"|"seeded", "seeds": [...], "strokes": [...], "teeth": [FDI, ...]}
-// Readers throw FormatError naming the file; writers are atomic and throw IoError.
+// Readers throw FormatError naming the file (malformed JSON, a missing list, a value of the wrong type,
+// a seed vertex outside the mesh, an "fdi" that is not 0 or an FDI number, a length that is negative or
+// not finite, a stroke mode other than "add" / "erase"), IoError when it cannot be opened; nothing else
+// (each is fuzzed: fuzz/seeds_fuzz.cpp, strokes_fuzz.cpp, segmentation_record_fuzz.cpp). A record's seed
+// vertices are checked to be >= 0 only: the record does not hold its mesh. The parse_* forms read the
+// same text from memory, `name` standing for the file. Writers are atomic and throw IoError.
 #pragma once
 
 #include <filesystem>
@@ -25,7 +30,10 @@
 namespace orthoset {
 
 std::vector<ToothSeed> read_seeds(const std::filesystem::path& path, const Mesh& mesh);
+std::vector<ToothSeed> parse_seeds(const std::string& text, const std::filesystem::path& name,
+                                   const Mesh& mesh);
 std::vector<PaintStroke> read_strokes(const std::filesystem::path& path);
+std::vector<PaintStroke> parse_strokes(const std::string& text, const std::filesystem::path& name);
 
 struct SegmentationRecord {
   Jaw jaw = Jaw::kUnknown;
@@ -42,6 +50,7 @@ SegmentationRecord segmentation_record_from_json(const nlohmann::json& j, const 
 void write_segmentation_record(const SegmentationRecord& record, const Mesh& mesh,
                                const std::filesystem::path& path);
 SegmentationRecord read_segmentation_record(const std::filesystem::path& path);
+SegmentationRecord parse_segmentation_record(const std::string& text, const std::filesystem::path& name);
 
 /// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
 void write_text_atomically(const std::filesystem::path& path, const std::string& text);

@@ -30,6 +30,12 @@ std::vector<int> int_array(const nlohmann::json& a, const std::filesystem::path&
   std::vector<int> out;
   out.reserve(a.size());
   for (const auto& x : a) {
+    const bool fits = x.is_number_integer() &&
+                      !(x.is_number_unsigned() && x.get<unsigned long long>() > 1ull << 31) &&
+                      x.get<long long>() >= std::numeric_limits<int>::min() &&
+                      x.get<long long>() <= std::numeric_limits<int>::max();
+    if (x.is_number_integer() && !fits)
+      throw FormatError(path, "\"" + key + "\" holds an integer out of range");
     if (x.is_number_integer())
       out.push_back(x.get<int>());
     else if (x.is_boolean())  // Python's json: true is an int
@@ -134,12 +140,19 @@ void centroid_metrics(const std::vector<Vec3>& V, const std::vector<int>& G,
 }  // namespace
 
 LabelSet read_label_set(const std::filesystem::path& path, int expected_count) {
-  const std::string text = read_file_text(path);
+  return parse_label_set(read_file_text(path), path, expected_count);
+}
+
+LabelSet parse_label_set(const std::string& text, const std::filesystem::path& path, int expected_count) {
   LabelSet out;
   if (path.extension() == ".txt") {
     std::istringstream in(text);
     long long v;
-    while (in >> v) out.labels.push_back(static_cast<int>(v));
+    while (in >> v) {
+      if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+        throw FormatError(path, "holds a label out of range (" + std::to_string(v) + ")");
+      out.labels.push_back(static_cast<int>(v));
+    }
     if (!in.eof()) throw FormatError(path, "cannot read labels (not whitespace-separated integers)");
   } else {
     nlohmann::json obj;

@@ -39,7 +39,10 @@ struct LabelSet {
 /// Reads a label file the way segmetrics.py does: a Teeth3DS JSON object ("labels" or "tooth_type",
 /// optional "instances"), a plain JSON list of labels, or (.txt) whitespace-separated integers.
 /// `expected_count` >= 0 checks the length. Throws FormatError naming the file, IoError if unreadable.
+/// Integers outside int's range are a FormatError too. Fuzzed: fuzz/label_set_fuzz.cpp.
 LabelSet read_label_set(const std::filesystem::path& path, int expected_count = -1);
+/// The same from memory; `path` names the source and its extension picks the form (.txt or JSON).
+LabelSet parse_label_set(const std::string& text, const std::filesystem::path& path, int expected_count = -1);
 /// True when the file is a JSON object with "labels" or "tooth_type" (folder mode skips others).
 bool is_label_file(const std::filesystem::path& path);
 
