@@ -173,6 +173,46 @@ TEST(SyntheticSegmentation, ACoarseArchErrsOnlyOnItsOutlineRows) {
   }
 }
 
+// What a perfect per-vertex classification of the outline rows would give on the coarse arches on the fine
+// path (seg19c, 2026-12-16; 20k open upper seed 1, closed lower seed 2, open lower seed 3, closed lower seed
+// 6, 30k closed upper seed 5), automatic, default options: the labels with every vertex of the ground
+// truth's outline rows (as ACoarseArchErrsOnlyOnItsOutlineRows) set right and every other vertex as
+// segmented. Measured on main 22ee798: 0.9688 / 0.9652 / 0.9644 / 0.9545 / 0.9729 as segmented, 1.0000 /
+// 1.0000 / 0.9998 / 0.9998 / 0.9984 with the rows right: what keeps them from the issue's 0.98 is the
+// rows alone, one row of outline being 0.27-0.31 of a crown's vertices at 20k (docs/segmentation.md,
+// "Coarse arches, round 19 (seg19c)"). Guarded: the rows-right score at least 0.997 (no flood, no merged or
+// missing tooth off the rows); recorded: both scores.
+TEST(SyntheticSegmentation, CoarseArchesWithTheirOutlineRowsRightReachTheGoal) {
+  for (const auto& [jaw, seed, closed, vertices] :
+       {std::tuple{Jaw::kUpper, 1, false, 20000}, std::tuple{Jaw::kLower, 2, true, 20000},
+        std::tuple{Jaw::kLower, 3, false, 20000}, std::tuple{Jaw::kLower, 6, true, 20000},
+        std::tuple{Jaw::kUpper, 5, true, 30000}}) {
+    const SynthArch arch = test::synthetic_arch(jaw, seed, closed, vertices);
+    const std::vector<int>& gt = arch.labels.labels;
+    const MeshTopology topo(arch.mesh);
+    LabelSet truth, pred, rows_right;
+    truth.labels = gt;
+    pred.labels = test::segment_synthetic_arch(arch).labels;
+    rows_right.labels = pred.labels;
+    for (int v = 0; v < topo.num_vertices(); ++v) {
+      const int l = gt[static_cast<size_t>(v)];
+      bool row = false;  // v is gum next to a crown, or a crown next to anything else
+      for (int w : topo.vertex_neighbors(v)) {
+        const int lw = gt[static_cast<size_t>(w)];
+        row = row || (l == 0 ? lw > 0 : lw != l);
+      }
+      if (row) rows_right.labels[static_cast<size_t>(v)] = l;
+    }
+    const std::string name = std::to_string(vertices / 1000) + "k_" + std::to_string(seed);
+    const auto as_is = score_segmentation(truth, pred), bound = score_segmentation(truth, rows_right);
+    RecordProperty("tooth_iou_" + name, std::to_string(as_is.tooth_iou));
+    RecordProperty("rows_right_tooth_iou_" + name, std::to_string(bound.tooth_iou));
+    EXPECT_EQ(as_is.missed, 0) << name;
+    EXPECT_GE(bound.tooth_iou, 0.997) << name;
+    EXPECT_GT(bound.tooth_iou, as_is.tooth_iou) << name;
+  }
+}
+
 // Never tuned on (seg18c, 2026-12-16): closed arches at 20k, 30k and 50k vertices, automatic, default
 // options (`orthoset synth --seed S --vertices N`, `--jaw lower` for 20k seed 6, 30k seed 2, 50k seed 3).
 // Measured on main d00fcf5: 20k seeds 4 / 5 / 6 0.9257 / 0.9400 / 0.9456 (median edges 0.767 / 0.773 /
@@ -181,14 +221,19 @@ TEST(SyntheticSegmentation, ACoarseArchErrsOnlyOnItsOutlineRows) {
 // 0.9783 / 0.9792; every tooth matched and numbered. With the contacts' planes over 2 median edges where
 // flat (seg18c, ContactOptions::plane_wide_rings; 20k seed 6 was among the arches its flatness was chosen
 // on, the 30k ones were measured after): 20k seed 6 0.9483, 30k seeds 1 / 2 / 3 0.9719 / 0.9690 / 0.9699,
-// the others byte-identical (50k: the fine path's 1.2 mm fit is wider). Guarded about 0.005 under those:
+// the others byte-identical (50k: the fine path's 1.2 mm fit is wider). On main 22ee798 (round 18's clicked
+// pass, AutomaticOptions::reseed_as_clicked): 20k seeds 4 / 5 / 6 0.9241 / 0.9400 / 0.9545, 30k 0.9719 /
+// 0.9692 / 0.9703, 50k 0.9772 / 0.9783 / 0.9793; seg19c lifted seed 6's floor 0.943 -> 0.95. Seeds 4 and 5
+// lose 0.025 each to one flood (their upper lateral incisor takes 111-114 labial gum vertices through the
+// gaps of its margin's barrier; docs/segmentation.md, "Coarse arches, round 19 (seg19c)"). Guarded about
+// 0.005 under those:
 // short of the issue's 0.98 as the tuned coarse arches are (docs/segmentation.md, "Coarse arches, round 18
 // (seg18c)": 8-10 % of the outline rows' vertices are wrong at 20k-50k as at 100k;
 // ACoarseArchErrsOnlyOnItsOutlineRows).
 TEST(SyntheticSegmentation, AutomaticModeOnCoarseArchesNeverTunedOn) {
   for (const auto& [jaw, seed, vertices, floor] :
        {std::tuple{Jaw::kUpper, 4, 20000, 0.92}, std::tuple{Jaw::kUpper, 5, 20000, 0.935},
-        std::tuple{Jaw::kLower, 6, 20000, 0.943}, std::tuple{Jaw::kUpper, 1, 30000, 0.967},
+        std::tuple{Jaw::kLower, 6, 20000, 0.95}, std::tuple{Jaw::kUpper, 1, 30000, 0.967},
         std::tuple{Jaw::kLower, 2, 30000, 0.964}, std::tuple{Jaw::kUpper, 3, 30000, 0.965},
         std::tuple{Jaw::kUpper, 1, 50000, 0.972}, std::tuple{Jaw::kUpper, 2, 50000, 0.973},
         std::tuple{Jaw::kLower, 3, 50000, 0.974}}) {
