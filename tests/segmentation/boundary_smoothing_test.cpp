@@ -318,6 +318,45 @@ TEST(SmoothOutlines, TrimsAFloodOfManyRingsOnAFineMesh) {
   EXPECT_EQ(with_band, without);  // ...to the same place with the band
 }
 
+// The cut gives a tooth's flood up only where it keeps cut_min_kept of the tooth: a cap 3 mm high on a 10 mm
+// sphere flooded 1.6 mm past its groove keeps 0.65 of its vertices when cut back. Automatic mode's 0.7
+// leaves the flood; seeded mode's 0.6 (SegmentationOptions::centred_seed_min_kept, with_centred_seeds)
+// cuts it back (seg19c: 20k closed upper arches' lateral incisors).
+TEST(SmoothOutlines, SeededModeCutsBackAFloodOfAThirdOfTheTooth) {
+  const Mesh m = test::icosphere(6, 10.0);
+  const MeshTopology topo(m);
+  const double groove_z = 7.0;
+  std::vector<double> barrier(m.positions.size(), 0.0);
+  for (size_t v = 0; v < barrier.size(); ++v)
+    barrier[v] = std::abs(m.positions[v].z() - groove_z) < 0.2 ? 1.5 : 0.0;
+  std::vector<int> flooded(m.positions.size(), 0);
+  int cap = 0, tooth = 0;
+  for (size_t v = 0; v < flooded.size(); ++v) {
+    flooded[v] = m.positions[v].z() > groove_z - 1.6 ? 1 : 0;
+    tooth += flooded[v];
+    cap += m.positions[v].z() > groove_z ? 1 : 0;
+  }
+  const double kept = static_cast<double>(cap) / tooth;
+  ASSERT_GT(kept, with_centred_seeds({}).smoothing.cut_min_kept);
+  ASSERT_LT(kept, SmoothingOptions{}.cut_min_kept);
+  const std::vector<Seed> seeds{{top_vertex(m), 1}};
+  auto wrong = [&](const std::vector<int>& labels) {
+    int n = 0;
+    for (size_t v = 0; v < labels.size(); ++v) {
+      const double z = m.positions[v].z();
+      n += (labels[v] == 1) != (z > groove_z) && std::abs(z - groove_z) > 0.3;
+    }
+    return n;
+  };
+  std::vector<int> labels = flooded;
+  smooth_outlines(m, topo, barrier, seeds, labels);
+  EXPECT_GT(wrong(labels), 100);
+  labels = flooded;
+  smooth_outlines(m, topo, barrier, seeds, labels, with_centred_seeds({}).smoothing);
+  EXPECT_EQ(wrong(labels), 0);
+  EXPECT_TRUE(outline_report(m, topo, labels, 1).clean());
+}
+
 // Tidying removes spurs and pinches and leaves a clean cap alone.
 TEST(TidyOutlines, RemovesSpursAndKeepsCleanOutlines) {
   const Mesh m = test::icosphere(4, 10.0);

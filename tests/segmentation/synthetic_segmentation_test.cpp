@@ -223,16 +223,18 @@ TEST(SyntheticSegmentation, CoarseArchesWithTheirOutlineRowsRightReachTheGoal) {
 // on, the 30k ones were measured after): 20k seed 6 0.9483, 30k seeds 1 / 2 / 3 0.9719 / 0.9690 / 0.9699,
 // the others byte-identical (50k: the fine path's 1.2 mm fit is wider). On main 22ee798 (round 18's clicked
 // pass, AutomaticOptions::reseed_as_clicked): 20k seeds 4 / 5 / 6 0.9241 / 0.9400 / 0.9545, 30k 0.9719 /
-// 0.9692 / 0.9703, 50k 0.9772 / 0.9783 / 0.9793; seg19c lifted seed 6's floor 0.943 -> 0.95. Seeds 4 and 5
-// lose 0.025 each to one flood (their upper lateral incisor takes 111-114 labial gum vertices through the
-// gaps of its margin's barrier; docs/segmentation.md, "Coarse arches, round 19 (seg19c)"). Guarded about
-// 0.005 under those:
+// 0.9692 / 0.9703, 50k 0.9772 / 0.9783 / 0.9793. Seeds 4 and 5 lost 0.025 each to one flood (their upper
+// lateral incisor took 111-114 labial gum vertices through the gaps of its margin's barrier, a third of
+// the tooth, which the cut's cut_min_kept 0.7 kept); seg19c: the clicked pass cuts with seeded mode's
+// 0.6 (SegmentationOptions::centred_seed_min_kept): 0.9468 / 0.9617, floors 0.92 / 0.935 -> 0.94 / 0.955,
+// and seed 6's floor 0.943 -> 0.95 (docs/segmentation.md, "Coarse arches, round 19 (seg19c)"). Guarded
+// about 0.005 under those:
 // short of the issue's 0.98 as the tuned coarse arches are (docs/segmentation.md, "Coarse arches, round 18
 // (seg18c)": 8-10 % of the outline rows' vertices are wrong at 20k-50k as at 100k;
 // ACoarseArchErrsOnlyOnItsOutlineRows).
 TEST(SyntheticSegmentation, AutomaticModeOnCoarseArchesNeverTunedOn) {
   for (const auto& [jaw, seed, vertices, floor] :
-       {std::tuple{Jaw::kUpper, 4, 20000, 0.92}, std::tuple{Jaw::kUpper, 5, 20000, 0.935},
+       {std::tuple{Jaw::kUpper, 4, 20000, 0.94}, std::tuple{Jaw::kUpper, 5, 20000, 0.955},
         std::tuple{Jaw::kLower, 6, 20000, 0.95}, std::tuple{Jaw::kUpper, 1, 30000, 0.967},
         std::tuple{Jaw::kLower, 2, 30000, 0.964}, std::tuple{Jaw::kUpper, 3, 30000, 0.965},
         std::tuple{Jaw::kUpper, 1, 50000, 0.972}, std::tuple{Jaw::kUpper, 2, 50000, 0.973},

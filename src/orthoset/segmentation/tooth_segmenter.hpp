@@ -48,6 +48,15 @@ struct SegmentationOptions {
   /// scan +0.0004 to +0.0041 (3 mm: smaller gains; 4 mm: less on one sample; 5 mm: -0.005). Automatic mode's
   /// second pass (set_centred_seeds) does not use it: there it cost FDI id 0.913 -> 0.888 on one sample.
   double centred_seed_keep_radius = 3.5;
+  /// SmoothingOptions::cut_min_kept for seeds a user placed at the crown's centre (seeded mode and automatic
+  /// mode's clicked pass; see with_centred_seeds): the cut may give up to 40 % of a tooth's flood. A small
+  /// crown's flood into the gum can be half its size (20k closed upper arches, seeds 4 / 5: the lateral
+  /// incisor takes 111-114 labial gum vertices through the gaps of its margin's barrier, 0.65 of it kept),
+  /// and at 0.7 the cut left it whole. The seed at the crown's centre and its keep radius hold the crown.
+  /// seg19c: 20k seeds 4 / 5 0.9241 / 0.9400 -> 0.9468 / 0.9617; 157 real scans, seeded 0.9387 -> 0.9396,
+  /// automatic 0.9354 -> ... (its numbering passes keep 0.7: there 0.6 cost FDI id 0.9576 -> 0.9455)
+  /// (docs/segmentation.md, "Coarse arches, round 19 (seg19c)").
+  double centred_seed_min_kept = 0.6;
   /// Seeded mode's crown shape (with_centred_seeds copies it to crown_shaped_seeds): every numbered seed a
   /// user placed (ToothSeed::free_radius < 0) with a seeded neighbour on both sides floods with
   /// crown_metrics' metric (crown_shape.hpp), so that its free area and size limit reach its type's mean
@@ -105,6 +114,7 @@ struct SegmentationOptions {
 inline SegmentationOptions with_centred_seeds(SegmentationOptions o) {
   o.growing.tooth_free_radius = o.centred_seed_free_radius;
   o.smoothing.cut_keep_radius = o.centred_seed_keep_radius;
+  o.smoothing.cut_min_kept = o.centred_seed_min_kept;
   o.crown_shaped_seeds = o.centred_seed_crown_shape;
   return o;
 }
