@@ -114,7 +114,9 @@ TEST(ToothSegmenter, CrownShapedSeedsKeepBothCuspsOfUpperPremolars) {
 // Seeded mode's crown centres (crown_centres): the seed of an upper premolar (its labelled crown's most
 // central vertex) can lie on one cusp, and the other half of the crown went to the gum or a neighbour
 // (t3ds-4O6ZE6F3-upper 25 0.48, iosseg-068-upper 25 0.48, iosseg-088-upper 24 0.51: 3 of the corpus'
-// seeded misses; measured with the centres 0.96, 0.86, 0.96).
+// seeded misses; measured with the centres 0.96, 0.86, 0.96). Since seeded mode's cut may give up 40 % of
+// a tooth (SegmentationOptions::centred_seed_min_kept 0.6, seg19c) t3ds-4O6ZE6F3-upper's 25 keeps 0.61
+// without the centres (0.48 before): the half-lost bound is 0.65.
 TEST(ToothSegmenter, CrownCentresKeepBothHalvesOfUpperPremolars) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   for (const auto& [id, fdi] : {std::pair{"t3ds-4O6ZE6F3-upper", 25}, std::pair{"iosseg-068-upper", 25},
@@ -129,7 +131,7 @@ TEST(ToothSegmenter, CrownCentresKeepBothHalvesOfUpperPremolars) {
       return seg.labels();
     };
     const std::vector<int> plain = segment(false), centred = segment(true);
-    EXPECT_LT(fdi_iou(plain, s.gt, fdi), 0.55) << id << " " << fdi;
+    EXPECT_LT(fdi_iou(plain, s.gt, fdi), 0.65) << id << " " << fdi;
     EXPECT_GT(fdi_iou(centred, s.gt, fdi), 0.8) << id << " " << fdi;
     EXPECT_GT(tooth_iou(centred, s.gt), tooth_iou(plain, s.gt)) << id;
   }

@@ -54,7 +54,8 @@ struct SegmentationOptions {
   /// incisor takes 111-114 labial gum vertices through the gaps of its margin's barrier, 0.65 of it kept),
   /// and at 0.7 the cut left it whole. The seed at the crown's centre and its keep radius hold the crown.
   /// seg19c: 20k seeds 4 / 5 0.9241 / 0.9400 -> 0.9468 / 0.9617; 157 real scans, seeded 0.9387 -> 0.9396,
-  /// automatic 0.9354 -> ... (its numbering passes keep 0.7: there 0.6 cost FDI id 0.9576 -> 0.9455)
+  /// automatic 0.9354 -> 0.9352, id 0.9576 -> 0.9581 (its numbering passes keep 0.7: there 0.6 cost FDI id
+  /// 0.9576 -> 0.9455)
   /// (docs/segmentation.md, "Coarse arches, round 19 (seg19c)").
   double centred_seed_min_kept = 0.6;
   /// Seeded mode's crown shape (with_centred_seeds copies it to crown_shaped_seeds): every numbered seed a
