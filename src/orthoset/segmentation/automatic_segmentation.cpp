@@ -498,11 +498,17 @@ std::vector<ToothSeed> without_non_crowns(const ToothSegmenter& seg, std::span<c
       auto& t = sum[labels[v]];
       t[0] += area[v], t[1] += area[v] * curv.k_max[v], t[2] += area[v] * curv.k_min[v];
     }
+  // A third molar with flat_molar_crown_share of its second molar's area is a crown by its size.
+  const auto molar_sized = [&](int fdi) {
+    const auto second = sum.find(fdi - 1);
+    return o.flat_molar_crown_share > 0 && second != sum.end() &&
+           sum.at(fdi)[0] >= o.flat_molar_crown_share * second->second[0];
+  };
   std::set<int> flat;
   for (const auto& [fdi, t] : sum)
     if (t[0] < o.min_tooth_area || t[1] < o.flat_tooth_max_kmax * t[0] ||
         (o.drop_flat_third_molars && fdi % 10 == 8 &&
-         (t[1] < o.flat_molar_max_kmax * t[0] || t[2] > o.flat_molar_max_kmin * t[0])))
+         (t[1] < o.flat_molar_max_kmax * t[0] || (t[2] > o.flat_molar_max_kmin * t[0] && !molar_sized(fdi)))))
       flat.insert(fdi);
   if (flat.empty()) return {};
   std::vector<ToothSeed> seeds = seg.seeds();

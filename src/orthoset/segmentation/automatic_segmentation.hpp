@@ -119,7 +119,8 @@ struct AutomaticOptions {
   /// its cusps and its outline runs along a concave groove; the retromolar pad, the tuberosity and the
   /// gingiva behind the last molar are flatter (on the corpus 28 of the 36 predicted 8s on the gingiva,
   /// and 1 of the 29 on a crown, have such a region). Other positions are never dropped: a real second
-  /// molar is often as flat (18 of 210 would go).
+  /// molar is often as flat (18 of 210 would go). A third molar nearly as large as its second molar
+  /// keeps its number whatever its k_min (flat_molar_crown_share, below).
   bool drop_flat_third_molars = true;
   /// mm²: at the end, a tooth whose region is smaller than this goes to its surroundings (a seed whose
   /// flood was cut off at once; crowns have 30 mm² and more; on the corpus 5 regions of one vertex).
@@ -298,6 +299,13 @@ struct AutomaticOptions {
   double double_crown_width_share = 1.6;
   double flat_molar_max_kmax = 0.30;    ///< 1/mm
   double flat_molar_max_kmin = -0.115;  ///< 1/mm
+  /// The k_min test spares a third molar whose region has at least flat_molar_crown_share of the area of
+  /// the second molar of its side (0: never): a crown as large as the molar before it (an erupted third
+  /// molar is 0.9-1.0 of the second's width), while the gingiva behind the last molar that a seed floods
+  /// is a fraction of it. Third molars with weak fissures and wide smooth sides have mean k_min -0.10 to
+  /// -0.12 (the synthetic 16-tooth lower arches: 0.92-1.0 of their 7's area, mean k_max 0.40-0.44, dropped
+  /// before, with the 7 then grown over both crowns); the k_max test still applies to every third molar.
+  double flat_molar_crown_share = 0.8;
 };
 
 struct AutomaticResult {
