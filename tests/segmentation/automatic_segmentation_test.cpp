@@ -1087,6 +1087,9 @@ TEST(AutomaticSegmentation, TheLastPassSeedsEveryToothAsAUserWould) {
       ToothSegmenter seg(welded.mesh);
       AutomaticOptions o;
       o.reseed_as_clicked = clicked;
+      // The clicked pass alone: the check after it (clicked_keep_share) gives a tooth it shrank seeds of
+      // another kind (tested in final_flood_test.cpp).
+      o.clicked_keep_share = 0;
       segment_automatically(seg, o);
       if (clicked) {
         EXPECT_TRUE(seg.options().crown_shaped_seeds) << ids[i];

@@ -125,5 +125,44 @@ TEST(FinalFlood, AToothThatRanOffItsGroovesKeepsItsRegionOnARealScan) {
   EXPECT_GT(s_on.tooth_iou, s_off.tooth_iou - 0.005);
 }
 
+// teeth_shrunk_by_a_flood: a tooth that keeps under the share of its vertices is shrunk, filed by where
+// most of what it lost went (gingiva or other teeth); one that grows or keeps enough is not.
+TEST(FinalFlood, ShrunkTeethAreFiledByWhereTheirRegionWent) {
+  //                                 0   1   2   3   4   5   6   7   8   9  10  11
+  const std::vector<int> before = {11, 11, 11, 11, 11, 12, 12, 12, 12, 21, 21, 0};
+  const std::vector<int> after = {11, 0, 0, 0, 12, 11, 11, 11, 11, 21, 21, 21};
+  // 11 keeps 1 of 5 (lost 3 to the gingiva, 1 to 12); 12 keeps none of 4 (all to 11); 21 keeps 2 of 2.
+  const ShrunkTeeth shrunk = teeth_shrunk_by_a_flood(before, after, 0.6);
+  EXPECT_EQ(shrunk.to_gum, std::vector<int>{11});
+  EXPECT_EQ(shrunk.to_teeth, std::vector<int>{12});
+  const ShrunkTeeth lenient = teeth_shrunk_by_a_flood(before, after, 0.2);  // 11 keeps 0.2: enough
+  EXPECT_TRUE(lenient.to_gum.empty());
+  EXPECT_EQ(lenient.to_teeth, std::vector<int>{12});
+  const ShrunkTeeth none = teeth_shrunk_by_a_flood(before, before, 1.0);
+  EXPECT_TRUE(none.to_gum.empty() && none.to_teeth.empty());
+}
+
+// AutomaticOptions::clicked_keep_share on the scans whose teeth the clicked pass shrank (round 19): on
+// iosseg-019-lower the end molar 48, seeded at its half-grown region's centre, regrew less of its crown
+// (missed); on alsh-013C-upper 13 (numbered 12) was taken by its neighbour with 13's crown shape. With the
+// check each is matched again, no tooth is lost elsewhere and the ids do not fall.
+TEST(FinalFlood, AToothTheClickedPassShrinksIsSeededAgain) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const std::string id : {"iosseg-019-lower", "alsh-013C-upper"}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    AutomaticOptions unchecked;
+    unchecked.clicked_keep_share = 0;
+    LabelSet off, on;
+    off.labels = automatic_labels(id, unchecked), on.labels = automatic_labels(id, AutomaticOptions{});
+    const SegmentationScore s_off = score_segmentation(gt, off), s_on = score_segmentation(gt, on);
+    RecordProperty(id + "_tooth_iou_all_unchecked", std::to_string(s_off.tooth_iou_all));
+    RecordProperty(id + "_tooth_iou_all", std::to_string(s_on.tooth_iou_all));
+    EXPECT_LT(s_on.missed, s_off.missed) << id;
+    EXPECT_LE(s_on.extra, s_off.extra) << id;
+    EXPECT_GE(s_on.id_rate, s_off.id_rate) << id;
+    EXPECT_GT(s_on.tooth_iou_all, s_off.tooth_iou_all + 0.03) << id;
+  }
+}
+
 }  // namespace
 }  // namespace orthoset

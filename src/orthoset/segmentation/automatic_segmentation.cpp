@@ -1122,7 +1122,7 @@ void reflooded_from_centres(ToothSegmenter& seg, std::span<const double> area, c
   if (!kept) seg.set_centred_seeds(previous);
 }
 
-// AutomaticOptions::reseed_as_clicked.
+// AutomaticOptions::reseed_as_clicked and clicked_keep_share.
 void reseeded_as_clicked(ToothSegmenter& seg, const AutomaticOptions& o) {
   const std::vector<double> to_gum = distance_to_gingiva(seg.mesh(), seg.topology(), seg.labels());
   std::vector<ToothSeed> seeds;
@@ -1131,7 +1131,29 @@ void reseeded_as_clicked(ToothSegmenter& seg, const AutomaticOptions& o) {
     const double cap = gum_free_radius(to_gum, c.vertex, std::numeric_limits<double>::infinity(), o);
     seeds.push_back({.vertex = c.vertex, .fdi = c.label, .free_cap = cap});
   }
-  if (!seeds.empty()) seg.set_clicked_seeds(std::move(seeds));
+  if (seeds.empty()) return;
+  const std::vector<int> before = seg.labels();
+  const std::vector<ToothSeed> previous = seg.seeds();
+  seg.set_clicked_seeds(seeds);
+  if (o.clicked_keep_share <= 0) return;
+  const ShrunkTeeth shrunk = teeth_shrunk_by_a_flood(before, seg.labels(), o.clicked_keep_share);
+  if (shrunk.to_gum.empty() && shrunk.to_teeth.empty()) return;
+  auto among = [](const std::vector<int>& teeth, int fdi) {
+    return std::ranges::find(teeth, fdi) != teeth.end();
+  };
+  std::vector<ToothSeed> again;
+  for (ToothSeed s : seeds) {
+    if (among(shrunk.to_gum, s.fdi)) continue;  // its seeds before the pass instead
+    if (among(shrunk.to_teeth, s.fdi)) {
+      // An automatic seed (a free radius of its own): it floods without its type's crown shape.
+      s.free_radius = s.free_cap >= 0 ? s.free_cap : seg.options().growing.tooth_free_radius;
+      s.free_cap = -1;
+    }
+    again.push_back(s);
+  }
+  for (const ToothSeed& s : previous)
+    if (among(shrunk.to_gum, s.fdi)) again.push_back(s);
+  seg.set_seeds(std::move(again));
 }
 
 }  // namespace

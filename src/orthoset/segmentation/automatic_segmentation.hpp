@@ -293,6 +293,17 @@ struct AutomaticOptions {
   /// IoU 0.9305 -> 0.9354, FDI id 0.9556 -> 0.9576, TSA 0.9207 -> 0.9239, missed / extra 55 / 39 ->
   /// 50 / 34; both halves gain. The corrections that follow run with seeded mode's options too.
   bool reseed_as_clicked = true;
+  /// After the clicked pass, a tooth whose clicked region keeps under this share of the region it had
+  /// before the pass (teeth_shrunk_by_a_flood, final_flood.hpp) is given other seeds and the arch is
+  /// segmented once more: one that lost most of it to the gingiva gets its seeds from before the pass back
+  /// (a clicked seed at a half-grown end molar's region centre, its disk capped by that region, regrows
+  /// less of the crown: iosseg-019-lower's 48 219 -> 127 vertices, missed); one that lost it to its
+  /// neighbours keeps its clicked seed as an automatic one, without its type's crown shape (the shapes of
+  /// wrong numbers: alsh-013C-upper's 13, numbered 12, went to 14 numbered 13; 0.89 -> 0.78 on all teeth).
+  /// 0: off. Only scans where a tooth shrinks so flood twice (6 of 157; neither benchmark scan). On the
+  /// corpus (docs/segmentation.md, "Numbers and the clicked pass, round 19 (seg19d)"): mean tooth IoU
+  /// 0.9354 -> 0.9357, FDI id 0.9576 -> 0.9585, TSA 0.9239 -> 0.9245, missed / extra 50 / 34 -> 47 / 31.
+  double clicked_keep_share = 0.6;
   bool split_double_front_crowns = true;
   double double_crown_share = 1.7;
   double double_crown_width_share = 1.6;

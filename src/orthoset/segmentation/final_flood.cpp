@@ -37,4 +37,25 @@ std::vector<int> teeth_off_their_grooves(const MeshTopology& topo, std::span<con
   return off;
 }
 
+ShrunkTeeth teeth_shrunk_by_a_flood(std::span<const int> before, std::span<const int> after,
+                                    double min_share) {
+  struct Count {
+    int before = 0, kept = 0, to_gum = 0;
+  };
+  std::map<int, Count> count;
+  for (size_t v = 0; v < before.size() && v < after.size(); ++v) {
+    if (before[v] <= 0) continue;
+    Count& c = count[before[v]];
+    ++c.before;
+    if (after[v] == before[v]) ++c.kept;
+    if (after[v] <= 0) ++c.to_gum;
+  }
+  ShrunkTeeth out;
+  for (const auto& [fdi, c] : count) {
+    if (c.kept >= min_share * c.before) continue;
+    (2 * c.to_gum > c.before - c.kept ? out.to_gum : out.to_teeth).push_back(fdi);
+  }
+  return out;
+}
+
 }  // namespace orthoset

@@ -1,5 +1,6 @@
-// The final flood's per-tooth check (AutomaticOptions::final_central_flood): which teeth's regrown regions
-// ran off the grooves that bounded them before.
+// The per-tooth checks of automatic mode's last floods: which teeth's regrown regions ran off the grooves
+// that bounded them before (AutomaticOptions::final_central_flood), and which lost most of the region they
+// had (AutomaticOptions::clicked_keep_share).
 #pragma once
 
 #include <map>
@@ -23,5 +24,15 @@ std::map<int, double> gum_outline_groove_shares(const MeshTopology& topo, std::s
 std::vector<int> teeth_off_their_grooves(const MeshTopology& topo, std::span<const int> before,
                                          std::span<const int> after, std::span<const char> feature,
                                          double min_share);
+
+/// The teeth that a flood shrank: those whose region after it (`after`) keeps under `min_share` of the
+/// vertices that held its number before (`before`), split by where most of what it lost went: to the
+/// gingiva (label <= 0 after) or to other teeth. Ascending FDI each.
+struct ShrunkTeeth {
+  std::vector<int> to_gum;    ///< lost more to the gingiva than to the other teeth
+  std::vector<int> to_teeth;  ///< the rest
+};
+ShrunkTeeth teeth_shrunk_by_a_flood(std::span<const int> before, std::span<const int> after,
+                                    double min_share);
 
 }  // namespace orthoset
