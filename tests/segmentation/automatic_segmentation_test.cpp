@@ -1087,9 +1087,11 @@ TEST(AutomaticSegmentation, TheLastPassSeedsEveryToothAsAUserWould) {
       ToothSegmenter seg(welded.mesh);
       AutomaticOptions o;
       o.reseed_as_clicked = clicked;
-      // The clicked pass alone: the check after it (clicked_keep_share) gives a tooth it shrank seeds of
-      // another kind (tested in final_flood_test.cpp).
+      // The clicked pass alone, every seed capped: the check after it (clicked_keep_share) gives a tooth it
+      // shrank seeds of another kind (tested in final_flood_test.cpp), and the end molars' seeds go
+      // uncapped (clicked_end_molars_uncapped, tested below).
       o.clicked_keep_share = 0;
+      o.clicked_end_molars_uncapped = false;
       segment_automatically(seg, o);
       if (clicked) {
         EXPECT_TRUE(seg.options().crown_shaped_seeds) << ids[i];
@@ -1120,6 +1122,48 @@ TEST(AutomaticSegmentation, TheLastPassSeedsEveryToothAsAUserWould) {
   ASSERT_GE(n, 30);
   EXPECT_GT(sum_on / n, sum_off / n + 0.001);
   EXPECT_LE(missed_on, missed_off);
+}
+
+// AutomaticOptions::clicked_end_molars_uncapped (round 19): an end molar half grown before the clicked
+// pass (the rest of its crown gingiva) kept half its crown with its seed's disk capped by that region;
+// uncapped, iosseg-076-upper's 18 and iosseg-042-lower's 48 are matched. Only the last tooth of each
+// quadrant goes uncapped, and only a molar.
+TEST(AutomaticSegmentation, TheEndMolarsClickedSeedsAreNotCappedByTheirHalfRegions) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
+  for (const std::string id : {"iosseg-076-upper", "iosseg-042-lower"}) {
+    const LabelSet gt = read_label_set(test::scans_dir() / (id + ".json"));
+    const WeldedMesh welded = weld_duplicate_vertices(read_mesh(test::scans_dir() / (id + ".ply")));
+    std::vector<ToothSeed> seeds;  // the uncapped run's
+    auto run = [&](bool uncapped) {
+      ToothSegmenter seg(welded.mesh);
+      AutomaticOptions o;
+      o.clicked_end_molars_uncapped = uncapped;
+      segment_automatically(seg, o);
+      if (uncapped) seeds = seg.seeds();
+      std::vector<int> out(welded.to_welded.size());
+      for (size_t v = 0; v < out.size(); ++v) out[v] = seg.labels()[static_cast<size_t>(welded.to_welded[v])];
+      LabelSet p;
+      p.labels = std::move(out);
+      return score_segmentation(gt, p);
+    };
+    const SegmentationScore off = run(false), on = run(true);
+    RecordProperty(id + "_tooth_iou_all_capped", std::to_string(off.tooth_iou_all));
+    RecordProperty(id + "_tooth_iou_all", std::to_string(on.tooth_iou_all));
+    EXPECT_LT(on.missed, off.missed) << id;
+    EXPECT_LE(on.extra, off.extra) << id;
+    EXPECT_GT(on.id_rate, off.id_rate) << id;
+    EXPECT_GT(on.tooth_iou_all, off.tooth_iou_all + 0.02) << id;
+    std::map<int, int> last;
+    for (const ToothSeed& s : seeds) last[s.fdi / 10] = std::max(last[s.fdi / 10], s.fdi % 10);
+    int uncapped = 0;
+    for (const ToothSeed& s : seeds) {
+      if (s.free_radius >= 0) continue;  // not a clicked seed (clicked_keep_share gave it others)
+      const bool end_molar = s.fdi % 10 >= 6 && s.fdi % 10 == last[s.fdi / 10];
+      EXPECT_EQ(s.free_cap < 0, end_molar) << id << " " << s.fdi;
+      uncapped += end_molar ? 1 : 0;
+    }
+    EXPECT_GE(uncapped, 2) << id;
+  }
 }
 
 }  // namespace

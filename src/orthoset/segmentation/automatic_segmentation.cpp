@@ -1122,7 +1122,7 @@ void reflooded_from_centres(ToothSegmenter& seg, std::span<const double> area, c
   if (!kept) seg.set_centred_seeds(previous);
 }
 
-// AutomaticOptions::reseed_as_clicked and clicked_keep_share.
+// AutomaticOptions::reseed_as_clicked, clicked_end_molars_uncapped and clicked_keep_share.
 void reseeded_as_clicked(ToothSegmenter& seg, const AutomaticOptions& o) {
   const std::vector<double> to_gum = distance_to_gingiva(seg.mesh(), seg.topology(), seg.labels());
   std::vector<ToothSeed> seeds;
@@ -1132,6 +1132,12 @@ void reseeded_as_clicked(ToothSegmenter& seg, const AutomaticOptions& o) {
     seeds.push_back({.vertex = c.vertex, .fdi = c.label, .free_cap = cap});
   }
   if (seeds.empty()) return;
+  if (o.clicked_end_molars_uncapped) {
+    std::map<int, int> last;  // quadrant -> the highest position numbered in it
+    for (const ToothSeed& s : seeds) last[s.fdi / 10] = std::max(last[s.fdi / 10], s.fdi % 10);
+    for (ToothSeed& s : seeds)
+      if (s.fdi % 10 >= 6 && s.fdi % 10 == last[s.fdi / 10]) s.free_cap = -1;
+  }
   const std::vector<int> before = seg.labels();
   const std::vector<ToothSeed> previous = seg.seeds();
   seg.set_clicked_seeds(seeds);

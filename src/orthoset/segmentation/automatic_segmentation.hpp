@@ -293,6 +293,15 @@ struct AutomaticOptions {
   /// IoU 0.9305 -> 0.9354, FDI id 0.9556 -> 0.9576, TSA 0.9207 -> 0.9239, missed / extra 55 / 39 ->
   /// 50 / 34; both halves gain. The corrections that follow run with seeded mode's options too.
   bool reseed_as_clicked = true;
+  /// The last tooth of each quadrant, when it is a molar (position 6-8), gets its clicked seed's free
+  /// disk without the gingiva cap (free_cap): an end molar's region before the pass is often half its
+  /// crown (the rest gingiva), so the cap, that region's distance to the gingiva, kept the regrown region
+  /// half too (iosseg-076-upper 18, iosseg-042-lower 48, iosseg-092-upper 28, alsh-026C-upper 17: matched
+  /// now). The first molars that crossed the buccal groove with the full disk (the demo's lower 36 / 46)
+  /// are not end molars. On the corpus (docs/segmentation.md, "Numbers and the clicked pass, round 19
+  /// (seg19d)"; with clicked_keep_share): mean tooth IoU 0.9357 -> 0.9354, FDI id 0.9585 -> 0.9607, TSA
+  /// 0.9245 -> 0.9249, missed / extra 47 / 31 -> 42 / 26; the synthetic arches unchanged.
+  bool clicked_end_molars_uncapped = true;
   /// After the clicked pass, a tooth whose clicked region keeps under this share of the region it had
   /// before the pass (teeth_shrunk_by_a_flood, final_flood.hpp) is given other seeds and the arch is
   /// segmented once more: one that lost most of it to the gingiva gets its seeds from before the pass back
