@@ -222,9 +222,20 @@ TEST(AutomaticSegmentation, RecordedSeedsReproduceTheAutomaticLabels) {
   const SegmentationRecord back =
       segmentation_record_from_json(segmentation_record_json(rec, mesh), "x.json");
   ASSERT_EQ(back.seeds, automatic.seeds());
-  size_t limited = 0;
-  for (const ToothSeed& s : back.seeds) limited += s.free_radius >= 0 || s.free_cap >= 0;
-  EXPECT_EQ(limited, back.seeds.size());
+  // Every seed carries its limit (free radius or cap), but the end molars' clicked seeds
+  // (AutomaticOptions::clicked_end_molars_uncapped): the last tooth of each quadrant, a molar.
+  std::map<int, int> last;
+  for (const ToothSeed& s : back.seeds) last[s.fdi / 10] = std::max(last[s.fdi / 10], s.fdi % 10);
+  size_t limited = 0, end_molars = 0;
+  for (const ToothSeed& s : back.seeds) {
+    const bool end_molar = s.fdi % 10 >= 6 && s.fdi % 10 == last[s.fdi / 10];
+    limited += s.free_radius >= 0 || s.free_cap >= 0;
+    end_molars += end_molar;
+    if (!end_molar) {
+      EXPECT_TRUE(s.free_radius >= 0 || s.free_cap >= 0) << s.fdi;
+    }
+  }
+  EXPECT_GE(limited + end_molars, back.seeds.size());
   ToothSegmenter seeded(mesh, with_centred_seeds({}));
   seeded.set_seeds(back.seeds);
   EXPECT_EQ(seeded.labels(), automatic.labels());

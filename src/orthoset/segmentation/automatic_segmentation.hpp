@@ -309,7 +309,7 @@ struct AutomaticOptions {
   /// less of the crown: iosseg-019-lower's 48 219 -> 127 vertices, missed); one that lost it to its
   /// neighbours keeps its clicked seed as an automatic one, without its type's crown shape (the shapes of
   /// wrong numbers: alsh-013C-upper's 13, numbered 12, went to 14 numbered 13; 0.89 -> 0.78 on all teeth).
-  /// 0: off. Only scans where a tooth shrinks so flood twice (6 of 157; neither benchmark scan). On the
+  /// 0: off. Only scans where a tooth shrinks flood once more (6 of 157; neither benchmark scan). On the
   /// corpus (docs/segmentation.md, "Numbers and the clicked pass, round 19 (seg19d)"): mean tooth IoU
   /// 0.9354 -> 0.9357, FDI id 0.9576 -> 0.9585, TSA 0.9239 -> 0.9245, missed / extra 50 / 34 -> 47 / 31.
   double clicked_keep_share = 0.6;
