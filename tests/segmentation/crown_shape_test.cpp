@@ -256,6 +256,68 @@ TEST(CrownShape, CrownCentresLieAtTheCoresMiddleAcrossTheArch) {
   EXPECT_TRUE(centres_crown(34) && centres_crown(45) && !centres_crown(33) && !centres_crown(46));
 }
 
+// The incremental form: with a CrownCentreState kept between calls, every call gives crown_centres' result
+// from scratch, through seed moves (the moved seed's and its neighbours' directions across the arch change),
+// a seed added, a barrier change near one seed (listed in the state) and one far from all.
+TEST(CrownShape, CrownCentresFromAStateEqualThoseFromScratch) {
+  const Grid g;
+  const MeshTopology topo(g.mesh);
+  std::vector<double> barrier(g.mesh.positions.size(), 0.0);
+  // Two plateaus ringed by grooves, at x = -5 and x = 5, both 3 mm across the arch from the seeds' line.
+  for (size_t v = 0; v < barrier.size(); ++v)
+    for (const double x : {-5.0, 5.0}) {
+      const double r = (g.mesh.positions[v] - Vec3(x, 3, 0)).norm();
+      if (r > 3.0 && r < 3.5) barrier[v] = 1.0;
+    }
+  const GrowingOptions o;
+  std::vector<std::pair<double, int>> teeth{{-10, 13}, {-5, 14}, {5, 15}, {10, 16}};
+  auto centres = [&](CrownCentreState* state) {
+    std::vector<PlacedSeed> placed;
+    std::vector<Seed> seeds;
+    for (const auto& [x, fdi] : teeth) {
+      const int v = g.at(x, 1);
+      placed.push_back({g.mesh.positions[static_cast<size_t>(v)], fdi});
+      seeds.push_back({v, fdi, 4.5, 0.5});
+    }
+    return state ? crown_centres(g.mesh, topo, barrier, seeds, placed, Vec3::UnitZ(), o, {}, *state)
+                 : crown_centres(g.mesh, topo, barrier, seeds, placed, Vec3::UnitZ(), o);
+  };
+  CrownCentreState state;
+  int found = 0;
+  auto check = [&](const char* what) {
+    const std::vector<int> now = centres(&state);
+    EXPECT_EQ(now, centres(nullptr)) << what;
+    EXPECT_TRUE(state.barrier_changed.empty());
+    for (int c : now) found += c >= 0 ? 1 : 0;
+  };
+  check("first call");
+  check("nothing changed");
+  teeth[1].first = -4.5;  // 14 moved: its direction across and 15's change, 13's and 16's are not centred
+  check("14 moved");
+  teeth[1].first = -5;
+  check("14 moved back");
+  teeth[3].first = 9;  // 16 moved: 15's direction across changes
+  check("16 moved");
+  teeth.insert(teeth.begin() + 2, {0.5, 24});  // another arch's number: no neighbour of these
+  check("a seed added");
+  // A groove painted across 15's plateau (within its size limit), listed: its core ends there, its centre
+  // moves.
+  const std::vector<int> before = centres(&state);
+  std::vector<int> changed;
+  for (double x = 1.5; x <= 8.5; x += 0.25) changed.push_back(g.at(x, 3));
+  for (int v : changed) barrier[static_cast<size_t>(v)] = o.painted_wall;
+  state.barrier_changed = changed;
+  check("a painted groove on 15");
+  EXPECT_NE(centres(&state), before);
+  // A change far from every seed, listed: nothing to find again, the same result.
+  barrier[static_cast<size_t>(g.at(-11, -11))] = 2.0;
+  state.barrier_changed.push_back(g.at(-11, -11));
+  check("a change far away");
+  state.all_changed = true;
+  check("all changed");
+  EXPECT_GE(found, 10);  // 14 and 15 have centres in most calls
+}
+
 // The flood starts from a seed's centre vertex too, with the seed's label and radii measured from there:
 // with no barrier and a size limit of 2 mm the level 4.5 mm from the seed rises, 1.5 mm from its centre
 // it does not.

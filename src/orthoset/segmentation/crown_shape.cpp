@@ -122,6 +122,14 @@ std::vector<int> crown_centres(const Mesh& mesh, const MeshTopology& topo, std::
                                std::span<const Seed> seeds, std::span<const PlacedSeed> placed,
                                const Vec3& occlusal, const GrowingOptions& growing,
                                const CrownCentreOptions& options) {
+  CrownCentreState state;
+  return crown_centres(mesh, topo, barrier, seeds, placed, occlusal, growing, options, state);
+}
+
+std::vector<int> crown_centres(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                               std::span<const Seed> seeds, std::span<const PlacedSeed> placed,
+                               const Vec3& occlusal, const GrowingOptions& growing,
+                               const CrownCentreOptions& options, CrownCentreState& state) {
   std::vector<int> out(seeds.size(), -1);
   const auto n = static_cast<size_t>(topo.num_vertices());
   std::map<int, Vec3> by_place;  // arch place -> the position of that tooth's first seed
@@ -130,6 +138,9 @@ std::vector<int> crown_centres(const Mesh& mesh, const MeshTopology& topo, std::
   std::vector<double> dist;  // path length from the seed (in its metric); +inf = not reached
   std::vector<int> core;
   using Entry = std::pair<double, int>;
+  const bool all = state.all_changed || state.options.barrier != options.barrier ||
+                   state.options.min_shift != options.min_shift || state.painted_wall != growing.painted_wall;
+  std::vector<CrownCentreState::Entry> entries;
   for (size_t i = 0; i < seeds.size() && i < placed.size(); ++i) {
     const Seed& s = seeds[i];
     if (s.label <= 0 || !centres_crown(placed[i].fdi) || s.vertex < 0 || static_cast<size_t>(s.vertex) >= n)
@@ -145,7 +156,6 @@ std::vector<int> crown_centres(const Mesh& mesh, const MeshTopology& topo, std::
     along -= along.dot(occlusal) * occlusal;
     if (along.norm() < 1e-9) continue;
     const Vec3 across = occlusal.cross(along.normalized());
-    if (dist.empty()) dist.assign(n, std::numeric_limits<double>::infinity());
     const bool plain = s.metric.isZero(0);
     auto length = [&](const Vec3& e) {
       return plain ? e.norm() : std::sqrt(std::max(0.0, e.dot(s.metric * e)));
@@ -153,6 +163,24 @@ std::vector<int> crown_centres(const Mesh& mesh, const MeshTopology& topo, std::
     const double radius = s.radius > 0 ? s.radius : growing.tooth_radius;
     const double free_radius = s.free_radius >= 0 ? s.free_radius : growing.tooth_free_radius;
     const Vec3& p = mesh.positions[static_cast<size_t>(s.vertex)];
+    const CrownCentreState::Entry input{s.vertex, across, s.metric, radius, free_radius, -1};
+    // The last call's centre from the same inputs, unless the barrier changed within the size limit.
+    const auto same = [&](const CrownCentreState::Entry& e) {
+      return e.vertex == input.vertex && e.across == input.across && e.metric == input.metric &&
+             e.radius == input.radius && e.free_radius == input.free_radius;
+    };
+    const auto it =
+        all ? state.entries.end() : std::find_if(state.entries.begin(), state.entries.end(), same);
+    if (it != state.entries.end() &&
+        std::none_of(state.barrier_changed.begin(), state.barrier_changed.end(), [&](int v) {
+          return v >= 0 && static_cast<size_t>(v) < n &&
+                 length(mesh.positions[static_cast<size_t>(v)] - p) <= radius;
+        })) {
+      out[i] = it->centre;
+      entries.push_back(*it);
+      continue;
+    }
+    if (dist.empty()) dist.assign(n, std::numeric_limits<double>::infinity());
     core.clear();
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
     dist[static_cast<size_t>(s.vertex)] = 0;
@@ -192,7 +220,14 @@ std::vector<int> crown_centres(const Mesh& mesh, const MeshTopology& topo, std::
       out[i] = best;
     for (int v : core)
       dist[static_cast<size_t>(v >= 0 ? v : -1 - v)] = std::numeric_limits<double>::infinity();
+    entries.push_back(input);
+    entries.back().centre = out[i];
   }
+  state.entries = std::move(entries);
+  state.barrier_changed.clear();
+  state.all_changed = false;
+  state.options = options;
+  state.painted_wall = growing.painted_wall;
   return out;
 }
 

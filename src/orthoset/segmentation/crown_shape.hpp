@@ -94,4 +94,34 @@ std::vector<int> crown_centres(const Mesh& mesh, const MeshTopology& topo, std::
                                const Vec3& occlusal, const GrowingOptions& growing,
                                const CrownCentreOptions& options = {});
 
+/// crown_centres' state between calls on one mesh and topology (its incremental form): each seed's centre
+/// with what it was found from. A seed's centre depends only on its vertex, its direction across the arch,
+/// its metric, size limit and free radius (straight from `seeds` and `growing`), the options, and the
+/// barrier at the vertices within its size limit (in its metric) of its vertex: the core reaches no
+/// farther.
+struct CrownCentreState {
+  struct Entry {
+    int vertex = -1;
+    Vec3 across = Vec3::Zero();
+    Eigen::Matrix3d metric = Eigen::Matrix3d::Zero();
+    double radius = 0, free_radius = 0;
+    int centre = -1;
+  };
+  std::vector<Entry> entries;  ///< the last call's seeds that have a direction across the arch
+  /// The vertices whose barrier changed since the last call (the caller lists them): a seed's entry with
+  /// one of them within its size limit is found again.
+  std::vector<int> barrier_changed;
+  bool all_changed = true;  ///< the barrier changed everywhere (or no call yet): every centre is found again
+  CrownCentreOptions options = {};
+  double painted_wall = 0;
+};
+
+/// crown_centres with `state`: a seed whose inputs (see CrownCentreState) equal those of an entry of the
+/// last call takes its centre from there, the others are found as crown_centres finds them; the result is
+/// crown_centres' exactly. Then `state` holds this call's seeds, and barrier_changed is empty.
+std::vector<int> crown_centres(const Mesh& mesh, const MeshTopology& topo, std::span<const double> barrier,
+                               std::span<const Seed> seeds, std::span<const PlacedSeed> placed,
+                               const Vec3& occlusal, const GrowingOptions& growing,
+                               const CrownCentreOptions& options, CrownCentreState& state);
+
 }  // namespace orthoset

@@ -109,6 +109,7 @@ void ToothSegmenter::rethin_and_barrier(const PaintStroke* stroke) {
     thin_region(topo_, thin_priority_, boundary_);
     barrier_.resize(n);
     for (size_t v = 0; v < n; ++v) barrier_[v] = barrier_at(v);
+    centre_state_.all_changed = true;
     return;
   }
   // Re-thin only around the stroke: there the painted feature comes back in full and is thinned again,
@@ -137,6 +138,20 @@ void ToothSegmenter::rethin_and_barrier(const PaintStroke* stroke) {
     if (now != b) changed_barrier_.push_back(v);
     b = now;
   }
+  note_barrier_changed(changed_barrier_);
+}
+
+void ToothSegmenter::note_barrier_changed(std::span<const int> vertices) {
+  // Each listed vertex is checked against each centred seed on the next call: beyond a few strokes' worth
+  // every centre is found again instead.
+  constexpr size_t kMaxListed = 1 << 14;
+  if (centre_state_.all_changed) return;
+  if (centre_state_.barrier_changed.size() + vertices.size() > kMaxListed) {
+    centre_state_.all_changed = true;
+    centre_state_.barrier_changed.clear();
+    return;
+  }
+  centre_state_.barrier_changed.insert(centre_state_.barrier_changed.end(), vertices.begin(), vertices.end());
 }
 
 void ToothSegmenter::resegment_after_paint() {
@@ -163,7 +178,7 @@ int ToothSegmenter::region_id(int seed_index) const {
   return fdi > 0 ? fdi : kProvisionalBase + seed_index;
 }
 
-std::vector<Seed> ToothSegmenter::growth_seeds() const {
+std::vector<Seed> ToothSegmenter::growth_seeds(bool incremental) const {
   std::vector<Seed> out;
   for (size_t i = 0; i < seeds_.size(); ++i) {
     double free =
@@ -186,7 +201,9 @@ std::vector<Seed> ToothSegmenter::growth_seeds() const {
     }
     if (options_.crown_centres) {
       const std::vector<int> centres =
-          crown_centres(mesh_, topo_, barrier_, out, placed, occlusal_axis_, options_.growing);
+          incremental ? crown_centres(mesh_, topo_, barrier_, out, placed, occlusal_axis_, options_.growing,
+                                      {}, centre_state_)
+                      : crown_centres(mesh_, topo_, barrier_, out, placed, occlusal_axis_, options_.growing);
       for (size_t i = 0; i < seeds_.size(); ++i) out[i].centre_vertex = centres[i];
     }
   }
@@ -362,7 +379,7 @@ void ToothSegmenter::full_outlines(const std::vector<Seed>& seeds, const std::ve
 }
 
 std::vector<int> ToothSegmenter::full_run_labels() const {
-  const std::vector<Seed> seeds = growth_seeds();
+  const std::vector<Seed> seeds = growth_seeds(false);
   const GrowthState g = grow_regions(mesh_, topo_, barrier_, seeds, options_.growing);
   std::vector<int> precut, cut, labels;
   full_outlines(seeds, g.labels, precut, cut, labels);
@@ -738,6 +755,9 @@ void ToothSegmenter::restore(const PaintEdit& e, bool after) {
   apply_changes(e.boundary, after, boundary_);
   apply_changes(e.priority, after, thin_priority_);
   apply_changes(e.barrier, after, barrier_);
+  std::vector<int> changed;
+  for (const auto& [v, was, now] : e.barrier) changed.push_back(v);
+  note_barrier_changed(changed);
   apply_changes(e.level, after, growth_.level);
   apply_changes(e.dist, after, growth_.dist);
   apply_changes(e.growth_labels, after, growth_.labels);

@@ -22,6 +22,7 @@
 #include "orthoset/mesh/progress.hpp"
 #include "orthoset/mesh/topology.hpp"
 #include "orthoset/segmentation/boundary_smoothing.hpp"
+#include "orthoset/segmentation/crown_shape.hpp"
 #include "orthoset/segmentation/feature_region.hpp"
 #include "orthoset/segmentation/paint.hpp"
 #include "orthoset/segmentation/region_growing.hpp"
@@ -202,7 +203,12 @@ class ToothSegmenter {
 
  private:
   int region_id(int seed_index) const;
-  std::vector<Seed> growth_seeds() const;
+  /// The seeds the flood grows from (teeth first, in the order of seeds_, then the gingiva's).
+  /// `incremental`: the crown centres from centre_state_ (only those whose inputs changed are found
+  /// again; the same seeds), else from scratch (full_run_labels, the reference of the incremental paths).
+  std::vector<Seed> growth_seeds(bool incremental = true) const;
+  /// Lists vertices whose barrier changed for the crown centres' state (centre_state_).
+  void note_barrier_changed(std::span<const int> vertices);
   /// Of growth_seeds' `seeds`, those whose cut keeps smoothing.cut_keep_radius around them: the seeds with
   /// no free radius of their own (placed by the user; the automatic seeds a case recorded carry theirs).
   std::vector<Seed> kept_seeds(const std::vector<Seed>& seeds) const;
@@ -246,6 +252,8 @@ class ToothSegmenter {
   double median_edge_ = 0;             ///< mm: median_edge_length of the mesh, for the incremental plane rule
   std::vector<int> border_;            ///< vertices on the scan's open border
   std::vector<ToothSeed> seeds_;
+  /// crown_centres' state (growth_seeds): a seed change finds the centres of the seeds it changed only.
+  mutable CrownCentreState centre_state_;
   GrowthState growth_;
   std::vector<int> labels_;
   std::vector<int> precut_;  ///< labels before the outline cut (refined, cleaned): what a change re-cuts from
