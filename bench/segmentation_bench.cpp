@@ -122,6 +122,71 @@ BENCHMARK_CAPTURE(BM_MoveSeed, scan200k, kLarge, 0.0)->Unit(benchmark::kMillisec
 BENCHMARK_CAPTURE(BM_MoveSeed, scan16k_2mm, kSmall, 2.0)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_MoveSeed, scan200k_2mm, kLarge, 2.0)->Unit(benchmark::kMillisecond);
 
+// The other seed corrections at 213k faces (the CLI's), one per iteration, timed; the automatic result's
+// seeds are set again after each (a full run, not timed). On the middle seed's tooth (`fdi`) and the next
+// seed's: a seed added 2 mm from its seed on the same tooth (incremental), that seed deleted again (a full
+// run: later seeds' provisional ids shift), the two teeth merged (incremental), the tooth split in two at
+// its seed and 2 mm from it (a full run).
+enum class Correction { kAdd, kDelete, kMerge, kSplit };
+void BM_SeedCorrection(benchmark::State& state, const fs::path& path, Correction what) {
+  Mesh m;
+  if (!load(path, m, state)) return;
+  ToothSegmenter seg(m);
+  segment_automatically(seg);
+  const std::vector<ToothSeed> seeds = seg.seeds();
+  const size_t i = seeds.size() / 2;
+  const int v = seeds[i].vertex;
+  const Vec3 p = seg.mesh().positions[static_cast<size_t>(v)];
+  // The vertex of the same tooth nearest to 2 mm from the seed, towards the next seed.
+  const Vec3 target =
+      p + 2.0 * (seg.mesh().positions[static_cast<size_t>(seeds[i + 1].vertex)] - p).normalized();
+  int w = v;
+  double best = 1e30;
+  for (int u = 0; u < seg.mesh().num_vertices(); ++u) {
+    const double d = (seg.mesh().positions[static_cast<size_t>(u)] - target).squaredNorm();
+    if (seg.labels()[static_cast<size_t>(u)] == seg.labels()[static_cast<size_t>(v)] && d < best)
+      best = d, w = u;
+  }
+  auto setup = [&] {
+    seg.set_seeds(seeds);
+    if (what == Correction::kDelete) seg.add_seed(w, seeds[i].fdi);
+  };
+  setup();
+  for (auto _ : state) {
+    switch (what) {
+      case Correction::kAdd:
+        seg.add_seed(w, seeds[i].fdi);
+        break;
+      case Correction::kDelete:
+        seg.delete_seed(static_cast<int>(seeds.size()));
+        break;
+      case Correction::kMerge:
+        seg.merge_teeth(seeds[i].fdi, seeds[i + 1].fdi);
+        break;
+      case Correction::kSplit:
+        seg.split_tooth(seeds[i].fdi, v, w);
+        break;
+    }
+    state.PauseTiming();
+    setup();
+    state.ResumeTiming();
+  }
+  state.counters["faces"] = static_cast<double>(m.num_faces());
+  state.counters["ops_per_iter"] = 1;
+}
+BENCHMARK_CAPTURE(BM_SeedCorrection, add / scan200k, kLarge, Correction::kAdd)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+BENCHMARK_CAPTURE(BM_SeedCorrection, delete / scan200k, kLarge, Correction::kDelete)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+BENCHMARK_CAPTURE(BM_SeedCorrection, merge / scan200k, kLarge, Correction::kMerge)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+BENCHMARK_CAPTURE(BM_SeedCorrection, split / scan200k, kLarge, Correction::kSplit)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -270,12 +270,16 @@ TEST(CrownShape, CrownCentresFromAStateEqualThoseFromScratch) {
       if (r > 3.0 && r < 3.5) barrier[v] = 1.0;
     }
   const GrowingOptions o;
-  std::vector<std::pair<double, int>> teeth{{-10, 13}, {-5, 14}, {5, 15}, {10, 16}};
+  struct Tooth {
+    double x, y;
+    int fdi;
+  };
+  std::vector<Tooth> teeth{{-10, 1, 13}, {-5, 1, 14}, {5, 1, 15}, {10, 1, 16}};
   auto centres = [&](CrownCentreState* state) {
     std::vector<PlacedSeed> placed;
     std::vector<Seed> seeds;
-    for (const auto& [x, fdi] : teeth) {
-      const int v = g.at(x, 1);
+    for (const auto& [x, y, fdi] : teeth) {
+      const int v = g.at(x, y);
       placed.push_back({g.mesh.positions[static_cast<size_t>(v)], fdi});
       seeds.push_back({v, fdi, 4.5, 0.5});
     }
@@ -292,13 +296,16 @@ TEST(CrownShape, CrownCentresFromAStateEqualThoseFromScratch) {
   };
   check("first call");
   check("nothing changed");
-  teeth[1].first = -4.5;  // 14 moved: its direction across and 15's change, 13's and 16's are not centred
+  // The seeds carry no metric: the direction across the arch is all that a neighbour's move changes.
+  teeth[1].x = -4.5;  // 14 moved (along its line): its own centre is found again
   check("14 moved");
-  teeth[1].first = -5;
+  teeth[1].x = -5;
   check("14 moved back");
-  teeth[3].first = 9;  // 16 moved: 15's direction across changes
+  teeth[3].y = 4;  // 16 moved off the line: 15's direction across turns
   check("16 moved");
-  teeth.insert(teeth.begin() + 2, {0.5, 24});  // another arch's number: no neighbour of these
+  teeth[0].y = -2;  // 13 moved off the line: 14's direction across turns
+  check("13 moved");
+  teeth.insert(teeth.begin() + 2, {0.5, 1, 24});  // another arch's number: no neighbour of these
   check("a seed added");
   // A groove painted across 15's plateau (within its size limit), listed: its core ends there, its centre
   // moves.

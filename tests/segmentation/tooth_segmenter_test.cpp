@@ -536,6 +536,97 @@ TEST(ToothSegmenterIncremental, CorrectionsAgreeWithAFullRunWhereThePlaneRuleRep
   EXPECT_GE(2 * exact, steps);
 }
 
+// Seeded mode on a fine arch (orthoset synth's defaults, 0.29 mm edges): a seed moved next to a premolar or
+// molar changes that tooth's direction across the arch, so its crown centre (kept between changes, found
+// again only where its inputs changed: CrownCentreState) must be found again; grooves painted across a
+// premolar's core change its centre through the barrier, and so do the strokes' undos. Each step's flood
+// stays within a few vertices of a full run's (full_run_labels finds every centre from scratch; the outline
+// steps are off, as in CrownShapedSeedMovesEqualAFullRun, so that the labels are the flood's). Measured 5 2 2
+// 2 2 2 3 3 2 of 50k vertices (2 carried from the first move on: never set again); the same with every
+// centre found from scratch on each change (a scratch switch, not kept), so not the centres' state.
+TEST(ToothSegmenterIncremental, SeedMovesNextToCentredTeethEqualAFullRunOnAFineArch) {
+  SynthOptions so;
+  so.seed = 3;
+  const SynthArch arch = synthesize_arch(Jaw::kUpper, so);
+  const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
+  std::vector<int> gt(static_cast<size_t>(w.mesh.num_vertices()), 0);
+  for (size_t v = 0; v < w.to_welded.size(); ++v)
+    gt[static_cast<size_t>(w.to_welded[v])] = arch.labels.labels[v];
+  std::vector<ToothSeed> seeds;
+  for (const auto& c : central_vertices(w.mesh, MeshTopology(w.mesh), gt))
+    seeds.push_back({c.vertex, c.label});
+  auto index_of = [&](int fdi) {
+    for (size_t i = 0; i < seeds.size(); ++i)
+      if (seeds[i].fdi == fdi) return static_cast<int>(i);
+    return -1;
+  };
+  for (int fdi : {13, 14, 15, 16, 17, 24, 25}) ASSERT_GE(index_of(fdi), 0) << fdi;
+  ASSERT_LT(index_of(18), 0);  // 17 ends the row: no metric, its centre turns with the line to 16 only
+  // The premolars' and first molars' seeds 1.5 mm across the arch from their crowns' centres (on a cusp, as a
+  // user may click): their floods start from crown centres too.
+  for (int fdi : {14, 15, 16, 24, 25, 26}) {
+    ToothSeed& t = seeds[static_cast<size_t>(index_of(fdi))];
+    const Vec3 p = w.mesh.positions[static_cast<size_t>(t.vertex)];
+    const Vec3 a =
+        w.mesh.positions[static_cast<size_t>(seeds[static_cast<size_t>(index_of(fdi + 1))].vertex)] -
+        w.mesh.positions[static_cast<size_t>(seeds[static_cast<size_t>(index_of(fdi - 1))].vertex)];
+    t.vertex = nearest_vertex(w.mesh, p + 1.5 * a.cross(Vec3::UnitZ()).normalized());
+  }
+  SegmentationOptions o = with_centred_seeds({});
+  o.exact_flood = true;
+  o.smoothing.band_rings = 0;
+  o.smoothing.iterations = 0;
+  o.smoothing.cut_rings = 0;
+  o.smoothing.tidy = false;
+  ToothSegmenter seg(w.mesh, o);
+  seg.set_seeds(seeds);
+  auto at = [&](int fdi) {
+    return w.mesh.positions[static_cast<size_t>(seg.seeds()[static_cast<size_t>(index_of(fdi))].vertex)];
+  };
+  int steps = 0;
+  std::string differences;  // vertices differing from a full run, per step
+  auto check = [&](const std::string& what) {
+    const int d = differing(seg.labels(), seg.full_run_labels());
+    EXPECT_LE(d, 10) << what;
+    ++steps;
+    if (!differences.empty()) differences.push_back(' ');
+    differences.append(std::to_string(d));
+  };
+  // 15 moved 2 mm towards 16 (14's and 16's directions across change), then back.
+  const Vec3 p15 = at(15);
+  seg.move_seed(index_of(15), nearest_vertex(w.mesh, p15 + 2.0 * (at(16) - p15).normalized()));
+  check("15 moved");
+  seg.move_seed(index_of(15), seeds[static_cast<size_t>(index_of(15))].vertex);
+  check("15 moved back");
+  // 16 moved 1.5 mm across the arch (towards the palate's side of the line 15-17): 15's and 17's directions
+  // across turn.
+  const Vec3 p16 = at(16), row = (at(17) - at(15)).normalized();
+  const Vec3 across16 = row.cross(Vec3::UnitZ()).normalized();
+  seg.move_seed(index_of(16), nearest_vertex(w.mesh, p16 + 1.5 * across16));
+  check("16 moved across");
+  // 13 (no centre of its own) moved 1 mm towards 12: 14's direction across changes.
+  const Vec3 p13 = at(13);
+  seg.move_seed(index_of(13), nearest_vertex(w.mesh, p13 + 1.0 * (at(12) - p13).normalized()));
+  check("13 moved");
+  // Grooves painted 2 mm across the arch from 24's seed on both sides (through its core: the centre moves
+  // or goes), then undone after 25 moved.
+  const Vec3 p24 = at(24), across24 = (at(25) - at(23)).cross(Vec3::UnitZ()).normalized();
+  for (const double side : {1.0, -1.0}) {
+    seg.paint({w.mesh.positions[static_cast<size_t>(nearest_vertex(w.mesh, p24 + 2.0 * side * across24))],
+               1.0, PaintMode::kAdd});
+    check("groove on 24");
+  }
+  seg.move_seed(index_of(25), nearest_vertex(w.mesh, at(25) + 1.0 * (at(26) - at(25)).normalized()));
+  check("25 moved after the grooves");
+  seg.undo_paint();  // the undo gives back the feature before the stroke: seeds changed since, re-segmented
+  seg.undo_paint();
+  check("grooves undone");
+  seg.move_seed(index_of(25), seeds[static_cast<size_t>(index_of(25))].vertex);
+  check("25 moved back");
+  EXPECT_EQ(steps, 9);
+  ::testing::Test::RecordProperty("differing_vertices", differences);
+}
+
 TEST(ToothSegmenterIncremental, CorrectionsAgreeWithAFullRun) {
   ORTHOSET_REQUIRE_SHARED_DATA();
   for (const std::string id : {"iosseg-065-lower", "t3ds-013H18FF-upper", "iosseg-011-upper"}) {
