@@ -139,7 +139,8 @@ std::vector<int> crown_centres(const Mesh& mesh, const MeshTopology& topo, std::
   std::vector<int> core;
   using Entry = std::pair<double, int>;
   const bool all = state.all_changed || state.options.barrier != options.barrier ||
-                   state.options.min_shift != options.min_shift || state.painted_wall != growing.painted_wall;
+                   state.options.min_shift != options.min_shift ||
+                   state.painted_wall != growing.painted_wall || state.occlusal != occlusal;
   std::vector<CrownCentreState::Entry> entries;
   for (size_t i = 0; i < seeds.size() && i < placed.size(); ++i) {
     const Seed& s = seeds[i];
@@ -228,6 +229,7 @@ std::vector<int> crown_centres(const Mesh& mesh, const MeshTopology& topo, std::
   state.all_changed = false;
   state.options = options;
   state.painted_wall = growing.painted_wall;
+  state.occlusal = occlusal;
   return out;
 }
 

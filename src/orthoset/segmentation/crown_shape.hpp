@@ -96,9 +96,9 @@ std::vector<int> crown_centres(const Mesh& mesh, const MeshTopology& topo, std::
 
 /// crown_centres' state between calls on one mesh and topology (its incremental form): each seed's centre
 /// with what it was found from. A seed's centre depends only on its vertex, its direction across the arch,
-/// its metric, size limit and free radius (straight from `seeds` and `growing`), the options, and the
-/// barrier at the vertices within its size limit (in its metric) of its vertex: the core reaches no
-/// farther.
+/// its metric, size limit and free radius (straight from `seeds` and `growing`), the options, the occlusal
+/// axis, and the barrier at the vertices within its size limit (in its metric) of its vertex: the core
+/// reaches no farther.
 struct CrownCentreState {
   struct Entry {
     int vertex = -1;
@@ -112,8 +112,9 @@ struct CrownCentreState {
   /// one of them within its size limit is found again.
   std::vector<int> barrier_changed;
   bool all_changed = true;  ///< the barrier changed everywhere (or no call yet): every centre is found again
-  CrownCentreOptions options = {};
+  CrownCentreOptions options = {};  ///< the last call's options, painted wall and occlusal axis
   double painted_wall = 0;
+  Vec3 occlusal = Vec3::Zero();
 };
 
 /// crown_centres with `state`: a seed whose inputs (see CrownCentreState) equal those of an entry of the
