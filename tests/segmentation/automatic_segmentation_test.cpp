@@ -399,6 +399,9 @@ TEST(AutomaticSegmentation, ACrownGrownFromTwoNumbersBecomesOneTooth) {
     ToothSegmenter seg(read_mesh(test::scans_dir() / (id + ".ply")));
     AutomaticOptions o;
     o.merge_split_crowns = merge;
+    // Both runs without the clicked pass's re-seeding of shrunk teeth (seg19d): it re-seeds the extra region
+    // the unmerged pair leaves on iosseg-070-upper, so "merge off" would no longer show this rule's effect.
+    o.clicked_keep_share = 0;
     segment_automatically(seg, o);
     LabelSet pred;
     pred.labels = seg.labels();
