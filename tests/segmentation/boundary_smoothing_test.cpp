@@ -271,28 +271,43 @@ TEST(SmoothOutlines, BandSpansTheSameWidthInMillimetresOnAFineMesh) {
   }
 }
 
-// On a fine mesh (0.16 mm edges) an outline 1.6 mm off its groove (a flood of ten rings) reaches the groove
-// with the band in millimetres (cut_band = 2, the default); with cut_rings alone (4 rings, 0.65 mm a pass)
-// it stays short of it, and so does an incremental cut (with a region), which cuts on cut_rings (seg8a).
-// An outline near its groove is cut the same with the band as without it (seg8a).
-TEST(SmoothOutlines, TrimsAFloodOfManyRingsOnAFineMesh) {
-  const Mesh m = test::icosphere(6, 10.0);
-  const MeshTopology topo(m);
-  const double groove_z = 5.0;
-  std::vector<double> barrier(m.positions.size(), 0.0);
-  for (size_t v = 0; v < barrier.size(); ++v)
-    barrier[v] = std::abs(m.positions[v].z() - groove_z) < 0.2 ? 1.5 : 0.0;
-  std::vector<int> flooded(m.positions.size(), 0);
-  for (size_t v = 0; v < flooded.size(); ++v) flooded[v] = m.positions[v].z() > groove_z - 1.6 ? 1 : 0;
-  const std::vector<Seed> seeds{{top_vertex(m), 1}};
-  auto far_wrong = [&](const std::vector<int>& labels) {
+// A 10 mm sphere (0.16 mm edges) with a groove ring at height `groove_z` and a tooth flooded 1.6 mm past it:
+// the set-up of the two flood-cutting tests below.
+struct FloodedCap {
+  explicit FloodedCap(double groove) : m(test::icosphere(6, 10.0)), topo(m), groove_z(groove) {
+    barrier.assign(m.positions.size(), 0.0);
+    flooded.assign(m.positions.size(), 0);
+    for (size_t v = 0; v < m.positions.size(); ++v) {
+      barrier[v] = std::abs(m.positions[v].z() - groove_z) < 0.2 ? 1.5 : 0.0;
+      flooded[v] = m.positions[v].z() > groove_z - 1.6 ? 1 : 0;
+    }
+    seeds = {{top_vertex(m), 1}};
+  }
+  /// Vertices on the wrong side of the groove, more than 0.3 mm from it.
+  int far_wrong(const std::vector<int>& labels) const {
     int n = 0;
     for (size_t v = 0; v < labels.size(); ++v) {
       const double z = m.positions[v].z();
       n += (labels[v] == 1) != (z > groove_z) && std::abs(z - groove_z) > 0.3;
     }
     return n;
-  };
+  }
+  Mesh m;
+  MeshTopology topo;
+  double groove_z;
+  std::vector<double> barrier;
+  std::vector<int> flooded;
+  std::vector<Seed> seeds;
+};
+
+// On a fine mesh (0.16 mm edges) an outline 1.6 mm off its groove (a flood of ten rings) reaches the groove
+// with the band in millimetres (cut_band = 2, the default); with cut_rings alone (4 rings, 0.65 mm a pass)
+// it stays short of it, and so does an incremental cut (with a region), which cuts on cut_rings (seg8a).
+// An outline near its groove is cut the same with the band as without it (seg8a).
+TEST(SmoothOutlines, TrimsAFloodOfManyRingsOnAFineMesh) {
+  const FloodedCap cap(5.0);
+  const auto& [m, topo, groove_z, barrier, flooded, seeds] = cap;
+  auto far_wrong = [&](const std::vector<int>& labels) { return cap.far_wrong(labels); };
   std::vector<int> labels = flooded;
   smooth_outlines(m, topo, barrier, seeds, labels);
   EXPECT_EQ(far_wrong(labels), 0);
@@ -323,31 +338,17 @@ TEST(SmoothOutlines, TrimsAFloodOfManyRingsOnAFineMesh) {
 // leaves the flood; seeded mode's 0.6 (SegmentationOptions::centred_seed_min_kept, with_centred_seeds)
 // cuts it back (seg19c: 20k closed upper arches' lateral incisors).
 TEST(SmoothOutlines, SeededModeCutsBackAFloodOfAThirdOfTheTooth) {
-  const Mesh m = test::icosphere(6, 10.0);
-  const MeshTopology topo(m);
-  const double groove_z = 7.0;
-  std::vector<double> barrier(m.positions.size(), 0.0);
-  for (size_t v = 0; v < barrier.size(); ++v)
-    barrier[v] = std::abs(m.positions[v].z() - groove_z) < 0.2 ? 1.5 : 0.0;
-  std::vector<int> flooded(m.positions.size(), 0);
+  const FloodedCap fc(7.0);
+  const auto& [m, topo, groove_z, barrier, flooded, seeds] = fc;
   int cap = 0, tooth = 0;
   for (size_t v = 0; v < flooded.size(); ++v) {
-    flooded[v] = m.positions[v].z() > groove_z - 1.6 ? 1 : 0;
     tooth += flooded[v];
     cap += m.positions[v].z() > groove_z ? 1 : 0;
   }
   const double kept = static_cast<double>(cap) / tooth;
   ASSERT_GT(kept, with_centred_seeds({}).smoothing.cut_min_kept);
   ASSERT_LT(kept, SmoothingOptions{}.cut_min_kept);
-  const std::vector<Seed> seeds{{top_vertex(m), 1}};
-  auto wrong = [&](const std::vector<int>& labels) {
-    int n = 0;
-    for (size_t v = 0; v < labels.size(); ++v) {
-      const double z = m.positions[v].z();
-      n += (labels[v] == 1) != (z > groove_z) && std::abs(z - groove_z) > 0.3;
-    }
-    return n;
-  };
+  auto wrong = [&](const std::vector<int>& labels) { return fc.far_wrong(labels); };
   std::vector<int> labels = flooded;
   smooth_outlines(m, topo, barrier, seeds, labels);
   EXPECT_GT(wrong(labels), 100);
