@@ -1,7 +1,9 @@
 #include "orthoset/segmentation/tooth_segmenter.hpp"
 
 #include <gtest/gtest.h>
+
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -19,6 +21,25 @@
 
 namespace orthoset {
 namespace {
+
+// orthoset synth's default upper arch of `seed`, welded, with one seed per tooth at its crown's most central
+// vertex (as a user clicks): the set-up of the fine-arch agreement tests.
+struct CentredArch {
+  WeldedMesh w;
+  std::vector<ToothSeed> seeds;
+};
+CentredArch centred_synthetic_upper_arch(std::uint64_t seed) {
+  SynthOptions so;  // orthoset synth's defaults
+  so.seed = seed;
+  const SynthArch arch = synthesize_arch(Jaw::kUpper, so);
+  CentredArch out{weld_duplicate_vertices(arch.mesh), {}};
+  std::vector<int> gt(static_cast<size_t>(out.w.mesh.num_vertices()), 0);
+  for (size_t v = 0; v < out.w.to_welded.size(); ++v)
+    gt[static_cast<size_t>(out.w.to_welded[v])] = arch.labels.labels[v];
+  for (const auto& c : central_vertices(out.w.mesh, MeshTopology(out.w.mesh), gt))
+    out.seeds.push_back({c.vertex, c.label});
+  return out;
+}
 
 struct Scan {
   Mesh mesh;
@@ -494,16 +515,7 @@ int nearest_vertex(const Mesh& mesh, const Vec3& p) {
 // vertices, the 213k-face unlabelled scan) a full run repeats the plane rule until it is stable
 // (settle_contacts_until_stable); incremental updates run the same function on the area they keep.
 TEST(ToothSegmenterIncremental, CorrectionsAgreeWithAFullRunWhereThePlaneRuleRepeats) {
-  SynthOptions so;  // orthoset synth's defaults
-  so.seed = 3;
-  const SynthArch arch = synthesize_arch(Jaw::kUpper, so);
-  const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
-  std::vector<int> gt(static_cast<size_t>(w.mesh.num_vertices()), 0);
-  for (size_t v = 0; v < w.to_welded.size(); ++v)
-    gt[static_cast<size_t>(w.to_welded[v])] = arch.labels.labels[v];
-  std::vector<ToothSeed> seeds;
-  for (const auto& c : central_vertices(w.mesh, MeshTopology(w.mesh), gt))
-    seeds.push_back({c.vertex, c.label});
+  auto [w, seeds] = centred_synthetic_upper_arch(3);
   ASSERT_GE(seeds.size(), 12u);
   SegmentationOptions o = with_centred_seeds({});
   o.exact_flood = true;
@@ -547,16 +559,7 @@ TEST(ToothSegmenterIncremental, CorrectionsAgreeWithAFullRunWhereThePlaneRuleRep
 // 2 2 2 3 3 2 of 50k vertices (2 carried from the first move on: never set again); the same with every
 // centre found from scratch on each change (a scratch switch, not kept), so not the centres' state.
 TEST(ToothSegmenterIncremental, SeedMovesNextToCentredTeethEqualAFullRunOnAFineArch) {
-  SynthOptions so;
-  so.seed = 3;
-  const SynthArch arch = synthesize_arch(Jaw::kUpper, so);
-  const WeldedMesh w = weld_duplicate_vertices(arch.mesh);
-  std::vector<int> gt(static_cast<size_t>(w.mesh.num_vertices()), 0);
-  for (size_t v = 0; v < w.to_welded.size(); ++v)
-    gt[static_cast<size_t>(w.to_welded[v])] = arch.labels.labels[v];
-  std::vector<ToothSeed> seeds;
-  for (const auto& c : central_vertices(w.mesh, MeshTopology(w.mesh), gt))
-    seeds.push_back({c.vertex, c.label});
+  auto [w, seeds] = centred_synthetic_upper_arch(3);
   auto index_of = [&](int fdi) {
     for (size_t i = 0; i < seeds.size(); ++i)
       if (seeds[i].fdi == fdi) return static_cast<int>(i);
