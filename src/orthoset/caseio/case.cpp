@@ -4,9 +4,11 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <limits>
 #include <set>
 
 #include "orthoset/io/file_bytes.hpp"
+#include "orthoset/io/json_integer.hpp"
 #include "orthoset/io/mesh_io.hpp"
 #include "orthoset/io/ply.hpp"
 #include "orthoset/mesh/error.hpp"
@@ -77,9 +79,7 @@ json read_manifest(const fs::path& folder) {
     throw CaseError(path, "the manifest has no integer \"schema_version\"");
   }
   // An integer beyond int's range reads as newer (or older), never wrapped into the readable range.
-  const long long v = version->is_number_unsigned() && version->get<unsigned long long>() > (1ull << 62)
-                          ? (1ll << 62)
-                          : version->get<long long>();
+  const long long v = json_integer(*version).value_or(std::numeric_limits<long long>::max());
   if (v > kCaseSchemaVersion) {
     throw CaseError(path,
                     fmt::format("the case has schema version {}, written by a newer Orthoset ({}); this "

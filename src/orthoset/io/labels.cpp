@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "orthoset/io/file_bytes.hpp"
+#include "orthoset/io/json_integer.hpp"
 #include "orthoset/mesh/error.hpp"
 
 namespace orthoset {
@@ -26,9 +28,9 @@ std::vector<int> int_array(const json& doc, const char* key, const std::string& 
       throw FormatError(name,
                         fmt::format("\"{}\"[{}] is not an integer ({})", key, i, v.dump().substr(0, 40)));
     }
-    const auto x = v.get<std::int64_t>();
+    const long long x = json_integer(v).value_or(std::numeric_limits<long long>::max());
     if (x < -1000000 || x > 1000000) {
-      throw FormatError(name, fmt::format("\"{}\"[{}] = {} is out of range", key, i, x));
+      throw FormatError(name, fmt::format("\"{}\"[{}] = {} is out of range", key, i, v.dump()));
     }
     out.push_back(static_cast<int>(x));
   }

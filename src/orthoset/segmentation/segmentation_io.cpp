@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "orthoset/io/json_integer.hpp"
 #include "orthoset/mesh/error.hpp"
 
 namespace orthoset {
@@ -30,12 +31,11 @@ nlohmann::json parse_json(const std::string& text, const std::filesystem::path& 
 // An integer JSON value in [lo, hi], else FormatError naming `what`.
 int int_in(const nlohmann::json& j, long long lo, long long hi, const std::filesystem::path& name,
            const std::string& what) {
-  if (!j.is_number_integer() || (j.is_number_unsigned() && j.get<unsigned long long>() > 1ull << 62))
-    throw FormatError(name, "\"" + what + "\" must be an integer");
-  const long long v = j.get<long long>();
+  if (!j.is_number_integer()) throw FormatError(name, "\"" + what + "\" must be an integer");
+  const long long v = json_integer(j).value_or(std::numeric_limits<long long>::max());
   if (v < lo || v > hi)
-    throw FormatError(name, "\"" + what + "\" is " + std::to_string(v) + ", outside [" + std::to_string(lo) +
-                                ", " + std::to_string(hi) + "]");
+    throw FormatError(name, "\"" + what + "\" is " + j.dump() + ", outside [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "]");
   return static_cast<int>(v);
 }
 

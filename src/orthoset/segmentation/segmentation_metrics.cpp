@@ -11,6 +11,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "orthoset/io/json_integer.hpp"
 #include "orthoset/mesh/error.hpp"
 
 namespace orthoset {
@@ -30,15 +31,12 @@ std::vector<int> int_array(const nlohmann::json& a, const std::filesystem::path&
   std::vector<int> out;
   out.reserve(a.size());
   for (const auto& x : a) {
-    const bool fits = x.is_number_integer() &&
-                      !(x.is_number_unsigned() && x.get<unsigned long long>() > 1ull << 31) &&
-                      x.get<long long>() >= std::numeric_limits<int>::min() &&
-                      x.get<long long>() <= std::numeric_limits<int>::max();
-    if (x.is_number_integer() && !fits)
-      throw FormatError(path, "\"" + key + "\" holds an integer out of range");
-    if (x.is_number_integer())
-      out.push_back(x.get<int>());
-    else if (x.is_boolean())  // Python's json: true is an int
+    if (x.is_number_integer()) {
+      const long long v = json_integer(x).value_or(std::numeric_limits<long long>::max());
+      if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+        throw FormatError(path, "\"" + key + "\" holds an integer out of range");
+      out.push_back(static_cast<int>(v));
+    } else if (x.is_boolean())  // Python's json: true is an int
       out.push_back(x.get<bool>() ? 1 : 0);
     else
       throw FormatError(path, "\"" + key + "\" must be a list of integers");

@@ -7,17 +7,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "orthoset/io/labels.hpp"
 #include "orthoset/mesh/error.hpp"
 
 namespace orthoset {
 namespace {
-
-bool valid_tooth_fdi(int l) {
-  const int q = l / 10, p = l % 10;
-  if (q >= 1 && q <= 4) return p >= 1 && p <= 8;
-  if (q >= 5 && q <= 8) return p >= 1 && p <= 5;
-  return false;
-}
 
 Vec3 read_vec3(const nlohmann::json& j, const std::string& name, const std::string& what) {
   if (!j.is_array() || j.size() != 3) throw FormatError(name, what + " must be an array of three numbers");
@@ -67,7 +61,8 @@ ToothPoses parse_poses(const std::string& json_text, const std::string& name) {
     } catch (const std::exception&) {
       fdi = 0;
     }
-    if (!valid_tooth_fdi(fdi)) throw FormatError(name, fmt::format("\"{}\" is not an FDI tooth number", key));
+    if (fdi == 0 || !is_valid_fdi(fdi))
+      throw FormatError(name, fmt::format("\"{}\" is not an FDI tooth number", key));
     if (!m.is_object()) throw FormatError(name, fmt::format("the motion of tooth {} must be an object", key));
     ToothMotion motion;
     bool has_axis = false;
