@@ -39,6 +39,17 @@
 namespace orthoset {
 namespace {
 
+// Whether vertex v is on an outline row of the labels `gt`: gum next to a crown, or a crown next to anything
+// else (the coarse arches' rows, seg18c / seg19c).
+bool on_outline_row(const MeshTopology& topo, const std::vector<int>& gt, int v) {
+  const int l = gt[static_cast<size_t>(v)];
+  for (int w : topo.vertex_neighbors(v)) {
+    const int lw = gt[static_cast<size_t>(w)];
+    if (l == 0 ? lw > 0 : lw != l) return true;
+  }
+  return false;
+}
+
 SegmentationScore segment_synthetic(Jaw jaw, std::uint64_t seed, bool closed, Jaw jaw_flag,
                                     int vertices = 20000, const SegmentationOptions& options = {}) {
   AutomaticOptions ao;
@@ -155,11 +166,7 @@ TEST(SyntheticSegmentation, ACoarseArchErrsOnlyOnItsOutlineRows) {
     int rows = 0, wrong = 0, wrong_in_rows = 0;
     for (int v = 0; v < topo.num_vertices(); ++v) {
       const int l = gt[static_cast<size_t>(v)];
-      bool row = false;  // v is gum next to a crown, or a crown next to anything else
-      for (int w : topo.vertex_neighbors(v)) {
-        const int lw = gt[static_cast<size_t>(w)];
-        row = row || (l == 0 ? lw > 0 : lw != l);
-      }
+      const bool row = on_outline_row(topo, gt, v);
       const bool bad = pred[static_cast<size_t>(v)] != l;
       rows += row ? 1 : 0;
       wrong += bad ? 1 : 0;
@@ -194,15 +201,8 @@ TEST(SyntheticSegmentation, CoarseArchesWithTheirOutlineRowsRightReachTheGoal) {
     truth.labels = gt;
     pred.labels = test::segment_synthetic_arch(arch).labels;
     rows_right.labels = pred.labels;
-    for (int v = 0; v < topo.num_vertices(); ++v) {
-      const int l = gt[static_cast<size_t>(v)];
-      bool row = false;  // v is gum next to a crown, or a crown next to anything else
-      for (int w : topo.vertex_neighbors(v)) {
-        const int lw = gt[static_cast<size_t>(w)];
-        row = row || (l == 0 ? lw > 0 : lw != l);
-      }
-      if (row) rows_right.labels[static_cast<size_t>(v)] = l;
-    }
+    for (int v = 0; v < topo.num_vertices(); ++v)
+      if (on_outline_row(topo, gt, v)) rows_right.labels[static_cast<size_t>(v)] = gt[static_cast<size_t>(v)];
     const std::string name = std::to_string(vertices / 1000) + "k_" + std::to_string(seed);
     const auto as_is = score_segmentation(truth, pred), bound = score_segmentation(truth, rows_right);
     RecordProperty("tooth_iou_" + name, std::to_string(as_is.tooth_iou));

@@ -22,6 +22,18 @@
 namespace orthoset {
 namespace {
 
+// Seeded mode's options with the exact flood and every outline step off: the labels are the flood's, so an
+// incremental change must give a full run's labels (the agreement tests).
+SegmentationOptions flood_only_seeded_options() {
+  SegmentationOptions o = with_centred_seeds({});
+  o.exact_flood = true;
+  o.smoothing.band_rings = 0;
+  o.smoothing.iterations = 0;
+  o.smoothing.cut_rings = 0;
+  o.smoothing.tidy = false;
+  return o;
+}
+
 // orthoset synth's default upper arch of `seed`, welded, with one seed per tooth at its crown's most central
 // vertex (as a user clicks): the set-up of the fine-arch agreement tests.
 struct CentredArch {
@@ -192,12 +204,7 @@ TEST(ToothSegmenter, CellsKeepLowerIncisorsFromTheirNeighbours) {
 // full run's, for moves of 2 mm along the arch.
 TEST(ToothSegmenterIncremental, CrownShapedSeedMovesEqualAFullRun) {
   ORTHOSET_REQUIRE_SHARED_DATA();
-  SegmentationOptions o = with_centred_seeds({});
-  o.exact_flood = true;
-  o.smoothing.band_rings = 0;
-  o.smoothing.iterations = 0;
-  o.smoothing.cut_rings = 0;
-  o.smoothing.tidy = false;
+  SegmentationOptions o = flood_only_seeded_options();
   const Scan s = load("iosseg-098-upper");
   const std::vector<ToothSeed> seeds = gt_seeds(s);
   ToothSegmenter seg(s.mesh, o);
@@ -577,12 +584,7 @@ TEST(ToothSegmenterIncremental, SeedMovesNextToCentredTeethEqualAFullRunOnAFineA
         w.mesh.positions[static_cast<size_t>(seeds[static_cast<size_t>(index_of(fdi - 1))].vertex)];
     t.vertex = nearest_vertex(w.mesh, p + 1.5 * a.cross(Vec3::UnitZ()).normalized());
   }
-  SegmentationOptions o = with_centred_seeds({});
-  o.exact_flood = true;
-  o.smoothing.band_rings = 0;
-  o.smoothing.iterations = 0;
-  o.smoothing.cut_rings = 0;
-  o.smoothing.tidy = false;
+  SegmentationOptions o = flood_only_seeded_options();
   ToothSegmenter seg(w.mesh, o);
   seg.set_seeds(seeds);
   auto at = [&](int fdi) {
@@ -751,12 +753,7 @@ TEST(ToothSegmenterIncremental, UndoAndRedoGiveBackTheExactLabels) {
 // number does (exact flood, outline steps off: equal labels); relabel only renames.
 TEST(ToothSegmenterIncremental, RenumberingGrowsTheToothAsAFullRunDoes) {
   ORTHOSET_REQUIRE_SHARED_DATA();
-  SegmentationOptions o = with_centred_seeds({});
-  o.exact_flood = true;
-  o.smoothing.band_rings = 0;
-  o.smoothing.iterations = 0;
-  o.smoothing.cut_rings = 0;
-  o.smoothing.tidy = false;
+  SegmentationOptions o = flood_only_seeded_options();
   const Scan s = load("iosseg-065-lower");
   const std::vector<ToothSeed> seeds = gt_seeds(s);
   ToothSegmenter seg(s.mesh, o);
@@ -791,15 +788,10 @@ TEST(ToothSegmenterIncremental, RenumberingGrowsTheToothAsAFullRunDoes) {
 // size limit and free radius) re-grows the tooth and its neighbours as a full run does.
 TEST(ToothSegmenterIncremental, RenumberingThatChangesOnlyTheCellRegrows) {
   ORTHOSET_REQUIRE_SHARED_DATA();
-  SegmentationOptions o = with_centred_seeds({});
-  o.exact_flood = true;
+  SegmentationOptions o = flood_only_seeded_options();
   o.crown_radius_margin = -1;
   o.free_radius_margin = -1;
   o.growing.cell_margin = 0;  // the cells bind wherever a tooth reaches past its share of the way
-  o.smoothing.band_rings = 0;
-  o.smoothing.iterations = 0;
-  o.smoothing.cut_rings = 0;
-  o.smoothing.tidy = false;
   const Scan s = load("iosseg-098-upper");
   std::vector<ToothSeed> seeds = gt_seeds(s);
   std::erase_if(seeds, [](const ToothSeed& t) { return t.fdi == 12; });
