@@ -1048,6 +1048,7 @@ TEST(AutomaticSegmentation, TheFinalFloodFromTheRegionsCentresKeepsTheNumbers) {
 // iosseg-068-upper's lateral incisor next to its canine (missed; with the option found, the scan's
 // automatic mean tooth IoU 0.8731 -> 0.9082, id 0.93 -> 1.00, round 18).
 TEST(AutomaticSegmentation, ACrownCutDownToItsCuspTipsIsStillSeeded) {
+  ORTHOSET_REQUIRE_SHARED_DATA();
   // Per GT number, the FDI numbers of the teeth with a seed on that crown.
   auto seeded_on = [](const Mesh& mesh, const std::vector<int>& gt, bool room) {
     const WeldedMesh w = weld_duplicate_vertices(mesh);
